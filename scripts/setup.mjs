@@ -1,0 +1,59 @@
+#!/usr/bin/env node
+// Installs what a fresh machine of our kind lacks, skipping every step already satisfied so a
+// second run costs a few probes. `--browser` also provides Debian's Chromium for Playwright
+// (`npx playwright install` cannot download browsers here).
+import { createHash } from 'node:crypto';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { main, probe, root, run, step } from './lib.mjs';
+
+const WASM_TARGET = 'wasm32-unknown-unknown';
+export const CHROMIUM = '/usr/bin/chromium';
+
+function npmDeps() {
+  const lock = join(root, 'package-lock.json');
+  const marker = join(root, 'node_modules', '.meshscope-lock-hash');
+  const hash = createHash('sha256').update(readFileSync(lock)).digest('hex');
+  if (existsSync(marker) && readFileSync(marker, 'utf8') === hash) return 'up to date';
+  run('npm', ['ci', '--no-audit', '--no-fund']);
+  writeFileSync(marker, hash);
+  return 'installed (npm ci)';
+}
+
+function rustTarget() {
+  if (!probe('cargo', ['--version'])) throw new Error('cargo not found: install Rust with rustup first');
+  const installed = probe('rustup', ['target', 'list', '--installed']) ?? '';
+  if (installed.split('\n').includes(WASM_TARGET)) return `${WASM_TARGET} present`;
+  run('rustup', ['target', 'add', WASM_TARGET]);
+  return `${WASM_TARGET} added`;
+}
+
+/** The CLI must match the crate's pinned wasm-bindgen exactly, or the glue will not load. */
+function wasmBindgen() {
+  const toml = readFileSync(join(root, 'crate', 'Cargo.toml'), 'utf8');
+  const version = /^wasm-bindgen\s*=\s*"=([0-9.]+)"/m.exec(toml)?.[1];
+  if (!version) throw new Error('crate/Cargo.toml must pin wasm-bindgen as "=X.Y.Z"');
+  const have = probe('wasm-bindgen', ['--version']);
+  if (have === `wasm-bindgen ${version}`) return `${have} present`;
+  console.log(`[meshscope] installing wasm-bindgen-cli ${version} (found: ${have ?? 'none'}); this takes a few minutes once`);
+  // --locked fails on this registry (a yanked webpki-roots), so resolve fresh.
+  run('cargo', ['install', 'wasm-bindgen-cli', '--version', version, '--force']);
+  return `wasm-bindgen ${version} installed`;
+}
+
+function chromium() {
+  if (existsSync(CHROMIUM)) return `${CHROMIUM} present`;
+  const asRoot = process.getuid?.() === 0 ? [] : ['sudo', '-n'];
+  const apt = (...args) => (asRoot.length ? run(asRoot[0], [...asRoot.slice(1), 'apt-get', ...args]) : run('apt-get', args));
+  apt('update');
+  apt('install', '-y', '--no-install-recommends', 'chromium');
+  if (!existsSync(CHROMIUM)) throw new Error(`apt-get installed chromium but ${CHROMIUM} is missing`);
+  return 'chromium installed';
+}
+
+main(() => {
+  step('npm dependencies', npmDeps);
+  step('rust target', rustTarget);
+  step('wasm-bindgen', wasmBindgen);
+  if (process.argv.includes('--browser')) step('browser', chromium);
+});

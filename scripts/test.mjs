@@ -1,0 +1,20 @@
+#!/usr/bin/env node
+// `npm test`: everything CI checks, in the order that fails fastest, with a time per step.
+import { main, root, run, step } from './lib.mjs';
+
+const node = process.execPath;
+const bin = (name) => `${root}/node_modules/.bin/${name}`;
+
+main(() => {
+  const t0 = performance.now();
+  run(node, ['scripts/setup.mjs', '--browser']);
+  step('cargo test', () => run('cargo', ['test', '--manifest-path', 'crate/Cargo.toml', '--quiet']));
+  step('cargo clippy', () =>
+    run('cargo', ['clippy', '--manifest-path', 'crate/Cargo.toml', '--all-targets', '--quiet', '--', '-D', 'warnings']),
+  );
+  run(node, ['scripts/build-wasm.mjs']);
+  step('tsc --noEmit', () => run(bin('tsc'), ['--noEmit', '-p', '.']));
+  step('vite build', () => run(bin('vite'), ['build', '--logLevel', 'warn']));
+  step('playwright', () => run(bin('playwright'), ['test']));
+  console.log(`[meshscope] all checks passed in ${((performance.now() - t0) / 1000).toFixed(0)} s`);
+});

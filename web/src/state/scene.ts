@@ -1,0 +1,73 @@
+// Scene state: the models on screen and where they stand. Geometry stays in file units in the
+// core; the scene gives each model a transform, so later features (collision, set size, gizmo)
+// send the core a matrix, never a mesh.
+
+import type { MeshStats, Vec3Tuple } from '../worker/protocol';
+
+export interface Transform {
+  position: Vec3Tuple;
+  /** Uniform scale from file units to scene units. */
+  scale: number;
+}
+
+export interface ModelEntry {
+  id: number;
+  name: string;
+  stats: MeshStats;
+  transform: Transform;
+  color: number;
+}
+
+/** Models are shown at a common size, as the 2012 scene did: the largest side of each box is
+ * one scene unit, whatever the file's units (the car is ~50× the armadillo in its file). */
+export const MODEL_SIZE = 1;
+const GAP = 0.35;
+
+/** Where a new model goes: right of everything already placed, standing on the ground plane
+ * (y = 0), centred in depth. */
+export function placeNext(existing: Iterable<ModelEntry>, stats: MeshStats): Transform {
+  let right = -Infinity;
+  for (const m of existing) right = Math.max(right, rightEdge(m));
+  const { min, max } = stats.bbox;
+  const longest = Math.max(max[0] - min[0], max[1] - min[1], max[2] - min[2]);
+  const scale = longest > 0 ? MODEL_SIZE / longest : 1;
+  const left = right === -Infinity ? 0 : right + GAP;
+  const centreZ = (min[2] + max[2]) / 2;
+  return { position: [left - min[0] * scale, -min[1] * scale, -centreZ * scale], scale };
+}
+
+function rightEdge(m: ModelEntry): number {
+  return m.transform.position[0] + m.stats.bbox.max[0] * m.transform.scale;
+}
+
+export type SceneEvent = { kind: 'added'; model: ModelEntry } | { kind: 'removed'; id: number };
+
+export class SceneState {
+  private readonly entries = new Map<number, ModelEntry>();
+  private readonly listeners: ((e: SceneEvent) => void)[] = [];
+
+  get models(): ModelEntry[] {
+    return [...this.entries.values()];
+  }
+
+  get(id: number): ModelEntry | undefined {
+    return this.entries.get(id);
+  }
+
+  subscribe(listener: (e: SceneEvent) => void): void {
+    this.listeners.push(listener);
+  }
+
+  add(model: ModelEntry): void {
+    this.entries.set(model.id, model);
+    this.emit({ kind: 'added', model });
+  }
+
+  remove(id: number): void {
+    if (this.entries.delete(id)) this.emit({ kind: 'removed', id });
+  }
+
+  private emit(e: SceneEvent): void {
+    for (const l of this.listeners) l(e);
+  }
+}

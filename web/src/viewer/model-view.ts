@@ -1,0 +1,65 @@
+// A loaded mesh as a three.js object: one indexed geometry, a material per part (its .mtl
+// colour when given), drawn through geometry groups over runs of triangles of the same part.
+
+import * as THREE from 'three';
+import type { MeshBuffers, MeshStats } from '../worker/protocol';
+import type { Transform } from '../state/scene';
+import type { Shading } from './viewer';
+
+const PALETTE = [0xc9a66b, 0x7fb0d8, 0xa3c586, 0xd58b8b, 0xb79ad6, 0x8fd1c4, 0xd9c36a, 0x9aa4b1];
+
+export function paletteColor(index: number): number {
+  return PALETTE[index % PALETTE.length] ?? 0xcccccc;
+}
+
+export function buildModelObject(
+  buffers: MeshBuffers,
+  stats: MeshStats,
+  transform: Transform,
+  baseColor: number,
+  shading: Shading,
+): THREE.Object3D {
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(buffers.positions, 3));
+  geometry.setAttribute('normal', new THREE.BufferAttribute(buffers.normals, 3));
+  geometry.setIndex(new THREE.BufferAttribute(buffers.indices, 1));
+
+  const parts = buffers.triangleParts;
+  let start = 0;
+  for (let t = 1; t <= parts.length; t++) {
+    if (t === parts.length || parts[t] !== parts[start]) {
+      geometry.addGroup(start * 3, (t - start) * 3, parts[start] ?? 0);
+      start = t;
+    }
+  }
+  geometry.computeBoundingBox();
+  geometry.computeBoundingSphere();
+
+  const multi = stats.partList.length > 1;
+  const materials = stats.partList.map((part, i) => {
+    const color = part.color
+      ? new THREE.Color().setRGB(...part.color, THREE.SRGBColorSpace)
+      : new THREE.Color(multi ? paletteColor(i) : baseColor);
+    return new THREE.MeshStandardMaterial({
+      color,
+      roughness: 0.65,
+      metalness: 0.05,
+      // Open meshes (scans with holes, single sheets) must show their inside too.
+      side: THREE.DoubleSide,
+      flatShading: shading === 'flat',
+      wireframe: shading === 'wireframe',
+    });
+  });
+
+  const mesh = new THREE.Mesh(geometry, materials);
+  const group = new THREE.Group();
+  group.add(mesh);
+  applyTransform(group, transform);
+  return group;
+}
+
+export function applyTransform(object: THREE.Object3D, t: Transform): void {
+  object.position.set(...t.position);
+  object.scale.setScalar(t.scale);
+  object.updateMatrixWorld(true);
+}
