@@ -18,7 +18,9 @@ use crate::mesh::{Mesh, Part};
 use glam::Vec3;
 use std::borrow::Cow;
 use std::cell::RefCell;
-use std::collections::HashMap;
+// aHash: tobj's own map type (its MTL results use it), and several times faster than SipHash
+// for the vertex-merging table.
+use ahash::AHashMap as HashMap;
 use std::fmt::Write as _;
 use std::io::Cursor;
 use std::path::Path;
@@ -96,7 +98,7 @@ fn load_library(
         // The pre-pass only emits `mtllib` lines for libraries it found.
         return Default::default();
     };
-    let text = String::from_utf8_lossy(bytes);
+    let text = sanitize_mtl(&String::from_utf8_lossy(bytes), &name, warnings);
     match tobj::load_mtl_buf(&mut Cursor::new(text.as_bytes())) {
         Ok(lib) => lib,
         Err(e) => {
@@ -104,6 +106,25 @@ fn load_library(
             Default::default()
         }
     }
+}
+
+/// tobj panics (an `unwrap` in its `parse_float3`) on a colour line with fewer than three
+/// numbers, so such lines are dropped, with a warning, before it sees them.
+fn sanitize_mtl(text: &str, name: &str, warnings: &mut Vec<String>) -> String {
+    let mut out = String::with_capacity(text.len());
+    let _ = for_each_logical_line(text, |line_no, _, line| {
+        let mut words = line.split_whitespace();
+        if let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() {
+            if words.take(3).filter(|w| w.parse::<f32>().is_ok()).count() < 3 {
+                warnings.push(format!("material library '{name}' line {line_no}: '{key}' needs 3 numbers; ignored"));
+                return Ok(());
+            }
+        }
+        out.push_str(line);
+        out.push('\n');
+        Ok(())
+    });
+    out
 }
 
 /// Cleaned text for tobj plus what the pre-pass learned.
@@ -169,10 +190,17 @@ fn prepass(text: &str, libraries: &MaterialLibraries, progress: Progress) -> Res
         let Some(keyword) = tokens.next() else { return Ok(()) };
         match keyword {
             "v" => {
-                let p = parse_vertex(tokens, line_no)?;
+                let tokens: Vec<&str> = tokens.collect();
+                let p = parse_vertex(&tokens, line_no)?;
                 positions += 1;
-                // Debug formatting round-trips f32 exactly and stays short for tiny or huge values.
-                let _ = writeln!(out, "v {:?} {:?} {:?}", p.x, p.y, p.z);
+                if tokens.len() == 3 {
+                    // Validated as finite f32, and tobj parses them the same way.
+                    let _ = writeln!(out, "v {} {} {}", tokens[0], tokens[1], tokens[2]);
+                } else {
+                    // Weighted or coloured: hand tobj plain xyz. Debug formatting round-trips
+                    // f32 exactly and stays short for tiny or huge values.
+                    let _ = writeln!(out, "v {:?} {:?} {:?}", p.x, p.y, p.z);
+                }
             }
             "f" | "fo" => {
                 let refs: Vec<&str> = tokens.collect();
@@ -339,8 +367,7 @@ fn shorten(token: &str) -> String {
 }
 
 /// `v x y z [w]` or `v x y z r g b`; colours are accepted and dropped.
-fn parse_vertex<'a>(tokens: impl Iterator<Item = &'a str>, line: usize) -> Result<Vec3> {
-    let tokens: Vec<&str> = tokens.collect();
+fn parse_vertex(tokens: &[&str], line: usize) -> Result<Vec3> {
     if tokens.len() < 3 {
         return Err(Error::at(line, format!("vertex needs 3 coordinates, found {}", tokens.len())));
     }
@@ -399,7 +426,7 @@ fn position_slot(corner: &str, defined: usize, line: usize) -> Result<&str> {
 /// distinct `o`/`g` names in order of first appearance.
 fn assemble(models: &[tobj::Model], materials: &[tobj::Material]) -> Result<Mesh> {
     let total: usize = models.iter().map(|m| m.mesh.indices.len() / 3).sum();
-    let mut weld: HashMap<[u32; 3], u32> = HashMap::new();
+    let mut weld: HashMap<[u32; 3], u32> = HashMap::with_capacity(total * 3 / 4);
     let mut positions = Vec::new();
     let mut triangles = Vec::with_capacity(total);
     let mut triangle_parts = Vec::with_capacity(total);
@@ -559,9 +586,8 @@ mod tests {
         assert_eq!(err.to_string(), "line 4: face refers to vertex 4, but 3 vertices are defined before this line");
     }
 
-    #[test]
-    fn a_million_gon_is_refused_without_panic() {
-        let n = 1_000_000;
+    /// An n-gon over n points on the unit circle.
+    fn polygon(n: usize) -> String {
         let mut s = String::with_capacity(n * 24);
         for i in 0..n {
             let a = i as f32 / n as f32 * std::f32::consts::TAU;
@@ -572,7 +598,13 @@ mod tests {
             let _ = write!(s, " {i}");
         }
         s.push('\n');
-        let err = load_str(&s).unwrap_err();
+        s
+    }
+
+    #[test]
+    fn a_million_gon_is_refused_without_panic() {
+        let n = 1_000_000;
+        let err = load_str(&polygon(n)).unwrap_err();
         assert_eq!(err.line(), Some(n + 1));
         assert!(err.to_string().contains("1000000 vertices"), "{err}");
     }
@@ -580,16 +612,7 @@ mod tests {
     #[test]
     fn largest_allowed_polygon_loads() {
         let n = MAX_FACE_VERTICES;
-        let mut s = String::new();
-        for i in 0..n {
-            let a = i as f32 / n as f32 * std::f32::consts::TAU;
-            let _ = writeln!(s, "v {} {} 0", a.cos(), a.sin());
-        }
-        s.push('f');
-        for i in 1..=n {
-            let _ = write!(s, " {i}");
-        }
-        assert_eq!(load_str(&s).unwrap().mesh.triangles().len(), n - 2);
+        assert_eq!(load_str(&polygon(n)).unwrap().mesh.triangles().len(), n - 2);
     }
 
     #[test]
@@ -644,6 +667,19 @@ mod tests {
         let s = "mtllib bad.mtl\nusemtl a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
         let m = load(s.as_bytes(), &libs, &mut |_, _| {}).unwrap();
         assert!(m.warnings.iter().any(|w| w.contains("'bad.mtl' could not be read")), "{:?}", m.warnings);
+    }
+
+    #[test]
+    fn short_colour_lines_in_a_library_are_dropped_not_fatal() {
+        let mut libs = MaterialLibraries::default();
+        libs.insert("m.mtl", b"newmtl a\r\nKd 1 0\r\nKa\nKs 0.5 0.5 0.5\nnewmtl b\nKd 0 1 0\n".to_vec());
+        let s = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\ng x\nusemtl a\nf 1 2 3\ng y\nusemtl b\nf 1 3 2\n";
+        let m = load(s.as_bytes(), &libs, &mut |_, _| {}).unwrap();
+        let w = m.warnings.join("\n");
+        assert!(w.contains("'m.mtl' line 2: 'Kd' needs 3 numbers; ignored"), "{w}");
+        assert!(w.contains("'m.mtl' line 3: 'Ka' needs 3 numbers"), "{w}");
+        assert_eq!(m.mesh.parts()[0].color, None);
+        assert_eq!(m.mesh.parts()[1].color, Some([0.0, 1.0, 0.0]));
     }
 
     #[test]
