@@ -69,6 +69,9 @@ test('default scene: the armadillo and the car, side by side at comparable size,
   expect(placed.map((p) => p.name)).toEqual(['armadillo.obj', 'car.obj']);
   for (const p of placed) expect(p.longest).toBeCloseTo(1, 5);
   expect(placed[0]!.right).toBeLessThan(placed[1]!.left);
+  const inView = await page.evaluate(() => window.meshscope!.inView());
+  expect(inView).toHaveLength(2);
+  for (const [id, visible] of inView) expect(visible, `model ${id} inside the camera's view`).toBe(true);
 
   // Both halves of the view show something the empty scene does not.
   const full = await shoot(page);

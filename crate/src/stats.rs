@@ -52,16 +52,17 @@ fn volume_if_closed(mesh: &Mesh, topo: &Topology, bbox: Aabb) -> Result<f64, Str
     if mesh.triangles().is_empty() {
         return Err("no triangles".into());
     }
+    let edges = |n: usize, what: &str| if n == 1 { format!("1 {what}edge") } else { format!("{n} {what}edges") };
     if topo.boundary_edges > 0 {
-        return Err(format!("open surface: {} boundary edges", topo.boundary_edges));
+        return Err(format!("open surface: {}", edges(topo.boundary_edges, "boundary ")));
     }
     if topo.non_manifold_edges > 0 {
-        return Err(format!("non-manifold: {} edges shared by more than two triangles", topo.non_manifold_edges));
+        return Err(format!("non-manifold: {} shared by more than two triangles", edges(topo.non_manifold_edges, "")));
     }
     if topo.inconsistent_edges > 0 {
         return Err(format!(
-            "inconsistent orientation: {} edges where neighbouring triangles disagree",
-            topo.inconsistent_edges
+            "inconsistent orientation: {} where neighbouring triangles disagree",
+            edges(topo.inconsistent_edges, "")
         ));
     }
     Ok(signed_volume(mesh, bbox.center()))
@@ -140,6 +141,17 @@ mod tests {
         let m = Mesh::new(m.positions().to_vec(), t, vec![0; 11], m.parts().to_vec()).unwrap();
         let s = MeshStats::of(&m);
         assert_eq!(s.volume, Err("open surface: 3 boundary edges".to_string()));
+    }
+
+    #[test]
+    fn one_non_manifold_edge_is_named_in_the_singular() {
+        // Two tetrahedra hinged on the edge 0–1: four triangles meet there, none is open.
+        let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z, Vec3::NEG_Y, Vec3::NEG_Z];
+        let tetra = |a: u32, b: u32, c: u32, d: u32| [[a, c, b], [a, b, d], [b, c, d], [a, d, c]];
+        let t: Vec<[u32; 3]> = tetra(0, 1, 2, 3).into_iter().chain(tetra(0, 1, 5, 4)).collect();
+        let m = Mesh::new(p, t, vec![0; 8], vec![Part { name: None, color: None }]).unwrap();
+        let s = MeshStats::of(&m);
+        assert_eq!(s.volume, Err("non-manifold: 1 edge shared by more than two triangles".to_string()));
         assert!(!s.closed());
     }
 

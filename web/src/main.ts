@@ -27,10 +27,10 @@ byId('renderer').textContent = viewer.rendererInfo();
 declare global {
   interface Window {
     /** Test hooks: not an API. */
-    meshscope?: { app: App; rendererInfo: () => string };
+    meshscope?: { app: App; rendererInfo: () => string; inView: () => [number, boolean][] };
   }
 }
-window.meshscope = { app, rendererInfo: () => viewer.rendererInfo() };
+window.meshscope = { app, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
 
 async function fetchBytes(path: string): Promise<ArrayBuffer> {
   const res = await fetch(new URL(path, document.baseURI));

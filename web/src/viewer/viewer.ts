@@ -110,6 +110,23 @@ export class Viewer {
     this.requestRender();
   }
 
+  /** Whether each model's bounding box lies wholly inside the camera's view. */
+  inView(): Map<number, boolean> {
+    this.camera.updateMatrixWorld();
+    const frustum = new THREE.Frustum().setFromProjectionMatrix(
+      new THREE.Matrix4().multiplyMatrices(this.camera.projectionMatrix, this.camera.matrixWorldInverse),
+    );
+    const result = new Map<number, boolean>();
+    for (const [id, object] of this.models) {
+      const box = new THREE.Box3().setFromObject(object);
+      const corners = [0, 1, 2, 3, 4, 5, 6, 7].map(
+        (i) => new THREE.Vector3(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z),
+      );
+      result.set(id, corners.every((c) => frustum.containsPoint(c)));
+    }
+    return result;
+  }
+
   requestRender(): void {
     if (this.frameRequested) return;
     this.frameRequested = true;
