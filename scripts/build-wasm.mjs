@@ -7,7 +7,7 @@ import { join } from 'node:path';
 import { main, root, run, step } from './lib.mjs';
 
 const wasm = join(root, 'crate', 'target', 'wasm32-unknown-unknown', 'release', 'meshscope.wasm');
-export const outDir = join(root, 'web', 'src', 'wasm');
+const outDir = join(root, 'web', 'src', 'wasm');
 
 main(() => {
   step('cargo build (wasm32, release)', () => {

@@ -8,7 +8,7 @@ import { join } from 'node:path';
 import { main, probe, root, run, step } from './lib.mjs';
 
 const WASM_TARGET = 'wasm32-unknown-unknown';
-export const CHROMIUM = '/usr/bin/chromium';
+const CHROMIUM = '/usr/bin/chromium';
 
 function npmDeps() {
   const lock = join(root, 'package-lock.json');

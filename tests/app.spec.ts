@@ -161,10 +161,8 @@ test('a panic in the core is reported, and the worker carries on with every mode
 });
 
 test('shading: smooth, flat and wireframe draw differently, by button and by key', async ({ page }) => {
-  test.skip(!haveModels, '../shared/models not present');
-  await open(page, '?scene=empty');
-  await page.locator('#file-input').setInputFiles(modelPath('armadillo.obj'));
-  await expectTriangles(page, 'armadillo.obj', triangles('armadillo.obj'));
+  await open(page);
+  await expect(cards(page)).toHaveCount(2);
   const smooth = await shoot(page);
   await page.getByLabel('Wireframe').check();
   const wire = await shoot(page);
@@ -180,7 +178,6 @@ test('shading: smooth, flat and wireframe draw differently, by button and by key
 });
 
 test('removing a model takes it off the list and the screen', async ({ page }) => {
-  test.skip(!haveModels, '../shared/models not present');
   await open(page);
   await expect(cards(page)).toHaveCount(2);
   const both = await shoot(page);

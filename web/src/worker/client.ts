@@ -30,9 +30,13 @@ export class CoreClient {
   private readonly worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' });
   private readonly pending = new Map<number, Pending>();
   private seq = 0;
+  /** Set once the worker itself has died: later calls fail at once instead of hanging. */
+  private dead: string | null = null;
 
   constructor() {
     this.worker.onmessage = (event: MessageEvent<Reply>) => this.receive(event.data);
+    // worker.ts catches every failure of a call and replies with it, so an error event here
+    // means the worker script itself could not load or run: nothing will answer any more.
     this.worker.onerror = (event: ErrorEvent) => {
       event.preventDefault();
       this.failAll(`the core worker failed: ${event.message || 'it could not be started'}`);
@@ -41,6 +45,7 @@ export class CoreClient {
 
   call<M extends Method>(method: M, args: Methods[M]['args'], options: CallOptions = {}): Promise<Methods[M]['result']> {
     const seq = ++this.seq;
+    if (this.dead) return Promise.reject(new CoreError(this.dead));
     return new Promise((resolve, reject) => {
       this.pending.set(seq, { resolve: resolve as (v: never) => void, reject, onProgress: options.onProgress });
       const message: Call<M> = { type: 'call', seq, method, args };
@@ -67,6 +72,7 @@ export class CoreClient {
   }
 
   private failAll(message: string): void {
+    this.dead = message;
     for (const p of this.pending.values()) p.reject(new CoreError(message));
     this.pending.clear();
   }
