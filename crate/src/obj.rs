@@ -182,9 +182,12 @@ fn prepass(text: &str, libraries: &MaterialLibraries, progress: Progress) -> Res
             progress("parsing", byte_pos as f64 / text.len().max(1) as f64);
             next_report = byte_pos + (1 << 20);
         }
-        let line = match raw.find('#') {
-            Some(i) => &raw[..i],
-            None => raw,
+        let Some(first) = raw.split_whitespace().next() else { return Ok(()) };
+        // A trailing `# comment` ends a data line, but names keep their `#`: 3ds Max calls its
+        // materials "Material #25", and `newmtl` in the library keeps the whole name.
+        let line = match (first, raw.find('#')) {
+            ("o" | "g" | "usemtl" | "mtllib", _) | (_, None) => raw,
+            (_, Some(i)) => &raw[..i],
         };
         let mut tokens = line.split_whitespace();
         let Some(keyword) = tokens.next() else { return Ok(()) };
@@ -513,6 +516,17 @@ mod tests {
         let m = load_str("v 0 0 0 # origin\nv 1 0 0\nv 0 1 0\nf 1 2 3 # the face\n").unwrap();
         assert_eq!(m.mesh.triangles().len(), 1);
         assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    }
+
+    #[test]
+    fn names_keep_their_hash() {
+        let mut libs = MaterialLibraries::default();
+        libs.insert("max.mtl", b"newmtl Material #25\nKd 0 0 1\n".to_vec());
+        let s = "mtllib max.mtl\nv 0 0 0 #a\nv 1 0 0\nv 0 1 0\ng Box#1\nusemtl Material #25\nf 1 2 3 # x\n";
+        let m = load(s.as_bytes(), &libs, &mut |_, _| {}).unwrap();
+        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+        assert_eq!(m.mesh.parts()[0].name.as_deref(), Some("Box#1"));
+        assert_eq!(m.mesh.parts()[0].color, Some([0.0, 0.0, 1.0]));
     }
 
     #[test]
