@@ -480,6 +480,13 @@ mod tests {
         load(s.as_bytes(), &MaterialLibraries::default(), &mut |_, _| {})
     }
 
+    /// Loads `obj` with one material library supplied, as when both files are opened together.
+    fn load_with_library(name: &str, mtl: &[u8], obj: &str) -> LoadedObj {
+        let mut libs = MaterialLibraries::default();
+        libs.insert(name, mtl.to_vec());
+        load(obj.as_bytes(), &libs, &mut |_, _| {}).unwrap()
+    }
+
     fn line_of(r: Result<LoadedObj>) -> Option<usize> {
         r.expect_err("should fail").line()
     }
@@ -520,10 +527,8 @@ mod tests {
 
     #[test]
     fn names_keep_their_hash() {
-        let mut libs = MaterialLibraries::default();
-        libs.insert("max.mtl", b"newmtl Material #25\nKd 0 0 1\n".to_vec());
         let s = "mtllib max.mtl\nv 0 0 0 #a\nv 1 0 0\nv 0 1 0\ng Box#1\nusemtl Material #25\nf 1 2 3 # x\n";
-        let m = load(s.as_bytes(), &libs, &mut |_, _| {}).unwrap();
+        let m = load_with_library("max.mtl", b"newmtl Material #25\nKd 0 0 1\n", s);
         assert!(m.warnings.is_empty(), "{:?}", m.warnings);
         assert_eq!(m.mesh.parts()[0].name.as_deref(), Some("Box#1"));
         assert_eq!(m.mesh.parts()[0].color, Some([0.0, 0.0, 1.0]));
@@ -665,10 +670,8 @@ mod tests {
 
     #[test]
     fn supplied_library_colours_parts_by_file_name() {
-        let mut libs = MaterialLibraries::default();
-        libs.insert("Paint.MTL", b"newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n".to_vec());
         let s = "mtllib some/dir/paint.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\ng body\nusemtl red\nf 1 2 3\ng wheel\nusemtl blue\nf 1 3 2\n";
-        let m = load(s.as_bytes(), &libs, &mut |_, _| {}).unwrap();
+        let m = load_with_library("Paint.MTL", b"newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n", s);
         assert!(m.warnings.is_empty(), "{:?}", m.warnings);
         assert_eq!(m.mesh.parts()[0].color, Some([1.0, 0.0, 0.0]));
         assert_eq!(m.mesh.parts()[1].color, Some([0.0, 0.0, 1.0]));
@@ -676,19 +679,15 @@ mod tests {
 
     #[test]
     fn broken_library_is_a_warning_not_an_error() {
-        let mut libs = MaterialLibraries::default();
-        libs.insert("bad.mtl", b"newmtl \nKd x y z\n".to_vec());
         let s = "mtllib bad.mtl\nusemtl a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
-        let m = load(s.as_bytes(), &libs, &mut |_, _| {}).unwrap();
+        let m = load_with_library("bad.mtl", b"newmtl \nKd x y z\n", s);
         assert!(m.warnings.iter().any(|w| w.contains("'bad.mtl' could not be read")), "{:?}", m.warnings);
     }
 
     #[test]
     fn short_colour_lines_in_a_library_are_dropped_not_fatal() {
-        let mut libs = MaterialLibraries::default();
-        libs.insert("m.mtl", b"newmtl a\r\nKd 1 0\r\nKa\nKs 0.5 0.5 0.5\nnewmtl b\nKd 0 1 0\n".to_vec());
         let s = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\ng x\nusemtl a\nf 1 2 3\ng y\nusemtl b\nf 1 3 2\n";
-        let m = load(s.as_bytes(), &libs, &mut |_, _| {}).unwrap();
+        let m = load_with_library("m.mtl", b"newmtl a\r\nKd 1 0\r\nKa\nKs 0.5 0.5 0.5\nnewmtl b\nKd 0 1 0\n", s);
         let w = m.warnings.join("\n");
         assert!(w.contains("'m.mtl' line 2: 'Kd' needs 3 numbers; ignored"), "{w}");
         assert!(w.contains("'m.mtl' line 3: 'Ka' needs 3 numbers"), "{w}");

@@ -52,17 +52,20 @@ fn volume_if_closed(mesh: &Mesh, topo: &Topology, bbox: Aabb) -> Result<f64, Str
     if mesh.triangles().is_empty() {
         return Err("no triangles".into());
     }
-    let edges = |n: usize, what: &str| if n == 1 { format!("1 {what}edge") } else { format!("{n} {what}edges") };
+    let count = |n: usize, noun: &str| if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") };
     if topo.boundary_edges > 0 {
-        return Err(format!("open surface: {}", edges(topo.boundary_edges, "boundary ")));
+        return Err(format!("open surface: {}", count(topo.boundary_edges, "boundary edge")));
     }
     if topo.non_manifold_edges > 0 {
-        return Err(format!("non-manifold: {} shared by more than two triangles", edges(topo.non_manifold_edges, "")));
+        return Err(format!(
+            "non-manifold: {} shared by more than two triangles",
+            count(topo.non_manifold_edges, "edge")
+        ));
     }
     if topo.inconsistent_edges > 0 {
         return Err(format!(
             "inconsistent orientation: {} where neighbouring triangles disagree",
-            edges(topo.inconsistent_edges, "")
+            count(topo.inconsistent_edges, "edge")
         ));
     }
     Ok(signed_volume(mesh, bbox.center()))
