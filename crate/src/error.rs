@@ -18,6 +18,10 @@ pub enum Error {
     UnknownMesh(u32),
     /// Geometry that violates a mesh invariant (index out of range, non-finite coordinate).
     InvalidMesh(String),
+    /// The caller cancelled a long call; nothing was changed.
+    Cancelled,
+    /// Arguments outside what an operation accepts (a target of 0 triangles, a bad level).
+    InvalidArgument(String),
 }
 
 impl Error {
@@ -45,6 +49,8 @@ impl fmt::Display for Error {
             Error::Obj(message) => write!(f, "OBJ could not be read: {message}"),
             Error::UnknownMesh(id) => write!(f, "no mesh with id {id}"),
             Error::InvalidMesh(message) => write!(f, "invalid mesh: {message}"),
+            Error::Cancelled => write!(f, "cancelled"),
+            Error::InvalidArgument(message) => write!(f, "{message}"),
         }
     }
 }

@@ -3,6 +3,7 @@
 //! Triangle ids are positions in `triangles`: the OBJ file order after fan triangulation. Every
 //! API (and the CLI) reports triangles by that id, so nothing may reorder them.
 
+pub use crate::bounds::Aabb;
 use crate::error::{Error, Result};
 use glam::Vec3;
 
@@ -20,38 +21,6 @@ pub struct Mesh {
     triangles: Vec<[u32; 3]>,
     triangle_parts: Vec<u32>,
     parts: Vec<Part>,
-}
-
-/// Axis-aligned box; `min > max` on some axis means empty.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Aabb {
-    pub min: Vec3,
-    pub max: Vec3,
-}
-
-impl Aabb {
-    pub const EMPTY: Aabb = Aabb { min: Vec3::splat(f32::INFINITY), max: Vec3::splat(f32::NEG_INFINITY) };
-
-    pub fn grow(&mut self, p: Vec3) {
-        self.min = self.min.min(p);
-        self.max = self.max.max(p);
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.min.cmpgt(self.max).any()
-    }
-
-    pub fn size(&self) -> Vec3 {
-        if self.is_empty() {
-            Vec3::ZERO
-        } else {
-            self.max - self.min
-        }
-    }
-
-    pub fn center(&self) -> Vec3 {
-        (self.min + self.max) * 0.5
-    }
 }
 
 /// Compressed sparse rows: the items of row `r` are `items[offsets[r]..offsets[r + 1]]`.
@@ -234,6 +203,5 @@ mod tests {
         let m = Mesh::new(p, vec![[0, 1, 2]], vec![0], vec![Part { name: None, color: None }]).unwrap();
         assert_eq!(m.bbox().max, Vec3::new(1.0, 1.0, 0.0));
         assert!(Aabb::EMPTY.is_empty());
-        assert_eq!(Aabb::EMPTY.size(), Vec3::ZERO);
     }
 }

@@ -58,16 +58,15 @@ pub struct LoadedObj {
     pub warnings: Vec<String>,
 }
 
-/// Progress callback: stage name and fraction done within it.
-pub type Progress<'a> = &'a mut dyn FnMut(&str, f64);
+pub use crate::progress::Progress;
 
-pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: Progress) -> Result<LoadedObj> {
+pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress) -> Result<LoadedObj> {
     if let Some(offset) = bytes.iter().position(|&b| b == 0) {
         return Err(Error::NotText { offset });
     }
     let text = String::from_utf8_lossy(bytes);
-    let pre = prepass(&text, libraries, &mut *progress)?;
-    progress("indexing", 0.0);
+    let pre = prepass(&text, libraries, progress)?;
+    progress.report("indexing", 0.0)?;
     let warnings = RefCell::new(pre.warnings);
     let options = tobj::LoadOptions { triangulate: true, single_index: false, ignore_points: true, ignore_lines: true };
     let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(pre.text.as_bytes()), &options, |path| {
@@ -75,7 +74,7 @@ pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: Progress) -> 
     })
     .map_err(|e| Error::Obj(e.to_string()))?;
     let materials = materials.unwrap_or_default();
-    progress("indexing", 0.5);
+    progress.report("indexing", 0.5)?;
     let mesh = assemble(&models, &materials)?;
     if mesh.triangles().len() != pre.triangles {
         return Err(Error::Obj(format!(
@@ -84,7 +83,7 @@ pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: Progress) -> 
             pre.triangles
         )));
     }
-    progress("indexing", 1.0);
+    progress.report("indexing", 1.0)?;
     Ok(LoadedObj { mesh, warnings: warnings.into_inner() })
 }
 
@@ -169,7 +168,7 @@ struct Skipped {
     missing_libraries: Vec<(String, usize)>,
 }
 
-fn prepass(text: &str, libraries: &MaterialLibraries, progress: Progress) -> Result<Prepassed> {
+fn prepass(text: &str, libraries: &MaterialLibraries, progress: &mut Progress) -> Result<Prepassed> {
     let mut out = String::with_capacity(text.len());
     let mut positions = 0usize;
     let mut faces = 0usize;
@@ -179,7 +178,7 @@ fn prepass(text: &str, libraries: &MaterialLibraries, progress: Progress) -> Res
 
     for_each_logical_line(text, |line_no, byte_pos, raw| {
         if byte_pos >= next_report {
-            progress("parsing", byte_pos as f64 / text.len().max(1) as f64);
+            progress.report("parsing", byte_pos as f64 / text.len().max(1) as f64)?;
             next_report = byte_pos + (1 << 20);
         }
         let Some(first) = raw.split_whitespace().next() else { return Ok(()) };
@@ -271,7 +270,7 @@ fn prepass(text: &str, libraries: &MaterialLibraries, progress: Progress) -> Res
         }
         Ok(())
     })?;
-    progress("parsing", 1.0);
+    progress.report("parsing", 1.0)?;
 
     if faces == 0 {
         let mut detail = format!("{positions} vertices and no polygon of 3 or more vertices");
@@ -477,14 +476,14 @@ mod tests {
     use super::*;
 
     fn load_str(s: &str) -> Result<LoadedObj> {
-        load(s.as_bytes(), &MaterialLibraries::default(), &mut |_, _| {})
+        load(s.as_bytes(), &MaterialLibraries::default(), &mut Progress::none())
     }
 
     /// Loads `obj` with one material library supplied, as when both files are opened together.
     fn load_with_library(name: &str, mtl: &[u8], obj: &str) -> LoadedObj {
         let mut libs = MaterialLibraries::default();
         libs.insert(name, mtl.to_vec());
-        load(obj.as_bytes(), &libs, &mut |_, _| {}).unwrap()
+        load(obj.as_bytes(), &libs, &mut Progress::none()).unwrap()
     }
 
     fn line_of(r: Result<LoadedObj>) -> Option<usize> {
@@ -538,7 +537,7 @@ mod tests {
     fn latin1_bytes_decode_lossily() {
         let mut bytes = b"# caf\xe9\ng gr\xfcn\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_vec();
         bytes.extend_from_slice(b"\n");
-        let m = load(&bytes, &MaterialLibraries::default(), &mut |_, _| {}).unwrap();
+        let m = load(&bytes, &MaterialLibraries::default(), &mut Progress::none()).unwrap();
         assert_eq!(m.mesh.parts()[0].name.as_deref(), Some("gr\u{fffd}n"));
     }
 
@@ -568,11 +567,11 @@ mod tests {
     #[test]
     fn binary_junk_is_refused() {
         let junk: Vec<u8> = (0..4096u32).map(|i| (i.wrapping_mul(2654435761) >> 13) as u8).collect();
-        let err = load(&junk, &MaterialLibraries::default(), &mut |_, _| {}).unwrap_err();
+        let err = load(&junk, &MaterialLibraries::default(), &mut Progress::none()).unwrap_err();
         assert!(matches!(err, Error::NotText { .. } | Error::NoFaces { .. } | Error::Line { .. }), "{err}");
         // Junk without zero bytes still fails cleanly.
         let junk: Vec<u8> = junk.into_iter().map(|b| b.max(1)).collect();
-        assert!(load(&junk, &MaterialLibraries::default(), &mut |_, _| {}).is_err());
+        assert!(load(&junk, &MaterialLibraries::default(), &mut Progress::none()).is_err());
     }
 
     #[test]
@@ -712,10 +711,12 @@ mod tests {
     #[test]
     fn progress_reaches_the_end() {
         let mut seen = Vec::new();
-        load("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".as_bytes(), &MaterialLibraries::default(), &mut |s, f| {
-            seen.push((s.to_string(), f))
-        })
-        .unwrap();
+        let mut record = |s: &str, f: f64| {
+            seen.push((s.to_string(), f));
+            true
+        };
+        load("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".as_bytes(), &MaterialLibraries::default(), &mut Progress::new(&mut record))
+            .unwrap();
         assert_eq!(seen.first().map(|s| s.0.as_str()), Some("parsing"));
         assert_eq!(seen.last(), Some(&("indexing".to_string(), 1.0)));
     }

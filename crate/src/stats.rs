@@ -74,8 +74,8 @@ fn volume_if_closed(mesh: &Mesh, topo: &Topology, bbox: Aabb) -> Result<f64, Str
 /// Divergence theorem: Σ det(a, b, c) / 6 over the triangles. Taking the corners relative to
 /// `origin` (the box centre) keeps the terms small, so a model far from the origin loses no
 /// digits to cancellation; for a closed surface the result does not depend on `origin`.
-pub fn signed_volume(mesh: &Mesh, origin: Vec3) -> f64 {
-    let o = origin.as_dvec3();
+pub fn signed_volume(mesh: &Mesh, origin: DVec3) -> f64 {
+    let o = origin;
     let mut sum = 0.0f64;
     for t in 0..mesh.triangles().len() {
         let [a, b, c]: [DVec3; 3] = mesh.corners(t).map(|p| p.as_dvec3() - o);

@@ -75,13 +75,13 @@ impl Workspace {
     /// Returns the new mesh id. `progress(stage, fraction)` is called as the load advances.
     #[wasm_bindgen(js_name = loadObj)]
     pub fn load_obj(&mut self, name: &str, bytes: &[u8], progress: Option<Function>) -> Result<u32, JsError> {
-        let mut report = |stage: &str, fraction: f64| {
-            if let Some(f) = &progress {
-                // A throwing progress callback must not abort the load.
-                let _ = f.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
-            }
+        let mut report = |stage: &str, fraction: f64| match &progress {
+            // A throwing progress callback must not abort the load; only `false` cancels.
+            Some(f) => f.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction))
+                .map_or(true, |v| v != JsValue::FALSE),
+            None => true,
         };
-        self.inner.load_obj(name, bytes, &mut report).map_err(js_error)
+        self.inner.load_obj(name, bytes, &mut crate::progress::Progress::new(&mut report)).map_err(js_error)
     }
 
     pub fn remove(&mut self, id: u32) -> Result<(), JsError> {

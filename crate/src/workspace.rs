@@ -4,7 +4,8 @@
 
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use crate::obj::{self, MaterialLibraries, Progress};
+use crate::obj::{self, MaterialLibraries};
+use crate::progress::Progress;
 use crate::stats::MeshStats;
 use std::collections::BTreeMap;
 
@@ -36,11 +37,11 @@ impl Workspace {
     }
 
     /// Parses an OBJ and keeps it. On error nothing is added, so other meshes are untouched.
-    pub fn load_obj(&mut self, name: &str, bytes: &[u8], progress: Progress) -> Result<MeshId> {
-        let loaded = obj::load(bytes, &self.libraries, &mut *progress)?;
-        progress("measuring", 0.0);
+    pub fn load_obj(&mut self, name: &str, bytes: &[u8], progress: &mut Progress) -> Result<MeshId> {
+        let loaded = obj::load(bytes, &self.libraries, progress)?;
+        progress.report("measuring", 0.0)?;
         let stats = MeshStats::of(&loaded.mesh);
-        progress("measuring", 1.0);
+        progress.report("measuring", 1.0)?;
         Ok(self.insert(Entry { name: name.to_string(), mesh: loaded.mesh, stats, warnings: loaded.warnings }))
     }
 
@@ -73,10 +74,10 @@ mod tests {
     #[test]
     fn a_failed_load_keeps_the_others() {
         let mut ws = Workspace::new();
-        let a = ws.load_obj("a.obj", TRI, &mut |_, _| {}).unwrap();
-        let err = ws.load_obj("bad.obj", b"v 0 0 nan\n", &mut |_, _| {}).unwrap_err();
+        let a = ws.load_obj("a.obj", TRI, &mut Progress::none()).unwrap();
+        let err = ws.load_obj("bad.obj", b"v 0 0 nan\n", &mut Progress::none()).unwrap_err();
         assert_eq!(err.line(), Some(1));
-        let b = ws.load_obj("b.obj", TRI, &mut |_, _| {}).unwrap();
+        let b = ws.load_obj("b.obj", TRI, &mut Progress::none()).unwrap();
         assert_ne!(a, b);
         assert_eq!(ws.ids().collect::<Vec<_>>(), vec![a, b]);
         assert_eq!(ws.get(a).unwrap().stats.triangles, 1);
@@ -85,11 +86,11 @@ mod tests {
     #[test]
     fn removed_ids_are_not_reused() {
         let mut ws = Workspace::new();
-        let a = ws.load_obj("a.obj", TRI, &mut |_, _| {}).unwrap();
+        let a = ws.load_obj("a.obj", TRI, &mut Progress::none()).unwrap();
         ws.remove(a).unwrap();
         assert_eq!(ws.remove(a), Err(Error::UnknownMesh(a)));
         assert!(ws.get(a).is_err());
-        let b = ws.load_obj("b.obj", TRI, &mut |_, _| {}).unwrap();
+        let b = ws.load_obj("b.obj", TRI, &mut Progress::none()).unwrap();
         assert!(b > a);
     }
 
@@ -98,7 +99,7 @@ mod tests {
         let mut ws = Workspace::new();
         ws.add_material_library("m.mtl", b"newmtl g\nKd 0 1 0\n".to_vec());
         let obj = b"mtllib m.mtl\nusemtl g\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
-        let id = ws.load_obj("x.obj", obj, &mut |_, _| {}).unwrap();
+        let id = ws.load_obj("x.obj", obj, &mut Progress::none()).unwrap();
         assert_eq!(ws.get(id).unwrap().mesh.parts()[0].color, Some([0.0, 1.0, 0.0]));
     }
 }

@@ -44,7 +44,7 @@ fn mtl_text() -> impl Strategy<Value = String> {
 }
 
 fn check(bytes: &[u8], libs: &MaterialLibraries) {
-    match load(bytes, libs, &mut |_, _| {}) {
+    match load(bytes, libs, &mut meshscope::progress::Progress::none()) {
         Ok(loaded) => {
             let m = &loaded.mesh;
             assert!(!m.triangles().is_empty(), "Ok means at least one triangle");

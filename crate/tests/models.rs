@@ -149,7 +149,7 @@ fn every_shared_model_matches_provenance() {
     }
     for row in &rows {
         let bytes = fs::read(dir.join(&row.file)).unwrap();
-        let id = ws.load_obj(&row.file, &bytes, &mut |_, _| {}).unwrap_or_else(|e| panic!("{}: {e}", row.file));
+        let id = ws.load_obj(&row.file, &bytes, &mut meshscope::Progress::none()).unwrap_or_else(|e| panic!("{}: {e}", row.file));
         let entry = ws.get(id).unwrap();
         let s = &entry.stats;
         println!(

@@ -1,0 +1,1 @@
+//! The 2012 implicit AABB level tree (being written).

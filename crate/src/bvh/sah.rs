@@ -1,0 +1,1 @@
+//! Binned-SAH BVH (being written).

@@ -1,0 +1,1 @@
+//! Sampled two-sided surface distance (being written).

@@ -1,0 +1,1 @@
+//! Bounding spheres (being written).

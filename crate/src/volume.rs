@@ -1,0 +1,1 @@
+//! Volume: exact and sampled (being written).
