@@ -3,7 +3,7 @@
 import { expect, test, type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { difference, summarize } from './image';
-import { haveModels, modelPath, triangles } from './shared';
+import { skipWithoutModels, modelPath, triangles } from './shared';
 
 const cards = (page: Page) => page.locator('#models .card.model');
 const card = (page: Page, name: string) => cards(page).filter({ has: page.locator('h3', { hasText: name }) });
@@ -49,7 +49,7 @@ test('WebGL is a real SwiftShader context', async ({ page }) => {
 });
 
 test('default scene: the armadillo and the car, side by side at comparable size, in view', async ({ page }) => {
-  test.skip(!haveModels, '../shared/models not present');
+  test.skip(...skipWithoutModels());
   await open(page, '?scene=empty');
   const empty = await shoot(page);
   await open(page);
@@ -88,7 +88,7 @@ test('default scene: the armadillo and the car, side by side at comparable size,
 });
 
 test('open by picker and by drop: counts as PROVENANCE.md, pixels on the canvas', async ({ page }) => {
-  test.skip(!haveModels, '../shared/models not present');
+  test.skip(...skipWithoutModels());
   await open(page, '?scene=empty');
   const before = await shoot(page);
   await page.locator('#file-input').setInputFiles(modelPath('spot.obj'));
@@ -108,7 +108,7 @@ test('open by picker and by drop: counts as PROVENANCE.md, pixels on the canvas'
 });
 
 test('several files at once, .mtl with its .obj; an open mesh says why it has no volume', async ({ page }) => {
-  test.skip(!haveModels, '../shared/models not present');
+  test.skip(...skipWithoutModels());
   await open(page, '?scene=empty');
   await page.locator('#file-input').setInputFiles([modelPath('car.mtl'), modelPath('car.obj'), modelPath('stanford-bunny.obj')]);
   await expectTriangles(page, 'car.obj', triangles('car.obj'));

@@ -5,7 +5,7 @@ import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readdirSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { haveModels, modelPath, modelsDir, provenance, repoRoot } from './shared';
+import { skipWithoutModels, modelPath, modelsDir, provenance, repoRoot } from './shared';
 
 function cli(...args: string[]) {
   const r = spawnSync(process.execPath, [join(repoRoot, 'cli', 'meshscope.mjs'), ...args], { encoding: 'utf8' });
@@ -89,7 +89,7 @@ for (const [name, content, pattern] of [
 }
 
 test('every shared model: triangles and vertices as PROVENANCE.md counts them', () => {
-  test.skip(!haveModels, '../shared/models not present');
+  test.skip(...skipWithoutModels());
   const rows = provenance();
   const files = readdirSync(modelsDir).filter((f) => f.endsWith('.obj'));
   expect(rows.size).toBe(files.length);

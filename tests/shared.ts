@@ -8,6 +8,13 @@ import { fileURLToPath } from 'node:url';
 export const repoRoot = fileURLToPath(new URL('..', import.meta.url));
 export const modelsDir = process.env.MESHSCOPE_MODELS ?? join(repoRoot, '..', 'shared', 'models');
 export const haveModels = existsSync(join(modelsDir, 'PROVENANCE.md'));
+
+/** Model tests skip without ../shared/models on a developer's machine, but under CI=true its
+ * absence fails them: a CI run must never pass by skipping what it is there to check. */
+export const skipWithoutModels = (): [boolean, string] => {
+  if (!haveModels && process.env.CI) throw new Error(`CI=true but the shared models are missing (${modelsDir})`);
+  return [!haveModels, '../shared/models not present'];
+};
 export const modelPath = (file: string) => join(modelsDir, file);
 
 export interface ProvenanceRow {

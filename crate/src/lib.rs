@@ -3,6 +3,7 @@
 
 pub mod bounds;
 pub mod bvh;
+pub mod cache;
 pub mod collide;
 pub mod distance;
 pub mod error;
@@ -14,7 +15,8 @@ pub mod sphere;
 pub mod stats;
 pub mod topology;
 pub mod volume;
-pub mod wasm;
+pub mod weld;
+pub mod bindings;
 pub mod workspace;
 
 pub use bounds::Aabb;

@@ -5,7 +5,7 @@
 
 pub use crate::bounds::Aabb;
 use crate::error::{Error, Result};
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Part {
@@ -15,12 +15,24 @@ pub struct Part {
     pub color: Option<[f32; 3]>,
 }
 
+/// A material a run of triangles uses (`usemtl`): colours follow these, not the parts, since
+/// one `o` may hold several `usemtl` runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    /// The `usemtl` name, or `None` for triangles before any `usemtl` (or built without one).
+    pub name: Option<String>,
+    /// Its diffuse colour (`Kd`), when a supplied library defines it.
+    pub color: Option<[f32; 3]>,
+}
+
 #[derive(Debug, Clone)]
 pub struct Mesh {
     positions: Vec<Vec3>,
     triangles: Vec<[u32; 3]>,
     triangle_parts: Vec<u32>,
     parts: Vec<Part>,
+    triangle_materials: Vec<u32>,
+    materials: Vec<Material>,
 }
 
 /// Compressed sparse rows: the items of row `r` are `items[offsets[r]..offsets[r + 1]]`.
@@ -43,7 +55,8 @@ impl Csr {
 
 impl Mesh {
     /// Checks the invariants the rest of the core relies on: finite positions, indices in range,
-    /// one part id per triangle, part ids in range.
+    /// one part id per triangle, part ids in range. Without materials of its own (see
+    /// [`Mesh::with_materials`]) each part is its own material, with the part's name and colour.
     pub fn new(
         positions: Vec<Vec3>,
         triangles: Vec<[u32; 3]>,
@@ -67,7 +80,56 @@ impl Mesh {
         if let Some(t) = triangle_parts.iter().position(|&p| p as usize >= parts.len()) {
             return Err(Error::InvalidMesh(format!("triangle {t} has a part id beyond the {} parts", parts.len())));
         }
-        Ok(Mesh { positions, triangles, triangle_parts, parts })
+        let materials = parts.iter().map(|p| Material { name: p.name.clone(), color: p.color }).collect();
+        let triangle_materials = triangle_parts.clone();
+        Ok(Mesh { positions, triangles, triangle_parts, parts, triangle_materials, materials })
+    }
+
+    /// Replaces the materials: one material id per triangle, each in range.
+    pub fn with_materials(mut self, triangle_materials: Vec<u32>, materials: Vec<Material>) -> Result<Self> {
+        if triangle_materials.len() != self.triangles.len() {
+            return Err(Error::InvalidMesh(format!(
+                "{} material ids for {} triangles",
+                triangle_materials.len(),
+                self.triangles.len()
+            )));
+        }
+        if let Some(t) = triangle_materials.iter().position(|&m| m as usize >= materials.len()) {
+            return Err(Error::InvalidMesh(format!(
+                "triangle {t} has a material id beyond the {} materials",
+                materials.len()
+            )));
+        }
+        self.triangle_materials = triangle_materials;
+        self.materials = materials;
+        Ok(self)
+    }
+
+    /// Material id per triangle (an index into [`Mesh::materials`]).
+    pub fn triangle_materials(&self) -> &[u32] {
+        &self.triangle_materials
+    }
+
+    pub fn materials(&self) -> &[Material] {
+        &self.materials
+    }
+
+    /// Triangles per part, indexed like [`Mesh::parts`].
+    pub fn part_triangle_counts(&self) -> Vec<usize> {
+        let mut counts = vec![0usize; self.parts.len()];
+        for &p in &self.triangle_parts {
+            counts[p as usize] += 1;
+        }
+        counts
+    }
+
+    /// Triangles per material, indexed like [`Mesh::materials`].
+    pub fn material_triangle_counts(&self) -> Vec<usize> {
+        let mut counts = vec![0usize; self.materials.len()];
+        for &m in &self.triangle_materials {
+            counts[m as usize] += 1;
+        }
+        counts
     }
 
     pub fn positions(&self) -> &[Vec3] {
@@ -126,16 +188,18 @@ impl Mesh {
     /// Area-weighted vertex normals: the unnormalised cross product already carries twice the
     /// area, so big triangles dominate and slivers do not tilt the normal. Vertices with no
     /// surface around them get +Z rather than NaN, which would poison the renderer's bounds.
+    /// Accumulated in f64: near the f32 limit a cross product of f32 edges overflows to
+    /// infinity and the sum of two opposite infinities is NaN.
     pub fn vertex_normals(&self) -> Vec<Vec3> {
-        let mut acc = vec![Vec3::ZERO; self.positions.len()];
+        let mut acc = vec![DVec3::ZERO; self.positions.len()];
         for t in &self.triangles {
-            let [a, b, c] = t.map(|v| self.positions[v as usize]);
+            let [a, b, c] = t.map(|v| self.positions[v as usize].as_dvec3());
             let n = (b - a).cross(c - a);
             for &v in t {
                 acc[v as usize] += n;
             }
         }
-        acc.into_iter().map(|n| n.try_normalize().unwrap_or(Vec3::Z)).collect()
+        acc.into_iter().map(|n| n.try_normalize().map_or(Vec3::Z, |n| n.as_vec3())).collect()
     }
 }
 
@@ -195,6 +259,31 @@ mod tests {
         let m = Mesh::new(p, vec![[0, 1, 2]], vec![0], vec![Part { name: None, color: None }]).unwrap();
         assert_eq!(m.vertex_normals()[3], Vec3::Z);
         assert_eq!(m.vertex_normals()[0], Vec3::Z);
+    }
+
+    /// Regression (issue 5, defect 2): f32 cross products of edges near 3e38 overflowed and
+    /// the normals came out NaN.
+    #[test]
+    fn normals_stay_finite_near_the_f32_limit() {
+        let p = vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::Z].into_iter().map(|v| v * 3.0e38 - 1.0e38).collect();
+        let t = vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
+        let m = Mesh::new(p, t, vec![0; 4], vec![Part { name: None, color: None }]).unwrap();
+        for (n, unit) in m.vertex_normals().into_iter().zip(tetra().vertex_normals()) {
+            assert!(n.is_finite() && (n - unit).length() < 1e-6, "{n} vs {unit}");
+        }
+    }
+
+    #[test]
+    fn parts_are_the_default_materials() {
+        let parts = vec![Part { name: Some("a".into()), color: Some([1.0, 0.0, 0.0]) }, Part { name: None, color: None }];
+        let m = Mesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y], vec![[0, 1, 2], [0, 2, 1]], vec![1, 0], parts).unwrap();
+        assert_eq!(m.triangle_materials(), &[1, 0]);
+        assert_eq!(m.materials()[0], Material { name: Some("a".into()), color: Some([1.0, 0.0, 0.0]) });
+        assert_eq!(m.part_triangle_counts(), vec![1, 1]);
+        let m = m.with_materials(vec![0, 0], vec![Material { name: None, color: None }]).unwrap();
+        assert_eq!(m.material_triangle_counts(), vec![2]);
+        assert!(m.clone().with_materials(vec![0], vec![]).is_err());
+        assert!(m.with_materials(vec![0, 1], vec![Material { name: None, color: None }]).is_err());
     }
 
     #[test]

@@ -1,1 +1,641 @@
-//! Bounding spheres (being written).
+//! Bounding spheres: Ritter's (the 2012 method), the exact minimal one (Welzl's algorithm with
+//! move-to-front), the 2012 sphere hierarchy and the volume of a union of spheres.
+//!
+//! - [`ritter`]: two far points give a first diameter, one pass grows the sphere over the
+//!   points that stick out. Fast, a few per cent too large.
+//! - [`minimal`]: Welzl's algorithm in Gärtner's move-to-front form: a loop over the points that
+//!   recurses only when a point is outside, adding it to the support set, so the recursion depth
+//!   is at most 4 whatever the number of points (no stack overflow on 100k points). The points are
+//!   shuffled with a fixed seed first (expected linear time, deterministic output). Duplicate
+//!   and cospherical points are harmless: a point counts as outside only beyond a tolerance of
+//!   1e-12 × the points' extent, and a degenerate support set (collinear or coplanar, from
+//!   rounding) falls back to the smallest ball of its subsets that holds all of them. The radius
+//!   returned is the largest distance from the centre to any point, so every point is inside.
+//! - [`SphereTree`]: as in 2012, the triangles whose centroid lies left of the parent sphere's
+//!   centre on the level's axis (x, y, z in turn, level 0 on x) go to the left child `2i + 1`, the
+//!   rest to the right `2i + 2`; each child's sphere is fitted to its triangles' vertices, by
+//!   Ritter or exactly ([`SphereFit`]). The triangle lists are one permutation partitioned in
+//!   place, each node a range of it.
+//! - [`union_volume`]: the spheres of a level overlap, so their union is measured on a grid of
+//!   cell centres over the spheres' joint bbox (which also holds child spheres that stick out of
+//!   their parent's). Each grid row (a line along x) asks a 2-D bucket grid of the spheres (over
+//!   y, z) for the few spheres it meets, turns them into x intervals, merges them and counts the
+//!   grid points inside arithmetically: rows × spheres-per-row, never points × spheres.
+
+use crate::bounds::Aabb;
+use crate::error::{Error, Result};
+use crate::mesh::Mesh;
+use crate::progress::Progress;
+use glam::{DVec3, Vec3};
+use serde::{Deserialize, Serialize, Serializer};
+use tsify_next::Tsify;
+
+fn ser_dvec3<S: Serializer>(v: &DVec3, s: S) -> std::result::Result<S::Ok, S::Error> {
+    [v.x, v.y, v.z].serialize(s)
+}
+
+/// A ball: `center` and `radius` in model units.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Tsify)]
+#[tsify(missing_as_null)]
+#[serde(rename_all = "camelCase")]
+pub struct Sphere {
+    #[serde(serialize_with = "ser_dvec3")]
+    #[tsify(type = "[number, number, number]")]
+    pub center: DVec3,
+    pub radius: f64,
+}
+
+impl Sphere {
+    pub fn new(center: DVec3, radius: f64) -> Sphere {
+        Sphere { center, radius }
+    }
+
+    pub fn volume(&self) -> f64 {
+        4.0 / 3.0 * std::f64::consts::PI * self.radius.powi(3)
+    }
+
+    pub fn contains(&self, p: DVec3, tolerance: f64) -> bool {
+        p.distance(self.center) <= self.radius + tolerance
+    }
+
+    /// The sphere's bbox, rounded outward to f32.
+    pub fn bbox(&self) -> Aabb {
+        let r = DVec3::splat(self.radius);
+        let lo = (self.center - r).as_vec3();
+        let hi = (self.center + r).as_vec3();
+        Aabb::new(
+            Vec3::new(lo.x.next_down(), lo.y.next_down(), lo.z.next_down()),
+            Vec3::new(hi.x.next_up(), hi.y.next_up(), hi.z.next_up()),
+        )
+    }
+}
+
+/// Ritter's bounding sphere. `None`-like for no points: radius −1 at the origin.
+pub fn ritter(points: &[Vec3]) -> Sphere {
+    if points.is_empty() {
+        return Sphere::new(DVec3::ZERO, -1.0);
+    }
+    let pts = points.iter().map(|p| p.as_dvec3());
+    let x = points[0].as_dvec3();
+    let far = |from: DVec3| {
+        pts.clone().fold((from, -1.0), |best, p| {
+            let d = p.distance_squared(from);
+            if d > best.1 { (p, d) } else { best }
+        }).0
+    };
+    let y = far(x);
+    let z = far(y);
+    let mut c = (y + z) * 0.5;
+    let mut r = y.distance(z) * 0.5;
+    for p in pts.clone() {
+        let d = p.distance(c);
+        if d > r {
+            let nr = (r + d) * 0.5;
+            c += (p - c) * ((d - nr) / d);
+            r = nr;
+        }
+    }
+    // Rounding in the growth steps may leave an earlier point an ulp outside.
+    let r = pts.fold(r, |m, p| m.max(p.distance(c)));
+    Sphere::new(c, r)
+}
+
+/// The exact minimal bounding sphere (Welzl, move-to-front). Radius −1 for no points.
+pub fn minimal(points: &[Vec3]) -> Sphere {
+    minimal_with_support(points).0
+}
+
+/// The exact minimal sphere and the indices (into `points`) of its support: the 1–4 points
+/// that define it, all on its surface.
+pub fn minimal_with_support(points: &[Vec3]) -> (Sphere, Vec<usize>) {
+    if points.is_empty() {
+        return (Sphere::new(DVec3::ZERO, -1.0), vec![]);
+    }
+    let pts: Vec<DVec3> = points.iter().map(|p| p.as_dvec3()).collect();
+    let bbox = Aabb::of_points(points.iter().copied());
+    let tol = 1e-12 * bbox.diagonal().max(bbox.min.abs().max(bbox.max.abs()).max_element() as f64);
+    let mut order: Vec<u32> = (0..pts.len() as u32).collect();
+    // Fisher–Yates with a fixed seed (SplitMix64): expected linear time, same answer every run.
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    for i in (1..order.len()).rev() {
+        let j = (splitmix(&mut state) % (i as u64 + 1)) as usize;
+        order.swap(i, j);
+    }
+    let mut support = [0u32; 4];
+    let ball = mtf(&pts, &mut order, pts.len(), &mut support, 0, tol);
+    let center = ball.center;
+    let radius = pts.iter().fold(0f64, |m, p| m.max(p.distance(center)));
+    let mut ids: Vec<usize> = ball.support.iter().map(|&i| i as usize).collect();
+    ids.sort_unstable();
+    ids.dedup();
+    (Sphere::new(center, radius), ids)
+}
+
+fn splitmix(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+#[derive(Clone, Debug)]
+struct Ball {
+    center: DVec3,
+    radius: f64,
+    support: Vec<u32>,
+}
+
+impl Ball {
+    fn outside(&self, p: DVec3, tol: f64) -> bool {
+        self.radius < 0.0 || p.distance(self.center) > self.radius + tol
+    }
+}
+
+/// mb(order[..end], support[..ns]): the smallest ball holding the first `end` points (in the
+/// current move-to-front order) with the `ns` support points on its surface.
+fn mtf(pts: &[DVec3], order: &mut [u32], end: usize, support: &mut [u32; 4], ns: usize, tol: f64) -> Ball {
+    let mut ball = ball_on(pts, &support[..ns], tol);
+    if ns == 4 {
+        return ball;
+    }
+    let mut i = 0;
+    while i < end {
+        let pi = order[i];
+        if ball.outside(pts[pi as usize], tol) {
+            support[ns] = pi;
+            ball = mtf(pts, order, i, support, ns + 1, tol);
+            order[..=i].rotate_right(1);
+        }
+        i += 1;
+    }
+    ball
+}
+
+/// The smallest ball with all of `s` (0–4 points) on its surface; for a degenerate set, the
+/// smallest ball of a subset that holds them all.
+fn ball_on(pts: &[DVec3], s: &[u32], tol: f64) -> Ball {
+    let p = |k: usize| pts[s[k] as usize];
+    let exact = match s.len() {
+        0 => Some((DVec3::ZERO, -1.0)),
+        1 => Some((p(0), 0.0)),
+        2 => Some(((p(0) + p(1)) * 0.5, p(0).distance(p(1)) * 0.5)),
+        3 => {
+            let (a, b) = (p(1) - p(0), p(2) - p(0));
+            let n = a.cross(b);
+            let n2 = n.length_squared();
+            if n2 <= 1e-24 * a.length_squared() * b.length_squared() {
+                None
+            } else {
+                let o = (b * a.length_squared() - a * b.length_squared()).cross(n) / (2.0 * n2);
+                Some((p(0) + o, o.length()))
+            }
+        }
+        _ => {
+            let (a, b, c) = (p(1) - p(0), p(2) - p(0), p(3) - p(0));
+            let det = a.dot(b.cross(c));
+            if det.abs() <= 1e-12 * a.length() * b.length() * c.length() {
+                None
+            } else {
+                let o = (b.cross(c) * a.length_squared()
+                    + c.cross(a) * b.length_squared()
+                    + a.cross(b) * c.length_squared())
+                    / (2.0 * det);
+                Some((p(0) + o, o.length()))
+            }
+        }
+    };
+    if let Some((center, radius)) = exact {
+        return Ball { center, radius, support: s.to_vec() };
+    }
+    // Degenerate: try every proper subset of size ≥ 2, keep the smallest ball holding all.
+    let mut best: Option<Ball> = None;
+    let n = s.len();
+    for mask in 1u32..(1 << n) - 1 {
+        if mask.count_ones() < 2 {
+            continue;
+        }
+        let sub: Vec<u32> = (0..n).filter(|k| mask & (1 << k) != 0).map(|k| s[k]).collect();
+        let b = ball_on(pts, &sub, tol);
+        if s.iter().all(|&q| !b.outside(pts[q as usize], tol * 4.0)) && best.as_ref().is_none_or(|x| b.radius < x.radius) {
+            best = Some(b);
+        }
+    }
+    best.unwrap_or_else(|| {
+        // Cannot happen for 3 or 4 points (the diametral ball of the farthest pair of collinear
+        // points holds them), kept as a safe answer.
+        let c = s.iter().map(|&q| pts[q as usize]).sum::<DVec3>() / n as f64;
+        let r = s.iter().fold(0f64, |m, &q| m.max(pts[q as usize].distance(c)));
+        Ball { center: c, radius: r, support: s.to_vec() }
+    })
+}
+
+/// Ritter's and the exact sphere of a mesh's vertices (those some triangle uses), and how much
+/// larger Ritter's radius is, in per cent.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Tsify)]
+#[tsify(missing_as_null)]
+#[serde(rename_all = "camelCase")]
+pub struct BoundingSpheres {
+    pub ritter: Sphere,
+    pub exact: Sphere,
+    pub ritter_excess_percent: f64,
+}
+
+/// The vertices some triangle uses, once each, in index order.
+pub fn used_points(mesh: &Mesh) -> Vec<Vec3> {
+    let mut used = vec![false; mesh.positions().len()];
+    for t in mesh.triangles() {
+        for &v in t {
+            used[v as usize] = true;
+        }
+    }
+    mesh.positions().iter().zip(&used).filter(|(_, &u)| u).map(|(p, _)| *p).collect()
+}
+
+pub fn bounding_spheres(mesh: &Mesh) -> BoundingSpheres {
+    let pts = used_points(mesh);
+    let r = ritter(&pts);
+    let e = minimal(&pts);
+    let excess = if e.radius > 0.0 { (r.radius / e.radius - 1.0) * 100.0 } else { 0.0 };
+    BoundingSpheres { ritter: r, exact: e, ritter_excess_percent: excess }
+}
+
+/// How each node's sphere is fitted to its triangles' vertices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Tsify)]
+#[tsify(missing_as_null)]
+#[serde(rename_all = "camelCase")]
+pub enum SphereFit {
+    Ritter,
+    Exact,
+}
+
+impl std::str::FromStr for SphereFit {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<SphereFit> {
+        match s {
+            "ritter" => Ok(SphereFit::Ritter),
+            "exact" => Ok(SphereFit::Exact),
+            _ => Err(Error::InvalidArgument(format!("sphere fit '{s}': expected 'ritter' or 'exact'"))),
+        }
+    }
+}
+
+/// The 2012 sphere hierarchy in one implicit array (children of `i` at `2i + 1`, `2i + 2`).
+#[derive(Debug, Clone)]
+pub struct SphereTree {
+    levels: u32,
+    fit: SphereFit,
+    spheres: Vec<Option<Sphere>>,
+    ranges: Vec<(u32, u32)>,
+    order: Vec<u32>,
+}
+
+impl SphereTree {
+    /// Panics when `levels > 12` (use [`SphereTree::build_with_progress`] for an error).
+    pub fn build(mesh: &Mesh, levels: u32, fit: SphereFit) -> SphereTree {
+        match Self::build_with_progress(mesh, levels, fit, &mut Progress::none()) {
+            Ok(t) => t,
+            Err(e) => panic!("SphereTree::build: {e}"),
+        }
+    }
+
+    /// Stage "sphere levels".
+    pub fn build_with_progress(mesh: &Mesh, levels: u32, fit: SphereFit, progress: &mut Progress) -> Result<SphereTree> {
+        use crate::bvh::levels::{level_range, node_count, MAX_LEVELS};
+        if levels > MAX_LEVELS {
+            return Err(Error::InvalidArgument(format!("sphere levels {levels}: expected 0 to {MAX_LEVELS}")));
+        }
+        let n = node_count(levels);
+        let tris = mesh.triangles();
+        let centroids: Vec<DVec3> = (0..tris.len())
+            .map(|t| mesh.corners(t).iter().map(|p| p.as_dvec3()).sum::<DVec3>() / 3.0)
+            .collect();
+        let mut order: Vec<u32> = (0..tris.len() as u32).collect();
+        let mut ranges = vec![(0u32, 0u32); n];
+        let mut spheres: Vec<Option<Sphere>> = vec![None; n];
+        let mut stamp = vec![u32::MAX; mesh.positions().len()];
+        let mut pts: Vec<Vec3> = Vec::new();
+        let mut fit_range = |order: &[u32], node: usize, pts: &mut Vec<Vec3>| -> Option<Sphere> {
+            if order.is_empty() {
+                return None;
+            }
+            pts.clear();
+            for &t in order {
+                for &v in &tris[t as usize] {
+                    if stamp[v as usize] != node as u32 {
+                        stamp[v as usize] = node as u32;
+                        pts.push(mesh.positions()[v as usize]);
+                    }
+                }
+            }
+            Some(match fit {
+                SphereFit::Ritter => ritter(pts),
+                SphereFit::Exact => minimal(pts),
+            })
+        };
+        ranges[0] = (0, tris.len() as u32);
+        spheres[0] = fit_range(&order, 0, &mut pts);
+        progress.report("sphere levels", 0.0)?;
+        for level in 0..levels {
+            let axis = (level % 3) as usize;
+            for i in level_range(level) {
+                let (s, e) = ranges[i];
+                let Some(parent) = spheres[i] else {
+                    ranges[2 * i + 1] = (s, s);
+                    ranges[2 * i + 2] = (s, s);
+                    continue;
+                };
+                let c = parent.center[axis];
+                let slice = &mut order[s as usize..e as usize];
+                // In-place partition: centroids left of the centre first.
+                let mut m = 0;
+                for k in 0..slice.len() {
+                    if centroids[slice[k] as usize][axis] < c {
+                        slice.swap(m, k);
+                        m += 1;
+                    }
+                }
+                let mid = s + m as u32;
+                ranges[2 * i + 1] = (s, mid);
+                ranges[2 * i + 2] = (mid, e);
+                spheres[2 * i + 1] = fit_range(&order[s as usize..mid as usize], 2 * i + 1, &mut pts);
+                spheres[2 * i + 2] = fit_range(&order[mid as usize..e as usize], 2 * i + 2, &mut pts);
+            }
+            progress.report("sphere levels", (level + 1) as f64 / levels as f64)?;
+        }
+        Ok(SphereTree { levels, fit, spheres, ranges, order })
+    }
+
+    pub fn levels(&self) -> u32 {
+        self.levels
+    }
+
+    pub fn fit(&self) -> SphereFit {
+        self.fit
+    }
+
+    pub fn node_sphere(&self, i: usize) -> Option<Sphere> {
+        self.spheres[i]
+    }
+
+    /// The triangles of node `i` (each triangle is in exactly one node per level).
+    pub fn node_triangles(&self, i: usize) -> &[u32] {
+        let (s, e) = self.ranges[i];
+        &self.order[s as usize..e as usize]
+    }
+
+    /// The spheres of a level with their node index (empty nodes left out).
+    pub fn level_spheres(&self, level: u32) -> impl Iterator<Item = (usize, Sphere)> + '_ {
+        let range = if level <= self.levels { crate::bvh::levels::level_range(level) } else { 0..0 };
+        range.filter_map(move |i| self.spheres[i].map(|s| (i, s)))
+    }
+
+    /// `[cx, cy, cz, r]` per sphere of a level, for instanced drawing.
+    pub fn level_sphere_array(&self, level: u32) -> Vec<f32> {
+        let mut out = Vec::new();
+        for (_, s) in self.level_spheres(level) {
+            out.extend_from_slice(&[s.center.x as f32, s.center.y as f32, s.center.z as f32, s.radius as f32]);
+        }
+        out
+    }
+}
+
+/// A grid estimate of the volume of a union of spheres.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Tsify)]
+#[tsify(missing_as_null)]
+#[serde(rename_all = "camelCase")]
+pub struct UnionVolume {
+    pub volume: f64,
+    /// Grid step (the longest side of the spheres' bbox / resolution).
+    pub step: f64,
+    pub rows: u64,
+    pub points: u64,
+    pub inside: u64,
+}
+
+/// Counts the grid points (cell centres, step = longest side of the spheres' joint bbox /
+/// `resolution`) inside at least one sphere; volume = count × step³. `resolution` 1…4096.
+pub fn union_volume(spheres: &[Sphere], resolution: u32) -> Result<UnionVolume> {
+    if !(1..=4096).contains(&resolution) {
+        return Err(Error::InvalidArgument(format!("union grid resolution {resolution}: expected 1 to 4096")));
+    }
+    let spheres: Vec<Sphere> = spheres.iter().copied().filter(|s| s.radius >= 0.0).collect();
+    let zero = UnionVolume { volume: 0.0, step: 0.0, rows: 0, points: 0, inside: 0 };
+    if spheres.is_empty() {
+        return Ok(zero);
+    }
+    let mut lo = DVec3::INFINITY;
+    let mut hi = DVec3::NEG_INFINITY;
+    for s in &spheres {
+        lo = lo.min(s.center - s.radius);
+        hi = hi.max(s.center + s.radius);
+    }
+    let size = hi - lo;
+    let h = size.max_element() / resolution as f64;
+    if h <= 0.0 {
+        return Ok(zero);
+    }
+    let counts = (size / h).ceil().max(DVec3::ONE);
+    let (nx, ny, nz) = (counts.x as i64, counts.y as i64, counts.z as i64);
+    // Grid centred on the bbox.
+    let origin = (lo + hi) * 0.5 - counts * h * 0.5;
+    // Buckets over (y, z): about 2 per sphere, at most 256 per axis.
+    let b = ((spheres.len() as f64).sqrt() * 1.5).ceil().clamp(1.0, 256.0) as usize;
+    let (by, bz) = (b.min(ny as usize), b.min(nz as usize));
+    let (sy, sz) = (ny as f64 * h / by as f64, nz as f64 * h / bz as f64);
+    let cell = |v: f64, o: f64, s: f64, n: usize| (((v - o) / s).floor().max(0.0) as usize).min(n - 1);
+    let mut offsets = vec![0u32; by * bz + 1];
+    let span = |s: &Sphere| {
+        (
+            cell(s.center.y - s.radius, origin.y, sy, by),
+            cell(s.center.y + s.radius, origin.y, sy, by),
+            cell(s.center.z - s.radius, origin.z, sz, bz),
+            cell(s.center.z + s.radius, origin.z, sz, bz),
+        )
+    };
+    for s in &spheres {
+        let (y0, y1, z0, z1) = span(s);
+        for z in z0..=z1 {
+            for y in y0..=y1 {
+                offsets[z * by + y + 1] += 1;
+            }
+        }
+    }
+    for i in 1..offsets.len() {
+        offsets[i] += offsets[i - 1];
+    }
+    let mut fill = offsets.clone();
+    let mut items = vec![0u32; *offsets.last().unwrap() as usize];
+    for (k, s) in spheres.iter().enumerate() {
+        let (y0, y1, z0, z1) = span(s);
+        for z in z0..=z1 {
+            for y in y0..=y1 {
+                let slot = &mut fill[z * by + y];
+                items[*slot as usize] = k as u32;
+                *slot += 1;
+            }
+        }
+    }
+    let mut inside = 0u64;
+    let mut intervals: Vec<(f64, f64)> = Vec::new();
+    for k in 0..nz {
+        let z = origin.z + (k as f64 + 0.5) * h;
+        let bzi = cell(z, origin.z, sz, bz);
+        for j in 0..ny {
+            let y = origin.y + (j as f64 + 0.5) * h;
+            let byi = cell(y, origin.y, sy, by);
+            let bucket = bzi * by + byi;
+            intervals.clear();
+            for &si in &items[offsets[bucket] as usize..offsets[bucket + 1] as usize] {
+                let s = &spheres[si as usize];
+                let d2 = (y - s.center.y).powi(2) + (z - s.center.z).powi(2);
+                let r2 = s.radius * s.radius;
+                if d2 <= r2 {
+                    let w = (r2 - d2).sqrt();
+                    intervals.push((s.center.x - w, s.center.x + w));
+                }
+            }
+            intervals.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+            let mut cur: Option<(f64, f64)> = None;
+            for &(a, e) in &intervals {
+                match &mut cur {
+                    Some(c) if a <= c.1 => c.1 = c.1.max(e),
+                    _ => {
+                        if let Some(c) = cur {
+                            inside += count_points(c, origin.x, h, nx);
+                        }
+                        cur = Some((a, e));
+                    }
+                }
+            }
+            if let Some(c) = cur {
+                inside += count_points(c, origin.x, h, nx);
+            }
+        }
+    }
+    Ok(UnionVolume {
+        volume: inside as f64 * h * h * h,
+        step: h,
+        rows: (ny * nz) as u64,
+        points: (nx * ny * nz) as u64,
+        inside,
+    })
+}
+
+/// Grid points `origin + (i + 0.5) h`, `0 ≤ i < n`, inside the closed interval `[a, b]`.
+fn count_points((a, b): (f64, f64), origin: f64, h: f64, n: i64) -> u64 {
+    let lo = ((a - origin) / h - 0.5).ceil().max(0.0) as i64;
+    let hi = (((b - origin) / h - 0.5).floor() as i64).min(n - 1);
+    (hi - lo + 1).max(0) as u64
+}
+
+/// Union volume of the spheres / |model volume|.
+pub fn union_coverage(spheres: &[Sphere], resolution: u32, model_volume: f64) -> Result<f64> {
+    Ok(union_volume(spheres, resolution)?.volume / model_volume.abs())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cube_points() -> Vec<Vec3> {
+        (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect()
+    }
+
+    #[test]
+    fn cube_spheres_are_half_the_diagonal() {
+        let r = ritter(&cube_points());
+        let (m, support) = minimal_with_support(&cube_points());
+        let want = 3f64.sqrt() / 2.0;
+        assert!((r.radius - want).abs() < 1e-12);
+        assert!((m.radius - want).abs() < 1e-12);
+        assert!(m.center.distance(DVec3::splat(0.5)) < 1e-12);
+        assert!((2..=4).contains(&support.len()));
+    }
+
+    #[test]
+    fn duplicates_and_cospherical_points() {
+        // 2,000 points on a circle of radius 2 in z = 1, each repeated: radius 2 exactly.
+        let mut p = Vec::new();
+        for k in 0..2000 {
+            let a = k as f32 * 0.00314159;
+            let q = Vec3::new(2.0 * a.cos(), 2.0 * a.sin(), 1.0);
+            p.push(q);
+            p.push(q);
+        }
+        // Not a full circle (a ≤ 6.28), so the exact radius is that of the arc's chord span:
+        // the arc covers more than a half circle, so the minimal circle is the circle itself.
+        let (m, support) = minimal_with_support(&p);
+        assert!((m.radius - 2.0).abs() < 1e-6, "{}", m.radius);
+        assert!((2..=4).contains(&support.len()));
+        assert!(m.radius <= ritter(&p).radius * (1.0 + 1e-9));
+    }
+
+    #[test]
+    fn collinear_points() {
+        let p: Vec<Vec3> = (0..100).map(|i| Vec3::new(i as f32, 2.0 * i as f32, 0.0)).collect();
+        let m = minimal(&p);
+        let want = (99f64 * 99.0 * 5.0).sqrt() / 2.0;
+        assert!((m.radius - want).abs() < 1e-9 * want);
+    }
+
+    #[test]
+    fn deep_inputs_do_not_overflow_the_stack() {
+        // 200,000 points on a sphere: the recursion is bounded by the support size.
+        let mut state = 7u64;
+        let p: Vec<Vec3> = (0..200_000)
+            .map(|_| {
+                let u = (splitmix(&mut state) >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0;
+                let t = (splitmix(&mut state) >> 11) as f64 / (1u64 << 53) as f64 * std::f64::consts::TAU;
+                let s = (1.0 - u * u).sqrt();
+                Vec3::new((s * t.cos()) as f32, (s * t.sin()) as f32, u as f32)
+            })
+            .collect();
+        let m = minimal(&p);
+        assert!(m.radius <= 1.0 + 1e-6 && m.radius > 0.99);
+    }
+
+    #[test]
+    fn union_of_one_ball_and_of_disjoint_balls() {
+        let s = Sphere::new(DVec3::new(1.0, 2.0, 3.0), 0.5);
+        let u = union_volume(&[s], 200).unwrap();
+        assert!((u.volume / s.volume() - 1.0).abs() < 0.003, "{}", u.volume / s.volume());
+        assert_eq!(u.rows, 200 * 200);
+        // Two copies: the union is one ball.
+        let u2 = union_volume(&[s, s], 200).unwrap();
+        assert_eq!(u2.inside, u.inside);
+        // Two far apart balls: twice.
+        let t = Sphere::new(DVec3::new(11.0, 2.0, 3.0), 0.5);
+        let u3 = union_volume(&[s, t], 1000).unwrap();
+        assert!((u3.volume / (2.0 * s.volume()) - 1.0).abs() < 0.01, "{}", u3.volume / (2.0 * s.volume()));
+    }
+
+    #[test]
+    fn union_matches_brute_force_counting() {
+        let mut state = 3u64;
+        let mut f = || (splitmix(&mut state) >> 11) as f64 / (1u64 << 53) as f64;
+        let spheres: Vec<Sphere> =
+            (0..60).map(|_| Sphere::new(DVec3::new(f() * 4.0, f() * 3.0, f() * 2.0), 0.1 + f() * 0.6)).collect();
+        let u = union_volume(&spheres, 40).unwrap();
+        // Same grid, points × spheres.
+        let mut lo = DVec3::INFINITY;
+        let mut hi = DVec3::NEG_INFINITY;
+        for s in &spheres {
+            lo = lo.min(s.center - s.radius);
+            hi = hi.max(s.center + s.radius);
+        }
+        let h = u.step;
+        let counts = ((hi - lo) / h).ceil().max(DVec3::ONE);
+        let origin = (lo + hi) * 0.5 - counts * h * 0.5;
+        let mut inside = 0;
+        for k in 0..counts.z as i64 {
+            for j in 0..counts.y as i64 {
+                for i in 0..counts.x as i64 {
+                    let p = origin + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * h;
+                    inside += spheres.iter().any(|s| p.distance_squared(s.center) <= s.radius * s.radius) as u64;
+                }
+            }
+        }
+        assert_eq!(u.inside, inside);
+    }
+}

@@ -1,58 +1,197 @@
-//! Edge table: how many triangles share each undirected edge, and whether they agree on its
-//! direction. Sorting packed edge keys beats a hash map here and needs no extra crate.
+//! Edge table: how many triangles walk each undirected edge in each direction, in CSR form
+//! (row = the lower vertex id, items sorted by the higher one), and the counts derived from it.
+//!
+//! What counts as an edge:
+//! - A triangle with a repeated vertex index (`f 1 1 2`, or two corners welded into one) is
+//!   *collapsed*: it has no interior and no edges of its own, so it is left out of the table
+//!   entirely and only counted. Before, its `a→b` and `b→a` paired up with each other and made
+//!   a lone collapsed triangle look closed, or pushed real edges over two uses (spider.obj's
+//!   16 "non-manifold" edges all came from its 56 collapsed triangles).
+//! - A zero-area *sliver* with three distinct vertices (collinear corners) stays in the table.
+//!   It is real connectivity: fan triangulation of a polygon with collinear corners makes them,
+//!   and a sliver is what joins an edge `a–c` to the split edges `a–b`, `b–c` at a T-junction
+//!   (wallhole.obj's 11 slivers close the seams around its hole exactly this way; drop them
+//!   and 27 edges open). Its determinant is zero, so it adds no volume either way. Slivers are
+//!   reported as degenerate triangles by the stats, not treated as holes.
+//!
+//! Closed means no boundary edge: every edge has at least two uses. Manifoldness (exactly two)
+//! is reported, not required; whether a volume exists is decided by the direction balance of
+//! each edge (see `volume`).
 
 use crate::mesh::Mesh;
 
+/// One undirected edge `lo–hi` (`lo < hi`) with how often triangles walk it each way.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Edge {
+    pub hi: u32,
+    /// Uses as `lo → hi`.
+    pub forward: u32,
+    /// Uses as `hi → lo`.
+    pub backward: u32,
+}
+
+impl Edge {
+    pub fn uses(&self) -> u32 {
+        self.forward + self.backward
+    }
+}
+
+/// Every undirected edge once, grouped by its lower vertex: `row(lo)` lists the edges
+/// `lo–hi` with `hi > lo`, sorted by `hi`. Collapsed triangles are left out.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EdgeTable {
+    offsets: Vec<u32>,
+    edges: Vec<Edge>,
+    collapsed_triangles: usize,
+}
+
+impl EdgeTable {
+    pub fn of(mesh: &Mesh) -> EdgeTable {
+        let n = mesh.positions().len();
+        let tris = mesh.triangles();
+        // Counting sort by the lower vertex, then a small sort per row: linear in the mesh
+        // instead of one global sort of 3 keys per triangle.
+        let mut counts = vec![0u32; n + 1];
+        let mut collapsed = 0usize;
+        for &[a, b, c] in tris {
+            if a == b || b == c || c == a {
+                collapsed += 1;
+                continue;
+            }
+            counts[a.min(b) as usize + 1] += 1;
+            counts[b.min(c) as usize + 1] += 1;
+            counts[c.min(a) as usize + 1] += 1;
+        }
+        for i in 1..counts.len() {
+            counts[i] += counts[i - 1];
+        }
+        let total = counts[n] as usize;
+        let mut fill = counts.clone();
+        // Item: the higher vertex shifted left once, the low bit saying "walked lo → hi".
+        let mut items = vec![0u64; total];
+        for &[a, b, c] in tris {
+            if a == b || b == c || c == a {
+                continue;
+            }
+            for (x, y) in [(a, b), (b, c), (c, a)] {
+                let (lo, hi, forward) = if x < y { (x, y, 1) } else { (y, x, 0) };
+                let slot = &mut fill[lo as usize];
+                items[*slot as usize] = (hi as u64) << 1 | forward;
+                *slot += 1;
+            }
+        }
+        drop(fill);
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut edges = Vec::with_capacity(total / 2 + 1);
+        offsets.push(0u32);
+        for r in 0..n {
+            let row = &mut items[counts[r] as usize..counts[r + 1] as usize];
+            row.sort_unstable();
+            let mut i = 0;
+            while i < row.len() {
+                let hi = (row[i] >> 1) as u32;
+                let mut e = Edge { hi, forward: 0, backward: 0 };
+                while i < row.len() && (row[i] >> 1) as u32 == hi {
+                    if row[i] & 1 == 1 {
+                        e.forward += 1;
+                    } else {
+                        e.backward += 1;
+                    }
+                    i += 1;
+                }
+                edges.push(e);
+            }
+            offsets.push(edges.len() as u32);
+        }
+        edges.shrink_to_fit();
+        EdgeTable { offsets, edges, collapsed_triangles: collapsed }
+    }
+
+    /// The edges `lo–hi` with `hi > lo`.
+    pub fn row(&self, lo: usize) -> &[Edge] {
+        &self.edges[self.offsets[lo] as usize..self.offsets[lo + 1] as usize]
+    }
+
+    pub fn rows(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// All edges as `(lo, edge)`, by increasing `lo` then `hi`.
+    pub fn iter(&self) -> impl Iterator<Item = (u32, &Edge)> + '_ {
+        (0..self.rows()).flat_map(move |lo| self.row(lo).iter().map(move |e| (lo as u32, e)))
+    }
+
+    /// The edge between two vertices, in either order.
+    pub fn find(&self, a: u32, b: u32) -> Option<&Edge> {
+        let (lo, hi) = if a < b { (a, b) } else { (b, a) };
+        if lo as usize >= self.rows() {
+            return None;
+        }
+        let row = self.row(lo as usize);
+        row.binary_search_by_key(&hi, |e| e.hi).ok().map(|i| &row[i])
+    }
+
+    pub fn len(&self) -> usize {
+        self.edges.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.edges.is_empty()
+    }
+
+    /// Triangles with a repeated vertex index, which the table leaves out.
+    pub fn collapsed_triangles(&self) -> usize {
+        self.collapsed_triangles
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Topology {
-    /// Distinct undirected edges (collapsed edges of degenerate triangles excluded).
+    /// Distinct undirected edges (collapsed triangles excluded).
     pub edges: usize,
     /// Edges with exactly one incident triangle.
     pub boundary_edges: usize,
-    /// Edges with more than two incident triangles.
+    /// Edges with more than two incident triangles (information: a volume may still exist).
     pub non_manifold_edges: usize,
-    /// Two-triangle edges that both triangles walk in the same direction: the orientation
-    /// flips there, so an enclosed volume is meaningless even if no edge is open.
+    /// Edges with two or more uses that are not walked equally often in each direction: two
+    /// neighbours disagreeing on orientation, or an odd number of sheets meeting. With any of
+    /// them the divergence theorem gives no volume, even if no edge is open.
     pub inconsistent_edges: usize,
+    /// Triangles with a repeated vertex index: no edges, no area, left out of the table.
+    pub collapsed_triangles: usize,
 }
 
 impl Topology {
     pub fn of(mesh: &Mesh) -> Topology {
-        // Key: (lo << 32 | hi) with the direction bit kept beside it.
-        let mut keys: Vec<(u64, bool)> = Vec::with_capacity(mesh.triangles().len() * 3);
-        for t in mesh.triangles() {
-            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                if a != b {
-                    let forward = a < b;
-                    let (lo, hi) = if forward { (a, b) } else { (b, a) };
-                    keys.push(((lo as u64) << 32 | hi as u64, forward));
-                }
-            }
-        }
-        keys.sort_unstable();
-        let mut topo = Topology::default();
-        let mut i = 0;
-        while i < keys.len() {
-            let mut j = i;
-            let mut forward = 0;
-            while j < keys.len() && keys[j].0 == keys[i].0 {
-                forward += keys[j].1 as usize;
-                j += 1;
-            }
+        Topology::from_edges(&EdgeTable::of(mesh))
+    }
+
+    pub fn from_edges(table: &EdgeTable) -> Topology {
+        let mut topo = Topology { collapsed_triangles: table.collapsed_triangles(), ..Topology::default() };
+        for e in &table.edges {
             topo.edges += 1;
-            match j - i {
+            match e.uses() {
                 1 => topo.boundary_edges += 1,
-                2 => topo.inconsistent_edges += (forward != 1) as usize,
+                2 => {}
                 _ => topo.non_manifold_edges += 1,
             }
-            i = j;
+            if e.uses() >= 2 && e.forward != e.backward {
+                topo.inconsistent_edges += 1;
+            }
         }
         topo
     }
 
-    /// Every edge shared by exactly two triangles: the surface encloses space.
+    /// No boundary edge (and at least one edge): the surface has no hole. It may still be
+    /// non-manifold or inconsistently oriented; see `has_balanced_edges`.
     pub fn is_closed(&self) -> bool {
-        self.edges > 0 && self.boundary_edges == 0 && self.non_manifold_edges == 0
+        self.edges > 0 && self.boundary_edges == 0
+    }
+
+    /// Closed, and every edge walked equally often in each direction: the divergence theorem
+    /// gives a well-defined enclosed volume.
+    pub fn has_balanced_edges(&self) -> bool {
+        self.is_closed() && self.inconsistent_edges == 0
     }
 }
 
@@ -69,11 +208,22 @@ mod tests {
         Mesh::new(positions, tris, parts, vec![Part { name: None, color: None }]).unwrap()
     }
 
+    const TETRA: [[u32; 3]; 4] = [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
+
     #[test]
     fn closed_tetrahedron() {
-        let t = Topology::of(&mesh(vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]]));
-        assert_eq!(t, Topology { edges: 6, boundary_edges: 0, non_manifold_edges: 0, inconsistent_edges: 0 });
-        assert!(t.is_closed());
+        let t = Topology::of(&mesh(TETRA.to_vec()));
+        assert_eq!(
+            t,
+            Topology {
+                edges: 6,
+                boundary_edges: 0,
+                non_manifold_edges: 0,
+                inconsistent_edges: 0,
+                collapsed_triangles: 0
+            }
+        );
+        assert!(t.is_closed() && t.has_balanced_edges());
     }
 
     #[test]
@@ -88,6 +238,7 @@ mod tests {
         let t = Topology::of(&mesh(vec![[0, 1, 2], [1, 0, 3], [0, 1, 4]]));
         assert_eq!(t.non_manifold_edges, 1);
         assert_eq!(t.boundary_edges, 6);
+        assert_eq!(t.inconsistent_edges, 1, "three uses never balance");
     }
 
     #[test]
@@ -98,11 +249,49 @@ mod tests {
         assert_eq!(t.inconsistent_edges, 0);
     }
 
+    /// Regression (issue 5, defect 1): a collapsed triangle's `a→b` and `b→a` used to pair up
+    /// into one "closed" edge.
     #[test]
-    fn collapsed_edges_are_not_counted() {
+    fn collapsed_triangles_have_no_edges() {
         let t = Topology::of(&mesh(vec![[0, 0, 1]]));
-        assert_eq!(t.edges, 1);
-        assert_eq!(t.boundary_edges, 0, "a→b and b→a of one folded triangle pair up");
+        assert_eq!(t.edges, 0);
+        assert_eq!(t.collapsed_triangles, 1);
+        assert!(!t.is_closed(), "no edges is not a closed surface");
+    }
+
+    /// Regression (issue 5, defect 1): a collapsed triangle on a tetrahedron's edge pushed
+    /// that edge to four uses (non-manifold).
+    #[test]
+    fn collapsed_triangle_on_a_closed_surface_changes_nothing() {
+        let mut tris = TETRA.to_vec();
+        tris.push([0, 1, 0]);
+        let t = Topology::of(&mesh(tris));
+        assert_eq!(t.edges, 6);
+        assert_eq!((t.boundary_edges, t.non_manifold_edges, t.inconsistent_edges), (0, 0, 0));
+        assert_eq!(t.collapsed_triangles, 1);
+        assert!(t.has_balanced_edges());
+    }
+
+    #[test]
+    fn four_uses_two_each_way_are_balanced() {
+        // Two tetrahedra hinged on the edge 0–1: non-manifold, but watertight and balanced.
+        let tetra = |a: u32, b: u32, c: u32, d: u32| [[a, c, b], [a, b, d], [b, c, d], [a, d, c]];
+        let tris: Vec<[u32; 3]> = tetra(0, 1, 2, 3).into_iter().chain(tetra(0, 1, 5, 4)).collect();
+        let t = Topology::of(&mesh(tris));
+        assert_eq!(t.non_manifold_edges, 1);
+        assert_eq!(t.inconsistent_edges, 0);
+        assert!(t.is_closed() && t.has_balanced_edges());
+    }
+
+    #[test]
+    fn table_rows_are_sorted_and_findable() {
+        let table = EdgeTable::of(&mesh(TETRA.to_vec()));
+        assert_eq!(table.len(), 6);
+        assert_eq!(table.row(0).iter().map(|e| e.hi).collect::<Vec<_>>(), vec![1, 2, 3]);
+        let e = table.find(2, 0).unwrap();
+        assert_eq!((e.forward, e.backward), (1, 1));
+        assert!(table.find(0, 0).is_none());
+        assert_eq!(table.iter().count(), 6);
     }
 
     #[test]

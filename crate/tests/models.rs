@@ -1,11 +1,14 @@
 //! Every real model in `../shared/models` against PROVENANCE.md, whose numbers come from an
-//! independent script. Skips (and says so) when the shared folder is absent, so the crate still
-//! builds and tests on its own.
+//! independent script, and against welded topology counts pinned below. One `#[test]` per
+//! model, so one failing file does not hide the others. Without the shared folder the tests
+//! skip and say so, unless `CI` is set (`CI=true`, as `.ci/run` does): then a missing folder
+//! fails, so CI cannot pass without the model tests.
 
+use meshscope::stats::MeshStats;
 use meshscope::Workspace;
 use std::collections::HashMap;
 use std::fs;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 fn models_dir() -> Option<PathBuf> {
     let dir = match std::env::var_os("MESHSCOPE_MODELS") {
@@ -13,6 +16,17 @@ fn models_dir() -> Option<PathBuf> {
         None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/models"),
     };
     dir.join("PROVENANCE.md").is_file().then_some(dir)
+}
+
+/// Under CI a missing folder is a failure; elsewhere a skip that says so.
+fn require_models() -> Option<PathBuf> {
+    let dir = models_dir();
+    let ci = std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false" && v != "0");
+    if dir.is_none() {
+        assert!(!ci, "CI is set but ../shared/models (or MESHSCOPE_MODELS) with PROVENANCE.md is missing");
+        eprintln!("skipped: ../shared/models not found (set MESHSCOPE_MODELS)");
+    }
+    dir
 }
 
 struct Row {
@@ -59,7 +73,7 @@ struct Reference {
     max: [f64; 3],
 }
 
-fn provenance(dir: &std::path::Path) -> (Vec<Row>, HashMap<String, Reference>) {
+fn provenance(dir: &Path) -> (Vec<Row>, HashMap<String, Reference>) {
     let md = fs::read_to_string(dir.join("PROVENANCE.md")).unwrap();
     let files: Vec<Row> = table_rows(&md, ".obj")
         .into_iter()
@@ -125,71 +139,211 @@ fn independent_volume(bytes: &[u8]) -> f64 {
     vol / 6.0
 }
 
-#[test]
-fn every_shared_model_matches_provenance() {
-    let Some(dir) = models_dir() else {
-        eprintln!("skipped: ../shared/models not found (set MESHSCOPE_MODELS)");
-        return;
-    };
-    let (rows, reference) = provenance(&dir);
-    let obj_files = fs::read_dir(&dir)
-        .unwrap()
-        .filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "obj"))
-        .count();
-    assert_eq!(rows.len(), obj_files, "PROVENANCE.md lists every .obj");
-    assert!(reference.len() >= 8, "reference table parsed: {}", reference.len());
+/// Welded topology of every model, pinned. Derived independently of this crate by a small
+/// Python script (no numpy): positions rounded to f32 with struct.pack('f'), welded by value
+/// (-0.0 == 0.0), unreferenced positions dropped, `\` continuations joined (never after a
+/// comment), faces fanned from their first corner; triangles with a repeated welded index
+/// left out of the edge table ("collapsed"); collinearity decided exactly with fractions.Fraction
+/// ("slivers", kept in the edge table); per undirected edge the uses in each direction:
+/// boundary = 1 use, non-manifold = more than 2, inconsistent = 2 or more uses not split
+/// equally between the two directions.
+/// Columns: file, vertices, boundary, non-manifold, inconsistent, collapsed, slivers.
+const PINNED: &[(&str, usize, usize, usize, usize, usize, usize)] = &[
+    ("armadillo-100k.obj", 49990, 0, 0, 0, 0, 0),
+    ("armadillo.obj", 12502, 0, 0, 0, 0, 0),
+    ("car-infiniti-q50.obj", 1728, 818, 54, 46, 0, 0),
+    ("car-relative-indices.obj", 4163, 0, 0, 0, 0, 0),
+    ("car.obj", 4163, 0, 0, 0, 0, 0),
+    ("catmark_torus_creases0.obj", 32, 0, 0, 0, 0, 0),
+    ("concave_polygon.obj", 64, 63, 2, 1, 0, 0),
+    ("cornell_box.obj", 28, 8, 0, 0, 0, 0),
+    ("fandisk.obj", 6475, 0, 0, 0, 0, 0),
+    ("groups.obj", 1156, 0, 0, 0, 0, 0),
+    ("issue-319-002.obj", 19, 19, 0, 0, 1, 0),
+    ("reference.obj", 845, 80, 0, 0, 0, 0),
+    ("regr01.obj", 1271, 50, 35, 0, 0, 4),
+    // All 16 "non-manifold" edges it used to show came from its 56 collapsed triangles.
+    ("spider.obj", 722, 72, 0, 10, 56, 0),
+    ("spot.obj", 2930, 0, 0, 0, 0, 0),
+    ("stanford-bunny.obj", 34834, 223, 0, 0, 0, 0),
+    ("suzanne.obj", 505, 42, 1, 0, 0, 0),
+    ("teapot.obj", 3241, 160, 0, 0, 0, 0),
+    // Watertight through its 11 collinear slivers (they join T-junctions around the tunnel;
+    // dropping them opens 27 edges), with one edge used 4 times, balanced.
+    ("wallhole.obj", 35, 0, 1, 0, 0, 11),
+];
 
-    let (mut compared, mut closed) = (0, 0);
+/// Volumes the same script computed (about the box centre) for surfaces that are closed after
+/// welding but not by index, so PROVENANCE.md has no reference for them.
+const PINNED_VOLUMES: &[(&str, f64)] = &[
+    // A 10×10×10 box with a pyramid roof of height 5 (1166.67) and a 10×5×2 tunnel (100).
+    ("wallhole.obj", 1066.6666666666667),
+];
+
+struct Fixture {
+    dir: PathBuf,
+    rows: Vec<Row>,
+    reference: HashMap<String, Reference>,
+}
+
+fn fixture() -> Option<Fixture> {
+    let dir = require_models()?;
+    let (rows, reference) = provenance(&dir);
+    Some(Fixture { dir, rows, reference })
+}
+
+fn workspace(dir: &Path) -> Workspace {
     let mut ws = Workspace::new();
-    for e in fs::read_dir(&dir).unwrap() {
+    for e in fs::read_dir(dir).unwrap() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "mtl") {
             ws.add_material_library(&p.file_name().unwrap().to_string_lossy(), fs::read(&p).unwrap());
         }
     }
-    for row in &rows {
-        let bytes = fs::read(dir.join(&row.file)).unwrap();
-        let id = ws.load_obj(&row.file, &bytes, &mut meshscope::Progress::none()).unwrap_or_else(|e| panic!("{}: {e}", row.file));
-        let entry = ws.get(id).unwrap();
-        let s = &entry.stats;
-        println!(
-            "{:28} v={:6} (prov {:6}) t={:6} parts={:3} closed={:5} (prov {:5}) boundary={:5} nonmanifold={:3} inconsistent={:3} degenerate={:3} vol={:?} warnings={:?}",
-            row.file, s.vertices, row.vertices, s.triangles, s.parts, s.closed(), row.closed, s.topology.boundary_edges,
-            s.topology.non_manifold_edges, s.topology.inconsistent_edges, s.degenerate_triangles, s.volume, entry.warnings
+    ws
+}
+
+fn load(dir: &Path, file: &str) -> (MeshStats, Vec<String>, Vec<u8>) {
+    let mut ws = workspace(dir);
+    let bytes = fs::read(dir.join(file)).unwrap();
+    let id = ws.load_obj(file, &bytes, &mut meshscope::Progress::none()).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let entry = ws.get(id).unwrap();
+    (entry.stats().clone(), entry.warnings().to_vec(), bytes)
+}
+
+/// Every check for one model; all failures are collected, so one run lists them all.
+fn check_model(file: &str) {
+    let Some(fx) = fixture() else { return };
+    let row = fx.rows.iter().find(|r| r.file == file).unwrap_or_else(|| panic!("{file} is not in PROVENANCE.md"));
+    let (s, warnings, bytes) = load(&fx.dir, file);
+    println!(
+        "{file}: v={} t={} parts={} closed={} boundary={} nonmanifold={} inconsistent={} degenerate={} collapsed={} vol={:?} ({:?}) warnings={warnings:?}",
+        s.vertices, s.triangles, s.parts, s.closed, s.boundary_edges, s.non_manifold_edges, s.inconsistent_edges,
+        s.degenerate_triangles, s.collapsed_triangles, s.volume, s.volume_reason
+    );
+    let mut failures: Vec<String> = Vec::new();
+    let mut check = |ok: bool, what: String| {
+        if !ok {
+            failures.push(what);
+        }
+    };
+    check(s.triangles == row.triangles, format!("triangles {} vs PROVENANCE {}", s.triangles, row.triangles));
+    check(s.vertices <= row.vertices, "merging never adds vertices".into());
+    check(s.part_list.iter().map(|p| p.triangles).sum::<usize>() == s.triangles, "part triangle counts add up".into());
+    check(s.materials.iter().map(|m| m.triangles).sum::<usize>() == s.triangles, "material triangle counts add up".into());
+    check(s.area.is_finite() && s.area > 0.0, format!("area {}", s.area));
+    check(s.volume.is_some() != s.volume_reason.is_some(), "a volume or a reason, never both or neither".into());
+    if row.topology_comparable {
+        check(s.vertices == row.vertices, format!("vertices {} vs PROVENANCE {}", s.vertices, row.vertices));
+        check(s.closed == row.closed, format!("closed {} vs PROVENANCE {}", s.closed, row.closed));
+        let b = row.boundary_edges.unwrap_or(0);
+        check(s.boundary_edges == b, format!("boundary edges {} vs PROVENANCE {b}", s.boundary_edges));
+        check(
+            s.non_manifold_edges == row.non_manifold_edges,
+            format!("non-manifold edges {} vs PROVENANCE {}", s.non_manifold_edges, row.non_manifold_edges),
         );
-        assert_eq!(s.triangles, row.triangles, "{}: triangles", row.file);
-        assert!(s.vertices <= row.vertices, "{}: merging never adds vertices", row.file);
-        if row.topology_comparable {
-            assert_eq!(s.vertices, row.vertices, "{}: vertices", row.file);
-            assert_eq!(s.closed(), row.closed, "{}: closed", row.file);
-            assert_eq!(s.topology.boundary_edges, row.boundary_edges.unwrap_or(0), "{}: boundary edges", row.file);
-            assert_eq!(s.topology.non_manifold_edges, row.non_manifold_edges, "{}: non-manifold edges", row.file);
-            compared += 1;
+    }
+    if row.closed {
+        check(s.closed, "closed by index, so closed after merging too".into());
+    }
+    let pinned = PINNED.iter().find(|p| p.0 == file).unwrap_or_else(|| panic!("{file} has no PINNED row"));
+    let ours = (
+        s.vertices,
+        s.boundary_edges,
+        s.non_manifold_edges,
+        s.inconsistent_edges,
+        s.collapsed_triangles,
+        s.degenerate_triangles - s.collapsed_triangles,
+    );
+    let want = (pinned.1, pinned.2, pinned.3, pinned.4, pinned.5, pinned.6);
+    check(
+        ours == want,
+        format!("(vertices, boundary, non-manifold, inconsistent, collapsed, slivers) {ours:?} vs pinned {want:?}"),
+    );
+    check(s.closed == (pinned.2 == 0), format!("closed {} with {} boundary edges pinned", s.closed, pinned.2));
+    check(
+        s.volume.is_some() == (pinned.2 == 0 && pinned.4 == 0),
+        format!("volume {:?} ({:?}) with pinned boundary {} and inconsistent {}", s.volume, s.volume_reason, pinned.2, pinned.4),
+    );
+    if let Some(Reference { volume, min, max }) = fx.reference.get(file) {
+        for k in 0..3 {
+            let tol = 1e-5 * (max[k] - min[k]).abs().max(1e-3);
+            check((s.bbox.min[k] - min[k]).abs() <= tol.max(1e-5 * min[k].abs()), format!("bbox min[{k}]"));
+            check((s.bbox.max[k] - max[k]).abs() <= tol.max(1e-5 * max[k].abs()), format!("bbox max[{k}]"));
         }
-        if row.closed {
-            closed += 1;
-            assert!(s.closed(), "{}: closed by index, so closed after merging too", row.file);
-        }
-        if let Some(Reference { volume, min, max }) = reference.get(&row.file) {
-            for k in 0..3 {
-                let tol = 1e-5 * (max[k] - min[k]).abs().max(1e-3);
-                assert!(
-                    (s.bbox.min[k] as f64 - min[k]).abs() <= tol.max(1e-5 * min[k].abs()),
-                    "{}: bbox min",
-                    row.file
-                );
-                assert!(
-                    (s.bbox.max[k] as f64 - max[k]).abs() <= tol.max(1e-5 * max[k].abs()),
-                    "{}: bbox max",
-                    row.file
-                );
+        match s.volume {
+            Some(ours) => {
+                let theirs = independent_volume(&bytes);
+                check(((ours - theirs) / theirs).abs() < 1e-9, format!("volume {ours} vs independent {theirs}"));
+                check(((ours - volume) / volume).abs() < 1e-5, format!("volume {ours} vs PROVENANCE {volume}"));
             }
-            let ours = s.volume.clone().unwrap_or_else(|why| panic!("{}: closed but no volume: {why}", row.file));
-            let theirs = independent_volume(&bytes);
-            assert!(((ours - theirs) / theirs).abs() < 1e-9, "{}: {ours} vs independent {theirs}", row.file);
-            assert!(((ours - volume) / volume).abs() < 1e-5, "{}: {ours} vs PROVENANCE {volume}", row.file);
+            None => check(false, format!("closed but no volume: {:?}", s.volume_reason)),
         }
     }
-    assert!(compared >= 9, "topology compared on {compared} files");
-    assert_eq!(closed, reference.len(), "every closed file has reference numbers");
+    if let Some((_, volume)) = PINNED_VOLUMES.iter().find(|p| p.0 == file) {
+        let ours = s.volume.unwrap_or(f64::NAN);
+        check(((ours - volume) / volume).abs() < 1e-9, format!("volume {ours} vs pinned {volume}"));
+    }
+    if file == "catmark_torus_creases0.obj" {
+        check(
+            warnings.iter().any(|w| w.contains("missing normals (vn): 128 (first at line")),
+            format!("128 dangling vn refs are reported: {warnings:?}"),
+        );
+    }
+    assert!(failures.is_empty(), "{file}:\n  {}", failures.join("\n  "));
+}
+
+macro_rules! model_tests {
+    ($($name:ident => $file:literal,)*) => {
+        $(#[test] fn $name() { check_model($file); })*
+        const TESTED: &[&str] = &[$($file),*];
+    };
+}
+
+model_tests! {
+    armadillo_100k => "armadillo-100k.obj",
+    armadillo => "armadillo.obj",
+    car_infiniti_q50 => "car-infiniti-q50.obj",
+    car_relative_indices => "car-relative-indices.obj",
+    car => "car.obj",
+    catmark_torus_creases0 => "catmark_torus_creases0.obj",
+    concave_polygon => "concave_polygon.obj",
+    cornell_box => "cornell_box.obj",
+    fandisk => "fandisk.obj",
+    groups => "groups.obj",
+    issue_319_002 => "issue-319-002.obj",
+    reference => "reference.obj",
+    regr01 => "regr01.obj",
+    spider => "spider.obj",
+    spot => "spot.obj",
+    stanford_bunny => "stanford-bunny.obj",
+    suzanne => "suzanne.obj",
+    teapot => "teapot.obj",
+    wallhole => "wallhole.obj",
+}
+
+/// PROVENANCE.md, the folder, the per-model tests and the pinned table cover the same files.
+#[test]
+fn every_shared_model_has_a_test() {
+    let Some(fx) = fixture() else { return };
+    let mut on_disk: Vec<String> = fs::read_dir(&fx.dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "obj"))
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    on_disk.sort();
+    let mut listed: Vec<String> = fx.rows.iter().map(|r| r.file.clone()).collect();
+    listed.sort();
+    let mut tested: Vec<String> = TESTED.iter().map(|s| s.to_string()).collect();
+    tested.sort();
+    let mut pinned: Vec<String> = PINNED.iter().map(|p| p.0.to_string()).collect();
+    pinned.sort();
+    assert_eq!(listed, on_disk, "PROVENANCE.md lists every .obj");
+    assert_eq!(tested, on_disk, "every .obj has a test");
+    assert_eq!(pinned, on_disk, "every .obj has pinned counts");
+    assert!(fx.reference.len() >= 8, "reference table parsed: {}", fx.reference.len());
+    let closed = fx.rows.iter().filter(|r| r.closed).count();
+    assert_eq!(closed, fx.reference.len(), "every closed file has reference numbers");
+    assert!(fx.rows.iter().filter(|r| r.topology_comparable).count() >= 9);
 }

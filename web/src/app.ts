@@ -3,8 +3,8 @@
 
 import { CoreClient, CoreError } from './worker/client';
 import type { NamedBytes } from './worker/protocol';
-import { placeNext, SceneState } from './state/scene';
-import { buildModelObject, paletteColor } from './viewer/model-view';
+import { placeNext, SceneState, transformMatrix, type ModelEntry, type Transform } from './state/scene';
+import { applyTransform, buildModelObject, paletteColor } from './viewer/model-view';
 import type { Shading, Viewer } from './viewer/viewer';
 import type { ModelsPanel, PendingCard } from './panels/models';
 
@@ -12,12 +12,14 @@ const extension = (name: string) => name.slice(name.lastIndexOf('.') + 1).toLowe
 
 export class App {
   readonly scene = new SceneState();
-  private readonly core = new CoreClient();
+  readonly core = new CoreClient();
   private shading: Shading = 'smooth';
   private loaded = 0;
+  /** Models whose removal is on its way: a second click must not send a second remove. */
+  private readonly removing = new Set<number>();
 
   constructor(
-    private readonly viewer: Viewer,
+    readonly viewer: Viewer,
     private readonly panel: ModelsPanel,
   ) {
     this.scene.subscribe((e) => {
@@ -25,6 +27,7 @@ export class App {
         this.viewer.remove(e.id);
         this.panel.removeModel(e.id);
       }
+      if (e.kind === 'selected') this.panel.markSelected(e.id);
     });
   }
 
@@ -51,36 +54,67 @@ export class App {
     }
   }
 
-  /** Loads one OBJ; a failure leaves an error card and every other model as it was. */
-  async load(name: string, read: () => Promise<ArrayBuffer>, materials: NamedBytes[] = []): Promise<number | null> {
-    const card = this.panel.addPending(name);
+  /** "spot.obj", then "spot.obj (2)", "spot.obj (3)": two cards must never look the same. */
+  uniqueName(name: string): string {
+    const taken = new Set(this.scene.models.map((m) => m.name));
+    if (!taken.has(name)) return name;
+    let n = 2;
+    while (taken.has(`${name} (${n})`)) n++;
+    return `${name} (${n})`;
+  }
+
+  /** Loads one OBJ; a failure leaves an error card and every other model as it was; a
+   * cancelled load leaves nothing at all. */
+  async load(fileName: string, read: () => Promise<ArrayBuffer>, materials: NamedBytes[] = []): Promise<number | null> {
+    const name = this.uniqueName(fileName);
+    const abort = new AbortController();
+    const card = this.panel.addPending(name, this.core.canCancel ? () => abort.abort() : null);
     try {
       const bytes = await read();
-      const { id, stats, buffers } = await this.core.call(
+      const { info, buffers } = await this.core.call(
         'load',
         { name, bytes, materials },
-        { transfer: [bytes, ...materials.map((m) => m.bytes)], onProgress: (s, f) => card.progress(s, f) },
+        { transfer: [bytes, ...materials.map((m) => m.bytes)], onProgress: (s, f) => card.progress(s, f), signal: abort.signal },
       );
       const color = paletteColor(this.loaded++);
-      const model = { id, name, stats, color, transform: placeNext(this.scene.models, stats) };
-      this.viewer.add(id, buildModelObject(buffers, stats, model.transform, color, this.shading));
+      const transform = placeNext(this.scene.models, info.stats);
+      await this.core.call('setTransform', { id: info.id, matrix: transformMatrix(transform) });
+      const model: ModelEntry = { id: info.id, name, stats: info.stats, warnings: info.warnings, color, transform };
+      this.viewer.add(info.id, buildModelObject(buffers, info.stats, transform, color, this.shading));
       this.scene.add(model);
       this.panel.showModel(model, card);
       this.viewer.frameAll();
-      return id;
+      return info.id;
     } catch (err) {
-      this.fail(name, err, card);
+      if (err instanceof CoreError && err.cancelled) card.element.remove();
+      else this.fail(name, err, card);
       return null;
     }
   }
 
+  /** Moves a model: the core gets the matrix (collision queries use it), the viewer the pose. */
+  async setTransform(id: number, transform: Transform): Promise<void> {
+    const model = this.scene.get(id);
+    if (!model) return;
+    await this.core.call('setTransform', { id, matrix: transformMatrix(transform) });
+    model.transform = transform;
+    const object = this.viewer.object(id);
+    if (object) applyTransform(object, transform);
+    this.viewer.requestRender();
+    this.scene.changed(id);
+  }
+
   async remove(id: number): Promise<void> {
+    if (this.removing.has(id) || !this.scene.get(id)) return;
+    this.removing.add(id);
     try {
       await this.core.call('remove', { id });
       this.scene.remove(id);
       this.viewer.frameAll();
     } catch (err) {
       this.fail(this.scene.get(id)?.name ?? `model ${id}`, err);
+    } finally {
+      this.removing.delete(id);
     }
   }
 
@@ -93,7 +127,7 @@ export class App {
     }
   }
 
-  private fail(name: string, err: unknown, card?: PendingCard): void {
+  fail(name: string, err: unknown, card?: PendingCard): void {
     const message = err instanceof Error ? err.message : String(err);
     this.panel.showError(name, message, card);
     if (err instanceof CoreError) for (const id of err.lost) this.scene.remove(id);

@@ -6,6 +6,7 @@ import { App } from './app';
 import { ModelsPanel } from './panels/models';
 import { setupOpen } from './panels/open';
 import { setupToolbar } from './panels/toolbar';
+import { setupTabs } from './panels/tools';
 import { Viewer } from './viewer/viewer';
 
 function byId<T extends HTMLElement>(id: string): T {
@@ -16,8 +17,18 @@ function byId<T extends HTMLElement>(id: string): T {
 
 const viewer = new Viewer(byId<HTMLCanvasElement>('canvas'));
 let app: App;
-const panel = new ModelsPanel(byId('models'), byId('messages'), (id) => void app.remove(id));
+const panel = new ModelsPanel(
+  byId('models'),
+  byId('messages'),
+  (id) => void app.remove(id),
+  (id) => app.scene.select(id),
+);
 app = new App(viewer, panel);
+const tabs = setupTabs(byId('tools'));
+const note = byId('selection-note');
+app.scene.subscribe((e) => {
+  if (e.kind === 'selected') note.hidden = e.id !== null;
+});
 
 const input = byId<HTMLInputElement>('file-input');
 setupOpen(input, byId('open'), byId('drop-overlay'), (files) => void app.openFiles(files));
@@ -27,10 +38,10 @@ byId('renderer').textContent = viewer.rendererInfo();
 declare global {
   interface Window {
     /** Test hooks: not an API. */
-    meshscope?: { app: App; rendererInfo: () => string; inView: () => [number, boolean][] };
+    meshscope?: { app: App; tabs: ReturnType<typeof setupTabs>; rendererInfo: () => string; inView: () => [number, boolean][] };
   }
 }
-window.meshscope = { app, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
+window.meshscope = { app, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
 
 async function fetchBytes(path: string): Promise<ArrayBuffer> {
   const res = await fetch(new URL(path, document.baseURI));

@@ -1,1 +1,480 @@
-//! The 2012 implicit AABB level tree (being written).
+//! The 2012 implicit AABB level tree: levels 0…12, one array of 2^(L+1) − 1 boxes, the children
+//! of box `i` at `2i + 1` and `2i + 2`.
+//!
+//! - **Split rule.** [`Split::Varying`] cuts a box at the middle of its longest side (the first
+//!   of equal sides); [`Split::Fixed`] cycles x → y → z by level (level 0 cuts on x).
+//! - **Cut from the node's own box.** The two children are the two halves of the parent node's
+//!   box (the half box for [`Fit::Half`], the shrunk box for [`Fit::Shrunk`]) on either side of
+//!   one plane, so the children of a node never overlap: they can only touch on the cut plane.
+//! - **Fit.** [`Fit::Half`] keeps the half box itself (the classic octree-like picture);
+//!   [`Fit::Shrunk`] shrinks the half to the extent of its triangles' parts inside the half
+//!   (each triangle clipped to the half, then the bbox of the clipped polygons), which is never
+//!   larger than the triangles' bbox clipped to the half. An empty half stays empty
+//!   ([`Aabb::EMPTY`], no triangles), and so do all its descendants.
+//! - **Straddling.** A triangle goes into every child whose (closed) half box it really
+//!   overlaps: the triangle itself is clipped against the half box (Sutherland–Hodgman in f64,
+//!   only against the planes its bbox crosses), not just its bbox, so a long diagonal sliver is
+//!   not dragged into a half it merely boxes. A triangle touching the cut plane goes into both.
+//!   If rounding ever loses a triangle from both halves, it is kept in the half holding its
+//!   centroid, so every triangle of a node is in at least one child.
+//! - **Storage.** Triangle lists of all nodes are one index array plus one offset per node
+//!   (`items[offsets[i]..offsets[i + 1]]`), built level by level in node order.
+//!
+//! **Default for the app: [`Fit::Shrunk`] with [`Split::Varying`].** The shrunk boxes are what
+//! a bounding-volume hierarchy is for: they hug the surface, so the coverage falls level by level
+//! towards the thin shell the surface really occupies (on `armadillo.obj` the leaf boxes at level
+//! 12 cover less than the model's volume), and the classic collision walk tests fewer false
+//! box pairs. The half boxes only show the spatial subdivision: past a few levels they are just
+//! the occupied cells of a grid, whose coverage stalls near the volume of a voxelised shell.
+//! `Half` stays available to reproduce the 2012 pictures.
+//!
+//! Cost: each level clips every (node, triangle) entry against at most the planes its bbox
+//! crosses; a 12-level tree of `armadillo-100k.obj` builds in well under a second natively
+//! (`examples/bounds.rs` prints the time).
+
+use crate::bounds::Aabb;
+use crate::error::{Error, Result};
+use crate::mesh::Mesh;
+use crate::progress::Progress;
+use glam::{DVec3, Vec3};
+use serde::{Deserialize, Serialize};
+use tsify_next::Tsify;
+
+/// Deepest level the tree accepts (4,096 leaves).
+pub const MAX_LEVELS: u32 = 12;
+
+/// How a box is cut in two.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Tsify)]
+#[tsify(missing_as_null)]
+#[serde(rename_all = "camelCase")]
+pub enum Split {
+    /// At the middle of the box's longest side.
+    Varying,
+    /// On x, y, z in turn by level (level 0 on x).
+    Fixed,
+}
+
+/// What a child box is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Tsify)]
+#[tsify(missing_as_null)]
+#[serde(rename_all = "camelCase")]
+pub enum Fit {
+    /// The half of the parent's box.
+    Half,
+    /// That half shrunk to the extent of its triangles' parts inside it.
+    Shrunk,
+}
+
+impl std::str::FromStr for Split {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Split> {
+        match s {
+            "varying" => Ok(Split::Varying),
+            "fixed" => Ok(Split::Fixed),
+            _ => Err(Error::InvalidArgument(format!("split rule '{s}': expected 'varying' or 'fixed'"))),
+        }
+    }
+}
+
+impl std::str::FromStr for Fit {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Fit> {
+        match s {
+            "half" => Ok(Fit::Half),
+            "shrunk" => Ok(Fit::Shrunk),
+            _ => Err(Error::InvalidArgument(format!("box fit '{s}': expected 'half' or 'shrunk'"))),
+        }
+    }
+}
+
+/// The implicit tree: boxes, cut planes and triangle lists of every node.
+#[derive(Debug, Clone)]
+pub struct LevelTree {
+    levels: u32,
+    split: Split,
+    fit: Fit,
+    boxes: Vec<Aabb>,
+    /// Per internal node: the cut axis (0, 1, 2) and plane; axis 3 for an empty node.
+    cuts: Vec<(u8, f32)>,
+    offsets: Vec<u32>,
+    items: Vec<u32>,
+}
+
+/// One level of the tree, as the UI and the CLI show it.
+#[derive(Debug, Clone, PartialEq, Serialize, Tsify)]
+#[tsify(missing_as_null)]
+#[serde(rename_all = "camelCase")]
+pub struct LevelSummary {
+    pub level: u32,
+    /// Non-empty boxes.
+    pub boxes: usize,
+    /// Σ box volumes.
+    pub volume: f64,
+    /// Σ box volumes / model volume.
+    pub coverage: f64,
+    /// Σ triangles over the level's nodes / triangles: how many straddle (1 = none).
+    pub duplication: f64,
+}
+
+/// Number of nodes of a tree with `levels` levels below the root.
+pub fn node_count(levels: u32) -> usize {
+    (1usize << (levels + 1)) - 1
+}
+
+/// Node indices of one level.
+pub fn level_range(level: u32) -> std::ops::Range<usize> {
+    ((1usize << level) - 1)..((1usize << (level + 1)) - 1)
+}
+
+impl LevelTree {
+    /// Builds the tree. Panics when `levels > MAX_LEVELS` (use [`LevelTree::build_with_progress`]
+    /// for an error instead).
+    pub fn build(mesh: &Mesh, levels: u32, split: Split, fit: Fit) -> LevelTree {
+        match Self::build_with_progress(mesh, levels, split, fit, &mut Progress::none()) {
+            Ok(t) => t,
+            Err(e) => panic!("LevelTree::build: {e}"),
+        }
+    }
+
+    /// Builds the tree, reporting stage "box levels" and honouring cancellation.
+    pub fn build_with_progress(
+        mesh: &Mesh,
+        levels: u32,
+        split: Split,
+        fit: Fit,
+        progress: &mut Progress,
+    ) -> Result<LevelTree> {
+        if levels > MAX_LEVELS {
+            return Err(Error::InvalidArgument(format!("box levels {levels}: expected 0 to {MAX_LEVELS}")));
+        }
+        let n = node_count(levels);
+        let tris: Vec<[DVec3; 3]> =
+            (0..mesh.triangles().len()).map(|t| mesh.corners(t).map(|p| p.as_dvec3())).collect();
+        let mut boxes = vec![Aabb::EMPTY; n];
+        let mut cuts = vec![(3u8, 0f32); n - (1usize << levels)];
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut items: Vec<u32> = Vec::with_capacity(tris.len() * (levels as usize + 1) * 5 / 4);
+        boxes[0] = if tris.is_empty() { Aabb::EMPTY } else { mesh.bbox() };
+        offsets.push(0u32);
+        if !boxes[0].is_empty() {
+            items.extend(0..tris.len() as u32);
+        }
+        offsets.push(items.len() as u32);
+        let total = (tris.len().max(1) * levels.max(1) as usize) as f64;
+        let mut done = 0usize;
+        let mut next_report = 0usize;
+        progress.report("box levels", 0.0)?;
+        let mut left: Vec<u32> = Vec::new();
+        let mut right: Vec<u32> = Vec::new();
+        for level in 0..levels {
+            for i in level_range(level) {
+                let parent = boxes[i];
+                let (start, end) = (offsets[i] as usize, offsets[i + 1] as usize);
+                left.clear();
+                right.clear();
+                let mut ext = [(DVec3::INFINITY, DVec3::NEG_INFINITY); 2];
+                let mut halves = [Aabb::EMPTY; 2];
+                if !parent.is_empty() && start < end {
+                    let axis = match split {
+                        Split::Varying => parent.longest_axis(),
+                        Split::Fixed => (level % 3) as usize,
+                    };
+                    let (lo, hi) = (parent.min[axis], parent.max[axis]);
+                    let cut = (((lo as f64) + (hi as f64)) * 0.5) as f32;
+                    let cut = cut.clamp(lo, hi);
+                    cuts[i] = (axis as u8, cut);
+                    let (mut a, mut b) = (parent, parent);
+                    a.max[axis] = cut;
+                    b.min[axis] = cut;
+                    halves = [a, b];
+                    let regions = [to_d(a), to_d(b)];
+                    for k in start..end {
+                        let t = items[k];
+                        let tri = &tris[t as usize];
+                        let mut placed = false;
+                        for side in 0..2 {
+                            if let Some((mn, mx)) = clip_extent(tri, regions[side].0, regions[side].1) {
+                                if side == 0 { left.push(t) } else { right.push(t) }
+                                ext[side].0 = ext[side].0.min(mn);
+                                ext[side].1 = ext[side].1.max(mx);
+                                placed = true;
+                            }
+                        }
+                        if !placed {
+                            // Rounding lost a measure-zero contact: keep it by its centroid.
+                            let c = (tri[0] + tri[1] + tri[2]) / 3.0;
+                            let side = if c[axis] <= cut as f64 { 0 } else { 1 };
+                            if side == 0 { left.push(t) } else { right.push(t) }
+                            let (mn, mx) = (tri[0].min(tri[1]).min(tri[2]), tri[0].max(tri[1]).max(tri[2]));
+                            ext[side].0 = ext[side].0.min(mn);
+                            ext[side].1 = ext[side].1.max(mx);
+                        }
+                    }
+                    done += end - start;
+                    if done >= next_report {
+                        progress.report("box levels", done as f64 / total)?;
+                        next_report = done + 8192;
+                    }
+                }
+                for (side, list) in [&left, &right].into_iter().enumerate() {
+                    let c = 2 * i + 1 + side;
+                    boxes[c] = if list.is_empty() {
+                        Aabb::EMPTY
+                    } else {
+                        match fit {
+                            Fit::Half => halves[side],
+                            Fit::Shrunk => {
+                                let h = halves[side];
+                                let (mn, mx) = ext[side];
+                                Aabb::new(round_down(mn).max(h.min), round_up(mx).min(h.max))
+                            }
+                        }
+                    };
+                    items.extend_from_slice(list);
+                    offsets.push(items.len() as u32);
+                }
+            }
+        }
+        progress.report("box levels", 1.0)?;
+        items.shrink_to_fit();
+        Ok(LevelTree { levels, split, fit, boxes, cuts, offsets, items })
+    }
+
+    pub fn levels(&self) -> u32 {
+        self.levels
+    }
+
+    pub fn split(&self) -> Split {
+        self.split
+    }
+
+    pub fn fit(&self) -> Fit {
+        self.fit
+    }
+
+    /// All `2^(levels+1) − 1` nodes.
+    pub fn node_count(&self) -> usize {
+        self.boxes.len()
+    }
+
+    /// The box of node `i`; [`Aabb::EMPTY`] for an empty node.
+    pub fn node_box(&self, i: usize) -> Aabb {
+        self.boxes[i]
+    }
+
+    /// The triangles node `i` holds (a triangle straddling a cut is in both children).
+    pub fn node_triangles(&self, i: usize) -> &[u32] {
+        &self.items[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+    }
+
+    /// The plane node `i` was cut by: (axis 0/1/2, coordinate); `None` for a leaf or an empty node.
+    pub fn node_cut(&self, i: usize) -> Option<(usize, f32)> {
+        self.cuts.get(i).filter(|c| c.0 < 3).map(|&(a, c)| (a as usize, c))
+    }
+
+    /// Node indices of the deepest level.
+    pub fn leaves(&self) -> std::ops::Range<usize> {
+        level_range(self.levels)
+    }
+
+    /// The non-empty boxes of a level with their node index.
+    pub fn level_boxes(&self, level: u32) -> impl Iterator<Item = (usize, Aabb)> + '_ {
+        let range = if level <= self.levels { level_range(level) } else { 0..0 };
+        range.map(move |i| (i, self.boxes[i])).filter(|(_, b)| !b.is_empty())
+    }
+
+    /// The non-empty boxes of a level as `[minx, miny, minz, maxx, maxy, maxz]` per box, for the
+    /// viewer.
+    pub fn level_box_array(&self, level: u32) -> Vec<f32> {
+        let mut out = Vec::new();
+        for (_, b) in self.level_boxes(level) {
+            out.extend_from_slice(&[b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z]);
+        }
+        out
+    }
+
+    /// One summary per level 0…levels.
+    pub fn summary(&self, model_volume: f64) -> Vec<LevelSummary> {
+        let n = self.boxes.first().map_or(0, |_| self.node_triangles(0).len()).max(1);
+        (0..=self.levels)
+            .map(|level| {
+                let volume: f64 = self.level_boxes(level).map(|(_, b)| b.volume()).sum();
+                let held: usize = level_range(level).map(|i| self.node_triangles(i).len()).sum();
+                LevelSummary {
+                    level,
+                    boxes: self.level_boxes(level).count(),
+                    volume,
+                    coverage: volume / model_volume.abs(),
+                    duplication: held as f64 / n as f64,
+                }
+            })
+            .collect()
+    }
+}
+
+/// Σ box volumes of a level / model volume (its absolute value: an inward-facing mesh has a
+/// negative signed volume). Pass the exact volume of a closed mesh, the sampled one otherwise.
+pub fn coverage(tree: &LevelTree, level: u32, model_volume: f64) -> f64 {
+    let volume: f64 = tree.level_boxes(level).map(|(_, b)| b.volume()).sum();
+    volume / model_volume.abs()
+}
+
+fn to_d(b: Aabb) -> (DVec3, DVec3) {
+    (b.min.as_dvec3(), b.max.as_dvec3())
+}
+
+fn round_down(p: DVec3) -> Vec3 {
+    let f = |x: f64| {
+        let y = x as f32;
+        if y as f64 > x { y.next_down() } else { y }
+    };
+    Vec3::new(f(p.x), f(p.y), f(p.z))
+}
+
+fn round_up(p: DVec3) -> Vec3 {
+    let f = |x: f64| {
+        let y = x as f32;
+        if (y as f64) < x { y.next_up() } else { y }
+    };
+    Vec3::new(f(p.x), f(p.y), f(p.z))
+}
+
+/// The bbox of the part of triangle `tri` inside the closed box `[lo, hi]`, or `None` when they
+/// do not meet. Clips only against the planes the triangle's bbox crosses.
+pub(crate) fn clip_extent(tri: &[DVec3; 3], lo: DVec3, hi: DVec3) -> Option<(DVec3, DVec3)> {
+    let tmin = tri[0].min(tri[1]).min(tri[2]);
+    let tmax = tri[0].max(tri[1]).max(tri[2]);
+    if tmin.cmpgt(hi).any() || tmax.cmplt(lo).any() {
+        return None;
+    }
+    if tmin.cmpge(lo).all() && tmax.cmple(hi).all() {
+        return Some((tmin, tmax));
+    }
+    let mut poly = [DVec3::ZERO; 9];
+    let mut n = 3;
+    poly[..3].copy_from_slice(tri);
+    let mut tmp = [DVec3::ZERO; 9];
+    for axis in 0..3 {
+        if tmin[axis] < lo[axis] {
+            n = clip_plane(&poly[..n], &mut tmp, axis, lo[axis], true);
+            std::mem::swap(&mut poly, &mut tmp);
+            if n == 0 {
+                return None;
+            }
+        }
+        if tmax[axis] > hi[axis] {
+            n = clip_plane(&poly[..n], &mut tmp, axis, hi[axis], false);
+            std::mem::swap(&mut poly, &mut tmp);
+            if n == 0 {
+                return None;
+            }
+        }
+    }
+    let mut mn = poly[0];
+    let mut mx = poly[0];
+    for p in &poly[1..n] {
+        mn = mn.min(*p);
+        mx = mx.max(*p);
+    }
+    Some((mn.max(lo), mx.min(hi)))
+}
+
+/// One Sutherland–Hodgman step: keeps `p[axis] >= c` (`keep_above`) or `p[axis] <= c`.
+fn clip_plane(poly: &[DVec3], out: &mut [DVec3; 9], axis: usize, c: f64, keep_above: bool) -> usize {
+    let inside = |p: &DVec3| if keep_above { p[axis] >= c } else { p[axis] <= c };
+    let mut n = 0;
+    for k in 0..poly.len() {
+        let cur = poly[k];
+        let next = poly[(k + 1) % poly.len()];
+        let (ci, ni) = (inside(&cur), inside(&next));
+        if ci && n < 9 {
+            out[n] = cur;
+            n += 1;
+        }
+        if ci != ni && n < 9 {
+            let t = (c - cur[axis]) / (next[axis] - cur[axis]);
+            let mut p = cur + (next - cur) * t;
+            p[axis] = c;
+            out[n] = p;
+            n += 1;
+        }
+    }
+    n
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::Part;
+
+    fn cube() -> Mesh {
+        let p = (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
+        let t = vec![
+            [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
+            [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
+        ];
+        Mesh::new(p, t, vec![0; 12], vec![Part { name: None, color: None }]).unwrap()
+    }
+
+    #[test]
+    fn layout_indices() {
+        assert_eq!(node_count(0), 1);
+        assert_eq!(node_count(12), 8191);
+        assert_eq!(level_range(0), 0..1);
+        assert_eq!(level_range(3), 7..15);
+        let t = LevelTree::build(&cube(), 3, Split::Varying, Fit::Half);
+        assert_eq!(t.node_count(), 15);
+        assert_eq!(t.leaves(), 7..15);
+        // Every child box lies in its parent at 2i+1 / 2i+2, on its side of the cut.
+        for i in 0..7 {
+            let (axis, cut) = t.node_cut(i).unwrap();
+            let (a, b) = (t.node_box(2 * i + 1), t.node_box(2 * i + 2));
+            assert_eq!(a.max[axis], cut);
+            assert_eq!(b.min[axis], cut);
+            assert_eq!(a.union(&b), t.node_box(i));
+        }
+    }
+
+    #[test]
+    fn cube_coverage_is_closed_form() {
+        // The varying rule on a cube cuts x, y, z in turn: the same cells as the fixed one.
+        for split in [Split::Varying, Split::Fixed] {
+            let half = LevelTree::build(&cube(), 6, split, Fit::Half);
+            let shrunk = LevelTree::build(&cube(), 6, split, Fit::Shrunk);
+            for level in 0..=3 {
+                assert_eq!(coverage(&half, level, 1.0), 1.0);
+                assert_eq!(coverage(&shrunk, level, 1.0), 1.0);
+            }
+            // 4×4×4 cells: the 8 inner ones are empty.
+            assert_eq!(half.level_boxes(6).count(), 56);
+            assert!((coverage(&half, 6, 1.0) - 56.0 / 64.0).abs() < 1e-12);
+            // Shrunk: a cell touching one face is flat; only edge and corner cells keep volume.
+            assert!((coverage(&shrunk, 6, 1.0) - 32.0 / 64.0).abs() < 1e-12, "{split:?}");
+        }
+    }
+
+    #[test]
+    fn clipping_rejects_a_sliver_whose_bbox_overlaps() {
+        // A thin diagonal triangle from (0,0,0) to (4,4,0): its bbox covers [0,4]², the box
+        // [3,4]×[0,1] does not meet it.
+        let tri = [DVec3::ZERO, DVec3::new(4.0, 4.0, 0.0), DVec3::new(4.0, 4.1, 0.0)];
+        assert!(clip_extent(&tri, DVec3::new(3.0, 0.0, -1.0), DVec3::new(4.0, 1.0, 1.0)).is_none());
+        let (mn, mx) = clip_extent(&tri, DVec3::new(1.0, 0.0, -1.0), DVec3::new(2.0, 5.0, 1.0)).unwrap();
+        assert!((mn.x - 1.0).abs() < 1e-12 && (mx.x - 2.0).abs() < 1e-12);
+        assert!(mn.y >= 1.0 - 1e-12 && mx.y <= 2.0 * 4.1 / 4.0 + 1e-12);
+    }
+
+    #[test]
+    fn too_many_levels_is_an_error() {
+        let e = LevelTree::build_with_progress(&cube(), 13, Split::Fixed, Fit::Half, &mut Progress::none());
+        assert!(matches!(e, Err(Error::InvalidArgument(_))));
+    }
+
+    #[test]
+    fn empty_mesh_gives_empty_boxes() {
+        let m = Mesh::new(vec![], vec![], vec![], vec![]).unwrap();
+        let t = LevelTree::build(&m, 2, Split::Varying, Fit::Shrunk);
+        assert!(t.node_box(0).is_empty());
+        assert_eq!(t.level_boxes(0).count(), 0);
+    }
+}

@@ -1,1 +1,234 @@
-//! Collision detection (being written).
+//! Collision detection between two posed meshes: every pair of triangles that intersect.
+//!
+//! - [`predicates`]: the exact triangle–triangle test and its rule (closed triangles: touching
+//!   pairs **are** reported), box–box, triangle–box.
+//! - [`bvtt`] (the default, [`collide`]): both SAH trees ([`Bvh`]) descended together.
+//! - [`classic`]: the 2012 method over the 2012 level trees (`bvh::levels`).
+//! - [`brute_force`]: every pair whose triangle boxes overlap, for tests.
+//!
+//! # Poses and frames
+//! A pose is a `DMat4` (translation, rotation, uniform scale; any affine map works for the
+//! answer, the culls assume nothing else). Each mesh's tree is built once in the mesh's own
+//! frame and reused for every pose: the traversal runs in A's frame, B's boxes mapped into it
+//! by `pose_a⁻¹ · pose_b` (the box of the mapped box, padded so rounding can never cull a pair
+//! the exact test would report).
+//!
+//! **The exact test runs in the world frame on [`world_point`]: `pose · v` in f64, rounded to
+//! f32** — the coordinates a transformed copy of the mesh would hold. So
+//! `collide(A, pose_a, B, pose_b)` equals the exact test on the copies `A' = world(A)`,
+//! `B' = world(B)` with identity poses (for an identity pose the copy is the mesh itself, bit
+//! for bit). Rounding to f32 is what reproduces the reference counts (1,220 and 2,548, see
+//! `tests/collide.rs`); the f64 products give the same counts on those scenes.
+//!
+//! Pairs are `(triangle of A, triangle of B)` in file-order triangle ids, sorted, without
+//! duplicates; every method returns the same set.
+
+pub mod bvtt;
+pub mod classic;
+pub mod predicates;
+
+use crate::bounds::Aabb;
+use crate::bvh::sah::Bvh;
+use crate::mesh::Mesh;
+use glam::{DMat4, DVec3, Mat3, Vec3};
+use serde::Serialize;
+use tsify_next::Tsify;
+
+pub use predicates::triangles_intersect;
+
+/// What a query found, and how much work it did.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Tsify)]
+#[serde(rename_all = "camelCase")]
+pub struct Collision {
+    /// `[triangle of A, triangle of B]`, sorted, no duplicates.
+    pub pairs: Vec<[u32; 2]>,
+    pub stats: CollideStats,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Tsify)]
+#[serde(rename_all = "camelCase")]
+pub struct CollideStats {
+    /// Box–box tests between tree nodes (bvtt) or leaf boxes (classic).
+    pub box_tests: u32,
+    /// Triangle-box tests (per-triangle culls).
+    pub triangle_box_tests: u32,
+    /// Exact triangle–triangle tests run.
+    pub exact_tests: u32,
+}
+
+impl Collision {
+    fn finish(mut pairs: Vec<[u32; 2]>, stats: CollideStats) -> Collision {
+        pairs.sort_unstable();
+        pairs.dedup();
+        Collision { pairs, stats }
+    }
+}
+
+/// The default method: [`bvtt::collide`].
+pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose_b: DMat4) -> Collision {
+    bvtt::collide(a, bvh_a, pose_a, b, bvh_b, pose_b)
+}
+
+/// A vertex in the world frame, as the exact test sees it: `pose · v` in f64, rounded to f32.
+/// Identity poses return `v` itself.
+#[inline]
+pub fn world_point(pose: &DMat4, v: Vec3) -> DVec3 {
+    pose.transform_point3(v.as_dvec3()).as_vec3().as_dvec3()
+}
+
+/// A copy of `mesh` with every vertex at [`world_point`]: what "transform the vertices, then
+/// test" means.
+pub fn transformed_copy(mesh: &Mesh, pose: &DMat4) -> Mesh {
+    let positions = mesh.positions().iter().map(|&v| world_point(pose, v).as_vec3()).collect();
+    Mesh::new(positions, mesh.triangles().to_vec(), mesh.triangle_parts().to_vec(), mesh.parts().to_vec())
+        .expect("a finite pose keeps the mesh valid")
+}
+
+/// Uniform scale, then rotation R = Rz·Ry·Rx (degrees, three.js Euler order 'ZYX' as the CLI
+/// states it), then translation.
+pub fn pose(scale: f64, rotate_deg: DVec3, translate: DVec3) -> DMat4 {
+    let r = glam::DQuat::from_euler(
+        glam::EulerRot::ZYX,
+        rotate_deg.z.to_radians(),
+        rotate_deg.y.to_radians(),
+        rotate_deg.x.to_radians(),
+    );
+    DMat4::from_scale_rotation_translation(DVec3::splat(scale), r, translate)
+}
+
+/// The query's two frames: B → A for the culls (f32, padded), both → world for the exact test.
+pub(crate) struct Frames {
+    pose_a: DMat4,
+    pose_b: DMat4,
+    a_identity: bool,
+    b_identity: bool,
+    /// B's frame → A's frame.
+    m: Mat3,
+    m_abs: Mat3,
+    t: Vec3,
+    /// Absolute padding (A's frame) added to every mapped B box.
+    pub pad: f32,
+}
+
+impl Frames {
+    pub(crate) fn new(pose_a: DMat4, pose_b: DMat4, box_a: &Aabb, box_b: &Aabb) -> Frames {
+        let rel = pose_a.inverse() * pose_b;
+        let m = Mat3::from_cols(
+            rel.x_axis.truncate().as_vec3(),
+            rel.y_axis.truncate().as_vec3(),
+            rel.z_axis.truncate().as_vec3(),
+        );
+        let m_abs = Mat3::from_cols(m.x_axis.abs(), m.y_axis.abs(), m.z_axis.abs());
+        let t = rel.w_axis.truncate().as_vec3();
+        let mut f = Frames {
+            pose_a,
+            pose_b,
+            a_identity: pose_a == DMat4::IDENTITY,
+            b_identity: pose_b == DMat4::IDENTITY,
+            m,
+            m_abs,
+            t,
+            pad: 0.0,
+        };
+        // Magnitudes: coordinates in A's frame, and in the world scaled back to A's frame.
+        let mag = |b: &Aabb| if b.is_empty() { 0.0 } else { b.min.abs().max(b.max.abs()).max_element() as f64 };
+        let mapped_b = f.map_box_unpadded(box_b);
+        let local = mag(box_a).max(mag(&mapped_b));
+        let world_box = |pose: &DMat4, b: &Aabb| {
+            if b.is_empty() {
+                return 0.0;
+            }
+            let mut m = 0f64;
+            for i in 0..8 {
+                let c = DVec3::new(
+                    if i & 1 == 0 { b.min.x } else { b.max.x } as f64,
+                    if i & 2 == 0 { b.min.y } else { b.max.y } as f64,
+                    if i & 4 == 0 { b.min.z } else { b.max.z } as f64,
+                );
+                m = m.max(pose.transform_point3(c).abs().max_element());
+            }
+            m
+        };
+        let scale_a = pose_a.x_axis.truncate().length().max(1e-300);
+        let world = world_box(&pose_a, box_a).max(world_box(&pose_b, box_b)) / scale_a;
+        let pad = 4e-6 * local.max(world);
+        f.pad = if pad.is_finite() { (pad as f32).max(f32::MIN_POSITIVE) } else { f32::MAX };
+        f
+    }
+
+    #[inline]
+    fn map_box_unpadded(&self, b: &Aabb) -> Aabb {
+        let c = b.min * 0.5 + b.max * 0.5;
+        let h = b.max * 0.5 - b.min * 0.5;
+        let c2 = self.m * c + self.t;
+        let h2 = self.m_abs * h;
+        Aabb { min: c2 - h2, max: c2 + h2 }
+    }
+
+    /// A box of B's frame as a padded box of A's frame containing it.
+    #[inline]
+    pub(crate) fn map_box(&self, b: &Aabb) -> Aabb {
+        let c = b.min * 0.5 + b.max * 0.5;
+        let h = b.max * 0.5 - b.min * 0.5;
+        let c2 = self.m * c + self.t;
+        let h2 = self.m_abs * h + Vec3::splat(self.pad);
+        Aabb { min: c2 - h2, max: c2 + h2 }
+    }
+
+    /// The padded A-frame box of one of B's triangles.
+    #[inline]
+    pub(crate) fn map_triangle_box(&self, t: &[Vec3; 3]) -> Aabb {
+        let p = t.map(|v| self.m * v + self.t);
+        let pad = Vec3::splat(self.pad);
+        Aabb { min: p[0].min(p[1]).min(p[2]) - pad, max: p[0].max(p[1]).max(p[2]) + pad }
+    }
+
+    #[inline]
+    pub(crate) fn world_a(&self, t: &[Vec3; 3]) -> [DVec3; 3] {
+        if self.a_identity {
+            t.map(|v| v.as_dvec3())
+        } else {
+            t.map(|v| world_point(&self.pose_a, v))
+        }
+    }
+
+    #[inline]
+    pub(crate) fn world_b(&self, t: &[Vec3; 3]) -> [DVec3; 3] {
+        if self.b_identity {
+            t.map(|v| v.as_dvec3())
+        } else {
+            t.map(|v| world_point(&self.pose_b, v))
+        }
+    }
+}
+
+#[inline]
+pub(crate) fn triangle_box(t: &[Vec3; 3]) -> Aabb {
+    Aabb { min: t[0].min(t[1]).min(t[2]), max: t[0].max(t[1]).max(t[2]) }
+}
+
+/// Every pair whose world triangle boxes overlap, tested exactly: the reference the other
+/// methods are checked against (O(n·m); for tests and small meshes).
+pub fn brute_force(a: &Mesh, pose_a: DMat4, b: &Mesh, pose_b: DMat4) -> Collision {
+    let wa: Vec<[DVec3; 3]> = (0..a.triangles().len()).map(|t| a.corners(t).map(|v| world_point(&pose_a, v))).collect();
+    let wb: Vec<[DVec3; 3]> = (0..b.triangles().len()).map(|t| b.corners(t).map(|v| world_point(&pose_b, v))).collect();
+    let dbox = |t: &[DVec3; 3]| (t[0].min(t[1]).min(t[2]), t[0].max(t[1]).max(t[2]));
+    let ba: Vec<_> = wa.iter().map(dbox).collect();
+    let bb: Vec<_> = wb.iter().map(dbox).collect();
+    let mut stats = CollideStats::default();
+    let mut pairs = Vec::new();
+    for (i, ta) in wa.iter().enumerate() {
+        for (j, tb) in wb.iter().enumerate() {
+            let (la, ha) = ba[i];
+            let (lb, hb) = bb[j];
+            if la.cmpgt(hb).any() || lb.cmpgt(ha).any() {
+                continue;
+            }
+            stats.exact_tests += 1;
+            if triangles_intersect(ta, tb) {
+                pairs.push([i as u32, j as u32]);
+            }
+        }
+    }
+    Collision::finish(pairs, stats)
+}

@@ -16,12 +16,29 @@ export class ModelsPanel {
     /** Errors stand above the list, newest first, so a long list cannot hide them. */
     private readonly messages: HTMLElement,
     private readonly onRemove: (id: number) => void,
+    private readonly onSelect: (id: number) => void = () => {},
   ) {}
 
-  addPending(name: string): PendingCard {
+  markSelected(id: number | null): void {
+    for (const c of this.list.querySelectorAll<HTMLElement>('.card.model')) {
+      const on = Number(c.dataset.modelId) === id;
+      c.classList.toggle('selected', on);
+      c.setAttribute('aria-selected', String(on));
+    }
+  }
+
+  /** A card with the load's stage and progress, and a Cancel button when `onCancel` is given. */
+  addPending(name: string, onCancel: (() => void) | null = null): PendingCard {
     const bar = h('progress', { max: 1, value: 0 });
     const stage = h('span', { class: 'stage' }, 'reading');
-    const element = h('li', { class: 'card pending', 'aria-busy': 'true' }, h('header', {}, h('h3', { class: 'name' }, name)), h('p', {}, stage, ' ', bar));
+    const cancel = onCancel && h('button', { class: 'cancel', title: `Cancel loading ${name}` }, 'Cancel');
+    if (cancel && onCancel) cancel.addEventListener('click', onCancel);
+    const element = h(
+      'li',
+      { class: 'card pending', 'aria-busy': 'true', 'data-pending-for': name },
+      h('header', {}, h('h3', { class: 'name' }, name), cancel),
+      h('p', {}, stage, ' ', bar),
+    );
     this.list.append(element);
     return {
       element,
@@ -36,7 +53,10 @@ export class ModelsPanel {
     const s = m.stats;
     const swatch = `#${m.color.toString(16).padStart(6, '0')}`;
     const remove = h('button', { class: 'icon remove', title: `Remove ${m.name}`, 'aria-label': `Remove ${m.name}` }, '×');
-    remove.addEventListener('click', () => this.onRemove(m.id));
+    remove.addEventListener('click', (e) => {
+      e.stopPropagation();
+      this.onRemove(m.id);
+    });
     const volume =
       s.volume !== null
         ? `${precise(s.volume)} units³${s.volume < 0 ? ' (negative: faces point inward)' : ''}`
@@ -60,8 +80,8 @@ export class ModelsPanel {
         ...stat('Degenerate', 'degenerate', plural(s.degenerateTriangles, 'triangle')),
       ),
       h('p', { class: 'note' }, `shown at ×${num(m.transform.scale)}`),
-      s.warnings.length > 0 &&
-        h('details', { class: 'warnings' }, h('summary', {}, plural(s.warnings.length, 'warning')), h('ul', {}, ...s.warnings.map((w) => h('li', {}, w)))),
+      m.warnings.length > 0 &&
+        h('details', { class: 'warnings' }, h('summary', {}, plural(m.warnings.length, 'warning')), h('ul', {}, ...m.warnings.map((w) => h('li', {}, w)))),
       s.parts > 1 &&
         h(
           'details',
@@ -74,21 +94,56 @@ export class ModelsPanel {
           ),
         ),
     );
+    card.addEventListener('click', (e) => {
+      if (!(e.target instanceof HTMLElement && e.target.closest('button, summary, details'))) this.onSelect(m.id);
+    });
     this.place(card, replace);
   }
 
+  /** One compact line per error (click to read all of it); the list scrolls within a fixed
+   * height, so a batch of bad files never pushes the models out of sight. */
   showError(fileName: string, message: string, replace?: PendingCard): void {
     const dismiss = h('button', { class: 'icon dismiss', title: 'Dismiss', 'aria-label': `Dismiss error for ${fileName}` }, '×');
+    const text = h('p', { class: 'message', title: message }, message);
     const card = h(
       'li',
       { class: 'card error', role: 'alert', 'data-error-for': fileName },
-      h('header', {}, h('h3', { class: 'name' }, fileName), dismiss),
-      h('p', { class: 'message' }, message),
+      h('header', {}, h('h3', { class: 'name', title: fileName }, fileName), dismiss),
+      text,
     );
-    dismiss.addEventListener('click', () => card.remove());
+    text.addEventListener('click', () => card.classList.toggle('expanded'));
+    dismiss.addEventListener('click', () => {
+      card.remove();
+      this.updateDismissAll();
+    });
     replace?.element.remove();
-    this.messages.prepend(card);
-    card.scrollIntoView({ block: 'nearest' });
+    this.errorList().prepend(card);
+    this.updateDismissAll();
+  }
+
+  private errorList(): HTMLElement {
+    let list = this.messages.querySelector<HTMLElement>('ul.errors');
+    if (!list) {
+      const all = h('button', { class: 'dismiss-all', hidden: true }, 'Dismiss all');
+      all.addEventListener('click', () => {
+        list?.replaceChildren();
+        this.updateDismissAll();
+      });
+      list = h('ul', { class: 'errors' });
+      this.messages.append(h('div', { class: 'errors-bar' }, h('span', { class: 'count' }), all), list);
+    }
+    return list;
+  }
+
+  private updateDismissAll(): void {
+    const n = this.messages.querySelectorAll('.card.error').length;
+    const bar = this.messages.querySelector<HTMLElement>('.errors-bar');
+    if (!bar) return;
+    bar.hidden = n === 0;
+    const all = bar.querySelector<HTMLButtonElement>('.dismiss-all');
+    if (all) all.hidden = n < 2;
+    const label = bar.querySelector('.count');
+    if (label) label.textContent = n > 1 ? plural(n, 'error') : '';
   }
 
   removeModel(id: number): void {

@@ -1,5 +1,7 @@
-// A loaded mesh as a three.js object: one indexed geometry, a material per part (its .mtl
-// colour when given), drawn through geometry groups over runs of triangles of the same part.
+// A loaded mesh as a three.js object: one indexed geometry, a three.js material per OBJ material
+// (its .mtl colour when given), drawn through geometry groups over runs of triangles with the
+// same material. Colours follow `usemtl` runs, not `o`/`g` parts: one object often holds several
+// materials.
 
 import * as THREE from 'three';
 import type { MeshBuffers, MeshStats } from '../worker/protocol';
@@ -24,21 +26,24 @@ export function buildModelObject(
   geometry.setAttribute('normal', new THREE.BufferAttribute(buffers.normals, 3));
   geometry.setIndex(new THREE.BufferAttribute(buffers.indices, 1));
 
-  const parts = buffers.triangleParts;
+  const runs = buffers.triangleMaterials;
   let start = 0;
-  for (let t = 1; t <= parts.length; t++) {
-    if (t === parts.length || parts[t] !== parts[start]) {
-      geometry.addGroup(start * 3, (t - start) * 3, parts[start] ?? 0);
+  for (let t = 1; t <= runs.length; t++) {
+    if (t === runs.length || runs[t] !== runs[start]) {
+      geometry.addGroup(start * 3, (t - start) * 3, runs[start] ?? 0);
       start = t;
     }
   }
   geometry.computeBoundingBox();
   geometry.computeBoundingSphere();
 
-  const multi = stats.partList.length > 1;
-  const materials = stats.partList.map((part, i) => {
-    const color = part.color
-      ? new THREE.Color().setRGB(...part.color, THREE.SRGBColorSpace)
+  // Uncoloured materials: the model's palette colour when it has one material, distinct
+  // palette colours when it has several, so the user still sees where they change.
+  const list = stats.materials.length > 0 ? stats.materials : [{ color: null }];
+  const multi = list.length > 1;
+  const materials = list.map((m, i) => {
+    const color = m.color
+      ? new THREE.Color().setRGB(m.color[0], m.color[1], m.color[2], THREE.SRGBColorSpace)
       : new THREE.Color(multi ? paletteColor(i) : baseColor);
     return new THREE.MeshStandardMaterial({
       color,
@@ -60,6 +65,7 @@ export function buildModelObject(
 
 export function applyTransform(object: THREE.Object3D, t: Transform): void {
   object.position.set(...t.position);
+  object.rotation.set(t.rotation[0], t.rotation[1], t.rotation[2], 'ZYX');
   object.scale.setScalar(t.scale);
   object.updateMatrixWorld(true);
 }

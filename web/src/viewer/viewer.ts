@@ -56,6 +56,10 @@ export class Viewer {
     this.requestRender();
   }
 
+  object(id: number): THREE.Object3D | undefined {
+    return this.models.get(id);
+  }
+
   remove(id: number): void {
     const object = this.models.get(id);
     if (!object) return;

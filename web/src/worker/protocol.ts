@@ -1,43 +1,25 @@
 // The messages between the worker client (main thread) and the worker. Both sides import only
-// types from here, so the protocol is checked at compile time on both ends.
+// types from here, so the protocol is checked at compile time on both ends. Result shapes come
+// from the core itself: the Rust result structs are serialized once, and their TypeScript types
+// are generated from the same structs (tsify) into the wasm-bindgen .d.ts imported below.
 
+import type { ModelInfo } from '../wasm/meshscope';
+import type { BoundsMethods } from './features/bounds';
+import type { CollideMethods } from './features/collide';
+import type { SimplifyMethods } from './features/simplify';
+
+export type { ModelInfo } from '../wasm/meshscope';
+export type MeshStats = ModelInfo['stats'];
+export type PartInfo = MeshStats['partList'][number];
 export type Vec3Tuple = [number, number, number];
-
-export interface PartInfo {
-  /** The `o`/`g` name; null for faces before any name. */
-  name: string | null;
-  /** Diffuse colour of the part's material, when its .mtl was given. */
-  color: Vec3Tuple | null;
-  triangles: number;
-}
-
-/** What the core measured; mirrors `stats_object` in crate/src/wasm.rs. */
-export interface MeshStats {
-  name: string;
-  vertices: number;
-  triangles: number;
-  parts: number;
-  bbox: { min: Vec3Tuple; max: Vec3Tuple };
-  area: number;
-  /** Signed enclosed volume; null when the surface does not enclose one. */
-  volume: number | null;
-  /** Why `volume` is null. */
-  volumeReason: string | null;
-  closed: boolean;
-  boundaryEdges: number;
-  nonManifoldEdges: number;
-  inconsistentEdges: number;
-  degenerateTriangles: number;
-  warnings: string[];
-  partList: PartInfo[];
-}
 
 /** What the viewer draws, copied out of WASM memory and transferred. */
 export interface MeshBuffers {
   positions: Float32Array;
   indices: Uint32Array;
   normals: Float32Array;
-  triangleParts: Uint32Array;
+  /** Material index per triangle (colours follow `usemtl` runs, not `o`/`g` parts). */
+  triangleMaterials: Uint32Array;
 }
 
 export interface NamedBytes {
@@ -45,16 +27,29 @@ export interface NamedBytes {
   bytes: ArrayBuffer;
 }
 
-/** Every command the worker takes: its arguments and its result. */
-export interface Methods {
+/** Column-major 4×4, as three.js `Matrix4.elements`. */
+export type Matrix = number[];
+
+/** Every command the worker takes: its arguments and its result. Features add theirs in
+ * worker/features/. */
+export interface Methods extends CoreMethods, SimplifyMethods, BoundsMethods, CollideMethods {}
+
+export interface CoreMethods {
   load: {
     /** `materials`: .mtl files given with the .obj; kept for later loads too. */
     args: { name: string; bytes: ArrayBuffer; materials: NamedBytes[] };
-    result: { id: number; stats: MeshStats; buffers: MeshBuffers };
+    result: { info: ModelInfo; buffers: MeshBuffers };
   };
-  remove: { args: { id: number }; result: null };
+  /** A second entry over the same mesh (the core shares it; nothing mutable is shared). */
+  copy: { args: { id: number; name: string }; result: { info: ModelInfo } };
+  /** `removed`: false when it was already gone (a double click, a race): not an error. */
+  remove: { args: { id: number }; result: { removed: boolean } };
+  rename: { args: { id: number; name: string }; result: null };
+  setTransform: { args: { id: number; matrix: Matrix }; result: null };
   /** Panics inside the core on purpose (tests and the crash-recovery path). */
   debugPanic: { args: { message: string }; result: null };
+  /** Spins in the core, reporting progress, until cancelled or `ms` pass (tests of cancel). */
+  debugBusy: { args: { ms: number }; result: null };
 }
 
 export type Method = keyof Methods;
@@ -64,7 +59,17 @@ export interface Call<M extends Method = Method> {
   seq: number;
   method: M;
   args: Methods[M]['args'];
+  /** Index into the shared cancel flags, when the page is cross-origin isolated. */
+  cancelSlot: number | null;
 }
+
+/** Sent once, first: the shared flags the page raises to cancel a running call. */
+export interface Init {
+  type: 'init';
+  cancelFlags: Int32Array | null;
+}
+
+export type ErrorKind = 'error' | 'cancelled' | 'crashed';
 
 export type Reply =
   | { type: 'result'; seq: number; result: Methods[Method]['result'] }
@@ -72,8 +77,8 @@ export type Reply =
       type: 'error';
       seq: number;
       message: string;
-      /** The core panicked; the worker restarted it and reloaded every model but `lost`. */
-      crashed: boolean;
+      /** `crashed`: the core trapped; the worker restarted it and rebuilt every model but `lost`. */
+      kind: ErrorKind;
       lost: number[];
     }
   | { type: 'progress'; seq: number; stage: string; fraction: number };

@@ -1,0 +1,134 @@
+// What every CLI command shares: the WASM core (the same `--target web` build as the browser
+// worker, instantiated with initSync), reading files, loading a model with the .mtl files
+// beside it, and option parsing. Errors are one line on stderr and exit code 1.
+
+import { readFileSync, readdirSync } from 'node:fs';
+import { basename, dirname, extname, join } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const wasmDir = join(dirname(fileURLToPath(import.meta.url)), '..', 'web', 'src', 'wasm');
+
+/** A mistake of the user's (bad option, missing file, bad model): one line, exit 1. */
+export class UsageError extends Error {}
+
+export function readInput(path) {
+  try {
+    return readFileSync(path);
+  } catch (e) {
+    const why = { ENOENT: 'no such file', EISDIR: 'is a directory', EACCES: 'permission denied' }[e.code] ?? e.message;
+    throw new UsageError(`cannot read '${path}': ${why}`);
+  }
+}
+
+let glue = null;
+
+export async function loadCore() {
+  if (glue) return glue;
+  try {
+    glue = await import(pathToFileURL(join(wasmDir, 'meshscope.js')).href);
+    glue.initSync({ module: readFileSync(join(wasmDir, 'meshscope_bg.wasm')) });
+  } catch {
+    throw new UsageError('the WASM core is not built: run `npm run build` first');
+  }
+  glue.setPanicLogging(false);
+  return glue;
+}
+
+function siblingLibraries(file) {
+  const dir = dirname(file);
+  try {
+    return readdirSync(dir)
+      .filter((n) => extname(n).toLowerCase() === '.mtl')
+      .map((n) => ({ name: n, bytes: readFileSync(join(dir, n)) }));
+  } catch {
+    return [];
+  }
+}
+
+/** Runs a core call, turning a trap into "internal error" and any other failure into a
+ * UsageError prefixed with `label`. */
+export function guard(core, label, fn) {
+  try {
+    return fn();
+  } catch (e) {
+    if (e instanceof WebAssembly.RuntimeError) {
+      throw new Error(`internal error in the core: ${core.takePanicMessage() ?? e.message}`);
+    }
+    throw new UsageError(label ? `${label}: ${e.message}` : e.message);
+  }
+}
+
+/** Loads FILE into `ws`, prints its warnings to stderr, returns its id. */
+export function loadModel(core, ws, file) {
+  const bytes = readInput(file);
+  for (const lib of siblingLibraries(file)) ws.addMaterialLibrary(lib.name, lib.bytes);
+  const id = guard(core, basename(file), () => ws.loadObj(basename(file), bytes));
+  for (const w of ws.info(id).warnings) process.stderr.write(`meshscope: warning: ${basename(file)}: ${w}\n`);
+  return id;
+}
+
+/**
+ * Parses `args` against `spec`: { name: 'flag' | 'string' | 'number' | 'int' | 'vec3' }.
+ * Returns { options, positional }. Unknown options and missing values are UsageErrors.
+ */
+export function parseArgs(args, spec, command) {
+  const options = {};
+  const positional = [];
+  for (let i = 0; i < args.length; i++) {
+    const a = args[i];
+    if (!a.startsWith('--')) {
+      if (a.startsWith('-') && a.length > 1 && !/^-\d/.test(a)) {
+        if (a === '-o' && spec.o) {
+          options.o = args[++i];
+          if (options.o === undefined) throw new UsageError(`${command}: -o needs a file name`);
+          continue;
+        }
+        throw new UsageError(`unknown option '${a}' (see meshscope --help)`);
+      }
+      positional.push(a);
+      continue;
+    }
+    const [key, inline] = a.slice(2).split(/=(.*)/s, 2);
+    const kind = spec[key];
+    if (!kind) throw new UsageError(`unknown option '${a}' (see meshscope --help)`);
+    if (kind === 'flag') {
+      options[key] = true;
+      continue;
+    }
+    const raw = inline ?? args[++i];
+    if (raw === undefined) throw new UsageError(`${command}: --${key} needs a value`);
+    options[key] = convert(raw, kind, key, command);
+  }
+  return { options, positional };
+}
+
+function convert(raw, kind, key, command) {
+  const bad = (what) => new UsageError(`${command}: --${key} ${what}, got '${raw}'`);
+  switch (kind) {
+    case 'string':
+      return raw;
+    case 'number': {
+      const x = Number(raw);
+      if (raw.trim() === '' || !Number.isFinite(x)) throw bad('needs a number');
+      return x;
+    }
+    case 'int': {
+      const x = Number(raw);
+      if (!Number.isInteger(x) || x < 0) throw bad('needs a whole number');
+      return x;
+    }
+    case 'vec3': {
+      const parts = raw.split(',').map((p) => Number(p));
+      if (parts.length !== 3 || parts.some((p, k) => !Number.isFinite(p) || raw.split(',')[k].trim() === '')) throw bad('needs x,y,z');
+      return parts;
+    }
+    default:
+      if (Array.isArray(kind)) {
+        if (!kind.includes(raw)) throw bad(`must be one of ${kind.join('|')}`);
+        return raw;
+      }
+      throw new Error(`bad option kind for --${key}`);
+  }
+}
+
+export const fmt = (x) => (Number.isInteger(x) ? x.toLocaleString('en-US') : Number(x.toPrecision(6)).toString());

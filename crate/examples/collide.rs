@@ -1,0 +1,112 @@
+//! Native timing driver for collision: both reference scenes, bvtt and the 2012 classic method.
+//!
+//! ```sh
+//! cargo run --release --example collide [-- MODELS_DIR] [--classic] [--reps N]
+//! ```
+//! MODELS_DIR defaults to `$MESHSCOPE_MODELS` or `../../shared/models`.
+
+use glam::{DMat4, DVec3};
+use meshscope::bvh::levels::{Fit, LevelTree, Split};
+use meshscope::bvh::sah::Bvh;
+use meshscope::collide::{self, bvtt, classic};
+use meshscope::{MaterialLibraries, Mesh, Progress};
+use std::path::PathBuf;
+use std::time::Instant;
+
+fn load(dir: &std::path::Path, name: &str) -> Mesh {
+    let bytes = std::fs::read(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    meshscope::obj::load(&bytes, &MaterialLibraries::default(), &mut Progress::none()).expect(name).mesh
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let with_classic = args.iter().any(|a| a == "--classic");
+    let reps: usize = args.iter().position(|a| a == "--reps").and_then(|i| args.get(i + 1)).and_then(|s| s.parse().ok()).unwrap_or(50);
+    let dir = args
+        .iter()
+        .find(|a| !a.starts_with("--") && a.parse::<usize>().is_err())
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("MESHSCOPE_MODELS").map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/models"));
+    let scenes = [
+        ("armadillo.obj", "car.obj", 0.02, DVec3::new(0.0, -0.3, 0.0), 1220usize),
+        ("armadillo-100k.obj", "stanford-bunny.obj", 400.0, DVec3::new(0.0, 20.0, 0.0), 2548),
+    ];
+    for (fa, fb, scale, shift, want) in scenes {
+        let a = load(&dir, fa);
+        let b = load(&dir, fb);
+        let pose_b = DMat4::from_translation(shift) * DMat4::from_scale(DVec3::splat(scale));
+        let mut builds = vec![];
+        let mut trees = None;
+        for _ in 0..5 {
+            let t = Instant::now();
+            let ta = Bvh::build(&a);
+            let tb = Bvh::build(&b);
+            builds.push(ms(t));
+            trees = Some((ta, tb));
+        }
+        let (ta, tb) = trees.unwrap();
+        let mut times = vec![];
+        let mut result = None;
+        for _ in 0..reps {
+            let t = Instant::now();
+            let r = bvtt::collide(&a, &ta, DMat4::IDENTITY, &b, &tb, pose_b);
+            times.push(ms(t));
+            result = Some(r);
+        }
+        let r = result.unwrap();
+        println!(
+            "{fa} ({} tris) x {fb} ({} tris): bvtt {} pairs (want {want}) | build {:.2} ms (both trees, {} + {} nodes) | query median {:.3} ms, min {:.3} | {:?}",
+            a.triangles().len(),
+            b.triangles().len(),
+            r.pairs.len(),
+            median(builds),
+            ta.node_count(),
+            tb.node_count(),
+            median(times.clone()),
+            times.iter().cloned().fold(f64::INFINITY, f64::min),
+            r.stats
+        );
+        // The same with the pose on A instead (B identity, A the inverse): same pairs expected
+        // only up to rounding, so just report.
+        let r2 = collide::collide(&b, &tb, pose_b, &a, &ta, DMat4::IDENTITY);
+        println!("  swapped (B as first model): {} pairs", r2.pairs.len());
+        if with_classic {
+            for split in [Split::Fixed, Split::Varying] {
+                for levels in 0..=12u32 {
+                    let t = Instant::now();
+                    let la = LevelTree::build(&a, levels, split, Fit::Shrunk);
+                    let lb = LevelTree::build(&b, levels, split, Fit::Shrunk);
+                    let build = ms(t);
+                    let n = if levels < 4 { 1 } else { 3 };
+                    let mut qt = vec![];
+                    let mut c = None;
+                    for _ in 0..n {
+                        let t = Instant::now();
+                        c = Some(classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b));
+                        qt.push(ms(t));
+                    }
+                    let c = c.unwrap();
+                    println!(
+                        "  classic {split:?} L{levels:2}: {} pairs{} | build {:8.1} ms | query {:9.2} ms | leaf box tests {}, exact {}",
+                        c.pairs.len(),
+                        if c.pairs == r.pairs { "" } else { " MISMATCH" },
+                        build,
+                        median(qt),
+                        c.stats.box_tests,
+                        c.stats.exact_tests
+                    );
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,70 @@
+//! Native timing/quality driver for the simplifier.
+//!
+//! `cargo run --release --example simplify -- FILE RATIO [OUT.obj] [--classic[=PASSES]] [--lock-border]`
+//! prints the triangle counts, the stop reason, QEM's error estimate and the simplify time alone
+//! (best of a few runs; no I/O), and writes OUT.obj (plain `v`/`f`) for ../shared/tools/hausdorff.py.
+
+use meshscope::simplify::{self, Method, Options, Target};
+use meshscope::{MaterialLibraries, Progress};
+use std::io::Write;
+use std::time::Instant;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let flags: Vec<&String> = args.iter().filter(|a| a.starts_with("--")).collect();
+    let plain: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
+    let file = plain.first().expect("usage: simplify FILE RATIO [OUT.obj] [--classic[=PASSES]] [--lock-border]");
+    let ratio: f64 = plain.get(1).map_or(0.1, |r| r.parse().expect("ratio"));
+    let out = plain.get(2);
+    let bytes = std::fs::read(file).expect("read");
+    let mesh = meshscope::obj::load(&bytes, &MaterialLibraries::default(), &mut Progress::none()).expect("load").mesh;
+    let mut options = Options { target: Target { ratio: Some(ratio), ..Target::default() }, ..Options::default() };
+    for f in &flags {
+        if let Some(rest) = f.strip_prefix("--classic") {
+            options.method = Method::Classic;
+            options.passes = rest.strip_prefix('=').map(|p| p.parse().expect("passes"));
+        } else if *f == "--lock-border" {
+            options.lock_border = true;
+        }
+    }
+    let runs = if mesh.triangles().len() > 200_000 { 1 } else { 3 };
+    let mut best = f64::INFINITY;
+    let mut result = None;
+    for _ in 0..runs {
+        let t0 = Instant::now();
+        let r = simplify::simplify(&mesh, &options, &mut Progress::none()).expect("simplify");
+        best = best.min(t0.elapsed().as_secs_f64() * 1e3);
+        result = Some(r);
+    }
+    let r = result.unwrap();
+    println!(
+        "{file}: {} -> {} triangles ({:.2}%), {} collapses, stop: {}, error estimate {:.5}%, {:.1} ms ({:.2} M input tris/s)",
+        r.triangles_in,
+        r.triangles_out,
+        100.0 * r.triangles_out as f64 / r.triangles_in as f64,
+        r.collapses,
+        r.stop,
+        100.0 * r.max_error_estimate,
+        best,
+        r.triangles_in as f64 / best / 1e3
+    );
+    for s in &r.stages {
+        println!(
+            "  pass {}: {} triangles ({:.1}%), folds {}, non-manifold edges created {}",
+            s.pass,
+            s.triangles,
+            100.0 * s.triangles as f64 / r.triangles_in as f64,
+            s.folds,
+            s.non_manifold_created
+        );
+    }
+    if let Some(path) = out {
+        let mut w = std::io::BufWriter::new(std::fs::File::create(path).expect("create"));
+        for p in r.mesh.positions() {
+            writeln!(w, "v {} {} {}", p.x, p.y, p.z).unwrap();
+        }
+        for t in r.mesh.triangles() {
+            writeln!(w, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1).unwrap();
+        }
+    }
+}

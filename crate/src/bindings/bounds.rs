@@ -1,0 +1,1 @@
+//! JS binding for the bounds operations of the Workspace: type conversion only.

@@ -1,0 +1,1 @@
+//! JS binding for the collide operations of the Workspace: type conversion only.

@@ -1,0 +1,1 @@
+//! JS binding for the simplify operations of the Workspace: type conversion only.

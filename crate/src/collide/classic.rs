@@ -1,0 +1,63 @@
+//! The 2012 method over the 2012 level trees (`bvh::levels`): for every leaf box of A and every
+//! leaf box of B that overlap (B's leaf boxes mapped into A's frame as the box of the mapped box,
+//! padded like bvtt's), each triangle of A's leaf whose box overlaps B's leaf box is tested
+//! exactly against each triangle of B's leaf. Straddling triangles sit in several leaves, so the
+//! pairs are de-duplicated at the end. Quadratic in the number of non-empty leaves, as in 2012:
+//! the cost of the leaf-pair loop against the cost of the triangle loops is the U-shaped curve
+//! over levels 0–12.
+
+use super::predicates::triangles_intersect;
+use super::{triangle_box, world_point, CollideStats, Collision, Frames};
+use crate::bounds::Aabb;
+use crate::bvh::levels::LevelTree;
+use crate::mesh::Mesh;
+use glam::{DMat4, DVec3};
+
+/// All intersecting triangle pairs, by the 2012 leaf-box walk.
+pub fn collide(a: &Mesh, tree_a: &LevelTree, pose_a: DMat4, b: &Mesh, tree_b: &LevelTree, pose_b: DMat4) -> Collision {
+    let mut stats = CollideStats::default();
+    let mut pairs = Vec::new();
+    if a.triangles().is_empty() || b.triangles().is_empty() {
+        return Collision::finish(pairs, stats);
+    }
+    let frames = Frames::new(pose_a, pose_b, &a.bbox(), &b.bbox());
+    let leaves_a: Vec<(usize, Aabb)> = tree_a
+        .leaves()
+        .filter(|&i| !tree_a.node_triangles(i).is_empty() && !tree_a.node_box(i).is_empty())
+        .map(|i| (i, tree_a.node_box(i)))
+        .collect();
+    let leaves_b: Vec<(usize, Aabb)> = tree_b
+        .leaves()
+        .filter(|&i| !tree_b.node_triangles(i).is_empty() && !tree_b.node_box(i).is_empty())
+        .map(|i| (i, frames.map_box(&tree_b.node_box(i))))
+        .collect();
+    let boxes_a: Vec<Aabb> = (0..a.triangles().len()).map(|t| triangle_box(&a.corners(t))).collect();
+    let world = |m: &Mesh, pose: &DMat4| -> Vec<DVec3> { m.positions().iter().map(|&v| world_point(pose, v)).collect() };
+    let (wa, wb) = (world(a, &pose_a), world(b, &pose_b));
+    let tri = |w: &[DVec3], t: [u32; 3]| t.map(|v| w[v as usize]);
+    let (ta, tb) = (a.triangles(), b.triangles());
+    for &(la, box_a) in &leaves_a {
+        let tris_a = tree_a.node_triangles(la);
+        for &(lb, box_b) in &leaves_b {
+            stats.box_tests += 1;
+            if !box_a.overlaps(&box_b) {
+                continue;
+            }
+            let tris_b = tree_b.node_triangles(lb);
+            for &i in tris_a {
+                stats.triangle_box_tests += 1;
+                if !boxes_a[i as usize].overlaps(&box_b) {
+                    continue;
+                }
+                let t1 = tri(&wa, ta[i as usize]);
+                for &j in tris_b {
+                    stats.exact_tests += 1;
+                    if triangles_intersect(&t1, &tri(&wb, tb[j as usize])) {
+                        pairs.push([i, j]);
+                    }
+                }
+            }
+        }
+    }
+    Collision::finish(pairs, stats)
+}

@@ -1,0 +1,399 @@
+//! Exact collision predicates: triangle–triangle on segment–triangle (the 2012 construction),
+//! box–box (six inequalities), triangle–box (separating axes).
+//!
+//! # The rule
+//! [`triangles_intersect`] answers whether the two **closed** triangles (as point sets, edges
+//! and vertices included) share at least one point. So:
+//! - pairs whose interiors properly cross are reported;
+//! - disjoint pairs are never reported;
+//! - coplanar overlapping pairs are reported;
+//! - **pairs that merely touch are reported**: a shared vertex, a vertex on the other's edge
+//!   or face, a shared or overlapping edge, coplanar triangles meeting along a side;
+//! - a zero-area triangle (collinear corners, repeated or identical corners) is the segment or
+//!   point it spans, and is reported when that set meets the other triangle.
+//!
+//! Every sign comes from exact predicates (crate `robust`: orient3d, and orient2d on coordinate
+//! projections) or exact coordinate comparisons on the f64 corners, so the answer is the true
+//! one for the given coordinates whatever their size (tested near 1e30 and 1e-30): never a
+//! rounding accident. Every method (bvtt, classic, brute force) calls this one function.
+//!
+//! # Construction
+//! Two closed triangles meet iff an edge of one meets the other (closed) triangle: their common
+//! part is convex, and its extreme points lie on edges (non-coplanar: the ends of the common
+//! segment on the planes' line; coplanar: edge crossings or a contained corner; degenerate: the
+//! edges cover the triangle). Segment pq against triangle abc:
+//! - the plane signs `orient3d(a, b, c, p)`, `orient3d(a, b, c, q)` equal and non-zero → apart;
+//! - one or both ends off the plane: the segment meets the plane in one point, inside the closed
+//!   triangle iff the line pq passes on the same (non-strict) side of the three directed edges:
+//!   the signs of `orient3d(p, q, a, b)`, `(p, q, b, c)`, `(p, q, c, a)` are not of both kinds
+//!   (the exact form of "inside the three planes through the edges, perpendicular to the
+//!   triangle");
+//! - both ends on the plane (coplanar): a 2D test in each of the three coordinate projections;
+//!   the sets meet iff they meet in all three (one projection is one-to-one on the plane);
+//! - a zero-area triangle has no plane: the segment against each of its three sides
+//!   (segment–segment: coplanar by orient3d, then the three projections).
+//!
+//! Before the edges, the six corner-versus-plane signs reject the pairs with one triangle
+//! strictly on one side of the other's plane (the common case), and they are reused as the
+//! edges' plane signs.
+
+use crate::bounds::Aabb;
+use glam::{DVec3, Vec3};
+
+#[inline]
+fn c3(p: DVec3) -> robust::Coord3D<f64> {
+    robust::Coord3D { x: p.x, y: p.y, z: p.z }
+}
+
+#[inline]
+fn sgn(x: f64) -> i8 {
+    (x > 0.0) as i8 - (x < 0.0) as i8
+}
+
+/// Sign of orient3d(a, b, c, d) = det[a − d, b − d, c − d].
+#[inline]
+pub fn orient3d_sign(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> i8 {
+    sgn(robust::orient3d(c3(a), c3(b), c3(c), c3(d)))
+}
+
+/// 2D point (one coordinate projection).
+type P2 = [f64; 2];
+
+#[inline]
+fn o2(a: P2, b: P2, c: P2) -> i8 {
+    sgn(robust::orient2d(
+        robust::Coord { x: a[0], y: a[1] },
+        robust::Coord { x: b[0], y: b[1] },
+        robust::Coord { x: c[0], y: c[1] },
+    ))
+}
+
+/// Projection dropping axis k.
+#[inline]
+fn proj(p: DVec3, k: usize) -> P2 {
+    match k {
+        0 => [p.y, p.z],
+        1 => [p.z, p.x],
+        _ => [p.x, p.y],
+    }
+}
+
+/// r within the bounding box of segment pq (for points already known collinear with it).
+#[inline]
+fn within(p: P2, q: P2, r: P2) -> bool {
+    r[0] >= p[0].min(q[0]) && r[0] <= p[0].max(q[0]) && r[1] >= p[1].min(q[1]) && r[1] <= p[1].max(q[1])
+}
+
+/// Closed segments pq and rs meet (2D, exact; degenerate segments allowed).
+fn seg_seg_2d(p: P2, q: P2, r: P2, s: P2) -> bool {
+    let d1 = o2(p, q, r);
+    let d2 = o2(p, q, s);
+    let d3 = o2(r, s, p);
+    let d4 = o2(r, s, q);
+    if d1 * d2 < 0 && d3 * d4 < 0 {
+        return true;
+    }
+    (d1 == 0 && within(p, q, r))
+        || (d2 == 0 && within(p, q, s))
+        || (d3 == 0 && within(r, s, p))
+        || (d4 == 0 && within(r, s, q))
+}
+
+/// Closed point-in-triangle for a non-degenerate 2D triangle.
+#[inline]
+fn point_in_tri_2d(p: P2, t: &[P2; 3]) -> bool {
+    let a = o2(t[0], t[1], p);
+    let b = o2(t[1], t[2], p);
+    let c = o2(t[2], t[0], p);
+    !((a < 0 || b < 0 || c < 0) && (a > 0 || b > 0 || c > 0))
+}
+
+/// Closed segment pq meets the closed (possibly degenerate) 2D triangle t.
+fn seg_tri_2d(p: P2, q: P2, t: &[P2; 3]) -> bool {
+    if o2(t[0], t[1], t[2]) != 0 && (point_in_tri_2d(p, t) || point_in_tri_2d(q, t)) {
+        return true;
+    }
+    (0..3).any(|i| seg_seg_2d(p, q, t[i], t[(i + 1) % 3]))
+}
+
+/// Closed segments pq and rs meet (3D, exact).
+pub fn segments_meet(p: DVec3, q: DVec3, r: DVec3, s: DVec3) -> bool {
+    orient3d_sign(p, q, r, s) == 0 && (0..3).all(|k| seg_seg_2d(proj(p, k), proj(q, k), proj(r, k), proj(s, k)))
+}
+
+/// Whether a, b, c are collinear (or coincide), exactly.
+#[inline]
+pub fn collinear(a: DVec3, b: DVec3, c: DVec3) -> bool {
+    (0..3).all(|k| o2(proj(a, k), proj(b, k), proj(c, k)) == 0)
+}
+
+/// Closed segment pq against closed triangle t, given the plane signs of p and q
+/// (`orient3d(t0, t1, t2, ·)`) and whether t is degenerate (collinear corners).
+#[inline]
+fn seg_tri_signed(p: DVec3, q: DVec3, sp: i8, sq: i8, t: &[DVec3; 3], degenerate: bool) -> bool {
+    if sp == sq && sp != 0 {
+        return false;
+    }
+    if degenerate {
+        return (0..3).any(|i| segments_meet(p, q, t[i], t[(i + 1) % 3]));
+    }
+    if sp == 0 && sq == 0 {
+        return (0..3).all(|k| seg_tri_2d(proj(p, k), proj(q, k), &[proj(t[0], k), proj(t[1], k), proj(t[2], k)]));
+    }
+    let s1 = orient3d_sign(p, q, t[0], t[1]);
+    let s2 = orient3d_sign(p, q, t[1], t[2]);
+    let s3 = orient3d_sign(p, q, t[2], t[0]);
+    !((s1 < 0 || s2 < 0 || s3 < 0) && (s1 > 0 || s2 > 0 || s3 > 0))
+}
+
+/// Closed segment pq meets closed triangle t (exact; any degeneracy).
+pub fn segment_triangle(p: DVec3, q: DVec3, t: &[DVec3; 3]) -> bool {
+    let sp = orient3d_sign(t[0], t[1], t[2], p);
+    let sq = orient3d_sign(t[0], t[1], t[2], q);
+    seg_tri_signed(p, q, sp, sq, t, collinear(t[0], t[1], t[2]))
+}
+
+#[inline]
+fn one_side(s: &[i8; 3]) -> bool {
+    (s[0] > 0 && s[1] > 0 && s[2] > 0) || (s[0] < 0 && s[1] < 0 && s[2] < 0)
+}
+
+/// The closed triangles share at least one point (the module's rule), exactly.
+pub fn triangles_intersect(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
+    // Signs of b's corners against a's plane, then a's against b's.
+    let sb = [0, 1, 2].map(|i| orient3d_sign(a[0], a[1], a[2], b[i]));
+    if one_side(&sb) {
+        return false;
+    }
+    let sa = [0, 1, 2].map(|i| orient3d_sign(b[0], b[1], b[2], a[i]));
+    if one_side(&sa) {
+        return false;
+    }
+    // A non-degenerate triangle with all corners of the other on its plane... both zero
+    // vectors mean coplanar (or a degenerate triangle): degeneracy decides the path.
+    let deg_a = sb == [0, 0, 0] && collinear(a[0], a[1], a[2]);
+    let deg_b = sa == [0, 0, 0] && collinear(b[0], b[1], b[2]);
+    (0..3).any(|i| seg_tri_signed(a[i], a[(i + 1) % 3], sa[i], sa[(i + 1) % 3], b, deg_b))
+        || (0..3).any(|i| seg_tri_signed(b[i], b[(i + 1) % 3], sb[i], sb[(i + 1) % 3], a, deg_a))
+}
+
+/// f32 corners, converted exactly.
+#[inline]
+pub fn triangles_intersect_f32(a: &[Vec3; 3], b: &[Vec3; 3]) -> bool {
+    triangles_intersect(&a.map(|v| v.as_dvec3()), &b.map(|v| v.as_dvec3()))
+}
+
+/// Box–box by the six inequalities of 2012 (closed boxes: touching faces overlap).
+#[inline]
+pub fn boxes_overlap(a: &Aabb, b: &Aabb) -> bool {
+    a.min.x <= b.max.x
+        && b.min.x <= a.max.x
+        && a.min.y <= b.max.y
+        && b.min.y <= a.max.y
+        && a.min.z <= b.max.z
+        && b.min.z <= a.max.z
+}
+
+/// Triangle–box separating-axis test (Akenine-Möller's 13 axes) in f64, closed sets. Rounding
+/// can only add overlaps: each axis test allows a relative slack of 1e-12 of the magnitudes
+/// involved, so a filter built on it never drops a touching triangle.
+pub fn triangle_box_overlap(t: &[DVec3; 3], b: &Aabb) -> bool {
+    if b.is_empty() {
+        return false;
+    }
+    let c = b.center();
+    let h = b.size() * 0.5;
+    let v = t.map(|p| p - c);
+    let scale = v.iter().fold(h.max_element(), |m, p| m.max(p.abs().max_element()));
+    // Dot products with an axis are sums of three terms of at most scale·|axis|.
+    let tol = |axis: DVec3| 3e-12 * scale * axis.abs().max_element() + f64::MIN_POSITIVE;
+    // The box's face normals.
+    for k in 0..3 {
+        let lo = v[0][k].min(v[1][k]).min(v[2][k]);
+        let hi = v[0][k].max(v[1][k]).max(v[2][k]);
+        if lo > h[k] + 1e-12 * scale || hi < -h[k] - 1e-12 * scale {
+            return false;
+        }
+    }
+    let e = [v[1] - v[0], v[2] - v[1], v[0] - v[2]];
+    // The triangle's normal.
+    let n = e[0].cross(e[1]);
+    if n != DVec3::ZERO {
+        let d = n.dot(v[0]);
+        let r = h.dot(n.abs());
+        if d.abs() > r + tol(n) {
+            return false;
+        }
+    }
+    // Edge × box axis.
+    for edge in e {
+        for k in 0..3 {
+            let mut axis = DVec3::ZERO;
+            axis[(k + 1) % 3] = -edge[(k + 2) % 3];
+            axis[(k + 2) % 3] = edge[(k + 1) % 3];
+            // axis = e_k × edge
+            if axis == DVec3::ZERO {
+                continue;
+            }
+            let p = v.map(|x| x.dot(axis));
+            let r = h.dot(axis.abs());
+            let lo = p[0].min(p[1]).min(p[2]);
+            let hi = p[0].max(p[1]).max(p[2]);
+            let tol = tol(axis);
+            if lo > r + tol || hi < -r - tol {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn t(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [DVec3; 3] {
+        [DVec3::from(a), DVec3::from(b), DVec3::from(c)]
+    }
+
+    fn both(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
+        let r = triangles_intersect(a, b);
+        // Symmetric, and independent of corner order.
+        assert_eq!(r, triangles_intersect(b, a));
+        assert_eq!(r, triangles_intersect(&[a[1], a[2], a[0]], &[b[2], b[0], b[1]]));
+        assert_eq!(r, triangles_intersect(&[a[0], a[2], a[1]], b));
+        r
+    }
+
+    fn scaled(x: &[DVec3; 3], s: f64, d: DVec3) -> [DVec3; 3] {
+        x.map(|p| p * s + d)
+    }
+
+    #[test]
+    fn crossing() {
+        let a = t([0., 0., 0.], [2., 0., 0.], [0., 2., 0.]);
+        let b = t([0.5, 0.5, -1.], [0.5, 0.5, 1.], [1.5, -1., 0.2]);
+        assert!(both(&a, &b));
+        // Piercing through the middle, no edge of a meets b but b's edge meets a.
+        let c = t([0.3, 0.3, -1.], [0.4, 0.3, 1.], [0.35, 0.4, 1.]);
+        assert!(both(&a, &c));
+    }
+
+    #[test]
+    fn disjoint() {
+        let a = t([0., 0., 0.], [1., 0., 0.], [0., 1., 0.]);
+        assert!(!both(&a, &t([0., 0., 1.], [1., 0., 1.], [0., 1., 1.])));
+        // Crosses a's plane but outside a.
+        assert!(!both(&a, &t([0.6, 0.6, -1.], [0.6, 0.6, 1.], [2., 2., 0.])));
+        // Just past the hypotenuse: 1e-16 apart in exact arithmetic.
+        let e = 1e-15;
+        assert!(!both(&a, &t([0.5 + e, 0.5 + e, -1.], [0.5 + e, 0.5 + e, 1.], [2., 2., 0.])));
+    }
+
+    #[test]
+    fn touching_at_a_vertex_is_reported() {
+        let a = t([0., 0., 0.], [1., 0., 0.], [0., 1., 0.]);
+        // Shared corner, otherwise apart.
+        assert!(both(&a, &t([0., 0., 0.], [-1., 0., 1.], [0., -1., 1.])));
+        // b's corner on a's interior.
+        assert!(both(&a, &t([0.25, 0.25, 0.], [0.25, 0.25, 1.], [0.5, 0.1, 1.])));
+        // b's corner on a's edge (exactly: 0.5 is representable).
+        assert!(both(&a, &t([0.5, 0.5, 0.], [0.5, 0.5, 1.], [1., 1., 1.])));
+        // ... and a hair away.
+        assert!(!both(&a, &t([0.5, 0.5 + 1e-16 * 8.0, 0.], [0.5, 0.6, 1.], [1., 1., 1.])));
+    }
+
+    #[test]
+    fn touching_along_an_edge_is_reported() {
+        let a = t([0., 0., 0.], [1., 0., 0.], [0., 1., 0.]);
+        // Shared edge, folded up (neighbours on a mesh).
+        assert!(both(&a, &t([0., 0., 0.], [1., 0., 0.], [0.5, 0., 1.])));
+        // Shared edge, coplanar, on the other side.
+        assert!(both(&a, &t([0., 0., 0.], [1., 0., 0.], [0.5, -1., 0.])));
+        // Part of an edge in common, coplanar.
+        assert!(both(&a, &t([0.5, 0., 0.], [3., 0., 0.], [2., -1., 0.])));
+        // Edge lying on a's face, off the plane elsewhere.
+        assert!(both(&a, &t([0.1, 0.1, 0.], [0.3, 0.1, 0.], [0.2, 0.2, 1.])));
+    }
+
+    #[test]
+    fn coplanar() {
+        let a = t([0., 0., 0.], [4., 0., 0.], [0., 4., 0.]);
+        // Overlapping.
+        assert!(both(&a, &t([1., 1., 0.], [5., 1., 0.], [1., -3., 0.])));
+        // One inside the other (no edges crossing).
+        assert!(both(&a, &t([0.5, 0.5, 0.], [1., 0.5, 0.], [0.5, 1., 0.])));
+        // Disjoint.
+        assert!(!both(&a, &t([3., 3., 0.], [5., 3., 0.], [3., 5., 0.])));
+        // Coplanar in a tilted plane (x + y + z = 1), overlapping and disjoint.
+        let p = t([1., 0., 0.], [0., 1., 0.], [0., 0., 1.]);
+        assert!(both(&p, &t([0.5, 0.5, 0.], [0.5, 0., 0.5], [0., 0.5, 0.5])));
+        assert!(!both(&p, &t([2., 0., -1.], [2., -1., 0.], [3., -1., -1.])));
+    }
+
+    #[test]
+    fn zero_area_triangles() {
+        let a = t([0., 0., 0.], [1., 0., 0.], [0., 1., 0.]);
+        // A needle through a.
+        let needle = t([0.2, 0.2, -1.], [0.2, 0.2, 1.], [0.2, 0.2, 0.5]);
+        assert!(both(&a, &needle));
+        // A needle beside it.
+        assert!(!both(&a, &t([2., 2., -1.], [2., 2., 1.], [2., 2., 0.])));
+        // A point triangle on a's face, and above it.
+        assert!(both(&a, &t([0.2, 0.2, 0.], [0.2, 0.2, 0.], [0.2, 0.2, 0.])));
+        assert!(!both(&a, &t([0.2, 0.2, 0.1], [0.2, 0.2, 0.1], [0.2, 0.2, 0.1])));
+        // Two collinear segments on one line, overlapping and apart.
+        let s1 = t([0., 0., 0.], [2., 2., 2.], [1., 1., 1.]);
+        assert!(both(&s1, &t([1.5, 1.5, 1.5], [3., 3., 3.], [4., 4., 4.])));
+        assert!(!both(&s1, &t([2.5, 2.5, 2.5], [3., 3., 3.], [4., 4., 4.])));
+        // Two skew needles, crossing and not.
+        assert!(both(&t([-1., 0., 0.], [1., 0., 0.], [0., 0., 0.]), &t([0., -1., 0.], [0., 1., 0.], [0., 1., 0.])));
+        assert!(!both(&t([-1., 0., 0.], [1., 0., 0.], [0., 0., 0.]), &t([0., -1., 0.1], [0., 1., 0.1], [0., 1., 0.1])));
+        // A needle lying in a's plane, crossing a's edge.
+        assert!(both(&a, &t([-1., 0.5, 0.], [0.5, 0.5, 0.], [0., 0.5, 0.])));
+    }
+
+    #[test]
+    fn huge_and_tiny_coordinates() {
+        let cases: Vec<([DVec3; 3], [DVec3; 3], bool)> = vec![
+            (t([0., 0., 0.], [2., 0., 0.], [0., 2., 0.]), t([0.5, 0.5, -1.], [0.5, 0.5, 1.], [1.5, -1., 0.2]), true),
+            (t([0., 0., 0.], [1., 0., 0.], [0., 1., 0.]), t([0., 0., 0.], [-1., 0., 1.], [0., -1., 1.]), true),
+            (t([0., 0., 0.], [1., 0., 0.], [0., 1., 0.]), t([0.6, 0.6, -1.], [0.6, 0.6, 1.], [2., 2., 0.]), false),
+            (t([0., 0., 0.], [4., 0., 0.], [0., 4., 0.]), t([3., 3., 0.], [5., 3., 0.], [3., 5., 0.]), false),
+        ];
+        for s in [1e30, 1e-30, 3.0e38 / 8.0] {
+            for (a, b, want) in &cases {
+                let d = DVec3::new(s * 0.25, -s, s * 0.5);
+                assert_eq!(both(&scaled(a, s, d), &scaled(b, s, d)), *want, "scale {s}");
+            }
+        }
+        // A 1e-30 triangle touching a 1e30 one at the origin.
+        let big = t([0., 0., 0.], [1e30, 0., 0.], [0., 1e30, 0.]);
+        assert!(both(&big, &t([0., 0., 0.], [-1e-30, 0., 1e-30], [0., -1e-30, 1e-30])));
+        assert!(!both(&big, &t([0., 0., 1e-30], [-1e-30, 0., 1e-30], [0., -1e-30, 1e-30])));
+        assert!(both(&big, &t([1e-30, 1e-30, -1e-30], [1e-30, 1e-30, 1e-30], [2e-30, 1e-30, 1e-30])));
+    }
+
+    #[test]
+    fn segment_and_box_helpers() {
+        let tri = t([0., 0., 0.], [1., 0., 0.], [0., 1., 0.]);
+        assert!(segment_triangle(DVec3::new(0.2, 0.2, -1.), DVec3::new(0.2, 0.2, 1.), &tri));
+        assert!(segment_triangle(DVec3::new(0.2, 0.2, 0.), DVec3::new(0.2, 0.2, 1.), &tri));
+        assert!(!segment_triangle(DVec3::new(0.2, 0.2, 0.1), DVec3::new(0.2, 0.2, 1.), &tri));
+        let b = Aabb::new(Vec3::ZERO, Vec3::ONE);
+        assert!(boxes_overlap(&b, &Aabb::new(Vec3::ONE, Vec3::splat(2.0))));
+        assert!(!boxes_overlap(&b, &Aabb::new(Vec3::splat(1.01), Vec3::splat(2.0))));
+        // Triangle whose bbox overlaps the box but which passes beside its corner.
+        let diag = t([1.5, 0., 0.5], [0., 1.5, 0.5], [1.5, 1.5, 0.5]);
+        assert!(triangle_box_overlap(&diag, &b));
+        let diag = t([2.1, 0., 0.5], [0., 2.1, 0.5], [2.1, 2.1, 0.5]);
+        assert!(!triangle_box_overlap(&diag, &b));
+        // Touching the box's corner exactly.
+        let touch = t([2.0, 0., 0.5], [0., 2.0, 0.5], [2.0, 2.0, 0.5]);
+        assert!(triangle_box_overlap(&touch, &b));
+        // Tilted plane passing beside the box.
+        let tilt = t([3.1, 0., 0.], [0., 3.1, 0.], [0., 0., 3.1]);
+        assert!(!triangle_box_overlap(&tilt, &b));
+        assert!(triangle_box_overlap(&t([3., 0., 0.], [0., 3., 0.], [0., 0., 3.]), &b));
+    }
+}

@@ -1,0 +1,146 @@
+//! Bytes → text → logical lines.
+//!
+//! Decoding: a UTF-8 BOM is stripped; UTF-16 (LE or BE) with its BOM is decoded; anything else
+//! is read as UTF-8, lossily (tobj rejected a whole file for one Latin-1 byte), and a zero byte
+//! outside UTF-16 means binary data.
+//!
+//! Lines: physical lines end at `\n`, `\r\n` or a lone `\r`; a line ending in `\` continues on
+//! the next one (joined by a space, numbered by its first physical line). A comment never
+//! continues: neither a line starting with `#` nor the trailing `# …` of a data line, so
+//! `# exported to C:\models\` does not swallow the `v` after it. Lines whose keyword takes a
+//! name (`keeps_hash`) have no trailing comment: 3ds Max calls materials "Material #25".
+
+use crate::error::{Error, Result};
+use std::borrow::Cow;
+
+/// The file's text, or why it is not one.
+pub fn decode(bytes: &[u8]) -> Result<Cow<'_, str>> {
+    let utf16 = |be: bool| {
+        let units: Vec<u16> = bytes[2..]
+            .chunks(2)
+            .map(|c| match c {
+                [a, b] if be => u16::from_be_bytes([*a, *b]),
+                [a, b] => u16::from_le_bytes([*a, *b]),
+                // A dangling odd byte: not a code unit.
+                _ => 0xfffd,
+            })
+            .collect();
+        Cow::Owned(String::from_utf16_lossy(&units))
+    };
+    let text = match bytes {
+        [0xff, 0xfe, ..] => utf16(false),
+        [0xfe, 0xff, ..] => utf16(true),
+        [0xef, 0xbb, 0xbf, rest @ ..] => String::from_utf8_lossy(rest),
+        _ => String::from_utf8_lossy(bytes),
+    };
+    if let Some(offset) = text.as_bytes().iter().position(|&b| b == 0) {
+        let offset = if matches!(text, Cow::Borrowed(_)) { offset + bytes.len() - text.len() } else { offset };
+        return Err(Error::NotText { offset });
+    }
+    Ok(text)
+}
+
+/// Calls `f(line number, byte offset, text)` for each logical line (see the module comment).
+/// `keeps_hash(keyword)` says whether a keyword's line keeps its `#` (a name) rather than
+/// ending at it (a comment).
+pub fn for_each_logical_line(
+    text: &str,
+    keeps_hash: impl Fn(&str) -> bool,
+    mut f: impl FnMut(usize, usize, &str) -> Result<()>,
+) -> Result<()> {
+    let bytes = text.as_bytes();
+    let mut line_no = 1usize;
+    let mut start = 0usize;
+    // A logical line being joined: (first line number, first byte, text so far, keyword keeps '#').
+    let mut pending: Option<(usize, usize, String, bool)> = None;
+    while start < bytes.len() {
+        let end = bytes[start..].iter().position(|&b| b == b'\n' || b == b'\r').map_or(bytes.len(), |i| start + i);
+        let physical = &text[start..end];
+        let next = if bytes.get(end) == Some(&b'\r') && bytes.get(end + 1) == Some(&b'\n') { end + 2 } else { end + 1 };
+        let keyword = || physical.split_whitespace().next().unwrap_or("");
+        let continues = physical.trim_end().ends_with('\\')
+            && match &pending {
+                // In a data line a `#` starts a comment that runs to the end: its `\` is text.
+                Some(p) => p.3 || !physical.contains('#'),
+                // A comment line never continues.
+                None if keyword().starts_with('#') => false,
+                None => keeps_hash(keyword()) || !physical.contains('#'),
+            };
+        if continues {
+            let body = physical.trim_end();
+            let body = &body[..body.len() - 1];
+            match &mut pending {
+                Some(p) => {
+                    p.2.push_str(body);
+                    p.2.push(' ');
+                }
+                None => {
+                    let keeps = keeps_hash(keyword());
+                    let mut s = String::with_capacity(body.len() + 64);
+                    s.push_str(body);
+                    s.push(' ');
+                    pending = Some((line_no, start, s, keeps));
+                }
+            }
+        } else {
+            match pending.take() {
+                Some((l, b, mut s, _)) => {
+                    s.push_str(physical);
+                    f(l, b, &s)?;
+                }
+                None => f(line_no, start, physical)?,
+            }
+        }
+        line_no += 1;
+        start = next;
+    }
+    if let Some((l, b, s, _)) = pending {
+        f(l, b, &s)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lines(text: &str) -> Vec<(usize, String)> {
+        let mut out = Vec::new();
+        for_each_logical_line(text, |k| k == "g", |n, _, l| {
+            out.push((n, l.to_string()));
+            Ok(())
+        })
+        .unwrap();
+        out
+    }
+
+    #[test]
+    fn line_ends_and_continuations() {
+        assert_eq!(
+            lines("a\r\nb\rc\nd \\\r\ne\\\nf\n"),
+            vec![(1, "a".into()), (2, "b".into()), (3, "c".into()), (4, "d  e f".into())]
+        );
+        assert_eq!(lines("x \\"), vec![(1, "x  ".into())]);
+    }
+
+    /// Regression (issue 5, defect 3): a comment ending in `\` swallowed the next line.
+    #[test]
+    fn comments_never_continue() {
+        assert_eq!(lines("# exported to C:\\models\\\nv 0 0 0\n")[1], (2, "v 0 0 0".into()));
+        assert_eq!(lines("  #x\\\nv 1\n")[1], (2, "v 1".into()));
+        assert_eq!(lines("v 1 2 3 # C:\\dir\\\nv 4\n")[1], (2, "v 4".into()));
+        // A name keeps its '#', so its '\' still continues.
+        assert_eq!(lines("g Box#1 \\\nlid\n"), vec![(1, "g Box#1  lid".into())]);
+    }
+
+    #[test]
+    fn boms_and_utf16_decode() {
+        assert_eq!(decode(b"\xef\xbb\xbfv 1").unwrap(), "v 1");
+        let le: Vec<u8> = [0xff, 0xfe].into_iter().chain("v 1\n".encode_utf16().flat_map(u16::to_le_bytes)).collect();
+        assert_eq!(decode(&le).unwrap(), "v 1\n");
+        let be: Vec<u8> = [0xfe, 0xff].into_iter().chain("g é".encode_utf16().flat_map(u16::to_be_bytes)).collect();
+        assert_eq!(decode(&be).unwrap(), "g é");
+        assert_eq!(decode(b"v 1\0"), Err(Error::NotText { offset: 3 }));
+        assert_eq!(decode(b"\xef\xbb\xbfv\0"), Err(Error::NotText { offset: 4 }));
+    }
+}

@@ -1,0 +1,459 @@
+//! The one pass over the OBJ text: validation with line numbers, and the parse itself.
+//!
+//! It used to clean the text and re-serialise it for tobj, which then parsed it again; now it
+//! parses `v` and `f` straight into arrays (tobj only reads the `.mtl`), with tobj's semantics:
+//! polygons fan from their first corner in file order, negative indices count back from the
+//! last `v` before the face, `o`/`g` name parts, `usemtl` switches the material of the
+//! following faces (across `o`/`g`). Errors: NaN/Inf or coordinates overflowing f32, `w = 0`,
+//! vertex indices out of range or forward, faces over [`MAX_FACE_VERTICES`]. Skipped and
+//! counted: faces under 3 corners, `l`, `p`, free-form and unknown directives, `vt`/`vn`
+//! references to records that do not exist.
+
+use super::lines::for_each_logical_line;
+use super::mtl::{file_key, MaterialLibraries};
+use super::MAX_FACE_VERTICES;
+use crate::error::{Error, Result};
+use crate::mesh::{Material, Part};
+use crate::progress::Progress;
+use crate::weld::Welder;
+use ahash::AHashMap as HashMap;
+use glam::Vec3;
+use std::fmt::Write as _;
+
+/// What the pass read: welded geometry, parts and material runs, and what it skipped.
+pub(crate) struct Parsed {
+    pub positions: Vec<Vec3>,
+    pub triangles: Vec<[u32; 3]>,
+    pub triangle_parts: Vec<u32>,
+    pub parts: Vec<Part>,
+    pub triangle_materials: Vec<u32>,
+    /// Names only; colours are filled in from the libraries afterwards.
+    pub materials: Vec<Material>,
+    /// `(part, material)` at each change, in file order: a part's colour is that of its first
+    /// coloured material.
+    pub runs: Vec<(u32, u32)>,
+    /// Libraries named by `mtllib` and supplied, in order, without repeats.
+    pub libraries: Vec<String>,
+    pub warnings: Vec<String>,
+}
+
+/// A kind of skipped line: how many, and where the first one was.
+#[derive(Default)]
+struct Tally {
+    count: usize,
+    first_line: usize,
+}
+
+impl Tally {
+    fn add(&mut self, line: usize) {
+        if self.count == 0 {
+            self.first_line = line;
+        }
+        self.count += 1;
+    }
+
+    fn describe(&self, what: &str, out: &mut Vec<String>) {
+        if self.count > 0 {
+            let first = if self.count == 1 { "at" } else { "first at" };
+            out.push(format!("{what}: {} ({first} line {})", self.count, self.first_line));
+        }
+    }
+}
+
+#[derive(Default)]
+struct Skipped {
+    short_faces: Tally,
+    polylines: Tally,
+    points: Tally,
+    empty_usemtl: Tally,
+    free_form: Tally,
+    unknown: Tally,
+    unknown_names: Vec<String>,
+    missing_libraries: Vec<(String, usize)>,
+    dangling_vt: Tally,
+    dangling_vn: Tally,
+}
+
+impl Tally {
+    /// `n` more on `line` (nothing when `n` is 0).
+    fn add_many(&mut self, line: usize, n: usize) {
+        if n > 0 {
+            if self.count == 0 {
+                self.first_line = line;
+            }
+            self.count += n;
+        }
+    }
+}
+
+/// Keywords whose line is a name, so a `#` in it is text, not a comment.
+pub(crate) fn keeps_hash(keyword: &str) -> bool {
+    matches!(keyword, "o" | "g" | "usemtl" | "mtllib")
+}
+
+struct State {
+    welder: Welder,
+    texcoords: usize,
+    normals: usize,
+    triangles: Vec<[u32; 3]>,
+    triangle_parts: Vec<u32>,
+    triangle_materials: Vec<u32>,
+    parts: Vec<Part>,
+    part_ids: HashMap<Option<String>, u32>,
+    materials: Vec<Material>,
+    material_ids: HashMap<Option<String>, u32>,
+    /// The current `o`/`g` name and `usemtl` name; their ids are made at the first face.
+    part_name: Option<String>,
+    part: Option<u32>,
+    material_name: Option<String>,
+    material: Option<u32>,
+    runs: Vec<(u32, u32)>,
+    /// Raw position indices of the face being read.
+    corners: Vec<usize>,
+    faces: usize,
+}
+
+impl State {
+    fn part(&mut self) -> u32 {
+        if let Some(p) = self.part {
+            return p;
+        }
+        let name = self.part_name.clone();
+        let parts = &mut self.parts;
+        let id = *self.part_ids.entry(name.clone()).or_insert_with(|| {
+            parts.push(Part { name, color: None });
+            parts.len() as u32 - 1
+        });
+        self.part = Some(id);
+        id
+    }
+
+    fn material(&mut self) -> u32 {
+        if let Some(m) = self.material {
+            return m;
+        }
+        let name = self.material_name.clone();
+        let materials = &mut self.materials;
+        let id = *self.material_ids.entry(name.clone()).or_insert_with(|| {
+            materials.push(Material { name, color: None });
+            materials.len() as u32 - 1
+        });
+        self.material = Some(id);
+        id
+    }
+}
+
+pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Progress) -> Result<Parsed> {
+    // Rough sizes from the text length (a triangle's `f` line and half a `v` line take about
+    // 30 bytes in typical files), so the big arrays rarely reallocate.
+    let guess = text.len() / 32;
+    let mut s = State {
+        welder: Welder::new(),
+        texcoords: 0,
+        normals: 0,
+        triangles: Vec::with_capacity(guess),
+        triangle_parts: Vec::with_capacity(guess),
+        triangle_materials: Vec::with_capacity(guess),
+        parts: Vec::new(),
+        part_ids: HashMap::new(),
+        materials: Vec::new(),
+        material_ids: HashMap::new(),
+        part_name: None,
+        part: None,
+        material_name: None,
+        material: None,
+        runs: Vec::new(),
+        corners: Vec::new(),
+        faces: 0,
+    };
+    let mut skipped = Skipped::default();
+    let mut found_libraries: Vec<String> = Vec::new();
+    let mut next_report = 0usize;
+    let mut last_run = (u32::MAX, u32::MAX);
+
+    for_each_logical_line(text, keeps_hash, |line_no, byte_pos, raw| {
+        if byte_pos >= next_report {
+            progress.report("parsing", byte_pos as f64 / text.len().max(1) as f64)?;
+            next_report = byte_pos + (1 << 20);
+        }
+        let trimmed = raw.trim_start();
+        let keyword = trimmed.split(|c: char| c.is_whitespace()).next().unwrap_or("");
+        if keyword.is_empty() || keyword.starts_with('#') {
+            return Ok(());
+        }
+        // A trailing `# comment` ends a data line, but names keep their `#`.
+        let (line, keyword) = if keeps_hash(keyword) {
+            (trimmed, keyword)
+        } else {
+            let line = trimmed.split('#').next().unwrap_or("");
+            (line, line.split(|c: char| c.is_whitespace()).next().unwrap_or(""))
+        };
+        let rest = &line[keyword.len()..];
+        match keyword {
+            "v" => {
+                let p = parse_vertex(rest, line_no)?;
+                s.welder.push(p);
+            }
+            "vt" => s.texcoords += 1,
+            "vn" => s.normals += 1,
+            "f" | "fo" => {
+                let defined = s.welder.raw_len();
+                s.corners.clear();
+                let mut count = 0usize;
+                // The first bad corner; reported only for a face that is neither too short
+                // (skipped, whatever it holds) nor too long (refused for its size).
+                let mut bad: Option<Error> = None;
+                let (mut missing_vt, mut missing_vn) = (0usize, 0usize);
+                for corner in rest.split_whitespace() {
+                    count += 1;
+                    if count > MAX_FACE_VERTICES || bad.is_some() {
+                        continue;
+                    }
+                    let mut slots = corner.split('/');
+                    match position_index(slots.next().unwrap_or(""), corner, defined, line_no) {
+                        Ok(raw_index) => s.corners.push(raw_index),
+                        Err(e) => bad = Some(e),
+                    }
+                    if let Some(vt) = slots.next() {
+                        if !vt.is_empty() && !reference_exists(vt, s.texcoords) {
+                            missing_vt += 1;
+                        }
+                        if let Some(vn) = slots.next() {
+                            if !vn.is_empty() && !reference_exists(vn, s.normals) {
+                                missing_vn += 1;
+                            }
+                        }
+                    }
+                }
+                if count > MAX_FACE_VERTICES {
+                    return Err(Error::at(
+                        line_no,
+                        format!("face has {count} vertices; faces over {MAX_FACE_VERTICES} are refused"),
+                    ));
+                }
+                if count < 3 {
+                    skipped.short_faces.add(line_no);
+                    return Ok(());
+                }
+                if let Some(e) = bad {
+                    return Err(e);
+                }
+                skipped.dangling_vt.add_many(line_no, missing_vt);
+                skipped.dangling_vn.add_many(line_no, missing_vn);
+                let part = s.part();
+                let material = s.material();
+                if (part, material) != last_run {
+                    s.runs.push((part, material));
+                    last_run = (part, material);
+                }
+                let first = s.welder.id(s.corners[0]);
+                let mut prev = s.welder.id(s.corners[1]);
+                for k in 2..s.corners.len() {
+                    let next = s.welder.id(s.corners[k]);
+                    s.triangles.push([first, prev, next]);
+                    prev = next;
+                }
+                let n = count - 2;
+                s.triangle_parts.extend(std::iter::repeat_n(part, n));
+                s.triangle_materials.extend(std::iter::repeat_n(material, n));
+                s.faces += 1;
+            }
+            "l" => skipped.polylines.add(line_no),
+            "p" => skipped.points.add(line_no),
+            "o" | "g" => {
+                let name = rest.trim();
+                s.part_name = (!name.is_empty()).then(|| name.to_string());
+                s.part = None;
+            }
+            "usemtl" => {
+                let name = rest.trim();
+                if name.is_empty() {
+                    skipped.empty_usemtl.add(line_no);
+                } else if s.material_name.as_deref() != Some(name) {
+                    s.material_name = Some(name.to_string());
+                    s.material = None;
+                }
+            }
+            "mtllib" => {
+                let rest = rest.trim();
+                // A name may hold spaces, and several names may share a line: try the whole
+                // rest first, then its words.
+                let names: Vec<&str> =
+                    if libraries.get(rest).is_some() { vec![rest] } else { rest.split_whitespace().collect() };
+                for name in names {
+                    if libraries.get(name).is_some() {
+                        let key = file_key(name);
+                        if !found_libraries.contains(&key) {
+                            found_libraries.push(key);
+                        }
+                    } else {
+                        skipped.missing_libraries.push((name.to_string(), line_no));
+                    }
+                }
+            }
+            // File normals are not used (normals are recomputed from the welded surface);
+            // smoothing and merging groups and the display directives change no geometry.
+            "vp" | "s" | "mg" | "lod" | "usemap" | "maplib" | "bevel" | "c_interp" | "d_interp" | "shadow_obj"
+            | "trace_obj" | "ctech" | "stech" => {}
+            "cstype" | "deg" | "bmat" | "step" | "curv" | "curv2" | "surf" | "parm" | "trim" | "hole" | "scrv"
+            | "sp" | "end" | "con" => skipped.free_form.add(line_no),
+            other => {
+                skipped.unknown.add(line_no);
+                if skipped.unknown_names.len() < 5 && !skipped.unknown_names.iter().any(|n| n == other) {
+                    skipped.unknown_names.push(other.chars().take(24).collect());
+                }
+            }
+        }
+        Ok(())
+    })?;
+    progress.report("parsing", 1.0)?;
+
+    if s.faces == 0 {
+        let mut detail = format!("{} vertices and no polygon of 3 or more vertices", s.welder.raw_len());
+        let mut extra = Vec::new();
+        skipped.short_faces.describe("faces with fewer than 3 vertices", &mut extra);
+        skipped.polylines.describe("polylines", &mut extra);
+        skipped.points.describe("point elements", &mut extra);
+        if !extra.is_empty() {
+            let _ = write!(detail, "; skipped {}", extra.join(", "));
+        }
+        return Err(Error::NoFaces { detail });
+    }
+    s.triangles.shrink_to_fit();
+    s.triangle_parts.shrink_to_fit();
+    s.triangle_materials.shrink_to_fit();
+    Ok(Parsed {
+        positions: s.welder.into_positions(),
+        triangles: s.triangles,
+        triangle_parts: s.triangle_parts,
+        parts: s.parts,
+        triangle_materials: s.triangle_materials,
+        materials: s.materials,
+        runs: s.runs,
+        libraries: found_libraries,
+        warnings: skipped.into_warnings(),
+    })
+}
+
+impl Skipped {
+    fn into_warnings(self) -> Vec<String> {
+        let mut w = Vec::new();
+        let mut ignored = Vec::new();
+        self.short_faces.describe("faces with fewer than 3 vertices", &mut ignored);
+        self.polylines.describe("polylines (l)", &mut ignored);
+        self.points.describe("point elements (p)", &mut ignored);
+        self.empty_usemtl.describe("'usemtl' lines without a material name", &mut ignored);
+        self.free_form.describe("free-form curve/surface lines (not supported)", &mut ignored);
+        let unknown = format!("lines with unknown directives ({})", self.unknown_names.join(", "));
+        self.unknown.describe(&unknown, &mut ignored);
+        w.extend(ignored.into_iter().map(|s| format!("skipped {s}")));
+        self.dangling_vt.describe("ignored face references to missing texture coordinates (vt)", &mut w);
+        self.dangling_vn.describe("ignored face references to missing normals (vn)", &mut w);
+        for (name, line) in self.missing_libraries {
+            w.push(format!(
+                "material library '{name}' (line {line}) was not given: open it together with the .obj to see its colours"
+            ));
+        }
+        w
+    }
+}
+
+/// Whether a `vt`/`vn` slot names one of the `defined` records (negative: counted back).
+fn reference_exists(slot: &str, defined: usize) -> bool {
+    match slot.parse::<i64>() {
+        Ok(i) if i > 0 => i as u64 <= defined as u64,
+        Ok(i) if i < 0 => i.unsigned_abs() <= defined as u64,
+        _ => false,
+    }
+}
+
+fn shorten(token: &str) -> String {
+    let mut s: String = token.chars().take(32).collect();
+    if s.len() < token.len() {
+        s.push('…');
+    }
+    s
+}
+
+fn parse_number(token: &str, line: usize, what: &str) -> Result<f32> {
+    let value: f32 =
+        token.parse().map_err(|_| Error::at(line, format!("{what} '{}' is not a number", shorten(token))))?;
+    if value.is_finite() {
+        return Ok(value);
+    }
+    let word = token.trim_start_matches(['+', '-']).to_ascii_lowercase();
+    if value.is_infinite() && word != "inf" && word != "infinity" {
+        // A finite decimal beyond f32's range (`1e39`, `1e308`): finite, just too big.
+        return Err(Error::at(
+            line,
+            format!("{what} '{}' overflows 32-bit floats (largest ±3.4e38)", shorten(token)),
+        ));
+    }
+    Err(Error::at(line, format!("{what} '{}' is not finite", shorten(token))))
+}
+
+/// `v x y z [w]` or `v x y z r g b [a]`; colours are checked and dropped.
+fn parse_vertex(rest: &str, line: usize) -> Result<Vec3> {
+    let mut tokens = [""; 8];
+    let mut n = 0;
+    for t in rest.split_whitespace() {
+        if n < tokens.len() {
+            tokens[n] = t;
+        }
+        n += 1;
+    }
+    if n < 3 {
+        return Err(Error::at(line, format!("vertex needs 3 coordinates, found {n}")));
+    }
+    let mut p = [0.0f32; 3];
+    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        p[k] = match tokens[k].parse::<f32>() {
+            Ok(v) if v.is_finite() => v,
+            _ => parse_number(tokens[k], line, &format!("vertex {axis} coordinate"))?,
+        };
+    }
+    match n {
+        3 => {}
+        4 => {
+            let w = parse_number(tokens[3], line, "vertex weight w")?;
+            if w == 0.0 {
+                return Err(Error::at(line, "vertex weight w is 0"));
+            }
+            p = p.map(|c| c / w);
+            if p.iter().any(|c| !c.is_finite()) {
+                return Err(Error::at(line, "vertex coordinate divided by w overflows 32-bit floats"));
+            }
+        }
+        6 | 7 => {
+            for c in &tokens[3..6] {
+                parse_number(c, line, "vertex colour")?;
+            }
+        }
+        n => {
+            return Err(Error::at(
+                line,
+                format!("vertex has {n} numbers; expected 3 (x y z), 4 (x y z w) or 6 (x y z r g b)"),
+            ))
+        }
+    }
+    Ok(Vec3::from_array(p))
+}
+
+/// The 0-based raw position index of a face corner's `v` slot, checked against the `defined`
+/// vertices before this line.
+fn position_index(slot: &str, corner: &str, defined: usize, line: usize) -> Result<usize> {
+    let index: i64 = slot
+        .parse()
+        .map_err(|_| Error::at(line, format!("face corner '{}' has no valid vertex index", shorten(corner))))?;
+    if index == 0 {
+        return Err(Error::at(line, "face refers to vertex 0; OBJ indices start at 1"));
+    }
+    let resolved = if index < 0 { defined as i64 + index + 1 } else { index };
+    if resolved < 1 || resolved > defined as i64 {
+        return Err(Error::at(
+            line,
+            format!("face refers to vertex {index}, but {defined} vertices are defined before this line"),
+        ));
+    }
+    Ok(resolved as usize - 1)
+}

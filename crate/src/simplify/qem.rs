@@ -1,0 +1,701 @@
+//! Quadric error metrics (Garland–Heckbert) with the guards that keep the surface valid.
+//!
+//! - Quadrics in f64, each triangle's plane weighted by its area. Boundary edges (one triangle)
+//!   and part-border edges (two triangles of different parts) add a penalty plane through the
+//!   edge, perpendicular to its triangle, weighted by `BORDER_WEIGHT`·|edge|².
+//! - Placement: the minimiser of Q(x) + λ|x − midpoint|² with λ a small fraction of the
+//!   quadric's trace (well posed on flat and crease regions, where plain Q is singular, and it
+//!   keeps vertices from sliding far along flat directions); the best of the endpoints and the
+//!   midpoint if even that system is singular. Positions are rounded to f32 (the output's
+//!   precision) before any guard looks at them, so the guards hold for the output exactly.
+//! - Vertex classes: *free* (interior of one part), *border* (on exactly two boundary or
+//!   part-border edges and nothing else), *fixed* (border corners, vertices on non-manifold
+//!   edges, vertices where parts meet at a point, and every border vertex with `lock_border`).
+//!   A free vertex may go into anything; a border vertex only into a border or fixed neighbour
+//!   along a border edge (so borders and part borders keep their shape and parts never merge);
+//!   a fixed vertex never moves or goes; a collapse into a border/fixed vertex keeps its position.
+//! - Guards, checked when an edge leaves the heap: the link condition (the common neighbours
+//!   of the two vertices are exactly the edge's opposite vertices: no edge gets a third
+//!   triangle), no triangle turns more than `max_normal_change_deg` (so none flips), no new
+//!   triangle has (near) zero area, no duplicate triangle, no component vanishes.
+//! - A binary heap of edges with lazy invalidation: an entry carries both vertices' version
+//!   stamps; a collapse bumps the survivor's stamp and pushes its edges anew.
+//! - Flat arrays throughout: per-vertex triangle lists live in one `refs` array (a vertex's
+//!   merged list is appended at its end), marks are stamped, not cleared: no allocation per
+//!   collapse beyond the amortised growth of `refs` and the heap.
+
+use super::collapse::{compact, cross, edge_table, has_repeat};
+use super::{stop, Method, Options, Simplified};
+use crate::error::Result;
+use crate::mesh::Mesh;
+use crate::progress::Progress;
+use glam::{DMat3, DVec3, Vec3};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// Penalty-plane weight for boundary and part-border edges (times |edge|²).
+const BORDER_WEIGHT: f64 = 10.0;
+/// λ = REGULARIZE · trace(A) in the placement system.
+const REGULARIZE: f64 = 1e-3;
+
+const FREE: u8 = 0;
+const BORDER: u8 = 1;
+const FIXED: u8 = 2;
+
+/// Symmetric 4×4 quadric (upper triangle, row major) and the triangle area behind it.
+#[derive(Clone, Copy, Default, Debug)]
+pub(crate) struct Quadric {
+    q: [f64; 10],
+    area: f64,
+}
+
+impl Quadric {
+    /// `weight`·(n·x + d)² for a unit `n`; `area` is what the error estimate divides by.
+    fn plane(n: DVec3, d: f64, weight: f64, area: f64) -> Quadric {
+        let (a, b, c) = (n.x, n.y, n.z);
+        let w = weight;
+        Quadric {
+            q: [a * a * w, a * b * w, a * c * w, a * d * w, b * b * w, b * c * w, b * d * w, c * c * w, c * d * w, d * d * w],
+            area,
+        }
+    }
+
+    fn add(&mut self, o: &Quadric) {
+        for i in 0..10 {
+            self.q[i] += o.q[i];
+        }
+        self.area += o.area;
+    }
+
+    fn sum(&self, o: &Quadric) -> Quadric {
+        let mut s = *self;
+        s.add(o);
+        s
+    }
+
+    fn eval(&self, p: DVec3) -> f64 {
+        let q = &self.q;
+        let (x, y, z) = (p.x, p.y, p.z);
+        let v = x * (x * q[0] + 2.0 * (y * q[1] + z * q[2] + q[3]))
+            + y * (y * q[4] + 2.0 * (z * q[5] + q[6]))
+            + z * (z * q[7] + 2.0 * q[8])
+            + q[9];
+        v.max(0.0)
+    }
+
+    /// The regularised minimiser (see the module comment), or the best of `a`, `b` and their
+    /// midpoint when the system is singular.
+    fn minimize(&self, a: DVec3, b: DVec3) -> DVec3 {
+        let q = &self.q;
+        let mid = (a + b) * 0.5;
+        let tr = q[0] + q[4] + q[7];
+        let lam = REGULARIZE * tr;
+        let m = DMat3::from_cols(
+            DVec3::new(q[0] + lam, q[1], q[2]),
+            DVec3::new(q[1], q[4] + lam, q[5]),
+            DVec3::new(q[2], q[5], q[7] + lam),
+        );
+        let rhs = DVec3::new(-q[3], -q[6], -q[8]) + lam * mid;
+        let det = m.determinant();
+        if tr > 0.0 && det.abs() > 1e-12 * tr * tr * tr {
+            let x = m.inverse() * rhs;
+            if x.is_finite() {
+                return x;
+            }
+        }
+        let mut best = mid;
+        let mut cost = self.eval(mid);
+        for p in [a, b] {
+            let c = self.eval(p);
+            if c < cost {
+                best = p;
+                cost = c;
+            }
+        }
+        best
+    }
+}
+
+/// A heap entry: smallest cost first.
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    cost: f64,
+    a: u32,
+    b: u32,
+    va: u32,
+    vb: u32,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Entry {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.cost.total_cmp(&self.cost).then_with(|| (o.a, o.b).cmp(&(self.a, self.b)))
+    }
+}
+
+/// What a collapse of an edge would do.
+#[derive(Clone, Copy, Debug)]
+struct Plan {
+    keep: u32,
+    remove: u32,
+    pos: DVec3,
+    cost: f64,
+}
+
+fn round_f32(p: DVec3) -> DVec3 {
+    p.as_vec3().as_dvec3()
+}
+
+struct State {
+    pos: Vec<DVec3>,
+    quad: Vec<Quadric>,
+    class: Vec<u8>,
+    version: Vec<u32>,
+    tris: Vec<[u32; 3]>,
+    part: Vec<u32>,
+    alive: Vec<bool>,
+    start: Vec<u32>,
+    count: Vec<u32>,
+    refs: Vec<u32>,
+    mark: Vec<u32>,
+    stamp: u32,
+    live: usize,
+    cos_limit: f64,
+}
+
+impl State {
+    fn list(&self, v: u32) -> std::ops::Range<usize> {
+        let s = self.start[v as usize] as usize;
+        s..s + self.count[v as usize] as usize
+    }
+
+    fn next_stamp(&mut self, n: u32) -> u32 {
+        if self.stamp > u32::MAX - 8 {
+            self.mark.fill(0);
+            self.stamp = 0;
+        }
+        let s = self.stamp + 1;
+        self.stamp += n;
+        s
+    }
+
+    /// Triangles holding both `a` and `b`: (count, whether they make a border edge).
+    fn edge_kind(&self, a: u32, b: u32) -> (usize, bool) {
+        let mut n = 0;
+        let mut first_part = u32::MAX;
+        let mut mixed = false;
+        for i in self.list(a) {
+            let t = self.refs[i] as usize;
+            if self.alive[t] && self.tris[t].contains(&b) {
+                n += 1;
+                if first_part == u32::MAX {
+                    first_part = self.part[t];
+                } else if self.part[t] != first_part {
+                    mixed = true;
+                }
+            }
+        }
+        (n, n == 1 || (n == 2 && mixed))
+    }
+
+    fn plan(&self, a: u32, b: u32) -> Option<Plan> {
+        let (ca, cb) = (self.class[a as usize], self.class[b as usize]);
+        let (keep, remove, placed) = match (ca, cb) {
+            (FREE, FREE) => (a, b, true),
+            (FREE, _) => (b, a, false),
+            (_, FREE) => (a, b, false),
+            (FIXED, FIXED) => return None,
+            (BORDER, BORDER) | (BORDER, FIXED) | (FIXED, BORDER) => {
+                if !self.edge_kind(a, b).1 {
+                    return None;
+                }
+                match (ca, cb) {
+                    (BORDER, BORDER) => (a, b, true),
+                    (FIXED, _) => (a, b, false),
+                    _ => (b, a, false),
+                }
+            }
+            _ => return None,
+        };
+        let q = self.quad[keep as usize].sum(&self.quad[remove as usize]);
+        let pos = if placed {
+            round_f32(q.minimize(self.pos[keep as usize], self.pos[remove as usize]))
+        } else {
+            self.pos[keep as usize]
+        };
+        Some(Plan { keep, remove, pos, cost: q.eval(pos) })
+    }
+
+    fn entry(&self, a: u32, b: u32) -> Option<Entry> {
+        self.plan(a, b).map(|p| Entry {
+            cost: p.cost,
+            a,
+            b,
+            va: self.version[a as usize],
+            vb: self.version[b as usize],
+        })
+    }
+
+    /// May triangle `t` have its vertex `v` moved to `p`?
+    fn move_ok(&self, t: usize, v: u32, p: DVec3) -> bool {
+        let tri = self.tris[t];
+        let c = tri.map(|i| self.pos[i as usize]);
+        let n_old = cross(c[0], c[1], c[2]);
+        let moved = tri.map(|i| if i == v { p } else { self.pos[i as usize] });
+        let n_new = cross(moved[0], moved[1], moved[2]);
+        let e = [moved[1] - moved[0], moved[2] - moved[1], moved[0] - moved[2]];
+        let longest = e.iter().map(|e| e.length_squared()).fold(0.0, f64::max);
+        let nn = n_new.length_squared();
+        // Zero (or f32-noise) area: |n| = |e1||e2| sin θ, demand sin θ above 1e-6.
+        if !(nn > 1e-12 * longest * longest) {
+            return false;
+        }
+        let no = n_old.length_squared();
+        if no == 0.0 {
+            return true;
+        }
+        n_old.dot(n_new) >= self.cos_limit * (no * nn).sqrt()
+    }
+
+    /// All the guards for collapsing `plan.remove` into `plan.keep` at `plan.pos`.
+    fn allowed(&mut self, plan: &Plan) -> bool {
+        let (k, r) = (plan.keep, plan.remove);
+        let s = self.next_stamp(3);
+        // Neighbours of r.
+        for i in self.list(r) {
+            let t = self.refs[i] as usize;
+            if self.alive[t] {
+                for v in self.tris[t] {
+                    self.mark[v as usize] = s;
+                }
+            }
+        }
+        // Common neighbours (other than k, r themselves).
+        let mut common = 0;
+        let mut shared = 0;
+        let mut live_k = 0;
+        for i in self.list(k) {
+            let t = self.refs[i] as usize;
+            if !self.alive[t] {
+                continue;
+            }
+            live_k += 1;
+            let tri = self.tris[t];
+            if tri.contains(&r) {
+                shared += 1;
+            }
+            for v in tri {
+                if v != k && v != r && self.mark[v as usize] == s {
+                    self.mark[v as usize] = s + 1;
+                    common += 1;
+                }
+            }
+        }
+        if shared == 0 {
+            return false;
+        }
+        // Opposite vertices of the edge's triangles, distinct.
+        let mut opposite = 0;
+        let mut opp = [u32::MAX; 2];
+        for i in self.list(k) {
+            let t = self.refs[i] as usize;
+            if self.alive[t] && self.tris[t].contains(&r) {
+                for v in self.tris[t] {
+                    if v != k && v != r && self.mark[v as usize] == s + 1 {
+                        self.mark[v as usize] = s + 2;
+                        if opposite < 2 {
+                            opp[opposite] = v;
+                        }
+                        opposite += 1;
+                    }
+                }
+            }
+        }
+        if common != opposite {
+            return false;
+        }
+        // Nothing would be left of this piece of surface.
+        let live_r = self.list(r).filter(|&i| self.alive[self.refs[i] as usize]).count();
+        if live_k + live_r - shared == shared {
+            return false;
+        }
+        // Geometry of the triangles that move; and duplicates of [k, o1, o2] / [r, o1, o2].
+        let mut r_has_opp_pair = false;
+        for i in self.list(r) {
+            let t = self.refs[i] as usize;
+            if !self.alive[t] || self.tris[t].contains(&k) {
+                continue;
+            }
+            if opposite == 2 && self.tris[t].contains(&opp[0]) && self.tris[t].contains(&opp[1]) {
+                r_has_opp_pair = true;
+            }
+            if !self.move_ok(t, r, plan.pos) {
+                return false;
+            }
+        }
+        let k_moves = plan.pos != self.pos[k as usize];
+        for i in self.list(k) {
+            let t = self.refs[i] as usize;
+            if !self.alive[t] || self.tris[t].contains(&r) {
+                continue;
+            }
+            if r_has_opp_pair && self.tris[t].contains(&opp[0]) && self.tris[t].contains(&opp[1]) {
+                return false;
+            }
+            if k_moves && !self.move_ok(t, k, plan.pos) {
+                return false;
+            }
+        }
+        true
+    }
+
+    fn apply(&mut self, plan: &Plan) {
+        let (k, r) = (plan.keep, plan.remove);
+        let start = self.refs.len() as u32;
+        for i in self.list(k) {
+            let t = self.refs[i] as usize;
+            if self.alive[t] && self.tris[t].contains(&r) {
+                self.alive[t] = false;
+                self.live -= 1;
+            }
+        }
+        for i in self.list(k) {
+            let t = self.refs[i];
+            if self.alive[t as usize] {
+                self.refs.push(t);
+            }
+        }
+        for i in self.list(r) {
+            let t = self.refs[i];
+            if self.alive[t as usize] {
+                for v in &mut self.tris[t as usize] {
+                    if *v == r {
+                        *v = k;
+                    }
+                }
+                self.refs.push(t);
+            }
+        }
+        self.start[k as usize] = start;
+        self.count[k as usize] = self.refs.len() as u32 - start;
+        self.count[r as usize] = 0;
+        self.pos[k as usize] = plan.pos;
+        let qr = self.quad[r as usize];
+        self.quad[k as usize].add(&qr);
+        self.version[k as usize] = self.version[k as usize].wrapping_add(1);
+        self.version[r as usize] = self.version[r as usize].wrapping_add(1);
+    }
+
+    /// Rewrites the lists compactly when the appended garbage outweighs the live entries.
+    fn maybe_compact_refs(&mut self, live_refs_hint: usize) {
+        if self.refs.len() < 4 * live_refs_hint.max(1024) {
+            return;
+        }
+        let mut fresh = Vec::with_capacity(self.refs.len() / 2);
+        for v in 0..self.start.len() {
+            let s = fresh.len() as u32;
+            for i in self.list(v as u32) {
+                let t = self.refs[i];
+                if self.alive[t as usize] {
+                    fresh.push(t);
+                }
+            }
+            self.start[v] = s;
+            self.count[v] = fresh.len() as u32 - s;
+        }
+        self.refs = fresh;
+    }
+}
+
+pub(crate) fn simplify(
+    mesh: &Mesh,
+    count: Option<usize>,
+    options: &Options,
+    progress: &mut Progress,
+) -> Result<Simplified> {
+    let n_in = mesh.triangles().len();
+    let nv = mesh.positions().len();
+    let diag = mesh.bbox().diagonal();
+    let target = count.unwrap_or(0);
+    let max_error = options.target.max_error.map(|e| e * diag);
+
+    let tris: Vec<[u32; 3]> = mesh.triangles().to_vec();
+    let alive: Vec<bool> = tris.iter().map(|t| !has_repeat(t)).collect();
+    let live = alive.iter().filter(|&&a| a).count();
+    let finish = |out: Mesh, reason: &str, collapses: usize, max_err: f64| Simplified {
+        method: Method::Qem,
+        triangles_in: n_in,
+        triangles_out: out.triangles().len(),
+        vertices_out: out.positions().len(),
+        mesh: out,
+        collapses,
+        stop: reason.to_string(),
+        max_error_estimate: if diag > 0.0 { max_err / diag } else { 0.0 },
+        stages: Vec::new(),
+    };
+    if count.is_some_and(|c| c >= live) && options.target.max_error.is_none() {
+        return Ok(finish(compact(mesh, mesh.positions(), &tris, &alive), stop::AT_OR_ABOVE_INPUT, 0, 0.0));
+    }
+    progress.report("quadrics", 0.0)?;
+
+    // Per-vertex triangle lists (CSR, as the start of `refs`).
+    let mut count_v = vec![0u32; nv];
+    for (t, tri) in tris.iter().enumerate() {
+        if alive[t] {
+            for &v in tri {
+                count_v[v as usize] += 1;
+            }
+        }
+    }
+    let mut start = vec![0u32; nv];
+    let mut acc = 0u32;
+    for v in 0..nv {
+        start[v] = acc;
+        acc += count_v[v];
+    }
+    let mut refs = vec![0u32; acc as usize];
+    refs.reserve(acc as usize * 2);
+    let mut fill = start.clone();
+    for (t, tri) in tris.iter().enumerate() {
+        if alive[t] {
+            for &v in tri {
+                refs[fill[v as usize] as usize] = t as u32;
+                fill[v as usize] += 1;
+            }
+        }
+    }
+    drop(fill);
+
+    // Quadrics, vertex classes.
+    let pos: Vec<DVec3> = mesh.positions().iter().map(|p| p.as_dvec3()).collect();
+    let mut quad = vec![Quadric::default(); nv];
+    for (t, tri) in tris.iter().enumerate() {
+        if !alive[t] {
+            continue;
+        }
+        let [a, b, c] = tri.map(|v| pos[v as usize]);
+        let n = cross(a, b, c);
+        let len = n.length();
+        if len > 0.0 {
+            let u = n / len;
+            let q = Quadric::plane(u, -u.dot(a), len * 0.5, len * 0.5);
+            for &v in tri {
+                quad[v as usize].add(&q);
+            }
+        }
+    }
+    let parts = mesh.triangle_parts();
+    let mut border_edges = vec![0u8; nv];
+    let mut fixed = vec![false; nv];
+    // Parts meeting at a vertex without sharing an edge there: fixed.
+    let mut vpart = vec![u32::MAX; nv];
+    for (t, tri) in tris.iter().enumerate() {
+        if alive[t] {
+            for &v in tri {
+                let p = &mut vpart[v as usize];
+                if *p == u32::MAX {
+                    *p = parts[t];
+                } else if *p != parts[t] {
+                    *p = u32::MAX - 1;
+                }
+            }
+        }
+    }
+    let edges = edge_table(&tris, |t| alive[t]);
+    let mut unique: Vec<(u32, u32)> = Vec::with_capacity(edges.len() / 2 + 8);
+    let mut i = 0;
+    while i < edges.len() {
+        let mut j = i;
+        while j < edges.len() && edges[j].0 == edges[i].0 {
+            j += 1;
+        }
+        let key = edges[i].0;
+        let (a, b) = ((key >> 32) as u32, key as u32);
+        unique.push((a, b));
+        let first_part = parts[edges[i].1 as usize];
+        let border = match j - i {
+            1 => true,
+            2 => parts[edges[i + 1].1 as usize] != first_part,
+            _ => {
+                fixed[a as usize] = true;
+                fixed[b as usize] = true;
+                false
+            }
+        };
+        if border {
+            for e in &edges[i..j] {
+                let t = e.1 as usize;
+                let c = tris[t].map(|v| pos[v as usize]);
+                let n = cross(c[0], c[1], c[2]);
+                let (pa, pb) = (pos[a as usize], pos[b as usize]);
+                let dir = pb - pa;
+                let m = dir.cross(n).normalize_or_zero();
+                if m != DVec3::ZERO {
+                    let q = Quadric::plane(m, -m.dot(pa), BORDER_WEIGHT * dir.length_squared(), 0.0);
+                    quad[a as usize].add(&q);
+                    quad[b as usize].add(&q);
+                }
+            }
+            border_edges[a as usize] = border_edges[a as usize].saturating_add(1);
+            border_edges[b as usize] = border_edges[b as usize].saturating_add(1);
+        }
+        i = j;
+    }
+    drop(edges);
+    let class: Vec<u8> = (0..nv)
+        .map(|v| {
+            let multi_part = vpart[v] == u32::MAX - 1;
+            if fixed[v] {
+                FIXED
+            } else if border_edges[v] == 0 {
+                if multi_part {
+                    FIXED
+                } else {
+                    FREE
+                }
+            } else if border_edges[v] == 2 && !options.lock_border {
+                BORDER
+            } else {
+                FIXED
+            }
+        })
+        .collect();
+
+    let cos_limit = options.max_normal_change_deg.to_radians().cos().min(1.0 - 1e-9);
+    let mut st = State {
+        pos,
+        quad,
+        class,
+        version: vec![0; nv],
+        tris,
+        part: parts.to_vec(),
+        alive,
+        start,
+        count: count_v,
+        mark: vec![0; nv],
+        refs,
+        stamp: 0,
+        live,
+        cos_limit,
+    };
+    let initial_refs = st.refs.len();
+
+    progress.report("edge heap", 0.0)?;
+    let entries: Vec<Entry> = unique.iter().filter_map(|&(a, b)| st.entry(a, b)).collect();
+    drop(unique);
+    let mut heap = BinaryHeap::from(entries);
+
+    let mut collapses = 0usize;
+    let mut max_err = 0.0f64;
+    let mut skipped_for_error = false;
+    let mut neighbours: Vec<u32> = Vec::with_capacity(64);
+    let span = (live.saturating_sub(target)).max(1) as f64;
+    let reason = loop {
+        if count.is_some() && st.live <= target {
+            break stop::TARGET_REACHED;
+        }
+        let Some(e) = heap.pop() else {
+            break if skipped_for_error { stop::MAX_ERROR_REACHED } else { stop::GUARDS };
+        };
+        if st.version[e.a as usize] != e.va || st.version[e.b as usize] != e.vb {
+            continue;
+        }
+        if st.count[e.a as usize] == 0 || st.count[e.b as usize] == 0 {
+            continue;
+        }
+        let Some(plan) = st.plan(e.a, e.b) else { continue };
+        let q = st.quad[plan.keep as usize].sum(&st.quad[plan.remove as usize]);
+        let err = if q.area > 0.0 { (plan.cost / q.area).sqrt() } else { 0.0 };
+        if let Some(limit) = max_error {
+            if err > limit {
+                skipped_for_error = true;
+                continue;
+            }
+        }
+        if !st.allowed(&plan) {
+            continue;
+        }
+        st.apply(&plan);
+        collapses += 1;
+        max_err = max_err.max(err);
+        // Push the survivor's edges anew.
+        let k = plan.keep;
+        let s = st.next_stamp(1);
+        neighbours.clear();
+        for i in st.list(k) {
+            let t = st.refs[i] as usize;
+            for v in st.tris[t] {
+                if v != k && st.mark[v as usize] != s {
+                    st.mark[v as usize] = s;
+                    neighbours.push(v);
+                }
+            }
+        }
+        for &v in &neighbours {
+            if let Some(e) = st.entry(k, v) {
+                heap.push(e);
+            }
+        }
+        if collapses % 4096 == 0 {
+            progress.report("collapsing", (live - st.live) as f64 / span)?;
+            st.maybe_compact_refs(initial_refs);
+        }
+    };
+    progress.report("compacting", 1.0)?;
+    let pos: Vec<Vec3> = st.pos.iter().map(|p| p.as_vec3()).collect();
+    Ok(finish(compact(mesh, &pos, &st.tris, &st.alive), reason, collapses, max_err))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quadric_of_planes_is_zero_on_them_and_grows_off_them() {
+        let q = Quadric::plane(DVec3::Z, -1.0, 2.0, 2.0);
+        assert_eq!(q.eval(DVec3::new(5.0, -3.0, 1.0)), 0.0);
+        assert!((q.eval(DVec3::new(0.0, 0.0, 3.0)) - 8.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn placement_finds_the_corner_of_three_planes() {
+        let mut q = Quadric::plane(DVec3::X, -1.0, 1.0, 1.0);
+        q.add(&Quadric::plane(DVec3::Y, -2.0, 1.0, 1.0));
+        q.add(&Quadric::plane(DVec3::Z, -3.0, 1.0, 1.0));
+        let p = q.minimize(DVec3::ZERO, DVec3::splat(4.0));
+        assert!((p - DVec3::new(1.0, 2.0, 3.0)).length() < 1e-2, "{p}");
+    }
+
+    #[test]
+    fn placement_on_one_plane_stays_near_the_midpoint() {
+        let q = Quadric::plane(DVec3::Z, 0.0, 1.0, 1.0);
+        let p = q.minimize(DVec3::new(0.0, 0.0, 0.0), DVec3::new(2.0, 0.0, 0.0));
+        assert!((p - DVec3::new(1.0, 0.0, 0.0)).length() < 1e-9, "{p}");
+    }
+
+    #[test]
+    fn empty_quadric_falls_back_to_the_midpoint() {
+        let p = Quadric::default().minimize(DVec3::ZERO, DVec3::X);
+        assert_eq!(p, DVec3::new(0.5, 0.0, 0.0));
+    }
+
+    #[test]
+    fn heap_pops_cheapest_first() {
+        let mut h = BinaryHeap::new();
+        for (i, c) in [3.0, 1.0, 2.0].into_iter().enumerate() {
+            h.push(Entry { cost: c, a: i as u32, b: 0, va: 0, vb: 0 });
+        }
+        assert_eq!(h.pop().unwrap().cost, 1.0);
+        assert_eq!(h.pop().unwrap().cost, 2.0);
+    }
+}

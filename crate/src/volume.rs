@@ -1,1 +1,0 @@
-//! Volume: exact and sampled (being written).

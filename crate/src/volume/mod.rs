@@ -1,0 +1,61 @@
+//! Enclosed volume. This module holds the exact one (divergence theorem over the triangles);
+//! the sampled estimate for surfaces that enclose none lives beside it.
+//!
+//! When is there a volume? The divergence theorem needs a surface whose boundary, as a chain of
+//! directed edges, cancels: every undirected edge must be walked equally often in each
+//! direction. Two-manifoldness is not needed, so a quad mesh whose fan triangulation puts four
+//! triangles on one edge (two each way) has a well-defined volume; a surface with a boundary
+//! edge, or with an edge walked twice the same way (a flipped neighbour), has none.
+
+use crate::mesh::Mesh;
+use crate::topology::Topology;
+use glam::DVec3;
+
+/// Signed enclosed volume (negative: the faces point inward), or why there is none.
+pub fn enclosed_volume(mesh: &Mesh, topology: &Topology) -> Result<f64, String> {
+    let count = |n: usize, noun: &str| if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") };
+    if topology.edges == 0 {
+        return Err(if mesh.triangles().is_empty() {
+            "no triangles".into()
+        } else {
+            "no surface: every triangle is collapsed (a repeated vertex)".into()
+        });
+    }
+    if topology.boundary_edges > 0 {
+        return Err(format!("open surface: {}", count(topology.boundary_edges, "boundary edge")));
+    }
+    if topology.inconsistent_edges > 0 {
+        return Err(format!(
+            "inconsistent orientation: {} not walked equally often in each direction",
+            count(topology.inconsistent_edges, "edge")
+        ));
+    }
+    let v = signed_volume(mesh, mesh.bbox().center());
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        // Corners are finite f32 and the sum is f64, so this needs coordinates the loader
+        // refuses; a mesh built in code could still get here.
+        Err("volume overflows: coordinates too large".into())
+    }
+}
+
+/// Divergence theorem: Σ det(a, b, c) / 6 over the triangles. Taking the corners relative to
+/// `origin` (the box centre) keeps the terms small, so a model far from the origin loses no
+/// digits to cancellation; for a closed surface the result does not depend on `origin`.
+/// Everything is f64: corners near ±3.4e38 give differences near 7e38 and determinants near
+/// 3e116, far inside f64. Collapsed triangles (a repeated index) add exactly nothing and are
+/// skipped, so rounding cannot make them add noise.
+pub fn signed_volume(mesh: &Mesh, origin: DVec3) -> f64 {
+    let o = origin;
+    let p = mesh.positions();
+    let mut sum = 0.0f64;
+    for &[i, j, k] in mesh.triangles() {
+        if i == j || j == k || k == i {
+            continue;
+        }
+        let [a, b, c] = [i, j, k].map(|v| p[v as usize].as_dvec3() - o);
+        sum += a.dot(b.cross(c));
+    }
+    sum / 6.0
+}

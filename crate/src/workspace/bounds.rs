@@ -1,0 +1,1 @@
+//! Workspace operations for bounds (see the module of the same name).

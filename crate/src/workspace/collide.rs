@@ -1,0 +1,1 @@
+//! Workspace operations for collide (see the module of the same name).

@@ -1,0 +1,1 @@
+//! Workspace operations for simplify (see the module of the same name).

@@ -1,0 +1,155 @@
+// The worker protocol and the app's handling of files, as a user (or a racing UI) drives them:
+// cancel, latest-wins, double removal, recovery with copies and transforms, names, errors.
+
+import { expect, test, type Page } from '@playwright/test';
+import { torusObj } from './generate';
+
+const cards = (page: Page) => page.locator('#models .card.model');
+
+async function open(page: Page, query = '?scene=empty'): Promise<void> {
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(`/${query}`);
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  expect(errors).toEqual([]);
+}
+
+const TETRA = 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n';
+const file = (name: string, text = TETRA) => ({ name, mimeType: 'model/obj', buffer: Buffer.from(text) });
+
+test('the page is cross-origin isolated, so long calls can be cancelled', async ({ page }) => {
+  await open(page);
+  expect(await page.evaluate(() => crossOriginIsolated)).toBe(true);
+  expect(await page.evaluate(() => window.meshscope!.app.core.canCancel)).toBe(true);
+});
+
+test('a running core call stops when cancelled, and the core takes new work', async ({ page }) => {
+  await open(page);
+  const outcome = await page.evaluate(async () => {
+    const core = window.meshscope!.app.core;
+    const abort = new AbortController();
+    const t0 = performance.now();
+    let progressed = 0;
+    const busy = core.call('debugBusy', { ms: 30_000 }, { signal: abort.signal, onProgress: () => progressed++ });
+    setTimeout(() => abort.abort(), 300);
+    const err = await busy.then(
+      () => null,
+      (e: { kind?: string; message?: string }) => e,
+    );
+    const ms = performance.now() - t0;
+    await core.call('debugBusy', { ms: 10 });
+    return { kind: err?.kind, message: err?.message, ms, progressed };
+  });
+  expect(outcome.kind).toBe('cancelled');
+  expect(outcome.progressed).toBeGreaterThan(0);
+  expect(outcome.ms).toBeLessThan(10_000);
+});
+
+test('latest wins: a burst on one channel runs the first and the last, drops the rest unsent', async ({ page }) => {
+  await open(page);
+  const results = await page.evaluate(async () => {
+    const core = window.meshscope!.app.core;
+    const calls = Array.from({ length: 20 }, () => core.latest('drag', 'debugBusy', { ms: 40 }));
+    return (await Promise.all(calls)).map((r) => (r.dropped ? 'dropped' : 'ran'));
+  });
+  expect(results[0]).toBe('ran');
+  expect(results[19]).toBe('ran');
+  expect(results.filter((r) => r === 'dropped')).toHaveLength(18);
+});
+
+test('cancelling a big upload leaves no model and no error; the page keeps taking input', async ({ page }) => {
+  await open(page);
+  await page.locator('#file-input').setInputFiles({ name: 'torus.obj', mimeType: 'model/obj', buffer: Buffer.from(torusObj(600, 400)) });
+  const pending = page.locator('.card.pending[data-pending-for="torus.obj"]');
+  await expect(pending).toBeVisible();
+  await pending.getByRole('button', { name: 'Cancel' }).click();
+  await expect(pending).toHaveCount(0);
+  await expect(cards(page)).toHaveCount(0);
+  await expect(page.locator('.card.error')).toHaveCount(0);
+  // The core is free again.
+  await page.locator('#file-input').setInputFiles(file('after.obj'));
+  await expect(cards(page)).toHaveCount(1);
+});
+
+test('the same file opened twice gets two numbered cards', async ({ page }) => {
+  await open(page);
+  await page.locator('#file-input').setInputFiles(file('tetra.obj'));
+  await expect(cards(page)).toHaveCount(1);
+  await page.locator('#file-input').setInputFiles(file('tetra.obj'));
+  await expect(cards(page)).toHaveCount(2);
+  await expect(cards(page).locator('h3')).toHaveText(['tetra.obj', 'tetra.obj (2)']);
+});
+
+test('a double click on × removes the model once, with no error', async ({ page }) => {
+  await open(page);
+  await page.locator('#file-input').setInputFiles([file('a.obj'), file('b.obj')]);
+  await expect(cards(page)).toHaveCount(2);
+  await cards(page).first().getByRole('button', { name: /remove/i }).dblclick();
+  await expect(cards(page)).toHaveCount(1);
+  // A removal the worker sees twice (a race) is answered, not an error.
+  const again = await page.evaluate(async () => {
+    const core = window.meshscope!.app.core;
+    const id = window.meshscope!.app.scene.models[0]!.id;
+    const first = await core.call('remove', { id });
+    const second = await core.call('remove', { id });
+    return [first.removed, second.removed];
+  });
+  expect(again).toEqual([true, false]);
+  await expect(page.locator('.card.error')).toHaveCount(0);
+});
+
+test('a batch of bad files keeps the error list compact, and "Dismiss all" clears it', async ({ page }) => {
+  await open(page);
+  await page.locator('#file-input').setInputFiles(file('good.obj'));
+  await expect(cards(page)).toHaveCount(1);
+  const bad = Array.from({ length: 12 }, (_, i) => file(`bad${i}.obj`, `v 0 0 0\nv 1 0 0\nv 0 ${i === 0 ? 'nan' : 'x'} 0\nf 1 2 3\n`));
+  await page.locator('#file-input').setInputFiles(bad);
+  await expect(page.locator('.card.error')).toHaveCount(12);
+  await expect(page.locator('.card.error[data-error-for="bad0.obj"]')).toContainText("line 3: vertex y coordinate 'nan' is not finite");
+  const errorsBox = await page.locator('#messages').boundingBox();
+  const viewport = page.viewportSize()!;
+  expect(errorsBox!.height).toBeLessThan(viewport.height * 0.4);
+  // The model card is still on screen, not pushed below the fold.
+  const model = await cards(page).first().boundingBox();
+  expect(model!.y + 20).toBeLessThan(viewport.height);
+  await page.getByRole('button', { name: 'Dismiss all' }).click();
+  await expect(page.locator('.card.error')).toHaveCount(0);
+  await expect(cards(page)).toHaveCount(1);
+});
+
+test('after a core panic, copies and transforms come back under the same ids', async ({ page }) => {
+  await open(page);
+  await page.locator('#file-input').setInputFiles(file('a.obj'));
+  await expect(cards(page)).toHaveCount(1);
+  const before = await page.evaluate(async () => {
+    const { app } = window.meshscope!;
+    const id = app.scene.models[0]!.id;
+    const copy = (await app.core.call('copy', { id, name: 'a copy' })).info.id;
+    await app.core.call('setTransform', { id: copy, matrix: [2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 5, 0, 0, 1] });
+    await app.core.call('remove', { id });
+    return copy;
+  });
+  await page.evaluate(() => window.meshscope!.app.debugPanic('boom'));
+  await expect(page.locator('.card.error[data-error-for="core"]')).toContainText('restarted');
+  const after = await page.evaluate(async (copy) => {
+    const core = window.meshscope!.app.core;
+    const again = await core.call('copy', { id: copy, name: 'copy of copy' });
+    return { copyOfCopy: again.info.name, triangles: again.info.stats.triangles };
+  }, before);
+  expect(after).toEqual({ copyOfCopy: 'copy of copy', triangles: 4 });
+});
+
+test('transforms that are not rigid with a uniform scale are refused with a reason', async ({ page }) => {
+  await open(page);
+  await page.locator('#file-input').setInputFiles(file('a.obj'));
+  await expect(cards(page)).toHaveCount(1);
+  const message = await page.evaluate(async () => {
+    const { app } = window.meshscope!;
+    const id = app.scene.models[0]!.id;
+    return app.core.call('setTransform', { id, matrix: [1, 0, 0, 0, 0, 3, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1] }).then(
+      () => 'accepted',
+      (e: Error) => e.message,
+    );
+  });
+  expect(message).toContain('uniform scale');
+});
