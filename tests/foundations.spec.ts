@@ -2,6 +2,7 @@
 // cancel, latest-wins, double removal, recovery with copies and transforms, names, errors.
 
 import { expect, test, type Page } from '@playwright/test';
+import { PNG } from 'pngjs';
 import { torusObj } from './generate';
 
 const cards = (page: Page) => page.locator('#models .card.model');
@@ -152,4 +153,30 @@ test('transforms that are not rigid with a uniform scale are refused with a reas
     );
   });
   expect(message).toContain('uniform scale');
+});
+
+test('an empty scene shows the grid in perspective, not as flat lines', async ({ page }) => {
+  await open(page);
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const shot = PNG.sync.read(await page.locator('#canvas').screenshot());
+  // Lines that recede into the view cross every row below the horizon; a level camera
+  // shows only horizontal lines, which no row crosses.
+  const crossings = (y: number) => {
+    let n = 0;
+    let prev = false;
+    const d = shot.data;
+    const red = (x: number) => d[(y * shot.width + x) * 4] ?? 0;
+    // The background is the row's most common shade.
+    const counts = new Map<number, number>();
+    for (let x = 0; x < shot.width; x++) counts.set(red(x), (counts.get(red(x)) ?? 0) + 1);
+    const bg = [...counts].sort((a, b) => b[1] - a[1])[0]![0];
+    for (let x = 0; x < shot.width; x++) {
+      const on = Math.abs(red(x) - bg) > 4;
+      if (on && !prev) n++;
+      prev = on;
+    }
+    return n;
+  };
+  const rows = [0.62, 0.7, 0.78].map((f) => crossings(Math.floor(shot.height * f)));
+  for (const n of rows) expect(n).toBeGreaterThan(8);
 });

@@ -18,8 +18,27 @@ fn load(dir: &std::path::Path, name: &str) -> Mesh {
     meshscope::obj::load(&bytes, &MaterialLibraries::default(), &mut Progress::none()).expect(name).mesh
 }
 
-fn ms(t: Instant) -> f64 {
-    t.elapsed().as_secs_f64() * 1e3
+/// A timer on this thread's CPU time (Linux `/proc/thread-self/schedstat`), so figures stay
+/// meaningful on a loaded machine; falls back to wall time elsewhere.
+#[derive(Clone, Copy)]
+struct Timer(Instant, Option<u64>);
+
+fn cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+impl Timer {
+    fn now() -> Timer {
+        Timer(Instant::now(), cpu_ns())
+    }
+}
+
+fn ms(t: Timer) -> f64 {
+    match (t.1, cpu_ns()) {
+        (Some(a), Some(b)) => (b - a) as f64 / 1e6,
+        _ => t.0.elapsed().as_secs_f64() * 1e3,
+    }
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -48,24 +67,31 @@ fn main() {
         let mut builds = vec![];
         let mut trees = None;
         for _ in 0..5 {
-            let t = Instant::now();
+            let t = Timer::now();
             let ta = Bvh::build(&a);
             let tb = Bvh::build(&b);
             builds.push(ms(t));
+            if std::env::var_os("BUILD_ONLY").is_some() {
+                for _ in 0..20 {
+                    std::hint::black_box((Bvh::build(&a), Bvh::build(&b)));
+                }
+            }
             trees = Some((ta, tb));
         }
         let (ta, tb) = trees.unwrap();
+        // Blocks of 10 queries timed together (CPU time is coarse per call); the best block.
         let mut times = vec![];
         let mut result = None;
-        for _ in 0..reps {
-            let t = Instant::now();
-            let r = bvtt::collide(&a, &ta, DMat4::IDENTITY, &b, &tb, pose_b);
-            times.push(ms(t));
-            result = Some(r);
+        for _ in 0..reps.div_ceil(10) {
+            let t = Timer::now();
+            for _ in 0..10 {
+                result = Some(bvtt::collide(&a, &ta, DMat4::IDENTITY, &b, &tb, pose_b));
+            }
+            times.push(ms(t) / 10.0);
         }
         let r = result.unwrap();
         println!(
-            "{fa} ({} tris) x {fb} ({} tris): bvtt {} pairs (want {want}) | build {:.2} ms (both trees, {} + {} nodes) | query median {:.3} ms, min {:.3} | {:?}",
+            "{fa} ({} tris) x {fb} ({} tris): bvtt {} pairs (want {want}) | build {:.2} ms (both trees, {} + {} nodes) | query per call: median block {:.3} ms, best block {:.3} | {:?}",
             a.triangles().len(),
             b.triangles().len(),
             r.pairs.len(),
@@ -83,7 +109,7 @@ fn main() {
         if with_classic {
             for split in [Split::Fixed, Split::Varying] {
                 for levels in 0..=12u32 {
-                    let t = Instant::now();
+                    let t = Timer::now();
                     let la = LevelTree::build(&a, levels, split, Fit::Shrunk);
                     let lb = LevelTree::build(&b, levels, split, Fit::Shrunk);
                     let build = ms(t);
@@ -91,7 +117,7 @@ fn main() {
                     let mut qt = vec![];
                     let mut c = None;
                     for _ in 0..n {
-                        let t = Instant::now();
+                        let t = Timer::now();
                         c = Some(classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b));
                         qt.push(ms(t));
                     }

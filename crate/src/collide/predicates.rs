@@ -50,9 +50,32 @@ fn sgn(x: f64) -> i8 {
     (x > 0.0) as i8 - (x < 0.0) as i8
 }
 
-/// Sign of orient3d(a, b, c, d) = det[a − d, b − d, c − d].
-#[inline]
+/// Shewchuk's first error bound for orient3d: `(7 + 56ε)ε`, ε = 2⁻⁵³.
+const O3D_BOUND: f64 = (7.0 + 56.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
+
+/// Sign of orient3d(a, b, c, d) = det[a − d, b − d, c − d], exactly: the float determinant
+/// when Shewchuk's static error bound certifies its sign (inlined here; the common case),
+/// else `robust::orient3d`'s adaptive exact evaluation.
+#[inline(always)]
 pub fn orient3d_sign(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> i8 {
+    let ad = a - d;
+    let bd = b - d;
+    let cd = c - d;
+    let bxcy = bd.x * cd.y;
+    let cxby = cd.x * bd.y;
+    let cxay = cd.x * ad.y;
+    let axcy = ad.x * cd.y;
+    let axby = ad.x * bd.y;
+    let bxay = bd.x * ad.y;
+    let det = ad.z * (bxcy - cxby) + bd.z * (cxay - axcy) + cd.z * (axby - bxay);
+    let perm = (bxcy.abs() + cxby.abs()) * ad.z.abs()
+        + (cxay.abs() + axcy.abs()) * bd.z.abs()
+        + (axby.abs() + bxay.abs()) * cd.z.abs();
+    let bound = O3D_BOUND * perm;
+    // `perm` above the underflow range keeps the bound meaningful; NaN/inf fall through.
+    if (det > bound || -det > bound) && perm > 1e-250 && perm < 1e300 {
+        return sgn(det);
+    }
     sgn(robust::orient3d(c3(a), c3(b), c3(c), c3(d)))
 }
 
@@ -169,10 +192,67 @@ pub fn triangles_intersect(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
     if one_side(&sa) {
         return false;
     }
-    // A non-degenerate triangle with all corners of the other on its plane... both zero
-    // vectors mean coplanar (or a degenerate triangle): degeneracy decides the path.
-    let deg_a = sb == [0, 0, 0] && collinear(a[0], a[1], a[2]);
-    let deg_b = sa == [0, 0, 0] && collinear(b[0], b[1], b[2]);
+    // All of b on a's plane: coplanar, or a is degenerate (it has no plane); likewise for a.
+    if sb == [0, 0, 0] || sa == [0, 0, 0] {
+        let deg_a = sb == [0, 0, 0] && collinear(a[0], a[1], a[2]);
+        let deg_b = sa == [0, 0, 0] && collinear(b[0], b[1], b[2]);
+        return (0..3).any(|i| seg_tri_signed(a[i], a[(i + 1) % 3], sa[i], sa[(i + 1) % 3], b, deg_b))
+            || (0..3).any(|i| seg_tri_signed(b[i], b[(i + 1) % 3], sb[i], sb[(i + 1) % 3], a, deg_a));
+    }
+    // Two proper planes. The line tests of the edges share their signs: the sign for edge i of
+    // a against edge j of b is orient3d(a_i, a_i+1, b_j, b_j+1) = orient3d(b_j, b_j+1, a_i, a_i+1)
+    // (an even permutation), so the six segment–triangle tests need at most nine orient3d.
+    let mut cache = [2i8; 9];
+    let mut plk = |i: usize, j: usize| -> i8 {
+        let c = &mut cache[3 * i + j];
+        if *c == 2 {
+            *c = orient3d_sign(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3]);
+        }
+        *c
+    };
+    let mixed = |s: [i8; 3]| (s[0] < 0 || s[1] < 0 || s[2] < 0) && (s[0] > 0 || s[1] > 0 || s[2] > 0);
+    for i in 0..3 {
+        let (sp, sq) = (sa[i], sa[(i + 1) % 3]);
+        if sp == sq && sp != 0 {
+            continue;
+        }
+        if sp == 0 && sq == 0 {
+            // Edge of a lying in b's plane: the coplanar segment test.
+            if seg_tri_signed(a[i], a[(i + 1) % 3], 0, 0, b, false) {
+                return true;
+            }
+            continue;
+        }
+        // Line of a's edge against b's edges: signs orient3d(p, q, b_j, b_j+1).
+        if !mixed([plk(i, 0), plk(i, 1), plk(i, 2)]) {
+            return true;
+        }
+    }
+    for j in 0..3 {
+        let (sp, sq) = (sb[j], sb[(j + 1) % 3]);
+        if sp == sq && sp != 0 {
+            continue;
+        }
+        if sp == 0 && sq == 0 {
+            if seg_tri_signed(b[j], b[(j + 1) % 3], 0, 0, a, false) {
+                return true;
+            }
+            continue;
+        }
+        if !mixed([plk(0, j), plk(1, j), plk(2, j)]) {
+            return true;
+        }
+    }
+    false
+}
+
+/// The plain construction (every edge of each against the other, no shared signs): the
+/// reference [`triangles_intersect`] is tested against.
+pub fn triangles_intersect_reference(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
+    let sb = [0, 1, 2].map(|i| orient3d_sign(a[0], a[1], a[2], b[i]));
+    let sa = [0, 1, 2].map(|i| orient3d_sign(b[0], b[1], b[2], a[i]));
+    let deg_a = collinear(a[0], a[1], a[2]);
+    let deg_b = collinear(b[0], b[1], b[2]);
     (0..3).any(|i| seg_tri_signed(a[i], a[(i + 1) % 3], sa[i], sa[(i + 1) % 3], b, deg_b))
         || (0..3).any(|i| seg_tri_signed(b[i], b[(i + 1) % 3], sb[i], sb[(i + 1) % 3], a, deg_a))
 }
@@ -372,6 +452,31 @@ mod tests {
         assert!(both(&big, &t([0., 0., 0.], [-1e-30, 0., 1e-30], [0., -1e-30, 1e-30])));
         assert!(!both(&big, &t([0., 0., 1e-30], [-1e-30, 0., 1e-30], [0., -1e-30, 1e-30])));
         assert!(both(&big, &t([1e-30, 1e-30, -1e-30], [1e-30, 1e-30, 1e-30], [2e-30, 1e-30, 1e-30])));
+    }
+
+    /// Small-integer corners: full of shared points, collinear and coplanar cases. The fast
+    /// path must agree with the plain construction, be symmetric, and be order-independent.
+    #[test]
+    fn fast_path_equals_reference_on_degenerate_soup() {
+        let mut x: u64 = 0x2545f4914f6cdd1d;
+        let mut r = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x % 4) as f64
+        };
+        let mut hits = 0;
+        for _ in 0..200_000 {
+            let mut p = || DVec3::new(r(), r(), r());
+            let a = [p(), p(), p()];
+            let b = [p(), p(), p()];
+            let want = triangles_intersect_reference(&a, &b);
+            assert_eq!(triangles_intersect(&a, &b), want, "{a:?} {b:?}");
+            assert_eq!(triangles_intersect(&b, &a), want, "{a:?} {b:?}");
+            assert_eq!(triangles_intersect(&[a[2], a[0], a[1]], &[b[0], b[2], b[1]]), want);
+            hits += want as usize;
+        }
+        assert!(hits > 10_000 && hits < 190_000, "{hits}");
     }
 
     #[test]

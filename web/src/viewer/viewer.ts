@@ -38,6 +38,9 @@ export class Viewer {
 
     new ResizeObserver(() => this.resize()).observe(canvas.parentElement ?? canvas);
     this.resize();
+    // The same framing an empty scene gets after its last model goes: without it the camera
+    // looks level along the grid until the first model arrives, and the grid reads as lines.
+    this.frameAll();
   }
 
   /** The WebGL renderer string (unmasked when the browser allows it). */
