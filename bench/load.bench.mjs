@@ -33,18 +33,55 @@ if (!existsSync(models)) {
   process.exit(0);
 }
 
+/** A closed torus of about `triangles` triangles (nu × nv quads, two triangles each), as text. */
+function torus(triangles) {
+  const nv = Math.max(3, Math.round(Math.sqrt(triangles / 4)));
+  const nu = Math.max(3, Math.floor(triangles / (2 * nv)));
+  const lines = [];
+  for (let i = 0; i < nu; i++) {
+    const u = (i / nu) * 2 * Math.PI;
+    for (let j = 0; j < nv; j++) {
+      const v = (j / nv) * 2 * Math.PI;
+      const r = 2 + 0.6 * Math.cos(v);
+      lines.push(`v ${(r * Math.cos(u)).toFixed(6)} ${(r * Math.sin(u)).toFixed(6)} ${(0.6 * Math.sin(v)).toFixed(6)}`);
+    }
+  }
+  const id = (i, j) => (i % nu) * nv + (j % nv) + 1;
+  for (let i = 0; i < nu; i++) {
+    for (let j = 0; j < nv; j++) {
+      const [a, b, c, d] = [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)];
+      lines.push(`f ${a} ${b} ${c}`, `f ${a} ${c} ${d}`);
+    }
+  }
+  return lines.join('\n') + '\n';
+}
+
+/** Triangle count of a loaded entry, whichever stats accessor this build has. */
+function triangleCount(ws, id) {
+  return typeof ws.info === 'function' ? ws.info(id).stats.triangles : ws.stats(id).triangles;
+}
+
 console.log(`OBJ load, median of ${RUNS} runs (ms) — meshscope: bytes → welded mesh + stats; three.js OBJLoader: text → buffers`);
 console.log('file'.padEnd(22), 'triangles'.padStart(10), 'meshscope'.padStart(11), 'OBJLoader'.padStart(11), 'ratio'.padStart(8));
-for (const file of FILES) {
-  const path = join(models, file);
-  if (!existsSync(path)) continue;
-  const bytes = readFileSync(path);
+// Real models, then generated closed tori of 1M and 4M triangles (made here, never committed),
+// so the trend at scale is visible. BENCH_TORI=0 skips the tori.
+const cases = FILES.map((file) => ({ file, path: join(models, file) }))
+  .filter((c) => existsSync(c.path))
+  .map((c) => ({ file: c.file, bytes: () => readFileSync(c.path) }));
+if (process.env.BENCH_TORI !== '0') {
+  for (const [label, n] of [['torus-1M (generated)', 1_000_000], ['torus-4M (generated)', 4_000_000]]) {
+    cases.push({ file: label, bytes: () => Buffer.from(torus(n)) });
+  }
+}
+for (const c of cases) {
+  const file = c.file;
+  const bytes = c.bytes();
   const text = bytes.toString('utf8');
   let triangles = 0;
   const ours = median(() => {
     const ws = new Workspace();
     const id = ws.loadObj(file, bytes);
-    triangles = ws.stats(id).triangles;
+    triangles = triangleCount(ws, id);
     ws.free();
   });
   const loader = new OBJLoader();
@@ -55,5 +92,6 @@ for (const file of FILES) {
     ours.toFixed(1).padStart(11),
     peer.toFixed(1).padStart(11),
     `${(ours / peer).toFixed(2)}×`.padStart(8),
+    `${(bytes.length / 1e6 / (ours / 1e3)).toFixed(0)} MB/s`.padStart(10),
   );
 }

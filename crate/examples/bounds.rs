@@ -11,8 +11,10 @@
 use meshscope::bvh::levels::{coverage, Fit, LevelTree, Split};
 use meshscope::bvh::sah::Bvh;
 use meshscope::sphere::{self, Sphere, SphereFit, SphereTree};
+use meshscope::topology::Topology;
+use meshscope::volume::enclosed_volume;
 use meshscope::volume::sampled;
-use meshscope::{MeshStats, Progress};
+use meshscope::Progress;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -49,18 +51,17 @@ fn main() {
     for name in names {
         let path = find(&name);
         let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        let mesh = meshscope::obj::load(&bytes, &meshscope::MaterialLibraries::default(), &mut Progress::none())
-            .unwrap()
-            .mesh;
-        let stats = MeshStats::of(&mesh);
+        let mesh =
+            meshscope::obj::load(&bytes, &meshscope::MaterialLibraries::default(), &mut Progress::none()).unwrap().mesh;
+        let exact_volume = enclosed_volume(&mesh, &Topology::of(&mesh));
         println!("\n## {name}: {} triangles, {} parts", mesh.triangles().len(), mesh.parts().len());
         let t = Instant::now();
         let bvh = Bvh::build(&mesh);
         let bvh_ms = ms(t);
         let side = mesh.bbox().size().max_element();
         // Volume: exact, then sampled at three steps.
-        let exact = stats.volume.clone().ok();
-        match &stats.volume {
+        let exact = exact_volume.clone().ok();
+        match &exact_volume {
             Ok(v) => println!("\nexact volume: {v:.6}"),
             Err(why) => println!("\nexact volume: none ({why})"),
         }
@@ -94,11 +95,21 @@ fn main() {
         let exact_ms = ms(t);
         println!("\n| sphere | centre | radius | ms |\n|---|---|---|---|");
         println!("| Ritter | {:.5?} | {:.6} | {ritter_ms:.2} |", r.center.to_array(), r.radius);
-        println!("| exact (Welzl, support {}) | {:.5?} | {:.6} | {exact_ms:.2} |", support.len(), e.center.to_array(), e.radius);
+        println!(
+            "| exact (Welzl, support {}) | {:.5?} | {:.6} | {exact_ms:.2} |",
+            support.len(),
+            e.center.to_array(),
+            e.radius
+        );
         println!("Ritter's excess: {:.2}%", (r.radius / e.radius - 1.0) * 100.0);
         // Trees.
         let mut trees = Vec::new();
-        for (split, fit) in [(Split::Varying, Fit::Shrunk), (Split::Fixed, Fit::Shrunk), (Split::Varying, Fit::Half), (Split::Fixed, Fit::Half)] {
+        for (split, fit) in [
+            (Split::Varying, Fit::Shrunk),
+            (Split::Fixed, Fit::Shrunk),
+            (Split::Varying, Fit::Half),
+            (Split::Fixed, Fit::Half),
+        ] {
             let t = Instant::now();
             let tree = LevelTree::build(&mesh, LEVELS, split, fit);
             println!("box tree {split:?}/{fit:?}, {LEVELS} levels: {:.1} ms", ms(t));

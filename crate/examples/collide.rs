@@ -46,6 +46,31 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+/// Exact tests the classic walk would run (B's leaf boxes mapped by the box of the scaled and
+/// shifted box, which is exact for a pose without rotation).
+fn estimate(a: &Mesh, la: &LevelTree, b: &Mesh, lb: &LevelTree, pose_b: DMat4) -> f64 {
+    let map = |bx: meshscope::Aabb| {
+        let p = [bx.min, bx.max].map(|v| pose_b.transform_point3(v.as_dvec3()).as_vec3());
+        meshscope::Aabb::new(p[0].min(p[1]), p[0].max(p[1]))
+    };
+    let lbs: Vec<_> = lb.leaves().filter(|&i| !lb.node_triangles(i).is_empty()).map(|i| (map(lb.node_box(i)), lb.node_triangles(i).len())).collect();
+    let mut work = 0.0;
+    for i in la.leaves() {
+        let tris = la.node_triangles(i);
+        if tris.is_empty() {
+            continue;
+        }
+        let boxes: Vec<_> = tris.iter().map(|&t| meshscope::Aabb::of_points(a.corners(t as usize))).collect();
+        for (bb, n) in &lbs {
+            if la.node_box(i).overlaps(bb) {
+                work += boxes.iter().filter(|x| x.overlaps(bb)).count() as f64 * *n as f64;
+            }
+        }
+    }
+    let _ = b;
+    work
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let with_classic = args.iter().any(|a| a == "--classic");
@@ -113,6 +138,11 @@ fn main() {
                     let la = LevelTree::build(&a, levels, split, Fit::Shrunk);
                     let lb = LevelTree::build(&b, levels, split, Fit::Shrunk);
                     let build = ms(t);
+                    let work = estimate(&a, &la, &b, &lb, pose_b);
+                    if work > 4e8 {
+                        println!("  classic {split:?} L{levels:2}: skipped (~{work:.1e} exact tests)");
+                        continue;
+                    }
                     let n = if levels < 4 { 1 } else { 3 };
                     let mut qt = vec![];
                     let mut c = None;

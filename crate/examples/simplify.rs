@@ -29,16 +29,19 @@ fn main() {
     }
     let runs = if mesh.triangles().len() > 200_000 { 1 } else { 3 };
     let mut best = f64::INFINITY;
+    let mut best_cpu = f64::INFINITY;
     let mut result = None;
     for _ in 0..runs {
+        let c0 = cpu_ns();
         let t0 = Instant::now();
         let r = simplify::simplify(&mesh, &options, &mut Progress::none()).expect("simplify");
         best = best.min(t0.elapsed().as_secs_f64() * 1e3);
+        best_cpu = best_cpu.min((cpu_ns() - c0) as f64 / 1e6);
         result = Some(r);
     }
     let r = result.unwrap();
     println!(
-        "{file}: {} -> {} triangles ({:.2}%), {} collapses, stop: {}, error estimate {:.5}%, {:.1} ms ({:.2} M input tris/s)",
+        "{file}: {} -> {} triangles ({:.2}%), {} collapses, stop: {}, error estimate {:.5}%, {:.1} ms wall, {:.1} ms CPU ({:.2} M input tris/s of CPU)",
         r.triangles_in,
         r.triangles_out,
         100.0 * r.triangles_out as f64 / r.triangles_in as f64,
@@ -46,7 +49,8 @@ fn main() {
         r.stop,
         100.0 * r.max_error_estimate,
         best,
-        r.triangles_in as f64 / best / 1e3
+        best_cpu,
+        r.triangles_in as f64 / best_cpu / 1e3
     );
     for s in &r.stages {
         println!(
@@ -67,4 +71,13 @@ fn main() {
             writeln!(w, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1).unwrap();
         }
     }
+}
+
+/// This thread's CPU time in ns (Linux schedstat), so a busy machine does not inflate timings;
+/// 0 where unavailable.
+fn cpu_ns() -> u64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse().ok())
+        .unwrap_or(0)
 }

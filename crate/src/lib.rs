@@ -1,12 +1,14 @@
 //! Meshscope's geometry core. It knows nothing of JavaScript: `wasm` only converts types, and
 //! everything else is plain Rust tested natively.
 
+pub mod align;
 pub mod bounds;
 pub mod bvh;
 pub mod cache;
 pub mod collide;
 pub mod distance;
 pub mod error;
+pub mod export;
 pub mod mesh;
 pub mod obj;
 pub mod progress;

@@ -78,10 +78,16 @@ pub fn ritter(points: &[Vec3]) -> Sphere {
     let pts = points.iter().map(|p| p.as_dvec3());
     let x = points[0].as_dvec3();
     let far = |from: DVec3| {
-        pts.clone().fold((from, -1.0), |best, p| {
-            let d = p.distance_squared(from);
-            if d > best.1 { (p, d) } else { best }
-        }).0
+        pts.clone()
+            .fold((from, -1.0), |best, p| {
+                let d = p.distance_squared(from);
+                if d > best.1 {
+                    (p, d)
+                } else {
+                    best
+                }
+            })
+            .0
     };
     let y = far(x);
     let z = far(y);
@@ -217,7 +223,9 @@ fn ball_on(pts: &[DVec3], s: &[u32], tol: f64) -> Ball {
         }
         let sub: Vec<u32> = (0..n).filter(|k| mask & (1 << k) != 0).map(|k| s[k]).collect();
         let b = ball_on(pts, &sub, tol);
-        if s.iter().all(|&q| !b.outside(pts[q as usize], tol * 4.0)) && best.as_ref().is_none_or(|x| b.radius < x.radius) {
+        if s.iter().all(|&q| !b.outside(pts[q as usize], tol * 4.0))
+            && best.as_ref().is_none_or(|x| b.radius < x.radius)
+        {
             best = Some(b);
         }
     }
@@ -300,16 +308,20 @@ impl SphereTree {
     }
 
     /// Stage "sphere levels".
-    pub fn build_with_progress(mesh: &Mesh, levels: u32, fit: SphereFit, progress: &mut Progress) -> Result<SphereTree> {
+    pub fn build_with_progress(
+        mesh: &Mesh,
+        levels: u32,
+        fit: SphereFit,
+        progress: &mut Progress,
+    ) -> Result<SphereTree> {
         use crate::bvh::levels::{level_range, node_count, MAX_LEVELS};
         if levels > MAX_LEVELS {
             return Err(Error::InvalidArgument(format!("sphere levels {levels}: expected 0 to {MAX_LEVELS}")));
         }
         let n = node_count(levels);
         let tris = mesh.triangles();
-        let centroids: Vec<DVec3> = (0..tris.len())
-            .map(|t| mesh.corners(t).iter().map(|p| p.as_dvec3()).sum::<DVec3>() / 3.0)
-            .collect();
+        let centroids: Vec<DVec3> =
+            (0..tris.len()).map(|t| mesh.corners(t).iter().map(|p| p.as_dvec3()).sum::<DVec3>() / 3.0).collect();
         let mut order: Vec<u32> = (0..tris.len() as u32).collect();
         let mut ranges = vec![(0u32, 0u32); n];
         let mut spheres: Vec<Option<Sphere>> = vec![None; n];

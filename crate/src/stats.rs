@@ -52,7 +52,7 @@ pub struct MeshStats {
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Tsify)]
-#[tsify(missing_as_null)]
+#[tsify(missing_as_null, into_wasm_abi)]
 #[serde(rename_all = "camelCase")]
 pub struct BoxStats {
     /// Each value is the shortest decimal that reads back to the stored f32 (what the file

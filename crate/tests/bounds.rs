@@ -6,8 +6,9 @@ use glam::{DVec3, Vec3};
 use meshscope::bvh::levels::{coverage, level_range, Fit, LevelTree, Split};
 use meshscope::bvh::sah::Bvh;
 use meshscope::sphere::{self, Sphere, SphereFit, SphereTree};
+use meshscope::topology::Topology;
 use meshscope::volume::sampled::{self, LineQuery};
-use meshscope::{Aabb, Mesh, MeshStats, Part, Progress};
+use meshscope::{Aabb, Mesh, Part, Progress};
 use std::cell::Cell;
 use std::path::PathBuf;
 
@@ -31,8 +32,18 @@ fn mesh(p: Vec<Vec3>, mut t: Vec<[u32; 3]>) -> Mesh {
 fn unit_cube() -> Mesh {
     let p = (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
     let t = vec![
-        [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
-        [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
+        [0, 2, 1],
+        [1, 2, 3],
+        [4, 5, 6],
+        [5, 7, 6],
+        [0, 1, 4],
+        [1, 5, 4],
+        [2, 6, 3],
+        [3, 6, 7],
+        [0, 4, 2],
+        [2, 4, 6],
+        [1, 3, 5],
+        [3, 7, 5],
     ];
     mesh(p, t)
 }
@@ -94,7 +105,10 @@ fn uv_sphere_volume(stacks: u32, slices: u32) -> f64 {
     let area = |r: f64| n / 2.0 * r * r * (std::f64::consts::TAU / n).sin();
     (0..stacks)
         .map(|k| {
-            let (t0, t1) = (std::f64::consts::PI * k as f64 / stacks as f64, std::f64::consts::PI * (k + 1) as f64 / stacks as f64);
+            let (t0, t1) = (
+                std::f64::consts::PI * k as f64 / stacks as f64,
+                std::f64::consts::PI * (k + 1) as f64 / stacks as f64,
+            );
             let (a0, a1) = (area(t0.sin()), area(t1.sin()));
             (t0.cos() - t1.cos()) / 3.0 * (a0 + a1 + (a0 * a1).sqrt())
         })
@@ -102,7 +116,7 @@ fn uv_sphere_volume(stacks: u32, slices: u32) -> f64 {
 }
 
 fn exact_volume(m: &Mesh) -> f64 {
-    MeshStats::of(m).volume.expect("closed shape")
+    meshscope::volume::enclosed_volume(m, &Topology::of(m)).expect("closed shape")
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -364,7 +378,11 @@ fn spheres_on_models() {
         let pts = sphere::used_points(&m);
         check_exact_sphere(name, &pts);
         let b = sphere::bounding_spheres(&m);
-        assert!(b.ritter_excess_percent >= 0.0 && b.ritter_excess_percent < 25.0, "{name}: {}", b.ritter_excess_percent);
+        assert!(
+            b.ritter_excess_percent >= 0.0 && b.ritter_excess_percent < 25.0,
+            "{name}: {}",
+            b.ritter_excess_percent
+        );
         for fit in [SphereFit::Ritter, SphereFit::Exact] {
             check_sphere_tree(name, &m, &SphereTree::build(&m, 8, fit));
         }

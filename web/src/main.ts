@@ -1,12 +1,19 @@
 // Boot: build the viewer, panels and app, then load the default scene (the armadillo and the
-// car of the 2012 project) unless the URL asks for an empty one (`?scene=empty`).
+// car of the 2012 project) unless the URL asks for an empty one (`?scene=empty`) or carries a
+// shared scene in its hash.
 
 import './style.css';
 import { App } from './app';
+import { download, fileName } from './panels/download';
+import { setupHelp } from './panels/help';
+import { addShortcut, setupKeys } from './panels/keys';
 import { ModelsPanel } from './panels/models';
 import { setupOpen } from './panels/open';
+import { setupTheme } from './panels/theme';
 import { setupToolbar } from './panels/toolbar';
-import { setupTabs } from './panels/tools';
+import { setupTabs, type Tab } from './panels/tools';
+import { setupTransformPanel } from './panels/transform';
+import { persist, readHash, writeHash, type ModelState } from './state/url';
 import { Viewer } from './viewer/viewer';
 
 function byId<T extends HTMLElement>(id: string): T {
@@ -15,25 +22,116 @@ function byId<T extends HTMLElement>(id: string): T {
   return el as T;
 }
 
+/** The built-in models (public/models/) a shared URL may name. */
+const BUILT_IN: Record<string, string[]> = { 'armadillo.obj': [], 'car.obj': ['car.mtl'] };
+
 const viewer = new Viewer(byId<HTMLCanvasElement>('canvas'));
-let app: App;
-const panel = new ModelsPanel(
-  byId('models'),
-  byId('messages'),
-  (id) => void app.remove(id),
-  (id) => app.scene.select(id),
-);
-app = new App(viewer, panel);
+const panel = new ModelsPanel(byId('models'), byId('messages'));
+const app = new App(viewer, panel);
+const files = new Map<number, string>();
+
+panel.actions = {
+  remove: (id) => void app.remove(id),
+  select: (id) => app.scene.select(id),
+  focus: (id) => viewer.focus(id),
+  setVisible: (id, v) => app.setVisible(id, v),
+  copy: (id) =>
+    void app.copy(id).then((copy) => {
+      const f = files.get(id);
+      if (copy !== null && f) files.set(copy, f);
+    }),
+  rename: (id, name) => void app.rename(id, name),
+  setColor: (id, c) => app.setColor(id, c),
+  download: (id, placed) =>
+    void app.exportObj(id, placed).then((blob) => {
+      const m = app.scene.get(id);
+      if (blob && m) download(fileName(m.name, placed ? 'placed' : '', 'obj'), blob);
+    }),
+};
+
 const tabs = setupTabs(byId('tools'));
 const note = byId('selection-note');
-app.scene.subscribe((e) => {
-  if (e.kind === 'selected') note.hidden = e.id !== null;
-});
+setupTransformPanel(byId('panel-transform'), app);
 
 const input = byId<HTMLInputElement>('file-input');
-setupOpen(input, byId('open'), byId('drop-overlay'), (files) => void app.openFiles(files));
-setupToolbar(byId('toolbar'), { setShading: (s) => app.setShading(s), frame: () => viewer.frameAll(), open: () => input.click() });
+setupOpen(input, byId('open'), byId('drop-overlay'), (list) => void app.openFiles(list));
+const toolbar = setupToolbar(byId('toolbar'), { setShading: (s) => app.setShading(s), frame: () => viewer.frameAll(), open: () => input.click() });
+const help = setupHelp(byId('help-button'));
+const theme = setupTheme(byId('theme'), (t) => viewer.setTheme(t));
 byId('renderer').textContent = viewer.rendererInfo();
+
+const undoButton = byId<HTMLButtonElement>('undo');
+const redoButton = byId<HTMLButtonElement>('redo');
+undoButton.addEventListener('click', () => void app.history.undo());
+redoButton.addEventListener('click', () => void app.history.redo());
+app.history.subscribe(() => {
+  undoButton.disabled = !app.history.canUndo;
+  redoButton.disabled = !app.history.canRedo;
+  undoButton.title = app.history.nextUndo ? `Undo ${app.history.nextUndo} (Ctrl+Z)` : 'Nothing to undo';
+  redoButton.title = app.history.nextRedo ? `Redo ${app.history.nextRedo} (Ctrl+Shift+Z)` : 'Nothing to redo';
+});
+byId('snapshot').addEventListener('click', () => void viewer.snapshot().then((b) => download('meshscope-view.png', b)));
+
+const selectedId = () => app.scene.selected?.id;
+addShortcut({ keys: 'Ctrl+Z', key: 'z', ctrl: true, shift: false, label: 'undo', run: () => void app.history.undo() });
+addShortcut({ keys: 'Ctrl+Shift+Z', key: 'z', ctrl: true, shift: true, label: 'redo', run: () => void app.history.redo() });
+addShortcut({ keys: 'Ctrl+Y', key: 'y', ctrl: true, label: 'redo', run: () => void app.history.redo() });
+addShortcut({ keys: 'Delete', key: 'delete', label: 'delete the selected model', run: () => void (selectedId() && app.remove(selectedId()!)) });
+addShortcut({ keys: 'Backspace', key: 'backspace', label: 'delete the selected model', run: () => void (selectedId() && app.remove(selectedId()!)) });
+addShortcut({ keys: 'Ctrl+D', key: 'd', ctrl: true, label: 'copy the selected model', run: () => panel.actions?.copy(selectedId() ?? -1) });
+addShortcut({ keys: 'H', key: 'h', label: 'hide / show the selected model', run: () => {
+  const m = app.scene.selected;
+  if (m) app.setVisible(m.id, !m.visible);
+} });
+addShortcut({ keys: 'Escape', key: 'escape', label: 'deselect', run: () => app.scene.select(null) });
+addShortcut({ keys: 'T', key: 't', label: 'light / dark theme', run: () => theme.toggle() });
+addShortcut({ keys: '?', key: '?', shift: true, label: 'this help', run: () => help.toggle() });
+setupKeys();
+
+// Click to select through the core's BVHs; a drag (orbit) is not a click.
+const canvas = byId<HTMLCanvasElement>('canvas');
+let down: [number, number] | null = null;
+canvas.addEventListener('pointerdown', (e) => (down = [e.clientX, e.clientY]));
+canvas.addEventListener('pointerup', (e) => {
+  if (!down || e.button !== 0 || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4) return;
+  down = null;
+  if (viewer.consumeGizmoClick()) return;
+  const r = canvas.getBoundingClientRect();
+  void app.pickAt(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1).then((id) => {
+    if (id !== null) app.scene.select(id);
+  });
+});
+canvas.addEventListener('dblclick', (e) => {
+  const r = canvas.getBoundingClientRect();
+  void app.pickAt(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1).then((id) => {
+    if (id !== null) viewer.focus(id);
+  });
+});
+
+app.scene.subscribe((e) => {
+  if (e.kind === 'selected') note.hidden = e.id !== null;
+  scheduleHash();
+});
+
+persist('tab', () => tabs.current(), (v) => typeof v === 'string' && tabs.select(v as Tab));
+persist('shading', () => app.currentShading, (v) => (v === 'smooth' || v === 'flat' || v === 'wireframe') && toolbar.select(v));
+
+let hashTimer: ReturnType<typeof setTimeout> | null = null;
+/** Rewrites the hash a moment after the last change (a drag changes it sixty times a second). */
+export function scheduleHash(): void {
+  if (!booted) return;
+  if (hashTimer) clearTimeout(hashTimer);
+  hashTimer = setTimeout(() => {
+    const models: ModelState[] = [];
+    for (const m of app.scene.models) {
+      const file = files.get(m.id);
+      if (file) models.push({ file, name: m.name, transform: m.transform, up: m.up, visible: m.visible, color: m.color });
+    }
+    const sel = app.scene.selected;
+    writeHash(models, sel ? app.scene.models.findIndex((m) => m.id === sel.id) : null);
+  }, 150);
+}
+byId('tools').addEventListener('click', () => scheduleHash());
 
 declare global {
   interface Window {
@@ -49,12 +147,42 @@ async function fetchBytes(path: string): Promise<ArrayBuffer> {
   return res.arrayBuffer();
 }
 
-async function defaultScene(): Promise<void> {
-  const mtl = { name: 'car.mtl', bytes: await fetchBytes('models/car.mtl').catch(() => new ArrayBuffer(0)) };
-  await app.load('armadillo.obj', () => fetchBytes('models/armadillo.obj'));
-  await app.load('car.obj', () => fetchBytes('models/car.obj'), mtl.bytes.byteLength > 0 ? [mtl] : []);
+async function loadBuiltIn(file: string, state?: ModelState): Promise<number | null> {
+  const libs = await Promise.all(
+    (BUILT_IN[file] ?? []).map(async (name) => ({ name, bytes: await fetchBytes(`models/${name}`).catch(() => new ArrayBuffer(0)) })),
+  );
+  const id = await app.load(state?.name ?? file, () => fetchBytes(`models/${file}`), libs.filter((l) => l.bytes.byteLength > 0), state?.transform);
+  if (id === null) return null;
+  files.set(id, file);
+  if (state) {
+    if (state.up !== 'y') {
+      const m = app.scene.get(id);
+      if (m) m.up = state.up;
+    }
+    if (!state.visible) app.setVisible(id, false);
+    app.setColor(id, state.color);
+  }
+  return id;
+}
+
+let booted = false;
+
+async function boot(): Promise<void> {
+  const shared = readHash();
+  if (shared) {
+    const ids: (number | null)[] = [];
+    for (const m of shared.models) ids.push(BUILT_IN[m.file] ? await loadBuiltIn(m.file, m) : null);
+    if (shared.selected !== null) app.scene.select(ids[shared.selected] ?? null);
+    // Restoring is not an edit: nothing to undo yet.
+    app.history.clear();
+  } else if (new URLSearchParams(location.search).get('scene') !== 'empty') {
+    await loadBuiltIn('armadillo.obj');
+    await loadBuiltIn('car.obj');
+  }
+  viewer.frameAll();
+  booted = true;
+  scheduleHash();
   document.body.dataset.ready = 'true';
 }
 
-if (new URLSearchParams(location.search).get('scene') === 'empty') document.body.dataset.ready = 'true';
-else void defaultScene();
+void boot();

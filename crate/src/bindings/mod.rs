@@ -11,7 +11,9 @@ mod collide;
 mod simplify;
 
 use crate::error::Error;
-use crate::workspace::{Entry, ModelInfo, Workspace as CoreWorkspace};
+use crate::stats::BoxStats;
+use crate::workspace::{Entry, ModelInfo, Pick, Workspace as CoreWorkspace};
+use glam::DVec3;
 use js_sys::Function;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
@@ -152,6 +154,33 @@ impl Workspace {
                 p.report("busy", elapsed / ms)?;
             }
         })
+    }
+
+    /// The nearest of `candidates` under a scene-space ray (origin, direction: 3 numbers each).
+    pub fn pick(&self, candidates: &[u32], origin: &[f64], dir: &[f64]) -> Result<Option<Pick>, JsError> {
+        let v = |a: &[f64]| -> Result<DVec3, JsError> {
+            let a: [f64; 3] = a.try_into().map_err(|_| JsError::new("a ray needs 3 numbers per point"))?;
+            Ok(DVec3::from_array(a))
+        };
+        Ok(self.inner.pick(candidates, v(origin)?, v(dir)?))
+    }
+
+    /// The box around the model as placed (its transform applied).
+    #[wasm_bindgen(js_name = placedBox)]
+    pub fn placed_box(&self, id: u32) -> Result<BoxStats, JsError> {
+        self.inner.placed_box(id).map_err(js_error)
+    }
+
+    /// Column-major 4×4 putting the model on its principal axes (scale and centroid kept).
+    #[wasm_bindgen(js_name = alignedTransform)]
+    pub fn aligned_transform(&self, id: u32) -> Result<Vec<f64>, JsError> {
+        Ok(self.inner.aligned_transform(id).map_err(js_error)?.to_cols_array().to_vec())
+    }
+
+    /// OBJ text as UTF-8 bytes, in file coordinates or (`placed`) as the model stands.
+    #[wasm_bindgen(js_name = exportObj)]
+    pub fn export_obj(&self, id: u32, placed: bool) -> Result<Vec<u8>, JsError> {
+        Ok(self.inner.export_obj(id, placed).map_err(js_error)?.into_bytes())
     }
 
     /// Name, origin, stats and warnings of an entry.

@@ -188,13 +188,16 @@ impl LevelTree {
                     b.min[axis] = cut;
                     halves = [a, b];
                     let regions = [to_d(a), to_d(b)];
-                    for k in start..end {
-                        let t = items[k];
+                    for &t in &items[start..end] {
                         let tri = &tris[t as usize];
                         let mut placed = false;
                         for side in 0..2 {
                             if let Some((mn, mx)) = clip_extent(tri, regions[side].0, regions[side].1) {
-                                if side == 0 { left.push(t) } else { right.push(t) }
+                                if side == 0 {
+                                    left.push(t)
+                                } else {
+                                    right.push(t)
+                                }
                                 ext[side].0 = ext[side].0.min(mn);
                                 ext[side].1 = ext[side].1.max(mx);
                                 placed = true;
@@ -204,7 +207,11 @@ impl LevelTree {
                             // Rounding lost a measure-zero contact: keep it by its centroid.
                             let c = (tri[0] + tri[1] + tri[2]) / 3.0;
                             let side = if c[axis] <= cut as f64 { 0 } else { 1 };
-                            if side == 0 { left.push(t) } else { right.push(t) }
+                            if side == 0 {
+                                left.push(t)
+                            } else {
+                                right.push(t)
+                            }
                             let (mn, mx) = (tri[0].min(tri[1]).min(tri[2]), tri[0].max(tri[1]).max(tri[2]));
                             ext[side].0 = ext[side].0.min(mn);
                             ext[side].1 = ext[side].1.max(mx);
@@ -326,7 +333,11 @@ fn to_d(b: Aabb) -> (DVec3, DVec3) {
 fn round_down(p: DVec3) -> Vec3 {
     let f = |x: f64| {
         let y = x as f32;
-        if y as f64 > x { y.next_down() } else { y }
+        if y as f64 > x {
+            y.next_down()
+        } else {
+            y
+        }
     };
     Vec3::new(f(p.x), f(p.y), f(p.z))
 }
@@ -334,7 +345,11 @@ fn round_down(p: DVec3) -> Vec3 {
 fn round_up(p: DVec3) -> Vec3 {
     let f = |x: f64| {
         let y = x as f32;
-        if (y as f64) < x { y.next_up() } else { y }
+        if (y as f64) < x {
+            y.next_up()
+        } else {
+            y
+        }
     };
     Vec3::new(f(p.x), f(p.y), f(p.z))
 }
@@ -410,8 +425,18 @@ mod tests {
     fn cube() -> Mesh {
         let p = (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
         let t = vec![
-            [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
-            [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
+            [0, 2, 1],
+            [1, 2, 3],
+            [4, 5, 6],
+            [5, 7, 6],
+            [0, 1, 4],
+            [1, 5, 4],
+            [2, 6, 3],
+            [3, 6, 7],
+            [0, 4, 2],
+            [2, 4, 6],
+            [1, 3, 5],
+            [3, 7, 5],
         ];
         Mesh::new(p, t, vec![0; 12], vec![Part { name: None, color: None }]).unwrap()
     }

@@ -68,6 +68,14 @@ pub struct Bvh {
     corners: Vec<[Vec3; 3]>,
 }
 
+#[derive(Clone, Copy)]
+struct Prim {
+    min: Vec3,
+    max: Vec3,
+    cent: Vec3,
+    id: u32,
+}
+
 #[derive(Clone, Copy, Default)]
 struct Bin {
     bbox: BoxF,
@@ -112,29 +120,31 @@ impl Bvh {
             return Bvh::default();
         }
         let pos = mesh.positions();
-        let mut boxes = Vec::with_capacity(n);
-        let mut cents = Vec::with_capacity(n);
-        for t in mesh.triangles() {
-            let [a, b, c] = t.map(|v| pos[v as usize]);
-            let bx = BoxF { min: a.min(b).min(c), max: a.max(b).max(c) };
-            // Halves first: the sum of two values near f32::MAX would overflow.
-            cents.push(bx.min * 0.5 + bx.max * 0.5);
-            boxes.push(bx);
-        }
-        let mut ids: Vec<u32> = (0..n as u32).collect();
-        let mut nodes: Vec<Node> = Vec::with_capacity(2 * n / MAX_LEAF.max(1) + 8);
+        // Primitives move with the partition (sequential reads), not just their ids.
+        let mut prims: Vec<Prim> = mesh
+            .triangles()
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let [a, b, c] = t.map(|v| pos[v as usize]);
+                let (min, max) = (a.min(b).min(c), a.max(b).max(c));
+                // Halves first: the sum of two values near f32::MAX would overflow.
+                Prim { min, max, cent: min * 0.5 + max * 0.5, id: i as u32 }
+            })
+            .collect();
+        let mut nodes: Vec<Node> = Vec::with_capacity(n);
         nodes.push(Node { min: Vec3::ZERO, index: 0, max: Vec3::ZERO, count: 0 });
         // (node, start, end, depth)
         let mut stack: Vec<(usize, usize, usize, usize)> = vec![(0, 0, n, 0)];
         while let Some((ni, start, end, depth)) = stack.pop() {
-            let slice = &mut ids[start..end];
+            let slice = &mut prims[start..end];
             let mut bb = BoxF::default();
             let mut cb = BoxF::default();
-            for &t in slice.iter() {
-                bb.grow(&boxes[t as usize]);
-                let c = cents[t as usize];
-                cb.min = cb.min.min(c);
-                cb.max = cb.max.max(c);
+            for p in slice.iter() {
+                bb.min = bb.min.min(p.min);
+                bb.max = bb.max.max(p.max);
+                cb.min = cb.min.min(p.cent);
+                cb.max = cb.max.max(p.cent);
             }
             nodes[ni].min = bb.min;
             nodes[ni].max = bb.max;
@@ -146,14 +156,14 @@ impl Bvh {
             }
             let mut mid = None;
             if depth < SAH_DEPTH {
-                if let Some((axis, split_bin, cost)) = best_bin_split(slice, &boxes, &cents, &cb, &bb) {
+                if let Some((axis, split_bin, cost)) = best_bin_split(slice, &cb, &bb) {
                     if count <= MAX_LEAF && count as f64 <= cost {
                         nodes[ni].index = start as u32;
                         nodes[ni].count = count as u32;
                         continue;
                     }
                     let (lo, scale) = bin_params(&cb, axis);
-                    let m = partition(slice, |t| bin_of(cents[t as usize][axis], lo, scale) < split_bin);
+                    let m = partition(slice, |p| bin_of(p.cent[axis], lo, scale) < split_bin);
                     if m > 0 && m < count {
                         mid = Some(m);
                     }
@@ -178,9 +188,7 @@ impl Bvh {
                         2
                     };
                     let m = count / 2;
-                    slice.select_nth_unstable_by(m, |&p, &q| {
-                        cents[p as usize][axis].total_cmp(&cents[q as usize][axis])
-                    });
+                    slice.select_nth_unstable_by(m, |p, q| p.cent[axis].total_cmp(&q.cent[axis]));
                     m
                 }
             };
@@ -192,8 +200,9 @@ impl Bvh {
             stack.push((left + 1, start + mid, end, depth + 1));
             stack.push((left, start, start + mid, depth + 1));
         }
-        let corners = ids.iter().map(|&t| mesh.corners(t as usize)).collect();
-        Bvh { nodes, tri_ids: ids, corners }
+        let tri_ids: Vec<u32> = prims.iter().map(|p| p.id).collect();
+        let corners = tri_ids.iter().map(|&t| mesh.corners(t as usize)).collect();
+        Bvh { nodes, tri_ids, corners }
     }
 
     /// The whole mesh's box (empty for an empty mesh).
@@ -414,29 +423,28 @@ impl Bvh {
     }
 }
 
-fn best_bin_split(
-    slice: &[u32],
-    boxes: &[BoxF],
-    cents: &[Vec3],
-    cb: &BoxF,
-    bb: &BoxF,
-) -> Option<(usize, usize, f64)> {
+fn best_bin_split(slice: &[Prim], cb: &BoxF, bb: &BoxF) -> Option<(usize, usize, f64)> {
     let parent = bb.half_area();
     let mut best: Option<(usize, usize, f64)> = None;
+    let params = [0, 1, 2].map(|axis| bin_params(cb, axis));
+    let usable = [0, 1, 2].map(|k| cb.max[k] > cb.min[k] && params[k].1.is_finite() && params[k].1 > 0.0);
+    // One pass over the primitives fills the bins of all three axes.
+    let mut all = [[Bin::default(); BINS]; 3];
+    for p in slice {
+        let bx = BoxF { min: p.min, max: p.max };
+        for k in 0..3 {
+            if usable[k] {
+                let b = bin_of(p.cent[k], params[k].0, params[k].1);
+                all[k][b].count += 1;
+                all[k][b].bbox.grow(&bx);
+            }
+        }
+    }
     for axis in 0..3 {
-        if !(cb.max[axis] > cb.min[axis]) {
+        if !usable[axis] {
             continue;
         }
-        let (lo, scale) = bin_params(cb, axis);
-        if !scale.is_finite() || scale <= 0.0 {
-            continue;
-        }
-        let mut bins = [Bin::default(); BINS];
-        for &t in slice {
-            let b = bin_of(cents[t as usize][axis], lo, scale);
-            bins[b].count += 1;
-            bins[b].bbox.grow(&boxes[t as usize]);
-        }
+        let bins = &all[axis];
         // Sweep: right-side areas and counts, then left.
         let mut right_area = [0f64; BINS];
         let mut right_count = [0u32; BINS];
@@ -477,17 +485,19 @@ fn bin_params(cb: &BoxF, axis: usize) -> (f32, f32) {
     (lo, (BINS as f64 / ext) as f32)
 }
 
-#[inline]
+#[inline(always)]
 fn bin_of(c: f32, lo: f32, scale: f32) -> usize {
-    let b = ((c as f64 - lo as f64) * scale as f64) as isize;
-    b.clamp(0, BINS as isize - 1) as usize
+    // f32 is enough for a bin index (the same expression bins and partitions); `as` saturates
+    // and maps NaN to 0.
+    let b = ((c - lo) * scale) as i32;
+    b.clamp(0, BINS as i32 - 1) as usize
 }
 
 /// Moves the items satisfying `left` to the front; returns their count.
-fn partition(s: &mut [u32], left: impl Fn(u32) -> bool) -> usize {
+fn partition(s: &mut [Prim], left: impl Fn(&Prim) -> bool) -> usize {
     let mut i = 0;
     for j in 0..s.len() {
-        if left(s[j]) {
+        if left(&s[j]) {
             s.swap(i, j);
             i += 1;
         }

@@ -176,6 +176,31 @@ pub fn segment_triangle(p: DVec3, q: DVec3, t: &[DVec3; 3]) -> bool {
     seg_tri_signed(p, q, sp, sq, t, collinear(t[0], t[1], t[2]))
 }
 
+/// `orient3d_sign(t0, t1, t2, p)` for the three points `p`, sharing the triangle's cross
+/// product: orient3d(t0, t1, t2, p) = −(p − t0)·((t1 − t0) × (t2 − t0)), the same expression
+/// shape as Shewchuk's orient3d, so his static bound certifies the float sign; uncertain signs
+/// go to the exact predicate.
+#[inline(always)]
+fn plane_signs(t: &[DVec3; 3], p: &[DVec3; 3]) -> [i8; 3] {
+    let e1 = t[1] - t[0];
+    let e2 = t[2] - t[0];
+    let (px, qx) = (e1.y * e2.z, e1.z * e2.y);
+    let (py, qy) = (e1.z * e2.x, e1.x * e2.z);
+    let (pz, qz) = (e1.x * e2.y, e1.y * e2.x);
+    let n = DVec3::new(px - qx, py - qy, pz - qz);
+    let na = DVec3::new(px.abs() + qx.abs(), py.abs() + qy.abs(), pz.abs() + qz.abs());
+    p.map(|q| {
+        let v = q - t[0];
+        let d = v.x * n.x + v.y * n.y + v.z * n.z;
+        let perm = v.x.abs() * na.x + v.y.abs() * na.y + v.z.abs() * na.z;
+        if (d > O3D_BOUND * perm || -d > O3D_BOUND * perm) && perm > 1e-250 && perm < 1e300 {
+            -sgn(d)
+        } else {
+            orient3d_sign(t[0], t[1], t[2], q)
+        }
+    })
+}
+
 #[inline]
 fn one_side(s: &[i8; 3]) -> bool {
     (s[0] > 0 && s[1] > 0 && s[2] > 0) || (s[0] < 0 && s[1] < 0 && s[2] < 0)
@@ -184,11 +209,11 @@ fn one_side(s: &[i8; 3]) -> bool {
 /// The closed triangles share at least one point (the module's rule), exactly.
 pub fn triangles_intersect(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
     // Signs of b's corners against a's plane, then a's against b's.
-    let sb = [0, 1, 2].map(|i| orient3d_sign(a[0], a[1], a[2], b[i]));
+    let sb = plane_signs(a, b);
     if one_side(&sb) {
         return false;
     }
-    let sa = [0, 1, 2].map(|i| orient3d_sign(b[0], b[1], b[2], a[i]));
+    let sa = plane_signs(b, a);
     if one_side(&sa) {
         return false;
     }
@@ -474,6 +499,9 @@ mod tests {
             assert_eq!(triangles_intersect(&a, &b), want, "{a:?} {b:?}");
             assert_eq!(triangles_intersect(&b, &a), want, "{a:?} {b:?}");
             assert_eq!(triangles_intersect(&[a[2], a[0], a[1]], &[b[0], b[2], b[1]]), want);
+            for i in 0..3 {
+                assert_eq!(plane_signs(&a, &b)[i], orient3d_sign(a[0], a[1], a[2], b[i]));
+            }
             hits += want as usize;
         }
         assert!(hits > 10_000 && hits < 190_000, "{hits}");

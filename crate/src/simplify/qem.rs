@@ -2,7 +2,9 @@
 //!
 //! - Quadrics in f64, each triangle's plane weighted by its area. Boundary edges (one triangle)
 //!   and part-border edges (two triangles of different parts) add a penalty plane through the
-//!   edge, perpendicular to its triangle, weighted by `BORDER_WEIGHT`·|edge|².
+//!   edge, perpendicular to its triangle, weighted by `BORDER_WEIGHT`·|edge|². The heap is
+//!   ordered by the raw (area-weighted) cost; the reported error divides it by the total
+//!   weight (area plus penalty weights): a weighted RMS distance to the merged planes.
 //! - Placement: the minimiser of Q(x) + λ|x − midpoint|² with λ a small fraction of the
 //!   quadric's trace (well posed on flat and crease regions, where plain Q is singular, and it
 //!   keeps vertices from sliding far along flat directions); the best of the endpoints and the
@@ -18,8 +20,9 @@
 //!   of the two vertices are exactly the edge's opposite vertices: no edge gets a third
 //!   triangle), no triangle turns more than `max_normal_change_deg` (so none flips), no new
 //!   triangle has (near) zero area, no duplicate triangle, no component vanishes.
-//! - A binary heap of edges with lazy invalidation: an entry carries both vertices' version
-//!   stamps; a collapse bumps the survivor's stamp and pushes its edges anew.
+//! - A 4-ary heap of edges with lazy invalidation: an entry carries the sum of both vertices'
+//!   version stamps; a collapse bumps both stamps and pushes the survivor's edges anew; stale
+//!   entries are purged when they outnumber the live edges several times over.
 //! - Flat arrays throughout: per-vertex triangle lists live in one `refs` array (a vertex's
 //!   merged list is appended at its end), marks are stamped, not cleared: no allocation per
 //!   collapse beyond the amortised growth of `refs` and the heap.
@@ -30,13 +33,13 @@ use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::progress::Progress;
 use glam::{DMat3, DVec3, Vec3};
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 /// Penalty-plane weight for boundary and part-border edges (times |edge|²).
 const BORDER_WEIGHT: f64 = 10.0;
-/// λ = REGULARIZE · trace(A) in the placement system.
-const REGULARIZE: f64 = 1e-3;
+/// λ = REGULARIZE · trace(A) in the placement system. Measured: 1e-3 and above cost up to
+/// 40% of max error on fandisk (it pulls vertices off creases); this small a λ only settles
+/// the singular directions, and flat regions fall back to the best endpoint/midpoint.
+const REGULARIZE: f64 = 1e-6;
 
 const FREE: u8 = 0;
 const BORDER: u8 = 1;
@@ -116,30 +119,97 @@ impl Quadric {
     }
 }
 
-/// A heap entry: smallest cost first.
+/// A heap entry, 16 bytes (the heap is the hot, cache-missing structure): smallest cost
+/// first. `stamp` is the sum of both vertices' versions when pushed: versions only grow, so
+/// the entry is current exactly when the sum still matches.
 #[derive(Clone, Copy, Debug)]
 struct Entry {
-    cost: f64,
+    cost: f32,
     a: u32,
     b: u32,
-    va: u32,
-    vb: u32,
+    stamp: u32,
 }
 
-impl PartialEq for Entry {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
+/// A 4-ary min-heap on `cost`: half the depth of a binary heap, and the four children of a
+/// node are 64 contiguous bytes, so a pop misses the cache about half as often.
+#[derive(Default)]
+struct Heap {
+    items: Vec<Entry>,
 }
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
+
+impl Heap {
+    fn from(items: Vec<Entry>) -> Heap {
+        let mut h = Heap { items };
+        h.heapify();
+        h
     }
-}
-impl Ord for Entry {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.cost.total_cmp(&self.cost).then_with(|| (o.a, o.b).cmp(&(self.a, self.b)))
+
+    fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    fn heapify(&mut self) {
+        let n = self.items.len();
+        if n > 1 {
+            for i in (0..=(n - 2) / 4).rev() {
+                self.sift_down(i);
+            }
+        }
+    }
+
+    fn push(&mut self, e: Entry) {
+        let mut i = self.items.len();
+        self.items.push(e);
+        while i > 0 {
+            let p = (i - 1) / 4;
+            if self.items[p].cost <= e.cost {
+                break;
+            }
+            self.items[i] = self.items[p];
+            i = p;
+        }
+        self.items[i] = e;
+    }
+
+    fn pop(&mut self) -> Option<Entry> {
+        let last = self.items.pop()?;
+        if self.items.is_empty() {
+            return Some(last);
+        }
+        let top = std::mem::replace(&mut self.items[0], last);
+        self.sift_down(0);
+        Some(top)
+    }
+
+    fn sift_down(&mut self, mut i: usize) {
+        let n = self.items.len();
+        let e = self.items[i];
+        loop {
+            let c = 4 * i + 1;
+            if c >= n {
+                break;
+            }
+            let mut m = c;
+            let mut mc = self.items[c].cost;
+            for j in c + 1..(c + 4).min(n) {
+                let cj = self.items[j].cost;
+                if cj < mc {
+                    m = j;
+                    mc = cj;
+                }
+            }
+            if mc >= e.cost {
+                break;
+            }
+            self.items[i] = self.items[m];
+            i = m;
+        }
+        self.items[i] = e;
+    }
+
+    fn retain(&mut self, keep: impl Fn(&Entry) -> bool) {
+        self.items.retain(keep);
+        self.heapify();
     }
 }
 
@@ -237,13 +307,11 @@ impl State {
     }
 
     fn entry(&self, a: u32, b: u32) -> Option<Entry> {
-        self.plan(a, b).map(|p| Entry {
-            cost: p.cost,
-            a,
-            b,
-            va: self.version[a as usize],
-            vb: self.version[b as usize],
-        })
+        self.plan(a, b).map(|p| Entry { cost: p.cost as f32, a, b, stamp: self.stamp_of(a, b) })
+    }
+
+    fn stamp_of(&self, a: u32, b: u32) -> u32 {
+        self.version[a as usize].wrapping_add(self.version[b as usize])
     }
 
     /// May triangle `t` have its vertex `v` moved to `p`?
@@ -257,7 +325,7 @@ impl State {
         let longest = e.iter().map(|e| e.length_squared()).fold(0.0, f64::max);
         let nn = n_new.length_squared();
         // Zero (or f32-noise) area: |n| = |e1||e2| sin θ, demand sin θ above 1e-6.
-        if !(nn > 1e-12 * longest * longest) {
+        if nn.is_nan() || nn <= 1e-12 * longest * longest {
             return false;
         }
         let no = n_old.length_squared();
@@ -541,7 +609,8 @@ pub(crate) fn simplify(
                 let dir = pb - pa;
                 let m = dir.cross(n).normalize_or_zero();
                 if m != DVec3::ZERO {
-                    let q = Quadric::plane(m, -m.dot(pa), BORDER_WEIGHT * dir.length_squared(), 0.0);
+                    let w = BORDER_WEIGHT * dir.length_squared();
+                    let q = Quadric::plane(m, -m.dot(pa), w, w);
                     quad[a as usize].add(&q);
                     quad[b as usize].add(&q);
                 }
@@ -593,7 +662,7 @@ pub(crate) fn simplify(
     progress.report("edge heap", 0.0)?;
     let entries: Vec<Entry> = unique.iter().filter_map(|&(a, b)| st.entry(a, b)).collect();
     drop(unique);
-    let mut heap = BinaryHeap::from(entries);
+    let mut heap = Heap::from(entries);
 
     let mut collapses = 0usize;
     let mut max_err = 0.0f64;
@@ -607,7 +676,7 @@ pub(crate) fn simplify(
         let Some(e) = heap.pop() else {
             break if skipped_for_error { stop::MAX_ERROR_REACHED } else { stop::GUARDS };
         };
-        if st.version[e.a as usize] != e.va || st.version[e.b as usize] != e.vb {
+        if st.stamp_of(e.a, e.b) != e.stamp {
             continue;
         }
         if st.count[e.a as usize] == 0 || st.count[e.b as usize] == 0 {
@@ -646,9 +715,14 @@ pub(crate) fn simplify(
                 heap.push(e);
             }
         }
-        if collapses % 4096 == 0 {
+        if collapses.is_multiple_of(4096) {
             progress.report("collapsing", (live - st.live) as f64 / span)?;
             st.maybe_compact_refs(initial_refs);
+        }
+        // Drop stale entries when they outnumber the live edges (about 1.5 per triangle):
+        // a smaller heap misses the cache less.
+        if heap.len() > 6 * st.live + 4096 {
+            heap.retain(|e| st.stamp_of(e.a, e.b) == e.stamp);
         }
     };
     progress.report("compacting", 1.0)?;
@@ -690,12 +764,22 @@ mod tests {
     }
 
     #[test]
-    fn heap_pops_cheapest_first() {
-        let mut h = BinaryHeap::new();
-        for (i, c) in [3.0, 1.0, 2.0].into_iter().enumerate() {
-            h.push(Entry { cost: c, a: i as u32, b: 0, va: 0, vb: 0 });
+    fn heap_pops_in_cost_order() {
+        // A deterministic shuffle of 0..1000 with repeats, pushed and heapified.
+        let costs: Vec<f32> = (0..1000u32).map(|i| ((i * 7919) % 613) as f32).collect();
+        let mut h = Heap::from(costs[..500].iter().map(|&c| Entry { cost: c, a: 0, b: 0, stamp: 0 }).collect());
+        for &c in &costs[500..] {
+            h.push(Entry { cost: c, a: 0, b: 0, stamp: 0 });
         }
-        assert_eq!(h.pop().unwrap().cost, 1.0);
-        assert_eq!(h.pop().unwrap().cost, 2.0);
+        let mut sorted = costs.clone();
+        sorted.sort_by(f32::total_cmp);
+        let popped: Vec<f32> = std::iter::from_fn(|| h.pop().map(|e| e.cost)).collect();
+        assert_eq!(popped, sorted);
+        h.push(Entry { cost: 1.0, a: 1, b: 0, stamp: 0 });
+        h.push(Entry { cost: 2.0, a: 2, b: 0, stamp: 0 });
+        h.retain(|e| e.a == 2);
+        assert_eq!(h.len(), 1);
+        assert_eq!(h.pop().unwrap().a, 2);
     }
 }
+

@@ -94,7 +94,12 @@ pub fn default_steps(mesh: &Mesh) -> Vec<f64> {
 }
 
 /// One sampled volume per step (for the convergence chart), coarse to fine as given.
-pub fn convergence(mesh: &Mesh, bvh: &impl LineQuery, steps: &[f64], progress: &mut Progress) -> Result<Vec<SampledVolume>> {
+pub fn convergence(
+    mesh: &Mesh,
+    bvh: &impl LineQuery,
+    steps: &[f64],
+    progress: &mut Progress,
+) -> Result<Vec<SampledVolume>> {
     let topo = Topology::of(mesh);
     let per_part = parts_are_closed(mesh);
     steps.iter().map(|&h| sample(mesh, bvh, h, &topo, per_part, progress)).collect()
@@ -130,7 +135,14 @@ pub fn parts_are_closed(mesh: &Mesh) -> bool {
     true
 }
 
-fn sample(mesh: &Mesh, bvh: &impl LineQuery, h: f64, topo: &Topology, per_part: bool, progress: &mut Progress) -> Result<SampledVolume> {
+fn sample(
+    mesh: &Mesh,
+    bvh: &impl LineQuery,
+    h: f64,
+    topo: &Topology,
+    per_part: bool,
+    progress: &mut Progress,
+) -> Result<SampledVolume> {
     if !(h.is_finite() && h > 0.0) {
         return Err(Error::InvalidArgument(format!("sampling step {h}: expected a positive number")));
     }
@@ -168,7 +180,10 @@ fn sample(mesh: &Mesh, bvh: &impl LineQuery, h: f64, topo: &Topology, per_part: 
     let size = bbox.size();
     let counts = (size / h).ceil().max(DVec3::ONE);
     if counts.max_element() > 1e9 {
-        return Err(Error::InvalidArgument(format!("sampling step {h} is too fine for a model of size {:.3e}", size.max_element())));
+        return Err(Error::InvalidArgument(format!(
+            "sampling step {h} is too fine for a model of size {:.3e}",
+            size.max_element()
+        )));
     }
     let n = [counts.x as u64, counts.y as u64, counts.z as u64];
     let a = bbox.longest_axis();
@@ -193,7 +208,11 @@ fn sample(mesh: &Mesh, bvh: &impl LineQuery, h: f64, topo: &Topology, per_part: 
     let count = |lo: f64, hi: f64| -> u64 {
         let a = ((lo / h - 0.5).floor() + 1.0).max(0.0);
         let b = (hi / h - 0.5).floor().min((na - 1) as f64);
-        if b >= a { (b - a) as u64 + 1 } else { 0 }
+        if b >= a {
+            (b - a) as u64 + 1
+        } else {
+            0
+        }
     };
     progress.report("sampled volume", 0.0)?;
     for k in 0..n[c] {
@@ -280,12 +299,21 @@ mod tests {
     use std::cell::Cell;
 
     fn cube(scale: f32) -> Mesh {
-        let p = (0..8)
-            .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32) * scale)
-            .collect();
+        let p =
+            (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32) * scale).collect();
         let t = vec![
-            [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
-            [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
+            [0, 2, 1],
+            [1, 2, 3],
+            [4, 5, 6],
+            [5, 7, 6],
+            [0, 1, 4],
+            [1, 5, 4],
+            [2, 6, 3],
+            [3, 6, 7],
+            [0, 4, 2],
+            [2, 4, 6],
+            [1, 3, 5],
+            [3, 7, 5],
         ];
         Mesh::new(p, t, vec![0; 12], vec![Part { name: None, color: None }]).unwrap()
     }
@@ -375,7 +403,10 @@ mod tests {
         let m = cube(1.0);
         let bvh = Bvh::build(&m);
         for h in [0.0, -1.0, f64::NAN, 1e-5] {
-            assert!(matches!(sampled_volume(&m, &bvh, h, &mut Progress::none()), Err(Error::InvalidArgument(_))), "{h}");
+            assert!(
+                matches!(sampled_volume(&m, &bvh, h, &mut Progress::none()), Err(Error::InvalidArgument(_))),
+                "{h}"
+            );
         }
     }
 

@@ -19,7 +19,7 @@ use crate::mesh::Mesh;
 use crate::obj::{self, MaterialLibraries};
 use crate::progress::Progress;
 use crate::stats::MeshStats;
-use glam::DMat4;
+use glam::{DMat4, DVec3};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::rc::Rc;
@@ -218,6 +218,78 @@ impl Workspace {
     }
 }
 
+/// A hit of a pick ray: which model, where along the ray (in units of the ray's direction),
+/// and which triangle (file-order id).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Tsify)]
+#[serde(rename_all = "camelCase")]
+#[tsify(into_wasm_abi, missing_as_null)]
+pub struct Pick {
+    pub id: MeshId,
+    pub t: f64,
+    pub triangle: u32,
+}
+
+impl Workspace {
+    /// The nearest model under a scene-space ray, among `candidates` (the visible ones), through
+    /// each model's cached BVH: the ray goes into the model's frame, the mesh stays put.
+    pub fn pick(&self, candidates: &[MeshId], origin: DVec3, dir: DVec3) -> Option<Pick> {
+        let mut best: Option<Pick> = None;
+        for &id in candidates {
+            let Ok(e) = self.get(id) else { continue };
+            let inv = e.transform.inverse();
+            let o = inv.transform_point3(origin).as_vec3();
+            let d = inv.transform_vector3(dir).as_vec3();
+            let bvh = e.cache().bvh(e.mesh());
+            if let Some((t, triangle)) = bvh.ray_first_hit(e.mesh(), o, d) {
+                let t = t as f64;
+                if best.is_none_or(|b| t < b.t) {
+                    best = Some(Pick { id, t, triangle });
+                }
+            }
+        }
+        best
+    }
+
+    /// The box around the model as placed in the scene (its transform applied to every vertex,
+    /// so it is tight whatever the rotation).
+    pub fn placed_box(&self, id: MeshId) -> Result<crate::stats::BoxStats> {
+        let e = self.get(id)?;
+        let m = e.transform;
+        let mut lo = DVec3::splat(f64::INFINITY);
+        let mut hi = DVec3::splat(f64::NEG_INFINITY);
+        for t in e.mesh().triangles() {
+            for &v in t {
+                let p = m.transform_point3(e.mesh().positions()[v as usize].as_dvec3());
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        if lo.x > hi.x {
+            lo = DVec3::ZERO;
+            hi = DVec3::ZERO;
+        }
+        Ok(crate::stats::BoxStats { min: lo.to_array(), max: hi.to_array() })
+    }
+
+    /// The transform that puts the model on its principal axes (centroid at the origin, largest
+    /// spread along x), keeping its current scale and position of the centroid: what "align to
+    /// local axes" sets.
+    pub fn aligned_transform(&self, id: MeshId) -> Result<DMat4> {
+        let e = self.get(id)?;
+        let frame = crate::align::principal_frame(e.mesh())
+            .ok_or_else(|| Error::InvalidArgument("the model has no area to align".into()))?;
+        let (scale, _, _) = e.transform.to_scale_rotation_translation();
+        let placed_centroid = e.transform.transform_point3(frame.centroid);
+        Ok(DMat4::from_translation(placed_centroid) * DMat4::from_scale(scale) * frame.to_local())
+    }
+
+    /// The mesh as OBJ text, in file coordinates or as placed in the scene.
+    pub fn export_obj(&self, id: MeshId, placed: bool) -> Result<String> {
+        let e = self.get(id)?;
+        Ok(crate::export::to_obj(e.mesh(), &e.name, placed.then_some(e.transform)))
+    }
+}
+
 /// Checks a column-major 4×4 for translation · rotation · uniform scale (relative tolerance
 /// 1e-6, enough for matrices composed in f32 by three.js).
 pub fn rigid_with_scale(columns: &[f64]) -> Result<DMat4> {
@@ -333,6 +405,37 @@ mod tests {
         assert!(ws.set_transform(a, &[1.0; 3]).is_err());
         assert_eq!(ws.get(a).unwrap().transform(), ok, "a refused transform changes nothing");
         assert_eq!(ws.set_transform(99, &ok.to_cols_array()), Err(Error::UnknownMesh(99)));
+    }
+
+    const TETRA: &[u8] = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n";
+
+    #[test]
+    fn pick_finds_the_nearest_model_through_its_transform() {
+        let mut ws = Workspace::new();
+        let a = ws.load_obj("a.obj", TETRA, &mut none()).unwrap();
+        let b = ws.copy(a, "b").unwrap();
+        ws.set_transform(b, &DMat4::from_translation(DVec3::new(0.0, 0.0, 5.0)).to_cols_array()).unwrap();
+        // Looking down -z from z = 10 through (0.2, 0.2): b (moved to z 5..6) is in front of a.
+        let hit = ws.pick(&[a, b], DVec3::new(0.2, 0.2, 10.0), DVec3::NEG_Z).unwrap();
+        assert_eq!(hit.id, b);
+        assert!((hit.t - (10.0 - 5.6)).abs() < 1e-5, "{hit:?}");
+        assert_eq!(ws.pick(&[a], DVec3::new(0.2, 0.2, 10.0), DVec3::NEG_Z).unwrap().id, a);
+        assert!(ws.pick(&[a, b], DVec3::new(3.0, 3.0, 10.0), DVec3::NEG_Z).is_none());
+        assert_eq!(ws.get(a).unwrap().cache().builds(), 1, "one BVH for the mesh and its copy");
+    }
+
+    #[test]
+    fn placed_box_and_alignment() {
+        let mut ws = Workspace::new();
+        let a = ws.load_obj("a.obj", TETRA, &mut none()).unwrap();
+        let t = DMat4::from_scale_rotation_translation(DVec3::splat(2.0), glam::DQuat::IDENTITY, DVec3::new(1.0, 0.0, 0.0));
+        ws.set_transform(a, &t.to_cols_array()).unwrap();
+        let b = ws.placed_box(a).unwrap();
+        assert_eq!((b.min, b.max), ([1.0, 0.0, 0.0], [3.0, 2.0, 2.0]));
+        let aligned = ws.aligned_transform(a).unwrap();
+        let (s, _, _) = aligned.to_scale_rotation_translation();
+        assert!((s - DVec3::splat(2.0)).abs().max_element() < 1e-9, "alignment keeps the scale");
+        ws.set_transform(a, &aligned.to_cols_array()).unwrap();
     }
 
     #[test]

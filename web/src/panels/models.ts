@@ -10,14 +10,40 @@ export interface PendingCard {
   element: HTMLElement;
 }
 
+/** What a card's controls do; the app implements them (and records them for undo). */
+export interface ModelActions {
+  remove(id: number): void;
+  select(id: number): void;
+  focus(id: number): void;
+  setVisible(id: number, visible: boolean): void;
+  copy(id: number): void;
+  rename(id: number, name: string): void;
+  setColor(id: number, color: number): void;
+  download(id: number, placed: boolean): void;
+}
+
 export class ModelsPanel {
+  actions: ModelActions | null = null;
+  private lastRemove = -Infinity;
+
   constructor(
     private readonly list: HTMLElement,
     /** Errors stand above the list, newest first, so a long list cannot hide them. */
     private readonly messages: HTMLElement,
-    private readonly onRemove: (id: number) => void,
-    private readonly onSelect: (id: number) => void = () => {},
   ) {}
+
+  /** Redraws a model's card after a change (name, visibility, colour, transform). */
+  updateModel(m: ModelEntry): void {
+    const old = this.list.querySelector<HTMLElement>(`[data-model-id="${m.id}"]`);
+    if (!old) return;
+    const open = [...old.querySelectorAll('details')].map((d) => d.open);
+    const selected = old.classList.contains('selected');
+    const card = this.render(m);
+    card.querySelectorAll('details').forEach((d, i) => (d.open = open[i] ?? false));
+    card.classList.toggle('selected', selected);
+    card.setAttribute('aria-selected', String(selected));
+    old.replaceWith(card);
+  }
 
   markSelected(id: number | null): void {
     for (const c of this.list.querySelectorAll<HTMLElement>('.card.model')) {
@@ -50,13 +76,60 @@ export class ModelsPanel {
   }
 
   showModel(m: ModelEntry, replace?: PendingCard): void {
+    this.place(this.render(m), replace);
+  }
+
+  private render(m: ModelEntry): HTMLElement {
     const s = m.stats;
-    const swatch = `#${m.color.toString(16).padStart(6, '0')}`;
-    const remove = h('button', { class: 'icon remove', title: `Remove ${m.name}`, 'aria-label': `Remove ${m.name}` }, '×');
-    remove.addEventListener('click', (e) => {
-      e.stopPropagation();
-      this.onRemove(m.id);
+    const a = this.actions;
+    const hex = `#${m.color.toString(16).padStart(6, '0')}`;
+    const button = (cls: string, label: string, title: string, text: string, f: () => void) => {
+      const b = h('button', { class: `icon ${cls}`, title, 'aria-label': label }, text);
+      b.addEventListener('click', (e) => {
+        e.stopPropagation();
+        f();
+      });
+      return b;
+    };
+    // The card below moves up under the pointer as this one goes: the second click of a
+    // double click must not remove it too.
+    const remove = button('remove', `Remove ${m.name}`, `Remove ${m.name} (Delete)`, '×', () => {
+      if (performance.now() - this.lastRemove < 600) return;
+      this.lastRemove = performance.now();
+      a?.remove(m.id);
     });
+    const eye = button('visibility', m.visible ? `Hide ${m.name}` : `Show ${m.name}`, m.visible ? 'Hide (H)' : 'Show (H)', m.visible ? '◉' : '○', () =>
+      a?.setVisible(m.id, !m.visible),
+    );
+    const swatch = h('input', { type: 'color', class: 'swatch', value: hex, title: 'Colour', 'aria-label': `Colour of ${m.name}` });
+    swatch.addEventListener('click', (e) => e.stopPropagation());
+    swatch.addEventListener('change', () => a?.setColor(m.id, parseInt(swatch.value.slice(1), 16)));
+    const title = h('h3', { class: 'name', title: `${m.name} (double-click to rename)` }, m.name);
+    title.addEventListener('dblclick', (e) => {
+      e.stopPropagation();
+      const input = h('input', { type: 'text', class: 'rename', value: m.name, 'aria-label': 'New name' });
+      const done = (save: boolean) => {
+        if (save) a?.rename(m.id, input.value);
+        input.replaceWith(title);
+      };
+      input.addEventListener('keydown', (k) => {
+        k.stopPropagation();
+        if (k.key === 'Enter') done(true);
+        if (k.key === 'Escape') done(false);
+      });
+      input.addEventListener('blur', () => input.isConnected && done(true));
+      title.replaceWith(input);
+      input.select();
+    });
+    const tools = h(
+      'div',
+      { class: 'card-actions' },
+      button('copy', `Copy ${m.name}`, 'Copy (Ctrl+D)', 'Copy', () => a?.copy(m.id)),
+      button('download', `Download ${m.name} as OBJ`, 'Download OBJ, as placed in the scene', 'OBJ', () => a?.download(m.id, true)),
+      button('download-file', `Download ${m.name} as OBJ in file coordinates`, 'Download OBJ in its own file coordinates', 'OBJ (file)', () =>
+        a?.download(m.id, false),
+      ),
+    );
     const volume =
       s.volume !== null
         ? `${precise(s.volume)} units³${s.volume < 0 ? ' (negative: faces point inward)' : ''}`
@@ -64,8 +137,8 @@ export class ModelsPanel {
     const stat = (label: string, key: string, value: string) => [h('dt', {}, label), h('dd', { 'data-stat': key }, value)];
     const card = h(
       'li',
-      { class: 'card model', 'data-model-id': m.id, 'data-triangles': s.triangles, 'data-vertices': s.vertices },
-      h('header', {}, h('span', { class: 'swatch', style: `background:${swatch}` }), h('h3', { class: 'name', title: m.name }, m.name), remove),
+      { class: `card model${m.visible ? '' : ' hidden-model'}`, 'data-model-id': m.id, 'data-triangles': s.triangles, 'data-vertices': s.vertices },
+      h('header', {}, swatch, title, eye, remove),
       h(
         'dl',
         { class: 'stats' },
@@ -79,7 +152,8 @@ export class ModelsPanel {
         ...stat('Edges', 'edges', `${count(s.boundaryEdges)} boundary · ${count(s.nonManifoldEdges)} non-manifold`),
         ...stat('Degenerate', 'degenerate', plural(s.degenerateTriangles, 'triangle')),
       ),
-      h('p', { class: 'note' }, `shown at ×${num(m.transform.scale)}`),
+      h('p', { class: 'note', 'data-stat': 'scale' }, `shown at ×${num(m.transform.scale)}`),
+      tools,
       m.warnings.length > 0 &&
         h('details', { class: 'warnings' }, h('summary', {}, plural(m.warnings.length, 'warning')), h('ul', {}, ...m.warnings.map((w) => h('li', {}, w)))),
       s.parts > 1 &&
@@ -95,9 +169,12 @@ export class ModelsPanel {
         ),
     );
     card.addEventListener('click', (e) => {
-      if (!(e.target instanceof HTMLElement && e.target.closest('button, summary, details'))) this.onSelect(m.id);
+      if (!(e.target instanceof HTMLElement && e.target.closest('button, summary, details, input'))) a?.select(m.id);
     });
-    this.place(card, replace);
+    card.addEventListener('dblclick', (e) => {
+      if (!(e.target instanceof HTMLElement && e.target.closest('button, summary, details, input, h3'))) a?.focus(m.id);
+    });
+    return card;
   }
 
   /** One compact line per error (click to read all of it); the list scrolls within a fixed

@@ -1,6 +1,7 @@
-// Shading and framing, by buttons and by keys (1/2/3, F), and the file-open key (O).
+// Shading, framing, opening, undo/redo, view export: by buttons and by keys.
 
 import type { Shading } from '../viewer/viewer';
+import { addShortcut } from './keys';
 
 export interface ToolbarActions {
   setShading(s: Shading): void;
@@ -8,7 +9,7 @@ export interface ToolbarActions {
   open(): void;
 }
 
-export function setupToolbar(root: HTMLElement, actions: ToolbarActions): void {
+export function setupToolbar(root: HTMLElement, actions: ToolbarActions): { select(s: Shading): void } {
   const radios = [...root.querySelectorAll<HTMLInputElement>('input[name="shading"]')];
   const select = (s: Shading) => {
     for (const r of radios) r.checked = r.value === s;
@@ -16,21 +17,10 @@ export function setupToolbar(root: HTMLElement, actions: ToolbarActions): void {
   };
   for (const r of radios) r.addEventListener('change', () => r.checked && select(r.value as Shading));
   root.querySelector('#frame')?.addEventListener('click', () => actions.frame());
-
-  const keys: Record<string, () => void> = {
-    '1': () => select('smooth'),
-    '2': () => select('flat'),
-    '3': () => select('wireframe'),
-    f: () => actions.frame(),
-    o: () => actions.open(),
-  };
-  document.addEventListener('keydown', (e) => {
-    if (e.ctrlKey || e.metaKey || e.altKey) return;
-    if (e.target instanceof HTMLInputElement && e.target.type !== 'radio') return;
-    const action = keys[e.key.toLowerCase()];
-    if (action) {
-      e.preventDefault();
-      action();
-    }
-  });
+  addShortcut({ keys: '1', key: '1', label: 'smooth shading', run: () => select('smooth') });
+  addShortcut({ keys: '2', key: '2', label: 'flat shading', run: () => select('flat') });
+  addShortcut({ keys: '3', key: '3', label: 'wireframe', run: () => select('wireframe') });
+  addShortcut({ keys: 'F', key: 'f', label: 'frame all models', run: () => actions.frame() });
+  addShortcut({ keys: 'O', key: 'o', label: 'open OBJ files', run: () => actions.open() });
+  return { select };
 }

@@ -5,7 +5,7 @@ export type Tab = 'simplify' | 'bounds' | 'collide';
 
 export function setupTabs(root: HTMLElement, onChange: (tab: Tab) => void = () => {}): { select(tab: Tab): void; current(): Tab } {
   const buttons = [...root.querySelectorAll<HTMLButtonElement>('[role="tab"]')];
-  const panels = [...root.querySelectorAll<HTMLElement>('[role="tabpanel"]')];
+  const panels = [...root.querySelectorAll<HTMLElement>('[role="tabpanel"][data-tab]')];
   let current: Tab = 'simplify';
   const select = (tab: Tab) => {
     current = tab;

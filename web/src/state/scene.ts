@@ -27,6 +27,9 @@ export interface ModelEntry {
   warnings: string[];
   transform: Transform;
   color: number;
+  visible: boolean;
+  /** Which file axis points up in the scene (Z-up files get a quarter turn about x). */
+  up: 'y' | 'z';
 }
 
 /** Models are shown at a common size, as the 2012 scene did: the largest side of each box is

@@ -63,6 +63,28 @@ export function buildModelObject(
   return group;
 }
 
+/** A second object over the same geometry (the GPU buffers are shared) with materials of its
+ * own, so recolouring the copy leaves the source alone. */
+export function cloneModelObject(object: THREE.Object3D): THREE.Object3D {
+  const clone = object.clone(true);
+  clone.traverse((o) => {
+    if (o instanceof THREE.Mesh) o.material = Array.isArray(o.material) ? o.material.map((m) => m.clone()) : o.material.clone();
+  });
+  return clone;
+}
+
+/** Recolours the materials that have no .mtl colour of their own. */
+export function setModelColor(object: THREE.Object3D, stats: MeshStats, color: number): void {
+  const list = stats.materials;
+  object.traverse((o) => {
+    if (!(o instanceof THREE.Mesh)) return;
+    const mats = [o.material].flat();
+    mats.forEach((m, i) => {
+      if (m instanceof THREE.MeshStandardMaterial && !list[i]?.color && list.length <= 1) m.color.set(color);
+    });
+  });
+}
+
 export function applyTransform(object: THREE.Object3D, t: Transform): void {
   object.position.set(...t.position);
   object.rotation.set(t.rotation[0], t.rotation[1], t.rotation[2], 'ZYX');

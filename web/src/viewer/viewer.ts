@@ -14,6 +14,9 @@ export class Viewer {
   private readonly models = new Map<number, THREE.Object3D>();
   private readonly grid: THREE.GridHelper;
   private frameRequested = false;
+  private selectedId: number | null = null;
+  private readonly beforeRender: (() => void)[] = [];
+  private readonly selection = new THREE.BoxHelper(new THREE.Object3D(), 0x7fb0d8);
 
   constructor(private readonly canvas: HTMLCanvasElement) {
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
@@ -30,6 +33,8 @@ export class Viewer {
 
     this.grid = new THREE.GridHelper(10, 20, 0x4a5260, 0x323843);
     this.scene.add(this.grid);
+    this.selection.visible = false;
+    this.scene.add(this.selection);
 
     this.camera.position.set(0, 1.5, 4);
     this.controls = new OrbitControls(this.camera, canvas);
@@ -64,17 +69,105 @@ export class Viewer {
   }
 
   remove(id: number): void {
+    const object = this.detach(id);
+    if (object) this.dispose(object);
+  }
+
+  /** Takes a model off the screen but keeps it (undo may bring it back). */
+  detach(id: number): THREE.Object3D | undefined {
     const object = this.models.get(id);
-    if (!object) return;
+    if (!object) return undefined;
     this.scene.remove(object);
     this.models.delete(id);
+    if (this.selectedId === id) this.setSelected(null);
+    this.requestRender();
+    return object;
+  }
+
+  attach(id: number, object: THREE.Object3D): void {
+    this.add(id, object);
+  }
+
+  dispose(object: THREE.Object3D): void {
     object.traverse((o) => {
       if (o instanceof THREE.Mesh) {
         o.geometry.dispose();
         for (const m of [o.material].flat()) m.dispose();
       }
     });
+  }
+
+  setVisible(id: number, visible: boolean): void {
+    const object = this.models.get(id);
+    if (object) object.visible = visible;
+    this.updateSelectionBox();
     this.requestRender();
+  }
+
+  /** The selected model gets a box in the accent colour, redrawn as it moves. */
+  setSelected(id: number | null): void {
+    this.selectedId = id;
+    this.updateSelectionBox();
+  }
+
+  updateSelectionBox(): void {
+    const object = this.selectedId === null ? undefined : this.models.get(this.selectedId);
+    if (!object || !object.visible) {
+      this.selection.visible = false;
+    } else {
+      this.selection.setFromObject(object);
+      this.selection.visible = true;
+    }
+    this.requestRender();
+  }
+
+  private updateSelectionBoxQuiet(): void {
+    const object = this.selectedId === null ? undefined : this.models.get(this.selectedId);
+    if (object) this.selection.setFromObject(object);
+  }
+
+  /** A world-space ray through a point of the canvas in normalised device coordinates. */
+  rayAt(ndcX: number, ndcY: number): { origin: [number, number, number]; direction: [number, number, number] } {
+    const r = new THREE.Raycaster();
+    r.setFromCamera(new THREE.Vector2(ndcX, ndcY), this.camera);
+    return { origin: r.ray.origin.toArray() as [number, number, number], direction: r.ray.direction.toArray() as [number, number, number] };
+  }
+
+  /** Frames one model (double-click). */
+  focus(id: number): void {
+    const object = this.models.get(id);
+    if (object) this.frameBox(new THREE.Box3().setFromObject(object));
+  }
+
+  /** The current view as a PNG. */
+  snapshot(): Promise<Blob> {
+    this.renderer.render(this.scene, this.camera);
+    return new Promise((resolve, reject) => this.canvas.toBlob((b) => (b ? resolve(b) : reject(new Error('the canvas gave no image'))), 'image/png'));
+  }
+
+  setTheme(theme: 'light' | 'dark'): void {
+    const light = theme === 'light';
+    this.scene.background = new THREE.Color(light ? 0xeef1f5 : 0x1d2127);
+    const [centre, lines] = light ? [0x9aa4b2, 0xc8ced8] : [0x4a5260, 0x323843];
+    const colors = this.grid.geometry.getAttribute('color');
+    const c1 = new THREE.Color(centre);
+    const c2 = new THREE.Color(lines);
+    // GridHelper colours its two centre lines apart from the rest (4 vertices each... of 4 per line).
+    const n = colors.count;
+    const centreLine = (n / 4) >> 1;
+    for (let i = 0; i < n; i++) {
+      const c = Math.floor(i / 4) === centreLine ? c1 : c2;
+      colors.setXYZ(i, c.r, c.g, c.b);
+    }
+    colors.needsUpdate = true;
+    this.requestRender();
+  }
+
+  /** The gizmo (collide panel) claims clicks on its handles; a click it used selects nothing. */
+  gizmoClaim: (() => boolean) | null = null;
+
+  consumeGizmoClick(): boolean {
+    return this.gizmoClaim?.() ?? false;
   }
 
   setShading(shading: Shading): void {
@@ -96,8 +189,19 @@ export class Viewer {
   /** Points the camera at everything, from the front and a little above, filling the view. */
   frameAll(): void {
     const box = new THREE.Box3();
-    for (const object of this.models.values()) box.expandByObject(object);
+    for (const object of this.models.values()) if (object.visible) box.expandByObject(object);
     if (box.isEmpty()) box.set(new THREE.Vector3(-1, 0, -1), new THREE.Vector3(1, 1, 1));
+    this.frameBox(box);
+    const size = box.getSize(new THREE.Vector3());
+    const sphere = box.getBoundingSphere(new THREE.Sphere());
+    const extent = Math.max(size.x, size.z) * 1.5;
+    this.grid.scale.setScalar(Math.max(extent, 1e-6) / 10);
+    this.grid.position.set(sphere.center.x, box.min.y, sphere.center.z);
+    this.updateSelectionBox();
+    this.requestRender();
+  }
+
+  private frameBox(box: THREE.Box3): void {
     const sphere = box.getBoundingSphere(new THREE.Sphere());
     const fov = THREE.MathUtils.degToRad(this.camera.fov);
     const fitV = sphere.radius / Math.sin(fov / 2);
@@ -110,10 +214,6 @@ export class Viewer {
     this.camera.updateProjectionMatrix();
     this.controls.target.copy(sphere.center);
     this.controls.update();
-    const size = box.getSize(new THREE.Vector3());
-    const extent = Math.max(size.x, size.z) * 1.5;
-    this.grid.scale.setScalar(Math.max(extent, 1e-6) / 10);
-    this.grid.position.set(sphere.center.x, box.min.y, sphere.center.z);
     this.requestRender();
   }
 
@@ -134,11 +234,37 @@ export class Viewer {
     return result;
   }
 
+  /** Other views (bounds, highlights, gizmo) hang their objects here. */
+  addOverlay(object: THREE.Object3D): void {
+    this.scene.add(object);
+    this.requestRender();
+  }
+
+  removeOverlay(object: THREE.Object3D): void {
+    this.scene.remove(object);
+    this.requestRender();
+  }
+
+  get threeCamera(): THREE.PerspectiveCamera {
+    return this.camera;
+  }
+
+  get orbit(): OrbitControls {
+    return this.controls;
+  }
+
+  /** Runs before every frame (overlays that follow a model). */
+  onBeforeRender(f: () => void): void {
+    this.beforeRender.push(f);
+  }
+
   requestRender(): void {
     if (this.frameRequested) return;
     this.frameRequested = true;
     requestAnimationFrame(() => {
       this.frameRequested = false;
+      for (const f of this.beforeRender) f();
+      if (this.selection.visible) this.updateSelectionBoxQuiet();
       this.renderer.render(this.scene, this.camera);
     });
   }

@@ -3,12 +3,12 @@
 // from the core itself: the Rust result structs are serialized once, and their TypeScript types
 // are generated from the same structs (tsify) into the wasm-bindgen .d.ts imported below.
 
-import type { ModelInfo } from '../wasm/meshscope';
+import type { BoxStats, ModelInfo, Pick } from '../wasm/meshscope';
 import type { BoundsMethods } from './features/bounds';
 import type { CollideMethods } from './features/collide';
 import type { SimplifyMethods } from './features/simplify';
 
-export type { ModelInfo } from '../wasm/meshscope';
+export type { BoxStats, ModelInfo, Pick } from '../wasm/meshscope';
 export type MeshStats = ModelInfo['stats'];
 export type PartInfo = MeshStats['partList'][number];
 export type Vec3Tuple = [number, number, number];
@@ -46,6 +46,14 @@ export interface CoreMethods {
   remove: { args: { id: number }; result: { removed: boolean } };
   rename: { args: { id: number; name: string }; result: null };
   setTransform: { args: { id: number; matrix: Matrix }; result: null };
+  /** The box around the model as placed in the scene (its transform applied). */
+  placedBox: { args: { id: number }; result: BoxStats };
+  /** Column-major 4×4 that puts the model on its principal axes (scale and centroid kept). */
+  alignedTransform: { args: { id: number }; result: number[] };
+  /** The nearest of `ids` under a scene-space ray, through the core's BVHs. */
+  pick: { args: { ids: number[]; origin: Vec3Tuple; dir: Vec3Tuple }; result: Pick | null };
+  /** OBJ text (UTF-8), in file coordinates or (`placed`) as the model stands. */
+  exportObj: { args: { id: number; placed: boolean }; result: Uint8Array };
   /** Panics inside the core on purpose (tests and the crash-recovery path). */
   debugPanic: { args: { message: string }; result: null };
   /** Spins in the core, reporting progress, until cancelled or `ms` pass (tests of cancel). */

@@ -111,6 +111,19 @@ const coreHandlers = {
     if (r) r.transform = matrix;
     return [null, []];
   },
+  placedBox({ id }) {
+    return [ws.placedBox(id), []];
+  },
+  alignedTransform({ id }) {
+    return [Array.from(ws.alignedTransform(id)), []];
+  },
+  pick({ ids, origin, dir }) {
+    return [ws.pick(new Uint32Array(ids), new Float64Array(origin), new Float64Array(dir)) ?? null, []];
+  },
+  exportObj({ id, placed }) {
+    const bytes = ws.exportObj(id, placed);
+    return [bytes, [bytes.buffer]];
+  },
   debugPanic({ message }) {
     debugPanic(message);
     return [null, []];

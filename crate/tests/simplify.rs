@@ -1,0 +1,382 @@
+//! Simplification over real models (../shared/models) and generated random meshes: the output
+//! invariants, topology kept by qem, parts kept apart, locked borders, targets and their
+//! limits, and the classic passes. Real-model tests skip (and say so) when the shared folder is
+//! absent, unless CI=true, where a missing folder is a failure.
+
+use meshscope::mesh::{Mesh, Part};
+use meshscope::simplify::{self, classic_pass, stop, Method, Options, Simplified, Target};
+use meshscope::topology::Topology;
+use meshscope::{MaterialLibraries, Progress};
+use glam::{DVec3, Vec3};
+use std::collections::HashSet;
+use std::path::PathBuf;
+
+fn models_dir() -> Option<PathBuf> {
+    let dir = match std::env::var_os("MESHSCOPE_MODELS") {
+        Some(d) => PathBuf::from(d),
+        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/models"),
+    };
+    if dir.join("PROVENANCE.md").is_file() {
+        Some(dir)
+    } else if std::env::var("CI").is_ok_and(|v| v == "true") {
+        panic!("CI=true but the shared models are not at {}", dir.display());
+    } else {
+        eprintln!("skipped: ../shared/models not found (set MESHSCOPE_MODELS)");
+        None
+    }
+}
+
+fn load(name: &str) -> Option<Mesh> {
+    let dir = models_dir()?;
+    let bytes = std::fs::read(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+    Some(meshscope::obj::load(&bytes, &MaterialLibraries::default(), &mut Progress::none()).unwrap().mesh)
+}
+
+fn qem(ratio: f64) -> Options {
+    Options { target: Target { ratio: Some(ratio), ..Target::default() }, ..Options::default() }
+}
+
+fn run(mesh: &Mesh, options: &Options) -> Simplified {
+    simplify::simplify(mesh, options, &mut Progress::none()).unwrap()
+}
+
+/// Sorted vertex triple: the same triangle whatever its orientation or rotation.
+fn key(t: &[u32; 3]) -> [u32; 3] {
+    let mut k = *t;
+    k.sort_unstable();
+    k
+}
+
+fn duplicates(m: &Mesh) -> usize {
+    let mut seen = HashSet::new();
+    m.triangles().iter().filter(|t| !seen.insert(key(t))).count()
+}
+
+/// Triangles whose corners are collinear or coincide, in f64 from the f32 output (exact enough:
+/// f32 inputs, products in f64).
+fn zero_area(m: &Mesh) -> usize {
+    (0..m.triangles().len())
+        .filter(|&t| {
+            let [a, b, c] = m.corners(t).map(|p| p.as_dvec3());
+            (b - a).cross(c - a) == DVec3::ZERO
+        })
+        .count()
+}
+
+/// What every simplified mesh must satisfy.
+fn check_output(input: &Mesh, r: &Simplified, qem: bool) {
+    assert_eq!(r.triangles_out, r.mesh.triangles().len());
+    assert_eq!(r.triangles_in, input.triangles().len());
+    assert_eq!(r.vertices_out, r.mesh.positions().len());
+    check_mesh(input, &r.mesh, qem);
+}
+
+fn check_mesh(input: &Mesh, out: &Mesh, qem: bool) {
+    let nv = out.positions().len() as u32;
+    assert_eq!(out.parts(), input.parts(), "the part table is kept");
+    assert_eq!(out.triangle_parts().len(), out.triangles().len());
+    let mut used = vec![false; nv as usize];
+    for t in out.triangles() {
+        assert!(t.iter().all(|&v| v < nv), "index out of range in {t:?}");
+        assert!(t[0] != t[1] && t[1] != t[2] && t[0] != t[2], "repeated index in {t:?}");
+        t.iter().for_each(|&v| used[v as usize] = true);
+    }
+    assert!(used.iter().all(|&u| u), "unreferenced vertices were not dropped");
+    if qem {
+        assert_eq!(zero_area(out), 0, "zero-area triangles");
+        assert!(duplicates(out) <= duplicates(input), "duplicate triangles created");
+    }
+}
+
+/// The count a ratio target asks for, met from below within 1%.
+fn assert_target(r: &Simplified, ratio: f64) {
+    let want = (ratio * r.triangles_in as f64).round() as usize;
+    let slack = (want / 100).max(2);
+    assert_eq!(r.stop, stop::TARGET_REACHED);
+    assert!(r.triangles_out <= want && r.triangles_out + slack >= want, "{} for a target of {want}", r.triangles_out);
+}
+
+// ---------------------------------------------------------------- generated meshes
+
+/// A small deterministic generator (no dev-dependency needed).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f32 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((self.0 >> 40) as f32) / (1u64 << 24) as f32
+    }
+}
+
+fn one_part(p: Vec<Vec3>, t: Vec<[u32; 3]>) -> Mesh {
+    let n = t.len();
+    Mesh::new(p, t, vec![0; n], vec![Part { name: None, color: None }]).unwrap()
+}
+
+/// A closed, manifold torus (genus 1) of `nu`×`nv` quads with random radial noise.
+fn noisy_torus(nu: u32, nv: u32, seed: u64) -> Mesh {
+    let mut rng = Lcg(seed);
+    let mut p = Vec::new();
+    for i in 0..nu {
+        for j in 0..nv {
+            let (u, v) = (i as f32 / nu as f32 * std::f32::consts::TAU, j as f32 / nv as f32 * std::f32::consts::TAU);
+            let r = 1.0 + 0.1 * (rng.next() - 0.5);
+            p.push(Vec3::new((3.0 + r * v.cos()) * u.cos(), (3.0 + r * v.cos()) * u.sin(), r * v.sin()));
+        }
+    }
+    let id = |i: u32, j: u32| (i % nu) * nv + (j % nv);
+    let mut t = Vec::new();
+    for i in 0..nu {
+        for j in 0..nv {
+            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    one_part(p, t)
+}
+
+/// An open, manifold height field of `w`×`h` vertices; triangles left of `split` (by
+/// centroid) are part 0, the others part 1 (when `split` is given).
+fn noisy_grid(w: u32, h: u32, seed: u64, split: Option<f32>) -> Mesh {
+    let mut rng = Lcg(seed);
+    let mut p = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let z = 0.3 * ((x as f32 * 0.4).sin() + (y as f32 * 0.3).cos()) + 0.05 * rng.next();
+            p.push(Vec3::new(x as f32, y as f32, z));
+        }
+    }
+    let mut t = Vec::new();
+    for y in 0..h - 1 {
+        for x in 0..w - 1 {
+            let i = y * w + x;
+            t.push([i, i + 1, i + w + 1]);
+            t.push([i, i + w + 1, i + w]);
+        }
+    }
+    let parts: Vec<u32> = t
+        .iter()
+        .map(|tri| {
+            let cx = tri.iter().map(|&v| p[v as usize].x).sum::<f32>() / 3.0;
+            split.is_some_and(|s| cx > s) as u32
+        })
+        .collect();
+    let names = vec![Part { name: Some("left".into()), color: None }, Part { name: Some("right".into()), color: None }];
+    Mesh::new(p, t, parts, names).unwrap()
+}
+
+#[test]
+fn random_closed_meshes_stay_closed_and_meet_their_target() {
+    for seed in 1..=4 {
+        let m = noisy_torus(40 + seed as u32 * 3, 24, seed);
+        for ratio in [0.5, 0.1, 0.02] {
+            let r = run(&m, &qem(ratio));
+            check_output(&m, &r, true);
+            assert_target(&r, ratio);
+            let topo = Topology::of(&r.mesh);
+            assert!(topo.is_closed(), "seed {seed} ratio {ratio}: {topo:?}");
+            assert_eq!(topo.inconsistent_edges, 0, "orientation kept");
+            // Genus 1: V − E + F = 0.
+            let (v, e, f) = (r.mesh.positions().len() as i64, topo.edges as i64, r.mesh.triangles().len() as i64);
+            assert_eq!(v - e + f, 0, "seed {seed} ratio {ratio}: Euler characteristic changed");
+        }
+    }
+}
+
+#[test]
+fn random_open_meshes_keep_their_border_when_locked() {
+    for seed in 1..=3 {
+        let m = noisy_grid(30, 25, seed, None);
+        let border: Vec<Vec3> =
+            m.positions().iter().copied().filter(|p| p.x == 0.0 || p.y == 0.0 || p.x == 29.0 || p.y == 24.0).collect();
+        let locked = run(&m, &Options { lock_border: true, ..qem(0.1) });
+        check_output(&m, &locked, true);
+        let out: HashSet<[u32; 3]> = locked.mesh.positions().iter().map(|p| p.to_array().map(f32::to_bits)).collect();
+        for p in &border {
+            assert!(out.contains(&p.to_array().map(f32::to_bits)), "seed {seed}: locked border vertex {p} moved or went");
+        }
+        // The same target without the lock does take border vertices (so the check can fail).
+        let free = run(&m, &qem(0.1));
+        check_output(&m, &free, true);
+        let out: HashSet<[u32; 3]> = free.mesh.positions().iter().map(|p| p.to_array().map(f32::to_bits)).collect();
+        assert!(border.iter().any(|p| !out.contains(&p.to_array().map(f32::to_bits))));
+        assert_eq!(Topology::of(&free.mesh).non_manifold_edges, 0);
+    }
+}
+
+#[test]
+fn parts_never_merge_across_their_border() {
+    // Part 0 left of x = 14.5 by centroid, part 1 right of it: the cut zig-zags along the
+    // diagonals and horizontals of column 14, so every shared vertex has x = 14 or 15.
+    let m = noisy_grid(30, 20, 7, Some(14.5));
+    let shared_x = |mesh: &Mesh| -> Vec<f32> {
+        let mut part_of = vec![u32::MAX; mesh.positions().len()];
+        let mut shared = vec![false; mesh.positions().len()];
+        for (t, tri) in mesh.triangles().iter().enumerate() {
+            for &v in tri {
+                let p = mesh.triangle_parts()[t];
+                if part_of[v as usize] == u32::MAX {
+                    part_of[v as usize] = p;
+                } else if part_of[v as usize] != p {
+                    shared[v as usize] = true;
+                }
+            }
+        }
+        (0..shared.len()).filter(|&v| shared[v]).map(|v| mesh.positions()[v].x).collect()
+    };
+    let before = shared_x(&m);
+    assert!(!before.is_empty() && before.iter().all(|&x| x == 14.0 || x == 15.0), "{before:?}");
+    let r = run(&m, &qem(0.1));
+    check_output(&m, &r, true);
+    assert_target(&r, 0.1);
+    let after = shared_x(&r.mesh);
+    assert!(!after.is_empty());
+    for x in after {
+        assert!((14.0..=15.0).contains(&x), "a part-border vertex left the border: x = {x}");
+    }
+    // Every triangle stays on its part's side.
+    for (t, &part) in r.mesh.triangle_parts().iter().enumerate() {
+        let cx = r.mesh.corners(t).iter().map(|p| p.x).sum::<f32>() / 3.0;
+        assert!(if part == 0 { cx < 15.0 } else { cx > 14.0 }, "triangle {t} of part {part} at x = {cx}");
+    }
+    assert!(r.mesh.triangle_parts().contains(&0) && r.mesh.triangle_parts().contains(&1), "a part vanished");
+}
+
+#[test]
+fn impossible_targets_say_why() {
+    let m = noisy_torus(30, 16, 9);
+    let n = m.triangles().len();
+    // 0 triangles: the guards stop it, with a valid mesh left.
+    let zero = run(&m, &Options { target: Target { ratio: None, triangles: Some(0), max_error: None }, ..Options::default() });
+    assert_eq!(zero.stop, stop::GUARDS);
+    assert!(zero.triangles_out > 0 && zero.triangles_out < n / 10);
+    check_output(&m, &zero, true);
+    assert!(Topology::of(&zero.mesh).is_closed());
+    // More than the input: nothing to do, the input back.
+    let more = run(&m, &Options { target: Target { ratio: None, triangles: Some(n + 10), max_error: None }, ..Options::default() });
+    assert_eq!(more.stop, stop::AT_OR_ABOVE_INPUT);
+    assert_eq!(more.triangles_out, n);
+    assert_eq!(more.mesh.triangles(), m.triangles());
+    // A tiny max error: stops early, within it.
+    let tight = run(&m, &Options { target: Target { ratio: None, triangles: None, max_error: Some(1e-4) }, ..Options::default() });
+    assert_eq!(tight.stop, stop::MAX_ERROR_REACHED);
+    assert!(tight.max_error_estimate <= 1e-4 && tight.triangles_out > n / 2, "{} left", tight.triangles_out);
+    // Ratio and max error together: the first reached stops.
+    let both = run(&m, &Options { target: Target { ratio: Some(0.5), triangles: None, max_error: Some(1.0) }, ..Options::default() });
+    assert_target(&both, 0.5);
+}
+
+// ---------------------------------------------------------------- real models
+
+#[test]
+fn qem_on_real_models_keeps_every_invariant() {
+    for name in ["armadillo.obj", "fandisk.obj", "spot.obj", "car.obj", "teapot.obj", "stanford-bunny.obj", "car-infiniti-q50.obj"] {
+        let Some(m) = load(name) else { return };
+        let before = Topology::of(&m);
+        for ratio in [0.1, 0.01] {
+            let r = run(&m, &qem(ratio));
+            check_output(&m, &r, true);
+            let after = Topology::of(&r.mesh);
+            if before.non_manifold_edges == 0 {
+                assert_eq!(after.non_manifold_edges, 0, "{name} at {ratio}: non-manifold edges created");
+            }
+            if before.is_closed() {
+                assert!(after.is_closed(), "{name} at {ratio}: {after:?}");
+            }
+            if ratio == 0.1 && before.non_manifold_edges == 0 {
+                assert_target(&r, ratio);
+            }
+            assert!(r.max_error_estimate.is_finite() && r.max_error_estimate >= 0.0);
+            eprintln!("{name} at {ratio}: {} → {} ({}), error estimate {:.4}%", r.triangles_in, r.triangles_out, r.stop, 100.0 * r.max_error_estimate);
+        }
+    }
+}
+
+#[test]
+fn car_parts_stay_closed_and_apart() {
+    let Some(m) = load("car.obj") else { return };
+    let r = run(&m, &qem(0.1));
+    check_output(&m, &r, true);
+    for part in 0..m.parts().len() as u32 {
+        let keep: Vec<[u32; 3]> = (0..r.mesh.triangles().len())
+            .filter(|&t| r.mesh.triangle_parts()[t] == part)
+            .map(|t| r.mesh.triangles()[t])
+            .collect();
+        let input = m.triangle_parts().iter().filter(|&&p| p == part).count();
+        if input == 0 {
+            continue;
+        }
+        assert!(!keep.is_empty(), "part {part} vanished");
+        let sub = one_part(r.mesh.positions().to_vec(), keep);
+        assert!(Topology::of(&sub).is_closed(), "part {part} is no longer closed on its own");
+    }
+}
+
+#[test]
+fn locked_border_of_the_bunny_is_unchanged() {
+    let Some(m) = load("stanford-bunny.obj") else { return };
+    // Boundary vertices: on an edge with one triangle.
+    let mut count = std::collections::HashMap::new();
+    for t in m.triangles() {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            *count.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+        }
+    }
+    let border: HashSet<[u32; 3]> = count
+        .iter()
+        .filter(|(_, &c)| c == 1)
+        .flat_map(|(&(a, b), _)| [a, b])
+        .map(|v| m.positions()[v as usize].to_array().map(f32::to_bits))
+        .collect();
+    assert!(border.len() > 100);
+    let r = run(&m, &Options { lock_border: true, ..qem(0.1) });
+    check_output(&m, &r, true);
+    assert_target(&r, 0.1);
+    let out: HashSet<[u32; 3]> = r.mesh.positions().iter().map(|p| p.to_array().map(f32::to_bits)).collect();
+    assert!(border.is_subset(&out), "{} locked border vertices moved or went", border.difference(&out).count());
+}
+
+#[test]
+fn five_classic_passes_on_the_armadillo_fall() {
+    for name in ["armadillo.obj", "car.obj"] {
+        let Some(m) = load(name) else { return };
+        let n = m.triangles().len();
+        let mut current = m.clone();
+        let mut last = n;
+        eprintln!("{name}: {n} triangles");
+        for pass in 1..=5 {
+            let (next, stage) = classic_pass(&current);
+            assert_eq!(stage.triangles, next.triangles().len());
+            assert!(stage.triangles < last, "{name} pass {pass}: {} after {last}", stage.triangles);
+            // Each pass removes at most one vertex per triangle walked, at least something.
+            assert!(stage.triangles * 4 >= last, "{name} pass {pass}: more than 3/4 gone at once");
+            check_mesh(&current, &next, false);
+            eprintln!(
+                "  pass {pass}: {} ({:.1}%), folds {}, non-manifold edges created {}",
+                stage.triangles,
+                100.0 * stage.triangles as f64 / n as f64,
+                stage.folds,
+                stage.non_manifold_created
+            );
+            last = stage.triangles;
+            current = next;
+        }
+        // The same through `simplify` with passes: 5 stages, numbered, same counts.
+        let r = run(&m, &Options { method: Method::Classic, passes: Some(5), ..Options::default() });
+        assert_eq!(r.stages.len(), 5);
+        assert_eq!(r.stages.iter().map(|s| s.pass).collect::<Vec<_>>(), vec![1, 2, 3, 4, 5]);
+        assert_eq!(r.triangles_out, last);
+        assert_eq!(r.stop, stop::PASSES_DONE);
+    }
+}
+
+#[test]
+fn classic_runs_passes_until_the_ratio() {
+    let Some(m) = load("armadillo.obj") else { return };
+    let r = run(&m, &Options { method: Method::Classic, ..qem(0.2) });
+    check_output(&m, &r, false);
+    assert_eq!(r.stop, stop::TARGET_REACHED);
+    assert!(r.triangles_out <= m.triangles().len() / 5);
+    let before_last = r.stages[r.stages.len() - 2].triangles;
+    assert!(before_last > m.triangles().len() / 5, "one pass too many");
+    assert_eq!(r.max_error_estimate, 0.0);
+}

@@ -1,0 +1,52 @@
+// Every keyboard shortcut in one registry: one listener dispatches them and the help overlay
+// (?) lists them, so the two can never disagree. Keys follow the three.js editor where it has
+// one (W/E/R transform modes, Delete, Ctrl+Z / Ctrl+Shift+Z).
+
+export interface Shortcut {
+  /** As shown in the help, e.g. "Ctrl+Z". */
+  keys: string;
+  label: string;
+  /** Matched against `KeyboardEvent.key` (case-insensitive) and the modifiers. */
+  key: string;
+  ctrl?: boolean;
+  shift?: boolean;
+  run: () => void;
+}
+
+const registry: Shortcut[] = [];
+
+export function addShortcut(s: Shortcut): void {
+  registry.push(s);
+}
+
+export function shortcuts(): readonly Shortcut[] {
+  return registry;
+}
+
+/** Mouse actions, for the help overlay. */
+export const MOUSE: [string, string][] = [
+  ['Drag', 'orbit'],
+  ['Right-drag', 'pan'],
+  ['Wheel', 'zoom'],
+  ['Click a model', 'select it'],
+  ['Double-click a model', 'focus on it'],
+  ['Drop files', 'open them'],
+];
+
+function typing(target: EventTarget | null): boolean {
+  if (!(target instanceof HTMLElement)) return false;
+  if (target instanceof HTMLInputElement) return !['radio', 'checkbox', 'range', 'color', 'button'].includes(target.type);
+  return target instanceof HTMLTextAreaElement || target instanceof HTMLSelectElement || target.isContentEditable;
+}
+
+export function setupKeys(): void {
+  document.addEventListener('keydown', (e) => {
+    if (e.altKey || typing(e.target)) return;
+    const ctrl = e.ctrlKey || e.metaKey;
+    const key = e.key.toLowerCase();
+    const s = registry.find((r) => r.key.toLowerCase() === key && !!r.ctrl === ctrl && (r.shift === undefined || r.shift === e.shiftKey));
+    if (!s) return;
+    e.preventDefault();
+    s.run();
+  });
+}

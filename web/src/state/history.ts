@@ -1,0 +1,89 @@
+// Undo / redo: every scene operation is a command that knows how to do and undo itself. The
+// stack is bounded; a command that falls off (or is overwritten by a new branch) is told to
+// `forget`, so what only undo still needed (a deleted model kept in the core) can go.
+
+export interface Command {
+  label: string;
+  undo(): Promise<void> | void;
+  redo(): Promise<void> | void;
+  /** Called when the command can no longer be undone or redone. */
+  forget?(): void;
+}
+
+const LIMIT = 100;
+
+export class History {
+  private done: Command[] = [];
+  private undone: Command[] = [];
+  private busy = false;
+  private readonly listeners: (() => void)[] = [];
+
+  /** Records a command that has already been carried out. */
+  push(c: Command): void {
+    for (const u of this.undone) u.forget?.();
+    this.undone = [];
+    this.done.push(c);
+    while (this.done.length > LIMIT) this.done.shift()?.forget?.();
+    this.emit();
+  }
+
+  /** Forgets everything (a restored scene starts with nothing to undo). */
+  clear(): void {
+    for (const c of [...this.done, ...this.undone]) c.forget?.();
+    this.done = [];
+    this.undone = [];
+    this.emit();
+  }
+
+  get canUndo(): boolean {
+    return this.done.length > 0;
+  }
+
+  get canRedo(): boolean {
+    return this.undone.length > 0;
+  }
+
+  get nextUndo(): string | null {
+    return this.done.at(-1)?.label ?? null;
+  }
+
+  get nextRedo(): string | null {
+    return this.undone.at(-1)?.label ?? null;
+  }
+
+  async undo(): Promise<void> {
+    const c = this.done.at(-1);
+    if (!c || this.busy) return;
+    this.busy = true;
+    try {
+      await c.undo();
+      this.done.pop();
+      this.undone.push(c);
+    } finally {
+      this.busy = false;
+      this.emit();
+    }
+  }
+
+  async redo(): Promise<void> {
+    const c = this.undone.at(-1);
+    if (!c || this.busy) return;
+    this.busy = true;
+    try {
+      await c.redo();
+      this.undone.pop();
+      this.done.push(c);
+    } finally {
+      this.busy = false;
+      this.emit();
+    }
+  }
+
+  subscribe(f: () => void): void {
+    this.listeners.push(f);
+  }
+
+  private emit(): void {
+    for (const f of this.listeners) f();
+  }
+}
