@@ -4,8 +4,9 @@
 
 import { UsageError } from './core.mjs';
 import * as stats from './commands/stats.mjs';
+import * as simplify from './commands/simplify.mjs';
 
-const COMMANDS = { stats };
+const COMMANDS = { stats, simplify };
 
 const HELP = `meshscope — the Meshscope geometry core from the command line
 

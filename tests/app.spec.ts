@@ -1,6 +1,7 @@
 // What a user sees: the app in Debian's Chromium on SwiftShader, against the production build.
 
-import { expect, test, type Page } from '@playwright/test';
+import { type Page } from '@playwright/test';
+import { expect, test } from './fixtures';
 import { readFileSync } from 'node:fs';
 import { difference, summarize } from './image';
 import { skipWithoutModels, modelPath, triangles } from './shared';

@@ -1,7 +1,8 @@
 // The worker protocol and the app's handling of files, as a user (or a racing UI) drives them:
 // cancel, latest-wins, double removal, recovery with copies and transforms, names, errors.
 
-import { expect, test, type Page } from '@playwright/test';
+import { type Page } from '@playwright/test';
+import { expect, test } from './fixtures';
 import { PNG } from 'pngjs';
 import { torusObj } from './generate';
 

@@ -43,7 +43,7 @@ pub fn principal_frame(mesh: &Mesh) -> Option<Frame> {
         let s = a + b + c;
         second += (outer(a, a) + outer(b, b) + outer(c, c) + outer(s, s)) * (w / 12.0);
     }
-    if !(area > 0.0) || !area.is_finite() {
+    if area.is_nan() || area <= 0.0 || !area.is_finite() {
         return None;
     }
     let centroid = first / area;
@@ -99,20 +99,21 @@ fn symmetric_eigen(m: DMat3) -> ([f64; 3], DMat3) {
             let t = if theta == 0.0 { 1.0 } else { t };
             let c = 1.0 / (t * t + 1.0).sqrt();
             let s = t * c;
-            for k in 0..3 {
-                let (akp, akq) = (a[k][p], a[k][q]);
-                a[k][p] = c * akp - s * akq;
-                a[k][q] = s * akp + c * akq;
+            // A ← Jᵀ A J, then V ← V J (columns p and q of each).
+            for row in a.iter_mut() {
+                let (akp, akq) = (row[p], row[q]);
+                row[p] = c * akp - s * akq;
+                row[q] = s * akp + c * akq;
             }
+            let (ap, aq) = (a[p], a[q]);
             for k in 0..3 {
-                let (apk, aqk) = (a[p][k], a[q][k]);
-                a[p][k] = c * apk - s * aqk;
-                a[q][k] = s * apk + c * aqk;
+                a[p][k] = c * ap[k] - s * aq[k];
+                a[q][k] = s * ap[k] + c * aq[k];
             }
+            let (vp, vq) = (v[p], v[q]);
             for k in 0..3 {
-                let (vkp, vkq) = (v[p][k], v[q][k]);
-                v[p][k] = c * vkp - s * vkq;
-                v[q][k] = s * vkp + c * vkq;
+                v[p][k] = c * vp[k] - s * vq[k];
+                v[q][k] = s * vp[k] + c * vq[k];
             }
         }
     }
@@ -145,9 +146,9 @@ mod tests {
     fn jacobi_diagonalises() {
         let m = DMat3::from_cols(DVec3::new(4.0, 1.0, 0.5), DVec3::new(1.0, 3.0, 0.2), DVec3::new(0.5, 0.2, 1.0));
         let (values, v) = symmetric_eigen(m);
-        for k in 0..3 {
+        for (k, value) in values.iter().enumerate() {
             let x = v.col(k);
-            assert!((m * x - x * values[k]).length() < 1e-12, "eigenpair {k}");
+            assert!((m * x - x * *value).length() < 1e-12, "eigenpair {k}");
         }
         assert!((v.determinant().abs() - 1.0).abs() < 1e-12);
     }

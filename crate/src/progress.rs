@@ -5,13 +5,16 @@
 
 use crate::error::{Error, Result};
 
+/// `(stage, fraction)` → go on?
+pub type Callback<'a> = dyn FnMut(&str, f64) -> bool + 'a;
+
 pub struct Progress<'a> {
-    callback: Option<&'a mut dyn FnMut(&str, f64) -> bool>,
+    callback: Option<&'a mut Callback<'a>>,
 }
 
 impl<'a> Progress<'a> {
     /// `callback(stage, fraction)` returns `false` to cancel.
-    pub fn new(callback: &'a mut dyn FnMut(&str, f64) -> bool) -> Self {
+    pub fn new(callback: &'a mut Callback<'a>) -> Self {
         Progress { callback: Some(callback) }
     }
 
@@ -53,10 +56,11 @@ mod tests {
             calls += 1;
             x < 0.5
         };
-        let mut p = Progress::new(&mut f);
-        assert!(p.report("a", 0.1).is_ok());
-        assert_eq!(p.report("a", 0.9), Err(Error::Cancelled));
-        drop(p);
+        {
+            let mut p = Progress::new(&mut f);
+            assert!(p.report("a", 0.1).is_ok());
+            assert_eq!(p.report("a", 0.9), Err(Error::Cancelled));
+        }
         assert_eq!(calls, 2);
         assert!(Progress::none().report("x", 1.0).is_ok());
     }

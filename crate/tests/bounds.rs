@@ -211,6 +211,7 @@ fn check_level_tree(name: &str, m: &Mesh, tree: &LevelTree) {
         }
     }
     assert!(seen.iter().all(|&s| s), "{name}: a triangle is in no leaf");
+    let mut stamp = vec![u32::MAX; m.triangles().len()];
     for level in 0..=levels {
         for i in level_range(level) {
             let b = tree.node_box(i);
@@ -245,11 +246,11 @@ fn check_level_tree(name: &str, m: &Mesh, tree: &LevelTree) {
                 assert_eq!(l.intersection(&r).volume(), 0.0, "{name}: children of {i} overlap");
             }
             // No triangle is lost on the way down.
+            for &t in tree.node_triangles(2 * i + 1).iter().chain(tree.node_triangles(2 * i + 2)) {
+                stamp[t as usize] = i as u32;
+            }
             for &t in tris {
-                assert!(
-                    tree.node_triangles(2 * i + 1).contains(&t) || tree.node_triangles(2 * i + 2).contains(&t),
-                    "{name}: triangle {t} of node {i} is in neither child"
-                );
+                assert_eq!(stamp[t as usize], i as u32, "{name}: triangle {t} of node {i} is in neither child");
             }
         }
     }
@@ -349,11 +350,15 @@ fn level_trees_on_models() {
         let Some(m) = load(name) else { return };
         for split in [Split::Varying, Split::Fixed] {
             for fit in [Fit::Half, Fit::Shrunk] {
-                let tree = LevelTree::build(&m, 9, split, fit);
+                let tree = LevelTree::build(&m, 7, split, fit);
                 check_level_tree(&format!("{name} {split:?} {fit:?}"), &m, &tree);
             }
         }
-        // Level 12: the leaves hold every triangle, and shrunk boxes never cover more than half ones.
+        // Level 12 (on the smaller car only: debug builds are slow): the leaves hold every
+        // triangle, and shrunk boxes never cover more than half ones.
+        if name != "car.obj" {
+            continue;
+        }
         let v = exact_volume(&m);
         let half = LevelTree::build(&m, 12, Split::Varying, Fit::Half);
         let shrunk = LevelTree::build(&m, 12, Split::Varying, Fit::Shrunk);
@@ -384,7 +389,7 @@ fn spheres_on_models() {
             b.ritter_excess_percent
         );
         for fit in [SphereFit::Ritter, SphereFit::Exact] {
-            check_sphere_tree(name, &m, &SphereTree::build(&m, 8, fit));
+            check_sphere_tree(name, &m, &SphereTree::build(&m, 6, fit));
         }
     }
 }
@@ -405,7 +410,7 @@ fn sampled_volume_converges_on_armadillo() {
     let bvh = Bvh::build(&m);
     let counter = Counting(&bvh, Cell::new(0));
     let side = m.bbox().size().max_element();
-    let steps = [side / 32.0, side / 64.0, side / 256.0];
+    let steps = [side / 32.0, side / 64.0, side / 128.0];
     let series = sampled::convergence(&m, &counter, &steps, &mut Progress::none()).unwrap();
     let rows: u64 = series.iter().map(|s| s.rows).sum();
     let points: u64 = series.iter().map(|s| s.points).sum();

@@ -3,7 +3,7 @@
 
 import * as THREE from 'three';
 import { CoreClient, CoreError } from './worker/client';
-import type { NamedBytes } from './worker/protocol';
+import type { MeshBuffers, ModelInfo, NamedBytes } from './worker/protocol';
 import { History } from './state/history';
 import { placeNext, SceneState, transformMatrix, type ModelEntry, type Transform } from './state/scene';
 import { applyTransform, buildModelObject, cloneModelObject, paletteColor, setModelColor } from './viewer/model-view';
@@ -213,6 +213,55 @@ export class App {
       return info.id;
     } catch (err) {
       this.fail(src.name, err);
+      return null;
+    }
+  }
+
+  /** Shows an entry the core made from `sourceId` (a simplified level) the way `load` shows a
+   * file: at the source's transform and colour, selected, with the source hidden so the two do
+   * not overlap. One undo step (`label`, e.g. "simplify"): undo takes the level away and shows
+   * the source again. */
+  async addDerived(sourceId: number, info: ModelInfo, buffers: MeshBuffers, label: string): Promise<number | null> {
+    const src = this.scene.get(sourceId);
+    if (!src) return null;
+    const id = info.id;
+    try {
+      const name = this.uniqueName(info.name);
+      if (name !== info.name) await this.core.call('rename', { id, name });
+      const t = src.transform;
+      await this.core.call('setTransform', { id, matrix: transformMatrix(t) });
+      const model: ModelEntry = { id, name, stats: info.stats, warnings: info.warnings, color: src.color, transform: t, visible: true, up: src.up };
+      const object = buildModelObject(buffers, info.stats, t, src.color, this.shading);
+      const showSource = (visible: boolean) => {
+        const s = this.scene.get(sourceId);
+        if (!s || s.visible === visible) return;
+        s.visible = visible;
+        this.viewer.setVisible(sourceId, visible);
+        this.scene.changed(sourceId);
+      };
+      this.viewer.add(id, object);
+      this.scene.add(model);
+      this.panel.showModel(model);
+      showSource(false);
+      this.history.push({
+        label: `${label} ${src.name}`,
+        undo: () => {
+          const o = this.viewer.detach(id);
+          if (o) this.trash.set(id, { model, object: o });
+          this.scene.remove(id);
+          showSource(true);
+          this.scene.select(sourceId);
+        },
+        redo: () => {
+          this.restore(id);
+          showSource(false);
+        },
+        forget: () => void this.purge(id),
+      });
+      return id;
+    } catch (err) {
+      this.fail(src.name, err);
+      if (!this.scene.get(id)) void this.core.call('remove', { id }).catch(() => {});
       return null;
     }
   }

@@ -13,6 +13,7 @@ import { setupTheme } from './panels/theme';
 import { setupToolbar } from './panels/toolbar';
 import { setupTabs, type Tab } from './panels/tools';
 import { setupTransformPanel } from './panels/transform';
+import { setupSimplifyPanel } from './panels/simplify';
 import { persist, readHash, writeHash, type ModelState } from './state/url';
 import { Viewer } from './viewer/viewer';
 
@@ -49,9 +50,12 @@ panel.actions = {
     }),
 };
 
+// Read first: panels registering a persisted setting get its shared value at once.
+const shared = readHash();
 const tabs = setupTabs(byId('tools'));
 const note = byId('selection-note');
 setupTransformPanel(byId('panel-transform'), app);
+setupSimplifyPanel(byId('panel-simplify'), app);
 
 const input = byId<HTMLInputElement>('file-input');
 setupOpen(input, byId('open'), byId('drop-overlay'), (list) => void app.openFiles(list));
@@ -168,7 +172,6 @@ async function loadBuiltIn(file: string, state?: ModelState): Promise<number | n
 let booted = false;
 
 async function boot(): Promise<void> {
-  const shared = readHash();
   if (shared) {
     const ids: (number | null)[] = [];
     for (const m of shared.models) ids.push(BUILT_IN[m.file] ? await loadBuiltIn(m.file, m) : null);

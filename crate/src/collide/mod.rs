@@ -39,6 +39,7 @@ pub use predicates::triangles_intersect;
 /// What a query found, and how much work it did.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Tsify)]
 #[serde(rename_all = "camelCase")]
+#[tsify(missing_as_null, into_wasm_abi)]
 pub struct Collision {
     /// `[triangle of A, triangle of B]`, sorted, no duplicates.
     pub pairs: Vec<[u32; 2]>,
@@ -47,6 +48,7 @@ pub struct Collision {
 
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Tsify)]
 #[serde(rename_all = "camelCase")]
+#[tsify(missing_as_null)]
 pub struct CollideStats {
     /// Box–box tests between tree nodes (bvtt) or leaf boxes (classic).
     pub box_tests: u32,

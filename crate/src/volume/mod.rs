@@ -7,6 +7,8 @@
 //! triangles on one edge (two each way) has a well-defined volume; a surface with a boundary
 //! edge, or with an edge walked twice the same way (a flipped neighbour), has none.
 
+pub mod sampled;
+
 use crate::mesh::Mesh;
 use crate::topology::Topology;
 use glam::DVec3;

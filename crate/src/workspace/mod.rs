@@ -304,7 +304,7 @@ pub fn rigid_with_scale(columns: &[f64]) -> Result<DMat4> {
     }
     let [x, y, z] = [m.x_axis.truncate(), m.y_axis.truncate(), m.z_axis.truncate()];
     let s = x.length();
-    if !(s > 0.0) {
+    if s.is_nan() || s <= 0.0 {
         return Err(bad("has a zero scale"));
     }
     let tol = 1e-6 * s * s;

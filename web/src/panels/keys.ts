@@ -42,6 +42,8 @@ function typing(target: EventTarget | null): boolean {
 export function setupKeys(): void {
   document.addEventListener('keydown', (e) => {
     if (e.altKey || typing(e.target)) return;
+    // A modal dialog (the help) keeps its own keys: Escape must close it, not deselect.
+    if (document.querySelector('dialog[open]') && e.key !== '?') return;
     const ctrl = e.ctrlKey || e.metaKey;
     const key = e.key.toLowerCase();
     const s = registry.find((r) => r.key.toLowerCase() === key && !!r.ctrl === ctrl && (r.shift === undefined || r.shift === e.shiftKey));

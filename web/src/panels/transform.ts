@@ -44,9 +44,13 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
     root.hidden = !m;
     if (!m) return;
     const t = m.transform;
-    pos.forEach((f, k) => (f.input.value = fmt(t.position[k] ?? 0)));
-    rot.forEach((f, k) => (f.input.value = fmt((t.rotation[k] ?? 0) * DEG)));
-    scale.input.value = fmt(t.scale);
+    // A field the user is typing in keeps what they typed.
+    const show = (i: HTMLInputElement, v: number) => {
+      if (document.activeElement !== i) i.value = fmt(v);
+    };
+    pos.forEach((f, k) => show(f.input, t.position[k] ?? 0));
+    rot.forEach((f, k) => show(f.input, (t.rotation[k] ?? 0) * DEG));
+    show(scale.input, t.scale);
     upY.checked = m.up === 'y';
     upZ.checked = m.up === 'z';
     const seq = ++refreshSeq;

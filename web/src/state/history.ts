@@ -15,7 +15,7 @@ const LIMIT = 100;
 export class History {
   private done: Command[] = [];
   private undone: Command[] = [];
-  private busy = false;
+  private queue: Promise<void> = Promise.resolve();
   private readonly listeners: (() => void)[] = [];
 
   /** Records a command that has already been carried out. */
@@ -51,32 +51,39 @@ export class History {
     return this.undone.at(-1)?.label ?? null;
   }
 
-  async undo(): Promise<void> {
-    const c = this.done.at(-1);
-    if (!c || this.busy) return;
-    this.busy = true;
-    try {
-      await c.undo();
-      this.done.pop();
-      this.undone.push(c);
-    } finally {
-      this.busy = false;
-      this.emit();
-    }
+  /** Undo and redo run one after another: a key pressed twice quickly undoes twice. */
+  undo(): Promise<void> {
+    return this.enqueue(async () => {
+      const c = this.done.pop();
+      if (!c) return;
+      try {
+        await c.undo();
+        this.undone.push(c);
+      } catch (err) {
+        this.done.push(c);
+        throw err;
+      }
+    });
   }
 
-  async redo(): Promise<void> {
-    const c = this.undone.at(-1);
-    if (!c || this.busy) return;
-    this.busy = true;
-    try {
-      await c.redo();
-      this.undone.pop();
-      this.done.push(c);
-    } finally {
-      this.busy = false;
-      this.emit();
-    }
+  redo(): Promise<void> {
+    return this.enqueue(async () => {
+      const c = this.undone.pop();
+      if (!c) return;
+      try {
+        await c.redo();
+        this.done.push(c);
+      } catch (err) {
+        this.undone.push(c);
+        throw err;
+      }
+    });
+  }
+
+  private enqueue(step: () => Promise<void>): Promise<void> {
+    const run = this.queue.then(step).finally(() => this.emit());
+    this.queue = run.catch(() => {});
+    return run;
   }
 
   subscribe(f: () => void): void {

@@ -133,6 +133,15 @@ export class Viewer {
     return { origin: r.ray.origin.toArray() as [number, number, number], direction: r.ray.direction.toArray() as [number, number, number] };
   }
 
+  /** Where a model's box centre lands on the canvas, in CSS pixels from its top left. */
+  projectModelCentre(id: number): { x: number; y: number } {
+    const object = this.models.get(id);
+    if (!object) return { x: -1, y: -1 };
+    const c = new THREE.Box3().setFromObject(object).getCenter(new THREE.Vector3()).project(this.camera);
+    const r = this.canvas.getBoundingClientRect();
+    return { x: ((c.x + 1) / 2) * r.width, y: ((1 - c.y) / 2) * r.height };
+  }
+
   /** Frames one model (double-click). */
   focus(id: number): void {
     const object = this.models.get(id);

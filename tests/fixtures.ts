@@ -1,0 +1,24 @@
+// The `test` every browser spec uses: the page may load nothing from outside its own origin
+// (files never leave the tab, and nothing is fetched from elsewhere either). Each request is
+// recorded and checked when the test ends, so a stray CDN font or analytics call fails it.
+
+import { test as base, expect } from '@playwright/test';
+
+export const test = base.extend<{ sameOrigin: void }>({
+  sameOrigin: [
+    async ({ page, baseURL }, use) => {
+      const origin = new URL(baseURL ?? 'http://localhost:4173/').origin;
+      const foreign: string[] = [];
+      page.on('request', (r) => {
+        const url = new URL(r.url());
+        if (url.protocol === 'data:' || url.protocol === 'blob:') return;
+        if (url.origin !== origin) foreign.push(r.url());
+      });
+      await use();
+      expect(foreign, 'requests that left the page origin').toEqual([]);
+    },
+    { auto: true },
+  ],
+});
+
+export { expect };

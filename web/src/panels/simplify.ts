@@ -1,0 +1,368 @@
+// The Simplify panel, for the selected model: method (qem / classic), a target (% of the
+// original's triangles, a triangle count, or a max error for qem), lock border; Apply, and "One
+// pass" for classic. Each result is a new model (a level): shown in place of its source, one
+// undo step. The stage table lists the levels of the selected model's original as they are made
+// (pass, triangles, % of original, error to the original, folds), the chart plots error against
+// triangles, "Show original" flips between the level and the original, Reset goes back to the
+// original, and Download OBJ saves the selected level. Work runs in the worker, with progress and
+// Cancel.
+
+import type { App } from '../app';
+import { CoreError } from '../worker/client';
+import type { SimplifyOptions, SimplifyReport } from '../worker/features/simplify';
+import { Chart } from './chart';
+import { h } from './dom';
+import { download, fileName } from './download';
+import { count, num } from './format';
+
+/** One row of the stage table: a stage of a level (classic passes made in one Apply are several
+ * rows of one level; only the last stands for the level in the scene). */
+interface Row {
+  level: number;
+  /** The level's last stage: the row that selects the level. */
+  last: boolean;
+  method: 'qem' | 'classic';
+  /** Pass number counted from the original (classic), null for qem. */
+  pass: number | null;
+  triangles: number;
+  percent: number;
+  max: number;
+  mean: number;
+  folds: number | null;
+}
+
+interface Level {
+  original: number;
+  source: number;
+  report: SimplifyReport;
+  /** Classic passes from the original to this level (0 for qem levels and the original). */
+  passes: number;
+}
+
+type TargetKind = 'percent' | 'triangles' | 'error';
+
+const pct = (x: number) => `${num(x * 100)}%`;
+
+export function setupSimplifyPanel(root: HTMLElement, app: App): void {
+  const field = (label: string, el: HTMLElement) => h('label', {}, h('span', { class: 'field-label' }, label), el);
+  const method = h(
+    'select',
+    { 'data-field': 'method', 'aria-label': 'Method' },
+    h('option', { value: 'qem' }, 'qem (quadrics, guarded)'),
+    h('option', { value: 'classic' }, 'classic (2012 passes)'),
+  );
+  const kind = h(
+    'select',
+    { 'data-field': 'target-kind', 'aria-label': 'Target' },
+    h('option', { value: 'percent' }, '% of triangles'),
+    h('option', { value: 'triangles' }, 'triangle count'),
+    h('option', { value: 'error' }, 'max error (qem)'),
+  );
+  const ratio = h('input', { type: 'range', min: 0.5, max: 100, step: 0.5, value: 10, 'data-field': 'ratio', 'aria-label': 'Target: % of the original triangles' });
+  const ratioOut = h('output', { 'data-field': 'ratio-value' }, '10%');
+  const tris = h('input', { type: 'number', min: 0, step: 1, 'data-field': 'triangles', 'aria-label': 'Target triangle count' });
+  const maxErr = h('input', { type: 'number', min: 0, step: 'any', value: 0.5, 'data-field': 'max-error', 'aria-label': 'Target max error (% of the bbox diagonal)' });
+  const lock = h('input', { type: 'checkbox', 'data-field': 'lock-border', 'aria-label': 'Lock border' });
+  const rowRatio = h('div', { class: 'row' }, ratio, ratioOut);
+  const rowTris = field('Triangles', tris);
+  const rowErr = field('Max error (% of diagonal)', maxErr);
+
+  const apply = h('button', { 'data-action': 'apply', title: 'Simplify the original to the target (a new level)' }, 'Apply');
+  const onePass = h('button', { 'data-action': 'one-pass', title: 'One 2012 pass on the selected level (a new level)' }, 'One pass');
+  const cancel = h('button', { 'data-action': 'cancel', class: 'cancel', hidden: true }, 'Cancel');
+  const stage = h('span', { class: 'stage' });
+  const bar = h('progress', { max: 1, value: 0 });
+  const progress = h('p', { 'data-simplify': 'progress', hidden: true }, stage, ' ', bar);
+  const status = h('p', { class: 'result', 'data-simplify': 'status', 'aria-live': 'polite' });
+  const subject = h('p', { class: 'result', 'data-simplify': 'subject' });
+
+  const tbody = h('tbody');
+  const table = h(
+    'table',
+    { 'data-simplify': 'stages' },
+    h('thead', {}, h('tr', {}, h('th', {}, 'Pass'), h('th', {}, 'Triangles'), h('th', {}, '% of orig.'), h('th', { title: 'Two-sided surface distance to the original: max / mean, % of its bbox diagonal' }, 'Error max / mean'), h('th', { title: 'Triangles turned over by the pass (classic)' }, 'Folds'))),
+    tbody,
+  );
+  const compare = h('button', { 'data-action': 'compare', 'aria-pressed': 'false', title: 'Flip between this level and the original' }, 'Show original');
+  const reset = h('button', { 'data-action': 'reset', title: 'Back to the original (the levels stay in the list)' }, 'Reset');
+  const save = h('button', { 'data-action': 'download', title: 'Download the selected level as OBJ' }, 'Download OBJ');
+
+  const body = h(
+    'div',
+    { 'data-simplify': 'body' },
+    subject,
+    field('Method', method),
+    field('Target', kind),
+    rowRatio,
+    rowTris,
+    rowErr,
+    h('label', { title: 'Boundary and part-border vertices neither move nor go (qem)' }, lock, 'Lock border'),
+    h('div', { class: 'row' }, apply, onePass, cancel),
+    progress,
+    status,
+    h('h3', {}, 'Levels'),
+    table,
+  );
+  const empty = h('p', { class: 'result' }, 'Select a model to simplify it.');
+  root.append(h('h3', {}, 'Simplify'), empty, body);
+  const chart = new Chart(body, {
+    xLabel: 'triangles',
+    yLabel: 'max error, % diag.',
+    logX: true,
+    formatX: (x) => (x >= 1000 ? `${num(x / 1000)}k` : String(Math.round(x))),
+    series: [
+      { label: 'qem', color: '#7fb0d8', format: (y) => num(y) },
+      { label: 'classic', color: '#d58b8b', format: (y) => num(y) },
+    ],
+  });
+  body.append(h('div', { class: 'row' }, compare, reset, save));
+
+  const levels = new Map<number, Level>();
+  const rows = new Map<number, Row[]>(); // by original
+  let busy: AbortController | null = null;
+  let comparing: { level: number; original: number } | null = null;
+
+  const originalOf = (id: number) => levels.get(id)?.original ?? id;
+  const selected = () => app.scene.selected;
+
+  const showOnly = (show: number, hide: number) => {
+    for (const [id, v] of [[show, true], [hide, false]] as const) {
+      const m = app.scene.get(id);
+      if (!m || m.visible === v) continue;
+      m.visible = v;
+      app.viewer.setVisible(id, v);
+      app.scene.changed(id);
+    }
+  };
+
+  const syncTarget = () => {
+    const k = kind.value as TargetKind;
+    rowRatio.hidden = k !== 'percent';
+    rowTris.hidden = k !== 'triangles';
+    rowErr.hidden = k !== 'error';
+    ratioOut.textContent = `${ratio.value}%`;
+    const classic = method.value === 'classic';
+    onePass.hidden = !classic;
+    lock.disabled = classic;
+  };
+
+  const render = () => {
+    const m = selected();
+    empty.hidden = !!m;
+    body.hidden = !m;
+    if (!m) return;
+    const orig = originalOf(m.id);
+    const o = app.scene.get(orig);
+    const lvl = levels.get(m.id);
+    const base = o ?? m;
+    subject.textContent = lvl
+      ? `${m.name}: ${count(m.stats.triangles)} triangles, a level of ${base.name} (${count(lvl.report.originalTriangles)})`
+      : `${m.name}: ${count(m.stats.triangles)} triangles (original)`;
+    subject.dataset.triangles = String(m.stats.triangles);
+    if (!tris.value || document.activeElement !== tris) tris.placeholder = String(Math.round(m.stats.triangles / 10));
+
+    const live = (rows.get(orig) ?? []).filter((r) => app.scene.get(r.level));
+    tbody.replaceChildren(
+      ...live.map((r) => {
+        const tr = h(
+          'tr',
+          { 'data-level-id': r.level, 'data-triangles': r.triangles, 'data-method': r.method, class: r.last && r.level === m.id ? 'selected' : '', title: r.last ? 'Select this level' : 'An intermediate pass of the level below' },
+          h('td', {}, r.pass === null ? 'qem' : String(r.pass)),
+          h('td', {}, count(r.triangles)),
+          h('td', {}, `${(r.percent * 100).toFixed(1)}%`),
+          h('td', {}, `${pct(r.max)} / ${pct(r.mean)}`),
+          h('td', {}, r.folds === null ? '–' : count(r.folds)),
+        );
+        if (r.last) {
+          tr.style.cursor = 'pointer';
+          tr.addEventListener('click', () => select(r.level));
+        }
+        if (r.last && r.level === m.id) tr.style.fontWeight = '600';
+        return tr;
+      }),
+    );
+    chart.setPoints(live.map((r) => ({ series: r.method === 'qem' ? 0 : 1, x: r.triangles, y: r.max * 100 })));
+
+    const isLevel = !!lvl;
+    compare.disabled = !isLevel || !o || !!busy;
+    const flipped = comparing !== null && comparing.level === m.id;
+    compare.textContent = flipped ? 'Show level' : 'Show original';
+    compare.setAttribute('aria-pressed', String(flipped));
+    reset.disabled = !isLevel || !o || !!busy;
+    apply.disabled = !!busy;
+    onePass.disabled = !!busy;
+    save.disabled = !!busy;
+    cancel.hidden = !busy || !app.core.canCancel;
+  };
+
+  const select = (id: number) => {
+    const m = app.scene.get(id);
+    if (!m) return;
+    const orig = originalOf(id);
+    // Showing one level of a chain hides the others, so the view holds what the table selects.
+    for (const other of app.scene.models) if (other.id !== id && originalOf(other.id) === orig && other.visible) showOnly(id, other.id);
+    showOnly(id, -1);
+    comparing = null;
+    app.scene.select(id);
+  };
+
+  const options = (forPass: boolean): SimplifyOptions | string => {
+    const m = method.value as 'qem' | 'classic';
+    if (forPass) return { method: 'classic', passes: 1, target: {} };
+    const o: SimplifyOptions = { method: m, lockBorder: lock.checked, target: {} };
+    switch (kind.value as TargetKind) {
+      case 'percent': {
+        const r = Number(ratio.value) / 100;
+        if (!(r >= 0 && r <= 1)) return 'the % must be between 0 and 100';
+        o.target = { ratio: r };
+        break;
+      }
+      case 'triangles': {
+        const n = tris.value === '' ? Number(tris.placeholder) : tris.valueAsNumber;
+        if (!Number.isInteger(n) || n < 0) return 'the triangle count must be a whole number ≥ 0';
+        o.target = { triangles: n };
+        break;
+      }
+      case 'error': {
+        if (m === 'classic') return 'classic stops by count: use % or a triangle count';
+        const e = maxErr.valueAsNumber;
+        if (!Number.isFinite(e) || e < 0) return 'the max error must be a number ≥ 0';
+        o.target = { maxError: e / 100 };
+        break;
+      }
+    }
+    return o;
+  };
+
+  const run = async (forPass: boolean) => {
+    const m = selected();
+    if (!m || busy) return;
+    const orig = originalOf(m.id);
+    // Apply starts from the original (its targets are fractions of it); One pass goes on from
+    // the selected level, so pressing it again and again fills the table pass by pass.
+    const sourceId = forPass || !app.scene.get(orig) ? m.id : orig;
+    const opts = options(forPass);
+    if (typeof opts === 'string') {
+      status.textContent = opts;
+      status.dataset.state = 'error';
+      return;
+    }
+    const abort = new AbortController();
+    busy = abort;
+    progress.hidden = false;
+    bar.value = 0;
+    stage.textContent = 'starting';
+    status.textContent = '';
+    delete status.dataset.state;
+    render();
+    try {
+      const { report, info, buffers } = await app.core.call(
+        'simplify',
+        { id: sourceId, options: opts },
+        {
+          signal: abort.signal,
+          onProgress: (s, f) => {
+            stage.textContent = s;
+            bar.value = f;
+          },
+        },
+      );
+      const base = levels.get(sourceId);
+      const passes = report.method === 'classic' ? (base?.passes ?? 0) + report.stages.length : 0;
+      levels.set(report.id, { original: report.original, source: sourceId, report, passes });
+      const list = rows.get(report.original) ?? [];
+      const total = report.originalTriangles || 1;
+      if (report.method === 'classic' && report.stages.length > 0) {
+        const first = passes - report.stages.length;
+        report.stages.forEach((s, k) =>
+          list.push({ level: report.id, last: k === report.stages.length - 1, method: 'classic', pass: first + s.pass, triangles: s.triangles, percent: s.triangles / total, max: s.error.max, mean: s.error.mean, folds: s.folds }),
+        );
+      } else {
+        list.push({ level: report.id, last: true, method: report.method, pass: report.method === 'classic' ? passes : null, triangles: report.trianglesOut, percent: report.trianglesOut / total, max: report.error.max, mean: report.error.mean, folds: null });
+      }
+      rows.set(report.original, list);
+      // Only one level of a chain is on screen: hide the others before the new one shows.
+      for (const other of app.scene.models) if (other.id !== sourceId && originalOf(other.id) === report.original && other.visible) showOnly(sourceId, other.id);
+      comparing = null;
+      const id = await app.addDerived(sourceId, info, buffers, forPass ? 'classic pass on' : `simplify (${report.method})`);
+      if (id !== null) {
+        status.textContent =
+          `${count(report.trianglesOut)} triangles (${((100 * report.trianglesOut) / total).toFixed(1)}% of ${count(report.originalTriangles)}), ` +
+          `error max ${pct(report.error.max)} / mean ${pct(report.error.mean)} of the diagonal, ${num(report.ms)} ms` +
+          (report.stop === 'target reached' || report.stop === 'passes done' ? '' : ` — ${report.stop}`);
+        status.dataset.state = 'done';
+        status.dataset.triangles = String(report.trianglesOut);
+      }
+    } catch (err) {
+      if (err instanceof CoreError && err.cancelled) {
+        status.textContent = 'Cancelled: nothing changed.';
+        status.dataset.state = 'cancelled';
+      } else {
+        status.textContent = err instanceof Error ? err.message : String(err);
+        status.dataset.state = 'error';
+        if (err instanceof CoreError && err.kind === 'crashed') app.fail(m.name, err);
+      }
+    } finally {
+      busy = null;
+      progress.hidden = true;
+      render();
+    }
+  };
+
+  method.addEventListener('change', () => {
+    syncTarget();
+    render();
+  });
+  kind.addEventListener('change', syncTarget);
+  ratio.addEventListener('input', () => (ratioOut.textContent = `${ratio.value}%`));
+  apply.addEventListener('click', () => void run(false));
+  onePass.addEventListener('click', () => void run(true));
+  cancel.addEventListener('click', () => busy?.abort());
+  compare.addEventListener('click', () => {
+    const m = selected();
+    if (!m || !levels.has(m.id)) return;
+    const orig = originalOf(m.id);
+    if (!app.scene.get(orig)) return;
+    if (comparing && comparing.level === m.id) {
+      showOnly(m.id, orig);
+      comparing = null;
+    } else {
+      showOnly(orig, m.id);
+      comparing = { level: m.id, original: orig };
+    }
+    render();
+  });
+  reset.addEventListener('click', () => {
+    const m = selected();
+    if (!m) return;
+    const orig = originalOf(m.id);
+    if (!app.scene.get(orig)) return;
+    for (const other of app.scene.models) if (other.id !== orig && originalOf(other.id) === orig) showOnly(orig, other.id);
+    showOnly(orig, -1);
+    comparing = null;
+    app.scene.select(orig);
+    status.textContent = 'Back to the original; the levels stay in the list.';
+    delete status.dataset.state;
+  });
+  save.addEventListener('click', () => {
+    const m = selected();
+    if (!m) return;
+    void app.exportObj(m.id, false).then(
+      (blob) => blob && download(fileName(m.name, '', 'obj'), blob),
+      (err: unknown) => app.fail(m.name, err),
+    );
+  });
+
+  app.scene.subscribe((e) => {
+    if (e.kind === 'selected' && comparing && e.id !== comparing.level) {
+      // Leaving a flipped level shows it again, so the view never hides what was made.
+      const c = comparing;
+      comparing = null;
+      if (app.scene.get(c.level)) showOnly(c.level, c.original);
+    }
+    if (e.kind === 'removed' && comparing && (e.id === comparing.level || e.id === comparing.original)) comparing = null;
+    render();
+  });
+  syncTarget();
+  render();
+}
