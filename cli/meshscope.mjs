@@ -4,9 +4,11 @@
 
 import { UsageError } from './core.mjs';
 import * as stats from './commands/stats.mjs';
+import * as bounds from './commands/bounds.mjs';
+import * as collide from './commands/collide.mjs';
 import * as simplify from './commands/simplify.mjs';
 
-const COMMANDS = { stats, simplify };
+const COMMANDS = { stats, simplify, bounds, collide };
 
 const HELP = `meshscope — the Meshscope geometry core from the command line
 

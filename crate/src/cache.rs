@@ -6,6 +6,7 @@
 use crate::bvh::levels::{Fit, LevelTree, Split};
 use crate::bvh::sah::Bvh;
 use crate::mesh::Mesh;
+use crate::sphere::{BoundingSpheres, SphereFit, SphereTree};
 use crate::progress::Progress;
 use crate::Result;
 use std::cell::{OnceCell, RefCell};
@@ -17,6 +18,10 @@ pub struct Cache {
     bvh: OnceCell<Rc<Bvh>>,
     levels: RefCell<HashMap<(u32, Split, Fit), Rc<LevelTree>>>,
     builds: std::cell::Cell<usize>,
+    /// The 2012 sphere hierarchies by (levels, node fit), and Ritter's and the exact sphere.
+    sphere_trees: RefCell<HashMap<(u32, SphereFit), Rc<SphereTree>>>,
+    sphere_builds: std::cell::Cell<usize>,
+    bounding_spheres: OnceCell<BoundingSpheres>,
 }
 
 impl Cache {
@@ -44,6 +49,60 @@ impl Cache {
         self.builds.set(self.builds.get() + 1);
         self.levels.borrow_mut().insert((levels, split, fit), tree.clone());
         Ok(tree)
+    }
+
+    /// A level tree for these settings with **at least** `levels` levels: a cached deeper one is
+    /// as good, because a tree is built level by level and its first levels do not depend on
+    /// how deep it goes (level 3 of a 12-level tree is the 3-level tree's leaf level). Builds
+    /// (and caches) exactly `levels` levels when none is cached.
+    pub fn levels_at_least(
+        &self,
+        mesh: &Mesh,
+        levels: u32,
+        split: Split,
+        fit: Fit,
+        progress: &mut Progress,
+    ) -> Result<Rc<LevelTree>> {
+        let deeper = self
+            .levels
+            .borrow()
+            .iter()
+            .filter(|((l, s, f), _)| *l >= levels && *s == split && *f == fit)
+            .min_by_key(|((l, _, _), _)| *l)
+            .map(|(_, t)| t.clone());
+        match deeper {
+            Some(t) => Ok(t),
+            None => self.levels(mesh, levels, split, fit, progress),
+        }
+    }
+
+    /// The 2012 sphere hierarchy with at least `levels` levels (a deeper cached one is reused,
+    /// as for [`Cache::levels_at_least`]); a cancelled build caches nothing.
+    pub fn sphere_tree(&self, mesh: &Mesh, levels: u32, fit: SphereFit, progress: &mut Progress) -> Result<Rc<SphereTree>> {
+        let deeper = self
+            .sphere_trees
+            .borrow()
+            .iter()
+            .filter(|((l, f), _)| *l >= levels && *f == fit)
+            .min_by_key(|((l, _), _)| *l)
+            .map(|(_, t)| t.clone());
+        if let Some(t) = deeper {
+            return Ok(t);
+        }
+        let tree = Rc::new(SphereTree::build_with_progress(mesh, levels, fit, progress)?);
+        self.sphere_builds.set(self.sphere_builds.get() + 1);
+        self.sphere_trees.borrow_mut().insert((levels, fit), tree.clone());
+        Ok(tree)
+    }
+
+    /// How many sphere trees were built for this mesh.
+    pub fn sphere_builds(&self) -> usize {
+        self.sphere_builds.get()
+    }
+
+    /// Ritter's and the exact minimal sphere of the mesh's vertices, computed once.
+    pub fn bounding_spheres(&self, mesh: &Mesh) -> BoundingSpheres {
+        *self.bounding_spheres.get_or_init(|| crate::sphere::bounding_spheres(mesh))
     }
 
     /// How many trees were built for this mesh (tests: "built once, reused").

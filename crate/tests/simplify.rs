@@ -380,3 +380,21 @@ fn classic_runs_passes_until_the_ratio() {
     assert!(before_last > m.triangles().len() / 5, "one pass too many");
     assert_eq!(r.max_error_estimate, 0.0);
 }
+
+#[test]
+fn qem_is_deterministic_and_max_error_stops_in_order() {
+    let m = noisy_torus(40, 24, 7);
+    let a = run(&m, &qem(0.2));
+    let b = run(&m, &qem(0.2));
+    assert_eq!(a.mesh.triangles(), b.mesh.triangles());
+    assert_eq!(a.mesh.positions(), b.mesh.positions());
+    // A max-error target at the error the ratio run reached stops no later than it.
+    let o = Options {
+        target: Target { ratio: None, triangles: None, max_error: Some(a.max_error_estimate) },
+        ..Options::default()
+    };
+    let e = run(&m, &o);
+    check_output(&m, &e, true);
+    assert!(e.max_error_estimate <= a.max_error_estimate);
+    assert!(e.triangles_out <= a.triangles_out + a.triangles_out / 10, "{} vs {}", e.triangles_out, a.triangles_out);
+}

@@ -13,6 +13,8 @@ import { setupTheme } from './panels/theme';
 import { setupToolbar } from './panels/toolbar';
 import { setupTabs, type Tab } from './panels/tools';
 import { setupTransformPanel } from './panels/transform';
+import { setupBoundsPanel } from './panels/bounds';
+import { setupCollidePanel } from './panels/collide';
 import { setupSimplifyPanel } from './panels/simplify';
 import { persist, readHash, writeHash, type ModelState } from './state/url';
 import { Viewer } from './viewer/viewer';
@@ -55,6 +57,8 @@ const shared = readHash();
 const tabs = setupTabs(byId('tools'));
 const note = byId('selection-note');
 setupTransformPanel(byId('panel-transform'), app);
+setupBoundsPanel(byId('panel-bounds'), app);
+setupCollidePanel(byId('panel-collide'), app);
 setupSimplifyPanel(byId('panel-simplify'), app);
 
 const input = byId<HTMLInputElement>('file-input');

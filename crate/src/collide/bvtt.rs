@@ -11,13 +11,15 @@
 //! query allocates nothing but its output.
 
 use super::predicates::triangles_intersect;
-use super::{triangle_box, CollideStats, Collision, Frames};
+use super::{CollideStats, Collision, Frames};
 use crate::bounds::Aabb;
 use crate::bvh::sah::{Bvh, Node, MAX_DEPTH};
 use crate::mesh::Mesh;
 use glam::{DMat4, DVec3, Vec3};
 
 const STACK: usize = 2 * MAX_DEPTH + 8;
+/// Entries of the per-query cache of B's world triangles.
+const CACHE: usize = 256;
 
 #[derive(Clone, Copy)]
 struct Item {
@@ -53,6 +55,10 @@ pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose
     let ca = bvh_a.leaf_corners();
     let cb = bvh_b.leaf_corners();
     let (ida, idb) = (bvh_a.tri_ids(), bvh_b.tri_ids());
+    let boxes_a = bvh_a.leaf_boxes();
+    // World corners of B's triangles, cached by leaf slot (direct-mapped): a B triangle meets
+    // many A leaves in a row, and its world corners cost three f64 affine maps.
+    let mut cache = [(u32::MAX, [DVec3::ZERO; 3]); CACHE];
 
     let mut stack = [Item { a: 0, b: 0, bmin: Vec3::ZERO, bmax: Vec3::ZERO }; STACK];
     let root_b = frames.map_box(&nb[0].bbox());
@@ -81,15 +87,20 @@ pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose
                     }
                     let mut wb: Option<[DVec3; 3]> = None;
                     for sa in x.tri_range() {
-                        let ta = &ca[sa];
-                        let ab = triangle_box(ta);
+                        let [amin, amax] = boxes_a[sa];
                         tri_box_tests += 1;
-                        if !overlap(ab.min, ab.max, bb.min, bb.max) {
+                        if !overlap(amin, amax, bb.min, bb.max) {
                             continue;
                         }
                         exact_tests += 1;
-                        let wb = *wb.get_or_insert_with(|| frames.world_b(tb));
-                        if triangles_intersect(&frames.world_a(ta), &wb) {
+                        let wb = *wb.get_or_insert_with(|| {
+                            let e = &mut cache[sb % CACHE];
+                            if e.0 != sb as u32 {
+                                *e = (sb as u32, frames.world_b(tb));
+                            }
+                            e.1
+                        });
+                        if triangles_intersect(&frames.world_a(&ca[sa]), &wb) {
                             pairs.push([ida[sa], idb[sb]]);
                         }
                     }

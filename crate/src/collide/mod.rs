@@ -180,27 +180,32 @@ impl Frames {
     /// The padded A-frame box of one of B's triangles.
     #[inline]
     pub(crate) fn map_triangle_box(&self, t: &[Vec3; 3]) -> Aabb {
-        let p = t.map(|v| self.m * v + self.t);
+        // Written out (no `array::map`): this runs once per B triangle per leaf pair.
+        let p0 = self.m * t[0] + self.t;
+        let p1 = self.m * t[1] + self.t;
+        let p2 = self.m * t[2] + self.t;
         let pad = Vec3::splat(self.pad);
-        Aabb { min: p[0].min(p[1]).min(p[2]) - pad, max: p[0].max(p[1]).max(p[2]) + pad }
+        Aabb { min: p0.min(p1).min(p2) - pad, max: p0.max(p1).max(p2) + pad }
     }
 
     #[inline]
     pub(crate) fn world_a(&self, t: &[Vec3; 3]) -> [DVec3; 3] {
-        if self.a_identity {
-            t.map(|v| v.as_dvec3())
-        } else {
-            t.map(|v| world_point(&self.pose_a, v))
-        }
+        world_triangle(&self.pose_a, self.a_identity, t)
     }
 
     #[inline]
     pub(crate) fn world_b(&self, t: &[Vec3; 3]) -> [DVec3; 3] {
-        if self.b_identity {
-            t.map(|v| v.as_dvec3())
-        } else {
-            t.map(|v| world_point(&self.pose_b, v))
-        }
+        world_triangle(&self.pose_b, self.b_identity, t)
+    }
+}
+
+/// [`world_point`] of a triangle's corners (written out: no `array::map` in the hot loop).
+#[inline(always)]
+fn world_triangle(pose: &DMat4, identity: bool, t: &[Vec3; 3]) -> [DVec3; 3] {
+    if identity {
+        [t[0].as_dvec3(), t[1].as_dvec3(), t[2].as_dvec3()]
+    } else {
+        [world_point(pose, t[0]), world_point(pose, t[1]), world_point(pose, t[2])]
     }
 }
 

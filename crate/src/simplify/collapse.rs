@@ -5,6 +5,7 @@ use crate::mesh::Mesh;
 use glam::{DVec3, Vec3};
 
 /// Undirected edge key: `lo << 32 | hi`.
+#[cfg(test)]
 pub(crate) fn edge_key(a: u32, b: u32) -> u64 {
     let (lo, hi) = if a < b { (a, b) } else { (b, a) };
     (lo as u64) << 32 | hi as u64
@@ -12,7 +13,9 @@ pub(crate) fn edge_key(a: u32, b: u32) -> u64 {
 
 /// Every (edge key, triangle) pair of the given triangles, sorted by key: equal keys are
 /// consecutive, so a run of length 1 is a boundary edge, 2 an ordinary one, 3+ non-manifold.
-/// Triangles with a repeated index are left out.
+/// Triangles with a repeated index are left out. (QEM groups edges per vertex instead, in the
+/// same order, without this global sort; this stays as the reference for tests.)
+#[cfg(test)]
 pub(crate) fn edge_table(triangles: &[[u32; 3]], keep: impl Fn(usize) -> bool) -> Vec<(u64, u32)> {
     let mut keys = Vec::with_capacity(triangles.len() * 3);
     for (t, tri) in triangles.iter().enumerate() {

@@ -17,6 +17,7 @@
 //! that cannot be reached are not errors: a target of 0 triangles runs until the guards stop,
 //! a target at or above the input returns the input (compacted) unchanged; `stop` says which.
 
+mod batched;
 mod classic;
 mod collapse;
 mod qem;

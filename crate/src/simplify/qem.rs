@@ -27,7 +27,8 @@
 //!   merged list is appended at its end), marks are stamped, not cleared: no allocation per
 //!   collapse beyond the amortised growth of `refs` and the heap.
 
-use super::collapse::{compact, cross, edge_table, has_repeat};
+use super::batched;
+use super::collapse::{compact, cross, has_repeat};
 use super::{stop, Method, Options, Simplified};
 use crate::error::Result;
 use crate::mesh::Mesh;
@@ -119,27 +120,36 @@ impl Quadric {
     }
 }
 
-/// An indexed 4-ary min-heap of vertices keyed by the cost of their cheapest collapse: one
-/// entry per vertex (8 bytes), updated in place, so nothing goes stale and the whole heap
-/// (a few hundred KB for 100k triangles) stays in cache. `at[v]` is v's slot or `NONE`.
-struct VertexHeap {
-    items: Vec<(f32, u32)>,
-    at: Vec<u32>,
+/// A heap entry, 16 bytes (the heap is the hot, cache-missing structure): smallest cost
+/// first. `stamp` is the sum of both vertices' versions when pushed: versions only grow, so
+/// the entry is current exactly when the sum still matches.
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    cost: f32,
+    a: u32,
+    b: u32,
+    stamp: u32,
 }
 
-const NONE: u32 = u32::MAX;
+/// A 4-ary min-heap on `cost`: half the depth of a binary heap, and the four children of a
+/// node are 64 contiguous bytes, so a pop misses the cache about half as often.
+#[derive(Default)]
+struct Heap {
+    items: Vec<Entry>,
+}
 
-impl VertexHeap {
-    fn new(nv: usize) -> VertexHeap {
-        VertexHeap { items: Vec::with_capacity(nv), at: vec![NONE; nv] }
+impl Heap {
+    fn from(items: Vec<Entry>) -> Heap {
+        let mut h = Heap { items };
+        h.heapify();
+        h
     }
 
-    /// Builds the heap from (cost, vertex) pairs at once.
-    fn build(&mut self, items: Vec<(f32, u32)>) {
-        self.items = items;
-        for (i, &(_, v)) in self.items.iter().enumerate() {
-            self.at[v as usize] = i as u32;
-        }
+    fn len(&self) -> usize {
+        self.items.len()
+    }
+
+    fn heapify(&mut self) {
         let n = self.items.len();
         if n > 1 {
             for i in (0..=(n - 2) / 4).rev() {
@@ -148,69 +158,28 @@ impl VertexHeap {
         }
     }
 
-    fn peek(&self) -> Option<(f32, u32)> {
-        self.items.first().copied()
-    }
-
-    #[cfg(test)]
-    fn contains(&self, v: u32) -> bool {
-        self.at[v as usize] != NONE
-    }
-
-    /// Inserts `v` with `cost`, or moves it to `cost`.
-    fn set(&mut self, v: u32, cost: f32) {
-        let i = self.at[v as usize];
-        if i == NONE {
-            let i = self.items.len();
-            self.items.push((cost, v));
-            self.at[v as usize] = i as u32;
-            self.sift_up(i);
-        } else {
-            let i = i as usize;
-            let old = self.items[i].0;
-            self.items[i].0 = cost;
-            if cost < old {
-                self.sift_up(i);
-            } else {
-                self.sift_down(i);
-            }
-        }
-    }
-
-    fn remove(&mut self, v: u32) {
-        let i = self.at[v as usize];
-        if i == NONE {
-            return;
-        }
-        let i = i as usize;
-        self.at[v as usize] = NONE;
-        let last = self.items.pop().expect("v is in the heap");
-        if i < self.items.len() {
-            let old = self.items[i].0;
-            self.items[i] = last;
-            self.at[last.1 as usize] = i as u32;
-            if last.0 < old {
-                self.sift_up(i);
-            } else {
-                self.sift_down(i);
-            }
-        }
-    }
-
-    fn sift_up(&mut self, mut i: usize) {
-        let e = self.items[i];
+    fn push(&mut self, e: Entry) {
+        let mut i = self.items.len();
+        self.items.push(e);
         while i > 0 {
             let p = (i - 1) / 4;
-            let pe = self.items[p];
-            if pe.0 <= e.0 {
+            if self.items[p].cost <= e.cost {
                 break;
             }
-            self.items[i] = pe;
-            self.at[pe.1 as usize] = i as u32;
+            self.items[i] = self.items[p];
             i = p;
         }
         self.items[i] = e;
-        self.at[e.1 as usize] = i as u32;
+    }
+
+    fn pop(&mut self) -> Option<Entry> {
+        let last = self.items.pop()?;
+        if self.items.is_empty() {
+            return Some(last);
+        }
+        let top = std::mem::replace(&mut self.items[0], last);
+        self.sift_down(0);
+        Some(top)
     }
 
     fn sift_down(&mut self, mut i: usize) {
@@ -222,175 +191,66 @@ impl VertexHeap {
                 break;
             }
             let mut m = c;
-            let mut mc = self.items[c].0;
+            let mut mc = self.items[c].cost;
             for j in c + 1..(c + 4).min(n) {
-                let cj = self.items[j].0;
+                let cj = self.items[j].cost;
                 if cj < mc {
                     m = j;
                     mc = cj;
                 }
             }
-            if mc >= e.0 {
+            if mc >= e.cost {
                 break;
             }
             self.items[i] = self.items[m];
-            self.at[self.items[i].1 as usize] = i as u32;
             i = m;
         }
         self.items[i] = e;
-        self.at[e.1 as usize] = i as u32;
-    }
-}
-
-/// Every vertex's neighbours with the cached cost of the edge to each: one flat pool, a
-/// vertex's list at `start..start+len` in a slot of `cap` entries (vertex order, with slack).
-/// A collapse only changes the survivor's edges, so the survivor's list is written anew (in
-/// its slot if it fits, else in a new slot at the end) and each neighbour's entry for the removed
-/// vertex becomes its entry for the survivor in place: the cheapest edge of any vertex is a
-/// scan of a few cached floats, and costs are computed once per changed edge.
-/// Where a vertex's ring lives in the pool (one 12-byte record: one cache line per lookup).
-#[derive(Clone, Copy, Default)]
-struct Slot {
-    start: u32,
-    len: u32,
-    cap: u32,
-}
-
-struct Rings {
-    meta: Vec<Slot>,
-    items: Vec<(u32, f32)>,
-    initial: usize,
-}
-
-/// Free entries left in every ring slot (a survivor's ring grows by about one per collapse).
-const RING_SLACK: u32 = 4;
-
-impl Rings {
-    fn of(&self, v: u32) -> &[(u32, f32)] {
-        let s = self.meta[v as usize].start as usize;
-        &self.items[s..s + self.meta[v as usize].len as usize]
     }
 
-    /// v's cheapest edge (cost, other end) strictly after `floor` in (cost, vertex) order.
-    fn best(&self, v: u32, floor: (f32, u32)) -> Option<(f32, u32)> {
-        let mut best: Option<(f32, u32)> = None;
-        for &(w, c) in self.of(v) {
-            if c.is_finite() && after((c, w), floor) && best.is_none_or(|b| before((c, w), b)) {
-                best = Some((c, w));
-            }
-        }
-        best
-    }
-
-    fn set(&mut self, v: u32, ring: &[(u32, f32)]) {
-        let vi = v as usize;
-        let n = ring.len() as u32;
-        if n > self.meta[vi].cap {
-            self.meta[vi].start = self.items.len() as u32;
-            self.meta[vi].cap = n + RING_SLACK;
-            self.items.resize(self.items.len() + self.meta[vi].cap as usize, (NONE, 0.0));
-        }
-        let s = self.meta[vi].start as usize;
-        self.items[s..s + ring.len()].copy_from_slice(ring);
-        self.meta[vi].len = n;
-    }
-
-    /// In u's list, the entries for `r` and `k` become one entry (k, c); false if u had
-    /// neither.
-    fn merge(&mut self, u: u32, k: u32, r: u32, c: f32) -> bool {
-        let s = self.meta[u as usize].start as usize;
-        let mut n = self.meta[u as usize].len as usize;
-        let mut found = false;
-        let mut i = 0;
-        while i < n {
-            let w = self.items[s + i].0;
-            if w == k || w == r {
-                if found {
-                    n -= 1;
-                    self.items[s + i] = self.items[s + n];
-                    continue;
-                }
-                self.items[s + i] = (k, c);
-                found = true;
-            }
-            i += 1;
-        }
-        self.meta[u as usize].len = n as u32;
-        found
-    }
-
-    fn remove(&mut self, v: u32, w: u32) {
-        let s = self.meta[v as usize].start as usize;
-        let n = self.meta[v as usize].len as usize;
-        if let Some(i) = self.items[s..s + n].iter().position(|e| e.0 == w) {
-            self.items[s + i] = self.items[s + n - 1];
-            self.meta[v as usize].len -= 1;
-        }
-    }
-
-    fn maybe_compact(&mut self) {
-        if self.items.len() < 3 * self.initial.max(1024) {
-            return;
-        }
-        let mut fresh = Vec::with_capacity(self.items.len() / 2);
-        for v in 0..self.meta.len() {
-            let s = self.meta[v].start as usize;
-            let n = self.meta[v].len as usize;
-            self.meta[v].start = fresh.len() as u32;
-            fresh.extend_from_slice(&self.items[s..s + n]);
-            self.meta[v].cap = if n == 0 { 0 } else { n as u32 + RING_SLACK };
-            fresh.resize(self.meta[v].start as usize + self.meta[v].cap as usize, (NONE, 0.0));
-        }
-        self.items = fresh;
-        self.initial = self.items.len();
+    fn retain(&mut self, keep: impl Fn(&Entry) -> bool) {
+        self.items.retain(keep);
+        self.heapify();
     }
 }
 
 /// What a collapse of an edge would do.
 #[derive(Clone, Copy, Debug)]
-struct Plan {
-    keep: u32,
-    remove: u32,
-    pos: DVec3,
-    cost: f64,
-}
-
-/// (cost, vertex) order: cost first, ties by vertex id.
-fn before(a: (f32, u32), b: (f32, u32)) -> bool {
-    a.0 < b.0 || (a.0 == b.0 && a.1 < b.1)
-}
-
-fn after(a: (f32, u32), floor: (f32, u32)) -> bool {
-    floor.1 == NONE || before(floor, a)
+pub(super) struct Plan {
+    pub(super) keep: u32,
+    pub(super) remove: u32,
+    pub(super) pos: DVec3,
+    pub(super) cost: f64,
 }
 
 fn round_f32(p: DVec3) -> DVec3 {
     p.as_vec3().as_dvec3()
 }
 
-struct State {
-    pos: Vec<DVec3>,
-    quad: Vec<Quadric>,
-    class: Vec<u8>,
-    tris: Vec<[u32; 3]>,
-    part: Vec<u32>,
-    alive: Vec<bool>,
-    start: Vec<u32>,
-    count: Vec<u32>,
-    refs: Vec<u32>,
-    mark: Vec<u32>,
-    stamp: u32,
-    live: usize,
-    cos_limit: f64,
+pub(super) struct State {
+    pub(super) pos: Vec<DVec3>,
+    pub(super) quad: Vec<Quadric>,
+    pub(super) class: Vec<u8>,
+    pub(super) version: Vec<u32>,
+    pub(super) tris: Vec<[u32; 3]>,
+    pub(super) part: Vec<u32>,
+    pub(super) alive: Vec<bool>,
+    pub(super) start: Vec<u32>,
+    pub(super) count: Vec<u32>,
+    pub(super) refs: Vec<u32>,
+    pub(super) mark: Vec<u32>,
+    pub(super) stamp: u32,
+    pub(super) live: usize,
+    pub(super) cos_limit: f64,
 }
 
 impl State {
-    fn list(&self, v: u32) -> std::ops::Range<usize> {
+    pub(super) fn list(&self, v: u32) -> std::ops::Range<usize> {
         let s = self.start[v as usize] as usize;
         s..s + self.count[v as usize] as usize
     }
 
-    fn next_stamp(&mut self, n: u32) -> u32 {
+    pub(super) fn next_stamp(&mut self, n: u32) -> u32 {
         if self.stamp > u32::MAX - 8 {
             self.mark.fill(0);
             self.stamp = 0;
@@ -419,7 +279,7 @@ impl State {
         (n, n == 1 || (n == 2 && mixed))
     }
 
-    fn plan(&self, a: u32, b: u32) -> Option<Plan> {
+    pub(super) fn plan(&self, a: u32, b: u32) -> Option<Plan> {
         let (ca, cb) = (self.class[a as usize], self.class[b as usize]);
         let (keep, remove, placed) = match (ca, cb) {
             (FREE, FREE) => (a, b, true),
@@ -447,36 +307,12 @@ impl State {
         Some(Plan { keep, remove, pos, cost: q.eval(pos) })
     }
 
-    /// The cost of collapsing edge (a, b) as the heap sees it (`INFINITY`: not allowed).
-    fn edge_cost(&self, a: u32, b: u32) -> f32 {
-        self.plan(a, b).map_or(f32::INFINITY, |p| p.cost as f32)
+    fn entry(&self, a: u32, b: u32) -> Option<Entry> {
+        self.plan(a, b).map(|p| Entry { cost: p.cost as f32, a, b, stamp: self.stamp_of(a, b) })
     }
 
-    /// v's cheapest collapse (cost, other end) strictly after `floor` in (cost, vertex) order;
-    /// every neighbour's (vertex, cost) goes to `ring` when given.
-    fn best_of(&mut self, v: u32, floor: (f32, u32), mut ring: Option<&mut Vec<(u32, f32)>>) -> Option<(f32, u32)> {
-        let s = self.next_stamp(1);
-        let mut best: Option<(f32, u32)> = None;
-        for i in self.list(v) {
-            let t = self.refs[i] as usize;
-            if !self.alive[t] {
-                continue;
-            }
-            for w in self.tris[t] {
-                if w == v || self.mark[w as usize] == s {
-                    continue;
-                }
-                self.mark[w as usize] = s;
-                let c = self.edge_cost(v, w);
-                if let Some(r) = ring.as_deref_mut() {
-                    r.push((w, c));
-                }
-                if c.is_finite() && after((c, w), floor) && best.is_none_or(|b| before((c, w), b)) {
-                    best = Some((c, w));
-                }
-            }
-        }
-        best
+    fn stamp_of(&self, a: u32, b: u32) -> u32 {
+        self.version[a as usize].wrapping_add(self.version[b as usize])
     }
 
     /// May triangle `t` have its vertex `v` moved to `p`?
@@ -501,7 +337,7 @@ impl State {
     }
 
     /// All the guards for collapsing `plan.remove` into `plan.keep` at `plan.pos`.
-    fn allowed(&mut self, plan: &Plan) -> bool {
+    pub(super) fn allowed(&mut self, plan: &Plan) -> bool {
         let (k, r) = (plan.keep, plan.remove);
         let s = self.next_stamp(3);
         // Neighbours of r.
@@ -592,7 +428,7 @@ impl State {
         true
     }
 
-    fn apply(&mut self, plan: &Plan) {
+    pub(super) fn apply(&mut self, plan: &Plan) {
         let (k, r) = (plan.keep, plan.remove);
         let start = self.refs.len() as u32;
         for i in self.list(k) {
@@ -625,14 +461,20 @@ impl State {
         self.pos[k as usize] = plan.pos;
         let qr = self.quad[r as usize];
         self.quad[k as usize].add(&qr);
+        self.version[k as usize] = self.version[k as usize].wrapping_add(1);
+        self.version[r as usize] = self.version[r as usize].wrapping_add(1);
     }
 
     /// Rewrites the lists compactly when the appended garbage outweighs the live entries.
-    fn maybe_compact_refs(&mut self, live_refs_hint: usize) {
-        if self.refs.len() < 4 * live_refs_hint.max(1024) {
-            return;
+    pub(super) fn maybe_compact_refs(&mut self, live_refs_hint: usize) {
+        if self.refs.len() >= 4 * live_refs_hint.max(1024) {
+            self.compact_refs();
         }
-        let mut fresh = Vec::with_capacity(self.refs.len() / 2);
+    }
+
+    /// Rewrites the per-vertex lists with their live triangles only, in vertex order.
+    pub(super) fn compact_refs(&mut self) {
+        let mut fresh = Vec::with_capacity(self.refs.len() / 2 + 1024);
         for v in 0..self.start.len() {
             let s = fresh.len() as u32;
             for i in self.list(v as u32) {
@@ -646,6 +488,26 @@ impl State {
         }
         self.refs = fresh;
     }
+
+    /// QEM's error estimate of a plan: sqrt(cost / the merged quadric's total weight).
+    pub(super) fn error_of(&self, plan: &Plan) -> f64 {
+        let area = self.quad[plan.keep as usize].area + self.quad[plan.remove as usize].area;
+        if area > 0.0 {
+            (plan.cost / area).sqrt()
+        } else {
+            0.0
+        }
+    }
+}
+
+/// The running totals of one simplification, shared by the batched passes and the heap.
+pub(super) struct Run {
+    pub(super) collapses: usize,
+    pub(super) max_err: f64,
+    /// Some collapse was passed over because its error exceeded `max_error`.
+    pub(super) skipped_for_error: bool,
+    /// Live triangles at the start (for progress).
+    pub(super) live_in: usize,
 }
 
 pub(crate) fn simplify(
@@ -678,6 +540,7 @@ pub(crate) fn simplify(
         return Ok(finish(compact(mesh, mesh.positions(), &tris, &alive), stop::AT_OR_ABOVE_INPUT, 0, 0.0));
     }
     progress.report("quadrics", 0.0)?;
+    let t0 = super::batched::Cpu::now();
 
     // Per-vertex triangle lists (CSR, as the start of `refs`).
     let mut count_v = vec![0u32; nv];
@@ -742,48 +605,57 @@ pub(crate) fn simplify(
             }
         }
     }
-    let edges = edge_table(&tris, |t| alive[t]);
-    let mut unique: Vec<(u32, u32)> = Vec::with_capacity(edges.len() / 2 + 8);
-    let mut i = 0;
-    while i < edges.len() {
-        let mut j = i;
-        while j < edges.len() && edges[j].0 == edges[i].0 {
-            j += 1;
-        }
-        let key = edges[i].0;
-        let (a, b) = ((key >> 32) as u32, key as u32);
-        unique.push((a, b));
-        let first_part = parts[edges[i].1 as usize];
-        let border = match j - i {
-            1 => true,
-            2 => parts[edges[i + 1].1 as usize] != first_part,
-            _ => {
-                fixed[a as usize] = true;
-                fixed[b as usize] = true;
-                false
-            }
-        };
-        if border {
-            for e in &edges[i..j] {
-                let t = e.1 as usize;
-                let c = tris[t].map(|v| pos[v as usize]);
-                let n = cross(c[0], c[1], c[2]);
-                let (pa, pb) = (pos[a as usize], pos[b as usize]);
-                let dir = pb - pa;
-                let m = dir.cross(n).normalize_or_zero();
-                if m != DVec3::ZERO {
-                    let w = BORDER_WEIGHT * dir.length_squared();
-                    let q = Quadric::plane(m, -m.dot(pa), w, w);
-                    quad[a as usize].add(&q);
-                    quad[b as usize].add(&q);
+    // Every edge once, from its lower endpoint `a`: the (b, triangle) pairs of `a`'s list, sorted,
+    // make each run of equal `b` one edge, its triangles in index order.
+    let mut local: Vec<(u32, u32)> = Vec::with_capacity(64);
+    for a in 0..nv as u32 {
+        local.clear();
+        let s = start[a as usize] as usize;
+        for &t in &refs[s..s + count_v[a as usize] as usize] {
+            for b in tris[t as usize] {
+                if b > a {
+                    local.push((b, t));
                 }
             }
-            border_edges[a as usize] = border_edges[a as usize].saturating_add(1);
-            border_edges[b as usize] = border_edges[b as usize].saturating_add(1);
         }
-        i = j;
+        local.sort_unstable();
+        let mut i = 0;
+        while i < local.len() {
+            let b = local[i].0;
+            let mut j = i;
+            while j < local.len() && local[j].0 == b {
+                j += 1;
+            }
+            let first_part = parts[local[i].1 as usize];
+            let border = match j - i {
+                1 => true,
+                2 => parts[local[i + 1].1 as usize] != first_part,
+                _ => {
+                    fixed[a as usize] = true;
+                    fixed[b as usize] = true;
+                    false
+                }
+            };
+            if border {
+                for &(_, t) in &local[i..j] {
+                    let c = tris[t as usize].map(|v| pos[v as usize]);
+                    let n = cross(c[0], c[1], c[2]);
+                    let (pa, pb) = (pos[a as usize], pos[b as usize]);
+                    let dir = pb - pa;
+                    let m = dir.cross(n).normalize_or_zero();
+                    if m != DVec3::ZERO {
+                        let w = BORDER_WEIGHT * dir.length_squared();
+                        let q = Quadric::plane(m, -m.dot(pa), w, w);
+                        quad[a as usize].add(&q);
+                        quad[b as usize].add(&q);
+                    }
+                }
+                border_edges[a as usize] = border_edges[a as usize].saturating_add(1);
+                border_edges[b as usize] = border_edges[b as usize].saturating_add(1);
+            }
+            i = j;
+        }
     }
-    drop(edges);
     let class: Vec<u8> = (0..nv)
         .map(|v| {
             let multi_part = vpart[v] == u32::MAX - 1;
@@ -808,6 +680,7 @@ pub(crate) fn simplify(
         pos,
         quad,
         class,
+        version: vec![0; nv],
         tris,
         part: parts.to_vec(),
         alive,
@@ -819,140 +692,125 @@ pub(crate) fn simplify(
         live,
         cos_limit,
     };
+    if std::env::var_os("QDBG").is_some() {
+        eprintln!("setup {:.1}", t0.elapsed());
+    }
+    let mut run = Run { collapses: 0, max_err: 0.0, skipped_for_error: false, live_in: live };
+    let hb: f64 = std::env::var("HB").ok().and_then(|v| v.parse().ok()).unwrap_or(batched::HEAP_BELOW as f64);
+    if count.is_none_or(|_| (target as f64 * hb) < live as f64) {
+        // Batched passes down to HEAP_BELOW × the count target (or until they stall), then
+        // the exact heap for the rest.
+        let switch = count.map_or(0, |_| (target as f64 * hb) as usize);
+        batched::passes(&mut st, switch, target, max_error, progress, &mut run)?;
+    }
+    let t1 = super::batched::Cpu::now();
+    let reason = heap_phase(&mut st, count.map(|_| target), max_error, progress, &mut run)?;
+    if std::env::var_os("QDBG").is_some() {
+        eprintln!("setup+passes {:.1}, heap {:.1}", t1 - t0, t1.elapsed());
+    }
+    progress.report("compacting", 1.0)?;
+    let pos: Vec<Vec3> = st.pos.iter().map(|p| p.as_vec3()).collect();
+    Ok(finish(compact(mesh, &pos, &st.tris, &st.alive), reason, run.collapses, run.max_err))
+}
+
+/// The exact, one-collapse-at-a-time loop: a heap of every live edge, cheapest first, with lazy
+/// invalidation. Runs until `target` live triangles (if any), the guards or `max_error` stop it.
+#[inline(never)]
+fn heap_phase(
+    st: &mut State,
+    target: Option<usize>,
+    max_error: Option<f64>,
+    progress: &mut Progress,
+    run: &mut Run,
+) -> Result<&'static str> {
+    if target.is_some_and(|t| st.live <= t) {
+        return Ok(stop::TARGET_REACHED);
+    }
+    st.compact_refs();
     let initial_refs = st.refs.len();
-
     progress.report("edge heap", 0.0)?;
-    // Each edge's cost once, into both ends' rings.
-    let mut degree = vec![0u32; nv];
-    for &(a, b) in &unique {
-        degree[a as usize] += 1;
-        degree[b as usize] += 1;
-    }
-    let mut rings = Rings { meta: vec![Slot::default(); nv], items: Vec::new(), initial: 0 };
-    let mut acc = 0u32;
-    for v in 0..nv {
-        rings.meta[v].start = acc;
-        rings.meta[v].cap = if degree[v] == 0 { 0 } else { degree[v] + RING_SLACK };
-        acc += rings.meta[v].cap;
-    }
-    rings.items = vec![(NONE, 0.0); acc as usize];
-    rings.items.reserve(acc as usize / 2);
-    rings.initial = acc as usize;
-    drop(degree);
-    for &(a, b) in &unique {
-        let c = st.edge_cost(a, b);
-        for (x, y) in [(a, b), (b, a)] {
-            let i = (rings.meta[x as usize].start + rings.meta[x as usize].len) as usize;
-            rings.items[i] = (y, c);
-            rings.meta[x as usize].len += 1;
+    let mut entries: Vec<Entry> = Vec::with_capacity(initial_refs / 2 + 8);
+    for v in 0..st.start.len() as u32 {
+        if st.count[v as usize] == 0 {
+            continue;
         }
-    }
-    drop(unique);
-    // Per vertex: its cheapest collapse's other end (`NONE`: none, and not in the heap) and
-    // the floor below which its candidates failed the guards (`NONE`: no floor).
-    const NO_FLOOR: (f32, u32) = (f32::INFINITY, NONE);
-    let mut best_to = vec![NONE; nv];
-    let mut floor = vec![NO_FLOOR; nv];
-    let mut heap = VertexHeap::new(nv);
-    let initial: Vec<(f32, u32)> = (0..nv as u32)
-        .filter_map(|v| {
-            let (c, w) = rings.best(v, NO_FLOOR)?;
-            best_to[v as usize] = w;
-            Some((c, v))
-        })
-        .collect();
-    heap.build(initial);
-
-    let mut collapses = 0usize;
-    let mut max_err = 0.0f64;
-    let mut skipped_for_error = false;
-    let mut ring: Vec<(u32, f32)> = Vec::with_capacity(64);
-    let span = (live.saturating_sub(target)).max(1) as f64;
-    // Re-ranks v from its ring above `fl` (kept as v's floor).
-    let rerank = |rings: &Rings, heap: &mut VertexHeap, best_to: &mut [u32], floor: &mut [(f32, u32)], v: u32, fl: (f32, u32)| {
-        floor[v as usize] = fl;
-        match rings.best(v, fl) {
-            Some((c, w)) => {
-                best_to[v as usize] = w;
-                heap.set(v, c);
-            }
-            None => {
-                best_to[v as usize] = NONE;
-                heap.remove(v);
+        let s = st.next_stamp(1);
+        for i in st.list(v) {
+            let t = st.refs[i] as usize;
+            for u in st.tris[t] {
+                if u > v && st.mark[u as usize] != s {
+                    st.mark[u as usize] = s;
+                    if let Some(e) = st.entry(v, u) {
+                        entries.push(e);
+                    }
+                }
             }
         }
-    };
+    }
+    let mut heap = Heap::from(entries);
+    let mut skipped_for_error = run.skipped_for_error;
+    let mut neighbours: Vec<u32> = Vec::with_capacity(64);
+    let target_n = target.unwrap_or(0);
+    let span = (run.live_in.saturating_sub(target_n)).max(1) as f64;
+    let mut local = 0usize;
     let reason = loop {
-        if count.is_some() && st.live <= target {
+        if target.is_some() && st.live <= target_n {
             break stop::TARGET_REACHED;
         }
-        let Some((cost, v)) = heap.peek() else {
+        let Some(e) = heap.pop() else {
             break if skipped_for_error { stop::MAX_ERROR_REACHED } else { stop::GUARDS };
         };
-        let w = best_to[v as usize];
-        if st.count[w as usize] == 0 {
-            // An edge to a vertex that went without v being its survivor's neighbour.
-            rings.remove(v, w);
-            let fl = floor[v as usize];
-            rerank(&rings, &mut heap, &mut best_to, &mut floor, v, fl);
+        if st.stamp_of(e.a, e.b) != e.stamp {
             continue;
         }
-        let Some(plan) = st.plan(v, w) else {
-            rerank(&rings, &mut heap, &mut best_to, &mut floor, v, (cost, w));
+        if st.count[e.a as usize] == 0 || st.count[e.b as usize] == 0 {
             continue;
-        };
-        let q = st.quad[plan.keep as usize].sum(&st.quad[plan.remove as usize]);
-        let err = if q.area > 0.0 { (plan.cost / q.area).sqrt() } else { 0.0 };
+        }
+        let Some(plan) = st.plan(e.a, e.b) else { continue };
+        let err = st.error_of(&plan);
         if let Some(limit) = max_error {
             if err > limit {
                 skipped_for_error = true;
-                rerank(&rings, &mut heap, &mut best_to, &mut floor, v, (cost, w));
                 continue;
             }
         }
         if !st.allowed(&plan) {
-            rerank(&rings, &mut heap, &mut best_to, &mut floor, v, (cost, w));
             continue;
         }
         st.apply(&plan);
-        collapses += 1;
-        max_err = max_err.max(err);
-        let (k, r) = (plan.keep, plan.remove);
-        heap.remove(r);
-        best_to[r as usize] = NONE;
-        rings.meta[r as usize].len = 0;
-        rings.meta[r as usize].cap = 0;
-        // The survivor: every edge changed.
-        ring.clear();
-        st.best_of(k, NO_FLOOR, Some(&mut ring));
-        rings.set(k, &ring);
-        rerank(&rings, &mut heap, &mut best_to, &mut floor, k, NO_FLOOR);
-        // Its neighbours: only their edge to k changed (their edge to r became it).
-        for &(u, c) in &ring {
-            let ui = u as usize;
-            if !rings.merge(u, k, r, c) {
-                // Not in its ring (cannot happen on a consistent ring): rebuild it.
-                let mut fresh = Vec::new();
-                st.best_of(u, NO_FLOOR, Some(&mut fresh));
-                rings.set(u, &fresh);
-            }
-            let b = best_to[ui];
-            if b == NONE || b == k || b == r || floor[ui].1 != NONE {
-                rerank(&rings, &mut heap, &mut best_to, &mut floor, u, NO_FLOOR);
-            } else if c.is_finite() && before((c, k), (heap.items[heap.at[ui] as usize].0, b)) {
-                best_to[ui] = k;
-                heap.set(u, c);
+        run.collapses += 1;
+        local += 1;
+        run.max_err = run.max_err.max(err);
+        // Push the survivor's edges anew.
+        let k = plan.keep;
+        let s = st.next_stamp(1);
+        neighbours.clear();
+        for i in st.list(k) {
+            let t = st.refs[i] as usize;
+            for v in st.tris[t] {
+                if v != k && st.mark[v as usize] != s {
+                    st.mark[v as usize] = s;
+                    neighbours.push(v);
+                }
             }
         }
-        if collapses.is_multiple_of(4096) {
-            progress.report("collapsing", (live - st.live) as f64 / span)?;
+        for &v in &neighbours {
+            if let Some(e) = st.entry(k, v) {
+                heap.push(e);
+            }
+        }
+        if local.is_multiple_of(4096) {
+            progress.report("collapsing", (run.live_in - st.live) as f64 / span)?;
             st.maybe_compact_refs(initial_refs);
-            rings.maybe_compact();
+        }
+        // Drop stale entries when they outnumber the live edges (about 1.5 per triangle):
+        // a smaller heap misses the cache less.
+        if heap.len() > 6 * st.live + 4096 {
+            heap.retain(|e| st.stamp_of(e.a, e.b) == e.stamp);
         }
     };
-    progress.report("compacting", 1.0)?;
-    let pos: Vec<Vec3> = st.pos.iter().map(|p| p.as_vec3()).collect();
-    Ok(finish(compact(mesh, &pos, &st.tris, &st.alive), reason, collapses, max_err))
+    run.skipped_for_error = skipped_for_error;
+    Ok(reason)
 }
 
 #[cfg(test)]
@@ -989,35 +847,22 @@ mod tests {
     }
 
     #[test]
-    fn vertex_heap_pops_in_cost_order_after_updates_and_removals() {
-        // A deterministic shuffle of costs with repeats; half built at once, half set one by one,
-        // then some moved up, some down and some removed.
-        let n = 1000u32;
-        let mut cost: Vec<f32> = (0..n).map(|i| ((i * 7919) % 613) as f32).collect();
-        let mut h = VertexHeap::new(n as usize);
-        h.build((0..n / 2).map(|v| (cost[v as usize], v)).collect());
-        for v in n / 2..n {
-            h.set(v, cost[v as usize]);
+    fn heap_pops_in_cost_order() {
+        // A deterministic shuffle of 0..1000 with repeats, pushed and heapified.
+        let costs: Vec<f32> = (0..1000u32).map(|i| ((i * 7919) % 613) as f32).collect();
+        let mut h = Heap::from(costs[..500].iter().map(|&c| Entry { cost: c, a: 0, b: 0, stamp: 0 }).collect());
+        for &c in &costs[500..] {
+            h.push(Entry { cost: c, a: 0, b: 0, stamp: 0 });
         }
-        for v in (0..n).step_by(7) {
-            cost[v as usize] = ((v * 31) % 97) as f32 - 50.0;
-            h.set(v, cost[v as usize]);
-        }
-        let mut gone = vec![false; n as usize];
-        for v in (3..n).step_by(11) {
-            h.remove(v);
-            h.remove(v);
-            gone[v as usize] = true;
-        }
-        assert!(!h.contains(3) && h.contains(0));
-        let mut want: Vec<f32> = (0..n as usize).filter(|&v| !gone[v]).map(|v| cost[v]).collect();
-        want.sort_by(f32::total_cmp);
-        let mut popped = Vec::new();
-        while let Some((c, v)) = h.peek() {
-            assert_eq!(c, cost[v as usize]);
-            popped.push(c);
-            h.remove(v);
-        }
-        assert_eq!(popped, want);
+        let mut sorted = costs.clone();
+        sorted.sort_by(f32::total_cmp);
+        let popped: Vec<f32> = std::iter::from_fn(|| h.pop().map(|e| e.cost)).collect();
+        assert_eq!(popped, sorted);
+        h.push(Entry { cost: 1.0, a: 1, b: 0, stamp: 0 });
+        h.push(Entry { cost: 2.0, a: 2, b: 0, stamp: 0 });
+        h.retain(|e| e.a == 2);
+        assert_eq!(h.len(), 1);
+        assert_eq!(h.pop().unwrap().a, 2);
     }
 }
+

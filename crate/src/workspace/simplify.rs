@@ -146,30 +146,29 @@ impl Workspace {
             }
         };
 
-        // Stage errors first (cancellable); the result's own error last, through the new entry's
-        // cached BVH (kept for picking), once nothing can cancel any more.
+        // Every error is measured before the level is added, with a progress report after each
+        // measurement, so a Cancel pressed while measuring still leaves the workspace as it was.
         let reference = self.get(original)?;
         let ref_mesh = reference.mesh();
         let ref_bvh = reference.cache().bvh(ref_mesh);
         let original_triangles = ref_mesh.triangles().len();
         let last = stage_meshes.len();
         let mut stage_errors = Vec::with_capacity(last);
+        progress.report("measuring error", 0.0)?;
         for (k, mesh) in stage_meshes.iter().enumerate().take(last.saturating_sub(1)) {
-            progress.report("measuring error", k as f64 / last as f64)?;
             let bvh = Bvh::build(mesh);
             stage_errors.push(surface_distance(ref_mesh, &ref_bvh, mesh, &bvh, distance_samples(ref_mesh, mesh)));
+            progress.report("measuring error", (k + 1) as f64 / last as f64)?;
         }
-        progress.report("measuring error", last.saturating_sub(1) as f64 / last.max(1) as f64)?;
+        let mesh = &result.mesh;
+        let error = surface_distance(ref_mesh, &ref_bvh, mesh, &Bvh::build(mesh), distance_samples(ref_mesh, mesh));
+        progress.report("measuring error", 1.0)?;
         drop(ref_bvh);
 
-        let name = level_name(&source_name, &result, original_triangles, result.stages.len());
+        let name = level_name(&source_name, &result, original_triangles);
         let core_stages = result.stages.clone();
         let summary = (result.method, result.triangles_out, result.vertices_out, result.collapses, result.stop.clone(), result.max_error_estimate);
         let new = self.add_derived(id, &name, Origin::SimplifiedFrom { source: id }, result.mesh, Vec::new())?;
-        let reference = self.get(original)?;
-        let level = self.get(new)?;
-        let (ref_mesh, mesh) = (reference.mesh(), level.mesh());
-        let error = surface_distance(ref_mesh, &reference.cache().bvh(ref_mesh), mesh, &level.cache().bvh(mesh), distance_samples(ref_mesh, mesh));
         let stages = core_stages
             .iter()
             .enumerate()
@@ -280,14 +279,14 @@ fn count_target(options: &Options, n: usize) -> Option<usize> {
     }
 }
 
-/// "spot.obj · qem 10%" (of the original's triangles), "spot.obj · classic ×2 43%".
-fn level_name(source: &str, r: &simplify::Simplified, original_triangles: usize, passes: usize) -> String {
+/// "spot.obj · qem 10%", "spot.obj · classic 43%" (of the original's triangles).
+fn level_name(source: &str, r: &simplify::Simplified, original_triangles: usize) -> String {
     let base = source.split(" · ").next().unwrap_or(source);
     let pct = if original_triangles > 0 { 100.0 * r.triangles_out as f64 / original_triangles as f64 } else { 0.0 };
     let pct = if pct >= 10.0 || pct == 0.0 { format!("{pct:.0}%") } else { format!("{pct:.2}%") };
     match r.method {
         Method::Qem => format!("{base} · qem {pct}"),
-        Method::Classic => format!("{base} · classic ×{passes} {pct}"),
+        Method::Classic => format!("{base} · classic {pct}"),
     }
 }
 
@@ -429,6 +428,9 @@ mod tests {
         assert_eq!(ws.simplify(a, &ratio(0.1), &mut Progress::new(&mut no)).unwrap_err(), Error::Cancelled);
         let o = Options { method: Method::Classic, passes: Some(2), ..Options::default() };
         assert_eq!(ws.simplify(a, &o, &mut Progress::new(&mut no)).unwrap_err(), Error::Cancelled);
+        // A cancel that arrives while the error is being measured still adds nothing.
+        let mut at_last = |stage: &str, f: f64| !(stage == "measuring error" && f >= 1.0);
+        assert_eq!(ws.simplify(a, &ratio(0.1), &mut Progress::new(&mut at_last)).unwrap_err(), Error::Cancelled);
         assert_eq!(ws.simplify(99, &ratio(0.1), &mut Progress::none()).unwrap_err(), Error::UnknownMesh(99));
         assert_eq!(ws.ids().collect::<Vec<_>>(), vec![a]);
     }

@@ -94,12 +94,13 @@ export class Chart {
       values,
       labelSize: 18,
       size: 44,
+      space: 40,
     });
     return {
       width: o.width ?? 310,
       height: o.height ?? 180,
       scales: { x: { time: false, ...(o.logX ? { distr: 3 as const } : {}) }, y: { range: (_u, min, max) => [Math.min(0, min), max > 0 ? max * 1.1 : 1] } },
-      legend: { show: true, live: true },
+      legend: { show: true, live: false },
       cursor: { drag: { x: false, y: false } },
       axes: [axis(o.xLabel, (_u, splits) => splits.map(fx)), axis(o.yLabel, (_u, splits) => splits.map((y) => (o.series[0]?.format ?? String)(y)))],
       series: [

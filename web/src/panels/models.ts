@@ -149,8 +149,17 @@ export class ModelsPanel {
         ...stat('Area', 'area', `${precise(s.area)} units²`),
         ...stat('Volume', 'volume', volume),
         ...stat('Closed', 'closed', s.closed ? 'yes' : 'no'),
-        ...stat('Edges', 'edges', `${count(s.boundaryEdges)} boundary · ${count(s.nonManifoldEdges)} non-manifold`),
-        ...stat('Degenerate', 'degenerate', plural(s.degenerateTriangles, 'triangle')),
+        ...stat(
+          'Edges',
+          'edges',
+          `${count(s.boundaryEdges)} boundary · ${count(s.nonManifoldEdges)} non-manifold` +
+            (s.inconsistentEdges > 0 ? ` · ${count(s.inconsistentEdges)} inconsistently oriented` : ''),
+        ),
+        ...stat(
+          'Degenerate',
+          'degenerate',
+          plural(s.degenerateTriangles, 'triangle') + (s.collapsedTriangles > 0 ? ` (${count(s.collapsedTriangles)} with a repeated vertex)` : ''),
+        ),
       ),
       h('p', { class: 'note', 'data-stat': 'scale' }, `shown at ×${num(m.transform.scale)}`),
       tools,

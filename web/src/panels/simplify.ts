@@ -80,7 +80,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
   const table = h(
     'table',
     { 'data-simplify': 'stages' },
-    h('thead', {}, h('tr', {}, h('th', {}, 'Pass'), h('th', {}, 'Triangles'), h('th', {}, '% of orig.'), h('th', { title: 'Two-sided surface distance to the original: max / mean, % of its bbox diagonal' }, 'Error max / mean'), h('th', { title: 'Triangles turned over by the pass (classic)' }, 'Folds'))),
+    h('thead', {}, h('tr', {}, h('th', {}, 'Pass'), h('th', {}, 'Triangles'), h('th', {}, '% of orig.'), h('th', { title: 'Two-sided surface distance to the original: max / mean, % of its bbox diagonal' }, 'Error % max / mean'), h('th', { title: 'Triangles turned over by the pass (classic)' }, 'Folds'))),
     tbody,
   );
   const compare = h('button', { 'data-action': 'compare', 'aria-pressed': 'false', title: 'Flip between this level and the original' }, 'Show original');
@@ -108,7 +108,6 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
   const chart = new Chart(body, {
     xLabel: 'triangles',
     yLabel: 'max error, % diag.',
-    logX: true,
     formatX: (x) => (x >= 1000 ? `${num(x / 1000)}k` : String(Math.round(x))),
     series: [
       { label: 'qem', color: '#7fb0d8', format: (y) => num(y) },
@@ -137,9 +136,10 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
 
   const syncTarget = () => {
     const k = kind.value as TargetKind;
-    rowRatio.hidden = k !== 'percent';
-    rowTris.hidden = k !== 'triangles';
-    rowErr.hidden = k !== 'error';
+    // `.tool-panel label` sets display, which beats the hidden attribute: set it directly.
+    rowRatio.style.display = k === 'percent' ? '' : 'none';
+    rowTris.style.display = k === 'triangles' ? '' : 'none';
+    rowErr.style.display = k === 'error' ? '' : 'none';
     ratioOut.textContent = `${ratio.value}%`;
     const classic = method.value === 'classic';
     onePass.hidden = !classic;
@@ -170,7 +170,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
           h('td', {}, r.pass === null ? 'qem' : String(r.pass)),
           h('td', {}, count(r.triangles)),
           h('td', {}, `${(r.percent * 100).toFixed(1)}%`),
-          h('td', {}, `${pct(r.max)} / ${pct(r.mean)}`),
+          h('td', { style: 'white-space: nowrap' }, `${num(r.max * 100)} / ${num(r.mean * 100)}`),
           h('td', {}, r.folds === null ? '–' : count(r.folds)),
         );
         if (r.last) {

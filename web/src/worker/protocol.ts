@@ -54,6 +54,8 @@ export interface CoreMethods {
   pick: { args: { ids: number[]; origin: Vec3Tuple; dir: Vec3Tuple }; result: Pick | null };
   /** OBJ text (UTF-8), in file coordinates or (`placed`) as the model stands. */
   exportObj: { args: { id: number; placed: boolean }; result: Uint8Array };
+  /** Size of the WASM instance's memory (it only grows). */
+  memory: { args: Record<string, never>; result: { wasmBytes: number } };
   /** Panics inside the core on purpose (tests and the crash-recovery path). */
   debugPanic: { args: { message: string }; result: null };
   /** Spins in the core, reporting progress, until cancelled or `ms` pass (tests of cancel). */

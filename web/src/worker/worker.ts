@@ -26,7 +26,9 @@ const records = new Map<number, Record>();
 const libraries: NamedBytes[] = [];
 let cancelFlags: Int32Array | null = null;
 
-const ready = init().then(() => {
+let memory: WebAssembly.Memory | null = null;
+const ready = init().then((instance) => {
+  memory = instance.memory;
   ws = new Workspace();
 });
 
@@ -123,6 +125,9 @@ const coreHandlers = {
   exportObj({ id, placed }) {
     const bytes = ws.exportObj(id, placed);
     return [bytes, [bytes.buffer]];
+  },
+  memory() {
+    return [{ wasmBytes: memory?.buffer.byteLength ?? 0 }, []];
   },
   debugPanic({ message }) {
     debugPanic(message);

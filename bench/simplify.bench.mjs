@@ -1,0 +1,127 @@
+// Simplification: our WASM core (qem, the default) against meshoptimizer 1.3's
+// `MeshoptSimplifier.simplify`, same process, same input arrays (our welded positions and
+// triangle indices), at 10% and 1% of the triangles. Times are medians; ours is the core's own
+// `ms` (simplification alone, performance.now inside the call), theirs is timed around the call.
+// Both outputs are measured by the same code: our two-sided sampled surface distance to the
+// input (`Workspace.surfaceDistance`), max and mean as % of the input's bbox diagonal. No
+// thresholds: numbers only.
+
+import { existsSync, readFileSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { MeshoptSimplifier } from 'meshoptimizer';
+import { initSync, setPanicLogging, Workspace } from '../web/src/wasm/meshscope.js';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
+const FILES = ['armadillo.obj', 'armadillo-100k.obj', 'stanford-bunny.obj'];
+const RATIOS = [0.1, 0.01];
+const RUNS = Number(process.env.BENCH_RUNS ?? 5);
+
+initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
+setPanicLogging(false);
+await MeshoptSimplifier.ready;
+
+if (!existsSync(models)) {
+  console.log(`bench: ${models} not found; set MESHSCOPE_MODELS`);
+  process.exit(0);
+}
+
+const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
+
+/** OBJ text of the triangles `indices` over `positions`, only the vertices they use. */
+function objText(positions, indices) {
+  const remap = new Int32Array(positions.length / 3).fill(-1);
+  const lines = [];
+  let next = 0;
+  for (const v of indices) {
+    if (remap[v] !== -1) continue;
+    remap[v] = next++;
+    lines.push(`v ${positions[3 * v]} ${positions[3 * v + 1]} ${positions[3 * v + 2]}`);
+  }
+  for (let t = 0; t < indices.length; t += 3) lines.push(`f ${remap[indices[t]] + 1} ${remap[indices[t + 1]] + 1} ${remap[indices[t + 2]] + 1}`);
+  return lines.join('\n') + '\n';
+}
+
+const pct = (x) => (x * 100).toFixed(3);
+
+console.log(`Simplify, median of ${RUNS} runs — meshscope qem vs meshoptimizer ${'1.3'} simplify (same input arrays, same process)`);
+console.log('error: two-sided sampled surface distance to the input, % of its bbox diagonal (same code for both)');
+console.log(
+  [
+    'file'.padEnd(20),
+    'target'.padStart(6),
+    'tris in'.padStart(8),
+    'ours'.padStart(7),
+    'theirs'.padStart(7),
+    'ms ours'.padStart(9),
+    'ms theirs'.padStart(10),
+    'ratio'.padStart(7),
+    'Mtri/s ours'.padStart(12),
+    'theirs'.padStart(7),
+    'max ours'.padStart(9),
+    'theirs'.padStart(7),
+    'mean ours'.padStart(10),
+    'theirs'.padStart(7),
+  ].join(' '),
+);
+
+for (const file of FILES) {
+  const path = join(models, file);
+  if (!existsSync(path)) {
+    console.log(`${file.padEnd(20)} skipped: not in ${models}`);
+    continue;
+  }
+  const ws = new Workspace();
+  const id = ws.loadObj(file, readFileSync(path));
+  const positions = ws.positions(id);
+  const indices = ws.indices(id);
+  const n = indices.length / 3;
+  for (const ratio of RATIOS) {
+    // Ours: a level per run; `ms` is the simplification alone. The last run's level is measured.
+    const oursMs = [];
+    let ours = null;
+    for (let i = 0; i <= RUNS; i++) {
+      const r = ws.simplify(id, { method: 'qem', target: { ratio } });
+      if (i > 0) oursMs.push(r.ms); // run 0 warms up the JIT and the allocator
+      if (ours) ws.remove(ours.id);
+      ours = r;
+    }
+    // Theirs: the same arrays, target index count for the same triangle count, no error limit.
+    const targetIndices = Math.round(ratio * n) * 3;
+    const theirsMs = [];
+    let out = null;
+    for (let i = 0; i <= RUNS; i++) {
+      const t0 = performance.now();
+      const [idx] = MeshoptSimplifier.simplify(indices, positions, 3, targetIndices, 1.0);
+      const dt = performance.now() - t0;
+      if (i > 0) theirsMs.push(dt);
+      out = idx;
+    }
+    const theirsId = ws.loadObj(`${file} (meshoptimizer)`, Buffer.from(objText(positions, out)));
+    const theirs = ws.surfaceDistance(id, theirsId);
+    const theirsTris = out.length / 3;
+    ws.remove(theirsId);
+    ws.remove(ours.id);
+    const [mo, mt] = [median(oursMs), median(theirsMs)];
+    console.log(
+      [
+        file.padEnd(20),
+        `${ratio * 100}%`.padStart(6),
+        String(n).padStart(8),
+        String(ours.trianglesOut).padStart(7),
+        String(theirsTris).padStart(7),
+        mo.toFixed(1).padStart(9),
+        mt.toFixed(1).padStart(10),
+        `${(mo / mt).toFixed(2)}×`.padStart(7),
+        (n / mo / 1e3).toFixed(2).padStart(12),
+        (n / mt / 1e3).toFixed(2).padStart(7),
+        pct(ours.error.max).padStart(9),
+        pct(theirs.max).padStart(7),
+        pct(ours.error.mean).padStart(10),
+        pct(theirs.mean).padStart(7),
+      ].join(' '),
+    );
+  }
+  ws.free();
+}

@@ -1,0 +1,70 @@
+// meshscope bounds FILE [--levels L] [--split varying|fixed] [--fit shrunk|half] [--step H] [--json]
+
+import { basename } from 'node:path';
+import { fmt, guard, loadCore, loadModel, parseArgs, UsageError } from '../core.mjs';
+
+export const usage =
+  '  meshscope bounds FILE [--levels L] [--split varying|fixed] [--fit shrunk|half] [--step H] [--json]\n' +
+  '                                  box and sphere hierarchies per level (coverage), Ritter and exact\n' +
+  '                                  bounding spheres, exact and sampled volume (step H, model units;\n' +
+  '                                  default: longest side / 128); L = 0…12, default 12';
+
+const SPEC = { json: 'flag', levels: 'int', split: ['varying', 'fixed'], fit: ['shrunk', 'half'], step: 'number' };
+
+const sphere = (s) => ({ center: s.center, radius: s.radius });
+
+function printHuman(file, r) {
+  const o = r.options;
+  const v = r.volume;
+  const sp = r.spheres;
+  const cov = (c) => (c === null ? 'n/a' : c.toFixed(4));
+  const lines = [
+    file,
+    `  split ${o.split}, fit ${o.fit}, node spheres ${o.sphereFit}, sphere grid ${r.sphereGrid}`,
+    `  ${r.coverageNote}`,
+    '',
+    '  level     boxes   coverage    spheres   sphere coverage',
+    ...r.levels.map(
+      (l) =>
+        `  ${String(l.level).padStart(5)} ${fmt(l.boxes).padStart(9)} ${cov(l.coverage).padStart(10)} ${fmt(l.spheres).padStart(10)} ${cov(l.sphereCoverage).padStart(17)}`,
+    ),
+    '',
+    `  exact sphere    radius ${fmt(sp.exact.radius)}  centre ${sp.exact.center.map(fmt).join('  ')}`,
+    `  Ritter sphere   radius ${fmt(sp.ritter.radius)}  centre ${sp.ritter.center.map(fmt).join('  ')}  (+${sp.ritterExcessPercent.toFixed(2)}%)`,
+    `  exact volume    ${v.exact === null ? `none (${v.exactReason})` : fmt(v.exact)}`,
+    `  sampled volume  ${fmt(v.sampled.volume)} at step ${fmt(v.sampled.step)} (${fmt(v.sampled.rows)} rows, ${fmt(v.sampled.points)} points)` +
+      (v.exact ? `, ${((v.sampled.volume / Math.abs(v.exact) - 1) * 100).toFixed(3)}% vs exact` : ''),
+  ];
+  process.stdout.write(lines.join('\n') + '\n');
+}
+
+export async function run(args) {
+  const { options, positional } = parseArgs(args, SPEC, 'bounds');
+  if (positional.length !== 1) throw new UsageError('bounds takes one FILE (see meshscope --help)');
+  const levels = options.levels ?? 12;
+  if (levels > 12) throw new UsageError(`bounds: --levels must be 0 to 12, got '${levels}'`);
+  if (options.step !== undefined && !(options.step > 0)) throw new UsageError(`bounds: --step needs a positive number, got '${options.step}'`);
+  const file = positional[0];
+  const core = await loadCore();
+  const ws = new core.Workspace();
+  const id = loadModel(core, ws, file);
+  const request = {
+    levels,
+    split: options.split ?? 'varying',
+    fit: options.fit ?? 'shrunk',
+    sphereFit: 'exact',
+    step: options.step ?? null,
+    sphereGrid: null,
+  };
+  const r = guard(core, basename(file), () => ws.boundsReport(id, request));
+  const warning = r.volume.sampled.warning;
+  if (warning) process.stderr.write(`meshscope: warning: ${basename(file)}: ${warning}\n`);
+  if (options.json) {
+    const out = {
+      levels: r.levels.map((l) => ({ level: l.level, boxes: l.boxes, coverage: l.coverage, sphereCoverage: l.sphereCoverage })),
+      sphere: { ritter: sphere(r.spheres.ritter), exact: sphere(r.spheres.exact) },
+      volume: { exact: r.volume.exact, sampled: r.volume.sampled.volume, step: r.volume.sampled.step },
+    };
+    process.stdout.write(JSON.stringify(out) + '\n');
+  } else printHuman(file, r);
+}

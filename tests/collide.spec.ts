@@ -1,0 +1,235 @@
+// Collision in the app: the 2012 scene placed through the numeric fields shows 1,220 pairs and
+// highlight-coloured pixels on both models; moving the car away brings it to 0; a gizmo drag
+// updates the count while it runs, without freezing the page; the levels experiment and the
+// model-pair list.
+
+import { type Page } from '@playwright/test';
+import { PNG } from 'pngjs';
+import { expect, test } from './fixtures';
+import { skipWithoutModels } from './shared';
+
+const card = (page: Page, name: string) => page.locator('#models .card.model').filter({ has: page.locator('h3', { hasText: name }) });
+const status = (page: Page) => page.locator('#panel-collide [data-collide="status"]');
+const footer = (page: Page) => page.locator('#status #collide-status');
+
+async function open(page: Page): Promise<void> {
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto('/');
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  expect(errors).toEqual([]);
+}
+
+/** Selects the model by its card and types its placement into the Placement fields. */
+async function place(page: Page, name: string, position: [number, number, number], scale: number): Promise<void> {
+  await card(page, name).locator('dl').click();
+  await expect(card(page, name)).toHaveClass(/selected/);
+  const field = (key: string) => page.locator(`#panel-transform [data-field="${key}"]`);
+  const values: [string, number][] = [
+    ['scale', scale],
+    ['rotation-x', 0],
+    ['rotation-y', 0],
+    ['rotation-z', 0],
+    ['position-x', position[0]],
+    ['position-y', position[1]],
+    ['position-z', position[2]],
+  ];
+  for (const [key, v] of values) {
+    await field(key).fill(String(v));
+    await field(key).press('Tab');
+  }
+  // The model really stands there (the scene's transform, not only the field).
+  await expect.poll(() => page.evaluate((n) => window.meshscope!.app.scene.models.find((m) => m.name === n)!.transform, name)).toEqual({
+    position,
+    rotation: [0, 0, 0],
+    scale,
+  });
+}
+
+/** Pixels of the canvas close to a highlight colour: [selected side, other side]. */
+async function highlightPixels(page: Page): Promise<[number, number]> {
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const img = PNG.sync.read(await page.locator('#canvas').screenshot());
+  let focus = 0;
+  let other = 0;
+  const d = img.data;
+  for (let i = 0; i < d.length; i += 4) {
+    const [r, g, b] = [d[i]!, d[i + 1]!, d[i + 2]!];
+    if (r > 230 && g < 40 && b > 230) focus++; // #ff00ff
+    if (r < 40 && g > 230 && b > 100 && b < 160) other++; // #00ff80
+  }
+  return [focus, other];
+}
+
+/** A shortcut key, with nothing typed-into focused (the keys ignore text fields). */
+async function press(page: Page, key: string): Promise<void> {
+  await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
+  await page.keyboard.press(key);
+}
+
+async function placeScene1(page: Page): Promise<void> {
+  await place(page, 'armadillo.obj', [0, 0, 0], 1);
+  await place(page, 'car.obj', [0, -0.3, 0], 0.02);
+}
+
+test.describe('collision in the app', () => {
+  test.skip(...skipWithoutModels());
+
+  test('the 2012 scene placed by the numeric fields: 1,220 pairs, highlighted on both models; moved away: 0', async ({ page }) => {
+    await open(page);
+    // The default scene stands side by side: no pairs, no highlight.
+    await expect(status(page)).toHaveAttribute('data-pairs', '0');
+    expect(await highlightPixels(page)).toEqual([0, 0]);
+
+    await placeScene1(page);
+    await expect(status(page)).toHaveAttribute('data-pairs', '1220');
+    await expect(status(page)).toContainText('1,220 triangle pairs');
+    await expect(status(page)).toContainText(/query \d+(\.\d+)? ms/);
+    // Visible on every tab: the footer says the same while the Collide tab is closed.
+    await expect(page.locator('#panel-collide')).toBeHidden();
+    await expect(footer(page)).toBeVisible();
+    await expect(footer(page)).toHaveAttribute('data-pairs', '1220');
+    await expect(footer(page)).toContainText('1,220 triangle pairs');
+
+    // Both sides are highlighted, each in its colour (the car is selected: the magenta side).
+    const hl = await page.evaluate(() => {
+      const { app } = window.meshscope!;
+      const ids = Object.fromEntries(app.scene.models.map((m) => [m.name, m.id]));
+      const h = window.meshscopeCollide!.highlights;
+      return { car: h.count(ids['car.obj']!), armadillo: h.count(ids['armadillo.obj']!) };
+    });
+    expect(hl.car).toBeGreaterThan(100);
+    expect(hl.armadillo).toBeGreaterThan(100);
+    await press(page, 'f');
+    const [focus, other] = await highlightPixels(page);
+    expect(focus).toBeGreaterThan(20);
+    expect(other).toBeGreaterThan(20);
+
+    // The car moved away: 0 pairs and no highlight left.
+    await page.locator('#panel-transform [data-field="position-x"]').fill('3');
+    await page.locator('#panel-transform [data-field="position-x"]').press('Tab');
+    await expect(status(page)).toHaveAttribute('data-pairs', '0');
+    await expect(footer(page)).toHaveAttribute('data-pairs', '0');
+    expect(await highlightPixels(page)).toEqual([0, 0]);
+    // And back (undo): 1,220 again.
+    await press(page, 'Control+z');
+    await expect(status(page)).toHaveAttribute('data-pairs', '1220');
+  });
+
+  test('dragging the gizmo updates the count during the drag, without freezing the page; one undo step', async ({ page }) => {
+    test.setTimeout(150_000);
+    await open(page);
+    await placeScene1(page);
+    await expect(status(page)).toHaveAttribute('data-pairs', '1220');
+    await press(page, 'f');
+    await press(page, 'w');
+    const canvas = await page.locator('#canvas').boundingBox();
+    const handle = await page.evaluate(() => window.meshscopeCollide!.gizmo.handlePoint('X'));
+    expect(handle, 'the gizmo is on the selected car').not.toBeNull();
+    const camera = () => page.evaluate(() => window.meshscope!.app.viewer.threeCamera.position.toArray());
+    const cameraBefore = await camera();
+    const x0 = canvas!.x + handle!.x;
+    const y0 = canvas!.y + handle!.y;
+    await page.mouse.move(x0, y0);
+    await page.mouse.down();
+    const seen = new Set<string>();
+    let slowest = 0;
+    for (let step = 1; step <= 12; step++) {
+      await page.mouse.move(x0 + step * 15, y0, { steps: 2 });
+      // The main thread answers at once while the worker queries (no freeze).
+      const t0 = Date.now();
+      seen.add((await status(page).getAttribute('data-pairs')) ?? '');
+      slowest = Math.max(slowest, Date.now() - t0);
+    }
+    expect(await page.evaluate(() => window.meshscopeCollide!.gizmo.dragging)).toBe(true);
+    // While still dragging, the count has moved off 1,220.
+    await expect.poll(() => status(page).getAttribute('data-pairs')).not.toBe('1220');
+    await page.mouse.up();
+    expect(seen.size, `counts seen during the drag: ${[...seen].join(', ')}`).toBeGreaterThan(1);
+    // No freeze: the page answered every probe during the drag. (SwiftShader frames alone take
+    // up to ~0.8 s on a loaded 2-core machine, so the bound is loose; a main thread waiting on
+    // the queries would never answer while the drag streams.)
+    test.info().annotations.push({ type: 'drag', description: `slowest page round trip during the drag ${slowest} ms` });
+    expect(slowest).toBeLessThan(3000);
+    expect(await page.evaluate(() => window.meshscopeCollide!.gizmo.moves)).toBeGreaterThan(5);
+    // The orbit stayed still while the handle was dragged, and the car really moved in +x.
+    expect(await camera()).toEqual(cameraBefore);
+    const x = await page.evaluate(() => window.meshscope!.app.scene.models.find((m) => m.name === 'car.obj')!.transform.position[0]);
+    expect(x).toBeGreaterThan(0.05);
+    // The selection stays on the car (the click that ended the drag selected nothing).
+    await expect(card(page, 'car.obj')).toHaveClass(/selected/);
+    // The final count is what the core says for where the car now stands.
+    const final = await page.evaluate(async () => {
+      const { app } = window.meshscope!;
+      const ids = Object.fromEntries(app.scene.models.map((m) => [m.name, m.id]));
+      const r = await app.core.call('collide', { a: ids['car.obj']!, b: ids['armadillo.obj']!, method: { kind: 'bvtt' } });
+      return r.report.count;
+    });
+    await expect(status(page)).toHaveAttribute('data-pairs', String(final));
+    // The drag is one undo step back to 1,220.
+    await press(page, 'Control+z');
+    await expect(status(page)).toHaveAttribute('data-pairs', '1220');
+  });
+
+  test('scale by the gizmo stays uniform', async ({ page }) => {
+    test.setTimeout(120_000);
+    await open(page);
+    await placeScene1(page);
+    await press(page, 'f');
+    await press(page, 'r');
+    const canvas = await page.locator('#canvas').boundingBox();
+    const handle = await page.evaluate(() => window.meshscopeCollide!.gizmo.handlePoint('X'));
+    expect(handle).not.toBeNull();
+    await page.mouse.move(canvas!.x + handle!.x, canvas!.y + handle!.y);
+    await page.mouse.down();
+    await page.mouse.move(canvas!.x + handle!.x + 60, canvas!.y + handle!.y, { steps: 8 });
+    await page.mouse.up();
+    const s = await page.evaluate(() => {
+      const { app } = window.meshscope!;
+      const m = app.scene.models.find((mm) => mm.name === 'car.obj')!;
+      return { t: m.transform.scale, o: app.viewer.object(m.id)!.scale.toArray() };
+    });
+    expect(s.t).not.toBeCloseTo(0.02, 4);
+    expect(s.o[0]).toBeCloseTo(s.t, 9);
+    expect(s.o[1]).toBeCloseTo(s.t, 9);
+    expect(s.o[2]).toBeCloseTo(s.t, 9);
+  });
+
+  test('more than two models: the list of colliding model pairs; the levels experiment charts classic and bvtt', async ({ page }) => {
+    test.setTimeout(240_000);
+    await open(page);
+    await placeScene1(page);
+    await expect(status(page)).toHaveAttribute('data-pairs', '1220');
+    await page.getByRole('tab', { name: 'Collide' }).click();
+    // A copy of the car beside itself, then moved onto the armadillo too: two colliding pairs.
+    await card(page, 'car.obj').locator('dl').click();
+    await press(page, 'Control+d');
+    await expect(page.locator('#models .card.model')).toHaveCount(3);
+    const items = page.locator('#panel-collide [data-collide="models"] li');
+    await expect(items.first()).toBeVisible();
+    // (A new card misses the selection mark until another model is selected: go through one.)
+    await card(page, 'armadillo.obj').locator('dl').click();
+    await place(page, 'car.obj (2)', [0, -0.3, 0], 0.02);
+    await expect(items).toHaveCount(3);
+    const pairs = await items.evaluateAll((els) => els.map((e) => Number((e as HTMLElement).dataset.pairs)));
+    // Armadillo × each car: 1,220; the two cars exactly on each other touch everywhere.
+    expect(pairs.filter((p) => p === 1220)).toHaveLength(2);
+    await expect(status(page)).toHaveAttribute('data-pairs', /^\d+$/);
+    expect(Number(await status(page).getAttribute('data-pairs'))).toBeGreaterThan(1220);
+
+    // Levels experiment on armadillo × car.
+    await card(page, 'car.obj (2)').locator('dl').click();
+    await press(page, 'Delete');
+    await expect(page.locator('#models .card.model')).toHaveCount(2);
+    await card(page, 'car.obj').locator('dl').click();
+    await page.locator('#panel-collide [data-action="levels"]').click();
+    await expect(page.locator('#panel-collide [data-collide="levels-note"]')).toHaveAttribute('data-state', 'done', { timeout: 120_000 });
+    const points = JSON.parse((await page.locator('#panel-collide [data-collide="levels-chart"] .chart').getAttribute('data-points')) ?? '[]') as { series: number; x: number; y: number }[];
+    const bySeries = (s: number) => points.filter((p) => p.series === s);
+    expect(bySeries(2).length).toBeGreaterThan(5); // bvtt, flat
+    expect(new Set(bySeries(2).map((p) => p.y)).size).toBe(1);
+    expect(bySeries(0).length).toBeGreaterThan(5);
+    expect(bySeries(1).length).toBeGreaterThan(5);
+    await expect(page.locator('#panel-collide [data-collide="levels-table"] tr[data-level="12"]')).toContainText('1,220');
+  });
+});

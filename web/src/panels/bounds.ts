@@ -1,0 +1,470 @@
+// The Bounds tab: the 2012 box and sphere hierarchies of the selected model drawn level by level,
+// their coverage, the minimal and Ritter spheres, and the exact volume beside the grid-sampled one
+// with its convergence as the step falls.
+//
+// Everything is computed in the worker (trees cached per mesh in the core), with progress and
+// Cancel; the panel stays usable while a tree builds: a new setting supersedes (and cancels) the
+// running request, and only the newest answer is shown. Nothing is computed until the tab has
+// been opened once; after that the drawn boxes/spheres follow the selection even on other tabs.
+
+import type { App } from '../app';
+import { CoreError } from '../worker/client';
+import type { BoundsRequest, BoundsReport, ConvergenceReport, Fit, LevelData, SphereFit, Split } from '../worker/features/bounds';
+import { BoundsView } from '../viewer/bounds-view';
+import { persist } from '../state/url';
+import { transformMatrix } from '../state/scene';
+import { Chart } from './chart';
+import { h } from './dom';
+import { download, fileName } from './download';
+import { count, num, precise } from './format';
+
+interface Settings {
+  boxes: boolean;
+  spheres: boolean;
+  level: number;
+  split: Split;
+  fit: Fit;
+  sphereFit: SphereFit;
+  all: boolean;
+  /** The sampling step as a divisor of the model's longest side (the step itself is per model). */
+  stepDivisor: number;
+}
+
+const DEFAULTS: Settings = { boxes: true, spheres: false, level: 3, split: 'varying', fit: 'shrunk', sphereFit: 'exact', all: false, stepDivisor: 128 };
+const MAX_LEVEL = 12;
+
+const FIT_NOTE =
+  'Shrunk (the default): each half is shrunk to the part of its triangles inside it, so the boxes hug the surface and the coverage falls level by level towards the thin shell the surface occupies; that is what a bounding-volume hierarchy is for, and the classic collision walk tests fewer false pairs. Half: the plain halves of the parent, the spatial subdivision of the 2012 pictures, whose coverage stalls near a voxelised shell.';
+
+export function setupBoundsPanel(root: HTMLElement, app: App): void {
+  const view = new BoundsView(app.viewer);
+  const s: Settings = { ...DEFAULTS };
+
+  // ---- controls
+  const boxesOn = h('input', { type: 'checkbox', 'data-control': 'boxes', 'aria-label': 'Show boxes' });
+  const spheresOn = h('input', { type: 'checkbox', 'data-control': 'spheres', 'aria-label': 'Show spheres' });
+  const level = h('input', { type: 'range', min: 0, max: MAX_LEVEL, step: 1, 'data-control': 'level', 'aria-label': 'Level' });
+  const levelOut = h('output', { 'data-stat': 'level' });
+  const split = h('select', { 'data-control': 'split', 'aria-label': 'Split rule' },
+    h('option', { value: 'varying' }, 'varying axis (longest side)'), h('option', { value: 'fixed' }, 'fixed axis (x → y → z)'));
+  const fit = h('select', { 'data-control': 'fit', 'aria-label': 'Box fit', title: FIT_NOTE },
+    h('option', { value: 'shrunk' }, 'shrunk to triangles (default)'), h('option', { value: 'half' }, 'half box'));
+  const sphereFit = h('select', { 'data-control': 'sphere-fit', 'aria-label': 'Node spheres' },
+    h('option', { value: 'exact' }, 'exact (Welzl)'), h('option', { value: 'ritter' }, 'Ritter (2012)'));
+  const show = h('select', { 'data-control': 'show', 'aria-label': 'Levels drawn' },
+    h('option', { value: 'leaves' }, 'leaf level only'), h('option', { value: 'all' }, 'all levels 0…L'));
+  const stepInput = h('input', { type: 'number', step: 'any', min: 0, 'data-control': 'step', 'aria-label': 'Sampling step' });
+  const stepHint = h('span', { class: 'note', 'data-stat': 'step-divisor' });
+  const downloadButton = h('button', { 'data-action': 'download', title: 'Boxes and spheres of every level 0…L as JSON (collider proxies)' }, 'Download bounds JSON');
+
+  // ---- progress
+  const stage = h('span', { class: 'stage' });
+  const bar = h('progress', { max: 1, value: 0 });
+  const cancel = h('button', { 'data-action': 'cancel', class: 'cancel', hidden: true }, 'Cancel');
+  const progress = h('div', { class: 'row', 'data-bounds': 'progress', hidden: true }, stage, bar, cancel);
+  const status = h('p', { class: 'note', 'data-stat': 'status' });
+
+  // ---- results
+  const stat = (name: string) => h('span', { 'data-stat': name }, '–');
+  const boxCount = stat('boxes');
+  const boxCoverage = stat('box-coverage');
+  const sphereCount = stat('spheres');
+  const sphereCoverage = stat('sphere-coverage');
+  const summaryLevel = stat('summary-level');
+  const drawn = h('span', { 'data-stat': 'drawn', class: 'note' });
+  const basis = h('p', { class: 'note', 'data-stat': 'coverage-basis' });
+  const table = h('table', { 'data-table': 'levels' });
+  const exactSphere = stat('exact-radius');
+  const ritterSphere = stat('ritter-radius');
+  const excess = stat('ritter-excess');
+  const exactVolume = stat('exact-volume');
+  const sampledVolume = stat('sampled-volume');
+  const sampledVs = h('span', { 'data-stat': 'sampled-error', class: 'note' });
+  const parity = h('p', { class: 'note warning', 'data-stat': 'parity-warning', hidden: true });
+  const convergenceNote = h('p', { class: 'note', 'data-stat': 'convergence' });
+  const empty = h('p', { class: 'note', 'data-stat': 'no-model' }, 'Select a model to see its bounding volumes.');
+
+  const body = h('div', { 'data-bounds': 'body' });
+  root.append(h('h3', {}, 'Bounding volumes'), empty, body);
+  body.append(
+    h('div', { class: 'row' }, h('label', {}, boxesOn, 'Boxes'), h('label', {}, spheresOn, 'Spheres'), show),
+    h('label', {}, h('span', { class: 'field-label' }, 'Level'), level, levelOut),
+    h('label', {}, h('span', { class: 'field-label' }, 'Split'), split),
+    h('label', {}, h('span', { class: 'field-label' }, 'Box fit'), fit),
+    h('p', { class: 'note', 'data-note': 'fit' }, FIT_NOTE),
+    h('label', {}, h('span', { class: 'field-label' }, 'Node spheres'), sphereFit),
+    progress,
+    status,
+    h('p', { class: 'result', 'data-bounds': 'level-summary' },
+      'Level ', summaryLevel, ': ', boxCount, ' boxes, coverage ', boxCoverage, ' · ', sphereCount, ' spheres, coverage ', sphereCoverage),
+    drawn,
+    basis,
+  );
+  const coverageChart = new Chart(body, {
+    xLabel: 'level',
+    yLabel: 'coverage',
+    series: [
+      { label: 'boxes', color: '#4fd2ff', format: (y) => num(y) },
+      { label: 'spheres', color: '#ffa348', format: (y) => num(y) },
+    ],
+    formatX: (x) => String(x),
+  });
+  coverageChart.element.dataset.chart = 'coverage';
+  body.append(
+    h('details', {}, h('summary', {}, 'Coverage per level'), table),
+    h('h3', {}, 'Bounding sphere'),
+    h('p', { class: 'result' }, 'Exact (Welzl): r = ', exactSphere),
+    h('p', { class: 'result' }, 'Ritter (2012): r = ', ritterSphere, ' (', excess, ' larger)'),
+    h('h3', {}, 'Volume'),
+    h('p', { class: 'result' }, 'Exact: ', exactVolume),
+    h('label', {}, h('span', { class: 'field-label' }, 'Step h'), stepInput, stepHint),
+    h('p', { class: 'result' }, 'Sampled: ', sampledVolume, ' ', sampledVs),
+    parity,
+  );
+  const convergenceChart = new Chart(body, {
+    xLabel: 'grid points along the longest side (side / h)',
+    yLabel: 'volume',
+    series: [
+      { label: 'sampled', color: '#ffa348', format: (y) => precise(y) },
+      { label: 'exact', color: '#a3c586', format: (y) => precise(y) },
+    ],
+    logX: true,
+    formatX: (x) => String(Math.round(x)),
+  });
+  convergenceChart.element.dataset.chart = 'convergence';
+  body.append(convergenceNote, h('div', { class: 'row' }, downloadButton));
+
+  // ---- state
+  let opened = false;
+  let running: AbortController | null = null;
+  let convergenceRun: AbortController | null = null;
+  let shown: { id: number; report: BoundsReport } | null = null;
+  const convergence = new Map<number, ConvergenceReport>();
+
+  const side = (id: number): number => {
+    const b = app.scene.get(id)?.stats.bbox;
+    if (!b) return 1;
+    const longest = Math.max(b.max[0] - b.min[0], b.max[1] - b.min[1], b.max[2] - b.min[2]);
+    return longest > 0 ? longest : 1;
+  };
+  const options = (id: number): BoundsRequest => ({
+    levels: s.level,
+    split: s.split,
+    fit: s.fit,
+    sphereFit: s.sphereFit,
+    step: side(id) / s.stepDivisor,
+  });
+
+  const syncControls = () => {
+    boxesOn.checked = s.boxes;
+    spheresOn.checked = s.spheres;
+    level.value = String(s.level);
+    levelOut.textContent = String(s.level);
+    split.value = s.split;
+    fit.value = s.fit;
+    sphereFit.value = s.sphereFit;
+    show.value = s.all ? 'all' : 'leaves';
+    const m = app.scene.selected;
+    if (m && document.activeElement !== stepInput) stepInput.value = String(Number((side(m.id) / s.stepDivisor).toPrecision(4)));
+    stepHint.textContent = `side / ${Number(s.stepDivisor.toPrecision(4))}`;
+    view.setBoxesVisible(s.boxes);
+    view.setSpheresVisible(s.spheres);
+    showDrawn();
+  };
+
+  const showDrawn = () => {
+    const segments = view.drawnSegments;
+    drawn.dataset.segments = String(segments);
+    drawn.dataset.boxes = String(segments / 12);
+    drawn.dataset.spheres = String(view.drawnSpheres);
+    drawn.textContent = `drawn: ${count(segments / 12)} boxes (${count(segments)} edges), ${count(view.drawnSpheres)} spheres`;
+  };
+
+  const setBusy = (on: boolean) => {
+    progress.hidden = !on;
+    cancel.hidden = !on || !app.core.canCancel;
+    root.dataset.busy = String(on);
+  };
+
+  const active = () => opened || !root.hidden;
+
+  const refresh = () => {
+    const m = app.scene.selected;
+    empty.hidden = !!m;
+    body.hidden = !m;
+    if (!m) {
+      running?.abort();
+      view.clear();
+      shown = null;
+      return;
+    }
+    if (shown && shown.id !== m.id) {
+      view.clear();
+      shown = null;
+      clearResults();
+    }
+    syncControls();
+    if (active()) void compute(m.id);
+  };
+
+  const clearResults = () => {
+    for (const el of [boxCount, boxCoverage, sphereCount, sphereCoverage, exactSphere, ritterSphere, excess, exactVolume, sampledVolume]) el.textContent = '–';
+    sampledVs.textContent = '';
+    table.replaceChildren();
+    coverageChart.setPoints([]);
+    convergenceChart.setPoints([]);
+    convergenceNote.textContent = '';
+    parity.hidden = true;
+    basis.textContent = '';
+    showDrawn();
+  };
+
+  /** One request for the current settings; a newer one cancels it. */
+  const compute = async (id: number) => {
+    running?.abort();
+    const abort = new AbortController();
+    running = abort;
+    setBusy(true);
+    stage.textContent = 'queued';
+    bar.value = 0;
+    status.textContent = '';
+    status.dataset.state = 'running';
+    try {
+      const r = await app.core.latest('bounds', 'bounds', { id, options: options(id), all: s.all }, {
+        signal: abort.signal,
+        onProgress: (st, f) => {
+          if (running !== abort) return;
+          stage.textContent = st;
+          bar.value = f;
+        },
+      });
+      if (r.dropped || running !== abort || app.scene.selected?.id !== id) return;
+      const { report, boxes, spheres } = r.result;
+      shown = { id, report };
+      view.show(id, boxes, spheres);
+      syncControls();
+      showReport(report);
+      status.textContent = '';
+      status.dataset.state = 'done';
+      if (!convergence.has(id)) void computeConvergence(id);
+      else showConvergence(convergence.get(id)!, report);
+    } catch (err) {
+      if (running !== abort) return;
+      if (err instanceof CoreError && err.cancelled) {
+        status.textContent = 'Cancelled: nothing was built; change a setting to start again.';
+        status.dataset.state = 'cancelled';
+      } else {
+        status.textContent = err instanceof Error ? err.message : String(err);
+        status.dataset.state = 'error';
+      }
+    } finally {
+      if (running === abort) {
+        running = null;
+        setBusy(false);
+      }
+    }
+  };
+
+  const computeConvergence = async (id: number) => {
+    convergenceRun?.abort();
+    const abort = new AbortController();
+    convergenceRun = abort;
+    convergenceNote.textContent = 'sampling at five steps…';
+    try {
+      const r = await app.core.latest('bounds-convergence', 'boundsConvergence', { id, steps: null }, { signal: abort.signal });
+      if (r.dropped || convergenceRun !== abort) return;
+      convergence.set(id, r.result);
+      if (shown?.id === id) showConvergence(r.result, shown.report);
+    } catch (err) {
+      if (convergenceRun !== abort) return;
+      convergenceNote.textContent = err instanceof CoreError && err.cancelled ? 'convergence cancelled' : `convergence failed: ${err instanceof Error ? err.message : String(err)}`;
+    } finally {
+      if (convergenceRun === abort) convergenceRun = null;
+    }
+  };
+
+  const fmtCoverage = (c: number | null) => (c === null ? 'n/a' : num(c));
+
+  const showReport = (r: BoundsReport) => {
+    const leaf = r.levels[r.levels.length - 1];
+    if (leaf) {
+      summaryLevel.textContent = String(leaf.level);
+      boxCount.textContent = count(leaf.boxes);
+      boxCount.dataset.value = String(leaf.boxes);
+      boxCoverage.textContent = fmtCoverage(leaf.coverage);
+      boxCoverage.dataset.value = String(leaf.coverage);
+      sphereCount.textContent = count(leaf.spheres);
+      sphereCount.dataset.value = String(leaf.spheres);
+      sphereCoverage.textContent = fmtCoverage(leaf.sphereCoverage);
+      sphereCoverage.dataset.value = String(leaf.sphereCoverage);
+    }
+    basis.textContent = r.coverageNote;
+    basis.dataset.basis = r.coverageBasis;
+    table.replaceChildren(
+      h('tr', {}, h('th', {}, 'level'), h('th', {}, 'boxes'), h('th', {}, 'coverage'), h('th', {}, 'spheres'), h('th', {}, 'coverage')),
+      ...r.levels.map((l) =>
+        h('tr', {}, h('td', {}, String(l.level)), h('td', {}, count(l.boxes)), h('td', {}, fmtCoverage(l.coverage)), h('td', {}, count(l.spheres)), h('td', {}, fmtCoverage(l.sphereCoverage))),
+      ),
+    );
+    coverageChart.setPoints(
+      r.levels.flatMap((l) => [
+        ...(l.coverage === null ? [] : [{ series: 0, x: l.level, y: l.coverage }]),
+        ...(l.sphereCoverage === null ? [] : [{ series: 1, x: l.level, y: l.sphereCoverage }]),
+      ]),
+    );
+    const sp = r.spheres;
+    exactSphere.textContent = `${precise(sp.exact.radius)} at (${sp.exact.center.map(num).join(', ')})`;
+    exactSphere.dataset.value = String(sp.exact.radius);
+    ritterSphere.textContent = `${precise(sp.ritter.radius)} at (${sp.ritter.center.map(num).join(', ')})`;
+    ritterSphere.dataset.value = String(sp.ritter.radius);
+    excess.textContent = `${sp.ritterExcessPercent.toFixed(2)}%`;
+    const v = r.volume;
+    exactVolume.textContent = v.exact === null ? `none (${v.exactReason ?? 'no closed surface'})` : precise(v.exact);
+    exactVolume.dataset.value = String(v.exact);
+    sampledVolume.textContent = precise(v.sampled.volume);
+    sampledVolume.dataset.value = String(v.sampled.volume);
+    sampledVs.textContent =
+      `at h = ${num(v.sampled.step)} (${count(v.sampled.rows)} rows, ${count(v.sampled.points)} points)` +
+      (v.exact ? `, ${((v.sampled.volume / Math.abs(v.exact) - 1) * 100).toFixed(2)}% vs exact` : '');
+    parity.hidden = v.sampled.parityValid;
+    parity.textContent = v.sampled.parityValid
+      ? ''
+      : `${v.sampled.warning ?? 'Open surface: ray parity is meaningless here.'} The sampled number (and the coverage relative to it) is only indicative.`;
+    const c = convergence.get(r.id);
+    if (c) showConvergence(c, r);
+  };
+
+  const showConvergence = (c: ConvergenceReport, r: BoundsReport) => {
+    const points = c.points.map((p) => ({ series: 0, x: p.divisor, y: p.volume }));
+    const here = side(r.id) / r.volume.sampled.step;
+    if (!points.some((p) => Math.abs(p.x - here) < 1e-6 * here)) points.push({ series: 0, x: here, y: r.volume.sampled.volume });
+    const exact = c.exact === null ? [] : points.map((p) => ({ series: 1, x: p.x, y: Math.abs(c.exact!) }));
+    convergenceChart.setPoints([...points, ...exact]);
+    const finest = c.points[c.points.length - 1];
+    convergenceNote.textContent = !c.parityValid
+      ? 'Open surface: parity sampling does not converge to a volume.'
+      : finest && finest.errorPercent !== null
+        ? `At side/${Math.round(finest.divisor)} the sampled volume is ${finest.errorPercent.toFixed(2)}% from the exact one.`
+        : 'No exact volume to compare with.';
+  };
+
+  // ---- events
+  const changed = () => {
+    syncControls();
+    const m = app.scene.selected;
+    if (m && active()) void compute(m.id);
+  };
+  boxesOn.addEventListener('change', () => {
+    s.boxes = boxesOn.checked;
+    syncControls();
+  });
+  spheresOn.addEventListener('change', () => {
+    s.spheres = spheresOn.checked;
+    syncControls();
+  });
+  level.addEventListener('input', () => {
+    s.level = Math.max(0, Math.min(MAX_LEVEL, level.valueAsNumber | 0));
+    changed();
+  });
+  split.addEventListener('change', () => {
+    s.split = split.value as Split;
+    changed();
+  });
+  fit.addEventListener('change', () => {
+    s.fit = fit.value as Fit;
+    changed();
+  });
+  sphereFit.addEventListener('change', () => {
+    s.sphereFit = sphereFit.value as SphereFit;
+    changed();
+  });
+  show.addEventListener('change', () => {
+    s.all = show.value === 'all';
+    changed();
+  });
+  stepInput.addEventListener('change', () => {
+    const m = app.scene.selected;
+    const hStep = stepInput.valueAsNumber;
+    if (!m || !(hStep > 0)) {
+      syncControls();
+      return;
+    }
+    s.stepDivisor = side(m.id) / hStep;
+    changed();
+  });
+  cancel.addEventListener('click', () => {
+    running?.abort();
+    convergenceRun?.abort();
+  });
+  downloadButton.addEventListener('click', () => void saveJson());
+
+  const saveJson = async () => {
+    const m = app.scene.selected;
+    if (!m) return;
+    const o = options(m.id);
+    try {
+      const r = await app.core.call('boundsExport', { id: m.id, options: o });
+      const round = (x: number) => Number(x.toPrecision(9));
+      const perLevel = (d: LevelData, width: number) => {
+        const out = new Map<number, number[][]>();
+        let i = 0;
+        d.levels.forEach((lvl, k) => {
+          const list: number[][] = [];
+          for (let j = 0; j < (d.counts[k] ?? 0); j++, i++) list.push(Array.from(d.data.subarray(i * width, i * width + width), round));
+          out.set(lvl, list);
+        });
+        return out;
+      };
+      const boxes = perLevel(r.boxes, 6);
+      const spheres = perLevel(r.spheres, 4);
+      const json = {
+        model: m.name,
+        coordinates: 'model (file) coordinates; transform (column-major 4x4, three.js Matrix4.elements) places them in the scene',
+        transform: transformMatrix(m.transform),
+        split: o.split,
+        fit: o.fit,
+        sphereFit: o.sphereFit,
+        levels: r.boxes.levels.map((lvl) => ({
+          level: lvl,
+          boxes: (boxes.get(lvl) ?? []).map((b) => ({ min: b.slice(0, 3), max: b.slice(3, 6) })),
+          spheres: (spheres.get(lvl) ?? []).map((q) => ({ center: q.slice(0, 3), radius: q[3] })),
+        })),
+      };
+      download(fileName(m.name, 'bounds', 'json'), new Blob([JSON.stringify(json)], { type: 'application/json' }));
+    } catch (err) {
+      status.textContent = `download failed: ${err instanceof Error ? err.message : String(err)}`;
+    }
+  };
+
+  // The tab's visibility: the first opening starts the work.
+  new MutationObserver(() => {
+    if (!root.hidden && !opened) {
+      opened = true;
+      refresh();
+    }
+  }).observe(root, { attributes: true, attributeFilter: ['hidden'] });
+
+  app.scene.subscribe((e) => {
+    if (e.kind === 'selected' || e.kind === 'removed') refresh();
+    if (e.kind === 'changed' && e.id === app.scene.selected?.id) showDrawn();
+  });
+
+  persist(
+    'bounds',
+    () => ({ ...s }),
+    (v) => {
+      if (!v || typeof v !== 'object') return;
+      const p = v as Partial<Settings>;
+      if (typeof p.boxes === 'boolean') s.boxes = p.boxes;
+      if (typeof p.spheres === 'boolean') s.spheres = p.spheres;
+      if (typeof p.level === 'number' && Number.isInteger(p.level) && p.level >= 0 && p.level <= MAX_LEVEL) s.level = p.level;
+      if (p.split === 'varying' || p.split === 'fixed') s.split = p.split;
+      if (p.fit === 'shrunk' || p.fit === 'half') s.fit = p.fit;
+      if (p.sphereFit === 'exact' || p.sphereFit === 'ritter') s.sphereFit = p.sphereFit;
+      if (typeof p.all === 'boolean') s.all = p.all;
+      if (typeof p.stepDivisor === 'number' && p.stepDivisor >= 1 && p.stepDivisor <= 2048) s.stepDivisor = p.stepDivisor;
+      syncControls();
+    },
+  );
+  refresh();
+}

@@ -1,0 +1,411 @@
+// The Collide tab: every intersecting triangle pair between the selected model and the others,
+// live while the user moves a model (gizmo or the numeric fields), highlighted on both sides; the
+// list of colliding model pairs when the scene holds more than two models; the 2012 "levels"
+// experiment as a chart; and the 2012 experiments table (levels of detail, N copies).
+//
+// Which pairs are checked: the **focus** model (the selected one, else the first visible) against
+// every other visible model, for the highlight and the count; with more than two models, every
+// pair of visible models is also checked (placed boxes first, so far-apart pairs cost nothing)
+// for the list. Each scene change asks the worker through `latest('collide')`: while a query
+// runs, newer requests replace the waiting one, so a drag never queues work and the main thread
+// never waits. The count and the query time stay visible on every tab (mirrored in the footer).
+
+import type { App } from '../app';
+import { CoreError } from '../worker/client';
+import type { CollideMethod, LevelsReport, SceneCollision } from '../worker/features/collide';
+import { transformMatrix, type Transform } from '../state/scene';
+import { Gizmo } from '../viewer/gizmo';
+import { Highlights, HIGHLIGHT_FOCUS, HIGHLIGHT_OTHER, side } from '../viewer/highlight';
+import { Chart } from './chart';
+import { h } from './dom';
+import { count } from './format';
+
+const ms = (x: number | null | undefined) => (x === null || x === undefined ? '—' : x < 10 ? x.toFixed(2) : x < 100 ? x.toFixed(1) : x.toFixed(0));
+const hex = (c: number) => `#${c.toString(16).padStart(6, '0')}`;
+
+declare global {
+  interface Window {
+    /** Test hooks of the collide panel: not an API. */
+    meshscopeCollide?: {
+      gizmo: Gizmo;
+      highlights: Highlights;
+      last: () => SceneCollision | null;
+      requests: () => number;
+    };
+  }
+}
+
+export function setupCollidePanel(root: HTMLElement, app: App): void {
+  const highlights = new Highlights(app.viewer);
+  const gizmo = new Gizmo(app);
+
+  // ---- status: in the panel and in the footer
+  const status = h('p', { class: 'result', 'data-collide': 'status', 'aria-live': 'polite' }, 'no collision check yet');
+  const footer = h('span', { id: 'collide-status', 'data-collide': 'footer', title: 'Collision of the selected model with the others (Collide tab)' });
+  document.getElementById('status')?.insertBefore(footer, document.querySelector('#status .hint'));
+
+  // ---- controls
+  const live = h('input', { type: 'checkbox', checked: true, 'data-control': 'live', 'aria-label': 'Check collisions live' });
+  const method = h('select', { 'data-control': 'method', 'aria-label': 'Collision method' },
+    h('option', { value: 'bvtt' }, 'bvtt (SAH trees, default)'), h('option', { value: 'classic' }, 'classic 2012 (level trees)'));
+  const levels = h('input', { type: 'number', min: 0, max: 12, step: 1, value: 8, 'data-control': 'levels', 'aria-label': 'Levels' });
+  const split = h('select', { 'data-control': 'split', 'aria-label': 'Split rule' },
+    h('option', { value: 'varying' }, 'varying axis'), h('option', { value: 'fixed' }, 'fixed axis'));
+  const classicRow = h('div', { class: 'row', hidden: true }, h('span', {}, 'Levels'), levels, split);
+  const legend = h('p', { class: 'note' },
+    h('span', { class: 'swatch', style: `display:inline-block;background:${hex(HIGHLIGHT_FOCUS)}` }), ' selected model  ',
+    h('span', { class: 'swatch', style: `display:inline-block;background:${hex(HIGHLIGHT_OTHER)}` }), ' the others');
+  const modes = h('p', { class: 'note' }, 'Gizmo on the selected model: W move, E rotate, R scale (uniform). Or type the numbers under Placement.');
+  const list = h('ul', { 'data-collide': 'models', class: 'note' });
+  const listHead = h('h3', { hidden: true }, 'Colliding model pairs');
+
+  // ---- levels experiment
+  const runLevels = h('button', { 'data-action': 'levels', title: 'Query time vs levels 0–12 for classic (fixed and varying axis) and bvtt, on the current pair' }, 'Run levels experiment');
+  const levelsStage = h('span', { class: 'note' });
+  const levelsBar = h('progress', { max: 1, value: 0 });
+  const levelsCancel = h('button', { 'data-action': 'cancel-levels' }, 'Cancel');
+  const levelsProgress = h('div', { class: 'row', 'data-collide': 'levels-progress', hidden: true }, levelsStage, levelsBar, levelsCancel);
+  const levelsNote = h('p', { class: 'note', 'data-collide': 'levels-note' });
+  const levelsTable = h('table', { 'data-collide': 'levels-table', hidden: true });
+  const chartHost = h('div', { 'data-collide': 'levels-chart' });
+  const chart = new Chart(chartHost, {
+    xLabel: 'levels',
+    yLabel: 'query ms',
+    series: [
+      { label: 'classic fixed', color: '#e0a040', format: ms },
+      { label: 'classic varying', color: '#60b0e0', format: ms },
+      { label: 'bvtt', color: '#c070e0', format: ms },
+    ],
+  });
+
+  // ---- the 2012 experiments table
+  const runTable = h('button', { 'data-action': 'experiments', title: 'Pair counts and query times for LoD 0/1/2 (100%, 50%, 10%) and N = 1, 5, 10 copies of the pair side by side' }, 'Run 2012 experiments');
+  const tableStage = h('span', { class: 'note' });
+  const tableCancel = h('button', { 'data-action': 'cancel-experiments' }, 'Cancel');
+  const tableProgress = h('div', { class: 'row', 'data-collide': 'experiments-progress', hidden: true }, tableStage, tableCancel);
+  const tableNote = h('p', { class: 'note', 'data-collide': 'experiments-note' });
+  const table = h('table', { 'data-collide': 'experiments-table', hidden: true });
+
+  root.append(
+    h('h3', {}, 'Collision'),
+    status,
+    legend,
+    h('label', {}, live, 'Check live (selected model against the others)'),
+    h('label', {}, h('span', {}, 'Method'), method),
+    classicRow,
+    modes,
+    listHead,
+    list,
+    h('h3', {}, 'Levels experiment (2012)'),
+    h('p', { class: 'note' }, 'Query time of the current pair vs tree levels: classic with the fixed and the varying split, bvtt as a flat line. A level whose work would take over ~2 s is skipped.'),
+    h('div', { class: 'row' }, runLevels),
+    levelsProgress,
+    levelsNote,
+    chartHost,
+    levelsTable,
+    h('h3', {}, '2012 experiments'),
+    h('p', { class: 'note' }, 'The current pair at LoD 0/1/2 (simplified to 100%, 50%, 10% by QEM) and as N = 1, 5, 10 copies of the pair side by side (copies share the meshes and trees). Nothing is added to the scene.'),
+    h('div', { class: 'row' }, runTable),
+    tableProgress,
+    tableNote,
+    table,
+  );
+
+  const currentMethod = (): CollideMethod => {
+    if (method.value !== 'classic') return { kind: 'bvtt' };
+    const l = Math.max(0, Math.min(12, Math.round(Number.isFinite(levels.valueAsNumber) ? levels.valueAsNumber : 8)));
+    return { kind: 'classic', levels: l, split: split.value === 'fixed' ? 'fixed' : 'varying' };
+  };
+
+  let last: SceneCollision | null = null;
+  let requests = 0;
+  let latestSeq = 0;
+
+  const visibleModels = () => app.scene.models.filter((m) => m.visible);
+  const focusId = (): number | null => {
+    const sel = app.scene.selected;
+    if (sel && sel.visible) return sel.id;
+    return visibleModels()[0]?.id ?? null;
+  };
+  const nameOf = (id: number) => app.scene.get(id)?.name ?? `#${id}`;
+
+  const setStatus = (text: string, pairs: number | null, queryMs: number | null, state: string) => {
+    status.textContent = text;
+    status.dataset.state = state;
+    footer.textContent = `Collide: ${text}`;
+    for (const el of [status, footer]) {
+      if (pairs === null) delete el.dataset.pairs;
+      else el.dataset.pairs = String(pairs);
+      if (queryMs === null) delete el.dataset.ms;
+      else el.dataset.ms = String(queryMs);
+    }
+  };
+
+  const show = (r: SceneCollision) => {
+    last = r;
+    const shown = new Set<number>();
+    const focusTris: number[] = [];
+    for (const hit of r.hits) {
+      if (hit.count === 0) continue;
+      for (let i = 0; i < hit.pairs.length; i += 2) focusTris.push(hit.pairs[i]!);
+      highlights.set(hit.id, side(hit.pairs, 1), HIGHLIGHT_OTHER);
+      shown.add(hit.id);
+    }
+    if (focusTris.length > 0) {
+      highlights.set(r.focus, Uint32Array.from(new Set(focusTris)).sort(), HIGHLIGHT_FOCUS);
+      shown.add(r.focus);
+    }
+    for (const id of highlights.ids()) if (!shown.has(id)) highlights.clear(id);
+    const others = r.hits.filter((x) => x.count > 0).map((x) => nameOf(x.id));
+    const what = `${count(r.total)} triangle ${r.total === 1 ? 'pair' : 'pairs'} · query ${ms(r.ms)} ms`;
+    const withWhom = others.length > 0 ? ` (${nameOf(r.focus)} × ${others.join(', ')})` : '';
+    const build = r.buildMs > 0 ? ` · trees built in ${ms(r.buildMs)} ms` : '';
+    setStatus(what + withWhom + build, r.total, r.ms, 'done');
+    // The model-pair list.
+    list.replaceChildren();
+    listHead.hidden = r.models === null;
+    if (r.models) {
+      if (r.models.length === 0) list.append(h('li', {}, 'no two models collide'));
+      for (const p of r.models) {
+        list.append(h('li', { 'data-a': p.a, 'data-b': p.b, 'data-pairs': p.count }, `${nameOf(p.a)} × ${nameOf(p.b)}: ${count(p.count)} pairs`));
+      }
+    }
+  };
+
+  const clearAll = (why: string) => {
+    last = null;
+    highlights.clearAll();
+    list.replaceChildren();
+    listHead.hidden = true;
+    setStatus(why, null, null, 'idle');
+  };
+
+  const request = async () => {
+    const seq = ++latestSeq;
+    if (!live.checked) {
+      clearAll('live check off');
+      return;
+    }
+    const focus = focusId();
+    const ids = visibleModels().map((m) => m.id);
+    if (focus === null || ids.length < 2) {
+      clearAll(ids.length === 1 ? '0 pairs: only one model in view' : 'no models');
+      if (ids.length === 1) setStatus('0 pairs: only one model in view', 0, 0, 'done');
+      return;
+    }
+    requests++;
+    try {
+      const r = await app.core.latest('collide', 'collideScene', { focus, ids, method: currentMethod(), list: ids.length > 2 }, {
+        onProgress: (stage) => {
+          if (seq === latestSeq && stage === 'building trees') status.dataset.state = 'building';
+        },
+      });
+      if (r.dropped) return;
+      // A reply for models that are gone since: the next request redraws.
+      if (!app.scene.get(r.result.focus)) return;
+      show(r.result);
+    } catch (err) {
+      if (seq !== latestSeq) return;
+      const message = err instanceof Error ? err.message : String(err);
+      setStatus(`collision check failed: ${message}`, null, null, 'error');
+    }
+  };
+
+  let pending = false;
+  const schedule = () => {
+    // One request per task, however many scene events a step makes.
+    if (pending) return;
+    pending = true;
+    queueMicrotask(() => {
+      pending = false;
+      void request();
+    });
+  };
+
+  app.scene.subscribe(() => schedule());
+  method.addEventListener('change', () => {
+    classicRow.hidden = method.value !== 'classic';
+    schedule();
+  });
+  levels.addEventListener('change', schedule);
+  split.addEventListener('change', schedule);
+  live.addEventListener('change', schedule);
+
+  /** The pair the experiments run on: the focus model and the first model it collides with (or
+   * the first other visible model). */
+  const currentPair = (): [number, number] | null => {
+    const focus = focusId();
+    if (focus === null) return null;
+    const hit = last && last.focus === focus ? last.hits.find((x) => x.count > 0) : undefined;
+    const other = hit?.id ?? visibleModels().find((m) => m.id !== focus)?.id;
+    return other === undefined ? null : [focus, other];
+  };
+
+  // ---- levels experiment
+  let levelsAbort: AbortController | null = null;
+  const showLevels = (r: LevelsReport) => {
+    const bvtt = r.rows[0];
+    const points: { series: number; x: number; y: number }[] = [];
+    const rowsBy = new Map(r.rows.filter((x) => x.levels !== null).map((x) => [`${x.split}${x.levels}`, x]));
+    const body = [h('tr', {}, h('th', {}, 'levels'), h('th', {}, 'classic fixed ms'), h('th', {}, 'classic varying ms'), h('th', {}, 'bvtt ms'), h('th', {}, 'pairs'))];
+    for (let l = 0; l <= 12; l++) {
+      const f = rowsBy.get(`fixed${l}`);
+      const v = rowsBy.get(`varying${l}`);
+      if (!f && !v) continue;
+      if (f && !f.skipped && f.ms !== null) points.push({ series: 0, x: l, y: f.ms });
+      if (v && !v.skipped && v.ms !== null) points.push({ series: 1, x: l, y: v.ms });
+      if (bvtt?.ms !== null && bvtt?.ms !== undefined) points.push({ series: 2, x: l, y: bvtt.ms });
+      const cell = (x: typeof f) => h('td', { title: x ? `estimate ${x.estimate.toExponential(2)} exact tests` : '' }, x?.skipped ? 'skipped' : ms(x?.ms));
+      body.push(h('tr', { 'data-level': l }, h('td', {}, String(l)), cell(f), cell(v), h('td', {}, ms(bvtt?.ms)), h('td', {}, count(f?.count ?? v?.count ?? 0))));
+    }
+    chart.setPoints(points);
+    levelsTable.replaceChildren(...body);
+    levelsTable.hidden = false;
+    const skipped = r.rows.filter((x) => x.skipped).length;
+    levelsNote.textContent = `${nameOf(r.a)} × ${nameOf(r.b)}: bvtt ${ms(bvtt?.ms)} ms, ${count(bvtt?.count ?? 0)} pairs; every timed level found the same pairs${skipped ? `; ${skipped} levels skipped (estimate over ${r.limit.toExponential(1)} exact tests)` : ''}.`;
+    levelsNote.dataset.state = 'done';
+  };
+  runLevels.addEventListener('click', async () => {
+    const pair = currentPair();
+    if (!pair) {
+      levelsNote.textContent = 'Needs two visible models.';
+      return;
+    }
+    levelsAbort?.abort();
+    const abort = new AbortController();
+    levelsAbort = abort;
+    levelsProgress.hidden = false;
+    levelsCancel.hidden = !app.core.canCancel;
+    runLevels.disabled = true;
+    levelsNote.textContent = '';
+    levelsNote.dataset.state = 'running';
+    try {
+      const r = await app.core.call('collideLevels', { a: pair[0], b: pair[1] }, {
+        signal: abort.signal,
+        onProgress: (stage, f) => {
+          levelsStage.textContent = stage;
+          levelsBar.value = f;
+        },
+      });
+      if (levelsAbort === abort) showLevels(r);
+    } catch (err) {
+      if (levelsAbort !== abort) return;
+      levelsNote.textContent = err instanceof CoreError && err.cancelled ? 'Cancelled.' : `Failed: ${err instanceof Error ? err.message : String(err)}`;
+      levelsNote.dataset.state = err instanceof CoreError && err.cancelled ? 'cancelled' : 'error';
+    } finally {
+      if (levelsAbort === abort) {
+        levelsAbort = null;
+        levelsProgress.hidden = true;
+        runLevels.disabled = false;
+      }
+    }
+  });
+  levelsCancel.addEventListener('click', () => levelsAbort?.abort());
+
+  // ---- 2012 experiments: LoD 0/1/2 × N = 1, 5, 10
+  let tableAbort: AbortController | null = null;
+  runTable.addEventListener('click', () => void runExperiments());
+  tableCancel.addEventListener('click', () => tableAbort?.abort());
+
+  const runExperiments = async () => {
+    const pair = currentPair();
+    if (!pair) {
+      tableNote.textContent = 'Needs two visible models.';
+      return;
+    }
+    tableAbort?.abort();
+    const abort = new AbortController();
+    tableAbort = abort;
+    const signal = abort.signal;
+    const created: number[] = [];
+    tableProgress.hidden = false;
+    tableCancel.hidden = false;
+    runTable.disabled = true;
+    tableNote.dataset.state = 'running';
+    tableNote.textContent = '';
+    const m = currentMethod();
+    const check = () => {
+      if (signal.aborted) throw new CoreError('cancelled', 'cancelled');
+    };
+    const [a, b] = pair;
+    try {
+      const lods: { label: string; ids: [number, number] | null; why?: string }[] = [{ label: 'LoD 0 (100%)', ids: [a, b] }];
+      for (const [label, ratio] of [['LoD 1 (50%)', 0.5], ['LoD 2 (10%)', 0.1]] as const) {
+        tableStage.textContent = `simplifying to ${ratio * 100}%…`;
+        try {
+          const ids: number[] = [];
+          for (const id of [a, b]) {
+            check();
+            const r = await app.core.call('simplify', { id, options: { method: 'qem', target: { ratio } } }, { signal });
+            created.push(r.report.id);
+            ids.push(r.report.id);
+          }
+          lods.push({ label, ids: [ids[0]!, ids[1]!] });
+        } catch (err) {
+          if (err instanceof CoreError && err.cancelled) throw err;
+          lods.push({ label, ids: null, why: `simplifier unavailable: ${err instanceof Error ? err.message : String(err)}` });
+        }
+      }
+      const transforms = new Map<number, Transform>([[a, app.scene.get(a)!.transform], [b, app.scene.get(b)!.transform]]);
+      // Copies go side by side along x, one pair width (plus a gap) apart.
+      const boxA = await app.core.call('placedBox', { id: a });
+      const boxB = await app.core.call('placedBox', { id: b });
+      const width = Math.max(boxA.max[0], boxB.max[0]) - Math.min(boxA.min[0], boxB.min[0]);
+      const dx = width * 1.25 + 1e-6;
+      const rows: HTMLTableRowElement[] = [h('tr', {}, h('th', {}, ''), ...[1, 5, 10].map((n) => h('th', {}, `${n}N pairs · ms`)))];
+      for (const lod of lods) {
+        if (!lod.ids) {
+          rows.push(h('tr', {}, h('td', {}, lod.label), h('td', { colspan: 3 }, lod.why ?? '')));
+          continue;
+        }
+        const cells: HTMLTableCellElement[] = [];
+        for (const n of [1, 5, 10]) {
+          check();
+          tableStage.textContent = `${lod.label}, ${n}N…`;
+          const ids: number[] = [...lod.ids];
+          const copies: number[] = [];
+          try {
+            for (let k = 1; k < n; k++) {
+              for (const [src, orig] of [[lod.ids[0], a], [lod.ids[1], b]] as const) {
+                check();
+                const { info } = await app.core.call('copy', { id: src, name: `experiment copy ${k}` });
+                copies.push(info.id);
+                ids.push(info.id);
+                const t = transforms.get(orig)!;
+                const moved: Transform = { ...t, position: [t.position[0] + k * dx, t.position[1], t.position[2]] };
+                await app.core.call('setTransform', { id: info.id, matrix: transformMatrix(moved) });
+              }
+            }
+            check();
+            const r = await app.core.call('collidingModels', { ids, method: m }, { signal });
+            const total = r.pairs.reduce((s, p) => s + p.count, 0);
+            cells.push(h('td', { 'data-lod': lod.label, 'data-n': n, 'data-pairs': total }, `${count(total)} · ${ms(r.ms)}`));
+          } finally {
+            for (const id of copies) await app.core.call('remove', { id }).catch(() => {});
+          }
+        }
+        rows.push(h('tr', {}, h('td', {}, lod.label), ...cells));
+      }
+      table.replaceChildren(...rows);
+      table.hidden = false;
+      const how = m.kind === 'bvtt' ? 'bvtt' : `classic, ${m.levels} levels, ${m.split}`;
+      tableNote.textContent = `${nameOf(a)} × ${nameOf(b)}, ${how}: triangle pairs · query ms of all N pairs (copies ${count(Math.round(dx * 1000) / 1000)} units apart).`;
+      tableNote.dataset.state = 'done';
+    } catch (err) {
+      if (tableAbort !== abort) return;
+      const cancelled = err instanceof CoreError && err.cancelled;
+      tableNote.textContent = cancelled ? 'Cancelled.' : `Failed: ${err instanceof Error ? err.message : String(err)}`;
+      tableNote.dataset.state = cancelled ? 'cancelled' : 'error';
+    } finally {
+      for (const id of created) await app.core.call('remove', { id }).catch(() => {});
+      if (tableAbort === abort) {
+        tableAbort = null;
+        tableProgress.hidden = true;
+        runTable.disabled = false;
+      }
+    }
+  };
+
+  window.meshscopeCollide = { gizmo, highlights, last: () => last, requests: () => requests };
+  schedule();
+}
