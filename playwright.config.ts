@@ -2,6 +2,9 @@ import { defineConfig } from '@playwright/test';
 
 // Debian's Chromium with SwiftShader: a real WebGL context without a GPU. The background
 // networking flags keep Chromium from dialling out of this closed network at every start.
+// MESHSCOPE_PW_PORT lets two runs on one machine (two developers' sessions) keep their servers apart.
+const port = Number(process.env.MESHSCOPE_PW_PORT ?? 4173);
+
 export default defineConfig({
   testDir: 'tests',
   testMatch: '*.spec.ts',
@@ -12,7 +15,7 @@ export default defineConfig({
   retries: 0,
   reporter: 'list',
   use: {
-    baseURL: 'http://localhost:4173/',
+    baseURL: `http://localhost:${port}/`,
     viewport: { width: 1280, height: 800 },
     launchOptions: {
       executablePath: '/usr/bin/chromium',
@@ -28,8 +31,8 @@ export default defineConfig({
     },
   },
   webServer: {
-    command: 'npx vite preview --port 4173 --strictPort',
-    url: 'http://localhost:4173/',
+    command: `npx vite preview --port ${port} --strictPort`,
+    url: `http://localhost:${port}/`,
     reuseExistingServer: !process.env.CI,
     timeout: 30_000,
   },

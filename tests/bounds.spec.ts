@@ -2,6 +2,7 @@
 // charts, and a level-12 build that can be cancelled without leaving the panel stuck.
 
 import type { Page } from '@playwright/test';
+import { readFileSync } from 'node:fs';
 import { test, expect } from './fixtures';
 import { difference, summarize } from './image';
 import { torusObj } from './generate';
@@ -75,6 +76,23 @@ test.describe('with the shared models', () => {
     await p.locator('[data-control="show"]').selectOption('all');
     await settled(page);
     await expect(drawn).toHaveAttribute('data-boxes', '15');
+    // The JSON download holds every level's boxes and spheres, as the report counts them.
+    const [file] = await Promise.all([page.waitForEvent('download'), p.locator('[data-action="download"]').click()]);
+    expect(file.suggestedFilename()).toBe('armadillo-bounds.json');
+    const json = JSON.parse(readFileSync((await file.path())!, 'utf8')) as {
+      transform: number[];
+      levels: { level: number; boxes: { min: number[]; max: number[] }[]; spheres: { center: number[]; radius: number }[] }[];
+    };
+    expect(json.transform).toHaveLength(16);
+    expect(json.levels.map((l) => l.level)).toEqual([0, 1, 2, 3]);
+    expect(json.levels.map((l) => l.boxes.length)).toEqual([1, 2, 4, 8]);
+    for (const l of json.levels) {
+      for (const b of l.boxes) for (let k = 0; k < 3; k++) expect(b.min[k]!).toBeLessThanOrEqual(b.max[k]!);
+      for (const q of l.spheres) expect(q.radius).toBeGreaterThan(0);
+    }
+    // The root box is the PROVENANCE.md bbox.
+    expect(json.levels[0]!.boxes[0]!.min[0]).toBeCloseTo(-0.654228, 5);
+    expect(json.levels[0]!.boxes[0]!.max[1]).toBeCloseTo(0.639108, 5);
     // The exact volume is PROVENANCE.md's.
     const exact = Number(await p.locator('[data-stat="exact-volume"]').getAttribute('data-value'));
     expect(Math.abs(exact - 0.232378)).toBeLessThan(5e-7);
@@ -114,14 +132,17 @@ test.describe('with the shared models', () => {
     const cov = summarize(await coverage.locator('canvas').screenshot());
     expect(cov.nonBackground).toBeGreaterThan(0.01);
     expect(cov.colours).toBeGreaterThan(3);
-    // Convergence: five steps (side/16 … side/256) plus the panel's own, and the exact line.
+    // Convergence: five steps (side/16 … side/256) plus the panel's own, as the error against
+    // the exact volume in % (x = log2(side / h)), with the exact line at 0.
     await expect(p.locator('[data-stat="convergence"]')).toHaveText(/from the exact one/, { timeout: 60_000 });
     const conv = p.locator('[data-chart="convergence"]');
+    await expect(conv).toHaveAttribute('data-mode', 'error');
     const cp = JSON.parse((await conv.getAttribute('data-points')) ?? '[]') as { series: number; x: number; y: number }[];
     const sampled = cp.filter((q) => q.series === 0).sort((a, b) => a.x - b.x);
-    expect(sampled.length).toBeGreaterThanOrEqual(5);
-    expect(Math.abs(sampled.at(-1)!.y / 0.232378 - 1)).toBeLessThan(0.01);
-    expect(cp.filter((q) => q.series === 1).every((q) => Math.abs(q.y - 0.232378) < 1e-6)).toBe(true);
+    expect(sampled.map((q) => Math.round(2 ** q.x))).toEqual([16, 32, 64, 128, 256]);
+    expect(Math.abs(sampled.at(-1)!.y)).toBeLessThan(1);
+    expect(Math.abs(sampled[0]!.y)).toBeGreaterThan(Math.abs(sampled.at(-1)!.y));
+    expect(cp.filter((q) => q.series === 1).every((q) => q.y === 0)).toBe(true);
     const img = summarize(await conv.locator('canvas').screenshot());
     expect(img.nonBackground).toBeGreaterThan(0.01);
     expect(img.colours).toBeGreaterThan(3);
@@ -150,25 +171,50 @@ test('cancelling a level-12 build on a big mesh leaves the panel usable', async 
   expect(isolated, 'the preview server is cross-origin isolated, so calls can be cancelled').toBe(true);
   await page.locator('[role="tab"][data-tab="bounds"]').click();
   const p = panel(page);
+  // 480k triangles: a level-12 tree takes seconds even natively.
   await page.setInputFiles('#file-input', { name: 'torus.obj', mimeType: 'text/plain', buffer: Buffer.from(torusObj(600, 400)) });
   await settled(page);
-  await page.screenshot({ path: 'test-results/bounds-torus.png' });
-  await setLevel(page, 12);
+  await expect(p.locator('[data-stat="convergence"]')).toHaveText(/from the exact one/, { timeout: 60_000 });
   const progress = p.locator('[data-bounds="progress"]');
-  await expect(progress).toBeVisible();
-  await expect(progress.locator('.stage')).toHaveText(/box levels|sphere levels|sphere coverage|sampled volume/);
-  // While it builds the panel answers: a checkbox toggles at once.
-  await p.locator('[data-control="spheres"]').check();
-  await expect(p.locator('[data-control="spheres"]')).toBeChecked();
-  await p.locator('[data-action="cancel"]').click();
+  const stage = progress.locator('.stage');
+
+  // 1. Cancel in the middle of the box tree. The build lasts about a second here, so the click
+  //    is made in the page the moment the stage turns to "box levels" (a round trip per check
+  //    from the test could miss it).
+  const clicked = page.evaluate(
+    () =>
+      new Promise<string>((resolve) => {
+        const root = document.querySelector('#panel-bounds')!;
+        const stageEl = root.querySelector('[data-bounds="progress"] .stage')!;
+        const button = root.querySelector<HTMLButtonElement>('[data-action="cancel"]')!;
+        new MutationObserver((_, obs) => {
+          if (stageEl.textContent === 'box levels' && !button.hidden && button.offsetParent !== null) {
+            obs.disconnect();
+            button.click();
+            resolve(stageEl.textContent);
+          }
+        }).observe(stageEl, { childList: true, characterData: true, subtree: true });
+      }),
+  );
+  await setLevel(page, 12);
+  expect(await clicked).toBe('box levels');
   await settled(page, 'cancelled');
   await expect(progress).toBeHidden();
   await expect(p.locator('[data-stat="status"]')).toContainText('Cancelled');
-  // Usable: a small level computes and draws.
+  // The level-3 numbers are still the ones shown: nothing half-built replaced them.
+  await expect(p.locator('[data-stat="summary-level"]')).toHaveText('3');
+
+  // 2. While a level-12 build runs the panel answers: a checkbox toggles at once, and a new
+  //    level supersedes the build instead of waiting for it.
+  await p.locator('[data-control="split"]').selectOption('fixed');
+  await expect(stage).toHaveText(/box levels|sphere levels/);
+  await p.locator('[data-control="spheres"]').check();
+  await expect(p.locator('[data-control="spheres"]')).toBeChecked();
   await setLevel(page, 2);
   await settled(page);
   await expect(p.locator('[data-stat="summary-level"]')).toHaveText('2');
   await expect(p.locator('[data-stat="boxes"]')).toHaveAttribute('data-value', /^[1-4]$/);
   const boxes = Number(await p.locator('[data-stat="boxes"]').getAttribute('data-value'));
   await expect(p.locator('[data-stat="drawn"]')).toHaveAttribute('data-segments', String(12 * boxes));
+  await expect(p.locator('[data-stat="drawn"]')).toHaveAttribute('data-spheres', /^[1-4]$/);
 });

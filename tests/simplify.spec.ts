@@ -194,17 +194,23 @@ test('armadillo-100k.obj: the page answers while the worker simplifies', async (
   await setRatio(page, 10);
   await panel(page).getByRole('button', { name: 'Apply' }).click();
   await expect(panel(page).locator('[data-simplify="progress"]')).toBeVisible();
-  // While the worker is busy, the main thread runs frames and takes typing.
-  const frames = await page.evaluate(
+  // While the worker is busy, the main thread keeps running: timer ticks see the progress bar
+  // still up (a call blocking the main thread would let none through until it ended).
+  const ticks = await page.evaluate(
     () =>
       new Promise<number>((resolve) => {
+        const bar = document.querySelector<HTMLElement>('[data-simplify="progress"]')!;
         let n = 0;
-        const t0 = performance.now();
-        const tick = () => (performance.now() - t0 < 300 ? (n++, requestAnimationFrame(tick)) : resolve(n));
-        requestAnimationFrame(tick);
+        const tick = () => {
+          if (bar.hidden || n >= 5) return resolve(n);
+          n++;
+          setTimeout(tick, 10);
+        };
+        tick();
       }),
   );
-  expect(frames).toBeGreaterThan(3);
+  expect(ticks).toBe(5);
+  await panel(page).locator('[data-field="target-kind"]').selectOption('triangles');
   await panel(page).locator('[data-field="triangles"]').fill('1234');
   await expect(panel(page).locator('[data-field="triangles"]')).toHaveValue('1234');
   await expect(status(page)).toHaveAttribute('data-state', 'done', { timeout: 90_000 });

@@ -105,7 +105,10 @@ fn main() {
         }
         let (ta, tb) = trees.unwrap();
         // Blocks of 10 queries timed together (CPU time is coarse per call); the best block.
+        // The thread CPU clock advances in scheduler ticks, so the mean over all blocks is the
+        // precise figure; the fastest block by wall time is printed beside it.
         let mut times = vec![];
+        let mut walls = vec![];
         let mut result = None;
         for _ in 0..reps.div_ceil(10) {
             let t = Timer::now();
@@ -113,10 +116,13 @@ fn main() {
                 result = Some(bvtt::collide(&a, &ta, DMat4::IDENTITY, &b, &tb, pose_b));
             }
             times.push(ms(t) / 10.0);
+            walls.push(t.0.elapsed().as_secs_f64() * 1e3 / 10.0);
         }
+        let mean_cpu = times.iter().sum::<f64>() / times.len() as f64;
+        let best_wall = walls.iter().cloned().fold(f64::INFINITY, f64::min);
         let r = result.unwrap();
         println!(
-            "{fa} ({} tris) x {fb} ({} tris): bvtt {} pairs (want {want}) | build {:.2} ms (both trees, {} + {} nodes) | query per call: median block {:.3} ms, best block {:.3} | {:?}",
+            "{fa} ({} tris) x {fb} ({} tris): bvtt {} pairs (want {want}) | build {:.2} ms (both trees, {} + {} nodes) | query per call: median block {:.3} ms, best block {:.3}, mean CPU {mean_cpu:.3}, best wall {best_wall:.3} | {:?}",
             a.triangles().len(),
             b.triangles().len(),
             r.pairs.len(),

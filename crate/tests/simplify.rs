@@ -398,3 +398,37 @@ fn qem_is_deterministic_and_max_error_stops_in_order() {
     assert!(e.max_error_estimate <= a.max_error_estimate);
     assert!(e.triangles_out <= a.triangles_out + a.triangles_out / 10, "{} vs {}", e.triangles_out, a.triangles_out);
 }
+
+#[test]
+fn batched_passes_on_a_large_torus_keep_every_invariant_and_are_deterministic() {
+    // Large enough that the batched passes do most of the work (down to 2× the target).
+    let m = noisy_torus(200, 100, 3);
+    for ratio in [0.1, 0.01] {
+        let r = run(&m, &qem(ratio));
+        check_output(&m, &r, true);
+        assert_target(&r, ratio);
+        let topo = Topology::of(&r.mesh);
+        assert!(topo.is_closed(), "ratio {ratio}: {topo:?}");
+        assert_eq!(topo.inconsistent_edges, 0, "orientation kept");
+        let (v, e, f) = (r.mesh.positions().len() as i64, topo.edges as i64, r.mesh.triangles().len() as i64);
+        assert_eq!(v - e + f, 0, "ratio {ratio}: Euler characteristic changed");
+        let again = run(&m, &qem(ratio));
+        assert_eq!(r.mesh.triangles(), again.mesh.triangles());
+        assert_eq!(r.mesh.positions(), again.mesh.positions());
+        assert_eq!(r.max_error_estimate, again.max_error_estimate);
+    }
+}
+
+#[test]
+fn armadillo_100k_meets_its_targets_deterministically() {
+    let Some(m) = load("armadillo-100k.obj") else { return };
+    for ratio in [0.1, 0.01] {
+        let r = run(&m, &qem(ratio));
+        check_output(&m, &r, true);
+        assert_target(&r, ratio);
+        assert!(Topology::of(&r.mesh).is_closed() || !Topology::of(&m).is_closed());
+        let again = run(&m, &qem(ratio));
+        assert_eq!(r.mesh.triangles(), again.mesh.triangles());
+        assert_eq!(r.mesh.positions(), again.mesh.positions());
+    }
+}

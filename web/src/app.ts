@@ -98,8 +98,9 @@ export class App {
       await this.core.call('setTransform', { id: info.id, matrix: transformMatrix(t) });
       const model: ModelEntry = { id: info.id, name, stats: info.stats, warnings: info.warnings, color, transform: t, visible: true, up: 'y' };
       this.viewer.add(info.id, buildModelObject(buffers, info.stats, t, color, this.shading));
-      this.scene.add(model);
+      // The card first: adding selects the model, and the selection marks its card.
       this.panel.showModel(model, card);
+      this.scene.add(model);
       this.viewer.frameAll();
       return info.id;
     } catch (err) {
@@ -158,8 +159,8 @@ export class App {
     const t = this.trash.get(id);
     if (!t) return;
     this.viewer.attach(id, t.object);
-    this.scene.add(t.model);
     this.panel.showModel(t.model);
+    this.scene.add(t.model);
   }
 
   /** Frees a deleted model in the core once undo can no longer bring it back. */
@@ -197,8 +198,8 @@ export class App {
       setModelColor(clone, model.stats, color);
       applyTransform(clone, t);
       this.viewer.add(info.id, clone);
-      this.scene.add(model);
       this.panel.showModel(model);
+      this.scene.add(model);
       this.viewer.frameAll();
       this.history.push({
         label: `copy ${src.name}`,
@@ -240,8 +241,8 @@ export class App {
         this.scene.changed(sourceId);
       };
       this.viewer.add(id, object);
-      this.scene.add(model);
       this.panel.showModel(model);
+      this.scene.add(model);
       showSource(false);
       this.history.push({
         label: `${label} ${src.name}`,

@@ -6,8 +6,12 @@
 //!   triangles `tri_ids[index..index + count]`. The triangles' corners are also kept in that leaf
 //!   order (`leaf_corners`), so a leaf's geometry is one contiguous read; triangle ids stay the
 //!   mesh's file-order ids.
-//! - **Build.** 16 centroid bins on each of the three axes, the cheapest SAH cut (traversal cost
-//!   1, triangle cost 1); a node becomes a leaf when it has one triangle, or at most
+//! - **Build.** Above `MORTON_ABOVE` (64) triangles a node is cut on the Morton code of the
+//!   centroids (one radix sort, then the highest differing code bit: no per-level pass over the
+//!   triangles; boxes filled bottom-up). Below, binned SAH: up to 16 centroid bins on each of the
+//!   three axes (one bin per triangle in small nodes), the cheapest cut (traversal cost 1,
+//!   triangle cost 1), children's boxes taken from the bins and centroid boxes from the in-place
+//!   partition, so no node re-scans its triangles; a node becomes a leaf when it has one triangle, or at most
 //!   [`MAX_LEAF`] and splitting would not pay. When the bins cannot separate the centroids (all
 //!   in one bin) or the tree is already [`SAH_DEPTH`] deep, the node is cut at the centroid
 //!   median instead, so the depth stays below [`MAX_DEPTH`] whatever the input and the query

@@ -189,7 +189,8 @@ fn plane_signs(t: &[DVec3; 3], p: &[DVec3; 3]) -> [i8; 3] {
     let (pz, qz) = (e1.x * e2.y, e1.y * e2.x);
     let n = DVec3::new(px - qx, py - qy, pz - qz);
     let na = DVec3::new(px.abs() + qx.abs(), py.abs() + qy.abs(), pz.abs() + qz.abs());
-    p.map(|q| {
+    // Written out (no `array::map`, which is not inlined here): the hot path of every query.
+    let one = |q: DVec3| {
         let v = q - t[0];
         let d = v.x * n.x + v.y * n.y + v.z * n.z;
         let perm = v.x.abs() * na.x + v.y.abs() * na.y + v.z.abs() * na.z;
@@ -198,7 +199,8 @@ fn plane_signs(t: &[DVec3; 3], p: &[DVec3; 3]) -> [i8; 3] {
         } else {
             orient3d_sign(t[0], t[1], t[2], q)
         }
-    })
+    };
+    [one(p[0]), one(p[1]), one(p[2])]
 }
 
 #[inline]

@@ -22,11 +22,11 @@ use crate::progress::Progress;
 use glam::DVec3;
 
 /// The batched passes hand over to the exact heap at this many times the count target.
-pub(super) const HEAP_BELOW: usize = 2;
+pub(super) const HEAP_BELOW: f64 = 2.0;
 /// A pass aims at this share of the triangles still to remove (down to the hand-over point).
 const PASS_SHARE: f64 = 0.5;
 /// A pass stops at this factor over the cost of its goal-th cheapest plan.
-const ERROR_FACTOR: f64 = 1.5;
+const ERROR_FACTOR: f64 = 1.1;
 /// A pass that removes less than this share of the live triangles ends the passes.
 const STALL_SHARE: f64 = 0.01;
 
@@ -42,7 +42,6 @@ struct Candidate {
 
 /// Runs passes until at most `stop_at` live triangles remain, a pass stalls, or no edge can be
 /// planned. `target` is the final count target (for progress only).
-#[inline(never)]
 pub(super) fn passes(
     st: &mut State,
     stop_at: usize,
@@ -64,8 +63,6 @@ pub(super) fn passes(
     let mut pass = 0u32;
     while st.live > stop_at {
         pass += 1;
-        let tp = super::batched::Cpu::now();
-        let (mut n_allowed, mut n_locked, mut reused) = (0, 0, 0);
         progress.report("collapsing", (run.live_in - st.live) as f64 / span)?;
         st.compact_refs();
 
@@ -92,7 +89,6 @@ pub(super) fn passes(
                             if let Some(c) = prev[old.clone()].iter().find(|c| c.keep == u || c.remove == u) {
                                 cands.push(*c);
                             }
-                            reused += 1;
                         } else if let Some(p) = st.plan(v, u) {
                             cands.push(Candidate {
                                 cost: p.cost,
@@ -110,21 +106,18 @@ pub(super) fn passes(
             return Ok(());
         }
 
-        let t_plan = tp.elapsed();
         // Cheapest first: f32 bits of a non-negative cost order like the cost; the index in
         // the low half makes the order total and deterministic.
         keys.clear();
-        keys.extend(cands.iter().enumerate().map(|(i, c)| u64::from((c.cost as f32).to_bits()) << 32 | i as u64));
+        keys.extend(cands.iter().enumerate().map(|(i, c)| (u64::from((c.cost as f32).to_bits()) << 32) | i as u64));
         radix_sort_high(&mut keys, &mut scratch);
 
-        let t_sort = tp.elapsed();
         let live0 = st.live;
-        let share = tune("SHARE", PASS_SHARE);
-        let goal = (((live0 - target) as f64 * share).ceil() as usize).clamp(1, live0 - stop_at);
+        let goal = (((live0 - target) as f64 * PASS_SHARE).ceil() as usize).clamp(1, live0 - stop_at);
         // Most collapses remove two triangles.
         let goal_edges = goal / 2;
         let threshold =
-            if goal_edges < keys.len() { cands[keys[goal_edges] as u32 as usize].cost * tune("EF", ERROR_FACTOR) } else { f64::INFINITY };
+            if goal_edges < keys.len() { cands[keys[goal_edges] as u32 as usize].cost * ERROR_FACTOR } else { f64::INFINITY };
         // Gather the plans under the threshold in order first (independent loads overlap).
         walk.clear();
         for &key in &keys {
@@ -139,7 +132,6 @@ pub(super) fn passes(
                 break;
             }
             if lock[c.keep as usize] == pass || lock[c.remove as usize] == pass {
-                n_locked += 1;
                 continue;
             }
             let plan = Plan { keep: c.keep, remove: c.remove, pos: DVec3::from(c.pos.map(f64::from)), cost: c.cost };
@@ -148,7 +140,6 @@ pub(super) fn passes(
                 run.skipped_for_error = true;
                 continue;
             }
-            n_allowed += 1;
             if !st.allowed(&plan) {
                 continue;
             }
@@ -158,40 +149,13 @@ pub(super) fn passes(
             run.collapses += 1;
             run.max_err = run.max_err.max(err);
         }
-        if std::env::var_os("QDBG").is_some() {
-            eprintln!("pass {pass}: {} cands, live {live0} -> {}, goal {goal}, thr {threshold:e}, allowed calls {n_allowed}, locked {n_locked}, reused {reused}, {:.1} ms (plan {t_plan:.1} sort {t_sort:.1})", cands.len(), st.live, tp.elapsed());
-        }
         std::mem::swap(&mut cands, &mut prev);
         std::mem::swap(&mut cstart, &mut prev_start);
-        if ((live0 - st.live) as f64) < tune("STALL", STALL_SHARE) * live0 as f64 {
+        if ((live0 - st.live) as f64) < STALL_SHARE * live0 as f64 {
             return Ok(());
         }
     }
     Ok(())
-}
-
-#[derive(Clone, Copy)]
-pub(super) struct Cpu(u64);
-impl Cpu {
-    pub(super) fn now() -> Cpu {
-        Cpu(std::fs::read_to_string("/proc/thread-self/schedstat")
-            .ok()
-            .and_then(|s| s.split_whitespace().next()?.parse().ok())
-            .unwrap_or(0))
-    }
-    pub(super) fn elapsed(&self) -> f64 {
-        (Cpu::now().0 - self.0) as f64 / 1e6
-    }
-}
-impl std::ops::Sub for Cpu {
-    type Output = f64;
-    fn sub(self, o: Cpu) -> f64 {
-        (self.0 - o.0) as f64 / 1e6
-    }
-}
-
-fn tune(name: &str, d: f64) -> f64 {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(d)
 }
 
 /// Sorts `keys` by their high 32 bits, stably (LSD radix, 11-bit digits).
@@ -225,7 +189,7 @@ mod tests {
     #[test]
     fn radix_sort_orders_by_the_high_half_stably() {
         let mut keys: Vec<u64> =
-            (0..5000u64).map(|i| (((i * 2_654_435_761) % 100_003) as f32).to_bits() as u64 * (1 << 32) | i).collect();
+            (0..5000u64).map(|i| (u64::from((((i * 2_654_435_761) % 100_003) as f32).to_bits()) << 32) | i).collect();
         let mut want = keys.clone();
         want.sort_by_key(|k| (k >> 32, *k as u32));
         radix_sort_high(&mut keys, &mut Vec::new());

@@ -20,6 +20,9 @@
 //!   of the two vertices are exactly the edge's opposite vertices: no edge gets a third
 //!   triangle), no triangle turns more than `max_normal_change_deg` (so none flips), no new
 //!   triangle has (near) zero area, no duplicate triangle, no component vanishes.
+//! - Order: batched passes (`batched.rs`: plan every edge, sort, collapse the cheapest ones
+//!   whose endpoints the pass has not touched) down to `HEAP_BELOW` × the count target, then
+//!   the exact heap for the last collapses, where the order matters most.
 //! - A 4-ary heap of edges with lazy invalidation: an entry carries the sum of both vertices'
 //!   version stamps; a collapse bumps both stamps and pushes the survivor's edges anew; stale
 //!   entries are purged when they outnumber the live edges several times over.
@@ -516,6 +519,20 @@ pub(crate) fn simplify(
     options: &Options,
     progress: &mut Progress,
 ) -> Result<Simplified> {
+    simplify_with(mesh, count, options, progress, batched::HEAP_BELOW)
+}
+
+/// `simplify`, with batched passes (`batched.rs`) down to `heap_below` × the count target,
+/// then the exact heap for the rest. `1.0`: passes all the way (the heap only finishes what a
+/// stalled pass leaves); `f64::INFINITY`: the heap alone. No passes run when the target is
+/// already that close; a max-error-only target runs the passes until they stall.
+pub(super) fn simplify_with(
+    mesh: &Mesh,
+    count: Option<usize>,
+    options: &Options,
+    progress: &mut Progress,
+    heap_below: f64,
+) -> Result<Simplified> {
     let n_in = mesh.triangles().len();
     let nv = mesh.positions().len();
     let diag = mesh.bbox().diagonal();
@@ -540,7 +557,6 @@ pub(crate) fn simplify(
         return Ok(finish(compact(mesh, mesh.positions(), &tris, &alive), stop::AT_OR_ABOVE_INPUT, 0, 0.0));
     }
     progress.report("quadrics", 0.0)?;
-    let t0 = super::batched::Cpu::now();
 
     // Per-vertex triangle lists (CSR, as the start of `refs`).
     let mut count_v = vec![0u32; nv];
@@ -692,22 +708,14 @@ pub(crate) fn simplify(
         live,
         cos_limit,
     };
-    if std::env::var_os("QDBG").is_some() {
-        eprintln!("setup {:.1}", t0.elapsed());
-    }
     let mut run = Run { collapses: 0, max_err: 0.0, skipped_for_error: false, live_in: live };
-    let hb: f64 = std::env::var("HB").ok().and_then(|v| v.parse().ok()).unwrap_or(batched::HEAP_BELOW as f64);
-    if count.is_none_or(|_| (target as f64 * hb) < live as f64) {
+    if heap_below.is_finite() && count.is_none_or(|_| (target as f64 * heap_below) < live as f64) {
         // Batched passes down to HEAP_BELOW × the count target (or until they stall), then
         // the exact heap for the rest.
-        let switch = count.map_or(0, |_| (target as f64 * hb) as usize);
+        let switch = count.map_or(0, |_| (target as f64 * heap_below) as usize);
         batched::passes(&mut st, switch, target, max_error, progress, &mut run)?;
     }
-    let t1 = super::batched::Cpu::now();
     let reason = heap_phase(&mut st, count.map(|_| target), max_error, progress, &mut run)?;
-    if std::env::var_os("QDBG").is_some() {
-        eprintln!("setup+passes {:.1}, heap {:.1}", t1 - t0, t1.elapsed());
-    }
     progress.report("compacting", 1.0)?;
     let pos: Vec<Vec3> = st.pos.iter().map(|p| p.as_vec3()).collect();
     Ok(finish(compact(mesh, &pos, &st.tris, &st.alive), reason, run.collapses, run.max_err))
@@ -715,7 +723,6 @@ pub(crate) fn simplify(
 
 /// The exact, one-collapse-at-a-time loop: a heap of every live edge, cheapest first, with lazy
 /// invalidation. Runs until `target` live triangles (if any), the guards or `max_error` stop it.
-#[inline(never)]
 fn heap_phase(
     st: &mut State,
     target: Option<usize>,
@@ -844,6 +851,84 @@ mod tests {
     fn empty_quadric_falls_back_to_the_midpoint() {
         let p = Quadric::default().minimize(DVec3::ZERO, DVec3::X);
         assert_eq!(p, DVec3::new(0.5, 0.0, 0.0));
+    }
+
+    /// A closed torus of `nu`×`nv` quads with deterministic radial noise.
+    fn bumpy_torus(nu: u32, nv: u32) -> Mesh {
+        let mut p = Vec::new();
+        let mut seed = 12345u64;
+        for i in 0..nu {
+            for j in 0..nv {
+                seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                let noise = ((seed >> 40) as f32 / (1u64 << 24) as f32 - 0.5) * 0.05;
+                let (u, v) = (i as f32 / nu as f32 * std::f32::consts::TAU, j as f32 / nv as f32 * std::f32::consts::TAU);
+                let r = 1.0 + noise + 0.2 * (3.0 * u).sin();
+                p.push(Vec3::new((3.0 + r * v.cos()) * u.cos(), (3.0 + r * v.cos()) * u.sin(), r * v.sin()));
+            }
+        }
+        let id = |i: u32, j: u32| (i % nu) * nv + (j % nv);
+        let mut t = Vec::new();
+        for i in 0..nu {
+            for j in 0..nv {
+                t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        let n = t.len();
+        Mesh::new(p, t, vec![0; n], vec![crate::mesh::Part { name: None, color: None }]).unwrap()
+    }
+
+    fn run_with(m: &Mesh, ratio: f64, heap_below: f64) -> Simplified {
+        let o = Options { target: super::super::Target { ratio: Some(ratio), ..Default::default() }, ..Options::default() };
+        let count = Some((ratio * m.triangles().len() as f64).round() as usize);
+        simplify_with(m, count, &o, &mut Progress::none(), heap_below).unwrap()
+    }
+
+    fn euler(m: &Mesh) -> i64 {
+        let mut edges: Vec<(u32, u32)> =
+            m.triangles().iter().flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]).map(|(a, b)| (a.min(b), a.max(b))).collect();
+        edges.sort_unstable();
+        let closed = edges.chunks(2).all(|c| c.len() == 2 && c[0] == c[1]);
+        assert!(closed, "every edge has exactly two triangles");
+        edges.dedup();
+        m.positions().len() as i64 - edges.len() as i64 + m.triangles().len() as i64
+    }
+
+    #[test]
+    fn batched_passes_alone_reach_the_target_and_keep_the_torus() {
+        let m = bumpy_torus(120, 60);
+        for ratio in [0.2, 0.05, 0.01] {
+            let want = (ratio * m.triangles().len() as f64).round() as usize;
+            let r = run_with(&m, ratio, 1.0);
+            assert_eq!(r.stop, stop::TARGET_REACHED);
+            assert!(r.triangles_out <= want && r.triangles_out + (want / 100).max(2) >= want, "{} for {want}", r.triangles_out);
+            assert!(r.mesh.triangles().iter().all(|t| !has_repeat(t)));
+            assert_eq!(euler(&r.mesh), 0, "genus 1 kept at {ratio}");
+            // Deterministic.
+            let again = run_with(&m, ratio, 1.0);
+            assert_eq!(r.mesh.triangles(), again.mesh.triangles());
+            assert_eq!(r.mesh.positions(), again.mesh.positions());
+        }
+    }
+
+    #[test]
+    fn hybrid_error_stays_close_to_the_exact_heap() {
+        let m = bumpy_torus(120, 60);
+        for ratio in [0.1, 0.02] {
+            let heap = run_with(&m, ratio, f64::INFINITY);
+            let hybrid = run_with(&m, ratio, batched::HEAP_BELOW);
+            let batched = run_with(&m, ratio, 1.0);
+            assert_eq!(hybrid.triangles_out, heap.triangles_out);
+            assert_eq!(euler(&hybrid.mesh), 0);
+            for (name, r) in [("hybrid", &hybrid), ("batched", &batched)] {
+                assert!(
+                    r.max_error_estimate <= 1.5 * heap.max_error_estimate,
+                    "{name} at {ratio}: {} vs the heap's {}",
+                    r.max_error_estimate,
+                    heap.max_error_estimate
+                );
+            }
+        }
     }
 
     #[test]

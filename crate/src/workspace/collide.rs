@@ -23,20 +23,15 @@ use std::rc::Rc;
 use tsify_next::Tsify;
 
 /// Which traversal answers a query. Every method returns the same pairs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Tsify)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, Tsify)]
 #[serde(tag = "kind", rename_all = "camelCase")]
 #[tsify(missing_as_null, from_wasm_abi, into_wasm_abi)]
 pub enum CollideMethod {
     /// Both SAH trees descended together (the default).
+    #[default]
     Bvtt,
     /// The 2012 leaf-box walk over level trees (shrunk boxes, as the app shows them).
     Classic { levels: u32, split: Split },
-}
-
-impl Default for CollideMethod {
-    fn default() -> Self {
-        CollideMethod::Bvtt
-    }
 }
 
 /// What one query between two entries found and what it cost.

@@ -10,7 +10,7 @@ fn material_runs_inside_one_object_keep_their_colours() {
     assert!(warnings.is_empty(), "{warnings:?}");
     assert_eq!(s.parts, 1);
     assert_eq!(s.part_list[0].triangles, 4);
-    let m: Vec<(Option<&str>, Option<[f64; 3]>, usize)> =
-        s.materials.iter().map(|m| (m.name.as_deref(), m.color, m.triangles)).collect();
+    type Row<'a> = (Option<&'a str>, Option<[f64; 3]>, usize);
+    let m: Vec<Row> = s.materials.iter().map(|m| (m.name.as_deref(), m.color, m.triangles)).collect();
     assert_eq!(m, vec![(Some("grey"), Some([0.5, 0.5, 0.5]), 1), (Some("orange"), Some([1.0, 0.5, 0.0]), 3)]);
 }

@@ -61,7 +61,8 @@ export function setupBoundsPanel(root: HTMLElement, app: App): void {
   const stage = h('span', { class: 'stage' });
   const bar = h('progress', { max: 1, value: 0 });
   const cancel = h('button', { 'data-action': 'cancel', class: 'cancel', hidden: true }, 'Cancel');
-  const progress = h('div', { class: 'row', 'data-bounds': 'progress', hidden: true }, stage, bar, cancel);
+  // The row is inside a plain div: `.row` sets `display`, which would defeat `hidden`.
+  const progress = h('div', { 'data-bounds': 'progress', hidden: true }, h('div', { class: 'row' }, stage, bar, cancel));
   const status = h('p', { class: 'note', 'data-stat': 'status' });
 
   // ---- results
@@ -121,17 +122,34 @@ export function setupBoundsPanel(root: HTMLElement, app: App): void {
     h('p', { class: 'result' }, 'Sampled: ', sampledVolume, ' ', sampledVs),
     parity,
   );
-  const convergenceChart = new Chart(body, {
-    xLabel: 'grid points along the longest side (side / h)',
-    yLabel: 'volume',
-    series: [
-      { label: 'sampled', color: '#ffa348', format: (y) => precise(y) },
-      { label: 'exact', color: '#a3c586', format: (y) => precise(y) },
-    ],
-    logX: true,
-    formatX: (x) => String(Math.round(x)),
-  });
-  convergenceChart.element.dataset.chart = 'convergence';
+  // Convergence: x = log2(side / h) labelled as side / h (16, 32 … 256 fall evenly); y = the
+  // sampled volume's error against the exact one in %, or the sampled volume itself when the
+  // surface has no exact volume. The chart is rebuilt when that choice changes.
+  const convergenceHost = h('div', { 'data-chart-host': 'convergence' });
+  body.append(convergenceHost);
+  let convergenceMode: 'error' | 'volume' | null = null;
+  let convergenceChart: Chart | null = null;
+  const convergenceChartFor = (mode: 'error' | 'volume'): Chart => {
+    if (convergenceChart && convergenceMode === mode) return convergenceChart;
+    convergenceChart?.destroy();
+    convergenceMode = mode;
+    const series =
+      mode === 'error'
+        ? [
+            { label: 'sampled vs exact', color: '#ffa348', format: (y: number) => `${Number(y.toPrecision(2))}%` },
+            { label: 'exact', color: '#a3c586', format: (y: number) => `${y.toFixed(1)}%` },
+          ]
+        : [{ label: 'sampled volume', color: '#ffa348', format: (y: number) => precise(y) }];
+    convergenceChart = new Chart(convergenceHost, {
+      xLabel: 'grid points along the longest side (side / h)',
+      yLabel: mode === 'error' ? 'error (%)' : 'volume',
+      series,
+      formatX: (x) => String(Math.round(2 ** x)),
+    });
+    convergenceChart.element.dataset.chart = 'convergence';
+    convergenceChart.element.dataset.mode = mode;
+    return convergenceChart;
+  };
   body.append(convergenceNote, h('div', { class: 'row' }, downloadButton));
 
   // ---- state
@@ -212,7 +230,7 @@ export function setupBoundsPanel(root: HTMLElement, app: App): void {
     sampledVs.textContent = '';
     table.replaceChildren();
     coverageChart.setPoints([]);
-    convergenceChart.setPoints([]);
+    convergenceChart?.setPoints([]);
     convergenceNote.textContent = '';
     parity.hidden = true;
     basis.textContent = '';
@@ -335,11 +353,14 @@ export function setupBoundsPanel(root: HTMLElement, app: App): void {
   };
 
   const showConvergence = (c: ConvergenceReport, r: BoundsReport) => {
-    const points = c.points.map((p) => ({ series: 0, x: p.divisor, y: p.volume }));
+    const exact = c.exact === null || c.exact === 0 ? null : Math.abs(c.exact);
+    const samples = c.points.map((p) => ({ divisor: p.divisor, volume: p.volume }));
     const here = side(r.id) / r.volume.sampled.step;
-    if (!points.some((p) => Math.abs(p.x - here) < 1e-6 * here)) points.push({ series: 0, x: here, y: r.volume.sampled.volume });
-    const exact = c.exact === null ? [] : points.map((p) => ({ series: 1, x: p.x, y: Math.abs(c.exact!) }));
-    convergenceChart.setPoints([...points, ...exact]);
+    if (!samples.some((p) => Math.abs(p.divisor - here) < 1e-6 * here)) samples.push({ divisor: here, volume: r.volume.sampled.volume });
+    const chart = convergenceChartFor(exact === null ? 'volume' : 'error');
+    const sampled = samples.map((p) => ({ series: 0, x: Math.log2(p.divisor), y: exact === null ? p.volume : (p.volume / exact - 1) * 100 }));
+    chart.setPoints(exact === null ? sampled : [...sampled, ...sampled.map((p) => ({ series: 1, x: p.x, y: 0 }))]);
+    chart.element.dataset.exact = String(exact);
     const finest = c.points[c.points.length - 1];
     convergenceNote.textContent = !c.parityValid
       ? 'Open surface: parity sampling does not converge to a volume.'
