@@ -53,7 +53,11 @@ fn estimate(a: &Mesh, la: &LevelTree, b: &Mesh, lb: &LevelTree, pose_b: DMat4) -
         let p = [bx.min, bx.max].map(|v| pose_b.transform_point3(v.as_dvec3()).as_vec3());
         meshscope::Aabb::new(p[0].min(p[1]), p[0].max(p[1]))
     };
-    let lbs: Vec<_> = lb.leaves().filter(|&i| !lb.node_triangles(i).is_empty()).map(|i| (map(lb.node_box(i)), lb.node_triangles(i).len())).collect();
+    let lbs: Vec<_> = lb
+        .leaves()
+        .filter(|&i| !lb.node_triangles(i).is_empty())
+        .map(|i| (map(lb.node_box(i)), lb.node_triangles(i).len()))
+        .collect();
     let mut work = 0.0;
     for i in la.leaves() {
         let tris = la.node_triangles(i);
@@ -74,7 +78,12 @@ fn estimate(a: &Mesh, la: &LevelTree, b: &Mesh, lb: &LevelTree, pose_b: DMat4) -
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let with_classic = args.iter().any(|a| a == "--classic");
-    let reps: usize = args.iter().position(|a| a == "--reps").and_then(|i| args.get(i + 1)).and_then(|s| s.parse().ok()).unwrap_or(50);
+    let reps: usize = args
+        .iter()
+        .position(|a| a == "--reps")
+        .and_then(|i| args.get(i + 1))
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(50);
     let dir = args
         .iter()
         .find(|a| !a.starts_with("--") && a.parse::<usize>().is_err())

@@ -56,7 +56,9 @@ fn main() {
         assert!(stats.closed && stats.volume.is_some(), "{:?}", stats.volume_reason);
         triangles = stats.triangles;
         let m = &loaded.mesh;
-        mesh_bytes = m.positions().len() * 12 + m.triangles().len() * 12 + m.triangle_parts().len() * 4
+        mesh_bytes = m.positions().len() * 12
+            + m.triangles().len() * 12
+            + m.triangle_parts().len() * 4
             + m.triangle_materials().len() * 4;
         best.0 = best.0.min((t1 - t0).as_secs_f64());
         best.1 = best.1.min((t2 - t1).as_secs_f64());

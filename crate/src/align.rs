@@ -155,7 +155,10 @@ mod tests {
 
     #[test]
     fn aligned_box_lies_on_the_axes_largest_first() {
-        let pose = DMat4::from_rotation_translation(DQuat::from_euler(glam::EulerRot::ZYX, 0.7, -0.4, 1.1), DVec3::new(10.0, -3.0, 2.0));
+        let pose = DMat4::from_rotation_translation(
+            DQuat::from_euler(glam::EulerRot::ZYX, 0.7, -0.4, 1.1),
+            DVec3::new(10.0, -3.0, 2.0),
+        );
         let mesh = box_mesh(pose);
         let f = principal_frame(&mesh).unwrap();
         let local = f.to_local();
@@ -175,7 +178,8 @@ mod tests {
 
     #[test]
     fn empty_surface_has_no_frame() {
-        let m = Mesh::new(vec![Vec3::ZERO; 3], vec![[0, 1, 2]], vec![0], vec![Part { name: None, color: None }]).unwrap();
+        let m =
+            Mesh::new(vec![Vec3::ZERO; 3], vec![[0, 1, 2]], vec![0], vec![Part { name: None, color: None }]).unwrap();
         assert!(principal_frame(&m).is_none());
     }
 }

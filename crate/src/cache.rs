@@ -6,8 +6,8 @@
 use crate::bvh::levels::{Fit, LevelTree, Split};
 use crate::bvh::sah::Bvh;
 use crate::mesh::Mesh;
-use crate::sphere::{BoundingSpheres, SphereFit, SphereTree};
 use crate::progress::Progress;
+use crate::sphere::{BoundingSpheres, SphereFit, SphereTree};
 use crate::Result;
 use std::cell::{OnceCell, RefCell};
 use std::collections::HashMap;
@@ -41,7 +41,14 @@ impl Cache {
 
     /// The 2012 level tree for these settings, built once (cancellable: a cancelled build
     /// caches nothing).
-    pub fn levels(&self, mesh: &Mesh, levels: u32, split: Split, fit: Fit, progress: &mut Progress) -> Result<Rc<LevelTree>> {
+    pub fn levels(
+        &self,
+        mesh: &Mesh,
+        levels: u32,
+        split: Split,
+        fit: Fit,
+        progress: &mut Progress,
+    ) -> Result<Rc<LevelTree>> {
         if let Some(t) = self.levels.borrow().get(&(levels, split, fit)) {
             return Ok(t.clone());
         }
@@ -78,7 +85,13 @@ impl Cache {
 
     /// The 2012 sphere hierarchy with at least `levels` levels (a deeper cached one is reused,
     /// as for [`Cache::levels_at_least`]); a cancelled build caches nothing.
-    pub fn sphere_tree(&self, mesh: &Mesh, levels: u32, fit: SphereFit, progress: &mut Progress) -> Result<Rc<SphereTree>> {
+    pub fn sphere_tree(
+        &self,
+        mesh: &Mesh,
+        levels: u32,
+        fit: SphereFit,
+        progress: &mut Progress,
+    ) -> Result<Rc<SphereTree>> {
         let deeper = self
             .sphere_trees
             .borrow()

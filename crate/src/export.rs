@@ -63,14 +63,20 @@ mod tests {
         assert_eq!(back.triangles(), m.triangles());
         assert_eq!(back.positions(), m.positions(), "f32 coordinates survive exactly");
         assert_eq!(back.triangle_parts(), m.triangle_parts());
-        assert_eq!(back.parts().iter().map(|p| p.name.clone()).collect::<Vec<_>>(), vec![Some("a".into()), Some("b".into())]);
+        assert_eq!(
+            back.parts().iter().map(|p| p.name.clone()).collect::<Vec<_>>(),
+            vec![Some("a".into()), Some("b".into())]
+        );
         assert_eq!(back.triangle_materials(), m.triangle_materials());
     }
 
     #[test]
     fn transform_is_applied_when_asked() {
-        let m = load(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", &MaterialLibraries::default(), &mut Progress::none()).unwrap().mesh;
-        let t = DMat4::from_scale_rotation_translation(DVec3::splat(2.0), glam::DQuat::IDENTITY, DVec3::new(0.0, 5.0, 0.0));
+        let m = load(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", &MaterialLibraries::default(), &mut Progress::none())
+            .unwrap()
+            .mesh;
+        let t =
+            DMat4::from_scale_rotation_translation(DVec3::splat(2.0), glam::DQuat::IDENTITY, DVec3::new(0.0, 5.0, 0.0));
         let text = to_obj(&m, "t", Some(t));
         assert!(text.contains("v 2 5 0\n"), "{text}");
         assert!(text.contains("v 0 7 0\n"), "{text}");

@@ -2,6 +2,7 @@
 //! everything else is plain Rust tested natively.
 
 pub mod align;
+pub mod bindings;
 pub mod bounds;
 pub mod bvh;
 pub mod cache;
@@ -15,10 +16,10 @@ pub mod progress;
 pub mod simplify;
 pub mod sphere;
 pub mod stats;
+pub mod testing;
 pub mod topology;
 pub mod volume;
 pub mod weld;
-pub mod bindings;
 pub mod workspace;
 
 pub use bounds::Aabb;

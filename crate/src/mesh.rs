@@ -275,7 +275,8 @@ mod tests {
 
     #[test]
     fn parts_are_the_default_materials() {
-        let parts = vec![Part { name: Some("a".into()), color: Some([1.0, 0.0, 0.0]) }, Part { name: None, color: None }];
+        let parts =
+            vec![Part { name: Some("a".into()), color: Some([1.0, 0.0, 0.0]) }, Part { name: None, color: None }];
         let m = Mesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y], vec![[0, 1, 2], [0, 2, 1]], vec![1, 0], parts).unwrap();
         assert_eq!(m.triangle_materials(), &[1, 0]);
         assert_eq!(m.materials()[0], Material { name: Some("a".into()), color: Some([1.0, 0.0, 0.0]) });

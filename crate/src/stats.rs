@@ -184,14 +184,7 @@ mod tests {
     }
 
     fn unit_cube(offset: Vec3) -> Mesh {
-        let p: Vec<Vec3> =
-            (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32) + offset).collect();
-        #[rustfmt::skip]
-        let t = vec![
-            [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
-            [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
-        ];
-        Mesh::new(p, t, vec![0; 12], one_part()).unwrap()
+        crate::testing::cube(1.0, offset)
     }
 
     fn tetra(p: [Vec3; 4], extra: &[[u32; 3]]) -> Mesh {

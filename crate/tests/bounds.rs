@@ -10,7 +10,6 @@ use meshscope::topology::Topology;
 use meshscope::volume::sampled::{self, LineQuery};
 use meshscope::{Aabb, Mesh, Part, Progress};
 use std::cell::Cell;
-use std::path::PathBuf;
 
 // ---------------------------------------------------------------------------------------------
 // Shapes
@@ -30,22 +29,7 @@ fn mesh(p: Vec<Vec3>, mut t: Vec<[u32; 3]>) -> Mesh {
 }
 
 fn unit_cube() -> Mesh {
-    let p = (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
-    let t = vec![
-        [0, 2, 1],
-        [1, 2, 3],
-        [4, 5, 6],
-        [5, 7, 6],
-        [0, 1, 4],
-        [1, 5, 4],
-        [2, 6, 3],
-        [3, 6, 7],
-        [0, 4, 2],
-        [2, 4, 6],
-        [1, 3, 5],
-        [3, 7, 5],
-    ];
-    mesh(p, t)
+    meshscope::testing::cube(1.0, Vec3::ZERO)
 }
 
 const PHI: f64 = 1.618_033_988_749_895;
@@ -324,19 +308,7 @@ fn exact_sphere_on_random_clouds() {
 // ---------------------------------------------------------------------------------------------
 // Shared models
 
-fn models_dir() -> Option<PathBuf> {
-    let dir = match std::env::var_os("MESHSCOPE_MODELS") {
-        Some(d) => PathBuf::from(d),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/models"),
-    };
-    if dir.join("PROVENANCE.md").is_file() {
-        Some(dir)
-    } else {
-        assert!(std::env::var("CI").as_deref() != Ok("true"), "CI=true but ../shared/models is missing");
-        eprintln!("skipped: ../shared/models not found (set MESHSCOPE_MODELS)");
-        None
-    }
-}
+use meshscope::testing::models_dir;
 
 fn load(name: &str) -> Option<Mesh> {
     let dir = models_dir()?;

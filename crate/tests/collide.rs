@@ -8,22 +8,8 @@ use meshscope::bvh::sah::Bvh;
 use meshscope::collide::{self, brute_force, bvtt, classic, transformed_copy};
 use meshscope::{MaterialLibraries, Mesh, Part, Progress};
 use proptest::prelude::*;
-use std::path::PathBuf;
 
-fn models_dir() -> Option<PathBuf> {
-    let dir = match std::env::var_os("MESHSCOPE_MODELS") {
-        Some(d) => PathBuf::from(d),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/models"),
-    };
-    if dir.join("PROVENANCE.md").is_file() {
-        Some(dir)
-    } else if std::env::var("CI").is_ok_and(|v| v == "true") {
-        panic!("models folder {} missing under CI", dir.display());
-    } else {
-        eprintln!("skipping: no models at {}", dir.display());
-        None
-    }
-}
+use meshscope::testing::models_dir;
 
 fn load(dir: &std::path::Path, name: &str) -> Mesh {
     let bytes = std::fs::read(dir.join(name)).unwrap();
@@ -121,13 +107,11 @@ fn triangle() -> impl Strategy<Value = [[f32; 3]; 3]> {
 fn any_pose() -> impl Strategy<Value = DMat4> {
     prop_oneof![
         Just(DMat4::IDENTITY),
-        (0.25f64..4.0, prop::array::uniform3(-180.0f64..180.0), prop::array::uniform3(-2.0f64..2.0)).prop_map(
-            |(s, r, t)| collide::pose(s, DVec3::from(r), DVec3::from(t))
-        ),
+        (0.25f64..4.0, prop::array::uniform3(-180.0f64..180.0), prop::array::uniform3(-2.0f64..2.0))
+            .prop_map(|(s, r, t)| collide::pose(s, DVec3::from(r), DVec3::from(t))),
         // Exact scalings and shifts keep the integer structure (touching cases survive).
-        (1u32..3, prop::array::uniform3(-2i32..3)).prop_map(|(s, t)| {
-            scale_then_move(s as f64, DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64))
-        }),
+        (1u32..3, prop::array::uniform3(-2i32..3))
+            .prop_map(|(s, t)| { scale_then_move(s as f64, DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64)) }),
     ]
 }
 

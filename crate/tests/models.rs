@@ -10,23 +10,9 @@ use std::collections::HashMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-fn models_dir() -> Option<PathBuf> {
-    let dir = match std::env::var_os("MESHSCOPE_MODELS") {
-        Some(d) => PathBuf::from(d),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/models"),
-    };
-    dir.join("PROVENANCE.md").is_file().then_some(dir)
-}
-
 /// Under CI a missing folder is a failure; elsewhere a skip that says so.
 fn require_models() -> Option<PathBuf> {
-    let dir = models_dir();
-    let ci = std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false" && v != "0");
-    if dir.is_none() {
-        assert!(!ci, "CI is set but ../shared/models (or MESHSCOPE_MODELS) with PROVENANCE.md is missing");
-        eprintln!("skipped: ../shared/models not found (set MESHSCOPE_MODELS)");
-    }
-    dir
+    meshscope::testing::models_dir()
 }
 
 struct Row {
@@ -230,7 +216,10 @@ fn check_model(file: &str) {
     check(s.triangles == row.triangles, format!("triangles {} vs PROVENANCE {}", s.triangles, row.triangles));
     check(s.vertices <= row.vertices, "merging never adds vertices".into());
     check(s.part_list.iter().map(|p| p.triangles).sum::<usize>() == s.triangles, "part triangle counts add up".into());
-    check(s.materials.iter().map(|m| m.triangles).sum::<usize>() == s.triangles, "material triangle counts add up".into());
+    check(
+        s.materials.iter().map(|m| m.triangles).sum::<usize>() == s.triangles,
+        "material triangle counts add up".into(),
+    );
     check(s.area.is_finite() && s.area > 0.0, format!("area {}", s.area));
     check(s.volume.is_some() != s.volume_reason.is_some(), "a volume or a reason, never both or neither".into());
     if row.topology_comparable {
@@ -263,7 +252,10 @@ fn check_model(file: &str) {
     check(s.closed == (pinned.2 == 0), format!("closed {} with {} boundary edges pinned", s.closed, pinned.2));
     check(
         s.volume.is_some() == (pinned.2 == 0 && pinned.4 == 0),
-        format!("volume {:?} ({:?}) with pinned boundary {} and inconsistent {}", s.volume, s.volume_reason, pinned.2, pinned.4),
+        format!(
+            "volume {:?} ({:?}) with pinned boundary {} and inconsistent {}",
+            s.volume, s.volume_reason, pinned.2, pinned.4
+        ),
     );
     if let Some(Reference { volume, min, max }) = fx.reference.get(file) {
         for k in 0..3 {

@@ -1,12 +1,12 @@
 //! One file per fixed bug (issue 5), each through the whole path the CLI takes: OBJ bytes →
 //! `Workspace::load_obj` → stats.
 
-#[path = "repro/common.rs"]
-mod common;
 #[path = "repro/collapsed_triangles.rs"]
 mod collapsed_triangles;
 #[path = "repro/comment_backslash.rs"]
 mod comment_backslash;
+#[path = "repro/common.rs"]
+mod common;
 #[path = "repro/huge_coordinates.rs"]
 mod huge_coordinates;
 #[path = "repro/materials_per_run.rs"]

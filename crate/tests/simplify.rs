@@ -3,28 +3,14 @@
 //! limits, and the classic passes. Real-model tests skip (and say so) when the shared folder is
 //! absent, unless CI=true, where a missing folder is a failure.
 
+use glam::{DVec3, Vec3};
 use meshscope::mesh::{Mesh, Part};
 use meshscope::simplify::{self, classic_pass, stop, Method, Options, Simplified, Target};
 use meshscope::topology::Topology;
 use meshscope::{MaterialLibraries, Progress};
-use glam::{DVec3, Vec3};
 use std::collections::HashSet;
-use std::path::PathBuf;
 
-fn models_dir() -> Option<PathBuf> {
-    let dir = match std::env::var_os("MESHSCOPE_MODELS") {
-        Some(d) => PathBuf::from(d),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/models"),
-    };
-    if dir.join("PROVENANCE.md").is_file() {
-        Some(dir)
-    } else if std::env::var("CI").is_ok_and(|v| v == "true") {
-        panic!("CI=true but the shared models are not at {}", dir.display());
-    } else {
-        eprintln!("skipped: ../shared/models not found (set MESHSCOPE_MODELS)");
-        None
-    }
-}
+use meshscope::testing::models_dir;
 
 fn load(name: &str) -> Option<Mesh> {
     let dir = models_dir()?;
@@ -192,7 +178,10 @@ fn random_open_meshes_keep_their_border_when_locked() {
         check_output(&m, &locked, true);
         let out: HashSet<[u32; 3]> = locked.mesh.positions().iter().map(|p| p.to_array().map(f32::to_bits)).collect();
         for p in &border {
-            assert!(out.contains(&p.to_array().map(f32::to_bits)), "seed {seed}: locked border vertex {p} moved or went");
+            assert!(
+                out.contains(&p.to_array().map(f32::to_bits)),
+                "seed {seed}: locked border vertex {p} moved or went"
+            );
         }
         // The same target without the lock does take border vertices (so the check can fail).
         let free = run(&m, &qem(0.1));
@@ -246,22 +235,32 @@ fn impossible_targets_say_why() {
     let m = noisy_torus(30, 16, 9);
     let n = m.triangles().len();
     // 0 triangles: the guards stop it, with a valid mesh left.
-    let zero = run(&m, &Options { target: Target { ratio: None, triangles: Some(0), max_error: None }, ..Options::default() });
+    let zero =
+        run(&m, &Options { target: Target { ratio: None, triangles: Some(0), max_error: None }, ..Options::default() });
     assert_eq!(zero.stop, stop::GUARDS);
     assert!(zero.triangles_out > 0 && zero.triangles_out < n / 10);
     check_output(&m, &zero, true);
     assert!(Topology::of(&zero.mesh).is_closed());
     // More than the input: nothing to do, the input back.
-    let more = run(&m, &Options { target: Target { ratio: None, triangles: Some(n + 10), max_error: None }, ..Options::default() });
+    let more = run(
+        &m,
+        &Options { target: Target { ratio: None, triangles: Some(n + 10), max_error: None }, ..Options::default() },
+    );
     assert_eq!(more.stop, stop::AT_OR_ABOVE_INPUT);
     assert_eq!(more.triangles_out, n);
     assert_eq!(more.mesh.triangles(), m.triangles());
     // A tiny max error: stops early, within it.
-    let tight = run(&m, &Options { target: Target { ratio: None, triangles: None, max_error: Some(1e-4) }, ..Options::default() });
+    let tight = run(
+        &m,
+        &Options { target: Target { ratio: None, triangles: None, max_error: Some(1e-4) }, ..Options::default() },
+    );
     assert_eq!(tight.stop, stop::MAX_ERROR_REACHED);
     assert!(tight.max_error_estimate <= 1e-4 && tight.triangles_out > n / 2, "{} left", tight.triangles_out);
     // Ratio and max error together: the first reached stops.
-    let both = run(&m, &Options { target: Target { ratio: Some(0.5), triangles: None, max_error: Some(1.0) }, ..Options::default() });
+    let both = run(
+        &m,
+        &Options { target: Target { ratio: Some(0.5), triangles: None, max_error: Some(1.0) }, ..Options::default() },
+    );
     assert_target(&both, 0.5);
 }
 
@@ -269,7 +268,15 @@ fn impossible_targets_say_why() {
 
 #[test]
 fn qem_on_real_models_keeps_every_invariant() {
-    for name in ["armadillo.obj", "fandisk.obj", "spot.obj", "car.obj", "teapot.obj", "stanford-bunny.obj", "car-infiniti-q50.obj"] {
+    for name in [
+        "armadillo.obj",
+        "fandisk.obj",
+        "spot.obj",
+        "car.obj",
+        "teapot.obj",
+        "stanford-bunny.obj",
+        "car-infiniti-q50.obj",
+    ] {
         let Some(m) = load(name) else { return };
         let before = Topology::of(&m);
         for ratio in [0.1, 0.01] {
@@ -286,7 +293,13 @@ fn qem_on_real_models_keeps_every_invariant() {
                 assert_target(&r, ratio);
             }
             assert!(r.max_error_estimate.is_finite() && r.max_error_estimate >= 0.0);
-            eprintln!("{name} at {ratio}: {} → {} ({}), error estimate {:.4}%", r.triangles_in, r.triangles_out, r.stop, 100.0 * r.max_error_estimate);
+            eprintln!(
+                "{name} at {ratio}: {} → {} ({}), error estimate {:.4}%",
+                r.triangles_in,
+                r.triangles_out,
+                r.stop,
+                100.0 * r.max_error_estimate
+            );
         }
     }
 }

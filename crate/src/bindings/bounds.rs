@@ -104,7 +104,12 @@ impl Workspace {
     /// The sampled volume at each step (model units; default: longest side / 16 … 256) beside
     /// the exact one.
     #[wasm_bindgen(js_name = boundsConvergence, unchecked_return_type = "ConvergenceReport")]
-    pub fn bounds_convergence(&self, id: u32, steps: Option<Vec<f64>>, progress: Option<Function>) -> Result<JsValue, JsError> {
+    pub fn bounds_convergence(
+        &self,
+        id: u32,
+        steps: Option<Vec<f64>>,
+        progress: Option<Function>,
+    ) -> Result<JsValue, JsError> {
         to_js(&with_progress(progress, |p| self.inner.bounds_convergence(id, steps.as_deref(), p))?)
     }
 

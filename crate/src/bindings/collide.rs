@@ -30,7 +30,8 @@ impl Workspace {
         #[wasm_bindgen(unchecked_param_type = "CollideMethod")] method: JsValue,
         progress: Option<Function>,
     ) -> Result<JsValue, JsError> {
-        let method = serde_wasm_bindgen::from_value(method).map_err(|e| JsError::new(&format!("collide method: {e}")))?;
+        let method =
+            serde_wasm_bindgen::from_value(method).map_err(|e| JsError::new(&format!("collide method: {e}")))?;
         let report = with_progress(progress, |p| self.inner.collide(a, b, method, p))?;
         let out = to_js(&report)?;
         let flat: Vec<u32> = report.pairs.iter().flatten().copied().collect();
@@ -48,7 +49,8 @@ impl Workspace {
         #[wasm_bindgen(unchecked_param_type = "CollideMethod")] method: JsValue,
         progress: Option<Function>,
     ) -> Result<JsValue, JsError> {
-        let method = serde_wasm_bindgen::from_value(method).map_err(|e| JsError::new(&format!("collide method: {e}")))?;
+        let method =
+            serde_wasm_bindgen::from_value(method).map_err(|e| JsError::new(&format!("collide method: {e}")))?;
         to_js(&with_progress(progress, |p| self.inner.colliding_models(ids, method, p))?)
     }
 

@@ -420,25 +420,9 @@ fn clip_plane(poly: &[DVec3], out: &mut [DVec3; 9], axis: usize, c: f64, keep_ab
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::Part;
 
     fn cube() -> Mesh {
-        let p = (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect();
-        let t = vec![
-            [0, 2, 1],
-            [1, 2, 3],
-            [4, 5, 6],
-            [5, 7, 6],
-            [0, 1, 4],
-            [1, 5, 4],
-            [2, 6, 3],
-            [3, 6, 7],
-            [0, 4, 2],
-            [2, 4, 6],
-            [1, 3, 5],
-            [3, 7, 5],
-        ];
-        Mesh::new(p, t, vec![0; 12], vec![Part { name: None, color: None }]).unwrap()
+        crate::testing::cube(1.0, Vec3::ZERO)
     }
 
     #[test]

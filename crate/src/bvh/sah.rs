@@ -792,11 +792,7 @@ pub fn closest_on_triangle(p: DVec3, a: DVec3, b: DVec3, c: DVec3) -> DVec3 {
     let den = va + vb + vc;
     if den == 0.0 || !den.is_finite() {
         // Degenerate (zero-area) triangle: the best of its three edges.
-        let cands = [
-            closest_on_segment(p, a, b),
-            closest_on_segment(p, b, c),
-            closest_on_segment(p, c, a),
-        ];
+        let cands = [closest_on_segment(p, a, b), closest_on_segment(p, b, c), closest_on_segment(p, c, a)];
         return cands
             .into_iter()
             .min_by(|x, y| (*x - p).length_squared().total_cmp(&(*y - p).length_squared()))
@@ -1136,7 +1132,8 @@ mod tests {
     #[test]
     fn edge_sign_is_antisymmetric_and_only_zero_on_a_point_edge() {
         let mut rng = Rng(99);
-        let pick = |rng: &mut Rng| DVec3::new((rng.next() % 3) as f64, (rng.next() % 3) as f64, (rng.next() % 3) as f64);
+        let pick =
+            |rng: &mut Rng| DVec3::new((rng.next() % 3) as f64, (rng.next() % 3) as f64, (rng.next() % 3) as f64);
         for _ in 0..20000 {
             let (p, q, u, v) = (pick(&mut rng), pick(&mut rng), pick(&mut rng), pick(&mut rng));
             if p == q {

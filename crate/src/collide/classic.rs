@@ -32,7 +32,8 @@ pub fn collide(a: &Mesh, tree_a: &LevelTree, pose_a: DMat4, b: &Mesh, tree_b: &L
         .map(|i| (i, frames.map_box(&tree_b.node_box(i))))
         .collect();
     let boxes_a: Vec<Aabb> = (0..a.triangles().len()).map(|t| triangle_box(&a.corners(t))).collect();
-    let world = |m: &Mesh, pose: &DMat4| -> Vec<DVec3> { m.positions().iter().map(|&v| world_point(pose, v)).collect() };
+    let world =
+        |m: &Mesh, pose: &DMat4| -> Vec<DVec3> { m.positions().iter().map(|&v| world_point(pose, v)).collect() };
     let (wa, wb) = (world(a, &pose_a), world(b, &pose_b));
     let tri = |w: &[DVec3], t: [u32; 3]| t.map(|v| w[v as usize]);
     let (ta, tb) = (a.triangles(), b.triangles());

@@ -106,10 +106,14 @@ mod tests {
 
     fn lines(text: &str) -> Vec<(usize, String)> {
         let mut out = Vec::new();
-        for_each_logical_line(text, |k| k == "g", |n, _, l| {
-            out.push((n, l.to_string()));
-            Ok(())
-        })
+        for_each_logical_line(
+            text,
+            |k| k == "g",
+            |n, _, l| {
+                out.push((n, l.to_string()));
+                Ok(())
+            },
+        )
         .unwrap();
         out
     }

@@ -57,10 +57,8 @@ pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress
     if !parsed.libraries.is_empty() && !undefined.is_empty() {
         let more = if undefined.len() > 5 { format!(" and {} more", undefined.len() - 5) } else { String::new() };
         let list: Vec<String> = undefined.iter().take(5).map(|n| format!("'{n}'")).collect();
-        warnings.push(format!(
-            "materials not defined in the given libraries, shown uncoloured: {}{more}",
-            list.join(", ")
-        ));
+        warnings
+            .push(format!("materials not defined in the given libraries, shown uncoloured: {}{more}", list.join(", ")));
     }
     let mut parts = parsed.parts;
     for &(part, material) in &parsed.runs {
@@ -204,8 +202,12 @@ mod tests {
     #[test]
     fn utf8_bom_is_stripped() {
         // Without stripping, the first keyword is "\u{feff}v" and vertex 1 is missing.
-        let m = load(b"\xef\xbb\xbfv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", &MaterialLibraries::default(), &mut Progress::none())
-            .unwrap();
+        let m = load(
+            b"\xef\xbb\xbfv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+            &MaterialLibraries::default(),
+            &mut Progress::none(),
+        )
+        .unwrap();
         assert!(m.warnings.is_empty(), "{:?}", m.warnings);
         assert_eq!(m.mesh.positions().len(), 3);
     }
@@ -214,7 +216,8 @@ mod tests {
     /// shifting every later index.
     #[test]
     fn a_comment_ending_in_backslash_does_not_swallow_the_next_line() {
-        let m = load_str("# exported to C:\\models\\\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 # C:\\x\\\nf 3 2 1\n").unwrap();
+        let m =
+            load_str("# exported to C:\\models\\\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 # C:\\x\\\nf 3 2 1\n").unwrap();
         assert_eq!(m.mesh.positions().len(), 3);
         assert_eq!(m.mesh.triangles().len(), 2);
         assert_eq!(m.mesh.corners(0), [Vec3::ZERO, Vec3::X, Vec3::Y]);
@@ -422,8 +425,12 @@ mod tests {
             seen.push((s.to_string(), f));
             true
         };
-        load("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".as_bytes(), &MaterialLibraries::default(), &mut Progress::new(&mut record))
-            .unwrap();
+        load(
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".as_bytes(),
+            &MaterialLibraries::default(),
+            &mut Progress::new(&mut record),
+        )
+        .unwrap();
         assert_eq!(seen.first().map(|s| s.0.as_str()), Some("parsing"));
         assert_eq!(seen.last(), Some(&("indexing".to_string(), 1.0)));
     }

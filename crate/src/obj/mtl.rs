@@ -51,17 +51,22 @@ pub(crate) fn read_library(name: &str, bytes: &[u8], warnings: &mut Vec<String>)
 /// numbers, so such lines are dropped, with a warning, before it sees them.
 fn sanitize(text: &str, name: &str, warnings: &mut Vec<String>) -> String {
     let mut out = String::with_capacity(text.len());
-    let _ = for_each_logical_line(text, |k| k == "newmtl", |line_no, _, line| {
-        let mut words = line.split_whitespace();
-        if let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() {
-            if words.take(3).filter(|w| w.parse::<f32>().is_ok_and(f32::is_finite)).count() < 3 {
-                warnings.push(format!("material library '{name}' line {line_no}: '{key}' needs 3 numbers; ignored"));
-                return Ok(());
+    let _ = for_each_logical_line(
+        text,
+        |k| k == "newmtl",
+        |line_no, _, line| {
+            let mut words = line.split_whitespace();
+            if let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() {
+                if words.take(3).filter(|w| w.parse::<f32>().is_ok_and(f32::is_finite)).count() < 3 {
+                    warnings
+                        .push(format!("material library '{name}' line {line_no}: '{key}' needs 3 numbers; ignored"));
+                    return Ok(());
+                }
             }
-        }
-        out.push_str(line);
-        out.push('\n');
-        Ok(())
-    });
+            out.push_str(line);
+            out.push('\n');
+            Ok(())
+        },
+    );
     out
 }

@@ -384,10 +384,7 @@ fn parse_number(token: &str, line: usize, what: &str) -> Result<f32> {
     let word = token.trim_start_matches(['+', '-']).to_ascii_lowercase();
     if value.is_infinite() && word != "inf" && word != "infinity" {
         // A finite decimal beyond f32's range (`1e39`, `1e308`): finite, just too big.
-        return Err(Error::at(
-            line,
-            format!("{what} '{}' overflows 32-bit floats (largest ±3.4e38)", shorten(token)),
-        ));
+        return Err(Error::at(line, format!("{what} '{}' overflows 32-bit floats (largest ±3.4e38)", shorten(token))));
     }
     Err(Error::at(line, format!("{what} '{}' is not finite", shorten(token))))
 }

@@ -116,8 +116,11 @@ pub(super) fn passes(
         let goal = (((live0 - target) as f64 * PASS_SHARE).ceil() as usize).clamp(1, live0 - stop_at);
         // Most collapses remove two triangles.
         let goal_edges = goal / 2;
-        let threshold =
-            if goal_edges < keys.len() { cands[keys[goal_edges] as u32 as usize].cost * ERROR_FACTOR } else { f64::INFINITY };
+        let threshold = if goal_edges < keys.len() {
+            cands[keys[goal_edges] as u32 as usize].cost * ERROR_FACTOR
+        } else {
+            f64::INFINITY
+        };
         // Gather the plans under the threshold in order first (independent loads overlap).
         walk.clear();
         for &key in &keys {

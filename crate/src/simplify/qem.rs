@@ -62,7 +62,18 @@ impl Quadric {
         let (a, b, c) = (n.x, n.y, n.z);
         let w = weight;
         Quadric {
-            q: [a * a * w, a * b * w, a * c * w, a * d * w, b * b * w, b * c * w, b * d * w, c * c * w, c * d * w, d * d * w],
+            q: [
+                a * a * w,
+                a * b * w,
+                a * c * w,
+                a * d * w,
+                b * b * w,
+                b * c * w,
+                b * d * w,
+                c * c * w,
+                c * d * w,
+                d * d * w,
+            ],
             area,
         }
     }
@@ -861,7 +872,8 @@ mod tests {
             for j in 0..nv {
                 seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
                 let noise = ((seed >> 40) as f32 / (1u64 << 24) as f32 - 0.5) * 0.05;
-                let (u, v) = (i as f32 / nu as f32 * std::f32::consts::TAU, j as f32 / nv as f32 * std::f32::consts::TAU);
+                let (u, v) =
+                    (i as f32 / nu as f32 * std::f32::consts::TAU, j as f32 / nv as f32 * std::f32::consts::TAU);
                 let r = 1.0 + noise + 0.2 * (3.0 * u).sin();
                 p.push(Vec3::new((3.0 + r * v.cos()) * u.cos(), (3.0 + r * v.cos()) * u.sin(), r * v.sin()));
             }
@@ -879,14 +891,19 @@ mod tests {
     }
 
     fn run_with(m: &Mesh, ratio: f64, heap_below: f64) -> Simplified {
-        let o = Options { target: super::super::Target { ratio: Some(ratio), ..Default::default() }, ..Options::default() };
+        let o =
+            Options { target: super::super::Target { ratio: Some(ratio), ..Default::default() }, ..Options::default() };
         let count = Some((ratio * m.triangles().len() as f64).round() as usize);
         simplify_with(m, count, &o, &mut Progress::none(), heap_below).unwrap()
     }
 
     fn euler(m: &Mesh) -> i64 {
-        let mut edges: Vec<(u32, u32)> =
-            m.triangles().iter().flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])]).map(|(a, b)| (a.min(b), a.max(b))).collect();
+        let mut edges: Vec<(u32, u32)> = m
+            .triangles()
+            .iter()
+            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .map(|(a, b)| (a.min(b), a.max(b)))
+            .collect();
         edges.sort_unstable();
         let closed = edges.chunks(2).all(|c| c.len() == 2 && c[0] == c[1]);
         assert!(closed, "every edge has exactly two triangles");
@@ -901,7 +918,11 @@ mod tests {
             let want = (ratio * m.triangles().len() as f64).round() as usize;
             let r = run_with(&m, ratio, 1.0);
             assert_eq!(r.stop, stop::TARGET_REACHED);
-            assert!(r.triangles_out <= want && r.triangles_out + (want / 100).max(2) >= want, "{} for {want}", r.triangles_out);
+            assert!(
+                r.triangles_out <= want && r.triangles_out + (want / 100).max(2) >= want,
+                "{} for {want}",
+                r.triangles_out
+            );
             assert!(r.mesh.triangles().iter().all(|t| !has_repeat(t)));
             assert_eq!(euler(&r.mesh), 0, "genus 1 kept at {ratio}");
             // Deterministic.
@@ -950,4 +971,3 @@ mod tests {
         assert_eq!(h.pop().unwrap().a, 2);
     }
 }
-

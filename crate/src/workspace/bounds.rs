@@ -172,7 +172,12 @@ impl Workspace {
         e.cache().levels_at_least(e.mesh(), o.levels, o.split, o.fit, progress)
     }
 
-    fn sphere_hierarchy(&self, id: MeshId, o: &BoundsOptions, progress: &mut Progress) -> Result<std::rc::Rc<SphereTree>> {
+    fn sphere_hierarchy(
+        &self,
+        id: MeshId,
+        o: &BoundsOptions,
+        progress: &mut Progress,
+    ) -> Result<std::rc::Rc<SphereTree>> {
         check_levels(o.levels)?;
         let e = self.get(id)?;
         e.cache().sphere_tree(e.mesh(), o.levels, o.sphere_fit, progress)
@@ -255,19 +260,36 @@ impl Workspace {
 
     /// The non-empty boxes of `level` (≤ `options.levels`) as 6 floats each (min xyz, max xyz),
     /// in model coordinates.
-    pub fn bounds_boxes(&self, id: MeshId, options: &BoundsOptions, level: u32, progress: &mut Progress) -> Result<Vec<f32>> {
+    pub fn bounds_boxes(
+        &self,
+        id: MeshId,
+        options: &BoundsOptions,
+        level: u32,
+        progress: &mut Progress,
+    ) -> Result<Vec<f32>> {
         check_level(level, options.levels)?;
         Ok(self.box_tree(id, options, progress)?.level_box_array(level))
     }
 
     /// The spheres of `level` (≤ `options.levels`) as 4 floats each (centre xyz, radius).
-    pub fn bounds_spheres(&self, id: MeshId, options: &BoundsOptions, level: u32, progress: &mut Progress) -> Result<Vec<f32>> {
+    pub fn bounds_spheres(
+        &self,
+        id: MeshId,
+        options: &BoundsOptions,
+        level: u32,
+        progress: &mut Progress,
+    ) -> Result<Vec<f32>> {
         check_level(level, options.levels)?;
         Ok(self.sphere_hierarchy(id, options, progress)?.level_sphere_array(level))
     }
 
     /// Boxes of every level 0…`options.levels`, concatenated, and how many each level has.
-    pub fn bounds_all_boxes(&self, id: MeshId, options: &BoundsOptions, progress: &mut Progress) -> Result<(Vec<f32>, Vec<u32>)> {
+    pub fn bounds_all_boxes(
+        &self,
+        id: MeshId,
+        options: &BoundsOptions,
+        progress: &mut Progress,
+    ) -> Result<(Vec<f32>, Vec<u32>)> {
         let tree = self.box_tree(id, options, progress)?;
         let mut all = Vec::new();
         let mut counts = Vec::new();
@@ -280,7 +302,12 @@ impl Workspace {
     }
 
     /// Spheres of every level 0…`options.levels`, concatenated, and how many each level has.
-    pub fn bounds_all_spheres(&self, id: MeshId, options: &BoundsOptions, progress: &mut Progress) -> Result<(Vec<f32>, Vec<u32>)> {
+    pub fn bounds_all_spheres(
+        &self,
+        id: MeshId,
+        options: &BoundsOptions,
+        progress: &mut Progress,
+    ) -> Result<(Vec<f32>, Vec<u32>)> {
         let tree = self.sphere_hierarchy(id, options, progress)?;
         let mut all = Vec::new();
         let mut counts = Vec::new();
@@ -294,7 +321,12 @@ impl Workspace {
 
     /// The sampled volume at each step (model units; default: the bbox's longest side / 16,
     /// 32, 64, 128, 256), beside the exact volume. Stage "sampled volume" per step.
-    pub fn bounds_convergence(&self, id: MeshId, steps: Option<&[f64]>, progress: &mut Progress) -> Result<ConvergenceReport> {
+    pub fn bounds_convergence(
+        &self,
+        id: MeshId,
+        steps: Option<&[f64]>,
+        progress: &mut Progress,
+    ) -> Result<ConvergenceReport> {
         let e = self.get(id)?;
         let steps = match steps {
             Some(s) if !s.is_empty() => s.to_vec(),

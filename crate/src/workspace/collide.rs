@@ -135,10 +135,7 @@ pub fn now_ms() -> f64 {
             };
         }
         NOW.with(|now| {
-            now.as_ref()
-                .and_then(|(f, p)| f.call0(p).ok())
-                .and_then(|v| v.as_f64())
-                .unwrap_or_else(js_sys::Date::now)
+            now.as_ref().and_then(|(f, p)| f.call0(p).ok()).and_then(|v| v.as_f64()).unwrap_or_else(js_sys::Date::now)
         })
     }
     #[cfg(not(target_arch = "wasm32"))]
@@ -198,7 +195,13 @@ impl Workspace {
     /// through the cached trees (built here on first use; a cancelled build caches nothing).
     /// `a == b` is allowed (a model against itself at its own pose: every triangle touches
     /// itself).
-    pub fn collide(&self, a: MeshId, b: MeshId, method: CollideMethod, progress: &mut Progress) -> Result<CollideReport> {
+    pub fn collide(
+        &self,
+        a: MeshId,
+        b: MeshId,
+        method: CollideMethod,
+        progress: &mut Progress,
+    ) -> Result<CollideReport> {
         let (ea, eb) = (self.get(a)?, self.get(b)?);
         progress.report("building trees", 0.0)?;
         let (ta, ms_a, built_a) = self.trees_for(a, method, &mut progress.reborrow())?;
@@ -207,8 +210,12 @@ impl Workspace {
         progress.report("colliding", 0.0)?;
         let t0 = now_ms();
         let c = match (&ta, &tb) {
-            (Trees::Bvh(x), Trees::Bvh(y)) => collide::collide(ea.mesh(), x, ea.transform(), eb.mesh(), y, eb.transform()),
-            (Trees::Levels(x), Trees::Levels(y)) => classic::collide(ea.mesh(), x, ea.transform(), eb.mesh(), y, eb.transform()),
+            (Trees::Bvh(x), Trees::Bvh(y)) => {
+                collide::collide(ea.mesh(), x, ea.transform(), eb.mesh(), y, eb.transform())
+            }
+            (Trees::Levels(x), Trees::Levels(y)) => {
+                classic::collide(ea.mesh(), x, ea.transform(), eb.mesh(), y, eb.transform())
+            }
             _ => unreachable!("both trees come from the same method"),
         };
         let ms = now_ms() - t0;
@@ -229,9 +236,10 @@ impl Workspace {
     /// Whether the placed boxes of two entries overlap (a cheap test before a query).
     pub fn placed_boxes_overlap(&self, a: MeshId, b: MeshId) -> Result<bool> {
         let (ea, eb) = (self.get(a)?, self.get(b)?);
-        let (Some((la, ha)), Some((lb, hb))) =
-            (placed_box_loose(&ea.mesh().bbox(), &ea.transform()), placed_box_loose(&eb.mesh().bbox(), &eb.transform()))
-        else {
+        let (Some((la, ha)), Some((lb, hb))) = (
+            placed_box_loose(&ea.mesh().bbox(), &ea.transform()),
+            placed_box_loose(&eb.mesh().bbox(), &eb.transform()),
+        ) else {
             return Ok(false);
         };
         Ok(!(la.cmpgt(hb).any() || lb.cmpgt(ha).any()))
@@ -239,7 +247,12 @@ impl Workspace {
 
     /// Every colliding pair of distinct entries among `ids` (duplicates ignored), each with its
     /// triangle-pair count. Pairs whose placed boxes do not overlap are not queried.
-    pub fn colliding_models(&self, ids: &[MeshId], method: CollideMethod, progress: &mut Progress) -> Result<ModelPairsReport> {
+    pub fn colliding_models(
+        &self,
+        ids: &[MeshId],
+        method: CollideMethod,
+        progress: &mut Progress,
+    ) -> Result<ModelPairsReport> {
         let mut ids = ids.to_vec();
         ids.sort_unstable();
         ids.dedup();
@@ -273,7 +286,14 @@ impl Workspace {
     /// An upper bound on the exact tests of a classic query at these settings: Σ over
     /// overlapping leaf pairs of (triangles of A's leaf × triangles of B's leaf), plus the leaf
     /// pairs themselves. Builds the level trees if needed.
-    pub fn classic_estimate(&self, a: MeshId, b: MeshId, levels: u32, split: Split, progress: &mut Progress) -> Result<f64> {
+    pub fn classic_estimate(
+        &self,
+        a: MeshId,
+        b: MeshId,
+        levels: u32,
+        split: Split,
+        progress: &mut Progress,
+    ) -> Result<f64> {
         let method = CollideMethod::Classic { levels, split };
         let (Trees::Levels(ta), _, _) = self.trees_for(a, method, &mut progress.reborrow())? else { unreachable!() };
         let (Trees::Levels(tb), _, _) = self.trees_for(b, method, &mut progress.reborrow())? else { unreachable!() };
@@ -286,7 +306,14 @@ impl Workspace {
     /// repeats stay under ~150 ms) so short times are not a clock tick. A classic level whose
     /// [`Workspace::classic_estimate`] passes `limit` (default [`DEFAULT_LEVELS_LIMIT`]) is skipped (its trees are still built: the
     /// estimate needs them). Cancellable between queries.
-    pub fn collide_levels(&self, a: MeshId, b: MeshId, max_levels: u32, limit: Option<f64>, progress: &mut Progress) -> Result<LevelsReport> {
+    pub fn collide_levels(
+        &self,
+        a: MeshId,
+        b: MeshId,
+        max_levels: u32,
+        limit: Option<f64>,
+        progress: &mut Progress,
+    ) -> Result<LevelsReport> {
         let limit = limit.unwrap_or(DEFAULT_LEVELS_LIMIT);
         if max_levels > MAX_LEVELS {
             return Err(Error::InvalidArgument(format!("levels {max_levels}: expected 0 to {MAX_LEVELS}")));
@@ -294,7 +321,11 @@ impl Workspace {
         let total = 1 + 2 * (max_levels as usize + 1);
         let mut rows = Vec::with_capacity(total);
         let mut step = 0usize;
-        let timed = |ws: &Workspace, method: CollideMethod, step: usize, progress: &mut Progress| -> Result<(usize, f64, f64)> {
+        let timed = |ws: &Workspace,
+                     method: CollideMethod,
+                     step: usize,
+                     progress: &mut Progress|
+         -> Result<(usize, f64, f64)> {
             let first = ws.collide(a, b, method, &mut progress.reborrow())?;
             let mut best = first.ms;
             let mut spent = first.ms;
@@ -311,7 +342,15 @@ impl Workspace {
         };
         progress.report("timing", 0.0)?;
         let (count, ms, build_ms) = timed(self, CollideMethod::Bvtt, step, progress)?;
-        rows.push(LevelTiming { levels: None, split: None, count: Some(count), ms: Some(ms), build_ms, estimate: 0.0, skipped: false });
+        rows.push(LevelTiming {
+            levels: None,
+            split: None,
+            count: Some(count),
+            ms: Some(ms),
+            build_ms,
+            estimate: 0.0,
+            skipped: false,
+        });
         for split in [Split::Fixed, Split::Varying] {
             for levels in 0..=max_levels {
                 step += 1;
@@ -320,10 +359,26 @@ impl Workspace {
                 let est = self.classic_estimate(a, b, levels, split, &mut progress.reborrow())?;
                 let estimate_ms = now_ms() - t0;
                 let row = if est > limit {
-                    LevelTiming { levels: Some(levels), split: Some(split), count: None, ms: None, build_ms: estimate_ms, estimate: est, skipped: true }
+                    LevelTiming {
+                        levels: Some(levels),
+                        split: Some(split),
+                        count: None,
+                        ms: None,
+                        build_ms: estimate_ms,
+                        estimate: est,
+                        skipped: true,
+                    }
                 } else {
                     let (count, ms, _) = timed(self, CollideMethod::Classic { levels, split }, step, progress)?;
-                    LevelTiming { levels: Some(levels), split: Some(split), count: Some(count), ms: Some(ms), build_ms: estimate_ms, estimate: est, skipped: false }
+                    LevelTiming {
+                        levels: Some(levels),
+                        split: Some(split),
+                        count: Some(count),
+                        ms: Some(ms),
+                        build_ms: estimate_ms,
+                        estimate: est,
+                        skipped: false,
+                    }
                 };
                 rows.push(row);
             }
@@ -342,7 +397,10 @@ enum Trees {
 fn estimate(ta: &LevelTree, pose_a: DMat4, box_a: &Aabb, tb: &LevelTree, pose_b: DMat4, box_b: &Aabb) -> f64 {
     let frames = Frames::new(pose_a, pose_b, box_a, box_b);
     let leaves = |t: &LevelTree| -> Vec<(usize, Aabb)> {
-        t.leaves().filter(|&i| !t.node_triangles(i).is_empty() && !t.node_box(i).is_empty()).map(|i| (i, t.node_box(i))).collect()
+        t.leaves()
+            .filter(|&i| !t.node_triangles(i).is_empty() && !t.node_box(i).is_empty())
+            .map(|i| (i, t.node_box(i)))
+            .collect()
     };
     let la = leaves(ta);
     let lb: Vec<(usize, Aabb)> = leaves(tb).into_iter().map(|(i, b)| (i, frames.map_box(&b))).collect();
@@ -364,7 +422,6 @@ mod tests {
     use crate::collide::{brute_force, transformed_copy};
     use crate::mesh::{Mesh, Part};
     use glam::Vec3;
-    use std::path::PathBuf;
 
     fn none() -> Progress<'static> {
         Progress::none()
@@ -403,7 +460,11 @@ mod tests {
         assert!(near.count > 0);
         assert_eq!((near.built, near.build_ms), (0, 0.0));
         for k in 0..20 {
-            let m = collide::pose(1.0 + k as f64 * 0.05, DVec3::new(k as f64 * 7.0, 13.0, -k as f64), DVec3::new(0.1 * k as f64, 0.0, 0.0));
+            let m = collide::pose(
+                1.0 + k as f64 * 0.05,
+                DVec3::new(k as f64 * 7.0, 13.0, -k as f64),
+                DVec3::new(0.1 * k as f64, 0.0, 0.0),
+            );
             set(&mut ws, b, m);
             ws.collide(a, b, CollideMethod::Bvtt, &mut none()).unwrap();
             ws.collide(a, b, classic(4, Split::Varying), &mut none()).unwrap();
@@ -437,10 +498,13 @@ mod tests {
         let mb = transformed_copy(ws.get(b).unwrap().mesh(), &pb);
         let want = brute_force(&ma, DMat4::IDENTITY, &mb, DMat4::IDENTITY).pairs;
         assert!(!want.is_empty(), "the poses must make the models overlap");
-        for method in [CollideMethod::Bvtt, classic(0, Split::Fixed), classic(3, Split::Varying), classic(7, Split::Fixed)] {
+        for method in
+            [CollideMethod::Bvtt, classic(0, Split::Fixed), classic(3, Split::Varying), classic(7, Split::Fixed)]
+        {
             let r = ws.collide(a, b, method, &mut none()).unwrap();
             assert_eq!(r.pairs, want, "{method:?}");
-            let mut back: Vec<[u32; 2]> = ws.collide(b, a, method, &mut none()).unwrap().pairs.iter().map(|p| [p[1], p[0]]).collect();
+            let mut back: Vec<[u32; 2]> =
+                ws.collide(b, a, method, &mut none()).unwrap().pairs.iter().map(|p| [p[1], p[0]]).collect();
             back.sort_unstable();
             assert_eq!(back, want, "{method:?} swapped");
         }
@@ -449,7 +513,8 @@ mod tests {
     #[test]
     fn colliding_models_lists_only_the_pairs_that_touch() {
         let mut ws = Workspace::new();
-        let ids: Vec<MeshId> = (0..4).map(|i| ws.load_obj(&format!("{i}.obj"), OCTA.as_bytes(), &mut none()).unwrap()).collect();
+        let ids: Vec<MeshId> =
+            (0..4).map(|i| ws.load_obj(&format!("{i}.obj"), OCTA.as_bytes(), &mut none()).unwrap()).collect();
         // 0 and 1 overlap, 2 and 3 overlap, the two groups are far apart.
         for (k, x) in [0.0, 1.0, 10.0, 11.5].iter().enumerate() {
             set(&mut ws, ids[k], DMat4::from_translation(DVec3::new(*x, 0.0, 0.0)));
@@ -526,7 +591,11 @@ mod tests {
                 }
                 ids.push(ws.load_obj("soup.obj", obj.as_bytes(), &mut none()).unwrap());
             }
-            let pose = collide::pose(0.5 + rnd(), DVec3::new(rnd() * 360.0, rnd() * 360.0, rnd() * 360.0), DVec3::new(rnd(), rnd(), rnd()));
+            let pose = collide::pose(
+                0.5 + rnd(),
+                DVec3::new(rnd() * 360.0, rnd() * 360.0, rnd() * 360.0),
+                DVec3::new(rnd(), rnd(), rnd()),
+            );
             set(&mut ws, ids[1], pose);
             let ma = ws.get(ids[0]).unwrap().mesh().clone();
             let mb = transformed_copy(ws.get(ids[1]).unwrap().mesh(), &pose);
@@ -539,20 +608,7 @@ mod tests {
 
     // --- the reference scenes through the Workspace -------------------------------------
 
-    fn models_dir() -> Option<PathBuf> {
-        let dir = match std::env::var_os("MESHSCOPE_MODELS") {
-            Some(d) => PathBuf::from(d),
-            None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/models"),
-        };
-        if dir.join("PROVENANCE.md").is_file() {
-            Some(dir)
-        } else if std::env::var("CI").is_ok_and(|v| v == "true") {
-            panic!("models folder {} missing under CI", dir.display());
-        } else {
-            eprintln!("skipping: no models at {}", dir.display());
-            None
-        }
-    }
+    use crate::testing::models_dir;
 
     fn scene(fa: &str, fb: &str, scale: f64, shift: DVec3, want: usize) {
         let Some(dir) = models_dir() else { return };
@@ -572,7 +628,11 @@ mod tests {
         set(&mut ws, b, collide::pose(scale, DVec3::ZERO, shift));
         let again = ws.collide(a, b, CollideMethod::Bvtt, &mut none()).unwrap();
         assert_eq!((again.pairs == r.pairs, again.built), (true, 0));
-        assert_eq!(ws.get(a).unwrap().cache().builds() + ws.get(b).unwrap().cache().builds(), 4, "2 BVHs + 2 level trees");
+        assert_eq!(
+            ws.get(a).unwrap().cache().builds() + ws.get(b).unwrap().cache().builds(),
+            4,
+            "2 BVHs + 2 level trees"
+        );
         // The whole-scene list: the same count.
         let list = ws.colliding_models(&[a, b], CollideMethod::Bvtt, &mut none()).unwrap();
         assert_eq!(list.pairs, vec![ModelPair { a, b, count: want }]);

@@ -428,7 +428,8 @@ mod tests {
     fn placed_box_and_alignment() {
         let mut ws = Workspace::new();
         let a = ws.load_obj("a.obj", TETRA, &mut none()).unwrap();
-        let t = DMat4::from_scale_rotation_translation(DVec3::splat(2.0), glam::DQuat::IDENTITY, DVec3::new(1.0, 0.0, 0.0));
+        let t =
+            DMat4::from_scale_rotation_translation(DVec3::splat(2.0), glam::DQuat::IDENTITY, DVec3::new(1.0, 0.0, 0.0));
         ws.set_transform(a, &t.to_cols_array()).unwrap();
         let b = ws.placed_box(a).unwrap();
         assert_eq!((b.min, b.max), ([1.0, 0.0, 0.0], [3.0, 2.0, 2.0]));

@@ -122,7 +122,12 @@ impl Workspace {
     ///
     /// Classic without `passes` runs passes until the ratio/count target, as the core does; each
     /// pass becomes a row of `stages` with its error to the original.
-    pub fn simplify(&mut self, id: MeshId, options: &Options, progress: &mut Progress) -> Result<(MeshId, SimplifyReport)> {
+    pub fn simplify(
+        &mut self,
+        id: MeshId,
+        options: &Options,
+        progress: &mut Progress,
+    ) -> Result<(MeshId, SimplifyReport)> {
         let original = self.original_of(id)?;
         let source = self.get(id)?;
         let source_name = source.name.clone();
@@ -167,7 +172,14 @@ impl Workspace {
 
         let name = level_name(&source_name, &result, original_triangles);
         let core_stages = result.stages.clone();
-        let summary = (result.method, result.triangles_out, result.vertices_out, result.collapses, result.stop.clone(), result.max_error_estimate);
+        let summary = (
+            result.method,
+            result.triangles_out,
+            result.vertices_out,
+            result.collapses,
+            result.stop.clone(),
+            result.max_error_estimate,
+        );
         let new = self.add_derived(id, &name, Origin::SimplifiedFrom { source: id }, result.mesh, Vec::new())?;
         let stages = core_stages
             .iter()
@@ -391,7 +403,10 @@ mod tests {
         // The same as the core's own classic run.
         let core = simplify::simplify(ws.get(a).unwrap().mesh(), &o, &mut Progress::none()).unwrap();
         assert_eq!(core.triangles_out, r.triangles_out);
-        assert_eq!(core.stages.iter().map(|s| s.triangles).collect::<Vec<_>>(), r.stages.iter().map(|s| s.triangles).collect::<Vec<_>>());
+        assert_eq!(
+            core.stages.iter().map(|s| s.triangles).collect::<Vec<_>>(),
+            r.stages.iter().map(|s| s.triangles).collect::<Vec<_>>()
+        );
         // One pass at a time from each level gives the same counts as three in one call.
         let one = Options { passes: Some(1), ..o };
         let mut level = a;
@@ -414,7 +429,10 @@ mod tests {
         assert_eq!(r.stop, stop::TARGET_REACHED);
         assert!(r.triangles_out as f64 <= 0.2 * n as f64);
         assert!(r.stages.len() >= 2);
-        assert!(r.stages[r.stages.len() - 2].triangles as f64 > 0.2 * n as f64, "stops at the first pass under the target");
+        assert!(
+            r.stages[r.stages.len() - 2].triangles as f64 > 0.2 * n as f64,
+            "stops at the first pass under the target"
+        );
     }
 
     #[test]

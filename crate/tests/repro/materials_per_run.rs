@@ -3,7 +3,8 @@ use super::common::stats_with;
 
 #[test]
 fn material_runs_inside_one_object_keep_their_colours() {
-    let mut obj = String::from("mtllib paint.mtl\no body\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl grey\nf 1 2 3\nusemtl orange\n");
+    let mut obj =
+        String::from("mtllib paint.mtl\no body\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl grey\nf 1 2 3\nusemtl orange\n");
     obj.push_str(&"f 1 2 3\n".repeat(3));
     let mtl: &[u8] = b"newmtl grey\nKd 0.5 0.5 0.5\nnewmtl orange\nKd 1 0.5 0\n";
     let (s, warnings) = stats_with(obj.as_bytes(), &[("paint.mtl", mtl)]);

@@ -1,0 +1,49 @@
+//! What the tests share (unit tests here and the integration tests in tests/): the shared real
+//! models and the closed-form meshes checks are built on. Not part of the product's API.
+
+use crate::mesh::{Mesh, Part};
+use glam::Vec3;
+use std::path::PathBuf;
+
+/// `../shared/models` (or `MESHSCOPE_MODELS`). Absent on a developer's machine it is a skip
+/// that says so; under `CI=true` it is a failure, so CI can never pass by skipping.
+pub fn models_dir() -> Option<PathBuf> {
+    let dir = match std::env::var_os("MESHSCOPE_MODELS") {
+        Some(d) => PathBuf::from(d),
+        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/models"),
+    };
+    if dir.join("PROVENANCE.md").is_file() {
+        return Some(dir);
+    }
+    let ci = std::env::var("CI").is_ok_and(|v| !v.is_empty() && v != "false" && v != "0");
+    assert!(!ci, "CI is set but the shared models are missing at {}", dir.display());
+    eprintln!("skipped: ../shared/models not found (set MESHSCOPE_MODELS)");
+    None
+}
+
+/// A shared model, loaded as the app loads it.
+pub fn load_model(file: &str) -> Option<Mesh> {
+    let dir = models_dir()?;
+    let bytes = std::fs::read(dir.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let loaded = crate::obj::load(&bytes, &crate::MaterialLibraries::default(), &mut crate::Progress::none());
+    Some(loaded.unwrap_or_else(|e| panic!("{file}: {e}")).mesh)
+}
+
+/// One unnamed part holding every triangle.
+pub fn single_part(positions: Vec<Vec3>, triangles: Vec<[u32; 3]>) -> Mesh {
+    let n = triangles.len();
+    Mesh::new(positions, triangles, vec![0; n], vec![Part { name: None, color: None }]).unwrap()
+}
+
+/// The cube [0, side]³ + offset, 12 outward-facing triangles.
+pub fn cube(side: f32, offset: Vec3) -> Mesh {
+    let p = (0..8)
+        .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32) * side + offset)
+        .collect();
+    #[rustfmt::skip]
+    let t = vec![
+        [0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
+        [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
+    ];
+    single_part(p, t)
+}
