@@ -5,6 +5,8 @@
 
 import { chromium } from '@playwright/test';
 import { spawn } from 'node:child_process';
+import { rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -38,24 +40,31 @@ const server = spawn(process.execPath, [join(root, 'node_modules', 'vite', 'bin'
 try {
   await new Promise((r) => setTimeout(r, 1500));
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'] });
-  console.log('triangles   MB     ms (pick → card)   MB/s   WASM bytes/triangle');
+  console.log('triangles     MB   ms pick → card   MB/s   ms → drawn   WASM bytes/triangle');
   for (const n of SIZES) {
     // A fresh page per size: WASM memory only grows, so each figure is one model's.
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     await page.goto(`http://localhost:${PORT}/?scene=empty`);
     await page.waitForSelector('body[data-ready="true"]');
     const { text, triangles } = torus(n);
-    const name = `torus-${triangles}.obj`;
+    // From a file, as a user picks it: a buffer would go through the driver's protocol as
+    // base64 and time that instead.
+    const file = join(tmpdir(), `torus-${triangles}.obj`);
+    writeFileSync(file, text);
     const t0 = Date.now();
-    await page.locator('#file-input').setInputFiles({ name, mimeType: 'model/obj', buffer: text });
+    await page.locator('#file-input').setInputFiles(file);
     await page.locator(`.card.model[data-triangles="${triangles}"]`).waitFor({ timeout: 120_000 });
-    // Two frames: the model is drawn, not only listed.
-    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
     const ms = Date.now() - t0;
+    // Two frames: the model is drawn, not only listed (SwiftShader rasterises on the CPU).
+    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+    const drawn = Date.now() - t0;
     const memory = await page.evaluate(() => window.meshscope.app.core.call('memory', {}).catch(() => null));
     const perTri = memory ? (memory.wasmBytes / triangles).toFixed(0) : 'n/a';
-    console.log(`${String(triangles).padStart(9)} ${(text.length / 1e6).toFixed(1).padStart(6)} ${String(ms).padStart(10)} ${((text.length / 1e6) / (ms / 1000)).toFixed(1).padStart(12)} ${String(perTri).padStart(10)}`);
+    console.log(
+      `${String(triangles).padStart(9)} ${(text.length / 1e6).toFixed(1).padStart(6)} ${String(ms).padStart(16)} ${((text.length / 1e6) / (ms / 1000)).toFixed(1).padStart(6)} ${String(drawn).padStart(12)} ${String(perTri).padStart(21)}`,
+    );
     await page.close();
+    rmSync(file);
   }
   await browser.close();
 } finally {

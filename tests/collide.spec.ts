@@ -4,6 +4,7 @@
 // model-pair list.
 
 import { type Page } from '@playwright/test';
+import { readFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
 import { expect, test } from './fixtures';
 import { skipWithoutModels } from './shared';
@@ -232,4 +233,27 @@ test.describe('collision in the app', () => {
     expect(bySeries(1).length).toBeGreaterThan(5);
     await expect(page.locator('#panel-collide [data-collide="levels-table"] tr[data-level="12"]')).toContainText('1,220');
   });
+});
+
+test('the colliding pairs download as CSV and JSON that parse, with the counted pairs', async ({ page }) => {
+  test.skip(...skipWithoutModels());
+  await open(page);
+  await placeScene1(page);
+  await expect(status(page)).toHaveAttribute('data-pairs', '1220');
+  await page.getByRole('tab', { name: 'Collide' }).click();
+  const [csv] = await Promise.all([page.waitForEvent('download'), page.locator('#panel-collide [data-action="pairs-csv"]').click()]);
+  const lines = readFileSync((await csv.path())!, 'utf8').trim().split('\n');
+  expect(lines[0]).toBe('model_a,model_b,triangle_a,triangle_b');
+  expect(lines).toHaveLength(1221);
+  expect(lines[1]).toMatch(/^"car\.obj","armadillo\.obj",\d+,\d+$/);
+  const [json] = await Promise.all([page.waitForEvent('download'), page.locator('#panel-collide [data-action="pairs-json"]').click()]);
+  const body = JSON.parse(readFileSync((await json.path())!, 'utf8')) as { collisions: { a: string; b: string; pairs: [number, number][] }[] };
+  expect(body.collisions).toHaveLength(1);
+  expect(body.collisions[0]!.pairs).toHaveLength(1220);
+  const car = 8294;
+  const armadillo = 25000;
+  for (const [a, b] of body.collisions[0]!.pairs) {
+    expect(a).toBeLessThan(car);
+    expect(b).toBeLessThan(armadillo);
+  }
 });

@@ -224,3 +224,24 @@ test('the origin guard itself fails a test that sends a request elsewhere', asyn
   await page.evaluate(() => fetch('http://127.0.0.2:9/probe', { mode: 'no-cors' }).catch(() => null));
   await page.waitForTimeout(300);
 });
+
+test('copy then simplify the copy: the original keeps its count and its own mesh', async ({ page }) => {
+  await open(page);
+  await card(page, 'car.obj').getByRole('button', { name: 'Copy car.obj' }).click();
+  await expect(card(page, 'car.obj (2)')).toHaveClass(/selected/);
+  const simplify = page.locator('#panel-simplify');
+  await simplify.locator('[data-field="method"]').selectOption('qem');
+  await simplify.locator('[data-field="ratio"]').fill('20');
+  await simplify.getByRole('button', { name: 'Apply' }).click();
+  await expect(simplify.locator('[data-simplify="status"]')).toHaveAttribute('data-state', 'done');
+  const level = Number(await simplify.locator('[data-simplify="status"]').getAttribute('data-triangles'));
+  expect(level).toBeLessThan(0.21 * 8294);
+  await expect(card(page, 'car.obj').first()).toHaveAttribute('data-triangles', '8294');
+  const core = await page.evaluate(async () => {
+    const { app } = window.meshscope!;
+    const original = app.scene.models.find((m) => m.name === 'car.obj')!;
+    const buffers = await app.core.call('exportObj', { id: original.id, placed: false });
+    return new TextDecoder().decode(buffers).split('\n').filter((l) => l.startsWith('f ')).length;
+  });
+  expect(core).toBe(8294);
+});

@@ -18,6 +18,7 @@ import { Gizmo } from '../viewer/gizmo';
 import { Highlights, HIGHLIGHT_FOCUS, HIGHLIGHT_OTHER, side } from '../viewer/highlight';
 import { Chart } from './chart';
 import { h } from './dom';
+import { download, fileName } from './download';
 import { count } from './format';
 
 const ms = (x: number | null | undefined) => (x === null || x === undefined ? '—' : x < 10 ? x.toFixed(2) : x < 100 ? x.toFixed(1) : x.toFixed(0));
@@ -86,9 +87,35 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
   const tableNote = h('p', { class: 'note', 'data-collide': 'experiments-note' });
   const table = h('table', { 'data-collide': 'experiments-table', hidden: true });
 
+  // The current pair list as a file: model names, then one (triangle of A, triangle of B) row
+  // per pair in file-order triangle ids, as the CLI's --pairs gives them.
+  const csvButton = h('button', { 'data-action': 'pairs-csv', title: 'Download the colliding triangle pairs as CSV' }, 'Pairs CSV');
+  const jsonButton = h('button', { 'data-action': 'pairs-json', title: 'Download the colliding triangle pairs as JSON' }, 'Pairs JSON');
+  const pairRows = () => {
+    if (!last) return [];
+    return last.hits
+      .filter((hit) => hit.count > 0)
+      .map((hit) => {
+        const pairs: [number, number][] = [];
+        for (let i = 0; i + 1 < hit.pairs.length; i += 2) pairs.push([hit.pairs[i]!, hit.pairs[i + 1]!]);
+        return { a: nameOf(last!.focus), b: nameOf(hit.id), pairs };
+      });
+  };
+  csvButton.addEventListener('click', () => {
+    const lines = ['model_a,model_b,triangle_a,triangle_b'];
+    const quote = (s: string) => `"${s.replaceAll('"', '""')}"`;
+    for (const r of pairRows()) for (const [ta, tb] of r.pairs) lines.push(`${quote(r.a)},${quote(r.b)},${ta},${tb}`);
+    download(fileName(nameOf(last?.focus ?? -1), 'pairs', 'csv'), new Blob([lines.join('\n') + '\n'], { type: 'text/csv' }));
+  });
+  jsonButton.addEventListener('click', () => {
+    const body = JSON.stringify({ triangleIds: 'file order after fan triangulation', collisions: pairRows() });
+    download(fileName(nameOf(last?.focus ?? -1), 'pairs', 'json'), new Blob([body], { type: 'application/json' }));
+  });
+
   root.append(
     h('h3', {}, 'Collision'),
     status,
+    h('div', { class: 'row' }, csvButton, jsonButton),
     legend,
     h('label', {}, live, 'Check live (selected model against the others)'),
     h('label', {}, h('span', {}, 'Method'), method),
