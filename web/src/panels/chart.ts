@@ -22,6 +22,8 @@ export interface ChartOptions {
   height?: number;
   /** Logarithmic x axis (e.g. triangle counts spanning decades). */
   logX?: boolean;
+  /** Logarithmic y axis (times spanning decades: classic at level 3 vs bvtt). */
+  logY?: boolean;
   formatX?: (x: number) => string;
 }
 
@@ -99,7 +101,12 @@ export class Chart {
     return {
       width: o.width ?? 310,
       height: o.height ?? 180,
-      scales: { x: { time: false, ...(o.logX ? { distr: 3 as const } : {}) }, y: { range: (_u, min, max) => [Math.min(0, min), max > 0 ? max * 1.1 : 1] } },
+      scales: {
+        x: { time: false, ...(o.logX ? { distr: 3 as const } : {}) },
+        y: o.logY
+          ? { distr: 3 as const, range: (_u, min, max) => uPlot.rangeLog(Math.max(min, 1e-3), Math.max(max, 1e-3), 10, true) }
+          : { range: (_u, min, max) => [Math.min(0, min), max > 0 ? max * 1.1 : 1] },
+      },
       legend: { show: true, live: false },
       cursor: { drag: { x: false, y: false } },
       axes: [axis(o.xLabel, (_u, splits) => splits.map(fx)), axis(o.yLabel, (_u, splits) => splits.map((y) => (o.series[0]?.format ?? String)(y)))],

@@ -71,7 +71,8 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
   const chartHost = h('div', { 'data-collide': 'levels-chart' });
   const chart = new Chart(chartHost, {
     xLabel: 'levels',
-    yLabel: 'query ms',
+    yLabel: 'query ms (log)',
+    logY: true,
     series: [
       { label: 'classic fixed', color: '#e0a040', format: ms },
       { label: 'classic varying', color: '#60b0e0', format: ms },
