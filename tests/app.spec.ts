@@ -1,21 +1,10 @@
 // What a user sees: the app in Debian's Chromium on SwiftShader, against the production build.
 
 import { type Page } from '@playwright/test';
-import { expect, test } from './fixtures';
+import { card, cards, expect, openApp as open, test } from './fixtures';
 import { readFileSync } from 'node:fs';
 import { difference, summarize } from './image';
 import { skipWithoutModels, modelPath, triangles } from './shared';
-
-const cards = (page: Page) => page.locator('#models .card.model');
-const card = (page: Page, name: string) => cards(page).filter({ has: page.locator('h3', { hasText: name }) });
-
-async function open(page: Page, query = ''): Promise<void> {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto(`/${query}`);
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
-  expect(errors).toEqual([]);
-}
 
 /** Waits until the next frames are on screen, then shoots the canvas. */
 async function shoot(page: Page): Promise<Buffer> {

@@ -6,20 +6,11 @@
 import { type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
-import { expect, test } from './fixtures';
+import { card, expect, openApp as open, test } from './fixtures';
 import { skipWithoutModels } from './shared';
 
-const card = (page: Page, name: string) => page.locator('#models .card.model').filter({ has: page.locator('h3', { hasText: name }) });
 const status = (page: Page) => page.locator('#panel-collide [data-collide="status"]');
 const footer = (page: Page) => page.locator('#status #collide-status');
-
-async function open(page: Page): Promise<void> {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto('/');
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
-  expect(errors).toEqual([]);
-}
 
 /** Selects the model by its card and types its placement into the Placement fields. */
 async function place(page: Page, name: string, position: [number, number, number], scale: number): Promise<void> {

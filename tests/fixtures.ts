@@ -2,7 +2,7 @@
 // (files never leave the tab, and nothing is fetched from elsewhere either). Each request is
 // recorded and checked when the test ends, so a stray CDN font or analytics call fails it.
 
-import { test as base, expect } from '@playwright/test';
+import { test as base, expect, type Page } from '@playwright/test';
 
 export const test = base.extend<{ sameOrigin: void }>({
   sameOrigin: [
@@ -22,3 +22,16 @@ export const test = base.extend<{ sameOrigin: void }>({
 });
 
 export { expect };
+
+/** Opens the app (`query`: e.g. '?scene=empty'), waits for its scene, and fails on any page
+ * error during start-up. */
+export async function openApp(page: Page, query = ''): Promise<void> {
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(`/${query}`);
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  expect(errors).toEqual([]);
+}
+
+export const cards = (page: Page) => page.locator('#models .card.model');
+export const card = (page: Page, name: string) => cards(page).filter({ has: page.locator('h3', { hasText: name }) });

@@ -2,31 +2,21 @@
 // cancel, latest-wins, double removal, recovery with copies and transforms, names, errors.
 
 import { type Page } from '@playwright/test';
-import { expect, test } from './fixtures';
+import { cards, expect, openApp as open, test } from './fixtures';
 import { PNG } from 'pngjs';
 import { torusObj } from './generate';
-
-const cards = (page: Page) => page.locator('#models .card.model');
-
-async function open(page: Page, query = '?scene=empty'): Promise<void> {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto(`/${query}`);
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
-  expect(errors).toEqual([]);
-}
 
 const TETRA = 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n';
 const file = (name: string, text = TETRA) => ({ name, mimeType: 'model/obj', buffer: Buffer.from(text) });
 
 test('the page is cross-origin isolated, so long calls can be cancelled', async ({ page }) => {
-  await open(page);
+  await open(page, '?scene=empty');
   expect(await page.evaluate(() => crossOriginIsolated)).toBe(true);
   expect(await page.evaluate(() => window.meshscope!.app.core.canCancel)).toBe(true);
 });
 
 test('a running core call stops when cancelled, and the core takes new work', async ({ page }) => {
-  await open(page);
+  await open(page, '?scene=empty');
   const outcome = await page.evaluate(async () => {
     const core = window.meshscope!.app.core;
     const abort = new AbortController();
@@ -48,7 +38,7 @@ test('a running core call stops when cancelled, and the core takes new work', as
 });
 
 test('latest wins: a burst on one channel runs the first and the last, drops the rest unsent', async ({ page }) => {
-  await open(page);
+  await open(page, '?scene=empty');
   const results = await page.evaluate(async () => {
     const core = window.meshscope!.app.core;
     const calls = Array.from({ length: 20 }, () => core.latest('drag', 'debugBusy', { ms: 40 }));
@@ -60,7 +50,7 @@ test('latest wins: a burst on one channel runs the first and the last, drops the
 });
 
 test('cancelling a big upload leaves no model and no error; the page keeps taking input', async ({ page }) => {
-  await open(page);
+  await open(page, '?scene=empty');
   await page.locator('#file-input').setInputFiles({ name: 'torus.obj', mimeType: 'model/obj', buffer: Buffer.from(torusObj(600, 400)) });
   const pending = page.locator('.card.pending[data-pending-for="torus.obj"]');
   await expect(pending).toBeVisible();
@@ -74,7 +64,7 @@ test('cancelling a big upload leaves no model and no error; the page keeps takin
 });
 
 test('the same file opened twice gets two numbered cards', async ({ page }) => {
-  await open(page);
+  await open(page, '?scene=empty');
   await page.locator('#file-input').setInputFiles(file('tetra.obj'));
   await expect(cards(page)).toHaveCount(1);
   await page.locator('#file-input').setInputFiles(file('tetra.obj'));
@@ -83,7 +73,7 @@ test('the same file opened twice gets two numbered cards', async ({ page }) => {
 });
 
 test('a double click on × removes the model once, with no error', async ({ page }) => {
-  await open(page);
+  await open(page, '?scene=empty');
   await page.locator('#file-input').setInputFiles([file('a.obj'), file('b.obj')]);
   await expect(cards(page)).toHaveCount(2);
   await cards(page).first().getByRole('button', { name: /remove/i }).dblclick();
@@ -101,7 +91,7 @@ test('a double click on × removes the model once, with no error', async ({ page
 });
 
 test('a batch of bad files keeps the error list compact, and "Dismiss all" clears it', async ({ page }) => {
-  await open(page);
+  await open(page, '?scene=empty');
   await page.locator('#file-input').setInputFiles(file('good.obj'));
   await expect(cards(page)).toHaveCount(1);
   const bad = Array.from({ length: 12 }, (_, i) => file(`bad${i}.obj`, `v 0 0 0\nv 1 0 0\nv 0 ${i === 0 ? 'nan' : 'x'} 0\nf 1 2 3\n`));
@@ -120,7 +110,7 @@ test('a batch of bad files keeps the error list compact, and "Dismiss all" clear
 });
 
 test('after a core panic, copies and transforms come back under the same ids', async ({ page }) => {
-  await open(page);
+  await open(page, '?scene=empty');
   await page.locator('#file-input').setInputFiles(file('a.obj'));
   await expect(cards(page)).toHaveCount(1);
   const before = await page.evaluate(async () => {
@@ -142,7 +132,7 @@ test('after a core panic, copies and transforms come back under the same ids', a
 });
 
 test('transforms that are not rigid with a uniform scale are refused with a reason', async ({ page }) => {
-  await open(page);
+  await open(page, '?scene=empty');
   await page.locator('#file-input').setInputFiles(file('a.obj'));
   await expect(cards(page)).toHaveCount(1);
   const message = await page.evaluate(async () => {
@@ -157,7 +147,7 @@ test('transforms that are not rigid with a uniform scale are refused with a reas
 });
 
 test('an empty scene shows the grid in perspective, not as flat lines', async ({ page }) => {
-  await open(page);
+  await open(page, '?scene=empty');
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
   const shot = PNG.sync.read(await page.locator('#canvas').screenshot());
   // Lines that recede into the view cross every row below the horizon; a level camera

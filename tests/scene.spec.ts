@@ -3,19 +3,8 @@
 
 import { type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
-import { expect, test } from './fixtures';
+import { card, cards, expect, openApp as open, test } from './fixtures';
 import { torusObj } from './generate';
-
-const cards = (page: Page) => page.locator('#models .card.model');
-const card = (page: Page, name: string) => cards(page).filter({ has: page.locator('h3', { hasText: name }) });
-
-async function open(page: Page, query = ''): Promise<void> {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto(`/${query}`);
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
-  expect(errors).toEqual([]);
-}
 
 /** Canvas-relative pixel where a model's box centre projects. */
 async function screenPoint(page: Page, name: string): Promise<{ x: number; y: number }> {

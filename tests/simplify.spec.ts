@@ -4,22 +4,13 @@
 
 import { type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
-import { expect, test } from './fixtures';
+import { cards, expect, openApp as open, test } from './fixtures';
 import { torusObj } from './generate';
 import { modelPath, skipWithoutModels, triangles } from './shared';
 
 const panel = (page: Page) => page.locator('#panel-simplify');
-const cards = (page: Page) => page.locator('#models .card.model');
 const status = (page: Page) => panel(page).locator('[data-simplify="status"]');
 const rows = (page: Page) => panel(page).locator('[data-simplify="stages"] tbody tr');
-
-async function open(page: Page): Promise<void> {
-  const errors: string[] = [];
-  page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto('/?scene=empty');
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
-  expect(errors).toEqual([]);
-}
 
 async function openModel(page: Page, file: string): Promise<void> {
   const n = await cards(page).count();
@@ -42,7 +33,7 @@ async function setRatio(page: Page, percent: number): Promise<void> {
 
 test('spot.obj to 10%: a new level within 1% of the target, its error shown; the download re-opens with that count', async ({ page }) => {
   test.skip(...skipWithoutModels());
-  await open(page);
+  await open(page, '?scene=empty');
   await openModel(page, 'spot.obj');
   const n = triangles('spot.obj');
   await expect(panel(page).locator('[data-simplify="subject"]')).toHaveAttribute('data-triangles', String(n));
@@ -84,7 +75,7 @@ test('spot.obj to 10%: a new level within 1% of the target, its error shown; the
 
 test('five classic passes fill five rows with falling counts; undo takes the last level away', async ({ page }) => {
   test.skip(...skipWithoutModels());
-  await open(page);
+  await open(page, '?scene=empty');
   await openModel(page, 'spot.obj');
   const n = triangles('spot.obj');
   await panel(page).locator('[data-field="method"]').selectOption('classic');
@@ -126,7 +117,7 @@ test('five classic passes fill five rows with falling counts; undo takes the las
 
 test('before/after flips between the level and the original; reset goes back to the original', async ({ page }) => {
   test.skip(...skipWithoutModels());
-  await open(page);
+  await open(page, '?scene=empty');
   await openModel(page, 'spot.obj');
   await setRatio(page, 20);
   await panel(page).getByRole('button', { name: 'Apply' }).click();
@@ -157,7 +148,7 @@ test('before/after flips between the level and the original; reset goes back to 
 
 test('Cancel stops a running simplification and leaves the scene as it was', async ({ page }) => {
   test.setTimeout(120_000);
-  await open(page);
+  await open(page, '?scene=empty');
   expect(await page.evaluate(() => window.meshscope!.app.core.canCancel)).toBe(true);
   // A generated closed torus of 480k triangles: long enough to cancel on any machine.
   await page.locator('#file-input').setInputFiles({ name: 'torus.obj', mimeType: 'model/obj', buffer: Buffer.from(torusObj(600, 400)) });
@@ -189,7 +180,7 @@ test('Cancel stops a running simplification and leaves the scene as it was', asy
 test('armadillo-100k.obj: the page answers while the worker simplifies', async ({ page }) => {
   test.skip(...skipWithoutModels());
   test.setTimeout(120_000);
-  await open(page);
+  await open(page, '?scene=empty');
   await openModel(page, 'armadillo-100k.obj');
   await setRatio(page, 10);
   await panel(page).getByRole('button', { name: 'Apply' }).click();

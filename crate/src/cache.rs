@@ -70,13 +70,8 @@ impl Cache {
         fit: Fit,
         progress: &mut Progress,
     ) -> Result<Rc<LevelTree>> {
-        let deeper = self
-            .levels
-            .borrow()
-            .iter()
-            .filter(|((l, s, f), _)| *l >= levels && *s == split && *f == fit)
-            .min_by_key(|((l, _, _), _)| *l)
-            .map(|(_, t)| t.clone());
+        let deeper =
+            shallowest_at_least(&self.levels.borrow(), levels, |&(l, s, f)| (s == split && f == fit).then_some(l));
         match deeper {
             Some(t) => Ok(t),
             None => self.levels(mesh, levels, split, fit, progress),
@@ -92,13 +87,7 @@ impl Cache {
         fit: SphereFit,
         progress: &mut Progress,
     ) -> Result<Rc<SphereTree>> {
-        let deeper = self
-            .sphere_trees
-            .borrow()
-            .iter()
-            .filter(|((l, f), _)| *l >= levels && *f == fit)
-            .min_by_key(|((l, _), _)| *l)
-            .map(|(_, t)| t.clone());
+        let deeper = shallowest_at_least(&self.sphere_trees.borrow(), levels, |&(l, f)| (f == fit).then_some(l));
         if let Some(t) = deeper {
             return Ok(t);
         }
@@ -122,4 +111,18 @@ impl Cache {
     pub fn builds(&self) -> usize {
         self.builds.get()
     }
+}
+
+/// The cached tree with the fewest levels that still has at least `levels`, among the keys for
+/// which `depth` gives a depth (the ones with matching settings).
+fn shallowest_at_least<K, T>(
+    trees: &HashMap<K, Rc<T>>,
+    levels: u32,
+    depth: impl Fn(&K) -> Option<u32>,
+) -> Option<Rc<T>> {
+    trees
+        .iter()
+        .filter_map(|(k, t)| depth(k).filter(|&l| l >= levels).map(|l| (l, t)))
+        .min_by_key(|&(l, _)| l)
+        .map(|(_, t)| t.clone())
 }

@@ -291,14 +291,7 @@ impl Workspace {
         progress: &mut Progress,
     ) -> Result<(Vec<f32>, Vec<u32>)> {
         let tree = self.box_tree(id, options, progress)?;
-        let mut all = Vec::new();
-        let mut counts = Vec::new();
-        for level in 0..=options.levels {
-            let a = tree.level_box_array(level);
-            counts.push((a.len() / 6) as u32);
-            all.extend_from_slice(&a);
-        }
-        Ok((all, counts))
+        Ok(concat_levels(options.levels, 6, |l| tree.level_box_array(l)))
     }
 
     /// Spheres of every level 0…`options.levels`, concatenated, and how many each level has.
@@ -309,14 +302,7 @@ impl Workspace {
         progress: &mut Progress,
     ) -> Result<(Vec<f32>, Vec<u32>)> {
         let tree = self.sphere_hierarchy(id, options, progress)?;
-        let mut all = Vec::new();
-        let mut counts = Vec::new();
-        for level in 0..=options.levels {
-            let a = tree.level_sphere_array(level);
-            counts.push((a.len() / 4) as u32);
-            all.extend_from_slice(&a);
-        }
-        Ok((all, counts))
+        Ok(concat_levels(options.levels, 4, |l| tree.level_sphere_array(l)))
     }
 
     /// The sampled volume at each step (model units; default: the bbox's longest side / 16,
@@ -377,6 +363,19 @@ fn check_level(level: u32, levels: u32) -> Result<()> {
         return Err(Error::InvalidArgument(format!("level {level}: the tree has levels 0 to {levels}")));
     }
     Ok(())
+}
+
+/// Levels 0…`levels` of per-level float arrays (`stride` floats per item) end to end, with
+/// the item count of each level.
+fn concat_levels(levels: u32, stride: usize, level: impl Fn(u32) -> Vec<f32>) -> (Vec<f32>, Vec<u32>) {
+    let mut all = Vec::new();
+    let mut counts = Vec::new();
+    for l in 0..=levels {
+        let a = level(l);
+        counts.push((a.len() / stride) as u32);
+        all.extend_from_slice(&a);
+    }
+    (all, counts)
 }
 
 #[cfg(test)]
