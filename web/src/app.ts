@@ -326,11 +326,7 @@ export class App {
 
   /** The same transform moved so the model stands on the ground (y = 0) where it stood. */
   private async seated(id: number, t: Transform): Promise<Transform> {
-    const model = this.scene.get(id);
-    const old = model?.transform;
-    await this.core.call('setTransform', { id, matrix: transformMatrix(t) });
-    const box = await this.core.call('placedBox', { id });
-    if (old) await this.core.call('setTransform', { id, matrix: transformMatrix(old) });
+    const box = await this.core.call('placedBox', { id, matrix: transformMatrix(t) });
     return { ...t, position: [t.position[0], t.position[1] - box.min[1], t.position[2]] };
   }
 

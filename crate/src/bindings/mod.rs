@@ -167,8 +167,16 @@ impl Workspace {
 
     /// The box around the model as placed (its transform applied).
     #[wasm_bindgen(js_name = placedBox)]
-    pub fn placed_box(&self, id: u32) -> Result<BoxStats, JsError> {
-        self.inner.placed_box(id).map_err(js_error)
+    /// With `matrix` (column-major 4×4), the box the model would have placed so, without
+    /// moving it.
+    pub fn placed_box(&self, id: u32, matrix: Option<Vec<f64>>) -> Result<BoxStats, JsError> {
+        match matrix {
+            Some(m) => {
+                let m = crate::workspace::rigid_with_scale(&m).map_err(js_error)?;
+                self.inner.placed_box_as(id, m).map_err(js_error)
+            }
+            None => self.inner.placed_box(id).map_err(js_error),
+        }
     }
 
     /// Column-major 4×4 putting the model on its principal axes (scale and centroid kept).

@@ -253,8 +253,13 @@ impl Workspace {
     /// The box around the model as placed in the scene (its transform applied to every vertex,
     /// so it is tight whatever the rotation).
     pub fn placed_box(&self, id: MeshId) -> Result<crate::stats::BoxStats> {
+        self.placed_box_as(id, self.get(id)?.transform)
+    }
+
+    /// The box the model would have under transform `m` (a placement being worked out, e.g.
+    /// re-seating on the ground), without moving it.
+    pub fn placed_box_as(&self, id: MeshId, m: DMat4) -> Result<crate::stats::BoxStats> {
         let e = self.get(id)?;
-        let m = e.transform;
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
         for t in e.mesh().triangles() {
@@ -433,6 +438,9 @@ mod tests {
         ws.set_transform(a, &t.to_cols_array()).unwrap();
         let b = ws.placed_box(a).unwrap();
         assert_eq!((b.min, b.max), ([1.0, 0.0, 0.0], [3.0, 2.0, 2.0]));
+        let moved = ws.placed_box_as(a, DMat4::from_translation(DVec3::new(0.0, -1.0, 0.0))).unwrap();
+        assert_eq!((moved.min, moved.max), ([0.0, -1.0, 0.0], [1.0, 0.0, 1.0]));
+        assert_eq!(ws.get(a).unwrap().transform(), t, "asking about another placement moves nothing");
         let aligned = ws.aligned_transform(a).unwrap();
         let (s, _, _) = aligned.to_scale_rotation_translation();
         assert!((s - DVec3::splat(2.0)).abs().max_element() < 1e-9, "alignment keeps the scale");

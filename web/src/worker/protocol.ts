@@ -46,8 +46,9 @@ export interface CoreMethods {
   remove: { args: { id: number }; result: { removed: boolean } };
   rename: { args: { id: number; name: string }; result: null };
   setTransform: { args: { id: number; matrix: Matrix }; result: null };
-  /** The box around the model as placed in the scene (its transform applied). */
-  placedBox: { args: { id: number }; result: BoxStats };
+  /** The box around the model as placed in the scene (its transform applied), or as it would
+   * be under `matrix` (nothing moves). */
+  placedBox: { args: { id: number; matrix?: Matrix }; result: BoxStats };
   /** Column-major 4×4 that puts the model on its principal axes (scale and centroid kept). */
   alignedTransform: { args: { id: number }; result: number[] };
   /** The nearest of `ids` under a scene-space ray, through the core's BVHs. */

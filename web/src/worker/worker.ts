@@ -113,8 +113,8 @@ const coreHandlers = {
     if (r) r.transform = matrix;
     return [null, []];
   },
-  placedBox({ id }) {
-    return [ws.placedBox(id), []];
+  placedBox({ id, matrix }) {
+    return [ws.placedBox(id, matrix ? new Float64Array(matrix) : undefined), []];
   },
   alignedTransform({ id }) {
     return [Array.from(ws.alignedTransform(id)), []];
