@@ -92,9 +92,9 @@ for (const s of SCENES) {
   const matrix = pose(s.scale, s.move);
   const load = () => {
     const ws = new Workspace();
-    const a = ws.loadObj(s.a, bytesA);
-    const b = ws.loadObj(s.b, bytesB);
-    ws.setTransform(b, new Float64Array(matrix.elements));
+    const a = ws.loadObj(s.a, bytesA).id;
+    const b = ws.loadObj(s.b, bytesB).id;
+    ws.update(b, { placement: { position: s.move, rotation: [0, 0, 0], scale: s.scale } });
     return { ws, a, b };
   };
 

@@ -13,12 +13,12 @@ const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'model
 initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
 setPanicLogging(false);
 
-/** Column-major scale s, then translate t. */
-const place = (s, t) => new Float64Array([s, 0, 0, 0, 0, s, 0, 0, 0, 0, s, 0, t[0], t[1], t[2], 1]);
+/** Scale s, then translate t. */
+const place = (s, t) => ({ position: t, rotation: [0, 0, 0], scale: s });
 
 const ws = new Workspace();
-const arm = ws.loadObj('armadillo.obj', readFileSync(join(models, 'armadillo.obj')));
-const car = ws.loadObj('car.obj', readFileSync(join(models, 'car.obj')));
+const arm = ws.loadObj('armadillo.obj', readFileSync(join(models, 'armadillo.obj'))).id;
+const car = ws.loadObj('car.obj', readFileSync(join(models, 'car.obj'))).id;
 const tris = (id) => ws.info(id).stats.triangles;
 
 console.log('LoD  ratio  armadillo   car   N   pairs   query ms (all N pairs, bvtt)');
@@ -27,10 +27,10 @@ for (const [lod, ratio] of [[0, 1], [1, 0.5], [2, 0.1]]) {
   for (const n of [1, 5, 10]) {
     const pairs = [];
     for (let i = 0; i < n; i++) {
-      const ai = i === 0 ? a : ws.copy(a, `a${i}`);
-      const bi = i === 0 ? b : ws.copy(b, `b${i}`);
-      ws.setTransform(ai, place(1, [3 * i, 0, 0]));
-      ws.setTransform(bi, place(0.02, [3 * i, -0.3, 0]));
+      const ai = i === 0 ? a : ws.copy(a).id;
+      const bi = i === 0 ? b : ws.copy(b).id;
+      ws.update(ai, { placement: place(1, [3 * i, 0, 0]) });
+      ws.update(bi, { placement: place(0.02, [3 * i, -0.3, 0]) });
       pairs.push([ai, bi]);
     }
     for (const [ai, bi] of pairs) ws.collide(ai, bi, { kind: 'bvtt' }); // trees built, warm
@@ -44,8 +44,8 @@ for (const [lod, ratio] of [[0, 1], [1, 0.5], [2, 0.1]]) {
     const ms = (performance.now() - t0) / reps;
     console.log(`${lod}    ${String(ratio).padEnd(5)} ${String(tris(a)).padStart(9)} ${String(tris(b)).padStart(6)} ${String(n).padStart(3)} ${String(count).padStart(7)}   ${ms.toFixed(2)}`);
     for (const [ai, bi] of pairs.slice(1)) {
-      ws.remove(ai);
-      ws.remove(bi);
+      ws.purge(ai);
+      ws.purge(bi);
     }
   }
 }

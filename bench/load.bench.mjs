@@ -80,7 +80,7 @@ for (const c of cases) {
   let triangles = 0;
   const ours = median(() => {
     const ws = new Workspace();
-    const id = ws.loadObj(file, bytes);
+    const id = ws.loadObj(file, bytes).id;
     triangles = triangleCount(ws, id);
     ws.free();
   });

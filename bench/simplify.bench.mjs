@@ -73,7 +73,7 @@ for (const file of FILES) {
     continue;
   }
   const ws = new Workspace();
-  const id = ws.loadObj(file, readFileSync(path));
+  const id = ws.loadObj(file, readFileSync(path)).id;
   const positions = ws.positions(id);
   const indices = ws.indices(id);
   const n = indices.length / 3;
@@ -84,7 +84,7 @@ for (const file of FILES) {
     for (let i = 0; i <= RUNS; i++) {
       const r = ws.simplify(id, { method: 'qem', target: { ratio } });
       if (i > 0) oursMs.push(r.ms); // run 0 warms up the JIT and the allocator
-      if (ours) ws.remove(ours.id);
+      if (ours) ws.purge(ours.id);
       ours = r;
     }
     // Theirs: the same arrays, target index count for the same triangle count, no error limit.
@@ -98,11 +98,11 @@ for (const file of FILES) {
       if (i > 0) theirsMs.push(dt);
       out = idx;
     }
-    const theirsId = ws.loadObj(`${file} (meshoptimizer)`, Buffer.from(objText(positions, out)));
+    const theirsId = ws.loadObj(`${file} (meshoptimizer)`, Buffer.from(objText(positions, out))).id;
     const theirs = ws.surfaceDistance(id, theirsId);
     const theirsTris = out.length / 3;
-    ws.remove(theirsId);
-    ws.remove(ours.id);
+    ws.purge(theirsId);
+    ws.purge(ours.id);
     const [mo, mt] = [median(oursMs), median(theirsMs)];
     console.log(
       [

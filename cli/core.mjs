@@ -58,13 +58,13 @@ export function guard(core, label, fn) {
   }
 }
 
-/** Loads FILE into `ws`, prints its warnings to stderr, returns its id. */
+/** Loads FILE into `ws` in its own coordinates, prints its warnings to stderr, returns its id. */
 export function loadModel(core, ws, file) {
   const bytes = readInput(file);
   for (const lib of siblingLibraries(file)) ws.addMaterialLibrary(lib.name, lib.bytes);
-  const id = guard(core, basename(file), () => ws.loadObj(basename(file), bytes));
-  for (const w of ws.info(id).warnings) process.stderr.write(`meshscope: warning: ${basename(file)}: ${w}\n`);
-  return id;
+  const info = guard(core, basename(file), () => ws.loadObj(basename(file), bytes));
+  for (const w of info.warnings) process.stderr.write(`meshscope: warning: ${basename(file)}: ${w}\n`);
+  return info.id;
 }
 
 /**

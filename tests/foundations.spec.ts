@@ -26,13 +26,13 @@ test('a running core call stops when cancelled, and the core takes new work', as
     setTimeout(() => abort.abort(), 300);
     const err = await busy.then(
       () => null,
-      (e: { kind?: string; message?: string }) => e,
+      (e: { code?: string; message?: string }) => e,
     );
     const ms = performance.now() - t0;
     await core.call('debugBusy', { ms: 10 });
-    return { kind: err?.kind, message: err?.message, ms, progressed };
+    return { code: err?.code, message: err?.message, ms, progressed };
   });
-  expect(outcome.kind).toBe('cancelled');
+  expect(outcome.code).toBe('cancelled');
   expect(outcome.progressed).toBeGreaterThan(0);
   expect(outcome.ms).toBeLessThan(10_000);
 });
@@ -82,8 +82,8 @@ test('a double click on × removes the model once, with no error', async ({ page
   const again = await page.evaluate(async () => {
     const core = window.meshscope!.app.core;
     const id = window.meshscope!.app.scene.models[0]!.id;
-    const first = await core.call('remove', { id });
-    const second = await core.call('remove', { id });
+    const first = await core.call('purge', { id });
+    const second = await core.call('purge', { id });
     return [first.removed, second.removed];
   });
   expect(again).toEqual([true, false]);
@@ -109,41 +109,90 @@ test('a batch of bad files keeps the error list compact, and "Dismiss all" clear
   await expect(cards(page)).toHaveCount(1);
 });
 
-test('after a core panic, copies and transforms come back under the same ids', async ({ page }) => {
+test('after a core panic the core replays its recipe: every model, copy, level, placement and tombstone, under the same ids', async ({ page }) => {
   await open(page, '?scene=empty');
-  await page.locator('#file-input').setInputFiles(file('a.obj'));
+  await page.locator('#file-input').setInputFiles(file('ball.obj', torusObj(24, 12)));
   await expect(cards(page)).toHaveCount(1);
   const before = await page.evaluate(async () => {
-    const { app } = window.meshscope!;
-    const id = app.scene.models[0]!.id;
-    const copy = (await app.core.call('copy', { id, name: 'a copy' })).info.id;
-    await app.core.call('setTransform', { id: copy, matrix: [2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 5, 0, 0, 1] });
-    await app.core.call('remove', { id });
-    return copy;
+    const core = window.meshscope!.app.core;
+    const id = window.meshscope!.app.scene.models[0]!.id;
+    const copy = (await core.call('copy', { id, color: 0x00ff00 })).info.id;
+    await core.call('update', { id: copy, patch: { name: 'moved copy', placement: { position: [5, 0, 1], rotation: [0.1, 0.2, 0.3], scale: 2 }, visible: false } });
+    const level = (await core.call('simplify', { id: copy, options: { method: 'classic', passes: 1 } })).report.id;
+    const qem = (await core.call('simplify', { id: level, options: { target: { ratio: 0.5 } } })).report.id;
+    const gone = (await core.call('copy', { id })).info.id;
+    await core.call('delete', { id: gone });
+    const purged = (await core.call('copy', { id })).info.id;
+    await core.call('purge', { id: purged });
+    // The level's source copy goes, but the levels made from it stay.
+    await core.call('delete', { id: copy });
+    await core.call('purge', { id: copy });
+    const scene = (await core.call('scene', {})).models;
+    const deleted = (await core.call('restore', { id: gone })).info;
+    await core.call('delete', { id: gone });
+    return { scene, deleted, ids: { id, copy, level, qem, gone, purged } };
   });
   await page.evaluate(() => window.meshscope!.app.debugPanic('boom'));
   await expect(page.locator('.card.error[data-error-for="core"]')).toContainText('restarted');
-  const after = await page.evaluate(async (copy) => {
+  const after = await page.evaluate(async ({ ids }) => {
     const core = window.meshscope!.app.core;
-    const again = await core.call('copy', { id: copy, name: 'copy of copy' });
-    return { copyOfCopy: again.info.name, triangles: again.info.stats.triangles };
+    const scene = (await core.call('scene', {})).models;
+    const deleted = (await core.call('restore', { id: ids.gone })).info;
+    const purged = await core.call('restore', { id: ids.purged }).then(
+      () => 'restored',
+      (e: { code?: string }) => e.code,
+    );
+    const next = (await core.call('copy', { id: ids.qem })).info.id;
+    return { scene, deleted, purged, next };
   }, before);
-  expect(after).toEqual({ copyOfCopy: 'copy of copy', triangles: 4 });
+  expect(after.scene).toEqual(before.scene);
+  expect(after.scene.map((m) => m.id)).toEqual([before.ids.id, before.ids.level, before.ids.qem]);
+  expect(after.deleted).toEqual(before.deleted);
+  expect(after.purged, 'a purged model stays purged').toBe('unknown-model');
+  expect(after.next, 'ids go on where they were').toBe(before.ids.purged + 1);
+  const level = after.scene[1]!;
+  expect(level.level).toMatchObject({ method: 'classic', passes: 1, originalTriangles: 24 * 12 * 2 });
+  expect(after.scene[2]!.placement).toEqual({ position: [5, 0, 1], rotation: [0.1, 0.2, 0.3], scale: 2 });
 });
 
-test('transforms that are not rigid with a uniform scale are refused with a reason', async ({ page }) => {
+test('failures carry a code (and a line), never a message to parse', async ({ page }) => {
   await open(page, '?scene=empty');
   await page.locator('#file-input').setInputFiles(file('a.obj'));
   await expect(cards(page)).toHaveCount(1);
-  const message = await page.evaluate(async () => {
+  const codes = await page.evaluate(async () => {
     const { app } = window.meshscope!;
     const id = app.scene.models[0]!.id;
-    return app.core.call('setTransform', { id, matrix: [1, 0, 0, 0, 0, 3, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1] }).then(
+    const code = (p: Promise<unknown>) => p.then(
       () => 'accepted',
-      (e: Error) => e.message,
+      (e: { code?: string; line?: number; message?: string }) => ({ code: e.code, line: e.line ?? null, message: e.message }),
     );
+    const bytes = new TextEncoder().encode('v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n').buffer;
+    return {
+      badFile: await code(app.core.call('load', { name: 'bad.obj', bytes, materials: [] })),
+      badPlacement: await code(app.core.call('update', { id, patch: { placement: { position: [0, 0, 0], rotation: [0, 0, 0], scale: 0 } } })),
+      unknown: await code(app.core.call('update', { id: 999, patch: { visible: true } })),
+      badOptions: await code(app.core.call('simplify', { id, options: { method: 'fast' as never } })),
+    };
   });
-  expect(message).toContain('uniform scale');
+  expect(codes.badFile).toMatchObject({ code: 'bad-input', line: 3 });
+  expect(codes.badPlacement).toMatchObject({ code: 'invalid-argument' });
+  expect((codes.badPlacement as { message: string }).message).toContain('scale');
+  expect(codes.unknown).toMatchObject({ code: 'unknown-model' });
+  expect(codes.badOptions).toMatchObject({ code: 'invalid-argument' });
+});
+
+test('the core answers `defaults` with one table, which sets the calls\' timeout', async ({ page }) => {
+  await open(page, '?scene=empty');
+  const d = await page.evaluate(async () => {
+    const core = window.meshscope!.app.core;
+    const defaults = await core.defaults();
+    return { defaults, timeout: core.timeoutMs };
+  });
+  expect(d.defaults.limits.maxLevels).toBe(12);
+  expect(d.defaults.collide.classicLevels).toBe(8);
+  expect(d.defaults.bounds.levels).toBe(3);
+  expect(d.defaults.cli.boundsLevels).toBe(12);
+  expect(d.timeout).toBe(d.defaults.callTimeoutMs);
 });
 
 test('an empty scene shows the grid in perspective, not as flat lines', async ({ page }) => {

@@ -26,25 +26,6 @@ const SPEC = {
   pairs: 'flag',
 };
 
-/** Column-major 4×4: uniform scale, then R = Rz·Ry·Rx (degrees), then translation. */
-export function poseMatrix(scale, [rx, ry, rz], [tx, ty, tz]) {
-  const r = (d) => (d * Math.PI) / 180;
-  const [cx, sx, cy, sy, cz, sz] = [Math.cos(r(rx)), Math.sin(r(rx)), Math.cos(r(ry)), Math.sin(r(ry)), Math.cos(r(rz)), Math.sin(r(rz))];
-  // R = Rz · Ry · Rx, rows.
-  const R = [
-    [cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx],
-    [sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx],
-    [-sy, cy * sx, cy * cx],
-  ];
-  const m = new Float64Array(16);
-  for (let c = 0; c < 3; c++) for (let row = 0; row < 3; row++) m[c * 4 + row] = R[row][c] * scale;
-  m[12] = tx;
-  m[13] = ty;
-  m[14] = tz;
-  m[15] = 1;
-  return m;
-}
-
 export async function run(args) {
   const { options, positional } = parseArgs(args, SPEC, 'collide');
   if (positional.length !== 2) throw new UsageError('collide takes two files, A and B (see meshscope --help)');
@@ -63,8 +44,10 @@ export async function run(args) {
   const ws = new core.Workspace();
   const a = loadModel(core, ws, fileA);
   const b = loadModel(core, ws, fileB);
-  const matrix = poseMatrix(scale, options['rotate-b'] ?? [0, 0, 0], options['translate-b'] ?? [0, 0, 0]);
-  guard(core, basename(fileB), () => ws.setTransform(b, matrix));
+  // The core's placement: scale, then R = Rz·Ry·Rx (radians), then translation.
+  const rotation = (options['rotate-b'] ?? [0, 0, 0]).map((d) => (d * Math.PI) / 180);
+  const placement = { position: options['translate-b'] ?? [0, 0, 0], rotation, scale };
+  guard(core, basename(fileB), () => ws.update(b, { placement }));
   const r = guard(core, 'collide', () => ws.collide(a, b, method));
 
   if (options.json) {

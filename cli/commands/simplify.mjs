@@ -25,8 +25,6 @@ const SPEC = {
   json: 'flag',
 };
 
-const DONE = new Set(['target reached', 'passes done', 'max error reached']);
-
 function optionsFrom(o) {
   const method = o.method ?? 'qem';
   const target = {};
@@ -62,7 +60,7 @@ function printHuman(input, output, r) {
     `  ${'triangles'.padEnd(12)}${fmt(r.trianglesIn)} → ${fmt(r.trianglesOut)} (${((100 * r.trianglesOut) / Math.max(1, r.trianglesIn)).toFixed(1)}%)`,
     `  ${'error'.padEnd(12)}max ${percent(r.error.max)} / mean ${percent(r.error.mean)} of the bbox diagonal`,
     `  ${'time'.padEnd(12)}${r.ms.toFixed(1)} ms (simplification only)`,
-    `  ${'stopped'.padEnd(12)}${r.stop}`,
+    `  ${'stopped'.padEnd(12)}${r.stopNote}`,
   ];
   if (r.method === 'classic' && r.stages.length > 0) {
     lines.push('  pass  triangles  % of input  error max / mean   folds  non-manifold edges made');
@@ -93,7 +91,8 @@ export async function run(args) {
     const why = { ENOENT: 'no such directory', EISDIR: 'is a directory', EACCES: 'permission denied' }[e.code] ?? e.message;
     throw new UsageError(`cannot write '${output}': ${why}`);
   }
-  if (!DONE.has(r.stop)) process.stderr.write(`meshscope: note: ${basename(input)}: stopped at ${fmt(r.trianglesOut)} triangles: ${r.stop}\n`);
+  const done = r.stop === 'target-reached' || r.stop === 'passes-done' || r.stop === 'max-error-reached';
+  if (!done) process.stderr.write(`meshscope: note: ${basename(input)}: stopped at ${fmt(r.trianglesOut)} triangles: ${r.stopNote}\n`);
   if (o.json) {
     const out = { trianglesIn: r.trianglesIn, trianglesOut: r.trianglesOut, error: { max: r.error.max, mean: r.error.mean }, ms: r.ms };
     if (r.method === 'classic') {

@@ -2,7 +2,7 @@
 //! Storage is f32 (what the mesh holds); anything that adds or multiplies extents is done in
 //! f64, so boxes near the f32 limit (±3.4e38) give finite centres, sizes and volumes.
 
-use glam::{DVec3, Vec3};
+use glam::{DMat4, DVec3, Vec3};
 
 /// Axis-aligned box; `min > max` on some axis means empty.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,6 +49,28 @@ impl Aabb {
     /// The common part (empty when they do not meet).
     pub fn intersection(&self, other: &Aabb) -> Aabb {
         Aabb { min: self.min.max(other.min), max: self.max.min(other.max) }
+    }
+
+    /// The box (f64) of this box's eight corners under `m`: what a model's box becomes when it
+    /// is placed (loose under rotation, never too small). `None` for an empty box.
+    pub fn transformed(&self, m: &DMat4) -> Option<(DVec3, DVec3)> {
+        if self.is_empty() {
+            return None;
+        }
+        let (lo, hi) = (self.min.as_dvec3(), self.max.as_dvec3());
+        let mut min = DVec3::INFINITY;
+        let mut max = DVec3::NEG_INFINITY;
+        for i in 0..8 {
+            let c = DVec3::new(
+                if i & 1 == 0 { lo.x } else { hi.x },
+                if i & 2 == 0 { lo.y } else { hi.y },
+                if i & 4 == 0 { lo.z } else { hi.z },
+            );
+            let p = m.transform_point3(c);
+            min = min.min(p);
+            max = max.max(p);
+        }
+        Some((min, max))
     }
 
     pub fn is_empty(&self) -> bool {

@@ -20,7 +20,7 @@ use tsify_next::Tsify;
 
 /// Hausdorff distance, as fractions of the first mesh's bbox diagonal.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Tsify)]
-#[tsify(missing_as_null)]
+#[tsify(missing_as_null, into_wasm_abi)]
 #[serde(rename_all = "camelCase")]
 pub struct Distance {
     pub max: f64,

@@ -1,7 +1,45 @@
-//! The one error type of the core. `wasm.rs` maps it to a JS `Error` once; the CLI prints its
-//! `Display` as a single line, so every message must read well on its own.
+//! The one error type of the core. `bindings` maps it to a JS `Error` once, with its [`ErrorCode`]
+//! as `code` (and `line` where the input has one), so JavaScript switches on the code and never
+//! on the message; the CLI prints its `Display` as a single line, so every message must read well
+//! on its own.
 
+use serde::{Deserialize, Serialize};
 use std::fmt;
+use tsify_next::Tsify;
+
+/// What kind of failure an [`Error`] is: the `code` of the JS error. The worker adds `crashed`
+/// (the core trapped and was rebuilt) and the client `timeout` and `worker-dead`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Tsify)]
+#[serde(rename_all = "kebab-case")]
+#[tsify(missing_as_null)]
+pub enum ErrorCode {
+    /// The input file is not what it claims (a line that does not parse, no faces, binary data).
+    BadInput,
+    /// Arguments outside what an operation accepts.
+    InvalidArgument,
+    /// A model id the workspace does not hold (never made, deleted, or purged).
+    UnknownModel,
+    /// The caller cancelled; nothing was changed.
+    Cancelled,
+    /// Input or work beyond one of `schema::LIMITS`.
+    Limit,
+    /// A failure of the core itself.
+    Internal,
+}
+
+impl ErrorCode {
+    /// The code as JavaScript sees it (`"bad-input"`, …).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ErrorCode::BadInput => "bad-input",
+            ErrorCode::InvalidArgument => "invalid-argument",
+            ErrorCode::UnknownModel => "unknown-model",
+            ErrorCode::Cancelled => "cancelled",
+            ErrorCode::Limit => "limit",
+            ErrorCode::Internal => "internal",
+        }
+    }
+}
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
@@ -22,11 +60,30 @@ pub enum Error {
     Cancelled,
     /// Arguments outside what an operation accepts (a target of 0 triangles, a bad level).
     InvalidArgument(String),
+    /// Input or work past one of `schema::LIMITS` (file size, triangles, samples).
+    Limit(String),
+    /// The core broke one of its own rules (a bug, not the caller's mistake).
+    Internal(String),
 }
 
 impl Error {
     pub fn at(line: usize, message: impl Into<String>) -> Self {
         Error::Line { line, message: message.into() }
+    }
+
+    pub fn code(&self) -> ErrorCode {
+        match self {
+            Error::Line { .. }
+            | Error::NoFaces { .. }
+            | Error::NotText { .. }
+            | Error::Obj(_)
+            | Error::InvalidMesh(_) => ErrorCode::BadInput,
+            Error::UnknownMesh(_) => ErrorCode::UnknownModel,
+            Error::Cancelled => ErrorCode::Cancelled,
+            Error::InvalidArgument(_) => ErrorCode::InvalidArgument,
+            Error::Limit(_) => ErrorCode::Limit,
+            Error::Internal(_) => ErrorCode::Internal,
+        }
     }
 
     /// The input line the error refers to, when there is one.
@@ -50,7 +107,8 @@ impl fmt::Display for Error {
             Error::UnknownMesh(id) => write!(f, "no mesh with id {id}"),
             Error::InvalidMesh(message) => write!(f, "invalid mesh: {message}"),
             Error::Cancelled => write!(f, "cancelled"),
-            Error::InvalidArgument(message) => write!(f, "{message}"),
+            Error::InvalidArgument(message) | Error::Limit(message) => write!(f, "{message}"),
+            Error::Internal(message) => write!(f, "internal error: {message}"),
         }
     }
 }
@@ -58,3 +116,31 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {}
 
 pub type Result<T> = std::result::Result<T, Error>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_error_has_its_code_and_the_code_its_name() {
+        let cases = [
+            (Error::at(3, "bad"), ErrorCode::BadInput),
+            (Error::NoFaces { detail: "x".into() }, ErrorCode::BadInput),
+            (Error::NotText { offset: 0 }, ErrorCode::BadInput),
+            (Error::Obj("x".into()), ErrorCode::BadInput),
+            (Error::InvalidMesh("x".into()), ErrorCode::BadInput),
+            (Error::UnknownMesh(4), ErrorCode::UnknownModel),
+            (Error::Cancelled, ErrorCode::Cancelled),
+            (Error::InvalidArgument("x".into()), ErrorCode::InvalidArgument),
+            (Error::Limit("x".into()), ErrorCode::Limit),
+            (Error::Internal("x".into()), ErrorCode::Internal),
+        ];
+        for (e, code) in cases {
+            assert_eq!(e.code(), code, "{e}");
+            let json = serde_json::to_string(&code).unwrap();
+            assert_eq!(json, format!("\"{}\"", code.as_str()));
+        }
+        assert_eq!(Error::at(3, "bad").line(), Some(3));
+        assert_eq!(Error::Cancelled.line(), None);
+    }
+}

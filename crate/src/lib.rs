@@ -1,11 +1,13 @@
-//! Meshscope's geometry core. It knows nothing of JavaScript: `wasm` only converts types, and
-//! everything else is plain Rust tested natively.
+//! Meshscope's geometry core. It knows nothing of JavaScript: `bindings` only converts types,
+//! and everything else is plain Rust tested natively. `schema` is the index of what the outside
+//! sees, with the one table of defaults and limits.
 
 pub mod align;
 pub mod bindings;
 pub mod bounds;
 pub mod bvh;
 pub mod cache;
+pub mod clock;
 pub mod collide;
 pub mod distance;
 pub mod error;
@@ -13,9 +15,11 @@ pub mod export;
 pub mod mesh;
 pub mod obj;
 pub mod progress;
+pub mod schema;
 pub mod simplify;
 pub mod sphere;
 pub mod stats;
+#[cfg(any(test, feature = "testing"))]
 pub mod testing;
 pub mod topology;
 pub mod volume;

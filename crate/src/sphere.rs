@@ -426,10 +426,12 @@ pub struct UnionVolume {
 }
 
 /// Counts the grid points (cell centres, step = longest side of the spheres' joint bbox /
-/// `resolution`) inside at least one sphere; volume = count × step³. `resolution` 1…4096.
+/// `resolution`) inside at least one sphere; volume = count × step³. `resolution` 1 to
+/// `LIMITS.max_sphere_grid`.
 pub fn union_volume(spheres: &[Sphere], resolution: u32) -> Result<UnionVolume> {
-    if !(1..=4096).contains(&resolution) {
-        return Err(Error::InvalidArgument(format!("union grid resolution {resolution}: expected 1 to 4096")));
+    let max = crate::schema::LIMITS.max_sphere_grid;
+    if !(1..=max).contains(&resolution) {
+        return Err(Error::InvalidArgument(format!("union grid resolution {resolution}: expected 1 to {max}")));
     }
     let spheres: Vec<Sphere> = spheres.iter().copied().filter(|s| s.radius >= 0.0).collect();
     let zero = UnionVolume { volume: 0.0, step: 0.0, rows: 0, points: 0, inside: 0 };

@@ -3,6 +3,7 @@
 
 use crate::mesh::{Mesh, Part};
 use glam::Vec3;
+use std::fmt::Write;
 use std::path::PathBuf;
 
 /// `../shared/models` (or `MESHSCOPE_MODELS`). Absent on a developer's machine it is a skip
@@ -46,4 +47,33 @@ pub fn cube(side: f32, offset: Vec3) -> Mesh {
         [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5],
     ];
     single_part(p, t)
+}
+
+/// A closed, finely tessellated sphere (UV grid), as OBJ text.
+pub fn uv_sphere_obj(nu: usize, nv: usize) -> String {
+    let mut s = String::new();
+    writeln!(s, "v 0 1 0").unwrap();
+    for i in 1..nv {
+        let th = std::f64::consts::PI * i as f64 / nv as f64;
+        for j in 0..nu {
+            let ph = 2.0 * std::f64::consts::PI * j as f64 / nu as f64;
+            writeln!(s, "v {} {} {}", th.sin() * ph.cos(), th.cos(), th.sin() * ph.sin()).unwrap();
+        }
+    }
+    writeln!(s, "v 0 -1 0").unwrap();
+    let ring = |i: usize, j: usize| 2 + (i - 1) * nu + j % nu;
+    for j in 0..nu {
+        writeln!(s, "f 1 {} {}", ring(1, j + 1), ring(1, j)).unwrap();
+    }
+    for i in 1..nv - 1 {
+        for j in 0..nu {
+            let (a, b, c, d) = (ring(i, j), ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j));
+            writeln!(s, "f {a} {b} {c}\nf {a} {c} {d}").unwrap();
+        }
+    }
+    let south = 2 + (nv - 1) * nu;
+    for j in 0..nu {
+        writeln!(s, "f {south} {} {}", ring(nv - 1, j), ring(nv - 1, j + 1)).unwrap();
+    }
+    s
 }

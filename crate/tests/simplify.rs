@@ -235,31 +235,24 @@ fn impossible_targets_say_why() {
     let m = noisy_torus(30, 16, 9);
     let n = m.triangles().len();
     // 0 triangles: the guards stop it, with a valid mesh left.
-    let zero =
-        run(&m, &Options { target: Target { ratio: None, triangles: Some(0), max_error: None }, ..Options::default() });
+    let zero = run(&m, &Options { target: Target { triangles: Some(0), ..Target::NONE }, ..Options::default() });
     assert_eq!(zero.stop, stop::GUARDS);
     assert!(zero.triangles_out > 0 && zero.triangles_out < n / 10);
     check_output(&m, &zero, true);
     assert!(Topology::of(&zero.mesh).is_closed());
     // More than the input: nothing to do, the input back.
-    let more = run(
-        &m,
-        &Options { target: Target { ratio: None, triangles: Some(n + 10), max_error: None }, ..Options::default() },
-    );
+    let more = run(&m, &Options { target: Target { triangles: Some(n + 10), ..Target::NONE }, ..Options::default() });
     assert_eq!(more.stop, stop::AT_OR_ABOVE_INPUT);
     assert_eq!(more.triangles_out, n);
     assert_eq!(more.mesh.triangles(), m.triangles());
     // A tiny max error: stops early, within it.
-    let tight = run(
-        &m,
-        &Options { target: Target { ratio: None, triangles: None, max_error: Some(1e-4) }, ..Options::default() },
-    );
+    let tight = run(&m, &Options { target: Target { max_error: Some(1e-4), ..Target::NONE }, ..Options::default() });
     assert_eq!(tight.stop, stop::MAX_ERROR_REACHED);
     assert!(tight.max_error_estimate <= 1e-4 && tight.triangles_out > n / 2, "{} left", tight.triangles_out);
     // Ratio and max error together: the first reached stops.
     let both = run(
         &m,
-        &Options { target: Target { ratio: Some(0.5), triangles: None, max_error: Some(1.0) }, ..Options::default() },
+        &Options { target: Target { ratio: Some(0.5), max_error: Some(1.0), ..Target::NONE }, ..Options::default() },
     );
     assert_target(&both, 0.5);
 }
@@ -402,10 +395,7 @@ fn qem_is_deterministic_and_max_error_stops_in_order() {
     assert_eq!(a.mesh.triangles(), b.mesh.triangles());
     assert_eq!(a.mesh.positions(), b.mesh.positions());
     // A max-error target at the error the ratio run reached stops no later than it.
-    let o = Options {
-        target: Target { ratio: None, triangles: None, max_error: Some(a.max_error_estimate) },
-        ..Options::default()
-    };
+    let o = Options { target: Target { max_error: Some(a.max_error_estimate), ..Target::NONE }, ..Options::default() };
     let e = run(&m, &o);
     check_output(&m, &e, true);
     assert!(e.max_error_estimate <= a.max_error_estimate);

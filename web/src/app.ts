@@ -5,13 +5,12 @@ import * as THREE from 'three';
 import { CoreClient, CoreError } from './worker/client';
 import type { MeshBuffers, ModelInfo, NamedBytes } from './worker/protocol';
 import { History } from './state/history';
-import { placeNext, SceneState, transformMatrix, type ModelEntry, type Transform } from './state/scene';
+import { SceneState, type ModelEntry, type Transform } from './state/scene';
 import { applyTransform, buildModelObject, cloneModelObject, paletteColor, setModelColor } from './viewer/model-view';
 import type { Shading, Viewer } from './viewer/viewer';
 import type { ModelsPanel, PendingCard } from './panels/models';
 
 const extension = (name: string) => name.slice(name.lastIndexOf('.') + 1).toLowerCase();
-const GAP = 0.25;
 
 export type SizeMode = 'diagonal' | 'longest';
 
@@ -88,14 +87,14 @@ export class App {
     const card = this.panel.addPending(name, this.core.canCancel ? () => abort.abort() : null);
     try {
       const bytes = await read();
+      const color = paletteColor(this.loaded++);
       const { info, buffers } = await this.core.call(
         'load',
-        { name, bytes, materials },
+        { name: fileName, bytes, materials, color, ...(transform ? { placement: transform } : {}) },
         { transfer: [bytes, ...materials.map((m) => m.bytes)], onProgress: (s, f) => card.progress(s, f), signal: abort.signal },
       );
-      const color = paletteColor(this.loaded++);
-      const t = transform ?? placeNext(this.scene.models, info.stats);
-      await this.core.call('setTransform', { id: info.id, matrix: transformMatrix(t) });
+      if (info.name !== name) await this.core.call('update', { id: info.id, patch: { name } });
+      const t = info.placement;
       const model: ModelEntry = { id: info.id, name, stats: info.stats, warnings: info.warnings, color, transform: t, visible: true, up: 'y' };
       this.viewer.add(info.id, buildModelObject(buffers, info.stats, t, color, this.shading));
       // The card first: adding selects the model, and the selection marks its card.
@@ -114,7 +113,7 @@ export class App {
   async setTransformNow(id: number, transform: Transform): Promise<void> {
     const model = this.scene.get(id);
     if (!model) return;
-    await this.core.call('setTransform', { id, matrix: transformMatrix(transform) });
+    await this.core.call('update', { id, patch: { placement: transform } });
     model.transform = transform;
     const object = this.viewer.object(id);
     if (object) applyTransform(object, transform);
@@ -171,7 +170,7 @@ export class App {
     if (!t) return;
     this.removing.add(id);
     try {
-      await this.core.call('remove', { id });
+      await this.core.call('purge', { id });
       this.viewer.dispose(t.object);
     } catch (err) {
       this.fail(t.model.name, err);
@@ -186,13 +185,10 @@ export class App {
     const object = this.viewer.object(id);
     if (!src || !object) return null;
     try {
-      const name = this.uniqueName(src.name);
-      const { info } = await this.core.call('copy', { id, name });
-      const box = await this.core.call('placedBox', { id });
-      const width = box.max[0] - box.min[0];
-      const t: Transform = { ...src.transform, position: [src.transform.position[0] + width + GAP, src.transform.position[1], src.transform.position[2]] };
-      await this.core.call('setTransform', { id: info.id, matrix: transformMatrix(t) });
       const color = paletteColor(this.loaded++);
+      const { info } = await this.core.call('copy', { id, color });
+      const name = info.name;
+      const t: Transform = info.placement;
       const model: ModelEntry = { ...src, id: info.id, name, transform: t, color, visible: true };
       const clone = cloneModelObject(object);
       setModelColor(clone, model.stats, color);
@@ -227,10 +223,8 @@ export class App {
     if (!src) return null;
     const id = info.id;
     try {
-      const name = this.uniqueName(info.name);
-      if (name !== info.name) await this.core.call('rename', { id, name });
-      const t = src.transform;
-      await this.core.call('setTransform', { id, matrix: transformMatrix(t) });
+      const name = info.name;
+      const t = info.placement;
       const model: ModelEntry = { id, name, stats: info.stats, warnings: info.warnings, color: src.color, transform: t, visible: true, up: src.up };
       const object = buildModelObject(buffers, info.stats, t, src.color, this.shading);
       const showSource = (visible: boolean) => {
@@ -262,7 +256,7 @@ export class App {
       return id;
     } catch (err) {
       this.fail(src.name, err);
-      if (!this.scene.get(id)) void this.core.call('remove', { id }).catch(() => {});
+      if (!this.scene.get(id)) void this.core.call('purge', { id }).catch(() => {});
       return null;
     }
   }
@@ -272,8 +266,7 @@ export class App {
     const model = this.scene.get(id);
     if (!model) return;
     try {
-      const matrix = await this.core.call('alignedTransform', { id });
-      const t = decompose(matrix);
+      const t = await this.core.call('alignedPlacement', { id });
       await this.setTransform(id, await this.seated(id, t), 'align');
     } catch (err) {
       this.fail(model.name, err);
@@ -326,7 +319,7 @@ export class App {
 
   /** The same transform moved so the model stands on the ground (y = 0) where it stood. */
   private async seated(id: number, t: Transform): Promise<Transform> {
-    const box = await this.core.call('placedBox', { id, matrix: transformMatrix(t) });
+    const box = await this.core.call('placedBox', { id, placement: t });
     return { ...t, position: [t.position[0], t.position[1] - box.min[1], t.position[2]] };
   }
 
@@ -337,6 +330,7 @@ export class App {
       const mm = this.scene.get(id);
       if (!mm) return;
       mm.visible = v;
+      void this.core.call('update', { id, patch: { visible: v } }).catch(() => {});
       this.viewer.setVisible(id, v);
       this.scene.changed(id);
     };
@@ -350,9 +344,9 @@ export class App {
     if (!m || !clean || clean === m.name) return;
     const old = m.name;
     const apply = async (n: string) => {
-      await this.core.call('rename', { id, name: n });
+      const { info } = await this.core.call('update', { id, patch: { name: n } });
       const mm = this.scene.get(id);
-      if (mm) mm.name = n;
+      if (mm) mm.name = info.name;
       this.scene.changed(id);
     };
     await apply(clean);
@@ -369,6 +363,7 @@ export class App {
       const o = this.viewer.object(id);
       if (!mm || !o) return;
       mm.color = c;
+      void this.core.call('update', { id, patch: { color: c } }).catch(() => {});
       setModelColor(o, mm.stats, c);
       this.viewer.requestRender();
       this.scene.changed(id);
@@ -417,15 +412,4 @@ export class App {
 export function sizeOf(box: { min: number[]; max: number[] }, mode: SizeMode): number {
   const d = [0, 1, 2].map((k) => (box.max[k] ?? 0) - (box.min[k] ?? 0));
   return mode === 'longest' ? Math.max(...d) : Math.hypot(...d);
-}
-
-/** A column-major rigid-with-scale matrix as position, Euler 'ZYX' and uniform scale. */
-export function decompose(matrix: ArrayLike<number>): Transform {
-  const m = new THREE.Matrix4().fromArray(Array.from(matrix));
-  const p = new THREE.Vector3();
-  const q = new THREE.Quaternion();
-  const s = new THREE.Vector3();
-  m.decompose(p, q, s);
-  const e = new THREE.Euler().setFromQuaternion(q, 'ZYX');
-  return { position: [p.x, p.y, p.z], rotation: [e.x, e.y, e.z], scale: s.x };
 }

@@ -1,13 +1,9 @@
 //! JS binding for the bounds operations of the Workspace: type conversion only. Reports leave
-//! as plain objects (their TypeScript types are generated from the core's structs), boxes and
-//! spheres as `Float32Array`s (6 floats per box: min xyz, max xyz; 4 per sphere: centre xyz,
-//! radius), in model coordinates.
-//!
-//! The option and report structs live in the workspace's own (private) module, so they are
-//! converted here through serde by inference, as the simplify binding does; their TypeScript
-//! declarations come from the same structs (tsify), named in `unchecked_*_type`.
+//! as the core's structs, boxes and spheres as `Float32Array`s (6 floats per box: min xyz, max
+//! xyz; 4 per sphere: centre xyz, radius), in model coordinates.
 
-use super::{js_error, with_progress, Workspace};
+use super::{with_progress, Arg, JsResult, Workspace};
+use crate::schema::{BoundsOptions, BoundsReport, ConvergenceReport};
 use js_sys::Function;
 use wasm_bindgen::prelude::*;
 
@@ -33,20 +29,26 @@ impl LevelArrays {
     }
 }
 
+impl From<(Vec<f32>, Vec<u32>)> for LevelArrays {
+    fn from((data, counts): (Vec<f32>, Vec<u32>)) -> Self {
+        LevelArrays { data, counts }
+    }
+}
+
 #[wasm_bindgen(js_class = Workspace)]
 impl Workspace {
     /// Levels 0…`options.levels` of the box and sphere hierarchies with their coverage, the
     /// Ritter and exact spheres, the exact and sampled volume. Stages "sampled volume", "box
     /// levels", "sphere levels", "sphere coverage"; `progress` returning `false` cancels.
-    #[wasm_bindgen(js_name = boundsReport, unchecked_return_type = "BoundsReport")]
+    #[wasm_bindgen(js_name = boundsReport)]
     pub fn bounds_report(
         &self,
         id: u32,
-        #[wasm_bindgen(unchecked_param_type = "BoundsOptions")] options: JsValue,
+        options: Arg<BoundsOptions>,
         progress: Option<Function>,
-    ) -> Result<JsValue, JsError> {
-        let options = from_js(options)?;
-        to_js(&with_progress(progress, |p| self.inner.bounds_report(id, &options, p))?)
+    ) -> JsResult<BoundsReport> {
+        let options = options.get()?;
+        with_progress(progress, |p| self.inner.bounds_report(id, &options, p))
     }
 
     /// The non-empty boxes of one level (≤ `options.levels`), 6 floats each.
@@ -54,11 +56,11 @@ impl Workspace {
     pub fn bounds_boxes(
         &self,
         id: u32,
-        #[wasm_bindgen(unchecked_param_type = "BoundsOptions")] options: JsValue,
+        options: Arg<BoundsOptions>,
         level: u32,
         progress: Option<Function>,
-    ) -> Result<Vec<f32>, JsError> {
-        let options = from_js(options)?;
+    ) -> JsResult<Vec<f32>> {
+        let options = options.get()?;
         with_progress(progress, |p| self.inner.bounds_boxes(id, &options, level, p))
     }
 
@@ -67,11 +69,11 @@ impl Workspace {
     pub fn bounds_spheres(
         &self,
         id: u32,
-        #[wasm_bindgen(unchecked_param_type = "BoundsOptions")] options: JsValue,
+        options: Arg<BoundsOptions>,
         level: u32,
         progress: Option<Function>,
-    ) -> Result<Vec<f32>, JsError> {
-        let options = from_js(options)?;
+    ) -> JsResult<Vec<f32>> {
+        let options = options.get()?;
         with_progress(progress, |p| self.inner.bounds_spheres(id, &options, level, p))
     }
 
@@ -80,12 +82,11 @@ impl Workspace {
     pub fn bounds_all_boxes(
         &self,
         id: u32,
-        #[wasm_bindgen(unchecked_param_type = "BoundsOptions")] options: JsValue,
+        options: Arg<BoundsOptions>,
         progress: Option<Function>,
-    ) -> Result<LevelArrays, JsError> {
-        let options = from_js(options)?;
-        let (data, counts) = with_progress(progress, |p| self.inner.bounds_all_boxes(id, &options, p))?;
-        Ok(LevelArrays { data, counts })
+    ) -> JsResult<LevelArrays> {
+        let options = options.get()?;
+        Ok(with_progress(progress, |p| self.inner.bounds_all_boxes(id, &options, p))?.into())
     }
 
     /// The spheres of every level 0…`options.levels`.
@@ -93,37 +94,28 @@ impl Workspace {
     pub fn bounds_all_spheres(
         &self,
         id: u32,
-        #[wasm_bindgen(unchecked_param_type = "BoundsOptions")] options: JsValue,
+        options: Arg<BoundsOptions>,
         progress: Option<Function>,
-    ) -> Result<LevelArrays, JsError> {
-        let options = from_js(options)?;
-        let (data, counts) = with_progress(progress, |p| self.inner.bounds_all_spheres(id, &options, p))?;
-        Ok(LevelArrays { data, counts })
+    ) -> JsResult<LevelArrays> {
+        let options = options.get()?;
+        Ok(with_progress(progress, |p| self.inner.bounds_all_spheres(id, &options, p))?.into())
     }
 
     /// The sampled volume at each step (model units; default: longest side / 16 … 256) beside
     /// the exact one.
-    #[wasm_bindgen(js_name = boundsConvergence, unchecked_return_type = "ConvergenceReport")]
+    #[wasm_bindgen(js_name = boundsConvergence)]
     pub fn bounds_convergence(
         &self,
         id: u32,
         steps: Option<Vec<f64>>,
         progress: Option<Function>,
-    ) -> Result<JsValue, JsError> {
-        to_js(&with_progress(progress, |p| self.inner.bounds_convergence(id, steps.as_deref(), p))?)
+    ) -> JsResult<ConvergenceReport> {
+        with_progress(progress, |p| self.inner.bounds_convergence(id, steps.as_deref(), p))
     }
 
     /// The default sampling step of an entry (its bbox's longest side / 128).
     #[wasm_bindgen(js_name = boundsDefaultStep)]
-    pub fn bounds_default_step(&self, id: u32) -> Result<f64, JsError> {
-        self.inner.default_step(id).map_err(js_error)
+    pub fn bounds_default_step(&self, id: u32) -> JsResult<f64> {
+        Ok(self.inner.default_step(id)?)
     }
-}
-
-fn from_js<T: serde::de::DeserializeOwned>(value: JsValue) -> Result<T, JsError> {
-    serde_wasm_bindgen::from_value(value).map_err(|e| JsError::new(&format!("bounds options: {e}")))
-}
-
-fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
-    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
 }

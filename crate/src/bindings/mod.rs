@@ -1,23 +1,34 @@
-//! The JavaScript boundary: converts types, nothing else. Bulk data leaves as typed arrays
-//! copied out of WASM memory (a later allocation may grow and move it); small results leave as
-//! plain objects that `postMessage` can clone, serialized from the core's own result structs
-//! (their TypeScript types are generated from the same structs by tsify, into the .d.ts).
+//! The JavaScript boundary: converts types, nothing else. One calling convention: typed
+//! arguments in ([`Arg`], the core's own option types, their TypeScript declarations generated
+//! by tsify), typed reports out (the core's result structs, serialized once by [`to_js`] or by
+//! their own `IntoWasmAbi`), bulk data as typed arrays copied out of WASM memory (a later
+//! allocation may grow and move it). Every failure leaves through one conversion
+//! ([`CoreError`]): a JS `Error` whose `code` is the core's [`ErrorCode`] and whose `line` is the
+//! input line where there is one.
 //!
 //! One file per feature, each adding methods to the one `Workspace` class.
 
-// One file per feature, each adding methods to the `Workspace` class in its own block.
 mod bounds;
 mod collide;
+mod scene;
 mod simplify;
 
-use crate::error::Error;
-use crate::stats::BoxStats;
-use crate::workspace::{Entry, ModelInfo, Pick, Workspace as CoreWorkspace};
-use glam::DVec3;
+use crate::error::{Error, ErrorCode};
+use crate::workspace::Workspace as CoreWorkspace;
 use js_sys::Function;
+use serde::de::DeserializeOwned;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
+use tsify_next::Tsify;
+use wasm_bindgen::convert::{FromWasmAbi, OptionFromWasmAbi};
+use wasm_bindgen::describe::WasmDescribe;
 use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen(typescript_custom_section)]
+const TS: &'static str = r#"
+/** A model's id: the core's, the worker's and the page's alike (never reused). */
+export type MeshId = number;
+"#;
 
 static LAST_PANIC: Mutex<Option<String>> = Mutex::new(None);
 static PANIC_LOGGING: AtomicBool = AtomicBool::new(true);
@@ -54,8 +65,88 @@ pub fn debug_panic(message: &str) {
     panic!("debugPanic: {message}");
 }
 
-pub(crate) fn js_error(e: Error) -> JsError {
-    JsError::new(&e.to_string())
+/// Every default and limit of the core (`schema::DEFAULTS`).
+#[wasm_bindgen]
+pub fn defaults() -> crate::schema::Defaults {
+    crate::schema::DEFAULTS
+}
+
+/// A failure of the core as JavaScript sees it: an `Error` with `code` (and `line`).
+pub struct CoreError(Error);
+
+impl From<Error> for CoreError {
+    fn from(e: Error) -> Self {
+        CoreError(e)
+    }
+}
+
+impl From<CoreError> for JsValue {
+    fn from(e: CoreError) -> JsValue {
+        let err = js_sys::Error::new(&e.0.to_string());
+        let code: ErrorCode = e.0.code();
+        // Setting a property on a fresh Error cannot fail.
+        let _ = js_sys::Reflect::set(&err, &"code".into(), &code.as_str().into());
+        if let Some(line) = e.0.line() {
+            let _ = js_sys::Reflect::set(&err, &"line".into(), &JsValue::from_f64(line as f64));
+        }
+        err.into()
+    }
+}
+
+pub(crate) type JsResult<T> = Result<T, CoreError>;
+
+/// A typed argument: `T`'s TypeScript type on the way in, serde on arrival. A value that does
+/// not fit `T` becomes an `invalid-argument` error returned by the call ([`Arg::get`]), not a
+/// throw from inside the conversion.
+pub struct Arg<T>(crate::Result<T>);
+
+impl<T> Arg<T> {
+    pub fn get(self) -> crate::Result<T> {
+        self.0
+    }
+}
+
+impl<T: Tsify> WasmDescribe for Arg<T>
+where
+    T::JsType: WasmDescribe,
+{
+    fn describe() {
+        <T::JsType as WasmDescribe>::describe()
+    }
+}
+
+impl<T: Tsify + DeserializeOwned> FromWasmAbi for Arg<T>
+where
+    T::JsType: FromWasmAbi,
+{
+    type Abi = <T::JsType as FromWasmAbi>::Abi;
+
+    unsafe fn from_abi(js: Self::Abi) -> Self {
+        let value: JsValue = T::JsType::from_abi(js).into();
+        Arg(serde_wasm_bindgen::from_value(value).map_err(|e| {
+            let name = std::any::type_name::<T>().rsplit("::").next().unwrap_or("argument");
+            Error::InvalidArgument(format!("{name}: {e}"))
+        }))
+    }
+}
+
+impl<T: Tsify + DeserializeOwned> OptionFromWasmAbi for Arg<T>
+where
+    T::JsType: OptionFromWasmAbi,
+{
+    fn is_none(abi: &Self::Abi) -> bool {
+        <T::JsType as OptionFromWasmAbi>::is_none(abi)
+    }
+}
+
+/// An optional typed argument: absent (`undefined` or `null`) is `T::default()`.
+pub(crate) fn or_default<T: Default>(arg: Option<Arg<T>>) -> crate::Result<T> {
+    arg.map_or_else(|| Ok(T::default()), Arg::get)
+}
+
+/// The one serialization of a report, with the settings its own type declares.
+pub(crate) fn to_js<T: Tsify + serde::Serialize>(value: &T) -> JsResult<JsValue> {
+    value.into_js().map(Into::into).map_err(|e| Error::Internal(format!("a report did not serialize: {e}")).into())
 }
 
 #[wasm_bindgen(js_name = Workspace)]
@@ -76,130 +167,23 @@ impl Workspace {
         Workspace { inner: CoreWorkspace::new() }
     }
 
-    #[wasm_bindgen(js_name = addMaterialLibrary)]
-    pub fn add_material_library(&mut self, name: &str, bytes: &[u8]) {
-        self.inner.add_material_library(name, bytes.to_vec());
-    }
-
-    /// Returns the new mesh id. `progress(stage, fraction)` is called as the load advances;
-    /// returning `false` from it cancels the load ("cancelled" error, nothing added).
-    #[wasm_bindgen(js_name = loadObj)]
-    pub fn load_obj(&mut self, name: &str, bytes: &[u8], progress: Option<Function>) -> Result<u32, JsError> {
-        with_progress(progress, |p| self.inner.load_obj(name, bytes, p))
-    }
-
-    pub fn remove(&mut self, id: u32) -> Result<(), JsError> {
-        self.inner.remove(id).map_err(js_error)
-    }
-
-    /// A new entry sharing the (immutable) mesh of `id`; returns its id.
-    pub fn copy(&mut self, id: u32, name: &str) -> Result<u32, JsError> {
-        self.inner.copy(id, name).map_err(js_error)
-    }
-
-    pub fn rename(&mut self, id: u32, name: &str) -> Result<(), JsError> {
-        self.inner.rename(id, name).map_err(js_error)
-    }
-
-    /// Column-major 4×4 (three.js `Matrix4.elements`): rotation, translation, uniform scale.
-    #[wasm_bindgen(js_name = setTransform)]
-    pub fn set_transform(&mut self, id: u32, columns: &[f64]) -> Result<(), JsError> {
-        self.inner.set_transform(id, columns).map_err(js_error)
-    }
-
-    /// The id the next entry gets (rebuilding after a trap with the ids the UI holds).
-    #[wasm_bindgen(js_name = restoreNextId)]
-    pub fn restore_next_id(&mut self, id: u32) -> Result<(), JsError> {
-        self.inner.restore_next_id(id).map_err(js_error)
-    }
-
-    /// xyz per vertex.
-    pub fn positions(&self, id: u32) -> Result<Vec<f32>, JsError> {
-        let entry = self.entry(id)?;
-        Ok(entry.mesh().positions().iter().flat_map(|p| p.to_array()).collect())
-    }
-
-    /// Three vertex indices per triangle, in triangle-id order.
-    pub fn indices(&self, id: u32) -> Result<Vec<u32>, JsError> {
-        Ok(self.entry(id)?.mesh().triangles().iter().flatten().copied().collect())
-    }
-
-    /// Unit normal per vertex, xyz.
-    pub fn normals(&self, id: u32) -> Result<Vec<f32>, JsError> {
-        Ok(self.entry(id)?.mesh().vertex_normals().iter().flat_map(|n| n.to_array()).collect())
-    }
-
-    /// Part index per triangle.
-    #[wasm_bindgen(js_name = triangleParts)]
-    pub fn triangle_parts(&self, id: u32) -> Result<Vec<u32>, JsError> {
-        Ok(self.entry(id)?.mesh().triangle_parts().to_vec())
-    }
-
-    /// Material index per triangle (into `stats.materials`).
-    #[wasm_bindgen(js_name = triangleMaterials)]
-    pub fn triangle_materials(&self, id: u32) -> Result<Vec<u32>, JsError> {
-        Ok(self.entry(id)?.mesh().triangle_materials().to_vec())
-    }
-
-    /// Spins for `ms` milliseconds reporting progress, so tests can cancel a running call.
+    /// Spins for `ms` milliseconds reporting progress, so tests can cancel a running call; the
+    /// first `silent_ms` of it report nothing (a call that goes quiet, for the timeout tests).
     #[wasm_bindgen(js_name = debugBusy)]
-    pub fn debug_busy(&self, ms: f64, progress: Option<Function>) -> Result<(), JsError> {
+    pub fn debug_busy(&self, ms: f64, silent_ms: Option<f64>, progress: Option<Function>) -> JsResult<()> {
         with_progress(progress, |p| {
-            let start = js_sys::Date::now();
+            let start = crate::clock::now_ms();
+            let quiet = silent_ms.unwrap_or(0.0);
             loop {
-                let elapsed = js_sys::Date::now() - start;
+                let elapsed = crate::clock::now_ms() - start;
                 if elapsed >= ms {
                     return Ok(());
                 }
-                p.report("busy", elapsed / ms)?;
+                if elapsed >= quiet {
+                    p.report("busy", elapsed / ms)?;
+                }
             }
         })
-    }
-
-    /// The nearest of `candidates` under a scene-space ray (origin, direction: 3 numbers each).
-    pub fn pick(&self, candidates: &[u32], origin: &[f64], dir: &[f64]) -> Result<Option<Pick>, JsError> {
-        let v = |a: &[f64]| -> Result<DVec3, JsError> {
-            let a: [f64; 3] = a.try_into().map_err(|_| JsError::new("a ray needs 3 numbers per point"))?;
-            Ok(DVec3::from_array(a))
-        };
-        Ok(self.inner.pick(candidates, v(origin)?, v(dir)?))
-    }
-
-    /// The box around the model as placed (its transform applied).
-    #[wasm_bindgen(js_name = placedBox)]
-    /// With `matrix` (column-major 4×4), the box the model would have placed so, without
-    /// moving it.
-    pub fn placed_box(&self, id: u32, matrix: Option<Vec<f64>>) -> Result<BoxStats, JsError> {
-        match matrix {
-            Some(m) => {
-                let m = crate::workspace::rigid_with_scale(&m).map_err(js_error)?;
-                self.inner.placed_box_as(id, m).map_err(js_error)
-            }
-            None => self.inner.placed_box(id).map_err(js_error),
-        }
-    }
-
-    /// Column-major 4×4 putting the model on its principal axes (scale and centroid kept).
-    #[wasm_bindgen(js_name = alignedTransform)]
-    pub fn aligned_transform(&self, id: u32) -> Result<Vec<f64>, JsError> {
-        Ok(self.inner.aligned_transform(id).map_err(js_error)?.to_cols_array().to_vec())
-    }
-
-    /// OBJ text as UTF-8 bytes, in file coordinates or (`placed`) as the model stands.
-    #[wasm_bindgen(js_name = exportObj)]
-    pub fn export_obj(&self, id: u32, placed: bool) -> Result<Vec<u8>, JsError> {
-        Ok(self.inner.export_obj(id, placed).map_err(js_error)?.into_bytes())
-    }
-
-    /// Name, origin, stats and warnings of an entry.
-    pub fn info(&self, id: u32) -> Result<ModelInfo, JsError> {
-        self.inner.info(id).map_err(js_error)
-    }
-}
-
-impl Workspace {
-    fn entry(&self, id: u32) -> Result<&Entry, JsError> {
-        self.inner.get(id).map_err(js_error)
     }
 }
 
@@ -208,12 +192,12 @@ impl Workspace {
 pub(crate) fn with_progress<T>(
     callback: Option<Function>,
     f: impl FnOnce(&mut crate::progress::Progress) -> crate::Result<T>,
-) -> Result<T, JsError> {
+) -> JsResult<T> {
     let mut report = |stage: &str, fraction: f64| match &callback {
         Some(cb) => cb
             .call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction))
             .map_or(true, |v| v != JsValue::FALSE),
         None => true,
     };
-    f(&mut crate::progress::Progress::new(&mut report)).map_err(js_error)
+    Ok(f(&mut crate::progress::Progress::new(&mut report))?)
 }

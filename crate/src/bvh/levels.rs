@@ -40,8 +40,8 @@ use glam::{DVec3, Vec3};
 use serde::{Deserialize, Serialize};
 use tsify_next::Tsify;
 
-/// Deepest level the tree accepts (4,096 leaves).
-pub const MAX_LEVELS: u32 = 12;
+/// Deepest level the tree accepts (4,096 leaves): `schema::LIMITS.max_levels`.
+pub const MAX_LEVELS: u32 = crate::schema::LIMITS.max_levels;
 
 /// How a box is cut in two.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Tsify)]

@@ -20,7 +20,8 @@ pub fn collide(a: &Mesh, tree_a: &LevelTree, pose_a: DMat4, b: &Mesh, tree_b: &L
     if a.triangles().is_empty() || b.triangles().is_empty() {
         return Collision::finish(pairs, stats);
     }
-    let frames = Frames::new(pose_a, pose_b, &a.bbox(), &b.bbox());
+    // The trees' root boxes are the meshes' boxes, kept: no O(n) scan per query.
+    let frames = Frames::new(pose_a, pose_b, &tree_a.node_box(0), &tree_b.node_box(0));
     let leaves_a: Vec<(usize, Aabb)> = tree_a
         .leaves()
         .filter(|&i| !tree_a.node_triangles(i).is_empty() && !tree_a.node_box(i).is_empty())

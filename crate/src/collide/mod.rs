@@ -37,9 +37,7 @@ use tsify_next::Tsify;
 pub use predicates::triangles_intersect;
 
 /// What a query found, and how much work it did.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Tsify)]
-#[serde(rename_all = "camelCase")]
-#[tsify(missing_as_null, into_wasm_abi)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Collision {
     /// `[triangle of A, triangle of B]`, sorted, no duplicates.
     pub pairs: Vec<[u32; 2]>,
@@ -136,21 +134,8 @@ impl Frames {
         let mag = |b: &Aabb| if b.is_empty() { 0.0 } else { b.min.abs().max(b.max.abs()).max_element() as f64 };
         let mapped_b = f.map_box_unpadded(box_b);
         let local = mag(box_a).max(mag(&mapped_b));
-        let world_box = |pose: &DMat4, b: &Aabb| {
-            if b.is_empty() {
-                return 0.0;
-            }
-            let mut m = 0f64;
-            for i in 0..8 {
-                let c = DVec3::new(
-                    if i & 1 == 0 { b.min.x } else { b.max.x } as f64,
-                    if i & 2 == 0 { b.min.y } else { b.max.y } as f64,
-                    if i & 4 == 0 { b.min.z } else { b.max.z } as f64,
-                );
-                m = m.max(pose.transform_point3(c).abs().max_element());
-            }
-            m
-        };
+        let world_box =
+            |pose: &DMat4, b: &Aabb| b.transformed(pose).map_or(0.0, |(lo, hi)| lo.abs().max(hi.abs()).max_element());
         let scale_a = pose_a.x_axis.truncate().length().max(1e-300);
         let world = world_box(&pose_a, box_a).max(world_box(&pose_b, box_b)) / scale_a;
         let pad = 4e-6 * local.max(world);

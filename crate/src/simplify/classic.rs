@@ -18,7 +18,8 @@
 //! it does involve are therefore still its first triangles (minus deleted ones).
 
 use super::collapse::{compact, has_repeat, unit_normal};
-use super::{stop, Simplified, Stage};
+use super::{stop, Simplified, Stage, StopReason};
+use crate::clock::now_ms;
 use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::progress::Progress;
@@ -54,11 +55,13 @@ pub fn classic_pass(mesh: &Mesh) -> (Mesh, Stage) {
 
     let mut alive: Vec<bool> = tris.iter().map(|t| !has_repeat(t)).collect();
     let mut touched: Vec<bool> = alive.iter().map(|a| !a).collect();
+    let mut collapses = 0;
     for &t in &order {
         let t = t as usize;
         if touched[t] {
             continue;
         }
+        collapses += 1;
         let [a, b, _] = tris[t];
         for &s in csr.row(a as usize) {
             let s = s as usize;
@@ -91,23 +94,30 @@ pub fn classic_pass(mesh: &Mesh) -> (Mesh, Stage) {
     let stage = Stage {
         pass: 1,
         triangles: out.triangles().len(),
+        collapses,
         folds,
         non_manifold_created: nm_after.saturating_sub(nm_before),
     };
     (out, stage)
 }
 
-/// Passes until `count` is reached (or exactly `passes` passes, ignoring `count`).
-pub(crate) fn simplify(
+/// Passes until `count` is reached (or exactly `passes` passes, ignoring `count`; a pass that
+/// removes nothing ends it). The one pass loop: `simplify` and the workspace (which keeps each
+/// stage's mesh for its error, through `after_pass`) both run it. Returns the result and the
+/// milliseconds spent in the passes themselves (`after_pass` not counted).
+pub(crate) fn run_passes(
     mesh: &Mesh,
     count: Option<usize>,
     passes: Option<u32>,
     progress: &mut Progress,
-) -> Result<Simplified> {
+    mut after_pass: impl FnMut(&Mesh),
+) -> Result<(Simplified, f64)> {
     let n = mesh.triangles().len();
+    let t0 = now_ms();
     let mut current = compact(mesh, mesh.positions(), mesh.triangles(), &vec![true; n]);
-    let mut stages = Vec::new();
-    let reason = loop {
+    let mut ms = now_ms() - t0;
+    let mut stages: Vec<Stage> = Vec::new();
+    let reason: StopReason = loop {
         match passes {
             Some(k) if stages.len() as u32 >= k => break stop::PASSES_DONE,
             None if count.is_some_and(|c| current.triangles().len() <= c) => {
@@ -121,27 +131,39 @@ pub(crate) fn simplify(
             None => stages.len() as f64 / (stages.len() + 1) as f64,
         };
         progress.report("classic pass", frac)?;
+        let t0 = now_ms();
         let (next, mut stage) = classic_pass(&current);
-        let removed = current.triangles().len() - next.triangles().len();
-        stage.pass = stages.len() as u32 + 1;
-        current = next;
-        if removed == 0 {
+        ms += now_ms() - t0;
+        if next.triangles().len() == current.triangles().len() {
             break stop::PASS_REMOVED_NOTHING;
         }
+        stage.pass = stages.len() as u32 + 1;
         stages.push(stage);
+        after_pass(&next);
+        current = next;
     };
-    let collapses = stages.len();
-    Ok(Simplified {
+    let simplified = Simplified {
         triangles_in: n,
         triangles_out: current.triangles().len(),
         vertices_out: current.positions().len(),
         mesh: current,
         method: super::Method::Classic,
-        collapses,
-        stop: reason.to_string(),
+        collapses: stages.iter().map(|s| s.collapses).sum(),
+        stop: reason,
         max_error_estimate: 0.0,
         stages,
-    })
+    };
+    Ok((simplified, ms))
+}
+
+/// [`run_passes`] without a hook.
+pub(crate) fn simplify(
+    mesh: &Mesh,
+    count: Option<usize>,
+    passes: Option<u32>,
+    progress: &mut Progress,
+) -> Result<Simplified> {
+    Ok(run_passes(mesh, count, passes, progress, |_| {})?.0)
 }
 
 #[cfg(test)]
@@ -195,7 +217,17 @@ mod tests {
         );
         assert_eq!(out.triangle_parts(), &[0, 1, 1, 1], "T2 was in the bottom part, T5-T7 in the top");
         assert_eq!(out.parts().len(), 2);
-        assert_eq!(stage, Stage { pass: 1, triangles: 4, folds: 0, non_manifold_created: 0 });
+        assert_eq!(stage, Stage { pass: 1, triangles: 4, collapses: 3, folds: 0, non_manifold_created: 0 });
+    }
+
+    /// The smell: `collapses` of a classic run counted its passes. The hand-worked pass above
+    /// collapses three edges (T0, T3, T4); a run's total is its stages' sum.
+    #[test]
+    fn collapses_count_edges_not_passes() {
+        let r = simplify(&grid3(), None, Some(2), &mut Progress::none()).unwrap();
+        assert_eq!(r.stages[0].collapses, 3);
+        assert!(r.stages.len() == 2 && r.stages[1].collapses >= 1, "{:?}", r.stages);
+        assert_eq!(r.collapses, r.stages.iter().map(|s| s.collapses).sum::<usize>());
     }
 
     #[test]

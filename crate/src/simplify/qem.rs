@@ -32,7 +32,7 @@
 
 use super::batched;
 use super::collapse::{compact, cross, has_repeat};
-use super::{stop, Method, Options, Simplified};
+use super::{stop, Method, Options, Simplified, StopReason};
 use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::progress::Progress;
@@ -553,14 +553,14 @@ pub(super) fn simplify_with(
     let tris: Vec<[u32; 3]> = mesh.triangles().to_vec();
     let alive: Vec<bool> = tris.iter().map(|t| !has_repeat(t)).collect();
     let live = alive.iter().filter(|&&a| a).count();
-    let finish = |out: Mesh, reason: &str, collapses: usize, max_err: f64| Simplified {
+    let finish = |out: Mesh, reason: StopReason, collapses: usize, max_err: f64| Simplified {
         method: Method::Qem,
         triangles_in: n_in,
         triangles_out: out.triangles().len(),
         vertices_out: out.positions().len(),
         mesh: out,
         collapses,
-        stop: reason.to_string(),
+        stop: reason,
         max_error_estimate: if diag > 0.0 { max_err / diag } else { 0.0 },
         stages: Vec::new(),
     };
@@ -740,7 +740,7 @@ fn heap_phase(
     max_error: Option<f64>,
     progress: &mut Progress,
     run: &mut Run,
-) -> Result<&'static str> {
+) -> Result<StopReason> {
     if target.is_some_and(|t| st.live <= t) {
         return Ok(stop::TARGET_REACHED);
     }

@@ -87,10 +87,11 @@ pub fn sampled_volume(mesh: &Mesh, bvh: &impl LineQuery, step: f64, progress: &m
     sample(mesh, bvh, step, &topo, per_part, progress)
 }
 
-/// Steps for the convergence chart: the bbox's longest side / 16, 32, 64, 128, 256.
+/// Steps for the convergence chart: the bbox's longest side / each of
+/// `DEFAULTS.sampling.convergence_divisors` (16 … 256).
 pub fn default_steps(mesh: &Mesh) -> Vec<f64> {
     let side = mesh.bbox().size().max_element();
-    [16.0, 32.0, 64.0, 128.0, 256.0].iter().map(|d| side / d).collect()
+    crate::schema::DEFAULTS.sampling.convergence_divisors.iter().map(|d| side / d).collect()
 }
 
 /// One sampled volume per step (for the convergence chart), coarse to fine as given.

@@ -21,15 +21,11 @@ use super::{MeshId, Workspace};
 use crate::bvh::levels::{level_range, Fit, LevelTree, Split, MAX_LEVELS};
 use crate::error::{Error, Result};
 use crate::progress::Progress;
+use crate::schema::{DEFAULTS, LIMITS};
 use crate::sphere::{union_volume, BoundingSpheres, Sphere, SphereFit, SphereTree};
 use crate::volume::sampled::{self, SampledVolume};
 use serde::{Deserialize, Serialize};
 use tsify_next::Tsify;
-
-/// The sampled volume's default step: the bbox's longest side / this.
-pub const DEFAULT_STEP_DIVISOR: f64 = 128.0;
-/// Grid resolution (points along the longest side of the spheres' box) of the sphere unions.
-pub const DEFAULT_SPHERE_GRID: u32 = 128;
 
 /// What a bounds report is computed with.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Tsify)]
@@ -43,23 +39,14 @@ pub struct BoundsOptions {
     /// How each node sphere of the hierarchy is fitted to its triangles' vertices.
     pub sphere_fit: SphereFit,
     /// Sampling step in model units; default: the bbox's longest side / 128.
-    #[tsify(optional)]
     pub step: Option<f64>,
     /// Sphere-union grid resolution (1…4096); default 128.
-    #[tsify(optional)]
     pub sphere_grid: Option<u32>,
 }
 
 impl Default for BoundsOptions {
     fn default() -> Self {
-        BoundsOptions {
-            levels: 3,
-            split: Split::Varying,
-            fit: Fit::Shrunk,
-            sphere_fit: SphereFit::Exact,
-            step: None,
-            sphere_grid: None,
-        }
+        DEFAULTS.bounds
     }
 }
 
@@ -112,7 +99,7 @@ pub struct VolumeReport {
 /// Everything the bounds panel and `meshscope bounds` show for one entry.
 #[derive(Debug, Clone, PartialEq, Serialize, Tsify)]
 #[serde(rename_all = "camelCase")]
-#[tsify(missing_as_null)]
+#[tsify(missing_as_null, into_wasm_abi)]
 pub struct BoundsReport {
     pub id: MeshId,
     pub options: BoundsOptions,
@@ -148,7 +135,7 @@ pub struct ConvergencePoint {
 /// Sampled volume as the step falls, beside the exact one.
 #[derive(Debug, Clone, PartialEq, Serialize, Tsify)]
 #[serde(rename_all = "camelCase")]
-#[tsify(missing_as_null)]
+#[tsify(missing_as_null, into_wasm_abi)]
 pub struct ConvergenceReport {
     pub id: MeshId,
     pub exact: Option<f64>,
@@ -163,7 +150,7 @@ impl Workspace {
     /// The default sampling step of an entry: its bbox's longest side / 128.
     pub fn default_step(&self, id: MeshId) -> Result<f64> {
         let side = self.get(id)?.mesh().bbox().size().max_element();
-        Ok(if side > 0.0 { side / DEFAULT_STEP_DIVISOR } else { 1.0 })
+        Ok(if side > 0.0 { side / DEFAULTS.sampling.step_divisor } else { 1.0 })
     }
 
     fn box_tree(&self, id: MeshId, o: &BoundsOptions, progress: &mut Progress) -> Result<std::rc::Rc<LevelTree>> {
@@ -187,9 +174,12 @@ impl Workspace {
     /// spheres, and the exact and sampled volume (see the module comment).
     pub fn bounds_report(&self, id: MeshId, options: &BoundsOptions, progress: &mut Progress) -> Result<BoundsReport> {
         check_levels(options.levels)?;
-        let grid = options.sphere_grid.unwrap_or(DEFAULT_SPHERE_GRID);
-        if !(1..=4096).contains(&grid) {
-            return Err(Error::InvalidArgument(format!("sphere grid {grid}: expected 1 to 4096")));
+        let grid = options.sphere_grid.unwrap_or(DEFAULTS.sampling.sphere_grid);
+        if !(1..=LIMITS.max_sphere_grid).contains(&grid) {
+            return Err(Error::InvalidArgument(format!(
+                "sphere grid {grid}: expected 1 to {}",
+                LIMITS.max_sphere_grid
+            )));
         }
         let step = match options.step {
             Some(h) => h,
@@ -436,7 +426,7 @@ f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
         assert_eq!(r.levels[0].spheres, 1);
         assert!(r.coverage_note.contains("exact"));
         assert_eq!(r.options.step, Some(0.25));
-        assert_eq!(r.sphere_grid, DEFAULT_SPHERE_GRID);
+        assert_eq!(r.sphere_grid, DEFAULTS.sampling.sphere_grid);
     }
 
     #[test]

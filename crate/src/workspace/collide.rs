@@ -14,9 +14,11 @@
 use super::{MeshId, Workspace};
 use crate::bounds::Aabb;
 use crate::bvh::levels::{Fit, LevelTree, Split, MAX_LEVELS};
+use crate::clock::now_ms;
 use crate::collide::{self, classic, CollideStats, Frames};
 use crate::error::{Error, Result};
 use crate::progress::Progress;
+use crate::schema::DEFAULTS;
 use glam::{DMat4, DVec3};
 use serde::{Deserialize, Serialize};
 use std::rc::Rc;
@@ -115,57 +117,10 @@ pub struct LevelsReport {
     pub limit: f64,
 }
 
-/// Default bound of the levels experiment on a classic level's exact-test estimate: about two
-/// seconds of exact tests in WASM on this kind of machine.
-pub const DEFAULT_LEVELS_LIMIT: f64 = 1.5e8;
-
-/// Milliseconds from an arbitrary origin, monotonic, sub-millisecond where the host allows it
-/// (WASM: `performance.now()` of the worker or of Node; native: `Instant`).
-pub fn now_ms() -> f64 {
-    #[cfg(target_arch = "wasm32")]
-    {
-        use wasm_bindgen::JsCast;
-        thread_local! {
-            static NOW: Option<(js_sys::Function, wasm_bindgen::JsValue)> = {
-                let perf = js_sys::Reflect::get(&js_sys::global(), &"performance".into()).ok();
-                perf.and_then(|p| {
-                    let f = js_sys::Reflect::get(&p, &"now".into()).ok()?.dyn_into::<js_sys::Function>().ok()?;
-                    Some((f, p))
-                })
-            };
-        }
-        NOW.with(|now| {
-            now.as_ref().and_then(|(f, p)| f.call0(p).ok()).and_then(|v| v.as_f64()).unwrap_or_else(js_sys::Date::now)
-        })
-    }
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        use std::sync::OnceLock;
-        use std::time::Instant;
-        static START: OnceLock<Instant> = OnceLock::new();
-        START.get_or_init(Instant::now).elapsed().as_secs_f64() * 1e3
-    }
-}
-
-/// The box of a model's local box under its transform (loose for rotations, never too small).
+/// The box of a model's local box under its transform (loose for rotations, never too small),
+/// padded because the exact test rounds world points to f32.
 fn placed_box_loose(local: &Aabb, m: &DMat4) -> Option<(DVec3, DVec3)> {
-    if local.is_empty() {
-        return None;
-    }
-    let (lo, hi) = (local.min.as_dvec3(), local.max.as_dvec3());
-    let mut min = DVec3::splat(f64::INFINITY);
-    let mut max = DVec3::splat(f64::NEG_INFINITY);
-    for i in 0..8 {
-        let c = DVec3::new(
-            if i & 1 == 0 { lo.x } else { hi.x },
-            if i & 2 == 0 { lo.y } else { hi.y },
-            if i & 4 == 0 { lo.z } else { hi.z },
-        );
-        let p = m.transform_point3(c);
-        min = min.min(p);
-        max = max.max(p);
-    }
-    // Relative padding: the exact test rounds world points to f32.
+    let (min, max) = local.transformed(m)?;
     let pad = (max - min).max_element().max(max.abs().max_element()) * 1e-6;
     Some((min - DVec3::splat(pad), max + DVec3::splat(pad)))
 }
@@ -236,10 +191,9 @@ impl Workspace {
     /// Whether the placed boxes of two entries overlap (a cheap test before a query).
     pub fn placed_boxes_overlap(&self, a: MeshId, b: MeshId) -> Result<bool> {
         let (ea, eb) = (self.get(a)?, self.get(b)?);
-        let (Some((la, ha)), Some((lb, hb))) = (
-            placed_box_loose(&ea.mesh().bbox(), &ea.transform()),
-            placed_box_loose(&eb.mesh().bbox(), &eb.transform()),
-        ) else {
+        let (Some((la, ha)), Some((lb, hb))) =
+            (placed_box_loose(&ea.stats().aabb, &ea.transform()), placed_box_loose(&eb.stats().aabb, &eb.transform()))
+        else {
             return Ok(false);
         };
         Ok(!(la.cmpgt(hb).any() || lb.cmpgt(ha).any()))
@@ -298,13 +252,13 @@ impl Workspace {
         let (Trees::Levels(ta), _, _) = self.trees_for(a, method, &mut progress.reborrow())? else { unreachable!() };
         let (Trees::Levels(tb), _, _) = self.trees_for(b, method, &mut progress.reborrow())? else { unreachable!() };
         let (ea, eb) = (self.get(a)?, self.get(b)?);
-        Ok(estimate(&ta, ea.transform(), &ea.mesh().bbox(), &tb, eb.transform(), &eb.mesh().bbox()))
+        Ok(estimate(&ta, ea.transform(), &ea.stats().aabb, &tb, eb.transform(), &eb.stats().aabb))
     }
 
     /// The 2012 timing table on one pair: bvtt, then classic at levels `0..=max_levels` with the
     /// fixed and the varying split. Each query is repeated (best of up to 5 runs, while the
     /// repeats stay under ~150 ms) so short times are not a clock tick. A classic level whose
-    /// [`Workspace::classic_estimate`] passes `limit` (default [`DEFAULT_LEVELS_LIMIT`]) is skipped (its trees are still built: the
+    /// [`Workspace::classic_estimate`] passes `limit` (default `DEFAULTS.experiments.work_limit`) is skipped (its trees are still built: the
     /// estimate needs them). Cancellable between queries.
     pub fn collide_levels(
         &self,
@@ -314,7 +268,7 @@ impl Workspace {
         limit: Option<f64>,
         progress: &mut Progress,
     ) -> Result<LevelsReport> {
-        let limit = limit.unwrap_or(DEFAULT_LEVELS_LIMIT);
+        let limit = limit.unwrap_or(DEFAULTS.experiments.work_limit);
         if max_levels > MAX_LEVELS {
             return Err(Error::InvalidArgument(format!("levels {max_levels}: expected 0 to {MAX_LEVELS}")));
         }
@@ -438,8 +392,11 @@ mod tests {
         (ws, a, b)
     }
 
-    fn set(ws: &mut Workspace, id: MeshId, m: DMat4) {
-        ws.set_transform(id, &m.to_cols_array()).unwrap();
+    /// Places `id` at `m` and returns the matrix it stands at (the placement's, equal to `m`
+    /// up to rounding).
+    fn set(ws: &mut Workspace, id: MeshId, m: DMat4) -> DMat4 {
+        ws.place(id, crate::workspace::Placement::from_matrix(&m)).unwrap();
+        ws.get(id).unwrap().transform()
     }
 
     fn classic(levels: u32, split: Split) -> CollideMethod {
@@ -477,7 +434,7 @@ mod tests {
     fn a_copy_reuses_its_source_trees() {
         let mut ws = Workspace::new();
         let a = ws.load_obj("a.obj", OCTA.as_bytes(), &mut none()).unwrap();
-        let b = ws.copy(a, "b").unwrap();
+        let b = ws.copy(a, &Default::default()).unwrap();
         set(&mut ws, b, DMat4::from_translation(DVec3::new(0.5, 0.0, 0.0)));
         let r = ws.collide(a, b, CollideMethod::Bvtt, &mut none()).unwrap();
         assert_eq!(r.built, 1);
@@ -490,10 +447,8 @@ mod tests {
     #[test]
     fn posed_queries_equal_queries_on_transformed_copies() {
         let (mut ws, a, b) = ws_with_two();
-        let pa = collide::pose(1.3, DVec3::new(10.0, 20.0, 30.0), DVec3::new(0.2, -0.1, 0.3));
-        let pb = collide::pose(0.8, DVec3::new(-35.0, 5.0, 60.0), DVec3::new(1.0, 0.3, 0.1));
-        set(&mut ws, a, pa);
-        set(&mut ws, b, pb);
+        let pa = set(&mut ws, a, collide::pose(1.3, DVec3::new(10.0, 20.0, 30.0), DVec3::new(0.2, -0.1, 0.3)));
+        let pb = set(&mut ws, b, collide::pose(0.8, DVec3::new(-35.0, 5.0, 60.0), DVec3::new(1.0, 0.3, 0.1)));
         let ma = transformed_copy(ws.get(a).unwrap().mesh(), &pa);
         let mb = transformed_copy(ws.get(b).unwrap().mesh(), &pb);
         let want = brute_force(&ma, DMat4::IDENTITY, &mb, DMat4::IDENTITY).pairs;
@@ -596,7 +551,7 @@ mod tests {
                 DVec3::new(rnd() * 360.0, rnd() * 360.0, rnd() * 360.0),
                 DVec3::new(rnd(), rnd(), rnd()),
             );
-            set(&mut ws, ids[1], pose);
+            let pose = set(&mut ws, ids[1], pose);
             let ma = ws.get(ids[0]).unwrap().mesh().clone();
             let mb = transformed_copy(ws.get(ids[1]).unwrap().mesh(), &pose);
             let want = brute_force(&ma, DMat4::IDENTITY, &mb, DMat4::IDENTITY).pairs;

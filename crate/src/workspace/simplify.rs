@@ -8,24 +8,28 @@
 //!
 //! `ms` in the report is the simplification alone: no error measurement, no stats, no copy.
 
-use super::{MeshId, Origin, Workspace};
+use super::{Entry, MeshId, Origin, Shared, Workspace};
 use crate::bvh::sah::Bvh;
+use crate::clock::now_ms;
 use crate::distance::{surface_distance, Distance};
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::progress::Progress;
-use crate::simplify::{self, classic_pass, stop, Method, Options, Stage};
+use crate::schema::{DEFAULTS, LIMITS};
+use crate::simplify::{self, Method, Options, StopReason};
 use serde::Serialize;
+use std::rc::Rc;
 use tsify_next::Tsify;
 
-/// Area samples per surface for a level's error: the larger triangle count, between 20k and
-/// 100k (every vertex is measured as well, so the max never misses a corner). On
+/// Area samples per surface for a level's error: the larger triangle count, clamped to
+/// `DEFAULTS.sampling` (every vertex is measured as well, so the max never misses a corner). On
 /// `armadillo-100k.obj` the mean moves by under 1% between 20k and 200k samples.
 pub fn distance_samples(a: &Mesh, b: &Mesh) -> usize {
-    a.triangles().len().max(b.triangles().len()).clamp(20_000, 100_000)
+    let s = DEFAULTS.sampling;
+    a.triangles().len().max(b.triangles().len()).clamp(s.distance_samples_min, s.distance_samples_max)
 }
 
-/// One classic pass as the stage table and `--json` show it: the core's [`Stage`] plus the
+/// One classic pass as the stage table and `--json` show it: the engine's stage plus the
 /// distance of that stage's mesh to the original.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Tsify)]
 #[serde(rename_all = "camelCase")]
@@ -34,6 +38,8 @@ pub struct StageReport {
     /// 1-based, counted within this call.
     pub pass: u32,
     pub triangles: usize,
+    /// Edges collapsed in the pass.
+    pub collapses: usize,
     pub error: Distance,
     /// Surviving triangles whose normal turned over in the pass.
     pub folds: usize,
@@ -50,7 +56,7 @@ pub struct SimplifyReport {
     pub id: MeshId,
     /// The entry that was simplified.
     pub source: MeshId,
-    /// The entry the error is measured against (the start of the chain of levels and copies).
+    /// The entry the error is measured against (the lineage root).
     pub original: MeshId,
     pub method: Method,
     /// Triangles of the source.
@@ -59,9 +65,11 @@ pub struct SimplifyReport {
     pub vertices_out: usize,
     /// Triangles of the original (for "% of original").
     pub original_triangles: usize,
+    /// Edge collapses performed.
     pub collapses: usize,
-    /// Why it stopped: one of `simplify::stop`.
-    pub stop: String,
+    pub stop: StopReason,
+    /// `stop` as a sentence.
+    pub stop_note: String,
     /// QEM's own error estimate (relative to the bbox diagonal); 0 for classic.
     pub max_error_estimate: f64,
     /// Two-sided sampled distance to the original, relative to its bbox diagonal.
@@ -72,56 +80,40 @@ pub struct SimplifyReport {
     pub stages: Vec<StageReport>,
 }
 
-/// Milliseconds from an arbitrary origin, with sub-millisecond resolution where there is one.
-fn now_ms() -> f64 {
-    #[cfg(target_arch = "wasm32")]
-    {
-        use wasm_bindgen::JsCast;
-        let perf = js_sys::Reflect::get(&js_sys::global(), &"performance".into()).ok();
-        if let Some(now) = perf
-            .as_ref()
-            .and_then(|p| js_sys::Reflect::get(p, &"now".into()).ok())
-            .and_then(|f| f.dyn_into::<js_sys::Function>().ok())
-        {
-            if let Some(t) = now.call0(perf.as_ref().unwrap()).ok().and_then(|v| v.as_f64()) {
-                return t;
-            }
+/// Simplifies `mesh`; classic runs the engine's pass loop here so that, with `keep_stages`,
+/// each stage's mesh is kept for its error. Returns the result, the stage meshes and the
+/// milliseconds of the simplification alone.
+pub(super) fn simplify_mesh(
+    mesh: &Mesh,
+    options: &Options,
+    keep_stages: bool,
+    progress: &mut Progress,
+) -> Result<(simplify::Simplified, Vec<Mesh>, f64)> {
+    match options.method {
+        Method::Qem => {
+            let t0 = now_ms();
+            let r = simplify::simplify(mesh, options, progress)?;
+            Ok((r, Vec::new(), now_ms() - t0))
         }
-        js_sys::Date::now()
-    }
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        use std::sync::OnceLock;
-        use std::time::Instant;
-        static START: OnceLock<Instant> = OnceLock::new();
-        START.get_or_init(Instant::now).elapsed().as_secs_f64() * 1e3
+        Method::Classic => {
+            let count = simplify::count_target(&options.target, mesh.triangles().len())?;
+            let mut stages = Vec::new();
+            let (r, ms) = simplify::classic::run_passes(mesh, count, options.passes, progress, |m| {
+                if keep_stages {
+                    stages.push(m.clone());
+                }
+            })?;
+            Ok((r, stages, ms))
+        }
     }
 }
 
 impl Workspace {
-    /// The entry a chain of levels and copies started from (the first one whose source is gone
-    /// counts as the start).
-    pub fn original_of(&self, id: MeshId) -> Result<MeshId> {
-        let mut current = id;
-        // Ids only grow along a chain, so this ends; the bound guards against a bad entry.
-        for _ in 0..=self.entries.len() {
-            let source = match self.get(current)?.origin {
-                Origin::Loaded => return Ok(current),
-                Origin::CopyOf { source } | Origin::SimplifiedFrom { source } => source,
-            };
-            if self.get(source).is_err() {
-                return Ok(current);
-            }
-            current = source;
-        }
-        Ok(current)
-    }
-
     /// Simplifies entry `id` into a new entry (see the module comment) and reports what it did.
     /// A cancelled or failed call adds nothing.
     ///
-    /// Classic without `passes` runs passes until the ratio/count target, as the core does; each
-    /// pass becomes a row of `stages` with its error to the original.
+    /// Classic without `passes` runs passes until the ratio/count target, as the engine does;
+    /// each pass becomes a row of `stages` with its error to the original.
     pub fn simplify(
         &mut self,
         id: MeshId,
@@ -130,30 +122,12 @@ impl Workspace {
     ) -> Result<(MeshId, SimplifyReport)> {
         let original = self.original_of(id)?;
         let source = self.get(id)?;
-        let source_name = source.name.clone();
         let source_triangles = source.mesh().triangles().len();
-
-        let (result, ms, stage_meshes) = match options.method {
-            Method::Qem => {
-                let t0 = now_ms();
-                let r = simplify::simplify(source.mesh(), options, progress)?;
-                (r, now_ms() - t0, Vec::new())
-            }
-            Method::Classic => {
-                let t0 = now_ms();
-                let r = simplify::simplify(source.mesh(), &Options { passes: Some(0), ..*options }, progress)?;
-                // Validates the arguments exactly as the core does, then runs the passes here so
-                // each stage's mesh is kept for its error.
-                let mut ms = now_ms() - t0;
-                let (r, stage_meshes, pass_ms) = classic_passes(source.mesh(), r, options, progress)?;
-                ms += pass_ms;
-                (r, ms, stage_meshes)
-            }
-        };
+        let (result, stage_meshes, ms) = simplify_mesh(source.mesh(), options, true, progress)?;
 
         // Every error is measured before the level is added, with a progress report after each
         // measurement, so a Cancel pressed while measuring still leaves the workspace as it was.
-        let reference = self.get(original)?;
+        let reference = self.any(original)?;
         let ref_mesh = reference.mesh();
         let ref_bvh = reference.cache().bvh(ref_mesh);
         let original_triangles = ref_mesh.triangles().len();
@@ -170,46 +144,59 @@ impl Workspace {
         progress.report("measuring error", 1.0)?;
         drop(ref_bvh);
 
-        let name = level_name(&source_name, &result, original_triangles);
-        let core_stages = result.stages.clone();
-        let summary = (
-            result.method,
-            result.triangles_out,
-            result.vertices_out,
-            result.collapses,
-            result.stop.clone(),
-            result.max_error_estimate,
-        );
-        let new = self.add_derived(id, &name, Origin::SimplifiedFrom { source: id }, result.mesh, Vec::new())?;
-        let stages = core_stages
+        let stages = result
+            .stages
             .iter()
             .enumerate()
             .map(|(k, s)| StageReport {
                 pass: s.pass,
                 triangles: s.triangles,
+                collapses: s.collapses,
                 error: stage_errors.get(k).copied().unwrap_or(error),
                 folds: s.folds,
                 non_manifold_created: s.non_manifold_created,
             })
             .collect();
-        let (method, triangles_out, vertices_out, collapses, stop, max_error_estimate) = summary;
+        let name = self.level_name(id, result.method, result.triangles_out)?;
         let report = SimplifyReport {
-            id: new,
+            id: 0,
             source: id,
             original,
-            method,
+            method: result.method,
             triangles_in: source_triangles,
-            triangles_out,
-            vertices_out,
+            triangles_out: result.triangles_out,
+            vertices_out: result.vertices_out,
             original_triangles,
-            collapses,
-            stop,
-            max_error_estimate,
+            collapses: result.collapses,
+            stop: result.stop,
+            stop_note: result.stop.to_string(),
+            max_error_estimate: result.max_error_estimate,
             error,
             ms,
             stages,
         };
-        Ok((new, report))
+        let level = (result.method, result.stages.len() as u32);
+        let new = self.add_level(id, name, options, result.mesh, level)?;
+        Ok((new, SimplifyReport { id: new, ..report }))
+    }
+
+    /// Keeps a level made from `source`: where the source stands, in its colour and up axis.
+    fn add_level(
+        &mut self,
+        source: MeshId,
+        name: String,
+        options: &Options,
+        mesh: Mesh,
+        level: super::LevelStep,
+    ) -> Result<MeshId> {
+        let s = self.get(source)?;
+        let origin = Origin::SimplifiedFrom { source, options: options.clone() };
+        let mut e =
+            Entry::new(self.unique_name(&name, None), origin, Rc::new(Shared::new(mesh, Vec::new())), s.placement);
+        e.color = s.color;
+        e.up = s.up;
+        e.level = Some(level);
+        Ok(self.insert(e))
     }
 
     /// The two-sided sampled distance between two entries' meshes (file coordinates, transforms
@@ -219,130 +206,24 @@ impl Workspace {
         let (ea, eb) = (self.get(a)?, self.get(b)?);
         let (ma, mb) = (ea.mesh(), eb.mesh());
         let samples = samples.unwrap_or_else(|| distance_samples(ma, mb));
-        if samples > 10_000_000 {
-            return Err(Error::InvalidArgument(format!("{samples} samples is more than 10,000,000")));
+        if samples > LIMITS.max_samples {
+            return Err(Error::Limit(format!("{samples} samples is more than the limit of {}", LIMITS.max_samples)));
         }
         Ok(surface_distance(ma, &ea.cache().bvh(ma), mb, &eb.cache().bvh(mb), samples))
-    }
-}
-
-/// Classic passes on `mesh` with the core's `classic_pass`, numbered from 1, stopping as
-/// `simplify::simplify` does (exactly `passes`, or until the ratio/count target; a pass that
-/// removes nothing ends it). `checked` is the core's answer for zero passes: the arguments are
-/// valid and the input is compacted. Returns the result, each stage's mesh, and the pass time.
-fn classic_passes(
-    mesh: &Mesh,
-    checked: simplify::Simplified,
-    options: &Options,
-    progress: &mut Progress,
-) -> Result<(simplify::Simplified, Vec<Mesh>, f64)> {
-    let n = mesh.triangles().len();
-    let count = count_target(options, n);
-    let mut current = checked.mesh;
-    let mut stages: Vec<Stage> = Vec::new();
-    let mut meshes: Vec<Mesh> = Vec::new();
-    let mut ms = 0.0;
-    let reason = loop {
-        match options.passes {
-            Some(k) if stages.len() as u32 >= k => break stop::PASSES_DONE,
-            None if count.is_some_and(|c| current.triangles().len() <= c) => {
-                break if stages.is_empty() { stop::AT_OR_ABOVE_INPUT } else { stop::TARGET_REACHED };
-            }
-            None if count.is_none() => break stop::AT_OR_ABOVE_INPUT,
-            _ => {}
-        }
-        let frac = match options.passes {
-            Some(k) => stages.len() as f64 / k as f64,
-            None => stages.len() as f64 / (stages.len() + 1) as f64,
-        };
-        progress.report("classic pass", frac)?;
-        let t0 = now_ms();
-        let (next, mut stage) = classic_pass(&current);
-        ms += now_ms() - t0;
-        if next.triangles().len() == current.triangles().len() {
-            break stop::PASS_REMOVED_NOTHING;
-        }
-        stage.pass = stages.len() as u32 + 1;
-        stages.push(stage);
-        meshes.push(next.clone());
-        current = next;
-    };
-    let r = simplify::Simplified {
-        triangles_in: n,
-        triangles_out: current.triangles().len(),
-        vertices_out: current.positions().len(),
-        mesh: current,
-        method: Method::Classic,
-        collapses: stages.len(),
-        stop: reason.to_string(),
-        max_error_estimate: 0.0,
-        stages,
-    };
-    Ok((r, meshes, ms))
-}
-
-/// The count the ratio/triangles target asks for (arguments already checked by the core).
-fn count_target(options: &Options, n: usize) -> Option<usize> {
-    let t = &options.target;
-    let from_ratio = t.ratio.map(|r| (r * n as f64).round() as usize);
-    match (from_ratio, t.triangles) {
-        (Some(a), Some(b)) => Some(a.max(b)),
-        (a, b) => a.or(b),
-    }
-}
-
-/// "spot.obj · qem 10%", "spot.obj · classic 43%" (of the original's triangles).
-fn level_name(source: &str, r: &simplify::Simplified, original_triangles: usize) -> String {
-    let base = source.split(" · ").next().unwrap_or(source);
-    let pct = if original_triangles > 0 { 100.0 * r.triangles_out as f64 / original_triangles as f64 } else { 0.0 };
-    let pct = if pct >= 10.0 || pct == 0.0 { format!("{pct:.0}%") } else { format!("{pct:.2}%") };
-    match r.method {
-        Method::Qem => format!("{base} · qem {pct}"),
-        Method::Classic => format!("{base} · classic {pct}"),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::simplify::Target;
-    use std::fmt::Write;
-
-    /// A closed, finely tessellated sphere (UV grid), as OBJ text.
-    fn sphere_obj(nu: usize, nv: usize) -> String {
-        let mut s = String::new();
-        writeln!(s, "v 0 1 0").unwrap();
-        for i in 1..nv {
-            let th = std::f64::consts::PI * i as f64 / nv as f64;
-            for j in 0..nu {
-                let ph = 2.0 * std::f64::consts::PI * j as f64 / nu as f64;
-                writeln!(s, "v {} {} {}", th.sin() * ph.cos(), th.cos(), th.sin() * ph.sin()).unwrap();
-            }
-        }
-        writeln!(s, "v 0 -1 0").unwrap();
-        let ring = |i: usize, j: usize| 2 + (i - 1) * nu + j % nu;
-        for j in 0..nu {
-            writeln!(s, "f 1 {} {}", ring(1, j + 1), ring(1, j)).unwrap();
-        }
-        for i in 1..nv - 1 {
-            for j in 0..nu {
-                let (a, b, c, d) = (ring(i, j), ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j));
-                writeln!(s, "f {a} {b} {c}\nf {a} {c} {d}").unwrap();
-            }
-        }
-        let south = 2 + (nv - 1) * nu;
-        for j in 0..nu {
-            writeln!(s, "f {south} {} {}", ring(nv - 1, j), ring(nv - 1, j + 1)).unwrap();
-        }
-        s
-    }
+    use crate::simplify::{stop, Target};
 
     fn load(ws: &mut Workspace, nu: usize, nv: usize) -> MeshId {
-        ws.load_obj("ball.obj", sphere_obj(nu, nv).as_bytes(), &mut Progress::none()).unwrap()
+        ws.load_obj("ball.obj", crate::testing::uv_sphere_obj(nu, nv).as_bytes(), &mut Progress::none()).unwrap()
     }
 
     fn ratio(r: f64) -> Options {
-        Options { target: Target { ratio: Some(r), triangles: None, max_error: None }, ..Options::default() }
+        Options { target: Target::ratio(r), ..Options::default() }
     }
 
     #[test]
@@ -356,7 +237,7 @@ mod tests {
         assert_eq!((r.source, r.original, r.triangles_in, r.original_triangles), (a, a, n, n));
         assert_eq!(ws.get(a).unwrap().stats().triangles, n, "the source is unchanged");
         let e = ws.get(id).unwrap();
-        assert_eq!(e.origin, Origin::SimplifiedFrom { source: a });
+        assert_eq!(e.origin, Origin::SimplifiedFrom { source: a, options: ratio(0.1) });
         assert_eq!(e.stats().triangles, r.triangles_out);
         let want = (0.1 * n as f64).round();
         assert!((r.triangles_out as f64 - want).abs() <= want * 0.01 + 1.0, "{} vs {want}", r.triangles_out);
@@ -379,9 +260,11 @@ mod tests {
         // The reported error equals the distance measured afresh between the entries.
         let d = ws.surface_distance(a, l2, None).unwrap();
         assert_eq!(d, r2.error);
-        // With the original gone, the level's own source is the reference.
-        ws.remove(a).unwrap();
-        assert_eq!(ws.original_of(l2).unwrap(), l1);
+        // With the original purged, it is still the reference (retained for its levels).
+        ws.purge(a);
+        assert_eq!(ws.original_of(l2).unwrap(), a);
+        let (_, r3) = ws.simplify(l2, &ratio(0.5), &mut Progress::none()).unwrap();
+        assert_eq!((r3.original, r3.original_triangles), (a, r1.triangles_in));
     }
 
     #[test]
@@ -408,7 +291,7 @@ mod tests {
             r.stages.iter().map(|s| s.triangles).collect::<Vec<_>>()
         );
         // One pass at a time from each level gives the same counts as three in one call.
-        let one = Options { passes: Some(1), ..o };
+        let one = Options { passes: Some(1), ..o.clone() };
         let mut level = a;
         for s in &r.stages {
             let (next, rr) = ws.simplify(level, &one, &mut Progress::none()).unwrap();
@@ -454,22 +337,16 @@ mod tests {
     }
 
     #[test]
-    fn a_level_stands_where_its_source_stands() {
-        let mut ws = Workspace::new();
-        let a = load(&mut ws, 24, 12);
-        let t = glam::DMat4::from_translation(glam::DVec3::new(3.0, 0.0, 0.0));
-        ws.set_transform(a, &t.to_cols_array()).unwrap();
-        let (id, _) = ws.simplify(a, &ratio(0.5), &mut Progress::none()).unwrap();
-        assert_eq!(ws.get(id).unwrap().transform(), t);
-    }
-
-    #[test]
     fn distance_to_itself_is_zero() {
         let mut ws = Workspace::new();
         let a = load(&mut ws, 24, 12);
-        let b = ws.copy(a, "copy").unwrap();
+        let b = ws.copy(a, &Default::default()).unwrap();
         let d = ws.surface_distance(a, b, Some(5000)).unwrap();
         assert!(d.max < 1e-6 && d.mean < 1e-6, "{d:?} (f32 rounding only)");
         assert!(ws.surface_distance(a, 42, None).is_err());
+        assert_eq!(
+            ws.surface_distance(a, b, Some(LIMITS.max_samples + 1)).unwrap_err().code(),
+            crate::error::ErrorCode::Limit
+        );
     }
 }

@@ -9,7 +9,7 @@
 
 import type { App } from '../app';
 import { CoreError } from '../worker/client';
-import type { BoundsRequest, BoundsReport, ConvergenceReport, Fit, LevelData, SphereFit, Split } from '../worker/features/bounds';
+import type { BoundsRequest, BoundsReport, ConvergenceReport, Fit, LevelData, SphereFit, Split } from '../worker/protocol';
 import { BoundsView } from '../viewer/bounds-view';
 import { persist } from '../state/url';
 import { transformMatrix } from '../state/scene';

@@ -12,8 +12,8 @@
 
 import type { App } from '../app';
 import { CoreError } from '../worker/client';
-import type { CollideMethod, LevelsReport, SceneCollision } from '../worker/features/collide';
-import { transformMatrix, type Transform } from '../state/scene';
+import type { CollideMethod, LevelsReport, SceneCollision } from '../worker/protocol';
+import type { Transform } from '../state/scene';
 import { Gizmo } from '../viewer/gizmo';
 import { Highlights, HIGHLIGHT_FOCUS, HIGHLIGHT_OTHER, side } from '../viewer/highlight';
 import { Chart } from './chart';
@@ -396,12 +396,11 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
             for (let k = 1; k < n; k++) {
               for (const [src, orig] of [[lod.ids[0], a], [lod.ids[1], b]] as const) {
                 check();
-                const { info } = await app.core.call('copy', { id: src, name: `experiment copy ${k}` });
-                copies.push(info.id);
-                ids.push(info.id);
                 const t = transforms.get(orig)!;
                 const moved: Transform = { ...t, position: [t.position[0] + k * dx, t.position[1], t.position[2]] };
-                await app.core.call('setTransform', { id: info.id, matrix: transformMatrix(moved) });
+                const { info } = await app.core.call('copy', { id: src, placement: moved });
+                copies.push(info.id);
+                ids.push(info.id);
               }
             }
             check();
@@ -409,7 +408,7 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
             const total = r.pairs.reduce((s, p) => s + p.count, 0);
             cells.push(h('td', { 'data-lod': lod.label, 'data-n': n, 'data-pairs': total }, `${count(total)} · ${ms(r.ms)}`));
           } finally {
-            for (const id of copies) await app.core.call('remove', { id }).catch(() => {});
+            for (const id of copies) await app.core.call('purge', { id }).catch(() => {});
           }
         }
         rows.push(h('tr', {}, h('td', {}, lod.label), ...cells));
@@ -425,7 +424,7 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
       tableNote.textContent = cancelled ? 'Cancelled.' : `Failed: ${err instanceof Error ? err.message : String(err)}`;
       tableNote.dataset.state = cancelled ? 'cancelled' : 'error';
     } finally {
-      for (const id of created) await app.core.call('remove', { id }).catch(() => {});
+      for (const id of created) await app.core.call('purge', { id }).catch(() => {});
       if (tableAbort === abort) {
         tableAbort = null;
         tableProgress.hidden = true;

@@ -9,7 +9,7 @@
 
 import type { App } from '../app';
 import { CoreError } from '../worker/client';
-import type { SimplifyOptions, SimplifyReport } from '../worker/features/simplify';
+import type { SimplifyOptions, SimplifyReport } from '../worker/protocol';
 import { Chart } from './chart';
 import { h } from './dom';
 import { download, fileName } from './download';
@@ -289,7 +289,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
         status.textContent =
           `${count(report.trianglesOut)} triangles (${((100 * report.trianglesOut) / total).toFixed(1)}% of ${count(report.originalTriangles)}), ` +
           `error max ${pct(report.error.max)} / mean ${pct(report.error.mean)} of the diagonal, ${num(report.ms)} ms` +
-          (report.stop === 'target reached' || report.stop === 'passes done' ? '' : ` — ${report.stop}`);
+          (report.stop === 'target-reached' || report.stop === 'passes-done' ? '' : ` — ${report.stopNote}`);
         status.dataset.state = 'done';
         status.dataset.triangles = String(report.trianglesOut);
       }
@@ -300,7 +300,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
       } else {
         status.textContent = err instanceof Error ? err.message : String(err);
         status.dataset.state = 'error';
-        if (err instanceof CoreError && err.kind === 'crashed') app.fail(m.name, err);
+        if (err instanceof CoreError && err.code === 'crashed') app.fail(m.name, err);
       }
     } finally {
       busy = null;

@@ -6,7 +6,7 @@
 
 import * as THREE from 'three';
 import type { Viewer } from './viewer';
-import type { LevelData } from '../worker/features/bounds';
+import type { LevelData } from '../worker/protocol';
 
 /** Corner k of a box has x = max when k&1, y when k&2, z when k&4; its 12 edges. */
 const EDGES: [number, number][] = [

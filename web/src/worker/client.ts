@@ -1,17 +1,22 @@
 // Promise RPC over the worker: one call, one promise; progress goes to the caller's callback.
 // The UI talks to the core only through this.
 //
-// - Cancel: a call given an AbortSignal gets a slot in a SharedArrayBuffer; aborting raises
-//   the flag, the core's progress callback sees it and the call rejects with kind 'cancelled',
-//   leaving the workspace as it was. Without cross-origin isolation there is no shared memory:
-//   `canCancel` is false and the UI hides its cancel buttons.
+// - Errors: a failed call rejects with a `CoreError` whose `code` says what happened (the core's
+//   codes, `crashed`, `timeout`, `worker-dead`); callers switch on the code, never on the text.
+// - Cancel: a call given an AbortSignal holds a slot in a SharedArrayBuffer; aborting raises the
+//   flag, the core's progress callback sees it and the call rejects with code `cancelled`, leaving
+//   the workspace as it was. A slot stays held until the worker has answered the call (even
+//   after it timed out here), so a flag can never reach another call; when every slot is held a
+//   new page of 64 is shared with the worker. Without cross-origin isolation there is no shared
+//   memory: `canCancel` is false and the UI hides its cancel buttons.
 // - Latest wins: `latest(channel, …)` keeps at most one call of a channel running and one
-//   waiting; a newer request replaces the waiting one, which resolves `{ dropped: true }` unsent. A drag
-//   thus never queues work behind itself.
+//   waiting; a newer request replaces the waiting one, which resolves `{ dropped: true }` unsent.
+//   A drag thus never queues work behind itself.
 // - Every call ends: a reply, an error, or a timeout when the worker goes silent (no result and
-//   no progress) for `timeoutMs`.
+//   no progress) for `timeoutMs` (then its cancel flag is raised too, so the worker drops it as
+//   soon as it reports again).
 
-import type { Call, ErrorKind, Init, Method, Methods, Reply } from './protocol';
+import type { Call, Defaults, ErrorCode, Init, Method, Methods, Reply } from './protocol';
 
 export interface CallOptions {
   transfer?: Transferable[];
@@ -21,12 +26,13 @@ export interface CallOptions {
   timeoutMs?: number;
 }
 
-/** A failed call. `kind`: 'cancelled' by the user, 'crashed' when the core panicked and was
- * restarted (models in `lost` are gone), or 'error'. */
+/** A failed call: `code` says what happened; `line` is the input line of a bad file; `lost`
+ * lists the models a crash could not rebuild. */
 export class CoreError extends Error {
   constructor(
     message: string,
-    readonly kind: ErrorKind = 'error',
+    readonly code: ErrorCode = 'internal',
+    readonly line?: number,
     readonly lost: number[] = [],
   ) {
     super(message);
@@ -34,8 +40,24 @@ export class CoreError extends Error {
   }
 
   get cancelled(): boolean {
-    return this.kind === 'cancelled';
+    return this.code === 'cancelled';
   }
+}
+
+/** What the client needs of a Worker (tests give it a fake one). */
+export interface WorkerPort {
+  postMessage(message: unknown, options?: { transfer?: Transferable[] }): void;
+  onmessage: ((event: MessageEvent<Reply>) => void) | null;
+  onerror: ((event: ErrorEvent) => void) | null;
+}
+
+export interface ClientOptions {
+  /** Default: the module worker next to this file. */
+  worker?: WorkerPort;
+  /** Whether calls can be cancelled through shared memory (default: the page's isolation). */
+  sharedMemory?: boolean;
+  /** Silence after which a call fails, unless the call says otherwise (`Defaults.callTimeoutMs`). */
+  timeoutMs?: number;
 }
 
 interface Pending {
@@ -48,8 +70,9 @@ interface Pending {
   detach: () => void;
 }
 
-const SLOTS = 64;
-const DEFAULT_TIMEOUT_MS = 120_000;
+const PAGE = 64;
+/** Until the core's defaults are read (the first call is `defaults` itself). */
+const BOOT_TIMEOUT_MS = 120_000;
 
 export type Latest<T> = { dropped: true } | { dropped: false; result: T };
 
@@ -62,20 +85,25 @@ interface Waiting {
 }
 
 export class CoreClient {
-  private readonly worker = new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' });
+  private readonly worker: WorkerPort;
   private readonly pending = new Map<number, Pending>();
+  /** Calls that timed out here but that the worker has not answered: their slots stay held. */
+  private readonly unanswered = new Map<number, number | null>();
   private seq = 0;
   /** Set once the worker itself has died: later calls fail at once instead of hanging. */
   private dead: string | null = null;
-  private readonly flags: Int32Array | null;
+  private readonly shared: boolean;
+  private readonly pages: Int32Array[] = [];
   private readonly freeSlots: number[] = [];
   private readonly channels = new Map<string, { running: boolean; waiting: Waiting | null }>();
+  timeoutMs: number;
 
-  constructor() {
-    this.flags = typeof SharedArrayBuffer !== 'undefined' && globalThis.crossOriginIsolated ? new Int32Array(new SharedArrayBuffer(SLOTS * 4)) : null;
-    if (this.flags) for (let i = SLOTS - 1; i >= 0; i--) this.freeSlots.push(i);
-    const init: Init = { type: 'init', cancelFlags: this.flags };
-    this.worker.postMessage(init);
+  constructor(options: ClientOptions = {}) {
+    this.worker = options.worker ?? (new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' }) as unknown as WorkerPort);
+    this.shared = options.sharedMemory ?? (typeof SharedArrayBuffer !== 'undefined' && globalThis.crossOriginIsolated === true);
+    this.timeoutMs = options.timeoutMs ?? BOOT_TIMEOUT_MS;
+    if (this.shared) this.addPage();
+    else this.worker.postMessage({ type: 'init', page: 0, cancelFlags: null } satisfies Init);
     this.worker.onmessage = (event: MessageEvent<Reply>) => this.receive(event.data);
     // worker.ts catches every failure of a call and replies with it, so an error event here
     // means the worker script itself could not load or run: nothing will answer any more.
@@ -85,20 +113,50 @@ export class CoreClient {
     };
   }
 
+  private defaultsRead: Promise<Defaults> | null = null;
+
+  /** The core's defaults and limits, read once; they also set the calls' timeout. */
+  defaults(): Promise<Defaults> {
+    this.defaultsRead ??= this.call('defaults', {}).then((d) => {
+      this.timeoutMs = d.callTimeoutMs;
+      return d;
+    });
+    return this.defaultsRead;
+  }
+
   /** Whether calls can be cancelled while they run. */
   get canCancel(): boolean {
-    return this.flags !== null;
+    return this.shared;
+  }
+
+  /** Shares 64 more cancel slots with the worker. */
+  private addPage(): void {
+    const page = this.pages.length;
+    const flags = new Int32Array(new SharedArrayBuffer(PAGE * 4));
+    this.pages.push(flags);
+    for (let i = PAGE - 1; i >= 0; i--) this.freeSlots.push(page * PAGE + i);
+    this.worker.postMessage({ type: 'init', page, cancelFlags: flags } satisfies Init);
+  }
+
+  private flag(slot: number, value: 0 | 1): void {
+    const page = this.pages[Math.floor(slot / PAGE)];
+    if (page) Atomics.store(page, slot % PAGE, value);
+  }
+
+  private takeSlot(): number {
+    if (this.freeSlots.length === 0) this.addPage();
+    return this.freeSlots.pop()!;
   }
 
   call<M extends Method>(method: M, args: Methods[M]['args'], options: CallOptions = {}): Promise<Methods[M]['result']> {
     const seq = ++this.seq;
-    if (this.dead) return Promise.reject(new CoreError(this.dead));
+    if (this.dead) return Promise.reject(new CoreError(this.dead, 'worker-dead'));
     if (options.signal?.aborted) return Promise.reject(new CoreError('cancelled', 'cancelled'));
     return new Promise((resolve, reject) => {
-      const slot = options.signal && this.flags ? (this.freeSlots.pop() ?? null) : null;
-      if (slot !== null && this.flags) Atomics.store(this.flags, slot, 0);
+      const slot = options.signal && this.shared ? this.takeSlot() : null;
+      if (slot !== null) this.flag(slot, 0);
       const onAbort = () => {
-        if (slot !== null && this.flags) Atomics.store(this.flags, slot, 1);
+        if (slot !== null) this.flag(slot, 1);
       };
       options.signal?.addEventListener('abort', onAbort);
       const p: Pending = {
@@ -106,7 +164,7 @@ export class CoreClient {
         reject,
         onProgress: options.onProgress,
         slot,
-        timeoutMs: options.timeoutMs ?? DEFAULT_TIMEOUT_MS,
+        timeoutMs: options.timeoutMs ?? this.timeoutMs,
         timer: null,
         detach: () => options.signal?.removeEventListener('abort', onAbort),
       };
@@ -149,23 +207,34 @@ export class CoreClient {
   private arm(seq: number, p: Pending): void {
     if (p.timer !== null) clearTimeout(p.timer);
     p.timer = setTimeout(() => {
-      this.settle(seq);
-      p.reject(new CoreError(`the core did not answer for ${Math.round(p.timeoutMs / 1000)} s`));
+      this.settle(seq, true);
+      p.reject(new CoreError(`the core did not answer for ${Math.round(p.timeoutMs / 1000)} s`, 'timeout'));
     }, p.timeoutMs);
   }
 
-  /** Forgets a call: its timer, its abort listener and its cancel slot. */
-  private settle(seq: number): Pending | undefined {
+  /** Forgets a call here: its timer and its abort listener. Its slot is freed only once the
+   * worker has answered (`answered`); a call given up before that raises its flag and keeps the
+   * slot until the answer comes. */
+  private settle(seq: number, givenUp = false): Pending | undefined {
     const p = this.pending.get(seq);
     if (!p) return undefined;
     this.pending.delete(seq);
     if (p.timer !== null) clearTimeout(p.timer);
     p.detach();
-    if (p.slot !== null) this.freeSlots.push(p.slot);
+    if (givenUp) {
+      if (p.slot !== null) this.flag(p.slot, 1);
+      this.unanswered.set(seq, p.slot);
+    } else if (p.slot !== null) this.freeSlots.push(p.slot);
     return p;
   }
 
   private receive(reply: Reply): void {
+    if (reply.type !== 'progress' && this.unanswered.has(reply.seq)) {
+      const slot = this.unanswered.get(reply.seq) ?? null;
+      this.unanswered.delete(reply.seq);
+      if (slot !== null) this.freeSlots.push(slot);
+      return;
+    }
     const p = this.pending.get(reply.seq);
     if (!p) return;
     switch (reply.type) {
@@ -179,13 +248,13 @@ export class CoreClient {
         return;
       case 'error':
         this.settle(reply.seq);
-        p.reject(new CoreError(reply.message, reply.kind, reply.lost));
+        p.reject(new CoreError(reply.message, reply.code, reply.line, reply.lost ?? []));
         return;
     }
   }
 
   private failAll(message: string): void {
     this.dead = message;
-    for (const seq of [...this.pending.keys()]) this.settle(seq)?.reject(new CoreError(message));
+    for (const seq of [...this.pending.keys()]) this.settle(seq)?.reject(new CoreError(message, 'worker-dead'));
   }
 }

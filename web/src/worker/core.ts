@@ -1,32 +1,25 @@
-// What the worker's handlers share: the call context, the recipes that rebuild an entry after a
-// trap, and the typed arrays a mesh is drawn from.
+// What the worker's handlers share: the call context, the live instance, and the typed arrays a
+// mesh is drawn from.
 
 import type { Workspace } from '../wasm/meshscope.js';
-import type { MeshBuffers } from './protocol';
+import type { Args, MeshBuffers, Method, Result } from './protocol';
 
 export interface Context {
   /** The core's progress callback for this call: `false` means cancelled. */
   progress: (stage: string, fraction: number) => boolean;
 }
 
-/** How an entry was made, so a fresh instance can make it again with the same id. */
-export type Recipe =
-  | { kind: 'load'; name: string; bytes: ArrayBuffer }
-  | { kind: 'copy'; source: number; name: string }
-  | { kind: 'derived'; source: number; replay: (ws: Workspace) => number };
-
 /** What a feature's handlers get from the worker: the live instance (it is replaced after a
- * trap, so always go through `ws()`), and `remember` to record how a new entry was made. */
+ * trap, so always go through `ws()`). */
 export interface Env {
   ws: () => Workspace;
-  remember: (id: number, recipe: Recipe) => void;
 }
 
 /** A handler: the call's arguments → its result and the buffers to transfer with it. */
-export type Handler<T extends { [K in keyof T]: { args: unknown; result: unknown } }, M extends keyof T> = (
-  args: T[M]['args'],
-  ctx: Context,
-) => [T[M]['result'], Transferable[]];
+export type Handler<M extends Method> = (args: Args<M>, ctx: Context) => [Result<M>, Transferable[]];
+
+/** The handlers of a set of methods. */
+export type Handlers<M extends Method> = { [K in M]: Handler<K> };
 
 export function buffersOf(ws: Workspace, id: number): MeshBuffers {
   return {

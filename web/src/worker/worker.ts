@@ -1,30 +1,29 @@
-// The worker owns the WASM instance and every mesh in it. It answers calls from client.ts and
-// knows nothing of three.js.
+// The worker owns the WASM instance and every mesh in it. It answers calls from client.ts (routes
+// only: the core owns the scene and its logic) and knows nothing of three.js.
 //
-// One id space: the ids the UI holds are the core's own. The worker keeps the recipe of every
-// entry (the source bytes, or "copy of", "simplified from" with its options) and its transform;
-// when a panic traps the instance it starts a fresh one and replays the recipes in id order
-// with the same ids (`restoreNextId`), so every model survives with its id. A recipe that no
-// longer replays is reported as lost.
+// Crash recovery: one id space, the core's. After every call the worker keeps the core's scene
+// recipe (`sceneRecipe()`: every entry's origin, attributes and state, and the next id) and, in
+// JS, only what the core cannot rebuild by itself: the bytes of the loaded files (by id) and of
+// the material libraries. When a panic traps the instance it starts a fresh one and calls the
+// core's `replay(recipe, sources)`, which rebuilds every entry under its id; what cannot be
+// rebuilt is reported `lost` with the error (code `crashed`).
 
-import init, { __wbg_reset_state, takePanicMessage, debugPanic, Workspace } from '../wasm/meshscope.js';
-import type { Call, CoreMethods, ErrorKind, Init, Matrix, Method, Methods, NamedBytes, Reply } from './protocol';
-import { buffersOf, transferOf, type Context, type Env, type Recipe } from './core';
+import init, { __wbg_reset_state, debugPanic, defaults, ReplaySources, takePanicMessage, Workspace, type SceneRecipe } from '../wasm/meshscope.js';
+import type { Call, ErrorCode, Init, Method, NamedBytes, Reply, SceneMethods } from './protocol';
+import { buffersOf, transferOf, type Context, type Env, type Handler, type Handlers } from './core';
 import { boundsHandlers } from './features/bounds';
 import { collideHandlers } from './features/collide';
 import { simplifyHandlers } from './features/simplify';
 
-interface Record {
-  recipe: Recipe;
-  transform: Matrix | null;
-  /** Removed by the user, kept only while a live entry's recipe depends on it. */
-  removed: boolean;
-}
-
 let ws: Workspace;
-const records = new Map<number, Record>();
+/** The core's recipe after the last call. */
+let recipe: SceneRecipe | null = null;
+/** File bytes of the loaded entries the recipe names, by id. */
+const files = new Map<number, ArrayBuffer>();
+/** Material libraries in the order the core registered them. */
 const libraries: NamedBytes[] = [];
-let cancelFlags: Int32Array | null = null;
+/** The page's cancel flags, 64 slots per page. */
+const flagPages: (Int32Array | null)[] = [];
 
 let memory: WebAssembly.Memory | null = null;
 const ready = init().then((instance) => {
@@ -34,6 +33,12 @@ const ready = init().then((instance) => {
 
 function post(reply: Reply, transfer: Transferable[] = []): void {
   self.postMessage(reply, { transfer });
+}
+
+function cancelled(slot: number | null): boolean {
+  if (slot === null) return false;
+  const page = flagPages[slot >> 6];
+  return page !== null && page !== undefined && Atomics.load(page, slot & 63) !== 0;
 }
 
 /** The core's progress callback for one call: posts progress (at most every 30 ms, and at
@@ -48,76 +53,47 @@ function progressFor(seq: number, slot: number | null): (stage: string, fraction
       lastPost = now;
       post({ type: 'progress', seq, stage, fraction });
     }
-    return !(cancelFlags && slot !== null && Atomics.load(cancelFlags, slot) !== 0);
+    return !cancelled(slot);
   };
 }
 
-function remember(id: number, recipe: Recipe): void {
-  records.set(id, { recipe, transform: null, removed: false });
-}
-
-/** Drops removed records that no live recipe needs any more. */
-function collect(): void {
-  const needed = new Set<number>();
-  const need = (id: number) => {
-    if (needed.has(id)) return;
-    needed.add(id);
-    const r = records.get(id);
-    if (r && 'source' in r.recipe) need(r.recipe.source);
-  };
-  for (const [id, r] of records) if (!r.removed) need(id);
-  for (const id of [...records.keys()]) if (!needed.has(id)) records.delete(id);
-}
-
-type Handler<M extends Method> = (args: Methods[M]['args'], ctx: Context) => [Methods[M]['result'], Transferable[]];
-type Handlers = { [M in Method]: Handler<M> };
-
-const coreHandlers = {
-  load({ name, bytes, materials }, ctx) {
+const sceneHandlers: Handlers<keyof SceneMethods> = {
+  defaults() {
+    return [defaults(), []];
+  },
+  load({ name, bytes, materials, placement, color }, ctx) {
     for (const lib of materials) {
       ws.addMaterialLibrary(lib.name, new Uint8Array(lib.bytes));
       libraries.push(lib);
     }
-    const id = ws.loadObj(name, new Uint8Array(bytes), ctx.progress);
-    remember(id, { kind: 'load', name, bytes });
-    const buffers = buffersOf(ws, id);
-    return [{ info: ws.info(id), buffers }, transferOf(buffers)];
+    const info = ws.loadObj(name, new Uint8Array(bytes), { placement: placement ?? null, color: color ?? null, arrange: placement === undefined }, ctx.progress);
+    files.set(info.id, bytes);
+    const buffers = buffersOf(ws, info.id);
+    return [{ info, buffers }, transferOf(buffers)];
   },
-  copy({ id, name }) {
-    const copy = ws.copy(id, name);
-    remember(copy, { kind: 'copy', source: id, name });
-    const t = records.get(id)?.transform;
-    if (t) {
-      ws.setTransform(copy, new Float64Array(t));
-      records.get(copy)!.transform = t;
-    }
-    return [{ info: ws.info(copy) }, []];
+  copy({ id, placement, color }) {
+    return [{ info: ws.copy(id, { placement: placement ?? null, color: color ?? null }) }, []];
   },
-  remove({ id }) {
-    const r = records.get(id);
-    if (!r || r.removed) return [{ removed: false }, []];
-    ws.remove(id);
-    r.removed = true;
-    collect();
-    return [{ removed: true }, []];
+  update({ id, patch }) {
+    return [{ info: ws.update(id, patch) }, []];
   },
-  rename({ id, name }) {
-    ws.rename(id, name);
-    const r = records.get(id);
-    if (r && 'name' in r.recipe) r.recipe = { ...r.recipe, name };
-    return [null, []];
+  delete({ id }) {
+    return [{ info: ws.delete(id) }, []];
   },
-  setTransform({ id, matrix }) {
-    ws.setTransform(id, new Float64Array(matrix));
-    const r = records.get(id);
-    if (r) r.transform = matrix;
-    return [null, []];
+  restore({ id }) {
+    return [{ info: ws.restore(id) }, []];
   },
-  placedBox({ id, matrix }) {
-    return [ws.placedBox(id, matrix ? new Float64Array(matrix) : undefined), []];
+  purge({ id }) {
+    return [{ removed: ws.purge(id) }, []];
   },
-  alignedTransform({ id }) {
-    return [Array.from(ws.alignedTransform(id)), []];
+  scene() {
+    return [ws.scene(), []];
+  },
+  placedBox({ id, placement }) {
+    return [ws.placedBox(id, placement), []];
+  },
+  alignedPlacement({ id }) {
+    return [ws.alignedPlacement(id), []];
   },
   pick({ ids, origin, dir }) {
     return [ws.pick(new Uint32Array(ids), new Float64Array(origin), new Float64Array(dir)) ?? null, []];
@@ -126,6 +102,10 @@ const coreHandlers = {
     const bytes = ws.exportObj(id, placed);
     return [bytes, [bytes.buffer]];
   },
+  buffers({ id }) {
+    const buffers = buffersOf(ws, id);
+    return [buffers, transferOf(buffers)];
+  },
   memory() {
     return [{ wasmBytes: memory?.buffer.byteLength ?? 0 }, []];
   },
@@ -133,58 +113,62 @@ const coreHandlers = {
     debugPanic(message);
     return [null, []];
   },
-  debugBusy({ ms }, ctx) {
-    ws.debugBusy(ms, ctx.progress);
+  debugBusy({ ms, silentMs }, ctx) {
+    ws.debugBusy(ms, silentMs ?? null, ctx.progress);
     return [null, []];
   },
-} satisfies { [M in keyof CoreMethods]: Handler<M> };
+};
 
-const env: Env = { ws: () => ws, remember };
-const handlers: Handlers = { ...coreHandlers, ...simplifyHandlers(env), ...boundsHandlers(env), ...collideHandlers(env) };
+const env: Env = { ws: () => ws };
+const handlers: Handlers<Method> = { ...sceneHandlers, ...simplifyHandlers(env), ...boundsHandlers(env), ...collideHandlers(env) };
 
-/** A fresh instance, then every recipe replayed with its id. Returns the ids lost. */
+/** Keeps the core's recipe, and of the file bytes only those it names. */
+function remember(): void {
+  recipe = ws.sceneRecipe();
+  const loaded = new Set(recipe.entries.filter((e) => e.origin.kind === 'loaded').map((e) => e.id));
+  for (const id of [...files.keys()]) if (!loaded.has(id)) files.delete(id);
+}
+
+/** A fresh instance, then the core's replay of the last recipe. Returns the ids lost. */
 function restartCore(): number[] {
+  const shown = (recipe?.entries ?? []).filter((e) => e.state !== 'retained').map((e) => e.id);
   __wbg_reset_state();
   ws = new Workspace();
-  for (const lib of libraries) ws.addMaterialLibrary(lib.name, new Uint8Array(lib.bytes));
-  const lost: number[] = [];
-  const replayed = new Set<number>();
-  for (const [id, r] of records) {
+  if (!recipe) return [];
+  // A library registered by the call that trapped is not in the recipe.
+  libraries.length = Math.min(libraries.length, recipe.libraries.length);
+  const sources = new ReplaySources();
+  try {
+    for (const lib of libraries) sources.addLibrary(lib.name, new Uint8Array(lib.bytes));
+    for (const [id, bytes] of files) sources.addFile(id, new Uint8Array(bytes));
+    return Array.from(ws.replay(recipe, sources).lost);
+  } catch {
+    // The replay itself failed (or trapped): an empty scene, everything lost.
+    __wbg_reset_state();
+    ws = new Workspace();
+    libraries.length = 0;
+    files.clear();
+    return shown;
+  } finally {
     try {
-      ws.restoreNextId(id);
-      const got = replay(r.recipe);
-      if (got !== id) throw new Error(`replay gave id ${got} for ${id}`);
-      if (r.transform) ws.setTransform(id, new Float64Array(r.transform));
-      replayed.add(id);
+      sources.free();
     } catch {
-      if (!r.removed) lost.push(id);
+      // Freed with the instance it belonged to.
     }
   }
-  for (const [id, r] of records) if (r.removed && replayed.has(id)) ws.remove(id);
-  for (const id of lost) records.delete(id);
-  collect();
-  return lost;
 }
 
-function replay(recipe: Recipe): number {
-  switch (recipe.kind) {
-    case 'load':
-      return ws.loadObj(recipe.name, new Uint8Array(recipe.bytes), undefined);
-    case 'copy':
-      return ws.copy(recipe.source, recipe.name);
-    case 'derived':
-      return recipe.replay(ws);
-  }
-}
+const CORE_CODES = new Set<string>(['bad-input', 'invalid-argument', 'unknown-model', 'cancelled', 'limit', 'internal']);
 
-function fail(seq: number, message: string, kind: ErrorKind, lost: number[] = []): void {
-  post({ type: 'error', seq, message, kind, lost });
+function fail(seq: number, code: ErrorCode, message: string, extra: { line?: number; lost?: number[] } = {}): void {
+  post({ type: 'error', seq, code, message, ...extra });
 }
 
 function handle(call: Call): void {
   const ctx: Context = { progress: progressFor(call.seq, call.cancelSlot) };
   try {
     const [result, transfer] = (handlers[call.method] as Handler<Method>)(call.args, ctx);
+    remember();
     post({ type: 'result', seq: call.seq, result }, transfer);
   } catch (err) {
     if (err instanceof WebAssembly.RuntimeError) {
@@ -195,23 +179,26 @@ function handle(call: Call): void {
         // The trapped instance may refuse even this; the trap's own message will do.
       }
       const lost = restartCore();
-      fail(call.seq, `internal error in the core (${panic ?? err.message}); the core was restarted`, 'crashed', lost);
-    } else {
-      const message = err instanceof Error ? err.message : String(err);
-      fail(call.seq, message, message === 'cancelled' ? 'cancelled' : 'error');
+      remember();
+      fail(call.seq, 'crashed', `internal error in the core (${panic ?? err.message}); the core was restarted`, { lost });
+      return;
     }
+    const e = err as { code?: unknown; line?: unknown; message?: unknown };
+    const code = typeof e.code === 'string' && CORE_CODES.has(e.code) ? (e.code as ErrorCode) : 'internal';
+    const message = typeof e.message === 'string' ? e.message : String(err);
+    fail(call.seq, code, message, typeof e.line === 'number' ? { line: e.line } : {});
   }
 }
 
 self.onmessage = (event: MessageEvent<Call | Init>) => {
   const msg = event.data;
   if (msg.type === 'init') {
-    cancelFlags = msg.cancelFlags;
+    flagPages[msg.page] = msg.cancelFlags;
     return;
   }
   // Calls wait for the instance; once it is ready each runs to completion in arrival order.
   void ready.then(
     () => handle(msg),
-    (err: unknown) => fail(msg.seq, `the core failed to start: ${String(err)}`, 'error'),
+    (err: unknown) => fail(msg.seq, 'internal', `the core failed to start: ${String(err)}`),
   );
 };

@@ -1,52 +1,9 @@
-// Worker side of the collide feature: its messages (types only, imported by protocol.ts) and its
-// handlers (run in the worker, over the WASM Workspace).
-//
-// Pair lists leave as transferred Uint32Arrays (2 per pair: triangle of the first model, triangle
-// of the second), never as JSON. The core uses each entry's transform (set by setTransform) and
-// its cached trees, so a live drag only sends matrices and asks again.
+// Worker side of the collide feature (messages in protocol/collide.ts), over the WASM Workspace.
 
-import type { CollideMethod, CollideReport, LevelsReport, ModelPair, ModelPairsReport } from '../../wasm/meshscope';
-import type { Env, Handler } from '../core';
+import type { CollideMethods, ModelPair, SceneHit } from '../protocol';
+import type { Env, Handlers } from '../core';
 
-export type { CollideMethod, CollideReport, LevelsReport, LevelTiming, ModelPair, ModelPairsReport } from '../../wasm/meshscope';
-
-/** One other model's collision with the focus model. */
-export interface SceneHit {
-  id: number;
-  count: number;
-  ms: number;
-  /** 2 per pair: triangle of the focus model, triangle of `id`. */
-  pairs: Uint32Array;
-}
-
-export interface SceneCollision {
-  focus: number;
-  /** One per other model whose placed box meets the focus model's (colliding or not). */
-  hits: SceneHit[];
-  /** Triangle pairs of the focus model against all the others. */
-  total: number;
-  /** Query time of all the calls, ms (not the tree builds). */
-  ms: number;
-  /** Tree building done by this call, ms (0 once every tree is cached). */
-  buildMs: number;
-  /** Every colliding pair of models among `ids` (when asked for `list`), else null. */
-  models: ModelPair[] | null;
-}
-
-export interface CollideMethods {
-  /** Every intersecting triangle pair of `a` and `b` as placed. */
-  collide: { args: { a: number; b: number; method: CollideMethod }; result: { report: CollideReport; pairs: Uint32Array } };
-  /** The focus model against every other of `ids` (their pairs for the highlight), and with
-   * `list` every colliding pair of models among `ids` (the scene list). */
-  collideScene: { args: { focus: number; ids: number[]; method: CollideMethod; list: boolean }; result: SceneCollision };
-  /** Which pairs of `ids` collide. */
-  collidingModels: { args: { ids: number[]; method: CollideMethod }; result: ModelPairsReport };
-  /** The 2012 levels experiment on one pair (bvtt, classic fixed and varying at 0..maxLevels);
-   * cancellable, with progress. */
-  collideLevels: { args: { a: number; b: number; maxLevels?: number; limit?: number }; result: LevelsReport };
-}
-
-export function collideHandlers(env: Env): { [M in keyof CollideMethods]: Handler<CollideMethods, M> } {
+export function collideHandlers(env: Env): Handlers<keyof CollideMethods> {
   return {
     collide({ a, b, method }, ctx) {
       const r = env.ws().collide(a, b, method, ctx.progress);
@@ -83,7 +40,7 @@ export function collideHandlers(env: Env): { [M in keyof CollideMethods]: Handle
       return [env.ws().collidingModels(new Uint32Array(ids), method, ctx.progress), []];
     },
     collideLevels({ a, b, maxLevels, limit }, ctx) {
-      return [env.ws().collideLevels(a, b, maxLevels ?? 12, limit ?? null, ctx.progress), []];
+      return [env.ws().collideLevels(a, b, maxLevels ?? null, limit ?? null, ctx.progress), []];
     },
   };
 }

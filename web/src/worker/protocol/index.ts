@@ -1,0 +1,89 @@
+// The messages between the worker client (main thread) and the worker: types only, so both
+// sides check the protocol at compile time and nothing here imports code. Result shapes come
+// from the core itself: the Rust structs are serialized once, and their TypeScript types are
+// generated from the same structs (tsify) into the wasm-bindgen .d.ts re-exported below.
+//
+// One file per feature (scene, simplify, bounds, collide) declares its methods; `Methods` is
+// their union. The handlers in worker/features/ implement them.
+
+import type { ErrorCode as CoreErrorCode, ModelInfo } from '../../wasm/meshscope';
+import type { BoundsMethods } from './bounds';
+import type { CollideMethods } from './collide';
+import type { SceneMethods } from './scene';
+import type { SimplifyMethods } from './simplify';
+
+export type * from './bounds';
+export type * from './collide';
+export type * from './scene';
+export type * from './simplify';
+export type {
+  BoxStats,
+  CopyOptions,
+  Defaults,
+  LevelInfo,
+  Limits,
+  LoadOptions,
+  MeshId,
+  ModelInfo,
+  Origin,
+  Pick,
+  Placement,
+  SceneRecipe,
+  ScenePatch,
+  Up,
+} from '../../wasm/meshscope';
+
+export type MeshStats = ModelInfo['stats'];
+export type PartInfo = MeshStats['partList'][number];
+export type Vec3Tuple = [number, number, number];
+
+/** What a failed call says: the core's code, `crashed` (the core trapped and was rebuilt from
+ * its recipe; `lost` lists what could not be), `timeout` (silence past the call's timeout) or
+ * `worker-dead` (the worker itself is gone). */
+export type ErrorCode = CoreErrorCode | 'crashed' | 'timeout' | 'worker-dead';
+
+/** What the viewer draws, copied out of WASM memory and transferred. */
+export interface MeshBuffers {
+  positions: Float32Array;
+  indices: Uint32Array;
+  normals: Float32Array;
+  /** Material index per triangle (colours follow `usemtl` runs, not `o`/`g` parts). */
+  triangleMaterials: Uint32Array;
+}
+
+export interface NamedBytes {
+  name: string;
+  bytes: ArrayBuffer;
+}
+
+/** Every command the worker takes: its arguments and its result. */
+export interface Methods extends SceneMethods, SimplifyMethods, BoundsMethods, CollideMethods {}
+
+export type Method = keyof Methods;
+
+/** A method's arguments and result, for handlers. */
+export type Args<M extends Method> = Methods[M]['args'];
+export type Result<M extends Method> = Methods[M]['result'];
+
+export interface Call<M extends Method = Method> {
+  type: 'call';
+  seq: number;
+  method: M;
+  args: Methods[M]['args'];
+  /** Index into the shared cancel flags (64 per page), when the page is cross-origin isolated. */
+  cancelSlot: number | null;
+}
+
+/** The cancel flags, 64 slots per page: the first page at start, more when calls hold them all.
+ * The page raises a slot's flag to cancel the call holding it. */
+export interface Init {
+  type: 'init';
+  page: number;
+  cancelFlags: Int32Array | null;
+}
+
+/** Progress stages are the core's (`ProgressStage`); a test spin reports "busy". */
+export type Reply =
+  | { type: 'result'; seq: number; result: Methods[Method]['result'] }
+  | { type: 'error'; seq: number; code: ErrorCode; message: string; line?: number; lost?: number[] }
+  | { type: 'progress'; seq: number; stage: string; fraction: number };
