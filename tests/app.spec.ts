@@ -51,8 +51,8 @@ test('default scene: the armadillo and the car, side by side at comparable size,
   const placed = await page.evaluate(() =>
     window.meshscope!.app.scene.models.map((m) => {
       const { min, max } = m.stats.bbox;
-      const s = m.transform.scale;
-      const x = m.transform.position[0];
+      const s = m.placement.scale;
+      const x = m.placement.position[0];
       return { name: m.name, longest: Math.max(...[0, 1, 2].map((k) => (max[k]! - min[k]!) * s)), left: x + min[0]! * s, right: x + max[0]! * s };
     }),
   );

@@ -31,7 +31,7 @@ async function place(page: Page, name: string, position: [number, number, number
     await field(key).press('Tab');
   }
   // The model really stands there (the scene's transform, not only the field).
-  await expect.poll(() => page.evaluate((n) => window.meshscope!.app.scene.models.find((m) => m.name === n)!.transform, name)).toEqual({
+  await expect.poll(() => page.evaluate((n) => window.meshscope!.app.scene.models.find((m) => m.name === n)!.placement, name)).toEqual({
     position,
     rotation: [0, 0, 0],
     scale,
@@ -116,7 +116,7 @@ test.describe('collision in the app', () => {
     await press(page, 'f');
     await press(page, 'w');
     const canvas = await page.locator('#canvas').boundingBox();
-    const handle = await page.evaluate(() => window.meshscopeCollide!.gizmo.handlePoint('X'));
+    const handle = await page.evaluate(() => window.meshscope!.gizmo.handlePoint('X'));
     expect(handle, 'the gizmo is on the selected car').not.toBeNull();
     const camera = () => page.evaluate(() => window.meshscope!.app.viewer.threeCamera.position.toArray());
     const cameraBefore = await camera();
@@ -133,7 +133,7 @@ test.describe('collision in the app', () => {
       seen.add((await status(page).getAttribute('data-pairs')) ?? '');
       slowest = Math.max(slowest, Date.now() - t0);
     }
-    expect(await page.evaluate(() => window.meshscopeCollide!.gizmo.dragging)).toBe(true);
+    expect(await page.evaluate(() => window.meshscope!.gizmo.dragging)).toBe(true);
     // While still dragging, the count has moved off 1,220.
     await expect.poll(() => status(page).getAttribute('data-pairs')).not.toBe('1220');
     await page.mouse.up();
@@ -143,10 +143,10 @@ test.describe('collision in the app', () => {
     // the queries would never answer while the drag streams.)
     test.info().annotations.push({ type: 'drag', description: `slowest page round trip during the drag ${slowest} ms` });
     expect(slowest).toBeLessThan(3000);
-    expect(await page.evaluate(() => window.meshscopeCollide!.gizmo.moves)).toBeGreaterThan(5);
+    expect(await page.evaluate(() => window.meshscope!.gizmo.moves)).toBeGreaterThan(5);
     // The orbit stayed still while the handle was dragged, and the car really moved in +x.
     expect(await camera()).toEqual(cameraBefore);
-    const x = await page.evaluate(() => window.meshscope!.app.scene.models.find((m) => m.name === 'car.obj')!.transform.position[0]);
+    const x = await page.evaluate(() => window.meshscope!.app.scene.models.find((m) => m.name === 'car.obj')!.placement.position[0]);
     expect(x).toBeGreaterThan(0.05);
     // The selection stays on the car (the click that ended the drag selected nothing).
     await expect(card(page, 'car.obj')).toHaveClass(/selected/);
@@ -170,7 +170,7 @@ test.describe('collision in the app', () => {
     await press(page, 'f');
     await press(page, 'r');
     const canvas = await page.locator('#canvas').boundingBox();
-    const handle = await page.evaluate(() => window.meshscopeCollide!.gizmo.handlePoint('X'));
+    const handle = await page.evaluate(() => window.meshscope!.gizmo.handlePoint('X'));
     expect(handle).not.toBeNull();
     await page.mouse.move(canvas!.x + handle!.x, canvas!.y + handle!.y);
     await page.mouse.down();
@@ -179,7 +179,7 @@ test.describe('collision in the app', () => {
     const s = await page.evaluate(() => {
       const { app } = window.meshscope!;
       const m = app.scene.models.find((mm) => mm.name === 'car.obj')!;
-      return { t: m.transform.scale, o: app.viewer.object(m.id)!.scale.toArray() };
+      return { t: m.placement.scale, o: app.viewer.object(m.id)!.scale.toArray() };
     });
     expect(s.t).not.toBeCloseTo(0.02, 4);
     expect(s.o[0]).toBeCloseTo(s.t, 9);

@@ -106,13 +106,13 @@ test('a copy is its own model: moving it leaves the original where it was', asyn
   await card(page, 'car.obj').getByRole('button', { name: 'Copy car.obj' }).click();
   await expect(cards(page)).toHaveCount(3);
   await expect(card(page, 'car.obj (2)')).toHaveAttribute('data-triangles', '8294');
-  const positions = await page.evaluate(() => window.meshscope!.app.scene.models.map((m) => m.transform.position[0]));
+  const positions = await page.evaluate(() => window.meshscope!.app.scene.models.map((m) => m.placement.position[0]));
   expect(positions[2]).toBeGreaterThan(positions[1]!);
   const x = page.locator('#panel-transform [data-field="position-x"]');
   await x.fill('9');
   await x.press('Enter');
-  await expect.poll(() => page.evaluate(() => window.meshscope!.app.scene.selected!.transform.position[0])).toBe(9);
-  const original = await page.evaluate(() => window.meshscope!.app.scene.models[1]!.transform.position[0]);
+  await expect.poll(() => page.evaluate(() => window.meshscope!.app.scene.selected!.placement.position[0])).toBe(9);
+  const original = await page.evaluate(() => window.meshscope!.app.scene.models[1]!.placement.position[0]);
   expect(original).toBe(positions[1]);
 });
 
@@ -126,6 +126,33 @@ test('Z-up turns a model a quarter about x and keeps it on the ground', async ({
   // The file's z extent is now the height.
   expect(after.max[1] - after.min[1]).toBeCloseTo(before.max[2] - before.min[2], 4);
   expect(after.min[1]).toBeCloseTo(0, 6);
+});
+
+test('Z-up after an align turns the aligned model (the alignment stays); Y-up turns it back', async ({ page }) => {
+  await open(page);
+  await card(page, 'armadillo.obj').locator('dl').click();
+  const box = () => page.evaluate(() => window.meshscope!.app.core.call('placedBox', { id: window.meshscope!.app.scene.selected!.id }));
+  const rotation = () => page.evaluate(() => window.meshscope!.app.scene.selected!.placement.rotation);
+  await page.getByRole('button', { name: 'Align to local axes' }).click();
+  await expect.poll(async () => (await rotation()).some((r) => Math.abs(r) > 1e-3)).toBe(true);
+  const aligned = { box: await box(), rotation: await rotation() };
+  await page.getByLabel('Z up').check();
+  await expect.poll(() => page.evaluate(() => window.meshscope!.app.scene.selected!.up)).toBe('z');
+  const turned = await box();
+  // The aligned z extent is now the height, and the model stands on the ground.
+  expect(turned.max[1] - turned.min[1]).toBeCloseTo(aligned.box.max[2] - aligned.box.min[2], 4);
+  expect(turned.min[1]).toBeCloseTo(0, 6);
+  await page.getByLabel('Y up').check();
+  await expect.poll(() => page.evaluate(() => window.meshscope!.app.scene.selected!.up)).toBe('y');
+  const back = await rotation();
+  for (let k = 0; k < 3; k++) expect(back[k]).toBeCloseTo(aligned.rotation[k]!, 9);
+  expect((await box()).min[1]).toBeCloseTo(0, 6);
+  // Each turn was one step: two undos go back to the aligned model.
+  await page.locator('#undo').click();
+  await expect.poll(() => page.evaluate(() => window.meshscope!.app.scene.selected!.up)).toBe('z');
+  await page.locator('#undo').click();
+  await expect.poll(() => page.evaluate(() => window.meshscope!.app.scene.selected!.up)).toBe('y');
+  for (let k = 0; k < 3; k++) expect((await rotation())[k]).toBe(aligned.rotation[k]);
 });
 
 test('downloads parse: OBJ re-opens with the same counts, PNG has its signature', async ({ page }) => {
@@ -161,7 +188,7 @@ test('the URL hash restores transforms, selection and the tab after a reload', a
   await expect(cards(page)).toHaveCount(2);
   const car = await page.evaluate(() => {
     const m = window.meshscope!.app.scene.models.find((mm) => mm.name === 'car.obj')!;
-    return { t: m.transform, selected: window.meshscope!.app.scene.selected?.name, tab: window.meshscope!.tabs.current() };
+    return { t: m.placement, selected: window.meshscope!.app.scene.selected?.name, tab: window.meshscope!.tabs.current() };
   });
   expect(car.t.position[0]).toBeCloseTo(3.25, 9);
   expect(car.t.rotation[1]).toBeCloseTo(Math.PI / 6, 9);

@@ -115,7 +115,7 @@ test('five classic passes fill five rows with falling counts; undo takes the las
   await expect(rows(page)).toHaveCount(5);
 });
 
-test('before/after flips between the level and the original; reset goes back to the original', async ({ page }) => {
+test('before/after flips what is drawn between the level and the original (the scene keeps the level); reset goes back to the original in one step', async ({ page }) => {
   test.skip(...skipWithoutModels());
   await open(page, '?scene=empty');
   await openModel(page, 'spot.obj');
@@ -123,27 +123,36 @@ test('before/after flips between the level and the original; reset goes back to 
   await panel(page).getByRole('button', { name: 'Apply' }).click();
   await expect(status(page)).toHaveAttribute('data-state', 'done');
   const [orig, level] = (await scene(page)).models;
+  const drawn = () => page.evaluate(() => window.meshscope!.app.scene.models.map((m) => window.meshscope!.app.viewer.object(m.id)!.visible));
   const compare = panel(page).locator('[data-action="compare"]');
   await compare.click();
   await expect(compare).toHaveAttribute('aria-pressed', 'true');
+  expect(await drawn()).toEqual([true, false]);
+  // A view of the original, not a change of the scene: the cards and the history say so.
   let s = await scene(page);
-  expect(s.models.map((m) => m.visible)).toEqual([true, false]);
+  expect(s.models.map((m) => m.visible)).toEqual([false, true]);
   expect(s.selected).toBe(level!.id);
+  expect(await page.evaluate(() => window.meshscope!.app.history.nextUndo)).toMatch(/^simplify/);
   await compare.click();
   await expect(compare).toHaveAttribute('aria-pressed', 'false');
-  s = await scene(page);
-  expect(s.models.map((m) => m.visible)).toEqual([false, true]);
+  expect(await drawn()).toEqual([false, true]);
   await panel(page).getByRole('button', { name: 'Reset' }).click();
+  await expect(panel(page).locator('[data-simplify="subject"]')).toContainText('(original)');
   s = await scene(page);
   expect(s.selected).toBe(orig!.id);
   expect(s.models.map((m) => m.visible)).toEqual([true, false]);
-  await expect(panel(page).locator('[data-simplify="subject"]')).toContainText('(original)');
+  expect(await drawn()).toEqual([true, false]);
   // The level stays in the table and can be selected again from it.
   await expect(rows(page)).toHaveCount(1);
   await rows(page).first().click();
+  await expect.poll(async () => (await scene(page)).selected).toBe(level!.id);
   s = await scene(page);
-  expect(s.selected).toBe(level!.id);
   expect(s.models.map((m) => m.visible)).toEqual([false, true]);
+  // Each of those was one step: undo goes back to the original, then to the level.
+  await page.locator('#undo').click();
+  await expect.poll(async () => (await scene(page)).models.map((m) => m.visible)).toEqual([true, false]);
+  await page.locator('#undo').click();
+  await expect.poll(async () => (await scene(page)).models.map((m) => m.visible)).toEqual([false, true]);
 });
 
 test('Cancel stops a running simplification and leaves the scene as it was', async ({ page }) => {

@@ -4,6 +4,8 @@
 
 import './style.css';
 import { App } from './app';
+import { copy, remove } from './commands/lifecycle';
+import { rename, setColor, setVisible } from './commands/update';
 import { download, fileName } from './panels/download';
 import { setupHelp } from './panels/help';
 import { addShortcut, setupKeys } from './panels/keys';
@@ -16,8 +18,8 @@ import { setupTransformPanel } from './panels/transform';
 import { setupBoundsPanel } from './panels/bounds';
 import { setupCollidePanel } from './panels/collide';
 import { setupSimplifyPanel } from './panels/simplify';
-import { persist, readHash, writeHash, type ModelState } from './state/url';
-import { Viewer } from './viewer/viewer';
+import { onSettingChange, persist, readHash, writeHash, type ModelState } from './state/url';
+import { Viewer, type Shading } from './viewer/viewer';
 
 function byId<T extends HTMLElement>(id: string): T {
   const el = document.getElementById(id);
@@ -32,19 +34,25 @@ const viewer = new Viewer(byId<HTMLCanvasElement>('canvas'));
 const panel = new ModelsPanel(byId('models'), byId('messages'));
 const app = new App(viewer, panel);
 const files = new Map<number, string>();
+const ed = app.editor;
+const nameOf = (id: number) => app.scene.get(id)?.name;
+
+const copyModel = (id: number) =>
+  void app.run(() => copy(ed, id), nameOf(id)).then((c) => {
+    const f = files.get(id);
+    if (c?.copy != null && f) files.set(c.copy, f);
+  });
+const removeModel = (id: number) => void app.run(() => remove(ed, id), nameOf(id));
+const showModel = (id: number, visible: boolean) => void app.run(() => setVisible(ed, id, visible), nameOf(id));
 
 panel.actions = {
-  remove: (id) => void app.remove(id),
+  remove: removeModel,
   select: (id) => app.scene.select(id),
   focus: (id) => viewer.focus(id),
-  setVisible: (id, v) => app.setVisible(id, v),
-  copy: (id) =>
-    void app.copy(id).then((copy) => {
-      const f = files.get(id);
-      if (copy !== null && f) files.set(copy, f);
-    }),
-  rename: (id, name) => void app.rename(id, name),
-  setColor: (id, c) => app.setColor(id, c),
+  setVisible: showModel,
+  copy: copyModel,
+  rename: (id, name) => void app.run(() => rename(ed, id, name), nameOf(id)),
+  setColor: (id, c) => void app.run(() => setColor(ed, id, c), nameOf(id)),
   download: (id, placed) =>
     void app.exportObj(id, placed).then((blob) => {
       const m = app.scene.get(id);
@@ -63,15 +71,25 @@ setupSimplifyPanel(byId('panel-simplify'), app);
 
 const input = byId<HTMLInputElement>('file-input');
 setupOpen(input, byId('open'), byId('drop-overlay'), (list) => void app.openFiles(list));
-const toolbar = setupToolbar(byId('toolbar'), { setShading: (s) => app.setShading(s), frame: () => viewer.frameAll(), open: () => input.click() });
+let shading: Shading = 'smooth';
+let shadingChanged = () => {};
+const toolbar = setupToolbar(byId('toolbar'), {
+  setShading: (s) => {
+    shading = s;
+    viewer.setShading(s);
+    shadingChanged();
+  },
+  frame: () => viewer.frameAll(),
+  open: () => input.click(),
+});
 const help = setupHelp(byId('help-button'));
 const theme = setupTheme(byId('theme'), (t) => viewer.setTheme(t));
 byId('renderer').textContent = viewer.rendererInfo();
 
 const undoButton = byId<HTMLButtonElement>('undo');
 const redoButton = byId<HTMLButtonElement>('redo');
-undoButton.addEventListener('click', () => void app.history.undo());
-redoButton.addEventListener('click', () => void app.history.redo());
+undoButton.addEventListener('click', () => app.undo());
+redoButton.addEventListener('click', () => app.redo());
 app.history.subscribe(() => {
   undoButton.disabled = !app.history.canUndo;
   redoButton.disabled = !app.history.canRedo;
@@ -81,16 +99,20 @@ app.history.subscribe(() => {
 byId('snapshot').addEventListener('click', () => void viewer.snapshot().then((b) => download('meshscope-view.png', b)));
 
 const selectedId = () => app.scene.selected?.id;
-addShortcut({ keys: 'Ctrl+Z', key: 'z', ctrl: true, shift: false, label: 'undo', run: () => void app.history.undo() });
-addShortcut({ keys: 'Ctrl+Shift+Z', key: 'z', ctrl: true, shift: true, label: 'redo', run: () => void app.history.redo() });
-addShortcut({ keys: 'Ctrl+Y', key: 'y', ctrl: true, label: 'redo', run: () => void app.history.redo() });
-addShortcut({ keys: 'Delete', key: 'delete', label: 'delete the selected model', run: () => void (selectedId() && app.remove(selectedId()!)) });
-addShortcut({ keys: 'Backspace', key: 'backspace', label: 'delete the selected model', run: () => void (selectedId() && app.remove(selectedId()!)) });
-addShortcut({ keys: 'Ctrl+D', key: 'd', ctrl: true, label: 'copy the selected model', run: () => panel.actions?.copy(selectedId() ?? -1) });
-addShortcut({ keys: 'H', key: 'h', label: 'hide / show the selected model', run: () => {
-  const m = app.scene.selected;
-  if (m) app.setVisible(m.id, !m.visible);
-} });
+const onSelected = (f: (id: number) => void) => () => {
+  const id = selectedId();
+  if (id !== undefined) f(id);
+};
+addShortcut({ keys: 'Ctrl+Z', key: 'z', ctrl: true, shift: false, label: 'undo', run: () => app.undo() });
+addShortcut({ keys: 'Ctrl+Shift+Z', key: 'z', ctrl: true, shift: true, label: 'redo', run: () => app.redo() });
+addShortcut({ keys: 'Ctrl+Y', key: 'y', ctrl: true, label: 'redo', run: () => app.redo() });
+addShortcut({ keys: 'Delete', key: 'delete', label: 'delete the selected model', run: onSelected(removeModel) });
+addShortcut({ keys: 'Backspace', key: 'backspace', label: 'delete the selected model', run: onSelected(removeModel) });
+addShortcut({ keys: 'Ctrl+D', key: 'd', ctrl: true, label: 'copy the selected model', run: onSelected(copyModel) });
+addShortcut({ keys: 'H', key: 'h', label: 'hide / show the selected model', run: onSelected((id) => showModel(id, !app.scene.get(id)?.visible)) });
+for (const [key, mode, label] of [['w', 'translate', 'move'], ['e', 'rotate', 'rotate'], ['r', 'scale', 'scale']] as const) {
+  addShortcut({ keys: key.toUpperCase(), key, label: `gizmo: ${label}`, run: () => app.gizmo.setMode(mode) });
+}
 addShortcut({ keys: 'Escape', key: 'escape', label: 'deselect', run: () => app.scene.select(null) });
 addShortcut({ keys: 'T', key: 't', label: 'light / dark theme', run: () => theme.toggle() });
 addShortcut({ keys: '?', key: '?', shift: true, label: 'this help', run: () => help.toggle() });
@@ -103,7 +125,7 @@ canvas.addEventListener('pointerdown', (e) => (down = [e.clientX, e.clientY]));
 canvas.addEventListener('pointerup', (e) => {
   if (!down || e.button !== 0 || Math.hypot(e.clientX - down[0], e.clientY - down[1]) > 4) return;
   down = null;
-  if (viewer.consumeGizmoClick()) return;
+  if (app.gizmo.consumeClick()) return;
   const r = canvas.getBoundingClientRect();
   void app.pickAt(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1).then((id) => {
     if (id !== null) app.scene.select(id);
@@ -121,33 +143,36 @@ app.scene.subscribe((e) => {
   scheduleHash();
 });
 
-persist('tab', () => tabs.current(), (v) => typeof v === 'string' && tabs.select(v as Tab));
-persist('shading', () => app.currentShading, (v) => (v === 'smooth' || v === 'flat' || v === 'wireframe') && toolbar.select(v));
+onSettingChange(() => scheduleHash());
+const tabChanged = persist('tab', () => tabs.current(), (v) => typeof v === 'string' && tabs.select(v as Tab));
+tabs.onChange(tabChanged);
+shadingChanged = persist('shading', () => shading, (v) => (v === 'smooth' || v === 'flat' || v === 'wireframe') && toolbar.select(v));
 
 let hashTimer: ReturnType<typeof setTimeout> | null = null;
 /** Rewrites the hash a moment after the last change (a drag changes it sixty times a second). */
-export function scheduleHash(): void {
+function scheduleHash(): void {
   if (!booted) return;
   if (hashTimer) clearTimeout(hashTimer);
   hashTimer = setTimeout(() => {
     const models: ModelState[] = [];
+    let selected: number | null = null;
     for (const m of app.scene.models) {
       const file = files.get(m.id);
-      if (file) models.push({ file, name: m.name, transform: m.transform, up: m.up, visible: m.visible, color: m.color });
+      if (!file) continue;
+      if (m.id === app.scene.selected?.id) selected = models.length;
+      models.push({ file, name: m.name, placement: m.placement, up: m.up, visible: m.visible, color: m.color });
     }
-    const sel = app.scene.selected;
-    writeHash(models, sel ? app.scene.models.findIndex((m) => m.id === sel.id) : null);
+    writeHash(models, selected);
   }, 150);
 }
-byId('tools').addEventListener('click', () => scheduleHash());
 
 declare global {
   interface Window {
     /** Test hooks: not an API. */
-    meshscope?: { app: App; tabs: ReturnType<typeof setupTabs>; rendererInfo: () => string; inView: () => [number, boolean][] };
+    meshscope?: { app: App; gizmo: App['gizmo']; tabs: ReturnType<typeof setupTabs>; rendererInfo: () => string; inView: () => [number, boolean][] };
   }
 }
-window.meshscope = { app, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
+window.meshscope = { app, gizmo: app.gizmo, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
 
 async function fetchBytes(path: string): Promise<ArrayBuffer> {
   const res = await fetch(new URL(path, document.baseURI));
@@ -159,17 +184,11 @@ async function loadBuiltIn(file: string, state?: ModelState): Promise<number | n
   const libs = await Promise.all(
     (BUILT_IN[file] ?? []).map(async (name) => ({ name, bytes: await fetchBytes(`models/${name}`).catch(() => new ArrayBuffer(0)) })),
   );
-  const id = await app.load(state?.name ?? file, () => fetchBytes(`models/${file}`), libs.filter((l) => l.bytes.byteLength > 0), state?.transform);
+  const id = await app.load(state?.name ?? file, () => fetchBytes(`models/${file}`), libs.filter((l) => l.bytes.byteLength > 0), state?.placement);
   if (id === null) return null;
   files.set(id, file);
-  if (state) {
-    if (state.up !== 'y') {
-      const m = app.scene.get(id);
-      if (m) m.up = state.up;
-    }
-    if (!state.visible) app.setVisible(id, false);
-    app.setColor(id, state.color);
-  }
+  // Restoring is not an edit: straight to the editor, past the history.
+  if (state) await ed.update(id, { up: state.up, visible: state.visible, color: state.color });
   return id;
 }
 
@@ -180,8 +199,6 @@ async function boot(): Promise<void> {
     const ids: (number | null)[] = [];
     for (const m of shared.models) ids.push(BUILT_IN[m.file] ? await loadBuiltIn(m.file, m) : null);
     if (shared.selected !== null) app.scene.select(ids[shared.selected] ?? null);
-    // Restoring is not an edit: nothing to undo yet.
-    app.history.clear();
   } else if (new URLSearchParams(location.search).get('scene') !== 'empty') {
     await loadBuiltIn('armadillo.obj');
     await loadBuiltIn('car.obj');

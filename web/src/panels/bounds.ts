@@ -12,7 +12,7 @@ import { CoreError } from '../worker/client';
 import type { BoundsRequest, BoundsReport, ConvergenceReport, Fit, LevelData, SphereFit, Split } from '../worker/features/bounds';
 import { BoundsView } from '../viewer/bounds-view';
 import { persist } from '../state/url';
-import { transformMatrix } from '../state/scene';
+import { matrixOf } from '../state/placement';
 import { Chart } from './chart';
 import { h } from './dom';
 import { download, fileName } from './download';
@@ -371,16 +371,19 @@ export function setupBoundsPanel(root: HTMLElement, app: App): void {
 
   // ---- events
   const changed = () => {
+    settingsChanged();
     syncControls();
     const m = app.scene.selected;
     if (m && active()) void compute(m.id);
   };
   boxesOn.addEventListener('change', () => {
     s.boxes = boxesOn.checked;
+    settingsChanged();
     syncControls();
   });
   spheresOn.addEventListener('change', () => {
     s.spheres = spheresOn.checked;
+    settingsChanged();
     syncControls();
   });
   level.addEventListener('input', () => {
@@ -441,7 +444,7 @@ export function setupBoundsPanel(root: HTMLElement, app: App): void {
       const json = {
         model: m.name,
         coordinates: 'model (file) coordinates; transform (column-major 4x4, three.js Matrix4.elements) places them in the scene',
-        transform: transformMatrix(m.transform),
+        transform: matrixOf(m.placement),
         split: o.split,
         fit: o.fit,
         sphereFit: o.sphereFit,
@@ -470,7 +473,7 @@ export function setupBoundsPanel(root: HTMLElement, app: App): void {
     if (e.kind === 'changed' && e.id === app.scene.selected?.id) showDrawn();
   });
 
-  persist(
+  const settingsChanged = persist(
     'bounds',
     () => ({ ...s }),
     (v) => {

@@ -13,8 +13,7 @@
 import type { App } from '../app';
 import { CoreError } from '../worker/client';
 import type { CollideMethod, LevelsReport, SceneCollision } from '../worker/features/collide';
-import { transformMatrix, type Transform } from '../state/scene';
-import { Gizmo } from '../viewer/gizmo';
+import { matrixOf, type Placement } from '../state/placement';
 import { Highlights, HIGHLIGHT_FOCUS, HIGHLIGHT_OTHER, side } from '../viewer/highlight';
 import { Chart } from './chart';
 import { h } from './dom';
@@ -28,7 +27,6 @@ declare global {
   interface Window {
     /** Test hooks of the collide panel: not an API. */
     meshscopeCollide?: {
-      gizmo: Gizmo;
       highlights: Highlights;
       last: () => SceneCollision | null;
       requests: () => number;
@@ -38,7 +36,6 @@ declare global {
 
 export function setupCollidePanel(root: HTMLElement, app: App): void {
   const highlights = new Highlights(app.viewer);
-  const gizmo = new Gizmo(app);
 
   // ---- status: in the panel and in the footer
   const status = h('p', { class: 'result', 'data-collide': 'status', 'aria-live': 'polite' }, 'no collision check yet');
@@ -374,7 +371,7 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
           lods.push({ label, ids: null, why: `simplifier unavailable: ${err instanceof Error ? err.message : String(err)}` });
         }
       }
-      const transforms = new Map<number, Transform>([[a, app.scene.get(a)!.transform], [b, app.scene.get(b)!.transform]]);
+      const placements = new Map<number, Placement>([[a, app.scene.get(a)!.placement], [b, app.scene.get(b)!.placement]]);
       // Copies go side by side along x, one pair width (plus a gap) apart.
       const boxA = await app.core.call('placedBox', { id: a });
       const boxB = await app.core.call('placedBox', { id: b });
@@ -399,9 +396,9 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
                 const { info } = await app.core.call('copy', { id: src, name: `experiment copy ${k}` });
                 copies.push(info.id);
                 ids.push(info.id);
-                const t = transforms.get(orig)!;
-                const moved: Transform = { ...t, position: [t.position[0] + k * dx, t.position[1], t.position[2]] };
-                await app.core.call('setTransform', { id: info.id, matrix: transformMatrix(moved) });
+                const t = placements.get(orig)!;
+                const moved: Placement = { ...t, position: [t.position[0] + k * dx, t.position[1], t.position[2]] };
+                await app.core.call('setTransform', { id: info.id, matrix: matrixOf(moved) });
               }
             }
             check();
@@ -434,6 +431,6 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
     }
   };
 
-  window.meshscopeCollide = { gizmo, highlights, last: () => last, requests: () => requests };
+  window.meshscopeCollide = { highlights, last: () => last, requests: () => requests };
   schedule();
 }

@@ -33,15 +33,20 @@ export const MOUSE: [string, string][] = [
   ['Drop files', 'open them'],
 ];
 
-function typing(target: EventTarget | null): boolean {
+/** Whether the key belongs to the field it was typed in. A number field holds a value of the
+ * scene, not text worth a text undo: Ctrl shortcuts (undo, redo) there are the app's. */
+function typing(target: EventTarget | null, ctrl: boolean): boolean {
   if (!(target instanceof HTMLElement)) return false;
-  if (target instanceof HTMLInputElement) return !['radio', 'checkbox', 'range', 'color', 'button'].includes(target.type);
+  if (target instanceof HTMLInputElement) {
+    if (ctrl && target.type === 'number') return false;
+    return !['radio', 'checkbox', 'range', 'color', 'button'].includes(target.type);
+  }
   return target instanceof HTMLTextAreaElement || target instanceof HTMLSelectElement || target.isContentEditable;
 }
 
 export function setupKeys(): void {
   document.addEventListener('keydown', (e) => {
-    if (e.altKey || typing(e.target)) return;
+    if (e.altKey || typing(e.target, e.ctrlKey || e.metaKey)) return;
     // A modal dialog (the help) keeps its own keys: Escape must close it, not deselect.
     if (document.querySelector('dialog[open]') && e.key !== '?') return;
     const ctrl = e.ctrlKey || e.metaKey;

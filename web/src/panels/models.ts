@@ -1,7 +1,7 @@
-// The model list: a card per model with its measurements, a card per file that failed, and a
-// progress card while a file loads.
+// The model list: a card per model of the scene mirror (in id order, updated in place as the
+// model changes), a card per file that failed, and a progress card while a file loads.
 
-import type { ModelEntry } from '../state/scene';
+import type { ModelEntry, SceneState } from '../state/scene';
 import { h } from './dom';
 import { count, num, plural, precise, size } from './format';
 
@@ -22,9 +22,15 @@ export interface ModelActions {
   download(id: number, placed: boolean): void;
 }
 
+/** What a card shows that can change; the rest (the measurements) never does. */
+interface CardParts {
+  element: HTMLElement;
+  update(m: ModelEntry): void;
+}
+
 export class ModelsPanel {
   actions: ModelActions | null = null;
-  private lastRemove = -Infinity;
+  private readonly cards = new Map<number, CardParts>();
 
   constructor(
     private readonly list: HTMLElement,
@@ -32,17 +38,17 @@ export class ModelsPanel {
     private readonly messages: HTMLElement,
   ) {}
 
-  /** Redraws a model's card after a change (name, visibility, colour, transform). */
-  updateModel(m: ModelEntry): void {
-    const old = this.list.querySelector<HTMLElement>(`[data-model-id="${m.id}"]`);
-    if (!old) return;
-    const open = [...old.querySelectorAll('details')].map((d) => d.open);
-    const selected = old.classList.contains('selected');
-    const card = this.render(m);
-    card.querySelectorAll('details').forEach((d, i) => (d.open = open[i] ?? false));
-    card.classList.toggle('selected', selected);
-    card.setAttribute('aria-selected', String(selected));
-    old.replaceWith(card);
+  /** Cards follow the scene: one per live model. */
+  bind(scene: SceneState): void {
+    scene.subscribe((e) => {
+      if (e.kind === 'added') this.showModel(e.model);
+      if (e.kind === 'removed') this.removeModel(e.id);
+      if (e.kind === 'changed') {
+        const m = scene.get(e.id);
+        if (m) this.cards.get(e.id)?.update(m);
+      }
+      if (e.kind === 'selected') this.markSelected(e.id);
+    });
   }
 
   markSelected(id: number | null): void {
@@ -75,61 +81,60 @@ export class ModelsPanel {
     };
   }
 
-  showModel(m: ModelEntry, replace?: PendingCard): void {
-    this.place(this.render(m), replace);
+  /** A card for a model, in id order among the others. */
+  showModel(m: ModelEntry): void {
+    this.removeModel(m.id);
+    const card = this.render(m);
+    this.cards.set(m.id, card);
+    const after = [...this.list.querySelectorAll<HTMLElement>('.card.model')].find((c) => Number(c.dataset.modelId) > m.id);
+    this.list.insertBefore(card.element, after ?? null);
   }
 
-  private render(m: ModelEntry): HTMLElement {
+  private render(model: ModelEntry): CardParts {
+    let m = model;
     const s = m.stats;
     const a = this.actions;
-    const hex = `#${m.color.toString(16).padStart(6, '0')}`;
-    const button = (cls: string, label: string, title: string, text: string, f: () => void) => {
-      const b = h('button', { class: `icon ${cls}`, title, 'aria-label': label }, text);
+    const button = (cls: string, text: string, f: (e: MouseEvent) => void) => {
+      const b = h('button', { class: `icon ${cls}` }, text);
       b.addEventListener('click', (e) => {
         e.stopPropagation();
-        f();
+        f(e);
       });
       return b;
     };
     // The card below moves up under the pointer as this one goes: the second click of a
-    // double click must not remove it too.
-    const remove = button('remove', `Remove ${m.name}`, `Remove ${m.name} (Delete)`, '×', () => {
-      if (performance.now() - this.lastRemove < 600) return;
-      this.lastRemove = performance.now();
-      a?.remove(m.id);
-    });
-    const eye = button('visibility', m.visible ? `Hide ${m.name}` : `Show ${m.name}`, m.visible ? 'Hide (H)' : 'Show (H)', m.visible ? '◉' : '○', () =>
-      a?.setVisible(m.id, !m.visible),
-    );
-    const swatch = h('input', { type: 'color', class: 'swatch', value: hex, title: 'Colour', 'aria-label': `Colour of ${m.name}` });
+    // double click (detail 2) must not remove it too. A click elsewhere is a click.
+    const remove = button('remove', '×', (e) => e.detail < 2 && a?.remove(m.id));
+    const eye = button('visibility', '', () => a?.setVisible(m.id, !m.visible));
+    const swatch = h('input', { type: 'color', class: 'swatch', title: 'Colour' });
     swatch.addEventListener('click', (e) => e.stopPropagation());
     swatch.addEventListener('change', () => a?.setColor(m.id, parseInt(swatch.value.slice(1), 16)));
-    const title = h('h3', { class: 'name', title: `${m.name} (double-click to rename)` }, m.name);
+    const title = h('h3', { class: 'name' });
     title.addEventListener('dblclick', (e) => {
       e.stopPropagation();
       const input = h('input', { type: 'text', class: 'rename', value: m.name, 'aria-label': 'New name' });
-      const done = (save: boolean) => {
-        if (save) a?.rename(m.id, input.value);
+      // Once: putting the title back takes the focus away, and that blur must not finish again.
+      let finished = false;
+      const finish = (save: boolean) => {
+        if (finished) return;
+        finished = true;
         input.replaceWith(title);
+        if (save) a?.rename(m.id, input.value);
       };
       input.addEventListener('keydown', (k) => {
         k.stopPropagation();
-        if (k.key === 'Enter') done(true);
-        if (k.key === 'Escape') done(false);
+        if (k.key === 'Enter') finish(true);
+        if (k.key === 'Escape') finish(false);
       });
-      input.addEventListener('blur', () => input.isConnected && done(true));
+      input.addEventListener('blur', () => finish(true));
       title.replaceWith(input);
       input.select();
     });
-    const tools = h(
-      'div',
-      { class: 'card-actions' },
-      button('copy', `Copy ${m.name}`, 'Copy (Ctrl+D)', 'Copy', () => a?.copy(m.id)),
-      button('download', `Download ${m.name} as OBJ`, 'Download OBJ, as placed in the scene', 'OBJ', () => a?.download(m.id, true)),
-      button('download-file', `Download ${m.name} as OBJ in file coordinates`, 'Download OBJ in its own file coordinates', 'OBJ (file)', () =>
-        a?.download(m.id, false),
-      ),
-    );
+    const copyButton = button('copy', 'Copy', () => a?.copy(m.id));
+    const placed = button('download', 'OBJ', () => a?.download(m.id, true));
+    const inFile = button('download-file', 'OBJ (file)', () => a?.download(m.id, false));
+    const tools = h('div', { class: 'card-actions' }, copyButton, placed, inFile);
+    const scale = h('p', { class: 'note', 'data-stat': 'scale' });
     const volume =
       s.volume !== null
         ? `${precise(s.volume)} units³${s.volume < 0 ? ' (negative: faces point inward)' : ''}`
@@ -137,7 +142,7 @@ export class ModelsPanel {
     const stat = (label: string, key: string, value: string) => [h('dt', {}, label), h('dd', { 'data-stat': key }, value)];
     const card = h(
       'li',
-      { class: `card model${m.visible ? '' : ' hidden-model'}`, 'data-model-id': m.id, 'data-triangles': s.triangles, 'data-vertices': s.vertices },
+      { class: 'card model', 'data-model-id': m.id, 'data-triangles': s.triangles, 'data-vertices': s.vertices },
       h('header', {}, swatch, title, eye, remove),
       h(
         'dl',
@@ -161,7 +166,7 @@ export class ModelsPanel {
           plural(s.degenerateTriangles, 'triangle') + (s.collapsedTriangles > 0 ? ` (${count(s.collapsedTriangles)} with a repeated vertex)` : ''),
         ),
       ),
-      h('p', { class: 'note', 'data-stat': 'scale' }, `shown at ×${num(m.transform.scale)}`),
+      scale,
       tools,
       m.warnings.length > 0 &&
         h('details', { class: 'warnings' }, h('summary', {}, plural(m.warnings.length, 'warning')), h('ul', {}, ...m.warnings.map((w) => h('li', {}, w)))),
@@ -183,12 +188,34 @@ export class ModelsPanel {
     card.addEventListener('dblclick', (e) => {
       if (!(e.target instanceof HTMLElement && e.target.closest('button, summary, details, input, h3'))) a?.focus(m.id);
     });
-    return card;
+    const update = (next: ModelEntry) => {
+      m = next;
+      card.classList.toggle('hidden-model', !m.visible);
+      title.textContent = m.name;
+      title.title = `${m.name} (double-click to rename)`;
+      const hex = `#${m.color.toString(16).padStart(6, '0')}`;
+      if (swatch.value !== hex) swatch.value = hex;
+      swatch.setAttribute('aria-label', `Colour of ${m.name}`);
+      eye.textContent = m.visible ? '◉' : '○';
+      eye.title = m.visible ? 'Hide (H)' : 'Show (H)';
+      eye.setAttribute('aria-label', `${m.visible ? 'Hide' : 'Show'} ${m.name}`);
+      remove.title = `Remove ${m.name} (Delete)`;
+      remove.setAttribute('aria-label', `Remove ${m.name}`);
+      copyButton.title = 'Copy (Ctrl+D)';
+      copyButton.setAttribute('aria-label', `Copy ${m.name}`);
+      placed.title = 'Download OBJ, as placed in the scene';
+      placed.setAttribute('aria-label', `Download ${m.name} as OBJ`);
+      inFile.title = 'Download OBJ in its own file coordinates';
+      inFile.setAttribute('aria-label', `Download ${m.name} as OBJ in file coordinates`);
+      scale.textContent = `shown at ×${num(m.placement.scale)}`;
+    };
+    update(m);
+    return { element: card, update };
   }
 
   /** One compact line per error (click to read all of it); the list scrolls within a fixed
    * height, so a batch of bad files never pushes the models out of sight. */
-  showError(fileName: string, message: string, replace?: PendingCard): void {
+  showError(fileName: string, message: string, replace?: { element: HTMLElement }): void {
     const dismiss = h('button', { class: 'icon dismiss', title: 'Dismiss', 'aria-label': `Dismiss error for ${fileName}` }, '×');
     const text = h('p', { class: 'message', title: message }, message);
     const card = h(
@@ -233,11 +260,7 @@ export class ModelsPanel {
   }
 
   removeModel(id: number): void {
-    this.list.querySelector(`[data-model-id="${id}"]`)?.remove();
-  }
-
-  private place(card: HTMLElement, replace?: PendingCard): void {
-    if (replace?.element.isConnected) replace.element.replaceWith(card);
-    else this.list.append(card);
+    this.cards.get(id)?.element.remove();
+    this.cards.delete(id);
   }
 }

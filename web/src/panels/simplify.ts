@@ -1,13 +1,18 @@
 // The Simplify panel, for the selected model: method (qem / classic), a target (% of the
 // original's triangles, a triangle count, or a max error for qem), lock border; Apply, and "One
-// pass" for classic. Each result is a new model (a level): shown in place of its source, one
-// undo step. The stage table lists the levels of the selected model's original as they are made
-// (pass, triangles, % of original, error to the original, folds), the chart plots error against
-// triangles, "Show original" flips between the level and the original, Reset goes back to the
-// original, and Download OBJ saves the selected level. Work runs in the worker, with progress and
-// Cancel.
+// pass" for classic. Each result is a new model (a level) made by one command: shown in place of
+// its source, one undo step. The stage table lists the levels of the selected model's original
+// as they are made (pass, triangles, % of original, error to the original, folds), the chart
+// plots error against triangles, and Download OBJ saves the selected level. Work runs in the
+// worker, with progress and Cancel; the result line belongs to the model it is about.
+//
+// What shows is scene state and changes only through commands: choosing a level in the table
+// and Reset (back to the original) are undo steps. "Show original" is not: it flips what is
+// drawn while the level stays selected, a view of the original that the cards, the history and
+// the collision check do not see, and it ends as soon as anything else is selected or shown.
 
 import type { App } from '../app';
+import { LevelCommand, showAlone } from '../commands/level';
 import { CoreError } from '../worker/client';
 import type { SimplifyOptions, SimplifyReport } from '../worker/features/simplify';
 import { Chart } from './chart';
@@ -119,19 +124,24 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
   const levels = new Map<number, Level>();
   const rows = new Map<number, Row[]>(); // by original
   let busy: AbortController | null = null;
+  /** "Show original" on a level: a view-only flip (the scene still shows the level). */
   let comparing: { level: number; original: number } | null = null;
+  /** The last outcome, about one model: shown while that model is selected. */
+  let outcome: { id: number; text: string; state?: string; triangles?: number } | null = null;
 
   const originalOf = (id: number) => levels.get(id)?.original ?? id;
+  const lineage = (id: number) => app.scene.models.filter((m) => originalOf(m.id) === originalOf(id)).map((m) => m.id);
   const selected = () => app.scene.selected;
 
-  const showOnly = (show: number, hide: number) => {
-    for (const [id, v] of [[show, true], [hide, false]] as const) {
-      const m = app.scene.get(id);
-      if (!m || m.visible === v) continue;
-      m.visible = v;
-      app.viewer.setVisible(id, v);
-      app.scene.changed(id);
-    }
+  const tell = (id: number, text: string, state?: string, triangles?: number) => {
+    outcome = { id, text, ...(state ? { state } : {}), ...(triangles !== undefined ? { triangles } : {}) };
+    render();
+  };
+
+  const stopComparing = () => {
+    if (!comparing) return;
+    comparing = null;
+    app.views.setOverride(null);
   };
 
   const syncTarget = () => {
@@ -150,6 +160,12 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
     const m = selected();
     empty.hidden = !!m;
     body.hidden = !m;
+    const mine = m && outcome?.id === m.id ? outcome : null;
+    status.textContent = mine?.text ?? '';
+    if (mine?.state) status.dataset.state = mine.state;
+    else delete status.dataset.state;
+    if (mine?.triangles !== undefined) status.dataset.triangles = String(mine.triangles);
+    else delete status.dataset.triangles;
     if (!m) return;
     const orig = originalOf(m.id);
     const o = app.scene.get(orig);
@@ -195,15 +211,11 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
     cancel.hidden = !busy || !app.core.canCancel;
   };
 
+  /** A row of the table: that level alone of its lineage on screen, selected (one step). */
   const select = (id: number) => {
-    const m = app.scene.get(id);
-    if (!m) return;
-    const orig = originalOf(id);
-    // Showing one level of a chain hides the others, so the view holds what the table selects.
-    for (const other of app.scene.models) if (other.id !== id && originalOf(other.id) === orig && other.visible) showOnly(id, other.id);
-    showOnly(id, -1);
-    comparing = null;
-    app.scene.select(id);
+    if (!app.scene.get(id)) return;
+    stopComparing();
+    void app.run(() => showAlone(app.editor, `show ${app.scene.get(id)?.name ?? 'level'}`, id, lineage(id))).then((c) => c ?? app.scene.select(id));
   };
 
   const options = (forPass: boolean): SimplifyOptions | string => {
@@ -243,8 +255,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
     const sourceId = forPass || !app.scene.get(orig) ? m.id : orig;
     const opts = options(forPass);
     if (typeof opts === 'string') {
-      status.textContent = opts;
-      status.dataset.state = 'error';
+      tell(m.id, opts, 'error');
       return;
     }
     const abort = new AbortController();
@@ -252,21 +263,21 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
     progress.hidden = false;
     bar.value = 0;
     stage.textContent = 'starting';
-    status.textContent = '';
-    delete status.dataset.state;
+    outcome = null;
+    stopComparing();
     render();
+    const label = `${forPass ? 'classic pass on' : 'simplify'} ${app.scene.get(sourceId)?.name ?? ''}`.trim();
+    const call = {
+      signal: abort.signal,
+      onProgress: (st: string, f: number) => {
+        stage.textContent = st;
+        bar.value = f;
+      },
+    };
     try {
-      const { report, info, buffers } = await app.core.call(
-        'simplify',
-        { id: sourceId, options: opts },
-        {
-          signal: abort.signal,
-          onProgress: (s, f) => {
-            stage.textContent = s;
-            bar.value = f;
-          },
-        },
-      );
+      const c = await app.history.run(() => new LevelCommand(app.editor, label, sourceId, opts, call, lineage));
+      const report = c?.report;
+      if (!report) return;
       const base = levels.get(sourceId);
       const passes = report.method === 'classic' ? (base?.passes ?? 0) + report.stages.length : 0;
       levels.set(report.id, { original: report.original, source: sourceId, report, passes });
@@ -281,25 +292,18 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
         list.push({ level: report.id, last: true, method: report.method, pass: report.method === 'classic' ? passes : null, triangles: report.trianglesOut, percent: report.trianglesOut / total, max: report.error.max, mean: report.error.mean, folds: null });
       }
       rows.set(report.original, list);
-      // Only one level of a chain is on screen: hide the others before the new one shows.
-      for (const other of app.scene.models) if (other.id !== sourceId && originalOf(other.id) === report.original && other.visible) showOnly(sourceId, other.id);
-      comparing = null;
-      const id = await app.addDerived(sourceId, info, buffers, forPass ? 'classic pass on' : `simplify (${report.method})`);
-      if (id !== null) {
-        status.textContent =
-          `${count(report.trianglesOut)} triangles (${((100 * report.trianglesOut) / total).toFixed(1)}% of ${count(report.originalTriangles)}), ` +
+      tell(
+        report.id,
+        `${count(report.trianglesOut)} triangles (${((100 * report.trianglesOut) / total).toFixed(1)}% of ${count(report.originalTriangles)}), ` +
           `error max ${pct(report.error.max)} / mean ${pct(report.error.mean)} of the diagonal, ${num(report.ms)} ms` +
-          (report.stop === 'target reached' || report.stop === 'passes done' ? '' : ` — ${report.stop}`);
-        status.dataset.state = 'done';
-        status.dataset.triangles = String(report.trianglesOut);
-      }
+          (report.stop === 'target reached' || report.stop === 'passes done' ? '' : ` — ${report.stop}`),
+        'done',
+        report.trianglesOut,
+      );
     } catch (err) {
-      if (err instanceof CoreError && err.cancelled) {
-        status.textContent = 'Cancelled: nothing changed.';
-        status.dataset.state = 'cancelled';
-      } else {
-        status.textContent = err instanceof Error ? err.message : String(err);
-        status.dataset.state = 'error';
+      if (err instanceof CoreError && err.cancelled) tell(m.id, 'Cancelled: nothing changed.', 'cancelled');
+      else {
+        tell(m.id, err instanceof Error ? err.message : String(err), 'error');
         if (err instanceof CoreError && err.kind === 'crashed') app.fail(m.name, err);
       }
     } finally {
@@ -323,12 +327,10 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
     if (!m || !levels.has(m.id)) return;
     const orig = originalOf(m.id);
     if (!app.scene.get(orig)) return;
-    if (comparing && comparing.level === m.id) {
-      showOnly(m.id, orig);
-      comparing = null;
-    } else {
-      showOnly(orig, m.id);
+    if (comparing && comparing.level === m.id) stopComparing();
+    else {
       comparing = { level: m.id, original: orig };
+      app.views.setOverride(new Map([[m.id, false], [orig, true]]));
     }
     render();
   });
@@ -337,12 +339,11 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
     if (!m) return;
     const orig = originalOf(m.id);
     if (!app.scene.get(orig)) return;
-    for (const other of app.scene.models) if (other.id !== orig && originalOf(other.id) === orig) showOnly(orig, other.id);
-    showOnly(orig, -1);
-    comparing = null;
-    app.scene.select(orig);
-    status.textContent = 'Back to the original; the levels stay in the list.';
-    delete status.dataset.state;
+    stopComparing();
+    void app.run(() => showAlone(app.editor, `back to ${app.scene.get(orig)?.name ?? 'the original'}`, orig, lineage(orig))).then((c) => {
+      if (!c) app.scene.select(orig);
+      tell(orig, 'Back to the original; the levels stay in the list.');
+    });
   });
   save.addEventListener('click', () => {
     const m = selected();
@@ -354,13 +355,15 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
   });
 
   app.scene.subscribe((e) => {
-    if (e.kind === 'selected' && comparing && e.id !== comparing.level) {
-      // Leaving a flipped level shows it again, so the view never hides what was made.
+    // The flip lasts while its level is selected and nothing else changes what shows.
+    if (comparing) {
       const c = comparing;
-      comparing = null;
-      if (app.scene.get(c.level)) showOnly(c.level, c.original);
+      const left = e.kind === 'selected' && e.id !== c.level;
+      const gone = e.kind === 'removed' && (e.id === c.level || e.id === c.original);
+      const shown = e.kind === 'changed' && e.patch.visible !== undefined && (e.id === c.level || e.id === c.original);
+      if (left || gone || shown) stopComparing();
     }
-    if (e.kind === 'removed' && comparing && (e.id === comparing.level || e.id === comparing.original)) comparing = null;
+    if (e.kind === 'removed' && outcome?.id === e.id) outcome = null;
     render();
   });
   syncTarget();

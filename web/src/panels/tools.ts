@@ -1,18 +1,28 @@
 // The tool tabs on the right (Simplify, Bounds, Collide): one visible at a time, keyboard-
-// reachable, and told when the selected model changes.
+// reachable; listeners hear which tab the user opened.
 
 export type Tab = 'simplify' | 'bounds' | 'collide';
 
-export function setupTabs(root: HTMLElement, onChange: (tab: Tab) => void = () => {}): { select(tab: Tab): void; current(): Tab } {
+export interface Tabs {
+  select(tab: Tab): void;
+  current(): Tab;
+  onChange(f: (tab: Tab) => void): void;
+}
+
+export function setupTabs(root: HTMLElement): Tabs {
   const buttons = [...root.querySelectorAll<HTMLButtonElement>('[role="tab"]')];
   const panels = [...root.querySelectorAll<HTMLElement>('[role="tabpanel"][data-tab]')];
+  const listeners: ((tab: Tab) => void)[] = [];
   let current: Tab = 'simplify';
   const select = (tab: Tab) => {
     current = tab;
     for (const b of buttons) b.setAttribute('aria-selected', String(b.dataset.tab === tab));
     for (const p of panels) p.hidden = p.dataset.tab !== tab;
-    onChange(tab);
   };
-  for (const b of buttons) b.addEventListener('click', () => select(b.dataset.tab as Tab));
-  return { select, current: () => current };
+  for (const b of buttons)
+    b.addEventListener('click', () => {
+      select(b.dataset.tab as Tab);
+      for (const f of listeners) f(current);
+    });
+  return { select, current: () => current, onChange: (f) => listeners.push(f) };
 }

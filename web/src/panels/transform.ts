@@ -1,10 +1,12 @@
 // The selected model's placement: numeric position / rotation / scale, its size as placed (and
 // "set size", "same size for all"), align to local axes, and which axis is up. Every change is
-// one undoable step through the app.
+// one command; a field shows the model's value unless the user is typing in it, and leaving a
+// field that still holds the model's value records nothing.
 
-import type { App, SizeMode } from '../app';
-import { sizeOf } from '../app';
-import type { Transform } from '../state/scene';
+import type { App } from '../app';
+import { change } from '../commands/update';
+import { align as alignCommand, sameSizeForAll, setSize, setUp } from '../commands/placement';
+import { sizeOf, type Placement, type SizeMode } from '../state/placement';
 import { h } from './dom';
 import { num } from './format';
 
@@ -38,24 +40,35 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
     h('div', { class: 'row' }, same, align),
   );
 
+  // What each field shows of a placement (rotation in degrees) and how a typed value goes back.
+  const fields: { input: HTMLInputElement; get: (p: Placement) => number; set: (p: Placement, v: number) => Placement }[] = [
+    ...pos.map((f, k) => ({
+      input: f.input,
+      get: (p: Placement) => p.position[k] ?? 0,
+      set: (p: Placement, v: number): Placement => ({ ...p, position: p.position.map((x, j) => (j === k ? v : x)) as Placement['position'] }),
+    })),
+    ...rot.map((f, k) => ({
+      input: f.input,
+      get: (p: Placement) => (p.rotation[k] ?? 0) * DEG,
+      set: (p: Placement, v: number): Placement => ({ ...p, rotation: p.rotation.map((x, j) => (j === k ? v / DEG : x)) as Placement['rotation'] }),
+    })),
+    { input: scale.input, get: (p: Placement) => p.scale, set: (p: Placement, v: number): Placement => ({ ...p, scale: v }) },
+  ];
+  /** Fields the user has typed in since they last showed the model's value. */
+  const typed = new Set<HTMLInputElement>();
+
   let refreshSeq = 0;
   const refresh = async () => {
     const m = app.scene.selected;
     root.hidden = !m;
     if (!m) return;
-    const t = m.transform;
     // A field the user is typing in keeps what they typed.
-    const show = (i: HTMLInputElement, v: number) => {
-      if (document.activeElement !== i) i.value = fmt(v);
-    };
-    pos.forEach((f, k) => show(f.input, t.position[k] ?? 0));
-    rot.forEach((f, k) => show(f.input, (t.rotation[k] ?? 0) * DEG));
-    show(scale.input, t.scale);
+    for (const f of fields) if (!typed.has(f.input)) f.input.value = fmt(f.get(m.placement));
     upY.checked = m.up === 'y';
     upZ.checked = m.up === 'z';
     const seq = ++refreshSeq;
     try {
-      const box = await app.core.call('placedBox', { id: m.id });
+      const box = await app.editor.placedBox(m.id);
       if (seq !== refreshSeq) return;
       const d = [0, 1, 2].map((k) => (box.max[k] ?? 0) - (box.min[k] ?? 0));
       const diag = sizeOf(box, 'diagonal');
@@ -68,25 +81,32 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
     }
   };
 
-  const edited = () => {
-    const m = app.scene.selected;
-    if (!m) return;
-    const read = (i: HTMLInputElement, fallback: number) => (Number.isFinite(i.valueAsNumber) ? i.valueAsNumber : fallback);
-    const t: Transform = {
-      position: [0, 1, 2].map((k) => read(pos[k]!.input, m.transform.position[k] ?? 0)) as Transform['position'],
-      rotation: [0, 1, 2].map((k) => read(rot[k]!.input, (m.transform.rotation[k] ?? 0) * DEG) / DEG) as Transform['rotation'],
-      scale: read(scale.input, m.transform.scale),
-    };
-    if (!(t.scale > 0)) {
-      scale.input.value = fmt(m.transform.scale);
-      return;
-    }
-    void app.setTransform(m.id, t, 'move');
-  };
-  for (const f of [...pos, ...rot, scale]) f.input.addEventListener('change', edited);
+  // Only the field that changed moves the model: the others keep the exact values, not the six
+  // digits they show.
+  for (const f of fields) {
+    f.input.addEventListener('input', () => typed.add(f.input));
+    f.input.addEventListener('change', () => {
+      typed.delete(f.input);
+      const m = app.scene.selected;
+      if (!m) return;
+      const v = f.input.valueAsNumber;
+      const unchanged = f.input.value === fmt(f.get(m.placement));
+      if (unchanged || !Number.isFinite(v) || (f.input === scale.input && !(v > 0))) {
+        f.input.value = fmt(f.get(m.placement));
+        return;
+      }
+      void app.run(() => change(app.editor, 'move', m.id, { placement: f.set(m.placement, v) }), m.name);
+    });
+  }
+  // Undo and redo (Ctrl+Z works in these fields too) put the model's values back in every field.
+  app.history.subscribe((step) => {
+    if (step !== 'undo' && step !== 'redo') return;
+    typed.clear();
+    void refresh();
+  });
   apply.addEventListener('click', () => {
     const m = app.scene.selected;
-    if (m) void app.setSize(m.id, sizeValue.valueAsNumber, sizeMode.value as SizeMode);
+    if (m) void app.run(() => setSize(app.editor, m.id, sizeValue.valueAsNumber, sizeMode.value as SizeMode), m.name);
   });
   sizeValue.addEventListener('keydown', (e) => {
     if (e.key === 'Enter') apply.click();
@@ -94,19 +114,20 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
   sizeMode.addEventListener('change', () => void refresh());
   same.addEventListener('click', () => {
     const m = app.scene.selected;
-    if (m) void app.sameSizeForAll(m.id, sizeMode.value as SizeMode);
+    if (m) void app.run(() => sameSizeForAll(app.editor, m.id, sizeMode.value as SizeMode), m.name);
   });
   align.addEventListener('click', () => {
     const m = app.scene.selected;
-    if (m) void app.align(m.id);
+    if (m) void app.run(() => alignCommand(app.editor, m.id), m.name);
   });
   for (const r of [upY, upZ]) {
     r.addEventListener('change', () => {
       const m = app.scene.selected;
-      if (m && r.checked) void app.setUp(m.id, r.value as 'y' | 'z');
+      if (m && r.checked) void app.run(() => setUp(app.editor, m.id, r.value as 'y' | 'z'), m.name);
     });
   }
   app.scene.subscribe((e) => {
+    if (e.kind === 'selected') typed.clear();
     if (e.kind === 'selected' || e.kind === 'removed' || (e.kind === 'changed' && e.id === app.scene.selected?.id)) void refresh();
   });
   void refresh();

@@ -1,67 +1,34 @@
-// Scene state: the models on screen and where they stand. Geometry stays in file units in the
-// core; the scene gives each model a transform, so later features (collision, set size, gizmo)
-// send the core a matrix, never a mesh.
+// The page's mirror of the core's scene: what each live model is called, where it stands, whether
+// it shows, its colour. Nothing here decides anything: the editor (commands/editor.ts) writes
+// what the worker answered, and the viewer, the cards and the panels draw from it. Models are
+// kept in id order, the core's order, so a model brought back by undo takes its old place.
 
-import { Euler, Matrix4, Quaternion, Vector3 } from 'three';
-import type { MeshStats, Vec3Tuple } from '../worker/protocol';
-
-export interface Transform {
-  position: Vec3Tuple;
-  /** Euler angles in radians, applied x, then y, then z about the fixed axes (three.js order
-   * 'ZYX', R = Rz·Ry·Rx), the same convention as the CLI's --rotate-b. */
-  rotation: Vec3Tuple;
-  /** Uniform scale from file units to scene units. */
-  scale: number;
-}
-
-/** Column-major 4×4 (three.js `Matrix4.elements`): scale, then rotate, then translate. */
-export function transformMatrix(t: Transform): number[] {
-  const q = new Quaternion().setFromEuler(new Euler(t.rotation[0], t.rotation[1], t.rotation[2], 'ZYX'));
-  return new Matrix4().compose(new Vector3(...t.position), q, new Vector3(t.scale, t.scale, t.scale)).elements.slice();
-}
+import type { MeshStats } from '../worker/protocol';
+import type { Placement } from './placement';
 
 export interface ModelEntry {
   id: number;
   name: string;
   stats: MeshStats;
   warnings: string[];
-  transform: Transform;
+  placement: Placement;
   color: number;
   visible: boolean;
   /** Which file axis points up in the scene (Z-up files get a quarter turn about x). */
   up: 'y' | 'z';
 }
 
-/** Models are shown at a common size, as the 2012 scene did: the largest side of each box is
- * one scene unit, whatever the file's units (the car is ~50× the armadillo in its file). */
-export const MODEL_SIZE = 1;
-const GAP = 0.35;
-
-/** Where a new model goes: right of everything already placed, standing on the ground plane
- * (y = 0), centred in depth. */
-export function placeNext(existing: Iterable<ModelEntry>, stats: MeshStats): Transform {
-  let right = -Infinity;
-  for (const m of existing) right = Math.max(right, rightEdge(m));
-  const { min, max } = stats.bbox;
-  const longest = Math.max(max[0] - min[0], max[1] - min[1], max[2] - min[2]);
-  const scale = longest > 0 ? MODEL_SIZE / longest : 1;
-  const left = right === -Infinity ? 0 : right + GAP;
-  const centreZ = (min[2] + max[2]) / 2;
-  return { position: [left - min[0] * scale, -min[1] * scale, -centreZ * scale], rotation: [0, 0, 0], scale };
-}
-
-function rightEdge(m: ModelEntry): number {
-  return m.transform.position[0] + m.stats.bbox.max[0] * m.transform.scale;
-}
+/** The attributes an `update` changes; the undo of an update is an update with the old values. */
+export type ModelPatch = Partial<Pick<ModelEntry, 'name' | 'placement' | 'visible' | 'color' | 'up'>>;
 
 export type SceneEvent =
   | { kind: 'added'; model: ModelEntry }
   | { kind: 'removed'; id: number }
-  | { kind: 'changed'; id: number }
+  | { kind: 'changed'; id: number; patch: ModelPatch }
   | { kind: 'selected'; id: number | null };
 
 export class SceneState {
-  private readonly entries = new Map<number, ModelEntry>();
+  private entries = new Map<number, ModelEntry>();
   private readonly listeners: ((e: SceneEvent) => void)[] = [];
   private selectedId: number | null = null;
 
@@ -77,6 +44,7 @@ export class SceneState {
     this.emit({ kind: 'selected', id: next });
   }
 
+  /** Live models in id order. */
   get models(): ModelEntry[] {
     return [...this.entries.values()];
   }
@@ -89,16 +57,21 @@ export class SceneState {
     this.listeners.push(listener);
   }
 
-  /** Adds a model; the newest model becomes the selected one. */
+  /** A model the core has (again): the newest model becomes the selected one. */
   add(model: ModelEntry): void {
+    const had = this.entries.has(model.id);
     this.entries.set(model.id, model);
-    this.emit({ kind: 'added', model });
+    if (!had) this.entries = new Map([...this.entries].sort((a, b) => a[0] - b[0]));
+    this.emit(had ? { kind: 'changed', id: model.id, patch: model } : { kind: 'added', model });
     this.select(model.id);
   }
 
-  /** A model's transform (or name, colour) changed in place. */
-  changed(id: number): void {
-    if (this.entries.has(id)) this.emit({ kind: 'changed', id });
+  /** Attributes of a live model changed in the core. */
+  patch(id: number, patch: ModelPatch): void {
+    const m = this.entries.get(id);
+    if (!m) return;
+    Object.assign(m, patch);
+    this.emit({ kind: 'changed', id, patch });
   }
 
   remove(id: number): void {

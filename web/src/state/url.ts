@@ -1,15 +1,16 @@
 // The scene as a URL: which built-in models, where they stand, and the panels' settings,
 // round-trip through the hash (`#state=…`), so a view of the built-in models can be shared and
-// reloaded. Panels add their own settings with `persist`. Uploaded files cannot be in a URL
-// (they never leave the tab); a shared view lists only built-in models.
+// reloaded. Panels add their own settings with `persist`, and say when one changed: the hash is
+// rewritten then, not at the next scene change. Uploaded files cannot be in a URL (they never
+// leave the tab); a shared view lists only built-in models.
 
-import type { Transform } from './scene';
+import type { Placement } from './placement';
 
 export interface ModelState {
   /** A built-in model's file name (models/NAME), as the scene calls it. */
   file: string;
   name: string;
-  transform: Transform;
+  placement: Placement;
   up: 'y' | 'z';
   visible: boolean;
   color: number;
@@ -22,11 +23,19 @@ export interface SceneHash {
 }
 
 const providers = new Map<string, { get: () => unknown; set: (v: unknown) => void }>();
+let onChange: () => void = () => {};
 
-/** A panel setting that belongs in the shared URL. `set` is called once on load if present. */
-export function persist(key: string, get: () => unknown, set: (v: unknown) => void): void {
+/** A panel setting that belongs in the shared URL. `set` is called once on load if present;
+ * the function returned is to be called whenever the setting changes. */
+export function persist(key: string, get: () => unknown, set: (v: unknown) => void): () => void {
   providers.set(key, { get, set });
   if (pending && key in pending.settings) set(pending.settings[key]);
+  return () => onChange();
+}
+
+/** Who rewrites the hash when a setting changes (main.ts). */
+export function onSettingChange(f: () => void): void {
+  onChange = f;
 }
 
 let pending: SceneHash | null = null;

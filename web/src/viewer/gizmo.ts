@@ -1,30 +1,38 @@
-// The move / rotate / scale gizmo on the selected model: three.js TransformControls, with the
-// three.js editor's keys (W translate, E rotate, R scale). While a handle is dragged the orbit is
-// off, every change moves the model live (`app.setTransformNow`: the core gets the matrix and the
-// scene says "changed", so the collide panel asks again), and the end of the drag is one undo
-// step. Scale stays uniform: a single-axis scale handle scales all three axes. A click that ends
-// on a handle does not re-select (`viewer.gizmoClaim`).
+// The move / rotate / scale gizmo on one model: three.js TransformControls in the three.js
+// editor's modes (translate, rotate, scale). The app says which object it sits on and hears
+// about drags through two callbacks: `preview` for every change while a handle is dragged (the
+// model moves live), `commit` once at the end with where it started and where it stopped (one
+// undo step). Scale stays uniform: a single-axis scale handle scales all three axes. A click
+// that ends on a handle does not re-select (`consumeClick`).
 
 import * as THREE from 'three';
 import { TransformControls } from 'three/examples/jsm/controls/TransformControls.js';
-import type { App } from '../app';
-import { addShortcut } from '../panels/keys';
-import type { Transform } from '../state/scene';
+import type { Placement } from '../state/placement';
+import type { Viewer } from './viewer';
 
 export type GizmoMode = 'translate' | 'rotate' | 'scale';
+
+export interface GizmoCallbacks {
+  /** Where model `id` stands now (the undo step goes back exactly there). */
+  placement(id: number): Placement | undefined;
+  preview(id: number, placement: Placement): void;
+  commit(id: number, before: Placement, after: Placement): void;
+}
 
 export class Gizmo {
   readonly controls: TransformControls;
   private attachedId: number | null = null;
-  private before: Transform | null = null;
+  private before: Placement | null = null;
   private lastScale = 1;
   /** Set when a pointer goes down on a handle; the click that follows selects nothing. */
   private claimed = false;
   /** Live moves sent during the current drag (tests: the drag really streamed). */
   moves = 0;
 
-  constructor(private readonly app: App) {
-    const viewer = app.viewer;
+  constructor(
+    private readonly viewer: Viewer,
+    private readonly callbacks: GizmoCallbacks,
+  ) {
     const canvas = viewer.renderer.domElement;
     this.controls = new TransformControls(viewer.threeCamera, canvas);
     this.controls.setSpace('world');
@@ -33,33 +41,35 @@ export class Gizmo {
     // starts unclaimed; `mouseDown` (a handle was hit) claims it.
     canvas.addEventListener('pointerdown', () => (this.claimed = false), { capture: true });
     this.controls.addEventListener('mouseDown', () => (this.claimed = true));
-    viewer.gizmoClaim = () => {
-      const c = this.claimed;
-      this.claimed = false;
-      return c;
-    };
     this.controls.addEventListener('change', () => viewer.requestRender());
     this.controls.addEventListener('dragging-changed', (e) => {
       const dragging = Boolean((e as unknown as { value: boolean }).value);
       viewer.orbit.enabled = !dragging;
       if (dragging) this.dragStart();
-      else void this.dragEnd();
+      else this.dragEnd();
     });
     this.controls.addEventListener('objectChange', () => this.objectChanged());
+  }
 
-    app.scene.subscribe((e) => {
-      if (e.kind === 'selected' || e.kind === 'removed' || e.kind === 'added') this.follow();
-      if (e.kind === 'changed' && e.id === this.attachedId) {
-        const m = app.scene.get(e.id);
-        if (m && !m.visible) this.follow();
-      }
-    });
-    const key = (k: string, mode: GizmoMode) =>
-      addShortcut({ keys: k.toUpperCase(), key: k, label: `gizmo: ${mode === 'translate' ? 'move' : mode}`, run: () => this.setMode(mode) });
-    key('w', 'translate');
-    key('e', 'rotate');
-    key('r', 'scale');
-    this.follow();
+  /** Whether the click now ending began on a handle (then it selects nothing). */
+  consumeClick(): boolean {
+    const c = this.claimed;
+    this.claimed = false;
+    return c;
+  }
+
+  /** Puts the gizmo on model `id`'s object, or takes it off (null). A drag in progress keeps
+   * its object. */
+  attach(id: number | null, object: THREE.Object3D | undefined): void {
+    if (this.controls.dragging) return;
+    if (id !== null && object) {
+      if (this.attachedId !== id || this.controls.object !== object) this.controls.attach(object);
+      this.attachedId = id;
+    } else {
+      this.controls.detach();
+      this.attachedId = null;
+    }
+    this.viewer.requestRender();
   }
 
   get mode(): GizmoMode {
@@ -68,36 +78,21 @@ export class Gizmo {
 
   setMode(mode: GizmoMode): void {
     this.controls.setMode(mode);
-    this.app.viewer.requestRender();
+    this.viewer.requestRender();
   }
 
   get dragging(): boolean {
     return this.controls.dragging;
   }
 
-  /** Attaches to the selected model when it is visible, else hides. */
-  follow(): void {
-    if (this.controls.dragging) return;
-    const m = this.app.scene.selected;
-    const object = m && m.visible ? this.app.viewer.object(m.id) : undefined;
-    if (m && object) {
-      if (this.attachedId !== m.id || this.controls.object !== object) this.controls.attach(object);
-      this.attachedId = m.id;
-    } else {
-      this.controls.detach();
-      this.attachedId = null;
-    }
-    this.app.viewer.requestRender();
-  }
-
   private dragStart(): void {
-    const m = this.attachedId === null ? undefined : this.app.scene.get(this.attachedId);
-    this.before = m ? { ...m.transform, position: [...m.transform.position], rotation: [...m.transform.rotation] } : null;
-    this.lastScale = m?.transform.scale ?? 1;
+    this.before = (this.attachedId === null ? undefined : this.callbacks.placement(this.attachedId)) ?? null;
+    this.lastScale = this.before?.scale ?? 1;
     this.moves = 0;
   }
 
-  private current(): Transform | null {
+  /** The attached object's placement, read back from three.js. */
+  private current(): Placement | null {
     const object = this.controls.object;
     if (!object) return null;
     const e = new THREE.Euler().setFromQuaternion(object.quaternion, 'ZYX');
@@ -118,10 +113,10 @@ export class Gizmo {
     const t = this.current();
     if (!t) return;
     this.moves++;
-    void this.app.setTransformNow(this.attachedId, t).catch((err: unknown) => this.app.fail('move', err));
+    this.callbacks.preview(this.attachedId, t);
   }
 
-  private async dragEnd(): Promise<void> {
+  private dragEnd(): void {
     const id = this.attachedId;
     const before = this.before;
     this.before = null;
@@ -129,7 +124,7 @@ export class Gizmo {
     if (id === null || !before || !t) return;
     const same = t.scale === before.scale && t.position.every((v, k) => v === before.position[k]) && t.rotation.every((v, k) => Math.abs(v - (before.rotation[k] ?? 0)) < 1e-12);
     if (same) return;
-    await this.app.setTransform(id, t, 'move', before);
+    this.callbacks.commit(id, before, t);
   }
 
   /** Test hook: where the given handle of the current mode lands on the canvas (CSS px from its
@@ -141,8 +136,8 @@ export class Gizmo {
     helper.updateMatrixWorld(true);
     const gizmo = (helper as unknown as { picker?: Record<string, THREE.Object3D> }).picker ?? (this.controls as unknown as { _gizmo?: { picker?: Record<string, THREE.Object3D> } })._gizmo?.picker;
     const group = gizmo?.[this.mode];
-    const camera = this.app.viewer.threeCamera;
-    const canvas = this.app.viewer.renderer.domElement.getBoundingClientRect();
+    const camera = this.viewer.threeCamera;
+    const canvas = this.viewer.renderer.domElement.getBoundingClientRect();
     const toScreen = (p: THREE.Vector3) => {
       const c = p.clone().project(camera);
       return { x: ((c.x + 1) / 2) * canvas.width, y: ((1 - c.y) / 2) * canvas.height };

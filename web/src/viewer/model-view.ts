@@ -5,8 +5,7 @@
 
 import * as THREE from 'three';
 import type { MeshBuffers, MeshStats } from '../worker/protocol';
-import type { Transform } from '../state/scene';
-import type { Shading } from './viewer';
+import type { Placement } from '../state/placement';
 
 const PALETTE = [0xc9a66b, 0x7fb0d8, 0xa3c586, 0xd58b8b, 0xb79ad6, 0x8fd1c4, 0xd9c36a, 0x9aa4b1];
 
@@ -14,13 +13,8 @@ export function paletteColor(index: number): number {
   return PALETTE[index % PALETTE.length] ?? 0xcccccc;
 }
 
-export function buildModelObject(
-  buffers: MeshBuffers,
-  stats: MeshStats,
-  transform: Transform,
-  baseColor: number,
-  shading: Shading,
-): THREE.Object3D {
+/** The viewer sets the shading when it adds the object. */
+export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placement: Placement, baseColor: number): THREE.Object3D {
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(buffers.positions, 3));
   geometry.setAttribute('normal', new THREE.BufferAttribute(buffers.normals, 3));
@@ -51,15 +45,13 @@ export function buildModelObject(
       metalness: 0.05,
       // Open meshes (scans with holes, single sheets) must show their inside too.
       side: THREE.DoubleSide,
-      flatShading: shading === 'flat',
-      wireframe: shading === 'wireframe',
     });
   });
 
   const mesh = new THREE.Mesh(geometry, materials);
   const group = new THREE.Group();
   group.add(mesh);
-  applyTransform(group, transform);
+  applyPlacement(group, placement);
   return group;
 }
 
@@ -85,9 +77,9 @@ export function setModelColor(object: THREE.Object3D, stats: MeshStats, color: n
   });
 }
 
-export function applyTransform(object: THREE.Object3D, t: Transform): void {
-  object.position.set(...t.position);
-  object.rotation.set(t.rotation[0], t.rotation[1], t.rotation[2], 'ZYX');
-  object.scale.setScalar(t.scale);
+export function applyPlacement(object: THREE.Object3D, p: Placement): void {
+  object.position.set(...p.position);
+  object.rotation.set(p.rotation[0], p.rotation[1], p.rotation[2], 'ZYX');
+  object.scale.setScalar(p.scale);
   object.updateMatrixWorld(true);
 }

@@ -14,6 +14,7 @@ export class Viewer {
   private readonly models = new Map<number, THREE.Object3D>();
   private readonly grid: THREE.GridHelper;
   private frameRequested = false;
+  private shading: Shading = 'smooth';
   private selectedId: number | null = null;
   private readonly beforeRender: (() => void)[] = [];
   private readonly selection = new THREE.BoxHelper(new THREE.Object3D(), 0x7fb0d8);
@@ -58,9 +59,12 @@ export class Viewer {
   }
 
   add(id: number, object: THREE.Object3D): void {
-    this.remove(id);
+    const old = this.detach(id);
+    if (old && old !== object) this.dispose(old);
     this.models.set(id, object);
+    shade(object, this.shading);
     this.scene.add(object);
+    if (this.selectedId === id) this.updateSelectionBox();
     this.requestRender();
   }
 
@@ -68,9 +72,8 @@ export class Viewer {
     return this.models.get(id);
   }
 
-  remove(id: number): void {
-    const object = this.detach(id);
-    if (object) this.dispose(object);
+  objects(): IterableIterator<THREE.Object3D> {
+    return this.models.values();
   }
 
   /** Takes a model off the screen but keeps it (undo may bring it back). */
@@ -79,19 +82,16 @@ export class Viewer {
     if (!object) return undefined;
     this.scene.remove(object);
     this.models.delete(id);
-    if (this.selectedId === id) this.setSelected(null);
+    if (this.selectedId === id) this.updateSelectionBox();
     this.requestRender();
     return object;
   }
 
-  attach(id: number, object: THREE.Object3D): void {
-    this.add(id, object);
-  }
-
-  dispose(object: THREE.Object3D): void {
+  /** Frees an object's GPU resources; `shared(g)` keeps a geometry another object still draws. */
+  dispose(object: THREE.Object3D, shared: (g: THREE.BufferGeometry) => boolean = () => false): void {
     object.traverse((o) => {
       if (o instanceof THREE.Mesh) {
-        o.geometry.dispose();
+        if (!shared(o.geometry)) o.geometry.dispose();
         for (const m of [o.material].flat()) m.dispose();
       }
     });
@@ -172,26 +172,9 @@ export class Viewer {
     this.requestRender();
   }
 
-  /** The gizmo (collide panel) claims clicks on its handles; a click it used selects nothing. */
-  gizmoClaim: (() => boolean) | null = null;
-
-  consumeGizmoClick(): boolean {
-    return this.gizmoClaim?.() ?? false;
-  }
-
   setShading(shading: Shading): void {
-    for (const object of this.models.values()) {
-      object.traverse((o) => {
-        if (!(o instanceof THREE.Mesh)) return;
-        for (const m of [o.material].flat()) {
-          if (m instanceof THREE.MeshStandardMaterial) {
-            m.flatShading = shading === 'flat';
-            m.wireframe = shading === 'wireframe';
-            m.needsUpdate = true;
-          }
-        }
-      });
-    }
+    this.shading = shading;
+    for (const object of this.models.values()) shade(object, shading);
     this.requestRender();
   }
 
@@ -287,4 +270,17 @@ export class Viewer {
     this.camera.updateProjectionMatrix();
     this.requestRender();
   }
+}
+
+function shade(object: THREE.Object3D, shading: Shading): void {
+  object.traverse((o) => {
+    if (!(o instanceof THREE.Mesh)) return;
+    for (const m of [o.material].flat()) {
+      if (m instanceof THREE.MeshStandardMaterial && (m.flatShading !== (shading === 'flat') || m.wireframe !== (shading === 'wireframe'))) {
+        m.flatShading = shading === 'flat';
+        m.wireframe = shading === 'wireframe';
+        m.needsUpdate = true;
+      }
+    }
+  });
 }
