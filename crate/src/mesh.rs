@@ -2,6 +2,11 @@
 //!
 //! Triangle ids are positions in `triangles`: the OBJ file order after fan triangulation. Every
 //! API (and the CLI) reports triangles by that id, so nothing may reorder them.
+//!
+//! Besides positions a mesh may carry what the file said about its surface: per-corner UVs and
+//! normals ([`CornerAttribute`], indexed separately from positions so a UV seam or a crease is
+//! corners of one position with different values) and per-vertex colours. Each is `None` when
+//! the file has none, so a plain mesh pays one empty `Option` per attribute and nothing else.
 
 pub use crate::bounds::Aabb;
 use crate::error::{Error, Result};
@@ -17,12 +22,117 @@ pub struct Part {
 
 /// A material a run of triangles uses (`usemtl`): colours follow these, not the parts, since
 /// one `o` may hold several `usemtl` runs.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Material {
     /// The `usemtl` name, or `None` for triangles before any `usemtl` (or built without one).
     pub name: Option<String>,
     /// Its diffuse colour (`Kd`), when a supplied library defines it.
     pub color: Option<[f32; 3]>,
+    /// Image file names its library gives, by what three.js does with them.
+    pub maps: TextureMaps,
+}
+
+/// The texture images a material names, as written in its library (an MTL's `map_Kd` and
+/// kin, a glTF's image URI or name), without the MTL's `-s 1 1 1`-style options. Each slot is
+/// one three.js material map, so the viewer can hand them over without knowing the format.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TextureMaps {
+    /// `map_Kd`; glTF `baseColorTexture` (three.js `map`).
+    pub diffuse: Option<String>,
+    /// `map_Ks` (`specularMap`).
+    pub specular: Option<String>,
+    /// `map_Ke`; glTF `emissiveTexture` (`emissiveMap`).
+    pub emissive: Option<String>,
+    /// `norm`; glTF `normalTexture` (`normalMap`).
+    pub normal: Option<String>,
+    /// `map_Bump`, `bump` (`bumpMap`).
+    pub bump: Option<String>,
+    /// `map_d` (`alphaMap`).
+    pub alpha: Option<String>,
+    /// `disp` (`displacementMap`).
+    pub displacement: Option<String>,
+}
+
+impl TextureMaps {
+    /// Every named map with the three.js material property it feeds.
+    pub fn iter(&self) -> impl Iterator<Item = (&'static str, &str)> {
+        [
+            ("map", &self.diffuse),
+            ("specularMap", &self.specular),
+            ("emissiveMap", &self.emissive),
+            ("normalMap", &self.normal),
+            ("bumpMap", &self.bump),
+            ("alphaMap", &self.alpha),
+            ("displacementMap", &self.displacement),
+        ]
+        .into_iter()
+        .filter_map(|(k, v)| v.as_deref().map(|v| (k, v)))
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.iter().next().is_none()
+    }
+}
+
+/// `values[index[t][k]]` is the value at corner k of triangle t; a position with several values
+/// (a UV seam, a crease) simply has corners with different indices.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CornerAttribute<const N: usize> {
+    pub values: Vec<[f32; N]>,
+    pub index: Vec<[u32; 3]>,
+}
+
+impl<const N: usize> CornerAttribute<N> {
+    pub fn new(values: Vec<[f32; N]>, index: Vec<[u32; 3]>) -> Self {
+        CornerAttribute { values, index }
+    }
+
+    /// One value per position, no seams: corner k of triangle t takes the value of its vertex.
+    pub fn per_vertex(values: Vec<[f32; N]>, triangles: &[[u32; 3]]) -> Self {
+        CornerAttribute { values, index: triangles.to_vec() }
+    }
+
+    /// The three values of triangle `t`.
+    pub fn triangle(&self, t: usize) -> [[f32; N]; 3] {
+        self.index[t].map(|i| self.values[i as usize])
+    }
+
+    /// Positions whose corners carry more than one distinct value (by value, with -0.0 equal
+    /// to 0.0, so a file repeating a value under two indices makes no seam).
+    pub fn seam_vertices(&self, triangles: &[[u32; 3]], positions: usize) -> usize {
+        const NONE: u32 = u32::MAX;
+        let key = |i: u32| self.values[i as usize].map(|c| (c + 0.0).to_bits());
+        let mut first = vec![NONE; positions];
+        let mut seam = vec![false; positions];
+        for (tri, idx) in triangles.iter().zip(&self.index) {
+            for (&v, &i) in tri.iter().zip(idx) {
+                let f = &mut first[v as usize];
+                if *f == NONE {
+                    *f = i;
+                } else if *f != i && key(*f) != key(i) {
+                    seam[v as usize] = true;
+                }
+            }
+        }
+        seam.into_iter().filter(|&s| s).count()
+    }
+
+    fn check(&self, triangles: usize, what: &str) -> Result<()> {
+        if self.index.len() != triangles {
+            return Err(Error::InvalidMesh(format!(
+                "{} {what} index triples for {triangles} triangles",
+                self.index.len()
+            )));
+        }
+        if let Some(i) = self.values.iter().position(|v| v.iter().any(|c| !c.is_finite())) {
+            return Err(Error::InvalidMesh(format!("{what} value {i} is not finite")));
+        }
+        let n = self.values.len() as u64;
+        if let Some(t) = self.index.iter().position(|t| t.iter().any(|&i| i as u64 >= n)) {
+            return Err(Error::InvalidMesh(format!("triangle {t} refers to a {what} value beyond the {n} given")));
+        }
+        Ok(())
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -33,6 +143,9 @@ pub struct Mesh {
     parts: Vec<Part>,
     triangle_materials: Vec<u32>,
     materials: Vec<Material>,
+    uvs: Option<CornerAttribute<2>>,
+    normals: Option<CornerAttribute<3>>,
+    colors: Option<Vec<[f32; 3]>>,
 }
 
 /// Compressed sparse rows: the items of row `r` are `items[offsets[r]..offsets[r + 1]]`.
@@ -80,9 +193,65 @@ impl Mesh {
         if let Some(t) = triangle_parts.iter().position(|&p| p as usize >= parts.len()) {
             return Err(Error::InvalidMesh(format!("triangle {t} has a part id beyond the {} parts", parts.len())));
         }
-        let materials = parts.iter().map(|p| Material { name: p.name.clone(), color: p.color }).collect();
+        let materials =
+            parts.iter().map(|p| Material { name: p.name.clone(), color: p.color, ..Material::default() }).collect();
         let triangle_materials = triangle_parts.clone();
-        Ok(Mesh { positions, triangles, triangle_parts, parts, triangle_materials, materials })
+        Ok(Mesh {
+            positions,
+            triangles,
+            triangle_parts,
+            parts,
+            triangle_materials,
+            materials,
+            uvs: None,
+            normals: None,
+            colors: None,
+        })
+    }
+
+    /// Adds texture coordinates: one index triple per triangle, every index in range, every
+    /// value finite.
+    pub fn with_uvs(mut self, uvs: CornerAttribute<2>) -> Result<Self> {
+        uvs.check(self.triangles.len(), "UV")?;
+        self.uvs = Some(uvs);
+        Ok(self)
+    }
+
+    /// Adds the file's normals, checked like [`Mesh::with_uvs`]. They are kept as written (not
+    /// renormalised): they are what the file said, and [`Mesh::vertex_normals`] stays the
+    /// computed ones.
+    pub fn with_normals(mut self, normals: CornerAttribute<3>) -> Result<Self> {
+        normals.check(self.triangles.len(), "normal")?;
+        self.normals = Some(normals);
+        Ok(self)
+    }
+
+    /// Adds per-vertex colours (linear RGB as the file gave it, usually 0..1): one per position,
+    /// each finite.
+    pub fn with_colors(mut self, colors: Vec<[f32; 3]>) -> Result<Self> {
+        if colors.len() != self.positions.len() {
+            return Err(Error::InvalidMesh(format!("{} colours for {} vertices", colors.len(), self.positions.len())));
+        }
+        if let Some(i) = colors.iter().position(|c| c.iter().any(|x| !x.is_finite())) {
+            return Err(Error::InvalidMesh(format!("colour of vertex {i} is not finite")));
+        }
+        self.colors = Some(colors);
+        Ok(self)
+    }
+
+    /// The file's texture coordinates, per corner.
+    pub fn uvs(&self) -> Option<&CornerAttribute<2>> {
+        self.uvs.as_ref()
+    }
+
+    /// The file's normals, per corner (see [`Mesh::vertex_normals`] for computed ones).
+    pub fn file_normals(&self) -> Option<&CornerAttribute<3>> {
+        self.normals.as_ref()
+    }
+
+    /// Per-vertex colours, indexed like [`Mesh::positions`].
+    pub fn vertex_colors(&self) -> Option<&[[f32; 3]]> {
+        self.colors.as_deref()
     }
 
     /// Replaces the materials: one material id per triangle, each in range.
@@ -279,12 +448,77 @@ mod tests {
             vec![Part { name: Some("a".into()), color: Some([1.0, 0.0, 0.0]) }, Part { name: None, color: None }];
         let m = Mesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y], vec![[0, 1, 2], [0, 2, 1]], vec![1, 0], parts).unwrap();
         assert_eq!(m.triangle_materials(), &[1, 0]);
-        assert_eq!(m.materials()[0], Material { name: Some("a".into()), color: Some([1.0, 0.0, 0.0]) });
+        assert_eq!(
+            m.materials()[0],
+            Material { name: Some("a".into()), color: Some([1.0, 0.0, 0.0]), ..Material::default() }
+        );
         assert_eq!(m.part_triangle_counts(), vec![1, 1]);
-        let m = m.with_materials(vec![0, 0], vec![Material { name: None, color: None }]).unwrap();
+        let m = m.with_materials(vec![0, 0], vec![Material::default()]).unwrap();
         assert_eq!(m.material_triangle_counts(), vec![2]);
         assert!(m.clone().with_materials(vec![0], vec![]).is_err());
-        assert!(m.with_materials(vec![0, 1], vec![Material { name: None, color: None }]).is_err());
+        assert!(m.with_materials(vec![0, 1], vec![Material::default()]).is_err());
+    }
+
+    fn flat_quad() -> Mesh {
+        let p = vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
+        Mesh::new(p, vec![[0, 1, 2], [0, 2, 3]], vec![0; 2], vec![Part { name: None, color: None }]).unwrap()
+    }
+
+    #[test]
+    fn a_plain_mesh_has_no_attributes() {
+        let m = flat_quad();
+        assert!(m.uvs().is_none() && m.file_normals().is_none() && m.vertex_colors().is_none());
+        assert!(m.materials()[0].maps.is_empty());
+    }
+
+    #[test]
+    fn uvs_are_checked_and_kept() {
+        let uv = CornerAttribute::new(vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]], vec![[0, 1, 2], [0, 2, 3]]);
+        let m = flat_quad().with_uvs(uv.clone()).unwrap();
+        assert_eq!(m.uvs(), Some(&uv));
+        assert_eq!(m.uvs().unwrap().triangle(1), [[0.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
+        assert_eq!(m.uvs().unwrap().seam_vertices(m.triangles(), 4), 0);
+
+        let short = CornerAttribute::new(uv.values.clone(), vec![[0, 1, 2]]);
+        assert!(matches!(flat_quad().with_uvs(short), Err(Error::InvalidMesh(_))));
+        let beyond = CornerAttribute::new(uv.values.clone(), vec![[0, 1, 2], [0, 2, 4]]);
+        let err = flat_quad().with_uvs(beyond).unwrap_err();
+        assert_eq!(err.to_string(), "invalid mesh: triangle 1 refers to a UV value beyond the 4 given");
+        let nan = CornerAttribute::new(vec![[0.0, f32::NAN]], vec![[0, 0, 0], [0, 0, 0]]);
+        assert!(matches!(flat_quad().with_uvs(nan), Err(Error::InvalidMesh(_))));
+    }
+
+    #[test]
+    fn seams_are_positions_with_several_distinct_values() {
+        // Vertex 0 and 2 are shared by both triangles; the second triangle gives vertex 0 a
+        // different UV (a seam) and vertex 2 the same value under another index (no seam).
+        let uv = CornerAttribute::new(
+            vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.5, 0.5], [1.0, 1.0]],
+            vec![[0, 1, 2], [4, 5, 3]],
+        );
+        let m = flat_quad().with_uvs(uv).unwrap();
+        assert_eq!(m.uvs().unwrap().seam_vertices(m.triangles(), 4), 1);
+        let negative_zero = CornerAttribute::new(vec![[0.0, 0.0], [-0.0, 0.0]], vec![[0, 0, 0], [1, 1, 1]]);
+        assert_eq!(negative_zero.seam_vertices(m.triangles(), 4), 0);
+    }
+
+    #[test]
+    fn normals_and_colours_are_checked() {
+        let n = CornerAttribute::per_vertex(vec![[0.0, 0.0, 1.0]; 4], flat_quad().triangles());
+        let m = flat_quad().with_normals(n).unwrap();
+        assert_eq!(m.file_normals().unwrap().triangle(0), [[0.0, 0.0, 1.0]; 3]);
+        assert!(flat_quad().with_normals(CornerAttribute::new(vec![[0.0; 3]], vec![[0, 0, 0]])).is_err());
+        let m = m.with_colors(vec![[1.0, 0.0, 0.0]; 4]).unwrap();
+        assert_eq!(m.vertex_colors().unwrap()[3], [1.0, 0.0, 0.0]);
+        assert!(flat_quad().with_colors(vec![[1.0, 0.0, 0.0]; 3]).is_err());
+        assert!(flat_quad().with_colors(vec![[f32::INFINITY, 0.0, 0.0]; 4]).is_err());
+    }
+
+    #[test]
+    fn texture_maps_list_their_three_js_slots() {
+        let maps = TextureMaps { diffuse: Some("a.png".into()), bump: Some("b.png".into()), ..TextureMaps::default() };
+        assert_eq!(maps.iter().collect::<Vec<_>>(), vec![("map", "a.png"), ("bumpMap", "b.png")]);
+        assert!(!maps.is_empty());
     }
 
     #[test]

@@ -44,6 +44,8 @@ pub struct MeshStats {
     pub part_list: Vec<PartStats>,
     /// Per material, in material id order: what the triangle material ids refer to.
     pub materials: Vec<MaterialStats>,
+    /// What the file said about the surface besides positions (see [`AttributeStats`]).
+    pub attributes: AttributeStats,
     #[serde(skip)]
     pub topology: Topology,
     /// The box in storage precision, for code that needs an [`Aabb`].
@@ -77,6 +79,55 @@ pub struct MaterialStats {
     pub name: Option<String>,
     pub color: Option<[f64; 3]>,
     pub triangles: usize,
+    /// The texture images its library names: three.js material property (`map`, `normalMap`,
+    /// …) and the file name as written.
+    pub maps: Vec<TextureMapStats>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Tsify)]
+#[tsify(missing_as_null)]
+#[serde(rename_all = "camelCase")]
+pub struct TextureMapStats {
+    pub slot: String,
+    pub file: String,
+}
+
+/// "UVs / normals: yes/no, seams": which per-corner attributes the mesh keeps from its file,
+/// and where they split.
+#[derive(Debug, Clone, PartialEq, Serialize, Tsify)]
+#[tsify(missing_as_null)]
+#[serde(rename_all = "camelCase")]
+pub struct AttributeStats {
+    /// Texture coordinates are kept (per corner).
+    pub uvs: bool,
+    /// Distinct UV values kept.
+    pub uv_values: usize,
+    /// Positions whose corners carry more than one UV value: the UV seams.
+    pub uv_seam_vertices: usize,
+    /// The file's normals are kept (per corner).
+    pub normals: bool,
+    pub normal_values: usize,
+    /// Positions whose corners carry more than one normal: creases (hard edges).
+    pub normal_crease_vertices: usize,
+    /// Per-vertex colours are kept.
+    pub vertex_colors: bool,
+}
+
+impl AttributeStats {
+    pub fn of(mesh: &Mesh) -> AttributeStats {
+        let (t, n) = (mesh.triangles(), mesh.positions().len());
+        let uvs = mesh.uvs();
+        let normals = mesh.file_normals();
+        AttributeStats {
+            uvs: uvs.is_some(),
+            uv_values: uvs.map_or(0, |a| a.values.len()),
+            uv_seam_vertices: uvs.map_or(0, |a| a.seam_vertices(t, n)),
+            normals: normals.is_some(),
+            normal_values: normals.map_or(0, |a| a.values.len()),
+            normal_crease_vertices: normals.map_or(0, |a| a.seam_vertices(t, n)),
+            vertex_colors: mesh.vertex_colors().is_some(),
+        }
+    }
 }
 
 /// The f64 that prints as the shortest decimal reading back to `v`.
@@ -112,7 +163,16 @@ impl MeshStats {
             .materials()
             .iter()
             .zip(mesh.material_triangle_counts())
-            .map(|(m, triangles)| MaterialStats { name: m.name.clone(), color: m.color.map(short3), triangles })
+            .map(|(m, triangles)| MaterialStats {
+                name: m.name.clone(),
+                color: m.color.map(short3),
+                triangles,
+                maps: m
+                    .maps
+                    .iter()
+                    .map(|(slot, file)| TextureMapStats { slot: slot.to_string(), file: file.to_string() })
+                    .collect(),
+            })
             .collect();
         let area = area(mesh);
         MeshStats {
@@ -132,6 +192,7 @@ impl MeshStats {
             collapsed_triangles: topology.collapsed_triangles,
             part_list,
             materials,
+            attributes: AttributeStats::of(mesh),
             topology,
             aabb,
         }
@@ -318,6 +379,40 @@ mod tests {
         assert!(!is_degenerate(&m, 2), "a 1e-30 sliver still has area");
         let s = MeshStats::of(&m);
         assert_eq!((s.degenerate_triangles, s.collapsed_triangles), (2, 1));
+    }
+
+    #[test]
+    fn attributes_are_reported_with_their_seams() {
+        let m = unit_cube(Vec3::ZERO);
+        assert_eq!(
+            MeshStats::of(&m).attributes,
+            AttributeStats {
+                uvs: false,
+                uv_values: 0,
+                uv_seam_vertices: 0,
+                normals: false,
+                normal_values: 0,
+                normal_crease_vertices: 0,
+                vertex_colors: false
+            }
+        );
+        // A cube with one normal per face: every corner of a face shares it, so all 8 corners
+        // are creases; UVs per vertex have no seam.
+        let face_normal = |t: usize| (t / 2) as u32;
+        let values = vec![
+            [0.0, 0.0, -1.0],
+            [0.0, 0.0, 1.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+        ];
+        let index = (0..12).map(|t| [face_normal(t); 3]).collect();
+        let uvs = crate::mesh::CornerAttribute::per_vertex(vec![[0.5, 0.5]; 8], m.triangles());
+        let m = m.with_normals(crate::mesh::CornerAttribute::new(values, index)).unwrap().with_uvs(uvs).unwrap();
+        let a = MeshStats::of(&m).attributes;
+        assert!(a.uvs && a.normals && !a.vertex_colors);
+        assert_eq!((a.uv_values, a.uv_seam_vertices, a.normal_values, a.normal_crease_vertices), (8, 0, 6, 8));
     }
 
     #[test]

@@ -135,7 +135,7 @@ impl State {
         let name = self.material_name.clone();
         let materials = &mut self.materials;
         let id = *self.material_ids.entry(name.clone()).or_insert_with(|| {
-            materials.push(Material { name, color: None });
+            materials.push(Material { name, ..Material::default() });
             materials.len() as u32 - 1
         });
         self.material = Some(id);
