@@ -7,7 +7,7 @@
 
 use glam::{DMat4, DVec3};
 use meshscope::bvh::levels::{Fit, LevelTree, Split};
-use meshscope::bvh::sah::Bvh;
+use meshscope::bvh::Bvh;
 use meshscope::collide::{self, bvtt, classic};
 use meshscope::{MaterialLibraries, Mesh, Progress};
 use std::path::PathBuf;

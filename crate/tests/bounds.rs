@@ -4,7 +4,7 @@
 
 use glam::{DVec3, Vec3};
 use meshscope::bvh::levels::{coverage, level_range, Fit, LevelTree, Split};
-use meshscope::bvh::sah::Bvh;
+use meshscope::bvh::Bvh;
 use meshscope::sphere::{self, Sphere, SphereFit, SphereTree};
 use meshscope::topology::Topology;
 use meshscope::volume::sampled::{self, LineQuery};

@@ -4,7 +4,7 @@
 
 use glam::{DMat4, DVec3, Vec3};
 use meshscope::bvh::levels::{Fit, LevelTree, Split};
-use meshscope::bvh::sah::Bvh;
+use meshscope::bvh::Bvh;
 use meshscope::collide::{self, brute_force, bvtt, classic, transformed_copy};
 use meshscope::{MaterialLibraries, Mesh, Part, Progress};
 use proptest::prelude::*;

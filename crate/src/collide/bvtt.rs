@@ -7,13 +7,13 @@
 //! is pushed only if its boxes overlap. At two leaves, each of B's triangles is mapped into A's
 //! frame and culled against A's leaf box, then each (A triangle, B triangle) pair against each
 //! other's boxes, and only the survivors reach the exact test (in the world frame, see
-//! `collide`). The stack is a fixed array (tree depth is bounded by `sah::MAX_DEPTH`), so a
+//! `collide`). The stack is a fixed array (tree depth is bounded by `bvh::MAX_DEPTH`), so a
 //! query allocates nothing but its output.
 
 use super::predicates::triangles_intersect;
 use super::{CollideStats, Collision, Frames};
 use crate::bounds::Aabb;
-use crate::bvh::sah::{Bvh, Node, MAX_DEPTH};
+use crate::bvh::{Bvh, Node, MAX_DEPTH};
 use crate::mesh::Mesh;
 use glam::{DMat4, DVec3, Vec3};
 

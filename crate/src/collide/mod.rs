@@ -28,7 +28,7 @@ pub mod classic;
 pub mod predicates;
 
 use crate::bounds::Aabb;
-use crate::bvh::sah::Bvh;
+use crate::bvh::Bvh;
 use crate::mesh::Mesh;
 use glam::{DMat4, DVec3, Mat3, Vec3};
 use serde::Serialize;

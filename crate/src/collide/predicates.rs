@@ -12,10 +12,10 @@
 //! - a zero-area triangle (collinear corners, repeated or identical corners) is the segment or
 //!   point it spans, and is reported when that set meets the other triangle.
 //!
-//! Every sign comes from exact predicates (crate `robust`: orient3d, and orient2d on coordinate
-//! projections) or exact coordinate comparisons on the f64 corners, so the answer is the true
-//! one for the given coordinates whatever their size (tested near 1e30 and 1e-30): never a
-//! rounding accident. Every method (bvtt, classic, brute force) calls this one function.
+//! Every sign comes from exact predicates (`geom::predicates`: the filtered orient3d, and
+//! orient2d on coordinate projections) or exact coordinate comparisons on the f64 corners, so
+//! the answer is the true one for the given coordinates whatever their size (tested near 1e30
+//! and 1e-30): never a rounding accident. Every method (bvtt, classic, brute force) calls this one function.
 //!
 //! # Construction
 //! Two closed triangles meet iff an edge of one meets the other (closed) triangle: their common
@@ -38,68 +38,11 @@
 //! edges' plane signs.
 
 use crate::bounds::Aabb;
+use crate::geom::predicates::{o3d_certain, orient2d_sign as o2, orient3d_sign, proj, sgn};
 use glam::{DVec3, Vec3};
-
-#[inline]
-fn c3(p: DVec3) -> robust::Coord3D<f64> {
-    robust::Coord3D { x: p.x, y: p.y, z: p.z }
-}
-
-#[inline]
-fn sgn(x: f64) -> i8 {
-    (x > 0.0) as i8 - (x < 0.0) as i8
-}
-
-/// Shewchuk's first error bound for orient3d: `(7 + 56ε)ε`, ε = 2⁻⁵³.
-const O3D_BOUND: f64 = (7.0 + 56.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2.0);
-
-/// Sign of orient3d(a, b, c, d) = det[a − d, b − d, c − d], exactly: the float determinant
-/// when Shewchuk's static error bound certifies its sign (inlined here; the common case),
-/// else `robust::orient3d`'s adaptive exact evaluation.
-#[inline(always)]
-pub fn orient3d_sign(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> i8 {
-    let ad = a - d;
-    let bd = b - d;
-    let cd = c - d;
-    let bxcy = bd.x * cd.y;
-    let cxby = cd.x * bd.y;
-    let cxay = cd.x * ad.y;
-    let axcy = ad.x * cd.y;
-    let axby = ad.x * bd.y;
-    let bxay = bd.x * ad.y;
-    let det = ad.z * (bxcy - cxby) + bd.z * (cxay - axcy) + cd.z * (axby - bxay);
-    let perm = (bxcy.abs() + cxby.abs()) * ad.z.abs()
-        + (cxay.abs() + axcy.abs()) * bd.z.abs()
-        + (axby.abs() + bxay.abs()) * cd.z.abs();
-    let bound = O3D_BOUND * perm;
-    // `perm` above the underflow range keeps the bound meaningful; NaN/inf fall through.
-    if (det > bound || -det > bound) && perm > 1e-250 && perm < 1e300 {
-        return sgn(det);
-    }
-    sgn(robust::orient3d(c3(a), c3(b), c3(c), c3(d)))
-}
 
 /// 2D point (one coordinate projection).
 type P2 = [f64; 2];
-
-#[inline]
-fn o2(a: P2, b: P2, c: P2) -> i8 {
-    sgn(robust::orient2d(
-        robust::Coord { x: a[0], y: a[1] },
-        robust::Coord { x: b[0], y: b[1] },
-        robust::Coord { x: c[0], y: c[1] },
-    ))
-}
-
-/// Projection dropping axis k.
-#[inline]
-fn proj(p: DVec3, k: usize) -> P2 {
-    match k {
-        0 => [p.y, p.z],
-        1 => [p.z, p.x],
-        _ => [p.x, p.y],
-    }
-}
 
 /// r within the bounding box of segment pq (for points already known collinear with it).
 #[inline]
@@ -194,7 +137,7 @@ fn plane_signs(t: &[DVec3; 3], p: &[DVec3; 3]) -> [i8; 3] {
         let v = q - t[0];
         let d = v.x * n.x + v.y * n.y + v.z * n.z;
         let perm = v.x.abs() * na.x + v.y.abs() * na.y + v.z.abs() * na.z;
-        if (d > O3D_BOUND * perm || -d > O3D_BOUND * perm) && perm > 1e-250 && perm < 1e300 {
+        if o3d_certain(d, perm) {
             -sgn(d)
         } else {
             orient3d_sign(t[0], t[1], t[2], q)
