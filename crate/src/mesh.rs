@@ -82,6 +82,10 @@ pub struct CornerAttribute<const N: usize> {
     pub index: Vec<[u32; 3]>,
 }
 
+/// A corner index meaning "no value": only in what [`Mesh::with_partial_uvs`] and
+/// [`Mesh::with_partial_normals`] take, never in a mesh.
+pub const MISSING: u32 = u32::MAX;
+
 impl<const N: usize> CornerAttribute<N> {
     pub fn new(values: Vec<[f32; N]>, index: Vec<[u32; 3]>) -> Self {
         CornerAttribute { values, index }
@@ -115,6 +119,11 @@ impl<const N: usize> CornerAttribute<N> {
             }
         }
         seam.into_iter().filter(|&s| s).count()
+    }
+
+    /// Corners whose index is [`MISSING`].
+    pub fn missing_corners(&self) -> usize {
+        self.index.iter().flatten().filter(|&&i| i == MISSING).count()
     }
 
     fn check(&self, triangles: usize, what: &str) -> Result<()> {
@@ -224,6 +233,40 @@ impl Mesh {
         normals.check(self.triangles.len(), "normal")?;
         self.normals = Some(normals);
         Ok(self)
+    }
+
+    /// [`Mesh::with_uvs`] for a file where some faces have UVs and others not: corners marked
+    /// [`MISSING`] get one shared value (0, 0), a texel the model's other faces do not depend on.
+    pub fn with_partial_uvs(self, mut uvs: CornerAttribute<2>) -> Result<Self> {
+        if uvs.missing_corners() > 0 {
+            let fill = uvs.values.len() as u32;
+            uvs.values.push([0.0, 0.0]);
+            uvs.index.iter_mut().flatten().filter(|i| **i == MISSING).for_each(|i| *i = fill);
+        }
+        self.with_uvs(uvs)
+    }
+
+    /// [`Mesh::with_normals`] for a file where some faces have normals and others not: corners
+    /// marked [`MISSING`] get their vertex's computed normal ([`Mesh::vertex_normals`]), one
+    /// value per such vertex, so those faces shade as they would without file normals.
+    pub fn with_partial_normals(self, mut normals: CornerAttribute<3>) -> Result<Self> {
+        if normals.missing_corners() > 0 {
+            let computed = self.vertex_normals();
+            let mut added = vec![MISSING; self.positions.len()];
+            for (tri, idx) in self.triangles.iter().zip(&mut normals.index) {
+                for (&v, i) in tri.iter().zip(idx) {
+                    if *i == MISSING {
+                        let slot = &mut added[v as usize];
+                        if *slot == MISSING {
+                            *slot = normals.values.len() as u32;
+                            normals.values.push(computed[v as usize].to_array());
+                        }
+                        *i = *slot;
+                    }
+                }
+            }
+        }
+        self.with_normals(normals)
     }
 
     /// Adds per-vertex colours (linear RGB as the file gave it, usually 0..1): one per position,
@@ -500,6 +543,20 @@ mod tests {
         assert_eq!(m.uvs().unwrap().seam_vertices(m.triangles(), 4), 1);
         let negative_zero = CornerAttribute::new(vec![[0.0, 0.0], [-0.0, 0.0]], vec![[0, 0, 0], [1, 1, 1]]);
         assert_eq!(negative_zero.seam_vertices(m.triangles(), 4), 0);
+    }
+
+    #[test]
+    fn missing_corners_are_filled() {
+        let uv = CornerAttribute::new(vec![[0.5, 0.5]], vec![[0, 0, 0], [0, MISSING, 0]]);
+        let m = flat_quad().with_partial_uvs(uv).unwrap();
+        assert_eq!(m.uvs().unwrap().values, vec![[0.5, 0.5], [0.0, 0.0]]);
+        assert_eq!(m.uvs().unwrap().index[1], [0, 1, 0]);
+        let n = CornerAttribute::new(vec![[1.0, 0.0, 0.0]], vec![[0, 0, 0], [MISSING, MISSING, MISSING]]);
+        let m = flat_quad().with_partial_normals(n).unwrap();
+        let n = m.file_normals().unwrap();
+        assert_eq!(n.values.len(), 4, "one computed value per vertex of the second triangle");
+        assert_eq!(n.triangle(1), [[0.0, 0.0, 1.0]; 3]);
+        assert!(flat_quad().with_uvs(CornerAttribute::new(vec![[0.0; 2]], vec![[0, 0, 0], [0, MISSING, 0]])).is_err());
     }
 
     #[test]

@@ -6,7 +6,8 @@
 use ahash::AHashMap as HashMap;
 use glam::Vec3;
 
-const NONE: u32 = u32::MAX;
+/// The id of a raw position no face used.
+pub const NONE: u32 = u32::MAX;
 
 /// Raw positions in file order, welded lazily as faces refer to them: each raw position is
 /// looked up in the hash once, at its first use, and later uses are an array read.
@@ -60,6 +61,11 @@ impl Welder {
         }
         self.remap[raw] = id;
         id
+    }
+
+    /// Per raw position, its welded id, or [`NONE`] if no face used it.
+    pub fn remap(&self) -> &[u32] {
+        &self.remap
     }
 
     /// Welded positions, indexed by the ids handed out.

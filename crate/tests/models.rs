@@ -24,6 +24,8 @@ struct Row {
     boundary_edges: Option<usize>,
     /// From "non-manifold (N edges with >2 faces)".
     non_manifold_edges: usize,
+    /// The "Messy features" cell (face reference kinds, colours, dangling references).
+    features: String,
     /// Only triangles, no duplicated or unreferenced positions: merging identical points and
     /// fan triangulation change nothing, so our topology must equal the unwelded, polygon-based
     /// numbers of PROVENANCE.md exactly.
@@ -71,6 +73,7 @@ fn provenance(dir: &Path) -> (Vec<Row>, HashMap<String, Reference>) {
             closed: c[11].starts_with("closed"),
             boundary_edges: number_before(c[11], " boundary edges"),
             non_manifold_edges: number_before(c[11], " edges with >2 faces").unwrap_or(0),
+            features: c[12].to_string(),
             topology_comparable: c[10] == "triangles"
                 && !c[12].contains("duplicate vertex positions")
                 && !c[12].contains("unreferenced vertices"),
@@ -165,6 +168,13 @@ const PINNED_VOLUMES: &[(&str, f64)] = &[
     // A 10×10×10 box with a pyramid roof of height 5 (1166.67) and a 10×5×2 tunnel (100).
     ("wallhole.obj", 1066.6666666666667),
 ];
+
+/// UV seam and normal crease vertices (welded positions whose corners carry more than one
+/// distinct value), from a separate Python script: positions and values rounded to f32 and
+/// compared by value, references resolved as written (negative ones counted back).
+/// Columns: file, UV seam vertices, normal crease vertices.
+const PINNED_SEAMS: &[(&str, usize, usize)] =
+    &[("spot.obj", 277, 0), ("car.obj", 640, 435), ("spider.obj", 164, 156), ("suzanne.obj", 0, 2)];
 
 struct Fixture {
     dir: PathBuf,
@@ -275,6 +285,28 @@ fn check_model(file: &str) {
     if let Some((_, volume)) = PINNED_VOLUMES.iter().find(|p| p.0 == file) {
         let ours = s.volume.unwrap_or(f64::NAN);
         check(((ours - volume) / volume).abs() < 1e-9, format!("volume {ours} vs pinned {volume}"));
+    }
+    // Attributes follow the face references PROVENANCE.md lists: `vt` slots give UVs, `vn`
+    // slots normals unless every one dangles, `v x y z r g b` colours.
+    let a = &s.attributes;
+    println!("{file}: attributes {a:?}");
+    let refs = row.features.split(";").find(|f| f.contains("face refs") || f.contains("face syntax")).unwrap_or("");
+    check(a.uvs == refs.contains("/vt"), format!("UVs {} for {refs}", a.uvs));
+    let vn = refs.contains("vn") && !row.features.contains("dangling vn");
+    check(a.normals == vn, format!("normals {} for {refs}", a.normals));
+    check(a.vertex_colors == row.features.contains("per-vertex colours"), format!("colours {}", a.vertex_colors));
+    if let Some(&(_, seams, creases)) = PINNED_SEAMS.iter().find(|p| p.0 == file) {
+        let ours = (a.uv_seam_vertices, a.normal_crease_vertices);
+        check(
+            ours == (seams, creases),
+            format!("(UV seams, normal creases) {ours:?} vs pinned {:?}", (seams, creases)),
+        );
+    }
+    if a.uvs && refs.contains("mixed") {
+        check(
+            warnings.iter().any(|w| w.starts_with("faces without texture coordinates (vt)")),
+            format!("mixed faces are counted: {warnings:?}"),
+        );
     }
     if file == "catmark_torus_creases0.obj" {
         check(

@@ -8,6 +8,7 @@
 //! The mesh keeps parts (`o`/`g` names) and, separately, a material per triangle: colours
 //! follow `usemtl` runs, which may change inside one part.
 
+pub mod attributes;
 pub mod lines;
 pub mod mtl;
 pub mod prepass;
@@ -38,18 +39,21 @@ pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress
     let mut warnings = parsed.warnings;
 
     // Colours: every supplied library `mtllib` named, later definitions winning (as in tobj).
-    let mut colours: HashMap<String, Option<[f32; 3]>> = HashMap::new();
+    let mut definitions: HashMap<String, mtl::Definition> = HashMap::new();
     for name in &parsed.libraries {
         if let Some(bytes) = libraries.get(name) {
-            colours.extend(mtl::read_library(name, bytes, &mut warnings));
+            definitions.extend(mtl::read_library(name, bytes, &mut warnings).into_iter().map(|d| (d.name.clone(), d)));
         }
     }
     let mut materials = parsed.materials;
     let mut undefined = Vec::new();
     for m in &mut materials {
         if let Some(name) = &m.name {
-            match colours.get(name) {
-                Some(c) => m.color = *c,
+            match definitions.get(name) {
+                Some(d) => {
+                    m.color = d.color;
+                    m.maps = d.maps.clone();
+                }
                 None => undefined.push(name.as_str()),
             }
         }
@@ -68,8 +72,17 @@ pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress
         }
     }
     progress.report("indexing", 0.5)?;
-    let mesh = Mesh::new(parsed.positions, parsed.triangles, parsed.triangle_parts, parts)?
+    let mut mesh = Mesh::new(parsed.positions, parsed.triangles, parsed.triangle_parts, parts)?
         .with_materials(parsed.triangle_materials, materials)?;
+    if let Some(uvs) = parsed.uvs {
+        mesh = mesh.with_partial_uvs(uvs)?;
+    }
+    if let Some(normals) = parsed.normals {
+        mesh = mesh.with_partial_normals(normals)?;
+    }
+    if let Some(colors) = parsed.colors {
+        mesh = mesh.with_colors(colors)?;
+    }
     progress.report("indexing", 1.0)?;
     Ok(LoadedObj { mesh, warnings })
 }
@@ -402,12 +415,96 @@ mod tests {
     #[test]
     fn vertex_colours_and_weights() {
         let m = load_str("v 0.25 0 0 1 0 0\nv 2 0 0 2\nv 0 1 0.5 0.5 0.5 0.5\nf 1 2 3\n").unwrap();
-        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+        assert_eq!(
+            m.warnings,
+            vec!["vertices without a colour in a file whose other vertices have one: 1 (at line 2); shown white"]
+        );
+        assert_eq!(m.mesh.vertex_colors(), Some(&[[1.0, 0.0, 0.0], [1.0, 1.0, 1.0], [0.5, 0.5, 0.5]][..]));
         let c = m.mesh.corners(0);
         assert_eq!(c[0], Vec3::new(0.25, 0.0, 0.0), "x y z r g b: the colour is dropped, not read as xyz");
         assert_eq!(c[1], Vec3::X, "x y z w: divided by w");
         assert_eq!(c[2], Vec3::new(0.0, 1.0, 0.5));
         assert_eq!(line_of(load_str("v 0 0 0 1 nan 0\n")), Some(1), "colours are checked");
+    }
+
+    #[test]
+    fn texture_coordinates_and_normals_are_kept_per_corner() {
+        // A quad split along its diagonal whose second triangle has its own UV at vertex 1:
+        // a seam there; normals are shared except one crease at vertex 3.
+        let s = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.5\nvn 0 0 1\nvn 0 1 0\n\
+                 f 1/1/1 2/2/1 3/3/1\nf 1/5/1 3/3/1 4/4/2\n";
+        let m = load_str(s).unwrap();
+        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+        let uv = m.mesh.uvs().unwrap();
+        assert_eq!(uv.index, vec![[0, 1, 2], [4, 2, 3]]);
+        assert_eq!(uv.triangle(1), [[0.5, 0.5], [1.0, 1.0], [0.0, 1.0]]);
+        let n = m.mesh.file_normals().unwrap();
+        assert_eq!(n.triangle(1), [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]);
+        let a = crate::stats::AttributeStats::of(&m.mesh);
+        assert_eq!((a.uv_seam_vertices, a.normal_crease_vertices), (1, 0));
+        assert!(a.uvs && a.normals && !a.vertex_colors);
+    }
+
+    #[test]
+    fn relative_and_quad_texture_references_follow_the_fan() {
+        let s = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1 0\nf -4/-4 -3/-3 -2/-2 -1/-1\n";
+        let m = load_str(s).unwrap().mesh;
+        assert_eq!(m.uvs().unwrap().index, vec![[0, 1, 2], [0, 2, 3]]);
+        assert!(m.file_normals().is_none());
+    }
+
+    #[test]
+    fn faces_without_vt_keep_the_others_uvs_and_say_how_many() {
+        let s =
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.25 0.75\nvn 1 0 0\nf 1 2 3\nf 1/1 2/1 3/1\nf 1//1 2//1 3//1\nf 3 2 1\n";
+        let m = load_str(s).unwrap();
+        let w = m.warnings.join("\n");
+        assert!(
+            w.contains("faces without texture coordinates (vt) in a file whose other faces have them: 3 (first at line 6); their corners get UV (0, 0)"),
+            "{w}"
+        );
+        assert!(
+            w.contains("faces without normals (vn) in a file whose other faces have them: 3 (first at line 6)"),
+            "{w}"
+        );
+        let uv = m.mesh.uvs().unwrap();
+        assert_eq!(uv.triangle(0), [[0.0, 0.0]; 3]);
+        assert_eq!(uv.triangle(1), [[0.25, 0.75]; 3]);
+        let n = m.mesh.file_normals().unwrap();
+        assert_eq!(n.triangle(2), [[1.0, 0.0, 0.0]; 3]);
+        assert_eq!(n.triangle(0)[0], m.mesh.vertex_normals()[0].to_array(), "computed where the file has none");
+    }
+
+    #[test]
+    fn files_without_attributes_have_none() {
+        // vt records that no face uses, and faces whose every vn reference dangles, add nothing.
+        let m = load_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1 2 3\nf 1//4 2//4 3//4\n").unwrap();
+        assert!(m.mesh.uvs().is_none() && m.mesh.file_normals().is_none() && m.mesh.vertex_colors().is_none());
+        assert_eq!(m.warnings.len(), 1, "only the dangling references: {:?}", m.warnings);
+    }
+
+    #[test]
+    fn bad_texture_coordinates_and_normals_are_refused_with_line() {
+        assert_eq!(line_of(load_str("v 0 0 0\nvt 0 nan\n")), Some(2));
+        assert_eq!(line_of(load_str("v 0 0 0\nvt\n")), Some(2));
+        assert_eq!(line_of(load_str("vt 0 0 0 0\n")), Some(1));
+        assert_eq!(line_of(load_str("vn 0 1\n")), Some(1));
+        let err = load_str("vn 0 1 x\n").unwrap_err();
+        assert_eq!(err.to_string(), "line 1: normal z 'x' is not a number");
+        let err = load_str("v 0 0 0\nvt 1e39\n").unwrap_err();
+        assert!(err.to_string().contains("texture coordinate u '1e39' overflows"), "{err}");
+        assert!(load_str("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.5\nf 1/1 2/1 3/1\n").unwrap().mesh.uvs().is_some());
+    }
+
+    #[test]
+    fn materials_carry_their_texture_maps() {
+        let s = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nusemtl skin\nf 1/1 2/1 3/1\n";
+        let m = load_with_library("m.mtl", b"newmtl skin\nKd 1 1 1\nmap_Kd -s 1 1 1 spot texture.png\n", s);
+        assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+        let skin = &m.mesh.materials()[0];
+        assert_eq!(skin.maps.diffuse.as_deref(), Some("spot texture.png"));
+        let stats = crate::MeshStats::of(&m.mesh);
+        assert_eq!(stats.materials[0].maps[0].slot, "map");
     }
 
     #[test]

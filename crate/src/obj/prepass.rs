@@ -7,13 +7,15 @@
 //! following faces (across `o`/`g`). Errors: NaN/Inf or coordinates overflowing f32, `w = 0`,
 //! vertex indices out of range or forward, faces over [`MAX_FACE_VERTICES`]. Skipped and
 //! counted: faces under 3 corners, `l`, `p`, free-form and unknown directives, `vt`/`vn`
-//! references to records that do not exist.
+//! references to records that do not exist. `vt`/`vn` records and `v x y z r g b` colours are
+//! kept ([`super::attributes`]); a malformed one is an error with its line, like a `v`.
 
+use super::attributes::{Colors, Stream};
 use super::lines::for_each_logical_line;
 use super::mtl::{file_key, MaterialLibraries};
 use super::MAX_FACE_VERTICES;
 use crate::error::{Error, Result};
-use crate::mesh::{Material, Part};
+use crate::mesh::{CornerAttribute, Material, Part};
 use crate::progress::Progress;
 use crate::weld::Welder;
 use ahash::AHashMap as HashMap;
@@ -35,17 +37,22 @@ pub(crate) struct Parsed {
     /// Libraries named by `mtllib` and supplied, in order, without repeats.
     pub libraries: Vec<String>,
     pub warnings: Vec<String>,
+    /// Per corner, with [`crate::mesh::MISSING`] where a face had none.
+    pub uvs: Option<CornerAttribute<2>>,
+    pub normals: Option<CornerAttribute<3>>,
+    /// Per welded position.
+    pub colors: Option<Vec<[f32; 3]>>,
 }
 
 /// A kind of skipped line: how many, and where the first one was.
 #[derive(Default)]
-struct Tally {
+pub(crate) struct Tally {
     count: usize,
     first_line: usize,
 }
 
 impl Tally {
-    fn add(&mut self, line: usize) {
+    pub(crate) fn add(&mut self, line: usize) {
         if self.count == 0 {
             self.first_line = line;
         }
@@ -93,8 +100,9 @@ pub(crate) fn keeps_hash(keyword: &str) -> bool {
 
 struct State {
     welder: Welder,
-    texcoords: usize,
-    normals: usize,
+    uvs: Stream<2>,
+    normals: Stream<3>,
+    colors: Colors,
     triangles: Vec<[u32; 3]>,
     triangle_parts: Vec<u32>,
     triangle_materials: Vec<u32>,
@@ -149,8 +157,9 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
     let guess = text.len() / 32;
     let mut s = State {
         welder: Welder::new(),
-        texcoords: 0,
-        normals: 0,
+        uvs: Stream::new(),
+        normals: Stream::new(),
+        colors: Colors::default(),
         triangles: Vec::with_capacity(guess),
         triangle_parts: Vec::with_capacity(guess),
         triangle_materials: Vec::with_capacity(guess),
@@ -191,11 +200,12 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
         let rest = &line[keyword.len()..];
         match keyword {
             "v" => {
-                let p = parse_vertex(rest, line_no)?;
+                let (p, color) = parse_vertex(rest, line_no)?;
+                s.colors.push(s.welder.raw_len(), color, line_no);
                 s.welder.push(p);
             }
-            "vt" => s.texcoords += 1,
-            "vn" => s.normals += 1,
+            "vt" => s.uvs.values.push(parse_texcoord(rest, line_no)?),
+            "vn" => s.normals.values.push(parse_normal(rest, line_no)?),
             "f" | "fo" => {
                 let defined = s.welder.raw_len();
                 s.corners.clear();
@@ -204,6 +214,8 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
                 // (skipped, whatever it holds) nor too long (refused for its size).
                 let mut bad: Option<Error> = None;
                 let (mut missing_vt, mut missing_vn) = (0usize, 0usize);
+                s.uvs.begin_face();
+                s.normals.begin_face();
                 for corner in rest.split_whitespace() {
                     count += 1;
                     if count > MAX_FACE_VERTICES || bad.is_some() {
@@ -214,16 +226,9 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
                         Ok(raw_index) => s.corners.push(raw_index),
                         Err(e) => bad = Some(e),
                     }
-                    if let Some(vt) = slots.next() {
-                        if !vt.is_empty() && !reference_exists(vt, s.texcoords) {
-                            missing_vt += 1;
-                        }
-                        if let Some(vn) = slots.next() {
-                            if !vn.is_empty() && !reference_exists(vn, s.normals) {
-                                missing_vn += 1;
-                            }
-                        }
-                    }
+                    let vt = slots.next();
+                    missing_vt += s.uvs.corner(vt) as usize;
+                    missing_vn += s.normals.corner(vt.and_then(|_| slots.next())) as usize;
                 }
                 if count > MAX_FACE_VERTICES {
                     return Err(Error::at(
@@ -246,6 +251,8 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
                     s.runs.push((part, material));
                     last_run = (part, material);
                 }
+                s.uvs.end_face(line_no, s.triangles.len());
+                s.normals.end_face(line_no, s.triangles.len());
                 let first = s.welder.id(s.corners[0]);
                 let mut prev = s.welder.id(s.corners[1]);
                 for k in 2..s.corners.len() {
@@ -322,6 +329,36 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
     s.triangles.shrink_to_fit();
     s.triangle_parts.shrink_to_fit();
     s.triangle_materials.shrink_to_fit();
+    let mut warnings = skipped.into_warnings();
+    let triangles = s.triangles.len();
+    let uvs_without = std::mem::take(&mut s.uvs.faces_without);
+    let uvs = uvs_without.partial(
+        s.uvs.finish(triangles),
+        "faces without texture coordinates (vt) in a file whose other faces have them",
+        "their corners get UV (0, 0)",
+        &mut warnings,
+    );
+    let normals_without = std::mem::take(&mut s.normals.faces_without);
+    let normals = normals_without.partial(
+        s.normals.finish(triangles),
+        "faces without normals (vn) in a file whose other faces have them",
+        "their corners get computed normals",
+        &mut warnings,
+    );
+    let colorless = std::mem::take(&mut s.colors.colorless);
+    let colors = s.colors.finish(s.welder.remap(), s.welder.positions().len()).map(|(colors, conflicts)| {
+        colorless.describe_into(
+            "vertices without a colour in a file whose other vertices have one",
+            "shown white",
+            &mut warnings,
+        );
+        if conflicts > 0 {
+            warnings.push(format!(
+                "vertices at one position with different colours: {conflicts}; merged, the first colour kept"
+            ));
+        }
+        colors
+    });
     Ok(Parsed {
         positions: s.welder.into_positions(),
         triangles: s.triangles,
@@ -331,8 +368,29 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
         materials: s.materials,
         runs: s.runs,
         libraries: found_libraries,
-        warnings: skipped.into_warnings(),
+        warnings,
+        uvs,
+        normals,
+        colors,
     })
+}
+
+impl Tally {
+    /// "what: N (first at line L); then" when there are any.
+    fn describe_into(&self, what: &str, then: &str, out: &mut Vec<String>) {
+        let mut one = Vec::new();
+        self.describe(what, &mut one);
+        out.extend(one.into_iter().map(|s| format!("{s}; {then}")));
+    }
+
+    /// The stream's attribute, warning about these faces when it exists (a file without any
+    /// is simply without the attribute).
+    fn partial<A>(&self, attribute: Option<A>, what: &str, then: &str, out: &mut Vec<String>) -> Option<A> {
+        if attribute.is_some() {
+            self.describe_into(what, then, out);
+        }
+        attribute
+    }
 }
 
 impl Skipped {
@@ -358,15 +416,6 @@ impl Skipped {
     }
 }
 
-/// Whether a `vt`/`vn` slot names one of the `defined` records (negative: counted back).
-fn reference_exists(slot: &str, defined: usize) -> bool {
-    match slot.parse::<i64>() {
-        Ok(i) if i > 0 => i as u64 <= defined as u64,
-        Ok(i) if i < 0 => i.unsigned_abs() <= defined as u64,
-        _ => false,
-    }
-}
-
 fn shorten(token: &str) -> String {
     let mut s: String = token.chars().take(32).collect();
     if s.len() < token.len() {
@@ -375,7 +424,7 @@ fn shorten(token: &str) -> String {
     s
 }
 
-fn parse_number(token: &str, line: usize, what: &str) -> Result<f32> {
+pub(crate) fn parse_number(token: &str, line: usize, what: &str) -> Result<f32> {
     let value: f32 =
         token.parse().map_err(|_| Error::at(line, format!("{what} '{}' is not a number", shorten(token))))?;
     if value.is_finite() {
@@ -389,8 +438,44 @@ fn parse_number(token: &str, line: usize, what: &str) -> Result<f32> {
     Err(Error::at(line, format!("{what} '{}' is not finite", shorten(token))))
 }
 
-/// `v x y z [w]` or `v x y z r g b [a]`; colours are checked and dropped.
-fn parse_vertex(rest: &str, line: usize) -> Result<Vec3> {
+/// `vt u [v [w]]` (v defaults to 0; w is dropped).
+fn parse_texcoord(rest: &str, line: usize) -> Result<[f32; 2]> {
+    let mut uv = [0.0f32; 2];
+    let mut n = 0;
+    for (k, t) in rest.split_whitespace().enumerate() {
+        if k < 3 {
+            let what = ["texture coordinate u", "texture coordinate v", "texture coordinate w"][k];
+            let value = parse_number(t, line, what)?;
+            if k < 2 {
+                uv[k] = value;
+            }
+        }
+        n += 1;
+    }
+    if !(1..=3).contains(&n) {
+        return Err(Error::at(line, format!("texture coordinate has {n} numbers; expected 1 to 3 (u [v [w]])")));
+    }
+    Ok(uv)
+}
+
+/// `vn x y z`, kept as written (not renormalised).
+fn parse_normal(rest: &str, line: usize) -> Result<[f32; 3]> {
+    let mut n = [0.0f32; 3];
+    let mut count = 0;
+    for (k, t) in rest.split_whitespace().enumerate() {
+        if k < 3 {
+            n[k] = parse_number(t, line, ["normal x", "normal y", "normal z"][k])?;
+        }
+        count += 1;
+    }
+    if count != 3 {
+        return Err(Error::at(line, format!("normal has {count} numbers; expected 3 (x y z)")));
+    }
+    Ok(n)
+}
+
+/// `v x y z [w]` or `v x y z r g b [a]` (the colour is kept, the alpha checked and dropped).
+fn parse_vertex(rest: &str, line: usize) -> Result<(Vec3, Option<[f32; 3]>)> {
     let mut tokens = [""; 8];
     let mut n = 0;
     for t in rest.split_whitespace() {
@@ -409,6 +494,7 @@ fn parse_vertex(rest: &str, line: usize) -> Result<Vec3> {
             _ => parse_number(tokens[k], line, &format!("vertex {axis} coordinate"))?,
         };
     }
+    let mut color = None;
     match n {
         3 => {}
         4 => {
@@ -422,9 +508,14 @@ fn parse_vertex(rest: &str, line: usize) -> Result<Vec3> {
             }
         }
         6 | 7 => {
-            for c in &tokens[3..6] {
-                parse_number(c, line, "vertex colour")?;
+            let mut c = [0.0f32; 3];
+            for (k, t) in tokens[3..n].iter().enumerate() {
+                let value = parse_number(t, line, "vertex colour")?;
+                if k < 3 {
+                    c[k] = value;
+                }
             }
+            color = Some(c);
         }
         n => {
             return Err(Error::at(
@@ -433,7 +524,7 @@ fn parse_vertex(rest: &str, line: usize) -> Result<Vec3> {
             ))
         }
     }
-    Ok(Vec3::from_array(p))
+    Ok((Vec3::from_array(p), color))
 }
 
 /// The 0-based raw position index of a face corner's `v` slot, checked against the `defined`

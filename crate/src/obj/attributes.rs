@@ -1,0 +1,189 @@
+//! The OBJ's optional per-corner streams (`vt`, `vn`) and per-vertex colours, gathered during
+//! the one parsing pass. A stream costs a cleared `Vec` per face until a face first uses one of
+//! its records; only then is its index made (back-filled with [`MISSING`] for the triangles
+//! before), so a file of `v`/`f` only allocates nothing for attributes.
+
+use super::prepass::Tally;
+use crate::mesh::{CornerAttribute, MISSING};
+use crate::weld::NONE;
+
+/// One corner stream: the records in file order and, once used, one index triple per triangle.
+pub(crate) struct Stream<const N: usize> {
+    pub values: Vec<[f32; N]>,
+    /// Value index of each corner of the face being read ([`MISSING`]: none usable).
+    face: Vec<u32>,
+    index: Vec<[u32; 3]>,
+    /// Faces with a corner that has no usable record, whether or not the stream is in use yet.
+    pub faces_without: Tally,
+}
+
+impl<const N: usize> Stream<N> {
+    pub fn new() -> Self {
+        Stream { values: Vec::new(), face: Vec::new(), index: Vec::new(), faces_without: Tally::default() }
+    }
+
+    pub fn begin_face(&mut self) {
+        self.face.clear();
+    }
+
+    /// The corner's slot (`None`: the corner has no such slot, or it is empty). Returns whether
+    /// the slot names a record that does not exist (a dangling reference).
+    pub fn corner(&mut self, slot: Option<&str>) -> bool {
+        let (index, dangling) = match slot {
+            None | Some("") => (MISSING, false),
+            Some(s) => match reference(s, self.values.len()) {
+                Some(i) => (i, false),
+                None => (MISSING, true),
+            },
+        };
+        self.face.push(index);
+        dangling
+    }
+
+    /// Ends the face on `line` whose fan starts at triangle `first_triangle`.
+    pub fn end_face(&mut self, line: usize, first_triangle: usize) {
+        let any = self.face.iter().any(|&i| i != MISSING);
+        if self.face.contains(&MISSING) {
+            self.faces_without.add(line);
+        }
+        if self.index.is_empty() && !any {
+            return;
+        }
+        self.index.resize(first_triangle, [MISSING; 3]);
+        let f = &self.face;
+        for k in 2..f.len() {
+            self.index.push([f[0], f[k - 1], f[k]]);
+        }
+    }
+
+    /// The attribute, with [`MISSING`] corners, if any face used the stream.
+    pub fn finish(self, triangles: usize) -> Option<CornerAttribute<N>> {
+        if self.index.is_empty() {
+            return None;
+        }
+        let mut index = self.index;
+        index.resize(triangles, [MISSING; 3]);
+        Some(CornerAttribute::new(self.values, index))
+    }
+}
+
+/// The 0-based record a `vt`/`vn` slot names among the `defined` ones before the face
+/// (negative: counted back), or `None` when there is no such record.
+fn reference(slot: &str, defined: usize) -> Option<u32> {
+    let i = slot.parse::<i64>().ok()?;
+    let d = defined as i64;
+    let resolved = match i {
+        i if i > 0 && i <= d => i - 1,
+        i if i < 0 && -i <= d => d + i,
+        _ => return None,
+    };
+    Some(resolved as u32)
+}
+
+/// Colours of `v x y z r g b` lines, per raw vertex, made at the first coloured vertex.
+#[derive(Default)]
+pub(crate) struct Colors {
+    /// NaN in the first channel: that vertex had no colour.
+    raw: Vec<[f32; 3]>,
+    pub colorless: Tally,
+}
+
+impl Colors {
+    /// The colour of raw vertex `raw_index` (the next one pushed), from `line`.
+    pub fn push(&mut self, raw_index: usize, color: Option<[f32; 3]>, line: usize) {
+        match color {
+            Some(c) => {
+                self.raw.resize(raw_index, [f32::NAN; 3]);
+                self.raw.push(c);
+            }
+            None => {
+                self.colorless.add(line);
+                if !self.raw.is_empty() {
+                    self.raw.push([f32::NAN; 3]);
+                }
+            }
+        }
+    }
+
+    /// Per welded position (`remap`: raw → welded id), the colour of its first raw vertex;
+    /// colourless positions are white. Also how many positions were given two different
+    /// colours. `None` when no vertex had a colour.
+    pub fn finish(self, remap: &[u32], positions: usize) -> Option<(Vec<[f32; 3]>, usize)> {
+        if self.raw.is_empty() {
+            return None;
+        }
+        let mut out = vec![[f32::NAN; 3]; positions];
+        let mut conflicts = 0;
+        for (raw, &id) in remap.iter().enumerate() {
+            if id == NONE {
+                continue;
+            }
+            let c = self.raw.get(raw).copied().unwrap_or([f32::NAN; 3]);
+            let slot = &mut out[id as usize];
+            if slot[0].is_nan() {
+                *slot = c;
+            } else if !c[0].is_nan() && *slot != c {
+                conflicts += 1;
+            }
+        }
+        for c in &mut out {
+            if c[0].is_nan() {
+                *c = [1.0; 3];
+            }
+        }
+        Some((out, conflicts))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn references_resolve_like_positions() {
+        assert_eq!(reference("1", 3), Some(0));
+        assert_eq!(reference("3", 3), Some(2));
+        assert_eq!(reference("-1", 3), Some(2));
+        assert_eq!(reference("-3", 3), Some(0));
+        assert_eq!(reference("4", 3), None);
+        assert_eq!(reference("-4", 3), None);
+        assert_eq!(reference("0", 3), None);
+        assert_eq!(reference("x", 3), None);
+    }
+
+    #[test]
+    fn a_stream_starts_when_first_used_and_back_fills() {
+        let mut s = Stream::<2>::new();
+        s.values = vec![[0.0, 0.0], [1.0, 0.0]];
+        s.begin_face();
+        for _ in 0..3 {
+            s.corner(None);
+        }
+        s.end_face(1, 0);
+        s.begin_face();
+        for slot in ["1", "2", "-1", "9"] {
+            s.corner(Some(slot));
+        }
+        s.end_face(2, 1);
+        let a = s.finish(4).unwrap();
+        assert_eq!(a.index, vec![[MISSING; 3], [0, 1, 1], [0, 1, MISSING], [MISSING; 3]]);
+        let mut empty = Stream::<3>::new();
+        empty.begin_face();
+        empty.corner(Some(""));
+        empty.end_face(1, 0);
+        assert!(empty.finish(1).is_none());
+    }
+
+    #[test]
+    fn colours_weld_with_their_positions() {
+        let mut c = Colors::default();
+        c.push(0, None, 1);
+        c.push(1, Some([1.0, 0.0, 0.0]), 2);
+        c.push(2, Some([0.0, 1.0, 0.0]), 3);
+        // Raw 2 welds into raw 1's position; raw 0 is used and colourless.
+        let (colors, conflicts) = c.finish(&[1, 0, 0, NONE], 2).unwrap();
+        assert_eq!(colors, vec![[1.0, 0.0, 0.0], [1.0, 1.0, 1.0]]);
+        assert_eq!(conflicts, 1);
+        assert!(Colors::default().finish(&[0], 1).is_none());
+    }
+}
