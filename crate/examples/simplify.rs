@@ -1,8 +1,10 @@
 //! Native timing/quality driver for the simplifier.
 //!
-//! `cargo run --release --example simplify -- FILE RATIO [OUT.obj] [--classic[=PASSES]] [--lock-border]`
+//! `cargo run --release --example simplify -- FILE RATIO [OUT.obj] [--classic[=PASSES]] [--lock-border] [--trace]`
 //! prints the triangle counts, the stop reason, QEM's error estimate and the simplify time alone
 //! (best of a few runs; no I/O), and writes OUT.obj (plain `v`/`f`) for ../shared/tools/hausdorff.py.
+//! `--trace` first prints the CPU time spent in each progress stage of one run (one row per
+//! report: the batched passes report once each), the profile a change should be judged by.
 
 use meshscope::simplify::{self, Method, Options, Target};
 use meshscope::{MaterialLibraries, Progress};
@@ -25,6 +27,23 @@ fn main() {
             options.passes = rest.strip_prefix('=').map(|p| p.parse().expect("passes"));
         } else if *f == "--lock-border" {
             options.lock_border = true;
+        }
+    }
+    if flags.iter().any(|f| *f == "--trace") {
+        // CPU time between progress reports, by stage: where a run spends its time.
+        let mut last = cpu_ns();
+        let mut last_stage = String::from("start");
+        let mut rows: Vec<(String, f64)> = Vec::new();
+        let mut f = |stage: &str, _: f64| {
+            let now = cpu_ns();
+            rows.push((std::mem::replace(&mut last_stage, stage.to_string()), (now - last) as f64 / 1e6));
+            last = now;
+            true
+        };
+        simplify::simplify(&mesh, &options, &mut Progress::new(&mut f)).expect("simplify");
+        rows.push((last_stage.clone(), (cpu_ns() - last) as f64 / 1e6));
+        for (stage, ms) in rows {
+            println!("  {stage:<12} {ms:8.2} ms");
         }
     }
     let runs = if mesh.triangles().len() > 200_000 { 1 } else { 3 };

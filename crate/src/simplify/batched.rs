@@ -10,13 +10,13 @@
 //! close to the exact order, a pass stops after a share of the remaining reduction and at an
 //! error threshold (a factor over the cost of the goal-th cheapest plan), so the cheapest edges
 //! go first. Passes run down to `HEAP_BELOW` × the count target, or until one stalls; the
-//! heap (`qem.rs`) does the rest exactly.
+//! heap (`heap.rs`) does the rest exactly.
 //!
 //! Why it is faster: the plans are computed in memory order rather than one neighbourhood at a
 //! time as collapses scatter over the mesh, there is no heap to sift, and the walk touches the
 //! candidates in cost order but the mesh only where it collapses.
 
-use super::qem::{Plan, Run, State};
+use super::state::{Plan, Run, State};
 use crate::error::Result;
 use crate::progress::Progress;
 use glam::DVec3;
@@ -50,7 +50,7 @@ pub(super) fn passes(
     progress: &mut Progress,
     run: &mut Run,
 ) -> Result<()> {
-    let nv = st.start.len();
+    let nv = st.vertices() as usize;
     let mut lock = vec![0u32; nv];
     let mut cands: Vec<Candidate> = Vec::new();
     let mut prev: Vec<Candidate> = Vec::new();
@@ -59,6 +59,7 @@ pub(super) fn passes(
     let mut walk: Vec<Candidate> = Vec::new();
     let mut keys: Vec<u64> = Vec::new();
     let mut scratch: Vec<u64> = Vec::new();
+    let mut upper: Vec<u32> = Vec::with_capacity(64);
     let span = run.live_in.saturating_sub(target).max(1) as f64;
     let mut pass = 0u32;
     while st.live > stop_at {
@@ -72,32 +73,23 @@ pub(super) fn passes(
         cands.clear();
         for v in 0..nv as u32 {
             cstart[v as usize] = cands.len() as u32;
-            if st.count[v as usize] == 0 {
-                continue;
-            }
+            st.upper_neighbours(v, &mut upper);
             let v_same = pass > 1 && lock[v as usize] != pass - 1;
             let old = prev_start[v as usize] as usize..prev_start[v as usize + 1] as usize;
-            let s = st.next_stamp(1);
-            for i in st.list(v) {
-                let t = st.refs[i] as usize;
-                for u in st.tris[t] {
-                    if u > v && st.mark[u as usize] != s {
-                        st.mark[u as usize] = s;
-                        if v_same && lock[u as usize] != pass - 1 {
-                            // Not found: it had no plan then (the classes and the edge's
-                            // triangles are the same), and has none now.
-                            if let Some(c) = prev[old.clone()].iter().find(|c| c.keep == u || c.remove == u) {
-                                cands.push(*c);
-                            }
-                        } else if let Some(p) = st.plan(v, u) {
-                            cands.push(Candidate {
-                                cost: p.cost,
-                                keep: p.keep,
-                                remove: p.remove,
-                                pos: p.pos.as_vec3().to_array(),
-                            });
-                        }
+            for &u in &upper {
+                if v_same && lock[u as usize] != pass - 1 {
+                    // Not found: it had no plan then (the classes and the edge's triangles are
+                    // the same), and has none now.
+                    if let Some(c) = prev[old.clone()].iter().find(|c| c.keep == u || c.remove == u) {
+                        cands.push(*c);
                     }
+                } else if let Some(p) = st.plan(v, u) {
+                    cands.push(Candidate {
+                        cost: p.cost,
+                        keep: p.keep,
+                        remove: p.remove,
+                        pos: p.pos.as_vec3().to_array(),
+                    });
                 }
             }
         }

@@ -20,7 +20,10 @@
 mod batched;
 mod classic;
 mod collapse;
+mod heap;
 mod qem;
+mod quadric;
+mod state;
 
 pub use classic::{classic_pass, flatness};
 
