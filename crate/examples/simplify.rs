@@ -46,7 +46,11 @@ fn main() {
             println!("  {stage:<12} {ms:8.2} ms");
         }
     }
-    let runs = if mesh.triangles().len() > 200_000 { 1 } else { 3 };
+    let runs = std::env::var("RUNS").ok().and_then(|r| r.parse().ok()).unwrap_or(if mesh.triangles().len() > 200_000 {
+        1
+    } else {
+        3
+    });
     let mut best = f64::INFINITY;
     let mut best_cpu = f64::INFINITY;
     let mut result = None;

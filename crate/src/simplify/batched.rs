@@ -1,7 +1,7 @@
 //! Batched QEM passes, in meshoptimizer's manner, ahead of the exact heap.
 //!
 //! One pass: plan every live edge once (one linear sweep over the vertices, each edge from its
-//! lower endpoint) and keep its cost and placement; radix-sort the plans by cost; walk them in
+//! higher endpoint) and keep its cost and placement; radix-sort the plans by cost; walk them in
 //! order and collapse each whose two endpoints no earlier collapse of this pass has touched,
 //! then lock both. A plan whose endpoints are untouched is exact (its cost and placement only
 //! depend on their quadrics and positions), and every guard is checked on the live mesh at the
@@ -16,6 +16,7 @@
 //! time as collapses scatter over the mesh, there is no heap to sift, and the walk touches the
 //! candidates in cost order but the mesh only where it collapses.
 
+use super::collapse::radix_sort_high;
 use super::state::{Plan, Run, State};
 use crate::error::Result;
 use crate::progress::Progress;
@@ -35,6 +36,7 @@ const STALL_SHARE: f64 = 0.01;
 #[derive(Clone, Copy, Debug)]
 struct Candidate {
     cost: f64,
+    err: f64,
     keep: u32,
     remove: u32,
     pos: [f32; 3],
@@ -59,7 +61,7 @@ pub(super) fn passes(
     let mut walk: Vec<Candidate> = Vec::new();
     let mut keys: Vec<u64> = Vec::new();
     let mut scratch: Vec<u64> = Vec::new();
-    let mut upper: Vec<u32> = Vec::with_capacity(64);
+    let mut lower: Vec<u32> = Vec::with_capacity(64);
     let span = run.live_in.saturating_sub(target).max(1) as f64;
     let mut pass = 0u32;
     while st.live > stop_at {
@@ -69,14 +71,14 @@ pub(super) fn passes(
 
         // Plan every edge once, from its lower endpoint. A plan of the previous pass whose two
         // endpoints that pass left alone still holds: reuse it (found among the previous
-        // plans of the lower endpoint, which sit together).
+        // plans of the higher endpoint, which sit together).
         cands.clear();
         for v in 0..nv as u32 {
             cstart[v as usize] = cands.len() as u32;
-            st.upper_neighbours(v, &mut upper);
+            st.lower_neighbours(v, &mut lower);
             let v_same = pass > 1 && lock[v as usize] != pass - 1;
             let old = prev_start[v as usize] as usize..prev_start[v as usize + 1] as usize;
-            for &u in &upper {
+            for &u in &lower {
                 if v_same && lock[u as usize] != pass - 1 {
                     // Not found: it had no plan then (the classes and the edge's triangles are
                     // the same), and has none now.
@@ -86,6 +88,7 @@ pub(super) fn passes(
                 } else if let Some(p) = st.plan(v, u) {
                     cands.push(Candidate {
                         cost: p.cost,
+                        err: p.err,
                         keep: p.keep,
                         remove: p.remove,
                         pos: p.pos.as_vec3().to_array(),
@@ -129,8 +132,14 @@ pub(super) fn passes(
             if lock[c.keep as usize] == pass || lock[c.remove as usize] == pass {
                 continue;
             }
-            let plan = Plan { keep: c.keep, remove: c.remove, pos: DVec3::from(c.pos.map(f64::from)), cost: c.cost };
-            let err = st.error_of(&plan);
+            let plan = Plan {
+                keep: c.keep,
+                remove: c.remove,
+                pos: DVec3::from(c.pos.map(f64::from)),
+                cost: c.cost,
+                err: c.err,
+            };
+            let err = c.err;
             if max_error.is_some_and(|limit| err > limit) {
                 run.skipped_for_error = true;
                 continue;
@@ -151,43 +160,4 @@ pub(super) fn passes(
         }
     }
     Ok(())
-}
-
-/// Sorts `keys` by their high 32 bits, stably (LSD radix, 11-bit digits).
-fn radix_sort_high(keys: &mut Vec<u64>, scratch: &mut Vec<u64>) {
-    scratch.clear();
-    scratch.resize(keys.len(), 0);
-    for shift in [32u32, 43, 54] {
-        let mut hist = [0usize; 2048];
-        for &k in keys.iter() {
-            hist[((k >> shift) & 0x7ff) as usize] += 1;
-        }
-        let mut acc = 0;
-        for h in hist.iter_mut() {
-            let c = *h;
-            *h = acc;
-            acc += c;
-        }
-        for &k in keys.iter() {
-            let d = ((k >> shift) & 0x7ff) as usize;
-            scratch[hist[d]] = k;
-            hist[d] += 1;
-        }
-        std::mem::swap(keys, scratch);
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn radix_sort_orders_by_the_high_half_stably() {
-        let mut keys: Vec<u64> =
-            (0..5000u64).map(|i| (u64::from((((i * 2_654_435_761) % 100_003) as f32).to_bits()) << 32) | i).collect();
-        let mut want = keys.clone();
-        want.sort_by_key(|k| (k >> 32, *k as u32));
-        radix_sort_high(&mut keys, &mut Vec::new());
-        assert_eq!(keys, want);
-    }
 }

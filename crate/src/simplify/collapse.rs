@@ -30,6 +30,30 @@ pub(crate) fn edge_table(triangles: &[[u32; 3]], keep: impl Fn(usize) -> bool) -
     keys
 }
 
+/// Sorts `keys` by their high 32 bits, stably (LSD radix, 11-bit digits).
+pub(crate) fn radix_sort_high(keys: &mut Vec<u64>, scratch: &mut Vec<u64>) {
+    scratch.clear();
+    scratch.resize(keys.len(), 0);
+    for shift in [32u32, 43, 54] {
+        let mut hist = [0usize; 2048];
+        for &k in keys.iter() {
+            hist[((k >> shift) & 0x7ff) as usize] += 1;
+        }
+        let mut acc = 0;
+        for h in hist.iter_mut() {
+            let c = *h;
+            *h = acc;
+            acc += c;
+        }
+        for &k in keys.iter() {
+            let d = ((k >> shift) & 0x7ff) as usize;
+            scratch[hist[d]] = k;
+            hist[d] += 1;
+        }
+        std::mem::swap(keys, scratch);
+    }
+}
+
 pub(crate) fn has_repeat(t: &[u32; 3]) -> bool {
     t[0] == t[1] || t[1] == t[2] || t[2] == t[0]
 }
@@ -113,6 +137,16 @@ pub(crate) mod tests {
         assert_eq!(out.triangles(), &[[0, 3, 2], [0, 1, 3]]);
         assert_eq!(out.positions().len(), 4);
         assert_eq!(out.positions()[0], Vec3::new(1.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn radix_sort_orders_by_the_high_half_stably() {
+        let mut keys: Vec<u64> =
+            (0..5000u64).map(|i| (u64::from((((i * 2_654_435_761) % 100_003) as f32).to_bits()) << 32) | i).collect();
+        let mut want = keys.clone();
+        want.sort_by_key(|k| (k >> 32, *k as u32));
+        radix_sort_high(&mut keys, &mut Vec::new());
+        assert_eq!(keys, want);
     }
 
     #[test]

@@ -132,7 +132,7 @@ pub(super) fn run(
     let mut entries: Vec<Entry> = Vec::with_capacity(initial_refs / 2 + 8);
     let mut neighbours: Vec<u32> = Vec::with_capacity(64);
     for v in 0..st.vertices() {
-        st.upper_neighbours(v, &mut neighbours);
+        st.lower_neighbours(v, &mut neighbours);
         entries.extend(neighbours.iter().filter_map(|&u| entry(st, v, u)));
     }
     let mut heap = Heap::from(entries);
@@ -154,7 +154,7 @@ pub(super) fn run(
             continue;
         }
         let Some(plan) = st.plan(e.a, e.b) else { continue };
-        let err = st.error_of(&plan);
+        let err = plan.err;
         if let Some(limit) = max_error {
             if err > limit {
                 skipped_for_error = true;

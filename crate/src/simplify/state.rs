@@ -22,10 +22,10 @@
 //!   merged list is appended at its end), marks are stamped, not cleared: no allocation per
 //!   collapse beyond the amortised growth of `refs`.
 
-use super::collapse::{compact, cross, has_repeat};
+use super::collapse::{compact, cross, has_repeat, radix_sort_high};
 use super::quadric::Quadric;
 use crate::mesh::Mesh;
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 /// Penalty-plane weight for boundary and part-border edges (times |edge|²).
 const BORDER_WEIGHT: f64 = 10.0;
@@ -41,6 +41,8 @@ pub(super) struct Plan {
     pub(super) remove: u32,
     pub(super) pos: DVec3,
     pub(super) cost: f64,
+    /// QEM's error estimate: sqrt(cost / the merged quadric's total weight).
+    pub(super) err: f64,
 }
 
 fn round_f32(p: DVec3) -> DVec3 {
@@ -66,13 +68,20 @@ pub(super) struct State {
     /// Live triangles.
     pub(super) live: usize,
     cos_limit: f64,
+    order: Renumbering,
 }
 
 impl State {
     /// The state of `mesh` before any collapse: lists, quadrics, classes.
     pub(super) fn new(mesh: &Mesh, lock_border: bool, max_normal_change_deg: f64) -> State {
         let nv = mesh.positions().len();
-        let tris: Vec<[u32; 3]> = mesh.triangles().to_vec();
+        let order = Renumbering::spatial(mesh);
+        let tris: Vec<[u32; 3]> = order
+            .tri_orig
+            .iter()
+            .map(|&t| mesh.triangles()[t as usize].map(|v| order.vertex_new[v as usize]))
+            .collect();
+        let part: Vec<u32> = order.tri_orig.iter().map(|&t| mesh.triangle_parts()[t as usize]).collect();
         let alive: Vec<bool> = tris.iter().map(|t| !has_repeat(t)).collect();
         let live = alive.iter().filter(|&&a| a).count();
 
@@ -104,7 +113,7 @@ impl State {
         }
         drop(fill);
 
-        let pos: Vec<DVec3> = mesh.positions().iter().map(|p| p.as_dvec3()).collect();
+        let pos: Vec<DVec3> = order.vertex_old.iter().map(|&v| mesh.positions()[v as usize].as_dvec3()).collect();
         let mut quad = vec![Quadric::default(); nv];
         for (t, tri) in tris.iter().enumerate() {
             if !alive[t] {
@@ -128,7 +137,7 @@ impl State {
             class: vec![FREE; nv],
             version: vec![0; nv],
             tris,
-            part: mesh.triangle_parts().to_vec(),
+            part,
             alive,
             start,
             count,
@@ -137,6 +146,7 @@ impl State {
             stamp: 0,
             live,
             cos_limit,
+            order,
         };
         st.classify(lock_border);
         st
@@ -161,12 +171,11 @@ impl State {
                 }
             }
         }
-        let mut upper = Vec::with_capacity(16);
+        let mut lower = Vec::with_capacity(16);
         let mut on_edge = Vec::with_capacity(4);
         for a in 0..nv as u32 {
-            self.upper_neighbours(a, &mut upper);
-            upper.sort_unstable();
-            for &b in &upper {
+            self.lower_neighbours(a, &mut lower);
+            for &b in &lower {
                 self.edge_triangles(a, b, &mut on_edge);
                 let border = match on_edge.len() {
                     1 => true,
@@ -234,10 +243,12 @@ impl State {
         s
     }
 
-    /// The neighbours `u > v` of `v` over its live triangles, each once, in the order its list
+    /// The neighbours `u < v` of `v` over its live triangles, each once, in the order its list
     /// meets them: every edge once when `v` runs over all vertices. This is the one loop that
-    /// enumerates edges (classification, the batched plans, the heap).
-    pub(super) fn upper_neighbours(&mut self, v: u32, out: &mut Vec<u32>) {
+    /// enumerates edges (classification, the batched plans, the heap). From the higher end:
+    /// walking `v` upwards, the lower neighbours' quadrics and triangles were just visited, so
+    /// they are still in the cache (in the spatial order, neighbours are close by).
+    pub(super) fn lower_neighbours(&mut self, v: u32, out: &mut Vec<u32>) {
         out.clear();
         if self.count[v as usize] == 0 {
             return;
@@ -249,7 +260,7 @@ impl State {
                 continue;
             }
             for u in self.tris[t] {
-                if u > v && self.mark[u as usize] != s {
+                if u < v && self.mark[u as usize] != s {
                     self.mark[u as usize] = s;
                     out.push(u);
                 }
@@ -333,17 +344,9 @@ impl State {
         } else {
             self.pos[keep as usize]
         };
-        Some(Plan { keep, remove, pos, cost: q.eval(pos) })
-    }
-
-    /// QEM's error estimate of a plan: sqrt(cost / the merged quadric's total weight).
-    pub(super) fn error_of(&self, plan: &Plan) -> f64 {
-        let area = self.quad[plan.keep as usize].area + self.quad[plan.remove as usize].area;
-        if area > 0.0 {
-            (plan.cost / area).sqrt()
-        } else {
-            0.0
-        }
+        let cost = q.eval(pos);
+        let err = if q.area > 0.0 { (cost / q.area).sqrt() } else { 0.0 };
+        Some(Plan { keep, remove, pos, cost, err })
     }
 
     /// May triangle `t` have its vertex `v` moved to `p`?
@@ -521,11 +524,87 @@ impl State {
         self.refs = fresh;
     }
 
-    /// The simplified mesh: live triangles in their order, over the vertices they use.
+    /// The simplified mesh: live triangles in the input's order, over the vertices they use (in
+    /// the input's order).
     pub(super) fn into_mesh(self, mesh: &Mesh) -> Mesh {
-        let pos: Vec<Vec3> = self.pos.iter().map(|p| p.as_vec3()).collect();
-        compact(mesh, &pos, &self.tris, &self.alive)
+        let mut pos = mesh.positions().to_vec();
+        for (new, &old) in self.order.vertex_old.iter().enumerate() {
+            pos[old as usize] = self.pos[new].as_vec3();
+        }
+        let n = self.tris.len();
+        let mut tris = vec![[0u32; 3]; n];
+        let mut alive = vec![false; n];
+        for (t, &orig) in self.order.tri_orig.iter().enumerate() {
+            tris[orig as usize] = self.tris[t].map(|v| self.order.vertex_old[v as usize]);
+            alive[orig as usize] = self.alive[t];
+        }
+        compact(mesh, &pos, &tris, &alive)
     }
+}
+
+/// The order the state keeps vertices and triangles in: vertices along a Morton curve of their
+/// positions, triangles by their lowest vertex. Scanned meshes come in no useful order (a third
+/// of the armadillo's and the bunny's edges join vertices over a thousand apart in the file), so
+/// each step of a walk over the surface missed the cache; in this order a vertex's neighbours,
+/// their quadrics and their triangles mostly sit a few cache lines away. Invisible outside:
+/// the output is in the input's order.
+struct Renumbering {
+    /// Internal vertex id → the mesh's.
+    vertex_old: Vec<u32>,
+    /// The mesh's vertex id → internal.
+    vertex_new: Vec<u32>,
+    /// Internal triangle id → the mesh's.
+    tri_orig: Vec<u32>,
+}
+
+impl Renumbering {
+    fn spatial(mesh: &Mesh) -> Renumbering {
+        let p = mesh.positions();
+        let nv = p.len();
+        let bbox = mesh.bbox();
+        let (lo, size) = (bbox.min.as_dvec3(), (bbox.max - bbox.min).as_dvec3());
+        let scale = DVec3::select(size.cmpgt(DVec3::ZERO), 1023.0 / size, DVec3::ZERO);
+        let mut keys: Vec<u64> = p
+            .iter()
+            .enumerate()
+            .map(|(v, q)| {
+                let c = ((q.as_dvec3() - lo) * scale).clamp(DVec3::ZERO, DVec3::splat(1023.0));
+                let m = spread(c.x as u32) | spread(c.y as u32) << 1 | spread(c.z as u32) << 2;
+                u64::from(m) << 32 | v as u64
+            })
+            .collect();
+        radix_sort_high(&mut keys, &mut Vec::new());
+        let vertex_old: Vec<u32> = keys.iter().map(|&k| k as u32).collect();
+        let mut vertex_new = vec![0u32; nv];
+        for (new, &old) in vertex_old.iter().enumerate() {
+            vertex_new[old as usize] = new as u32;
+        }
+        // Triangles by their lowest new vertex (a counting sort, stable: file order within).
+        let low: Vec<u32> =
+            mesh.triangles().iter().map(|t| t.map(|v| vertex_new[v as usize]).into_iter().min().unwrap_or(0)).collect();
+        let mut first = vec![0u32; nv + 1];
+        for &l in &low {
+            first[l as usize + 1] += 1;
+        }
+        for v in 0..nv {
+            first[v + 1] += first[v];
+        }
+        let mut tri_orig = vec![0u32; low.len()];
+        for (t, &l) in low.iter().enumerate() {
+            tri_orig[first[l as usize] as usize] = t as u32;
+            first[l as usize] += 1;
+        }
+        Renumbering { vertex_old, vertex_new, tri_orig }
+    }
+}
+
+/// The low 10 bits of `x` spread to every third bit (a Morton code's one axis).
+fn spread(x: u32) -> u32 {
+    let mut x = x & 0x3ff;
+    x = (x | x << 16) & 0x0300_00ff;
+    x = (x | x << 8) & 0x0300_f00f;
+    x = (x | x << 4) & 0x030c_30c3;
+    (x | x << 2) & 0x0924_9249
 }
 
 /// The running totals of one simplification, shared by the batched passes and the heap.
@@ -536,4 +615,38 @@ pub(super) struct Run {
     pub(super) skipped_for_error: bool,
     /// Live triangles at the start (for progress).
     pub(super) live_in: usize,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::collapse::tests::grid;
+    use super::*;
+
+    #[test]
+    fn morton_spreads_every_bit_to_every_third() {
+        assert_eq!(spread(0), 0);
+        assert_eq!(spread(1), 1);
+        assert_eq!(spread(2), 8);
+        assert_eq!(spread(1023), 0x0924_9249);
+        assert_eq!(spread(1024), 0, "only 10 bits");
+    }
+
+    #[test]
+    fn renumbering_is_a_permutation_with_triangles_by_their_lowest_vertex() {
+        let m = grid(7, 5);
+        let o = Renumbering::spatial(&m);
+        let mut seen = vec![false; m.positions().len()];
+        for (new, &old) in o.vertex_old.iter().enumerate() {
+            assert!(!seen[old as usize]);
+            seen[old as usize] = true;
+            assert_eq!(o.vertex_new[old as usize], new as u32);
+        }
+        let mut tris: Vec<u32> = o.tri_orig.clone();
+        tris.sort_unstable();
+        assert_eq!(tris, (0..m.triangles().len() as u32).collect::<Vec<_>>());
+        let low = |t: u32| m.triangles()[t as usize].map(|v| o.vertex_new[v as usize]).into_iter().min().unwrap();
+        assert!(o.tri_orig.windows(2).all(|w| low(w[0]) <= low(w[1])));
+        // Morton order: the corner vertex (0, 0) comes first.
+        assert_eq!(o.vertex_old[0], 0);
+    }
 }
