@@ -1,6 +1,8 @@
 // What every CLI command shares: the WASM core (the same `--target web` build as the browser
-// worker, instantiated with initSync), reading files, loading a model with the .mtl files
-// beside it, and option parsing. Errors are one line on stderr and exit code 1.
+// worker, instantiated with initSync), its defaults and limits (`core.defaults()`: no default is
+// written in the CLI), reading files, loading a model with the .mtl files beside it, placing
+// the second model of a pair, repeated runs, and option parsing. Errors are one line on stderr
+// and exit code 1.
 
 import { readFileSync, readdirSync } from 'node:fs';
 import { basename, dirname, extname, join } from 'node:path';
@@ -32,6 +34,50 @@ export async function loadCore() {
   }
   glue.setPanicLogging(false);
   return glue;
+}
+
+/** The core's one table of defaults and limits. */
+export async function coreDefaults() {
+  return (await loadCore()).defaults();
+}
+
+/** `--levels L` within the core's limit, else `fallback`. */
+export function levelsOption(value, fallback, limits, command) {
+  const levels = value ?? fallback;
+  if (levels > limits.maxLevels) throw new UsageError(`${command}: --levels must be 0 to ${limits.maxLevels}, got '${levels}'`);
+  return levels;
+}
+
+/** The placement of B from --translate-b, --rotate-b (degrees, R = Rz·Ry·Rx) and --scale-b:
+ * scaled about its origin, rotated, then moved; the core takes radians. */
+export function placementOfB(options, command) {
+  const scale = options['scale-b'] ?? 1;
+  if (!(scale > 0)) throw new UsageError(`${command}: --scale-b must be above 0, got '${scale}'`);
+  const rotation = (options['rotate-b'] ?? [0, 0, 0]).map((d) => (d * Math.PI) / 180);
+  return { position: options['translate-b'] ?? [0, 0, 0], rotation, scale };
+}
+
+/** The options every pair command takes for B's pose. */
+export const POSE_SPEC = { 'translate-b': 'vec3', 'rotate-b': 'vec3', 'scale-b': 'number' };
+
+/** `--repeat N` (default 1): how many runs in one process. */
+export function repeatOption(value, command) {
+  const n = value ?? 1;
+  if (n < 1) throw new UsageError(`${command}: --repeat must be at least 1, got '${n}'`);
+  return n;
+}
+
+/** Runs `once()` `n` times; its `ms` as the minimum (warm) and `firstMs` (cold), with the first
+ * run's result and the last one's. */
+export function repeated(n, once, msOf) {
+  const first = once();
+  let last = first;
+  let best = msOf(first);
+  for (let i = 1; i < n; i++) {
+    last = once(last);
+    best = Math.min(best, msOf(last));
+  }
+  return { first, last, ms: best, firstMs: msOf(first) };
 }
 
 function siblingLibraries(file) {

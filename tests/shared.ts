@@ -1,6 +1,8 @@
 // The shared test models and the numbers PROVENANCE.md gives for them (from an independent
 // script): tests compare what the app and CLI show against these, never against our own output.
 
+import { expect } from '@playwright/test';
+import { spawnSync } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -40,4 +42,20 @@ export function triangles(file: string): number {
   const row = provenance().get(file);
   if (!row || !Number.isInteger(row.triangles)) throw new Error(`${file} missing from PROVENANCE.md`);
   return row.triangles;
+}
+
+/** Runs the CLI: exit code, stdout, stderr. */
+export function cli(...args: string[]): { code: number | null; stdout: string; stderr: string } {
+  const r = spawnSync(process.execPath, [join(repoRoot, 'cli', 'meshscope.mjs'), ...args], { encoding: 'utf8' });
+  return { code: r.status, stdout: r.stdout, stderr: r.stderr };
+}
+
+/** One `--json` object from the CLI, which must succeed without an error line. */
+export function cliJson<T>(...args: string[]): T {
+  const r = cli(...args, '--json');
+  expect(r.stderr, 'no error').not.toMatch(/meshscope: (?!warning|note)/);
+  expect(r.code).toBe(0);
+  const lines = r.stdout.trim().split('\n');
+  expect(lines, 'exactly one JSON line').toHaveLength(1);
+  return JSON.parse(lines[0]!) as T;
 }

@@ -1,15 +1,21 @@
-// meshscope bounds FILE [--levels L] [--split varying|fixed] [--fit shrunk|half] [--step H] [--json]
+// meshscope bounds FILE [--levels L] [--split varying|fixed] [--fit shrunk|half] [--step H] [--json] [--proxies OUT]
+//
+// Defaults are the core's (`core.defaults()`: every level, the bounds panel's split and fits).
+// `--proxies OUT` writes the collider proxies (every level's boxes and spheres) in the one JSON
+// format the bounds panel downloads.
 
+import { writeFileSync } from 'node:fs';
 import { basename } from 'node:path';
-import { fmt, guard, loadCore, loadModel, parseArgs, UsageError } from '../core.mjs';
+import { coreDefaults, fmt, guard, levelsOption, loadCore, loadModel, parseArgs, UsageError } from '../core.mjs';
 
 export const usage =
   '  meshscope bounds FILE [--levels L] [--split varying|fixed] [--fit shrunk|half] [--step H] [--json]\n' +
   '                                  box and sphere hierarchies per level (coverage), Ritter and exact\n' +
   '                                  bounding spheres, exact and sampled volume (step H, model units;\n' +
-  '                                  default: longest side / 128); L = 0…12, default 12';
+  '                                  default: longest side / 128); L = 0…12, default 12; --proxies OUT writes every\n' +
+  '                                  level\'s boxes and spheres as collider proxies (the app\'s bounds JSON)';
 
-const SPEC = { json: 'flag', levels: 'int', split: ['varying', 'fixed'], fit: ['shrunk', 'half'], step: 'number' };
+const SPEC = { json: 'flag', levels: 'int', split: ['varying', 'fixed'], fit: ['shrunk', 'half'], step: 'number', proxies: 'string' };
 
 const sphere = (s) => ({ center: s.center, radius: s.radius });
 
@@ -41,22 +47,23 @@ function printHuman(file, r) {
 export async function run(args) {
   const { options, positional } = parseArgs(args, SPEC, 'bounds');
   if (positional.length !== 1) throw new UsageError('bounds takes one FILE (see meshscope --help)');
-  const levels = options.levels ?? 12;
-  if (levels > 12) throw new UsageError(`bounds: --levels must be 0 to 12, got '${levels}'`);
+  const d = await coreDefaults();
+  const levels = levelsOption(options.levels, d.cli.boundsLevels, d.limits, 'bounds');
   if (options.step !== undefined && !(options.step > 0)) throw new UsageError(`bounds: --step needs a positive number, got '${options.step}'`);
   const file = positional[0];
   const core = await loadCore();
   const ws = new core.Workspace();
   const id = loadModel(core, ws, file);
-  const request = {
-    levels,
-    split: options.split ?? 'varying',
-    fit: options.fit ?? 'shrunk',
-    sphereFit: 'exact',
-    step: options.step ?? null,
-    sphereGrid: null,
-  };
+  const request = { ...d.bounds, levels, split: options.split ?? d.bounds.split, fit: options.fit ?? d.bounds.fit, step: options.step ?? null };
   const r = guard(core, basename(file), () => ws.boundsReport(id, request));
+  if (options.proxies !== undefined) {
+    const proxies = guard(core, basename(file), () => ws.colliderProxies(id, request));
+    try {
+      writeFileSync(options.proxies, JSON.stringify(proxies) + '\n');
+    } catch (e) {
+      throw new UsageError(`cannot write '${options.proxies}': ${e.code === 'ENOENT' ? 'no such directory' : e.message}`);
+    }
+  }
   const warning = r.volume.sampled.warning;
   if (warning) process.stderr.write(`meshscope: warning: ${basename(file)}: ${warning}\n`);
   if (options.json) {

@@ -1,57 +1,55 @@
 // meshscope collide A B [--translate-b x,y,z] [--rotate-b rx,ry,rz] [--scale-b s]
-//                       [--method bvtt|classic] [--levels L] [--split varying|fixed] [--json] [--pairs]
+//                       [--method bvtt|classic] [--levels L] [--split varying|fixed] [--json] [--pairs] [--repeat N]
 //
 // B is scaled about its own origin, then rotated (degrees: rx about x, then ry about the fixed y,
 // then rz about the fixed z: R = Rz·Ry·Rx, three.js Euler order 'ZYX'), then translated; A stays
-// where its file puts it. `ms` is the query alone, `buildMs` both trees.
+// where its file puts it. `ms` is the query alone, `buildMs` both trees; with `--repeat N` the
+// query runs N times in this process: `ms` is the fastest, `firstMs` the first.
 
 import { basename } from 'node:path';
-import { fmt, guard, loadCore, loadModel, parseArgs, UsageError } from '../core.mjs';
+import { coreDefaults, fmt, guard, levelsOption, loadCore, loadModel, parseArgs, placementOfB, POSE_SPEC, repeated, repeatOption, UsageError } from '../core.mjs';
 
 export const usage =
   '  meshscope collide A B [--translate-b x,y,z] [--rotate-b rx,ry,rz] [--scale-b s]\n' +
-  '            [--method bvtt|classic] [--levels L] [--split varying|fixed] [--json] [--pairs]\n' +
+  '            [--method bvtt|classic] [--levels L] [--split varying|fixed] [--json] [--pairs] [--repeat N]\n' +
   '                                  every intersecting triangle pair of A and B (B scaled, rotated in\n' +
   '                                  degrees R = Rz·Ry·Rx, then moved); --json prints\n' +
-  '                                  {"pairs","ms","buildMs"[,"pairList"]} (ms: query only)';
+  '                                  {"pairs","ms"[,"firstMs"],"buildMs"[,"pairList"]} (ms: query only;\n' +
+  '                                  with --repeat N, the fastest of N queries, firstMs the first)';
 
-const SPEC = {
-  'translate-b': 'vec3',
-  'rotate-b': 'vec3',
-  'scale-b': 'number',
-  method: ['bvtt', 'classic'],
-  levels: 'int',
-  split: ['varying', 'fixed'],
-  json: 'flag',
-  pairs: 'flag',
-};
+const SPEC = { ...POSE_SPEC, method: ['bvtt', 'classic'], levels: 'int', split: ['varying', 'fixed'], repeat: 'int', json: 'flag', pairs: 'flag' };
+
+/** The collision method the flags ask for, with the core's defaults. */
+export function methodOf(options, d, command) {
+  const kind = options.method ?? d.collide.method.kind;
+  if (kind !== 'classic' && (options.levels !== undefined || options.split !== undefined)) {
+    throw new UsageError(`${command}: --levels and --split go with --method classic`);
+  }
+  if (kind !== 'classic') return { kind: 'bvtt' };
+  return { kind: 'classic', levels: levelsOption(options.levels, d.collide.classicLevels, d.limits, command), split: options.split ?? d.collide.split };
+}
 
 export async function run(args) {
   const { options, positional } = parseArgs(args, SPEC, 'collide');
   if (positional.length !== 2) throw new UsageError('collide takes two files, A and B (see meshscope --help)');
-  const scale = options['scale-b'] ?? 1;
-  if (!(scale > 0)) throw new UsageError(`collide: --scale-b must be above 0, got '${scale}'`);
-  const methodName = options.method ?? 'bvtt';
-  if (methodName !== 'classic' && (options.levels !== undefined || options.split !== undefined)) {
-    throw new UsageError('collide: --levels and --split go with --method classic');
-  }
-  const levels = options.levels ?? 8;
-  if (levels > 12) throw new UsageError(`collide: --levels must be 0 to 12, got '${levels}'`);
-  const method = methodName === 'classic' ? { kind: 'classic', levels, split: options.split ?? 'varying' } : { kind: 'bvtt' };
+  const placement = placementOfB(options, 'collide');
+  const d = await coreDefaults();
+  const method = methodOf(options, d, 'collide');
+  const n = repeatOption(options.repeat, 'collide');
 
   const [fileA, fileB] = positional;
   const core = await loadCore();
   const ws = new core.Workspace();
   const a = loadModel(core, ws, fileA);
   const b = loadModel(core, ws, fileB);
-  // The core's placement: scale, then R = Rz·Ry·Rx (radians), then translation.
-  const rotation = (options['rotate-b'] ?? [0, 0, 0]).map((d) => (d * Math.PI) / 180);
-  const placement = { position: options['translate-b'] ?? [0, 0, 0], rotation, scale };
   guard(core, basename(fileB), () => ws.update(b, { placement }));
-  const r = guard(core, 'collide', () => ws.collide(a, b, method));
+  const runs = repeated(n, () => guard(core, 'collide', () => ws.collide(a, b, method)), (r) => r.ms);
+  const r = runs.first;
 
   if (options.json) {
-    const out = { pairs: r.count, ms: r.ms, buildMs: r.buildMs };
+    const out = { pairs: r.count, ms: runs.ms };
+    if (options.repeat !== undefined) out.firstMs = runs.firstMs;
+    out.buildMs = r.buildMs;
     if (options.pairs) {
       const list = [];
       for (let i = 0; i < r.pairs.length; i += 2) list.push([r.pairs[i], r.pairs[i + 1]]);
@@ -64,7 +62,7 @@ export async function run(args) {
   const lines = [
     `${basename(fileA)} × ${basename(fileB)} (${how})`,
     `  ${'pairs'.padEnd(12)}${fmt(r.count)}`,
-    `  ${'query'.padEnd(12)}${r.ms.toFixed(2)} ms`,
+    `  ${'query'.padEnd(12)}${runs.ms.toFixed(2)} ms${n > 1 ? ` (fastest of ${n}; first ${runs.firstMs.toFixed(2)} ms)` : ''}`,
     `  ${'build'.padEnd(12)}${r.buildMs.toFixed(1)} ms (both trees)`,
   ];
   if (options.pairs) {

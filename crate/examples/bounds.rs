@@ -8,12 +8,12 @@
 //! `--steps` gives the sampled volume's steps as divisors of the bbox's longest side. Files are
 //! looked up as given, then in `$MESHSCOPE_MODELS` or `../shared/models`.
 
-use meshscope::bvh::levels::{coverage, Fit, LevelTree, Split};
-use meshscope::bvh::sah::Bvh;
+use meshscope::bvh::levels::{Fit, LevelTree, Split};
+use meshscope::bvh::Bvh;
 use meshscope::sphere::{self, Sphere, SphereFit, SphereTree};
 use meshscope::topology::Topology;
-use meshscope::volume::enclosed_volume;
 use meshscope::volume::sampled;
+use meshscope::volume::{coverage, enclosed_volume};
 use meshscope::Progress;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -88,10 +88,10 @@ fn main() {
         // Spheres.
         let pts = sphere::used_points(&mesh);
         let t = Instant::now();
-        let r = sphere::ritter(&pts);
+        let r = sphere::ritter(&pts).expect("a model has points");
         let ritter_ms = ms(t);
         let t = Instant::now();
-        let (e, support) = sphere::minimal_with_support(&pts);
+        let (e, support) = sphere::minimal_with_support(&pts).expect("a model has points");
         let exact_ms = ms(t);
         println!("\n| sphere | centre | radius | ms |\n|---|---|---|---|");
         println!("| Ritter | {:.5?} | {:.6} | {ritter_ms:.2} |", r.center.to_array(), r.radius);
@@ -130,12 +130,15 @@ fn main() {
         println!("|---|---|---|---|---|---|---|---|---|---|");
         let mut union_ms = 0.0;
         for level in 0..=LEVELS {
-            let c: Vec<f64> = trees.iter().map(|t| coverage(t, level, model_volume)).collect();
+            let c: Vec<f64> =
+                trees.iter().map(|t| coverage(t.level_volume(level), model_volume).unwrap_or(f64::NAN)).collect();
             let mut sc = Vec::new();
             for st in &sphere_trees {
                 let s: Vec<Sphere> = st.level_spheres(level).map(|(_, s)| s).collect();
                 let t = Instant::now();
-                sc.push(sphere::union_coverage(&s, SPHERE_GRID, model_volume).unwrap());
+                sc.push(
+                    coverage(sphere::union_volume(&s, SPHERE_GRID).unwrap().volume, model_volume).unwrap_or(f64::NAN),
+                );
                 union_ms += ms(t);
             }
             println!(

@@ -163,7 +163,7 @@ fn main() {
                     let mut c = None;
                     for _ in 0..n {
                         let t = Timer::now();
-                        c = Some(classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b));
+                        c = Some(classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b, levels));
                         qt.push(ms(t));
                     }
                     let c = c.unwrap();

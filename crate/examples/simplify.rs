@@ -34,9 +34,9 @@ fn main() {
         let mut last = cpu_ns();
         let mut last_stage = String::from("start");
         let mut rows: Vec<(String, f64)> = Vec::new();
-        let mut f = |stage: &str, _: f64| {
+        let mut f = |stage: meshscope::progress::ProgressStage, _: f64| {
             let now = cpu_ns();
-            rows.push((std::mem::replace(&mut last_stage, stage.to_string()), (now - last) as f64 / 1e6));
+            rows.push((std::mem::replace(&mut last_stage, stage.label().to_string()), (now - last) as f64 / 1e6));
             last = now;
             true
         };

@@ -4,24 +4,28 @@
 //! query, never into a rebuild.
 
 use crate::bvh::levels::{Fit, LevelTree, Split};
-use crate::bvh::sah::Bvh;
+use crate::bvh::Bvh;
 use crate::mesh::Mesh;
 use crate::progress::Progress;
 use crate::sphere::{BoundingSpheres, SphereFit, SphereTree};
 use crate::Result;
-use std::cell::{OnceCell, RefCell};
+use std::cell::{Cell, OnceCell, RefCell};
 use std::collections::HashMap;
 use std::rc::Rc;
 
+/// Per (split, fit): the deepest level tree built so far. A tree is built level by level and its
+/// first levels do not depend on how deep it goes (level 3 of a 12-level tree is the 3-level
+/// tree's leaf level), so one tree serves every depth up to its own; a deeper request replaces
+/// it. The levels experiment (levels 0…12, two split rules) thus keeps two trees, not 26.
 #[derive(Debug, Default)]
 pub struct Cache {
     bvh: OnceCell<Rc<Bvh>>,
-    levels: RefCell<HashMap<(u32, Split, Fit), Rc<LevelTree>>>,
-    builds: std::cell::Cell<usize>,
-    /// The 2012 sphere hierarchies by (levels, node fit), and Ritter's and the exact sphere.
-    sphere_trees: RefCell<HashMap<(u32, SphereFit), Rc<SphereTree>>>,
-    sphere_builds: std::cell::Cell<usize>,
-    bounding_spheres: OnceCell<BoundingSpheres>,
+    levels: RefCell<HashMap<(Split, Fit), Rc<LevelTree>>>,
+    builds: Cell<usize>,
+    /// The 2012 sphere hierarchies, the deepest per node fit, and Ritter's and the exact sphere.
+    sphere_trees: RefCell<HashMap<SphereFit, Rc<SphereTree>>>,
+    sphere_builds: Cell<usize>,
+    bounding_spheres: OnceCell<Option<BoundingSpheres>>,
 }
 
 impl Cache {
@@ -39,29 +43,9 @@ impl Cache {
         self.bvh.get().is_some()
     }
 
-    /// The 2012 level tree for these settings, built once (cancellable: a cancelled build
-    /// caches nothing).
-    pub fn levels(
-        &self,
-        mesh: &Mesh,
-        levels: u32,
-        split: Split,
-        fit: Fit,
-        progress: &mut Progress,
-    ) -> Result<Rc<LevelTree>> {
-        if let Some(t) = self.levels.borrow().get(&(levels, split, fit)) {
-            return Ok(t.clone());
-        }
-        let tree = Rc::new(LevelTree::build_with_progress(mesh, levels, split, fit, progress)?);
-        self.builds.set(self.builds.get() + 1);
-        self.levels.borrow_mut().insert((levels, split, fit), tree.clone());
-        Ok(tree)
-    }
-
-    /// A level tree for these settings with **at least** `levels` levels: a cached deeper one is
-    /// as good, because a tree is built level by level and its first levels do not depend on
-    /// how deep it goes (level 3 of a 12-level tree is the 3-level tree's leaf level). Builds
-    /// (and caches) exactly `levels` levels when none is cached.
+    /// A level tree for these settings with **at least** `levels` levels: the cached one when it
+    /// is deep enough, else one built with exactly `levels` levels, which replaces it. A
+    /// cancelled build caches nothing.
     pub fn levels_at_least(
         &self,
         mesh: &Mesh,
@@ -70,16 +54,18 @@ impl Cache {
         fit: Fit,
         progress: &mut Progress,
     ) -> Result<Rc<LevelTree>> {
-        let deeper =
-            shallowest_at_least(&self.levels.borrow(), levels, |&(l, s, f)| (s == split && f == fit).then_some(l));
-        match deeper {
-            Some(t) => Ok(t),
-            None => self.levels(mesh, levels, split, fit, progress),
+        if let Some(t) = self.levels.borrow().get(&(split, fit)).filter(|t| t.levels() >= levels) {
+            return Ok(t.clone());
         }
+        let tree = Rc::new(LevelTree::build_with_progress(mesh, levels, split, fit, progress)?);
+        self.builds.set(self.builds.get() + 1);
+        self.levels.borrow_mut().insert((split, fit), tree.clone());
+        Ok(tree)
     }
 
-    /// The 2012 sphere hierarchy with at least `levels` levels (a deeper cached one is reused,
-    /// as for [`Cache::levels_at_least`]); a cancelled build caches nothing.
+    /// The 2012 sphere hierarchy with at least `levels` levels (as for
+    /// [`Cache::levels_at_least`]: one per node fit, the deepest); a cancelled build caches
+    /// nothing.
     pub fn sphere_tree(
         &self,
         mesh: &Mesh,
@@ -87,13 +73,12 @@ impl Cache {
         fit: SphereFit,
         progress: &mut Progress,
     ) -> Result<Rc<SphereTree>> {
-        let deeper = shallowest_at_least(&self.sphere_trees.borrow(), levels, |&(l, f)| (f == fit).then_some(l));
-        if let Some(t) = deeper {
-            return Ok(t);
+        if let Some(t) = self.sphere_trees.borrow().get(&fit).filter(|t| t.levels() >= levels) {
+            return Ok(t.clone());
         }
         let tree = Rc::new(SphereTree::build_with_progress(mesh, levels, fit, progress)?);
         self.sphere_builds.set(self.sphere_builds.get() + 1);
-        self.sphere_trees.borrow_mut().insert((levels, fit), tree.clone());
+        self.sphere_trees.borrow_mut().insert(fit, tree.clone());
         Ok(tree)
     }
 
@@ -102,8 +87,9 @@ impl Cache {
         self.sphere_builds.get()
     }
 
-    /// Ritter's and the exact minimal sphere of the mesh's vertices, computed once.
-    pub fn bounding_spheres(&self, mesh: &Mesh) -> BoundingSpheres {
+    /// Ritter's and the exact minimal sphere of the mesh's vertices, computed once (`None`
+    /// without points).
+    pub fn bounding_spheres(&self, mesh: &Mesh) -> Option<BoundingSpheres> {
         *self.bounding_spheres.get_or_init(|| crate::sphere::bounding_spheres(mesh))
     }
 
@@ -111,18 +97,9 @@ impl Cache {
     pub fn builds(&self) -> usize {
         self.builds.get()
     }
-}
 
-/// The cached tree with the fewest levels that still has at least `levels`, among the keys for
-/// which `depth` gives a depth (the ones with matching settings).
-fn shallowest_at_least<K, T>(
-    trees: &HashMap<K, Rc<T>>,
-    levels: u32,
-    depth: impl Fn(&K) -> Option<u32>,
-) -> Option<Rc<T>> {
-    trees
-        .iter()
-        .filter_map(|(k, t)| depth(k).filter(|&l| l >= levels).map(|l| (l, t)))
-        .min_by_key(|&(l, _)| l)
-        .map(|(_, t)| t.clone())
+    /// How many level and sphere trees are kept (tests: "one per setting, not one per depth").
+    pub fn kept_trees(&self) -> usize {
+        self.levels.borrow().len() + self.sphere_trees.borrow().len()
+    }
 }

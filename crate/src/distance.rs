@@ -12,7 +12,7 @@
 //! Edge cases: two empty meshes are 0 apart; an empty and a non-empty one are infinitely far.
 //! If A's diagonal is 0 (a single point), the distances are absolute.
 
-use crate::bvh::sah::Bvh;
+use crate::bvh::Bvh;
 use crate::mesh::Mesh;
 use glam::{DVec3, Vec3};
 use serde::Serialize;

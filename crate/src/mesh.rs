@@ -144,6 +144,12 @@ impl<const N: usize> CornerAttribute<N> {
     }
 }
 
+// Scans of a mesh for its box, per thread, so a test can prove a hot path never makes one.
+#[cfg(test)]
+thread_local! {
+    pub(crate) static BBOX_SCANS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
 #[derive(Debug, Clone)]
 pub struct Mesh {
     positions: Vec<Vec3>,
@@ -365,6 +371,8 @@ impl Mesh {
     }
 
     pub fn bbox(&self) -> Aabb {
+        #[cfg(test)]
+        BBOX_SCANS.with(|n| n.set(n.get() + 1));
         let mut b = Aabb::EMPTY;
         for t in &self.triangles {
             for &v in t {

@@ -9,6 +9,7 @@ pub use crate::bvh::levels::{Fit, Split};
 pub use crate::collide::CollideStats;
 pub use crate::distance::Distance;
 pub use crate::error::ErrorCode;
+pub use crate::progress::ProgressStage;
 pub use crate::simplify::{AttributeWeights, SimplifyMethod, SimplifyOptions, StopReason, Target};
 pub use crate::sphere::{BoundingSpheres, Sphere, SphereFit};
 pub use crate::stats::{BoxStats, MaterialStats, MeshStats, PartStats};
@@ -17,8 +18,12 @@ pub use crate::workspace::bounds::{
     BoundsOptions, BoundsReport, ConvergencePoint, ConvergenceReport, CoverageBasis, LevelBounds, VolumeReport,
 };
 pub use crate::workspace::collide::{
-    CollideMethod, CollideReport, LevelTiming, LevelsReport, ModelPair, ModelPairsReport,
+    CollideMethod, CollideReport, ModelPair, ModelPairsReport, SceneCollision, SceneHit,
 };
+pub use crate::workspace::experiments::{
+    CopiesCell, ExperimentsOptions, ExperimentsReport, LevelTiming, LevelsOptions, LevelsReport, LodRow,
+};
+pub use crate::workspace::proxies::{ColliderProxies, ProxyBox, ProxyLevel, ProxySphere};
 pub use crate::workspace::recipe::{RecipeEntry, ReplayReport, SceneRecipe};
 pub use crate::workspace::scene::{
     CopyOptions, EntryState, LevelInfo, LoadOptions, ModelInfo, Origin, Pick, Placement, SceneInfo, ScenePatch, Up,

@@ -25,7 +25,7 @@
 use crate::bounds::Aabb;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use glam::{DVec3, Vec3};
 use serde::{Deserialize, Serialize, Serializer};
 use tsify_next::Tsify;
@@ -70,10 +70,10 @@ impl Sphere {
     }
 }
 
-/// Ritter's bounding sphere. `None`-like for no points: radius −1 at the origin.
-pub fn ritter(points: &[Vec3]) -> Sphere {
+/// Ritter's bounding sphere; `None` for no points (no sphere, rather than a radius of −1).
+pub fn ritter(points: &[Vec3]) -> Option<Sphere> {
     if points.is_empty() {
-        return Sphere::new(DVec3::ZERO, -1.0);
+        return None;
     }
     let pts = points.iter().map(|p| p.as_dvec3());
     let x = points[0].as_dvec3();
@@ -103,19 +103,19 @@ pub fn ritter(points: &[Vec3]) -> Sphere {
     }
     // Rounding in the growth steps may leave an earlier point an ulp outside.
     let r = pts.fold(r, |m, p| m.max(p.distance(c)));
-    Sphere::new(c, r)
+    Some(Sphere::new(c, r))
 }
 
-/// The exact minimal bounding sphere (Welzl, move-to-front). Radius −1 for no points.
-pub fn minimal(points: &[Vec3]) -> Sphere {
-    minimal_with_support(points).0
+/// The exact minimal bounding sphere (Welzl, move-to-front); `None` for no points.
+pub fn minimal(points: &[Vec3]) -> Option<Sphere> {
+    minimal_with_support(points).map(|(s, _)| s)
 }
 
 /// The exact minimal sphere and the indices (into `points`) of its support: the 1–4 points
-/// that define it, all on its surface.
-pub fn minimal_with_support(points: &[Vec3]) -> (Sphere, Vec<usize>) {
+/// that define it, all on its surface; `None` for no points.
+pub fn minimal_with_support(points: &[Vec3]) -> Option<(Sphere, Vec<usize>)> {
     if points.is_empty() {
-        return (Sphere::new(DVec3::ZERO, -1.0), vec![]);
+        return None;
     }
     let pts: Vec<DVec3> = points.iter().map(|p| p.as_dvec3()).collect();
     let bbox = Aabb::of_points(points.iter().copied());
@@ -134,7 +134,7 @@ pub fn minimal_with_support(points: &[Vec3]) -> (Sphere, Vec<usize>) {
     let mut ids: Vec<usize> = ball.support.iter().map(|&i| i as usize).collect();
     ids.sort_unstable();
     ids.dedup();
-    (Sphere::new(center, radius), ids)
+    Some((Sphere::new(center, radius), ids))
 }
 
 fn splitmix(state: &mut u64) -> u64 {
@@ -260,12 +260,12 @@ pub fn used_points(mesh: &Mesh) -> Vec<Vec3> {
     mesh.positions().iter().zip(&used).filter(|(_, &u)| u).map(|(p, _)| *p).collect()
 }
 
-pub fn bounding_spheres(mesh: &Mesh) -> BoundingSpheres {
+/// `None` for a mesh whose triangles use no point (one without triangles).
+pub fn bounding_spheres(mesh: &Mesh) -> Option<BoundingSpheres> {
     let pts = used_points(mesh);
-    let r = ritter(&pts);
-    let e = minimal(&pts);
+    let (r, e) = (ritter(&pts)?, minimal(&pts)?);
     let excess = if e.radius > 0.0 { (r.radius / e.radius - 1.0) * 100.0 } else { 0.0 };
-    BoundingSpheres { ritter: r, exact: e, ritter_excess_percent: excess }
+    Some(BoundingSpheres { ritter: r, exact: e, ritter_excess_percent: excess })
 }
 
 /// How each node's sphere is fitted to its triangles' vertices.
@@ -275,17 +275,6 @@ pub fn bounding_spheres(mesh: &Mesh) -> BoundingSpheres {
 pub enum SphereFit {
     Ritter,
     Exact,
-}
-
-impl std::str::FromStr for SphereFit {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<SphereFit> {
-        match s {
-            "ritter" => Ok(SphereFit::Ritter),
-            "exact" => Ok(SphereFit::Exact),
-            _ => Err(Error::InvalidArgument(format!("sphere fit '{s}': expected 'ritter' or 'exact'"))),
-        }
-    }
 }
 
 /// The 2012 sphere hierarchy in one implicit array (children of `i` at `2i + 1`, `2i + 2`).
@@ -340,14 +329,14 @@ impl SphereTree {
                     }
                 }
             }
-            Some(match fit {
+            match fit {
                 SphereFit::Ritter => ritter(pts),
                 SphereFit::Exact => minimal(pts),
-            })
+            }
         };
         ranges[0] = (0, tris.len() as u32);
         spheres[0] = fit_range(&order, 0, &mut pts);
-        progress.report("sphere levels", 0.0)?;
+        progress.report(ProgressStage::SphereLevels, 0.0)?;
         for level in 0..levels {
             let axis = (level % 3) as usize;
             for i in level_range(level) {
@@ -373,7 +362,7 @@ impl SphereTree {
                 spheres[2 * i + 1] = fit_range(&order[s as usize..mid as usize], 2 * i + 1, &mut pts);
                 spheres[2 * i + 2] = fit_range(&order[mid as usize..e as usize], 2 * i + 2, &mut pts);
             }
-            progress.report("sphere levels", (level + 1) as f64 / levels as f64)?;
+            progress.report(ProgressStage::SphereLevels, (level + 1) as f64 / levels as f64)?;
         }
         Ok(SphereTree { levels, fit, spheres, ranges, order })
     }
@@ -543,11 +532,6 @@ fn count_points((a, b): (f64, f64), origin: f64, h: f64, n: i64) -> u64 {
     (hi - lo + 1).max(0) as u64
 }
 
-/// Union volume of the spheres / |model volume|.
-pub fn union_coverage(spheres: &[Sphere], resolution: u32, model_volume: f64) -> Result<f64> {
-    Ok(union_volume(spheres, resolution)?.volume / model_volume.abs())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -556,10 +540,19 @@ mod tests {
         (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect()
     }
 
+    /// The smell: no points gave a "sphere" of radius −1 that every caller had to know about.
+    #[test]
+    fn no_points_no_sphere() {
+        assert_eq!(ritter(&[]), None);
+        assert_eq!(minimal(&[]), None);
+        assert!(minimal_with_support(&[]).is_none());
+        assert_eq!(ritter(&[Vec3::ONE]).map(|s| (s.center, s.radius)), Some((DVec3::ONE, 0.0)));
+    }
+
     #[test]
     fn cube_spheres_are_half_the_diagonal() {
-        let r = ritter(&cube_points());
-        let (m, support) = minimal_with_support(&cube_points());
+        let r = ritter(&cube_points()).unwrap();
+        let (m, support) = minimal_with_support(&cube_points()).unwrap();
         let want = 3f64.sqrt() / 2.0;
         assert!((r.radius - want).abs() < 1e-12);
         assert!((m.radius - want).abs() < 1e-12);
@@ -579,16 +572,16 @@ mod tests {
         }
         // Not a full circle (a ≤ 6.28), so the exact radius is that of the arc's chord span:
         // the arc covers more than a half circle, so the minimal circle is the circle itself.
-        let (m, support) = minimal_with_support(&p);
+        let (m, support) = minimal_with_support(&p).unwrap();
         assert!((m.radius - 2.0).abs() < 1e-6, "{}", m.radius);
         assert!((2..=4).contains(&support.len()));
-        assert!(m.radius <= ritter(&p).radius * (1.0 + 1e-9));
+        assert!(m.radius <= ritter(&p).unwrap().radius * (1.0 + 1e-9));
     }
 
     #[test]
     fn collinear_points() {
         let p: Vec<Vec3> = (0..100).map(|i| Vec3::new(i as f32, 2.0 * i as f32, 0.0)).collect();
-        let m = minimal(&p);
+        let m = minimal(&p).unwrap();
         let want = (99f64 * 99.0 * 5.0).sqrt() / 2.0;
         assert!((m.radius - want).abs() < 1e-9 * want);
     }
@@ -605,7 +598,7 @@ mod tests {
                 Vec3::new((s * t.cos()) as f32, (s * t.sin()) as f32, u as f32)
             })
             .collect();
-        let m = minimal(&p);
+        let m = minimal(&p).unwrap();
         assert!(m.radius <= 1.0 + 1e-6 && m.radius > 0.99);
     }
 

@@ -77,3 +77,42 @@ pub fn uv_sphere_obj(nu: usize, nv: usize) -> String {
     }
     s
 }
+
+/// A workspace holding one closed 528-triangle ball per name (`uv_sphere_obj(24, 12)`).
+pub fn balls(names: &[&str]) -> (crate::Workspace, Vec<crate::workspace::MeshId>) {
+    let mut ws = crate::Workspace::new();
+    let ball = uv_sphere_obj(24, 12);
+    let ids = names.iter().map(|n| ws.load_obj(n, ball.as_bytes(), &mut crate::Progress::none()).unwrap()).collect();
+    (ws, ids)
+}
+
+/// Octahedron subdivided `n` times, vertices projected on the unit sphere, as OBJ.
+pub fn octa_ball_obj(n: u32) -> String {
+    use glam::DVec3;
+    let mut v = vec![DVec3::X, DVec3::NEG_X, DVec3::Y, DVec3::NEG_Y, DVec3::Z, DVec3::NEG_Z];
+    let mut f: Vec<[usize; 3]> =
+        vec![[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
+    for _ in 0..n {
+        let mut mid = std::collections::HashMap::new();
+        let mut next = Vec::new();
+        let mut m = |a: usize, b: usize, v: &mut Vec<DVec3>| {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                v.push(((v[a] + v[b]) * 0.5).normalize());
+                v.len() - 1
+            })
+        };
+        for [a, b, c] in f {
+            let (ab, bc, ca) = (m(a, b, &mut v), m(b, c, &mut v), m(c, a, &mut v));
+            next.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+        }
+        f = next;
+    }
+    let mut s = String::new();
+    for p in &v {
+        s.push_str(&format!("v {} {} {}\n", p.x, p.y, p.z));
+    }
+    for [a, b, c] in f {
+        s.push_str(&format!("f {} {} {}\n", a + 1, b + 1, c + 1));
+    }
+    s
+}

@@ -3,10 +3,11 @@
 //! unless CI=true).
 
 use glam::{DVec3, Vec3};
-use meshscope::bvh::levels::{coverage, level_range, Fit, LevelTree, Split};
+use meshscope::bvh::levels::{level_range, Fit, LevelTree, Split};
 use meshscope::bvh::Bvh;
 use meshscope::sphere::{self, Sphere, SphereFit, SphereTree};
 use meshscope::topology::Topology;
+use meshscope::volume::coverage;
 use meshscope::volume::sampled::{self, LineQuery};
 use meshscope::{Aabb, Mesh, Part, Progress};
 use std::cell::Cell;
@@ -123,8 +124,8 @@ fn closed_forms_cube_icosahedron_uv_sphere() {
         let v = exact_volume(&m);
         assert!(rel(v, volume) < 1e-6, "{name}: volume {v} vs {volume}");
         let pts = sphere::used_points(&m);
-        let exact = sphere::minimal(&pts);
-        let ritter = sphere::ritter(&pts);
+        let exact = sphere::minimal(&pts).unwrap();
+        let ritter = sphere::ritter(&pts).unwrap();
         assert!(rel(exact.radius, radius) < 1e-6, "{name}: radius {} vs {radius}", exact.radius);
         assert!(exact.center.length() < 1e-6 * radius || name == "cube", "{name}: centre {}", exact.center);
         assert!(exact.radius <= ritter.radius * (1.0 + 1e-9), "{name}: exact larger than Ritter");
@@ -133,7 +134,7 @@ fn closed_forms_cube_icosahedron_uv_sphere() {
             for fit in [Fit::Half, Fit::Shrunk] {
                 let tree = LevelTree::build(&m, 3, split, fit);
                 for level in 0..=1 {
-                    let c = coverage(&tree, level, v);
+                    let c = coverage(tree.level_volume(level), v).unwrap();
                     assert!(rel(c, bbox_volume / volume) < 1e-6, "{name} {split:?} {fit:?} level {level}: {c}");
                 }
             }
@@ -141,7 +142,7 @@ fn closed_forms_cube_icosahedron_uv_sphere() {
         // Sphere coverage of level 0: the exact sphere's volume over the model's.
         let st = SphereTree::build(&m, 0, SphereFit::Exact);
         let root: Vec<Sphere> = st.level_spheres(0).map(|(_, s)| s).collect();
-        let c = sphere::union_coverage(&root, 256, v).unwrap();
+        let c = coverage(sphere::union_volume(&root, 256).unwrap().volume, v).unwrap();
         let want = 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) / volume;
         assert!(rel(c, want) < 0.005, "{name}: sphere coverage {c} vs {want}");
         // The sampled volume converges.
@@ -260,8 +261,8 @@ fn check_sphere_tree(name: &str, m: &Mesh, tree: &SphereTree) {
 }
 
 fn check_exact_sphere(name: &str, points: &[Vec3]) {
-    let (exact, support) = sphere::minimal_with_support(points);
-    let ritter = sphere::ritter(points);
+    let (exact, support) = sphere::minimal_with_support(points).unwrap();
+    let ritter = sphere::ritter(points).unwrap();
     let tol = 1e-9 * exact.radius;
     for p in points {
         assert!(exact.contains(p.as_dvec3(), tol), "{name}: exact sphere misses {p}");
@@ -342,9 +343,10 @@ fn level_trees_on_models() {
         }
         assert!(seen.iter().all(|&s| s), "{name}: level 12 loses a triangle");
         for level in 0..=12 {
-            assert!(coverage(&shrunk, level, v) <= coverage(&half, level, v) * (1.0 + 1e-9), "{name} level {level}");
+            let cover = |t: &LevelTree, l: u32| coverage(t.level_volume(l), v).unwrap();
+            assert!(cover(&shrunk, level) <= cover(&half, level) * (1.0 + 1e-9), "{name} level {level}");
         }
-        assert!(coverage(&shrunk, 12, v) < coverage(&shrunk, 0, v));
+        assert!(coverage(shrunk.level_volume(12), v) < coverage(shrunk.level_volume(0), v));
     }
 }
 
@@ -354,7 +356,7 @@ fn spheres_on_models() {
         let Some(m) = load(name) else { return };
         let pts = sphere::used_points(&m);
         check_exact_sphere(name, &pts);
-        let b = sphere::bounding_spheres(&m);
+        let b = sphere::bounding_spheres(&m).unwrap();
         assert!(
             b.ritter_excess_percent >= 0.0 && b.ritter_excess_percent < 25.0,
             "{name}: {}",

@@ -73,6 +73,10 @@ fn options_from_an_empty_object_are_the_defaults() {
     assert_eq!(from_empty::<LoadOptions>(), LoadOptions::default());
     assert_eq!(from_empty::<CopyOptions>(), CopyOptions::default());
     assert_eq!(from_empty::<ScenePatch>(), ScenePatch::default());
+    assert_eq!(from_empty::<LevelsOptions>(), LevelsOptions::default());
+    assert_eq!(LevelsOptions::default().max_levels, DEFAULTS.experiments.max_levels);
+    assert_eq!(from_empty::<ExperimentsOptions>(), ExperimentsOptions::default());
+    assert_eq!(ExperimentsOptions::default().copies, DEFAULTS.experiments.copies);
     // A partial object keeps the defaults of what it leaves out.
     let o: SimplifyOptions = serde_json::from_str(r#"{"method":"classic","passes":2}"#).unwrap();
     assert_eq!(o, SimplifyOptions { method: SimplifyMethod::Classic, passes: Some(2), ..DEFAULTS.simplify });
@@ -114,6 +118,9 @@ fn enums_encode_as_their_codes() {
     configured::<CoverageBasis>();
     configured::<Origin>();
     configured::<CollideMethod>();
+    configured::<ProgressStage>();
+    assert_eq!(serde_json::to_value(ProgressStage::BoxLevels).unwrap(), "box levels");
+    assert_eq!(ProgressStage::BoxLevels.label(), "box levels", "the code is the label");
     let codes = |v: Value| v.as_str().unwrap().to_string();
     assert_eq!(codes(serde_json::to_value(ErrorCode::InvalidArgument).unwrap()), "invalid-argument");
     assert_eq!(codes(serde_json::to_value(StopReason::AtOrAboveInput).unwrap()), "at-or-above-input");
@@ -167,6 +174,13 @@ fn reports_encode_as_declared() {
         encodes_as_declared(&b.spheres);
         encodes_as_declared(&b.spheres.exact);
         encodes_as_declared(&b.options);
+        let x = ws
+            .collider_proxies(id, &BoundsOptions { levels: 1, ..BoundsOptions::default() }, &mut Progress::none())
+            .unwrap();
+        encodes_as_declared(&x);
+        encodes_as_declared(&x.levels[0]);
+        encodes_as_declared(&x.levels[0].boxes[0]);
+        encodes_as_declared(&x.levels[0].spheres[0]);
         let c = ws.bounds_convergence(id, Some(&[0.5]), &mut Progress::none()).unwrap();
         encodes_as_declared(&c);
         encodes_as_declared(&c.points[0]);
@@ -178,9 +192,23 @@ fn reports_encode_as_declared() {
     let m = ws.colliding_models(&[a, l, open], CollideMethod::Bvtt, &mut Progress::none()).unwrap();
     encodes_as_declared(&m);
     encodes_as_declared(&m.pairs[0]);
-    let t = ws.collide_levels(a, l, 1, None, &mut Progress::none()).unwrap();
+    let t = ws
+        .collide_levels(a, l, &LevelsOptions { max_levels: 1, ..LevelsOptions::default() }, &mut Progress::none())
+        .unwrap();
     encodes_as_declared(&t);
     encodes_as_declared(&t.rows[0]);
+    encodes_as_declared(&t.rows[1]);
+    let scene = ws.collide_scene(a, &[a, l, open], CollideMethod::Bvtt, true, &mut Progress::none()).unwrap();
+    encodes_as_declared(&scene);
+    encodes_as_declared(&scene.hits[0]);
+    let alone = ws.collide_scene(a, &[a, l], CollideMethod::Bvtt, false, &mut Progress::none()).unwrap();
+    assert!(alone.models.is_none(), "the sample has its null");
+    encodes_as_declared(&alone);
+    let options = ExperimentsOptions { lod_ratios: vec![1.0], copies: vec![1], ..ExperimentsOptions::default() };
+    let x = ws.experiments(a, l, &options, &mut Progress::none()).unwrap();
+    encodes_as_declared(&x);
+    encodes_as_declared(&x.rows[0]);
+    encodes_as_declared(&x.rows[0].cells[0]);
     let pick = ws.pick(&[a], glam::DVec3::new(0.1, 0.1, 5.0), glam::DVec3::NEG_Z).unwrap();
     encodes_as_declared(&pick);
     configured::<ReplayReport>();

@@ -3,7 +3,7 @@
 //! xyz; 4 per sphere: centre xyz, radius), in model coordinates.
 
 use super::{with_progress, Arg, JsResult, Workspace};
-use crate::schema::{BoundsOptions, BoundsReport, ConvergenceReport};
+use crate::schema::{BoundsOptions, BoundsReport, ColliderProxies, ConvergenceReport};
 use js_sys::Function;
 use wasm_bindgen::prelude::*;
 
@@ -99,6 +99,19 @@ impl Workspace {
     ) -> JsResult<LevelArrays> {
         let options = options.get()?;
         Ok(with_progress(progress, |p| self.inner.bounds_all_spheres(id, &options, p))?.into())
+    }
+
+    /// Every level's boxes and spheres as collider proxies (the bounds download, `meshscope
+    /// bounds --proxies`).
+    #[wasm_bindgen(js_name = colliderProxies)]
+    pub fn collider_proxies(
+        &self,
+        id: u32,
+        options: Arg<BoundsOptions>,
+        progress: Option<Function>,
+    ) -> JsResult<ColliderProxies> {
+        let options = options.get()?;
+        with_progress(progress, |p| self.inner.collider_proxies(id, &options, p))
     }
 
     /// The sampled volume at each step (model units; default: longest side / 16 … 256) beside

@@ -3,8 +3,10 @@
 //! A pair list leaves as a `Uint32Array` (two ids per pair: triangle of `a`, triangle of `b`),
 //! never as JSON; the rest of a report is the core's own struct, serialized once.
 
-use super::{to_js, with_progress, Arg, JsResult, Workspace};
-use crate::schema::{CollideMethod, LevelsReport, ModelPairsReport, Split};
+use super::{or_default, to_js, with_progress, Arg, JsResult, Workspace};
+use crate::schema::{
+    CollideMethod, ExperimentsOptions, ExperimentsReport, LevelsOptions, LevelsReport, ModelPairsReport, Split,
+};
 use js_sys::Function;
 use wasm_bindgen::prelude::*;
 
@@ -14,6 +16,14 @@ const TS: &'static str = r#"
  * triangle of b), sorted, no duplicates. */
 export interface CollideResult extends CollideReport {
     pairs: Uint32Array;
+}
+/** One hit of `Workspace.collideScene`, with its pairs (triangle of the focus, triangle of `id`). */
+export interface SceneHitResult extends SceneHit {
+    pairs: Uint32Array;
+}
+/** `Workspace.collideScene`: the core's `SceneCollision` with each hit's pairs. */
+export interface SceneCollisionResult extends Omit<SceneCollision, "hits"> {
+    hits: SceneHitResult[];
 }
 "#;
 
@@ -59,20 +69,53 @@ impl Workspace {
         Ok(self.inner.placed_boxes_overlap(a, b)?)
     }
 
+    /// The focus model against every other of `ids` whose placed box meets its own (each hit
+    /// with its pairs, for the highlight), and with `list` every colliding pair of models.
+    #[wasm_bindgen(js_name = collideScene, unchecked_return_type = "SceneCollisionResult")]
+    pub fn collide_scene(
+        &self,
+        focus: u32,
+        ids: &[u32],
+        method: Arg<CollideMethod>,
+        list: bool,
+        progress: Option<Function>,
+    ) -> JsResult<JsValue> {
+        let method = method.get()?;
+        let report = with_progress(progress, |p| self.inner.collide_scene(focus, ids, method, list, p))?;
+        let out = to_js(&report)?;
+        let hits = js_sys::Reflect::get(&out, &"hits".into()).map_err(|_| crate::Error::Internal("no hits".into()))?;
+        for (k, hit) in report.hits.iter().enumerate() {
+            attach_pairs(&js_sys::Reflect::get_u32(&hits, k as u32).unwrap_or(JsValue::UNDEFINED), &hit.pairs)?;
+        }
+        Ok(out)
+    }
+
     /// The 2012 timing table on one pair: bvtt, then classic fixed and varying at levels
-    /// `0..=maxLevels` (default 12). A level whose exact-test estimate passes `limit` (default:
-    /// about 2 s of work) is skipped. Cancellable.
+    /// `0..=maxLevels`; a level whose exact-test estimate passes `limit` is skipped.
+    /// Cancellable.
     #[wasm_bindgen(js_name = collideLevels)]
     pub fn collide_levels(
         &self,
         a: u32,
         b: u32,
-        max_levels: Option<u32>,
-        limit: Option<f64>,
+        options: Option<Arg<LevelsOptions>>,
         progress: Option<Function>,
     ) -> JsResult<LevelsReport> {
-        let max = max_levels.unwrap_or(crate::schema::DEFAULTS.experiments.max_levels);
-        with_progress(progress, |p| self.inner.collide_levels(a, b, max, limit, p))
+        let options = or_default(options)?;
+        with_progress(progress, |p| self.inner.collide_levels(a, b, &options, p))
+    }
+
+    /// The 2012 LoD × N table on one pair (levels of detail by qem, N copies side by side);
+    /// nothing is added to the scene. Cancellable.
+    pub fn experiments(
+        &self,
+        a: u32,
+        b: u32,
+        options: Option<Arg<ExperimentsOptions>>,
+        progress: Option<Function>,
+    ) -> JsResult<ExperimentsReport> {
+        let options = or_default(options)?;
+        with_progress(progress, |p| self.inner.experiments(a, b, &options, p))
     }
 
     /// Upper bound on the exact tests of a classic query (leaf pairs and their triangle

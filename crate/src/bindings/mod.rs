@@ -14,6 +14,7 @@ mod scene;
 mod simplify;
 
 use crate::error::{Error, ErrorCode};
+use crate::progress::ProgressStage;
 use crate::workspace::Workspace as CoreWorkspace;
 use js_sys::Function;
 use serde::de::DeserializeOwned;
@@ -180,7 +181,7 @@ impl Workspace {
                     return Ok(());
                 }
                 if elapsed >= quiet {
-                    p.report("busy", elapsed / ms)?;
+                    p.report(ProgressStage::Busy, elapsed / ms)?;
                 }
             }
         })
@@ -193,9 +194,9 @@ pub(crate) fn with_progress<T>(
     callback: Option<Function>,
     f: impl FnOnce(&mut crate::progress::Progress) -> crate::Result<T>,
 ) -> JsResult<T> {
-    let mut report = |stage: &str, fraction: f64| match &callback {
+    let mut report = |stage: ProgressStage, fraction: f64| match &callback {
         Some(cb) => cb
-            .call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction))
+            .call2(&JsValue::NULL, &JsValue::from_str(stage.label()), &JsValue::from_f64(fraction))
             .map_or(true, |v| v != JsValue::FALSE),
         None => true,
     };

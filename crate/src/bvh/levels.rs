@@ -35,7 +35,7 @@
 use crate::bounds::Aabb;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use glam::{DVec3, Vec3};
 use serde::{Deserialize, Serialize};
 use tsify_next::Tsify;
@@ -65,28 +65,6 @@ pub enum Fit {
     Shrunk,
 }
 
-impl std::str::FromStr for Split {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Split> {
-        match s {
-            "varying" => Ok(Split::Varying),
-            "fixed" => Ok(Split::Fixed),
-            _ => Err(Error::InvalidArgument(format!("split rule '{s}': expected 'varying' or 'fixed'"))),
-        }
-    }
-}
-
-impl std::str::FromStr for Fit {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Fit> {
-        match s {
-            "half" => Ok(Fit::Half),
-            "shrunk" => Ok(Fit::Shrunk),
-            _ => Err(Error::InvalidArgument(format!("box fit '{s}': expected 'half' or 'shrunk'"))),
-        }
-    }
-}
-
 /// The implicit tree: boxes, cut planes and triangle lists of every node.
 #[derive(Debug, Clone)]
 pub struct LevelTree {
@@ -98,22 +76,6 @@ pub struct LevelTree {
     cuts: Vec<(u8, f32)>,
     offsets: Vec<u32>,
     items: Vec<u32>,
-}
-
-/// One level of the tree, as the UI and the CLI show it.
-#[derive(Debug, Clone, PartialEq, Serialize, Tsify)]
-#[tsify(missing_as_null)]
-#[serde(rename_all = "camelCase")]
-pub struct LevelSummary {
-    pub level: u32,
-    /// Non-empty boxes.
-    pub boxes: usize,
-    /// Σ box volumes.
-    pub volume: f64,
-    /// Σ box volumes / model volume.
-    pub coverage: f64,
-    /// Σ triangles over the level's nodes / triangles: how many straddle (1 = none).
-    pub duplication: f64,
 }
 
 /// Number of nodes of a tree with `levels` levels below the root.
@@ -163,7 +125,7 @@ impl LevelTree {
         let total = (tris.len().max(1) * levels.max(1) as usize) as f64;
         let mut done = 0usize;
         let mut next_report = 0usize;
-        progress.report("box levels", 0.0)?;
+        progress.report(ProgressStage::BoxLevels, 0.0)?;
         let mut left: Vec<u32> = Vec::new();
         let mut right: Vec<u32> = Vec::new();
         for level in 0..levels {
@@ -219,7 +181,7 @@ impl LevelTree {
                     }
                     done += end - start;
                     if done >= next_report {
-                        progress.report("box levels", done as f64 / total)?;
+                        progress.report(ProgressStage::BoxLevels, done as f64 / total)?;
                         next_report = done + 8192;
                     }
                 }
@@ -242,7 +204,7 @@ impl LevelTree {
                 }
             }
         }
-        progress.report("box levels", 1.0)?;
+        progress.report(ProgressStage::BoxLevels, 1.0)?;
         items.shrink_to_fit();
         Ok(LevelTree { levels, split, fit, boxes, cuts, offsets, items })
     }
@@ -300,30 +262,10 @@ impl LevelTree {
         out
     }
 
-    /// One summary per level 0…levels.
-    pub fn summary(&self, model_volume: f64) -> Vec<LevelSummary> {
-        let n = self.boxes.first().map_or(0, |_| self.node_triangles(0).len()).max(1);
-        (0..=self.levels)
-            .map(|level| {
-                let volume: f64 = self.level_boxes(level).map(|(_, b)| b.volume()).sum();
-                let held: usize = level_range(level).map(|i| self.node_triangles(i).len()).sum();
-                LevelSummary {
-                    level,
-                    boxes: self.level_boxes(level).count(),
-                    volume,
-                    coverage: volume / model_volume.abs(),
-                    duplication: held as f64 / n as f64,
-                }
-            })
-            .collect()
+    /// Σ volumes of the non-empty boxes of a level (what coverage divides by the model's).
+    pub fn level_volume(&self, level: u32) -> f64 {
+        self.level_boxes(level).map(|(_, b)| b.volume()).sum()
     }
-}
-
-/// Σ box volumes of a level / model volume (its absolute value: an inward-facing mesh has a
-/// negative signed volume). Pass the exact volume of a closed mesh, the sampled one otherwise.
-pub fn coverage(tree: &LevelTree, level: u32, model_volume: f64) -> f64 {
-    let volume: f64 = tree.level_boxes(level).map(|(_, b)| b.volume()).sum();
-    volume / model_volume.abs()
 }
 
 fn to_d(b: Aabb) -> (DVec3, DVec3) {
@@ -420,6 +362,7 @@ fn clip_plane(poly: &[DVec3], out: &mut [DVec3; 9], axis: usize, c: f64, keep_ab
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::volume::coverage;
 
     fn cube() -> Mesh {
         crate::testing::cube(1.0, Vec3::ZERO)
@@ -451,14 +394,14 @@ mod tests {
             let half = LevelTree::build(&cube(), 6, split, Fit::Half);
             let shrunk = LevelTree::build(&cube(), 6, split, Fit::Shrunk);
             for level in 0..=3 {
-                assert_eq!(coverage(&half, level, 1.0), 1.0);
-                assert_eq!(coverage(&shrunk, level, 1.0), 1.0);
+                assert_eq!(coverage(half.level_volume(level), 1.0), Some(1.0));
+                assert_eq!(coverage(shrunk.level_volume(level), 1.0), Some(1.0));
             }
             // 4×4×4 cells: the 8 inner ones are empty.
             assert_eq!(half.level_boxes(6).count(), 56);
-            assert!((coverage(&half, 6, 1.0) - 56.0 / 64.0).abs() < 1e-12);
+            assert!((half.level_volume(6) - 56.0 / 64.0).abs() < 1e-12);
             // Shrunk: a cell touching one face is flat; only edge and corner cells keep volume.
-            assert!((coverage(&shrunk, 6, 1.0) - 32.0 / 64.0).abs() < 1e-12, "{split:?}");
+            assert!((shrunk.level_volume(6) - 32.0 / 64.0).abs() < 1e-12, "{split:?}");
         }
     }
 

@@ -68,9 +68,9 @@ pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose
     }
     stack[0] = Item { a: 0, b: 0, bmin: root_b.min, bmax: root_b.max };
     let mut sp = 1usize;
-    let mut box_tests = 1u32;
-    let mut tri_box_tests = 0u32;
-    let mut exact_tests = 0u32;
+    let mut box_tests = 1u64;
+    let mut tri_box_tests = 0u64;
+    let mut exact_tests = 0u64;
     while sp > 0 {
         sp -= 1;
         let it = stack[sp];

@@ -49,11 +49,12 @@ pub struct Collision {
 #[tsify(missing_as_null)]
 pub struct CollideStats {
     /// Box–box tests between tree nodes (bvtt) or leaf boxes (classic).
-    pub box_tests: u32,
+    pub box_tests: u64,
     /// Triangle-box tests (per-triangle culls).
-    pub triangle_box_tests: u32,
-    /// Exact triangle–triangle tests run.
-    pub exact_tests: u32,
+    pub triangle_box_tests: u64,
+    /// Exact triangle–triangle tests run (a classic level 0 of two 100k meshes is 1e10: past
+    /// `u32`).
+    pub exact_tests: u64,
 }
 
 impl Collision {

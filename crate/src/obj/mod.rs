@@ -17,7 +17,7 @@ use crate::error::Result;
 use crate::mesh::Mesh;
 use ahash::AHashMap as HashMap;
 
-pub use crate::progress::Progress;
+pub use crate::progress::{Progress, ProgressStage};
 pub use mtl::MaterialLibraries;
 
 /// Larger polygons are refused: a fan over a million-vertex outline is a million slivers, and
@@ -35,7 +35,7 @@ pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress
     let text = lines::decode(bytes)?;
     let parsed = prepass::parse(&text, libraries, progress)?;
     drop(text);
-    progress.report("indexing", 0.0)?;
+    progress.report(ProgressStage::Indexing, 0.0)?;
     let mut warnings = parsed.warnings;
 
     // Colours: every supplied library `mtllib` named, later definitions winning (as in tobj).
@@ -71,7 +71,7 @@ pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress
             *slot = materials[material as usize].color;
         }
     }
-    progress.report("indexing", 0.5)?;
+    progress.report(ProgressStage::Indexing, 0.5)?;
     let mut mesh = Mesh::new(parsed.positions, parsed.triangles, parsed.triangle_parts, parts)?
         .with_materials(parsed.triangle_materials, materials)?;
     if let Some(uvs) = parsed.uvs {
@@ -83,7 +83,7 @@ pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress
     if let Some(colors) = parsed.colors {
         mesh = mesh.with_colors(colors)?;
     }
-    progress.report("indexing", 1.0)?;
+    progress.report(ProgressStage::Indexing, 1.0)?;
     Ok(LoadedObj { mesh, warnings })
 }
 
@@ -518,8 +518,8 @@ mod tests {
     #[test]
     fn progress_reaches_the_end() {
         let mut seen = Vec::new();
-        let mut record = |s: &str, f: f64| {
-            seen.push((s.to_string(), f));
+        let mut record = |s: ProgressStage, f: f64| {
+            seen.push((s.label().to_string(), f));
             true
         };
         load(

@@ -16,7 +16,7 @@ use super::mtl::{file_key, MaterialLibraries};
 use super::MAX_FACE_VERTICES;
 use crate::error::{Error, Result};
 use crate::mesh::{CornerAttribute, Material, Part};
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use crate::weld::Welder;
 use ahash::AHashMap as HashMap;
 use glam::Vec3;
@@ -182,7 +182,7 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
 
     for_each_logical_line(text, keeps_hash, |line_no, byte_pos, raw| {
         if byte_pos >= next_report {
-            progress.report("parsing", byte_pos as f64 / text.len().max(1) as f64)?;
+            progress.report(ProgressStage::Parsing, byte_pos as f64 / text.len().max(1) as f64)?;
             next_report = byte_pos + (1 << 20);
         }
         let trimmed = raw.trim_start();
@@ -313,7 +313,7 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
         }
         Ok(())
     })?;
-    progress.report("parsing", 1.0)?;
+    progress.report(ProgressStage::Parsing, 1.0)?;
 
     if s.faces == 0 {
         let mut detail = format!("{} vertices and no polygon of 3 or more vertices", s.welder.raw_len());

@@ -19,7 +19,7 @@
 use super::collapse::radix_sort_high;
 use super::state::{Plan, Run, State};
 use crate::error::Result;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use glam::DVec3;
 
 /// The batched passes hand over to the exact heap at this many times the count target.
@@ -66,7 +66,7 @@ pub(super) fn passes(
     let mut pass = 0u32;
     while st.live > stop_at {
         pass += 1;
-        progress.report("collapsing", (run.live_in - st.live) as f64 / span)?;
+        progress.report(ProgressStage::Collapsing, (run.live_in - st.live) as f64 / span)?;
         st.compact_refs();
 
         // Plan every edge once, from its lower endpoint. A plan of the previous pass whose two

@@ -22,7 +22,7 @@ use super::{stop, Simplified, Stage, StopReason};
 use crate::clock::now_ms;
 use crate::error::Result;
 use crate::mesh::Mesh;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use crate::topology::Topology;
 
 /// Flatness of every triangle (see the module comment); a triangle with no area scores 0.
@@ -130,7 +130,7 @@ pub(crate) fn run_passes(
             Some(k) => stages.len() as f64 / k as f64,
             None => stages.len() as f64 / (stages.len() + 1) as f64,
         };
-        progress.report("classic pass", frac)?;
+        progress.report(ProgressStage::ClassicPass, frac)?;
         let t0 = now_ms();
         let (next, mut stage) = classic_pass(&current);
         ms += now_ms() - t0;

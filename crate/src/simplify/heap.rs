@@ -10,7 +10,7 @@
 use super::state::{Run, State};
 use super::{stop, StopReason};
 use crate::error::Result;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 
 /// A heap entry, 16 bytes (the heap is the hot, cache-missing structure): smallest cost
 /// first. `stamp` is the sum of both vertices' versions when pushed: versions only grow, so
@@ -128,7 +128,7 @@ pub(super) fn run(
     }
     st.compact_refs();
     let initial_refs = st.refs.len();
-    progress.report("edge heap", 0.0)?;
+    progress.report(ProgressStage::EdgeHeap, 0.0)?;
     let mut entries: Vec<Entry> = Vec::with_capacity(initial_refs / 2 + 8);
     let mut neighbours: Vec<u32> = Vec::with_capacity(64);
     for v in 0..st.vertices() {
@@ -177,7 +177,7 @@ pub(super) fn run(
             }
         }
         if local.is_multiple_of(4096) {
-            progress.report("collapsing", (run.live_in - st.live) as f64 / span)?;
+            progress.report(ProgressStage::Collapsing, (run.live_in - st.live) as f64 / span)?;
             st.maybe_compact_refs(initial_refs);
         }
         // Drop stale entries when they outnumber the live edges (about 1.5 per triangle):

@@ -323,7 +323,7 @@ mod tests {
     #[test]
     fn cancel_stops_qem() {
         let m = collapse::tests::grid(120, 120);
-        let mut f = |_: &str, _: f64| false;
+        let mut f = |_: crate::progress::ProgressStage, _: f64| false;
         let mut p = Progress::new(&mut f);
         let o = Options { target: Target::ratio(0.01), ..Options::default() };
         assert_eq!(simplify(&m, &o, &mut p).unwrap_err(), Error::Cancelled);

@@ -9,7 +9,7 @@ use super::state::{Run, State};
 use super::{batched, heap, stop, Method, Options, Simplified, StopReason};
 use crate::error::Result;
 use crate::mesh::Mesh;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 
 pub(crate) fn simplify(
     mesh: &Mesh,
@@ -52,7 +52,7 @@ pub(super) fn simplify_with(
         let out = super::collapse::compact(mesh, mesh.positions(), mesh.triangles(), &alive);
         return Ok(finish(out, stop::AT_OR_ABOVE_INPUT, 0, 0.0));
     }
-    progress.report("quadrics", 0.0)?;
+    progress.report(ProgressStage::Quadrics, 0.0)?;
     let mut st = State::new(mesh, options.lock_border, options.max_normal_change_deg);
     let mut run = Run { collapses: 0, max_err: 0.0, skipped_for_error: false, live_in: live };
     if heap_below.is_finite() && count.is_none_or(|_| (target as f64 * heap_below) < live as f64) {
@@ -62,7 +62,7 @@ pub(super) fn simplify_with(
         batched::passes(&mut st, switch, target, max_error, progress, &mut run)?;
     }
     let reason = heap::run(&mut st, count.map(|_| target), max_error, progress, &mut run)?;
-    progress.report("compacting", 1.0)?;
+    progress.report(ProgressStage::Compacting, 1.0)?;
     Ok(finish(st.into_mesh(mesh), reason, run.collapses, run.max_err))
 }
 

@@ -13,6 +13,14 @@ use crate::mesh::Mesh;
 use crate::topology::Topology;
 use glam::DVec3;
 
+/// Coverage: the volume of a set of bounds (Σ box volumes, a sphere union) over the model's
+/// |volume|; `None` when the model has none (a flat sheet), never an infinity. The one place
+/// coverage is computed, for the report, the CLI and the tests alike.
+pub fn coverage(covered: f64, model_volume: f64) -> Option<f64> {
+    let v = model_volume.abs();
+    (v > 0.0 && v.is_finite()).then(|| covered / v)
+}
+
 /// Signed enclosed volume (negative: the faces point inward), or why there is none.
 pub fn enclosed_volume(mesh: &Mesh, topology: &Topology) -> Result<f64, String> {
     let count = |n: usize, noun: &str| if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") };

@@ -25,10 +25,10 @@
 //! odd number of times (`odd_rows`, a sign of an open surface) count their last crossing as
 //! leading inside to the end of the row.
 
-use crate::bvh::sah::Bvh;
+use crate::bvh::Bvh;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use crate::topology::Topology;
 use glam::DVec3;
 use serde::Serialize;
@@ -215,7 +215,7 @@ fn sample(
             0
         }
     };
-    progress.report("sampled volume", 0.0)?;
+    progress.report(ProgressStage::SampledVolume, 0.0)?;
     for k in 0..n[c] {
         for j in 0..n[b] {
             let mut o = origin;
@@ -267,10 +267,10 @@ fn sample(
             }
         }
         if k % 16 == 15 {
-            progress.report("sampled volume", (k + 1) as f64 / n[c] as f64)?;
+            progress.report(ProgressStage::SampledVolume, (k + 1) as f64 / n[c] as f64)?;
         }
     }
-    progress.report("sampled volume", 1.0)?;
+    progress.report(ProgressStage::SampledVolume, 1.0)?;
     if !per_part {
         union_inside = inside;
     }
@@ -399,7 +399,7 @@ mod tests {
     fn cancel_stops() {
         let m = cube(1.0);
         let bvh = Bvh::build(&m);
-        let mut f = |_: &str, x: f64| x < 0.5;
+        let mut f = |_: ProgressStage, x: f64| x < 0.5;
         let r = sampled_volume(&m, &bvh, 0.01, &mut Progress::new(&mut f));
         assert_eq!(r, Err(Error::Cancelled));
     }

@@ -20,9 +20,10 @@
 use super::{MeshId, Workspace};
 use crate::bvh::levels::{level_range, Fit, LevelTree, Split, MAX_LEVELS};
 use crate::error::{Error, Result};
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use crate::schema::{DEFAULTS, LIMITS};
 use crate::sphere::{union_volume, BoundingSpheres, Sphere, SphereFit, SphereTree};
+use crate::volume::coverage;
 use crate::volume::sampled::{self, SampledVolume};
 use serde::{Deserialize, Serialize};
 use tsify_next::Tsify;
@@ -214,12 +215,12 @@ impl Workspace {
                 }
             }
         };
-        let ratio = |v: f64| (model_volume > 0.0).then(|| v / model_volume);
+        let ratio = |v: f64| coverage(v, model_volume);
         let triangles = e.mesh().triangles().len().max(1) as f64;
         let mut levels = Vec::with_capacity(options.levels as usize + 1);
-        progress.report("sphere coverage", 0.0)?;
+        progress.report(ProgressStage::SphereCoverage, 0.0)?;
         for level in 0..=options.levels {
-            let box_volume: f64 = boxes.level_boxes(level).map(|(_, b)| b.volume()).sum();
+            let box_volume = boxes.level_volume(level);
             let held: usize = level_range(level).map(|i| boxes.node_triangles(i).len()).sum();
             let level_spheres: Vec<Sphere> = spheres.level_spheres(level).map(|(_, s)| s).collect();
             let sphere_volume = union_volume(&level_spheres, grid)?.volume;
@@ -233,13 +234,16 @@ impl Workspace {
                 sphere_volume,
                 sphere_coverage: ratio(sphere_volume),
             });
-            progress.report("sphere coverage", (level + 1) as f64 / (options.levels + 1) as f64)?;
+            progress.report(ProgressStage::SphereCoverage, (level + 1) as f64 / (options.levels + 1) as f64)?;
         }
         Ok(BoundsReport {
             id,
             options: BoundsOptions { step: Some(step), sphere_grid: Some(grid), ..*options },
             levels,
-            spheres: e.cache().bounding_spheres(e.mesh()),
+            spheres: e
+                .cache()
+                .bounding_spheres(e.mesh())
+                .ok_or_else(|| Error::InvalidArgument("the model has no points to bound".into()))?,
             volume: VolumeReport { exact, exact_reason, sampled },
             coverage_basis: basis,
             model_volume,
@@ -547,14 +551,14 @@ f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
     fn a_cancelled_report_caches_no_tree() {
         let (ws, id) = cube_ws();
         // Cancel at the first report of the box tree.
-        let mut stop = |stage: &str, _: f64| stage != "box levels";
+        let mut stop = |stage: ProgressStage, _: f64| stage != ProgressStage::BoxLevels;
         let r = ws.bounds_report(id, &opts(4), &mut Progress::new(&mut stop));
         assert_eq!(r, Err(Error::Cancelled));
         let cache = ws.get(id).unwrap().cache();
         assert_eq!(cache.builds(), 1, "only the BVH of the sampled volume was built");
         assert_eq!(cache.sphere_builds(), 0);
         // Cancel during the sphere coverage: the trees are cached, the report is not returned.
-        let mut stop = |stage: &str, f: f64| !(stage == "sphere coverage" && f > 0.3);
+        let mut stop = |stage: ProgressStage, f: f64| !(stage == ProgressStage::SphereCoverage && f > 0.3);
         assert_eq!(ws.bounds_report(id, &opts(4), &mut Progress::new(&mut stop)), Err(Error::Cancelled));
         assert!(ws.bounds_report(id, &opts(4), &mut none()).is_ok());
     }
@@ -562,15 +566,16 @@ f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
     #[test]
     fn progress_names_every_stage() {
         let (ws, id) = cube_ws();
-        let mut stages: Vec<String> = Vec::new();
-        let mut f = |s: &str, _: f64| {
-            if stages.last().map(String::as_str) != Some(s) {
-                stages.push(s.to_string());
+        let mut stages: Vec<ProgressStage> = Vec::new();
+        let mut f = |s: ProgressStage, _: f64| {
+            if stages.last() != Some(&s) {
+                stages.push(s);
             }
             true
         };
         ws.bounds_report(id, &opts(3), &mut Progress::new(&mut f)).unwrap();
-        assert_eq!(stages, ["sampled volume", "box levels", "sphere levels", "sphere coverage"]);
+        use ProgressStage::*;
+        assert_eq!(stages, [SampledVolume, BoxLevels, SphereLevels, SphereCoverage]);
     }
 
     #[test]
@@ -578,7 +583,7 @@ f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
         // A sphere-like mesh (a subdivided octahedron pushed onto the unit sphere) is closed;
         // its sampled volume converges to its exact volume as the step falls.
         let mut ws = Workspace::new();
-        let id = ws.load_obj("ball.obj", ball_obj(4).as_bytes(), &mut none()).unwrap();
+        let id = ws.load_obj("ball.obj", crate::testing::octa_ball_obj(4).as_bytes(), &mut none()).unwrap();
         let exact = ws.get(id).unwrap().stats().volume.unwrap();
         let c = ws.bounds_convergence(id, None, &mut none()).unwrap();
         assert_eq!(c.points.len(), 5);
@@ -599,36 +604,5 @@ f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
         assert!((r.spheres.exact.radius - 1.0).abs() < 1e-6);
         assert!(r.spheres.ritter.radius >= r.spheres.exact.radius);
         assert!(r.levels[0].sphere_coverage.unwrap() > 1.0);
-    }
-
-    /// Octahedron subdivided `n` times, vertices projected on the unit sphere, as OBJ.
-    fn ball_obj(n: u32) -> String {
-        use glam::DVec3;
-        let mut v = vec![DVec3::X, DVec3::NEG_X, DVec3::Y, DVec3::NEG_Y, DVec3::Z, DVec3::NEG_Z];
-        let mut f: Vec<[usize; 3]> =
-            vec![[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
-        for _ in 0..n {
-            let mut mid = std::collections::HashMap::new();
-            let mut next = Vec::new();
-            let mut m = |a: usize, b: usize, v: &mut Vec<DVec3>| {
-                *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
-                    v.push(((v[a] + v[b]) * 0.5).normalize());
-                    v.len() - 1
-                })
-            };
-            for [a, b, c] in f {
-                let (ab, bc, ca) = (m(a, b, &mut v), m(b, c, &mut v), m(c, a, &mut v));
-                next.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
-            }
-            f = next;
-        }
-        let mut s = String::new();
-        for p in &v {
-            s.push_str(&format!("v {} {} {}\n", p.x, p.y, p.z));
-        }
-        for [a, b, c] in f {
-            s.push_str(&format!("f {} {} {}\n", a + 1, b + 1, c + 1));
-        }
-        s
     }
 }

@@ -1,24 +1,26 @@
 //! Workspace operations for collide (see `crate::collide`).
 //!
-//! Each entry's transform is its pose; each mesh's trees come from its cache (built on first
-//! use, shared by copies, never rebuilt for a new transform). A report keeps the query time
+//! Each entry's placement is its pose; each mesh's trees come from its cache (built on first
+//! use, shared by copies, never rebuilt for a new placement). A report keeps the query time
 //! (`ms`) apart from the time spent building trees in this call (`build_ms`, 0 once cached), so
 //! a drag shows what a query costs.
 //!
 //! - [`Workspace::collide`]: every intersecting triangle pair of two entries.
-//! - [`Workspace::colliding_models`]: which pairs of entries among several collide (the scene
-//!   list), each pair first checked by the boxes of the placed models.
-//! - [`Workspace::collide_levels`]: the 2012 experiment, classic at levels 0–12 for both split
-//!   rules beside bvtt, skipping a level whose work would be too large.
+//! - [`Workspace::collide_scene`]: the selected model against every other, with their pairs for
+//!   the highlight, and the scene's list of colliding model pairs.
+//! - [`Workspace::colliding_models`]: which pairs of entries among several collide, each pair
+//!   first checked by the boxes of the placed models.
+//!
+//! Everything runs on [`Instance`]s (a mesh with its caches, and a pose), so the 2012
+//! experiments (`experiments.rs`) query meshes and poses that are not entries the same way.
 
-use super::{MeshId, Workspace};
-use crate::bounds::Aabb;
+use super::{MeshId, Shared, Workspace};
 use crate::bvh::levels::{Fit, LevelTree, Split, MAX_LEVELS};
+use crate::bvh::Bvh;
 use crate::clock::now_ms;
-use crate::collide::{self, classic, CollideStats, Frames};
+use crate::collide::{self, classic, CollideStats};
 use crate::error::{Error, Result};
-use crate::progress::Progress;
-use crate::schema::DEFAULTS;
+use crate::progress::{Progress, ProgressStage};
 use glam::{DMat4, DVec3};
 use serde::{Deserialize, Serialize};
 use std::rc::Rc;
@@ -85,71 +87,151 @@ pub struct ModelPairsReport {
     pub build_ms: f64,
 }
 
-/// One row of the levels experiment.
+/// The focus model against one other whose placed box meets its own.
 #[derive(Debug, Clone, PartialEq, Serialize, Tsify)]
 #[serde(rename_all = "camelCase")]
 #[tsify(missing_as_null)]
-pub struct LevelTiming {
-    /// `None` for the bvtt row.
-    pub levels: Option<u32>,
-    /// `None` for the bvtt row.
-    pub split: Option<Split>,
-    /// `None` when skipped.
-    pub count: Option<usize>,
-    /// Best query time of the repeats, milliseconds; `None` when skipped.
-    pub ms: Option<f64>,
-    pub build_ms: f64,
-    /// Upper bound on the exact tests (leaf pairs × triangles); bvtt: 0.
-    pub estimate: f64,
-    pub skipped: bool,
+pub struct SceneHit {
+    pub id: MeshId,
+    pub count: usize,
+    pub ms: f64,
+    /// `[triangle of the focus, triangle of id]`; the binding hands it over as a typed array.
+    #[serde(skip)]
+    pub pairs: Vec<[u32; 2]>,
 }
 
-/// The levels experiment on one pair of entries.
+/// What the collide panel shows for the scene.
 #[derive(Debug, Clone, PartialEq, Serialize, Tsify)]
 #[serde(rename_all = "camelCase")]
 #[tsify(missing_as_null, into_wasm_abi)]
-pub struct LevelsReport {
-    pub a: MeshId,
-    pub b: MeshId,
-    /// The bvtt row first, then classic fixed and varying, levels ascending.
-    pub rows: Vec<LevelTiming>,
-    /// A level was skipped when its estimate passed this.
-    pub limit: f64,
+pub struct SceneCollision {
+    pub focus: MeshId,
+    /// One per other model whose placed box meets the focus model's (colliding or not).
+    pub hits: Vec<SceneHit>,
+    /// Triangle pairs of the focus model against all the others.
+    pub total: usize,
+    /// Query time of all the calls, ms (not the tree builds).
+    pub ms: f64,
+    /// Tree building done by this call, ms (0 once every tree is cached).
+    pub build_ms: f64,
+    /// Every colliding pair of models among the ids (when asked for the list), else `null`.
+    pub models: Option<Vec<ModelPair>>,
 }
 
-/// The box of a model's local box under its transform (loose for rotations, never too small),
-/// padded because the exact test rounds world points to f32.
-fn placed_box_loose(local: &Aabb, m: &DMat4) -> Option<(DVec3, DVec3)> {
-    let (min, max) = local.transformed(m)?;
-    let pad = (max - min).max_element().max(max.abs().max_element()) * 1e-6;
-    Some((min - DVec3::splat(pad), max + DVec3::splat(pad)))
+/// A mesh (with its cached trees) where it stands: what a query is between.
+#[derive(Clone, Copy)]
+pub(super) struct Instance<'a> {
+    pub shared: &'a Shared,
+    pub pose: DMat4,
+}
+
+impl<'a> Instance<'a> {
+    /// The box of its (cached) local box as placed, padded because the exact test rounds world
+    /// points to f32.
+    fn placed_box(&self) -> Option<(DVec3, DVec3)> {
+        let (min, max) = self.shared.stats.aabb.transformed(&self.pose)?;
+        let pad = (max - min).max_element().max(max.abs().max_element()) * 1e-6;
+        Some((min - DVec3::splat(pad), max + DVec3::splat(pad)))
+    }
+
+    fn boxes_overlap(&self, other: &Instance) -> bool {
+        match (self.placed_box(), other.placed_box()) {
+            (Some((la, ha)), Some((lb, hb))) => !(la.cmpgt(hb).any() || lb.cmpgt(ha).any()),
+            _ => false,
+        }
+    }
+}
+
+/// The trees one method needs.
+pub(super) enum Trees {
+    Bvh(Rc<Bvh>),
+    Levels(Rc<LevelTree>),
+}
+
+/// The trees `method` needs for `x`, built now if missing: (trees, ms spent building, trees
+/// built). Classic reads its level from the cached tree of its split (the deepest kept).
+pub(super) fn trees_for(x: &Shared, method: CollideMethod, progress: &mut Progress) -> Result<(Trees, f64, u32)> {
+    let before = x.cache.builds();
+    let t0 = now_ms();
+    let trees = match method {
+        CollideMethod::Bvtt => Trees::Bvh(x.cache.bvh(&x.mesh)),
+        CollideMethod::Classic { levels, split } => {
+            if levels > MAX_LEVELS {
+                return Err(Error::InvalidArgument(format!("levels {levels}: expected 0 to {MAX_LEVELS}")));
+            }
+            Trees::Levels(x.cache.levels_at_least(&x.mesh, levels, split, Fit::Shrunk, progress)?)
+        }
+    };
+    let built = (x.cache.builds() - before) as u32;
+    let ms = if built > 0 { now_ms() - t0 } else { 0.0 };
+    Ok((trees, ms, built))
+}
+
+/// One query between two instances: the pairs, the query ms, the build ms and trees built.
+pub(super) fn query(
+    a: Instance,
+    b: Instance,
+    method: CollideMethod,
+    progress: &mut Progress,
+) -> Result<(collide::Collision, f64, f64, u32)> {
+    progress.report(ProgressStage::BuildingTrees, 0.0)?;
+    let (ta, ms_a, built_a) = trees_for(a.shared, method, &mut progress.reborrow())?;
+    progress.report(ProgressStage::BuildingTrees, 0.5)?;
+    let (tb, ms_b, built_b) = trees_for(b.shared, method, &mut progress.reborrow())?;
+    progress.report(ProgressStage::Colliding, 0.0)?;
+    let t0 = now_ms();
+    let c = match (&ta, &tb, method) {
+        (Trees::Bvh(x), Trees::Bvh(y), _) => collide::collide(&a.shared.mesh, x, a.pose, &b.shared.mesh, y, b.pose),
+        (Trees::Levels(x), Trees::Levels(y), CollideMethod::Classic { levels, .. }) => {
+            classic::collide(&a.shared.mesh, x, a.pose, &b.shared.mesh, y, b.pose, levels)
+        }
+        _ => return Err(Error::Internal("both trees come from the same method".into())),
+    };
+    let ms = now_ms() - t0;
+    progress.report(ProgressStage::Colliding, 1.0)?;
+    Ok((c, ms, ms_a + ms_b, built_a + built_b))
+}
+
+/// Every colliding pair among `items` (id, instance), pairs whose placed boxes are apart not
+/// queried. The one loop behind the scene list and the experiments' N copies.
+pub(super) fn colliding_pairs(
+    items: &[(MeshId, Instance)],
+    method: CollideMethod,
+    progress: &mut Progress,
+) -> Result<ModelPairsReport> {
+    let n = items.len();
+    let mut report =
+        ModelPairsReport { pairs: vec![], queried: 0, candidates: n * n.saturating_sub(1) / 2, ms: 0.0, build_ms: 0.0 };
+    let mut done = 0usize;
+    for i in 0..n {
+        for j in i + 1..n {
+            done += 1;
+            let ((a, x), (b, y)) = (items[i], items[j]);
+            if !x.boxes_overlap(&y) {
+                continue;
+            }
+            report.queried += 1;
+            let (c, ms, build_ms, _) = query(x, y, method, &mut progress.reborrow())?;
+            report.ms += ms;
+            report.build_ms += build_ms;
+            if !c.pairs.is_empty() {
+                report.pairs.push(ModelPair { a, b, count: c.pairs.len() });
+            }
+            progress.report(ProgressStage::CollidingModels, done as f64 / report.candidates.max(1) as f64)?;
+        }
+    }
+    Ok(report)
 }
 
 impl Workspace {
-    /// The trees `method` needs for entry `id`, built now if missing: (tree, ms spent building,
-    /// trees built).
-    fn trees_for(&self, id: MeshId, method: CollideMethod, progress: &mut Progress) -> Result<(Trees, f64, u32)> {
+    pub(super) fn instance(&self, id: MeshId) -> Result<Instance<'_>> {
         let e = self.get(id)?;
-        let before = e.cache().builds();
-        let t0 = now_ms();
-        let trees = match method {
-            CollideMethod::Bvtt => Trees::Bvh(e.cache().bvh(e.mesh())),
-            CollideMethod::Classic { levels, split } => {
-                if levels > MAX_LEVELS {
-                    return Err(Error::InvalidArgument(format!("levels {levels}: expected 0 to {MAX_LEVELS}")));
-                }
-                Trees::Levels(e.cache().levels(e.mesh(), levels, split, Fit::Shrunk, progress)?)
-            }
-        };
-        let built = (e.cache().builds() - before) as u32;
-        let ms = if built > 0 { now_ms() - t0 } else { 0.0 };
-        Ok((trees, ms, built))
+        Ok(Instance { shared: e.shared(), pose: e.transform() })
     }
 
-    /// Every intersecting triangle pair of entries `a` and `b`, each posed by its transform,
-    /// through the cached trees (built here on first use; a cancelled build caches nothing).
-    /// `a == b` is allowed (a model against itself at its own pose: every triangle touches
-    /// itself).
+    /// Every intersecting triangle pair of entries `a` and `b`, each where it stands, through
+    /// the cached trees (built here on first use; a cancelled build caches nothing). `a == b`
+    /// is allowed (a model against itself at its own pose: every triangle touches itself).
     pub fn collide(
         &self,
         a: MeshId,
@@ -157,46 +239,13 @@ impl Workspace {
         method: CollideMethod,
         progress: &mut Progress,
     ) -> Result<CollideReport> {
-        let (ea, eb) = (self.get(a)?, self.get(b)?);
-        progress.report("building trees", 0.0)?;
-        let (ta, ms_a, built_a) = self.trees_for(a, method, &mut progress.reborrow())?;
-        progress.report("building trees", 0.5)?;
-        let (tb, ms_b, built_b) = self.trees_for(b, method, &mut progress.reborrow())?;
-        progress.report("colliding", 0.0)?;
-        let t0 = now_ms();
-        let c = match (&ta, &tb) {
-            (Trees::Bvh(x), Trees::Bvh(y)) => {
-                collide::collide(ea.mesh(), x, ea.transform(), eb.mesh(), y, eb.transform())
-            }
-            (Trees::Levels(x), Trees::Levels(y)) => {
-                classic::collide(ea.mesh(), x, ea.transform(), eb.mesh(), y, eb.transform())
-            }
-            _ => unreachable!("both trees come from the same method"),
-        };
-        let ms = now_ms() - t0;
-        progress.report("colliding", 1.0)?;
-        Ok(CollideReport {
-            count: c.pairs.len(),
-            pairs: c.pairs,
-            a,
-            b,
-            method,
-            ms,
-            build_ms: ms_a + ms_b,
-            built: built_a + built_b,
-            stats: c.stats,
-        })
+        let (c, ms, build_ms, built) = query(self.instance(a)?, self.instance(b)?, method, progress)?;
+        Ok(CollideReport { count: c.pairs.len(), pairs: c.pairs, a, b, method, ms, build_ms, built, stats: c.stats })
     }
 
     /// Whether the placed boxes of two entries overlap (a cheap test before a query).
     pub fn placed_boxes_overlap(&self, a: MeshId, b: MeshId) -> Result<bool> {
-        let (ea, eb) = (self.get(a)?, self.get(b)?);
-        let (Some((la, ha)), Some((lb, hb))) =
-            (placed_box_loose(&ea.stats().aabb, &ea.transform()), placed_box_loose(&eb.stats().aabb, &eb.transform()))
-        else {
-            return Ok(false);
-        };
-        Ok(!(la.cmpgt(hb).any() || lb.cmpgt(ha).any()))
+        Ok(self.instance(a)?.boxes_overlap(&self.instance(b)?))
     }
 
     /// Every colliding pair of distinct entries among `ids` (duplicates ignored), each with its
@@ -210,36 +259,55 @@ impl Workspace {
         let mut ids = ids.to_vec();
         ids.sort_unstable();
         ids.dedup();
-        for &id in &ids {
-            self.get(id)?;
-        }
-        let mut report = ModelPairsReport { pairs: vec![], queried: 0, candidates: 0, ms: 0.0, build_ms: 0.0 };
-        let n = ids.len();
-        report.candidates = n * n.saturating_sub(1) / 2;
-        let mut done = 0usize;
-        for i in 0..n {
-            for j in i + 1..n {
-                done += 1;
-                let (a, b) = (ids[i], ids[j]);
-                if !self.placed_boxes_overlap(a, b)? {
-                    continue;
-                }
-                report.queried += 1;
-                let r = self.collide(a, b, method, &mut progress.reborrow())?;
-                report.ms += r.ms;
-                report.build_ms += r.build_ms;
-                if r.count > 0 {
-                    report.pairs.push(ModelPair { a, b, count: r.count });
-                }
-                progress.report("colliding models", done as f64 / report.candidates.max(1) as f64)?;
-            }
-        }
-        Ok(report)
+        let items = ids.iter().map(|&id| Ok((id, self.instance(id)?))).collect::<Result<Vec<_>>>()?;
+        colliding_pairs(&items, method, progress)
     }
 
-    /// An upper bound on the exact tests of a classic query at these settings: Σ over
-    /// overlapping leaf pairs of (triangles of A's leaf × triangles of B's leaf), plus the leaf
-    /// pairs themselves. Builds the level trees if needed.
+    /// The focus model against every other of `ids` whose placed box meets its own (their
+    /// pairs, for the highlight), and with `list` every colliding pair of models among `ids`
+    /// (the scene list; the focus model's pairs are not queried twice).
+    pub fn collide_scene(
+        &self,
+        focus: MeshId,
+        ids: &[MeshId],
+        method: CollideMethod,
+        list: bool,
+        progress: &mut Progress,
+    ) -> Result<SceneCollision> {
+        let f = self.instance(focus)?;
+        let mut others: Vec<MeshId> = ids.iter().copied().filter(|&id| id != focus).collect();
+        others.sort_unstable();
+        others.dedup();
+        let mut r = SceneCollision { focus, hits: vec![], total: 0, ms: 0.0, build_ms: 0.0, models: None };
+        for &id in &others {
+            let x = self.instance(id)?;
+            if !f.boxes_overlap(&x) {
+                continue;
+            }
+            let (c, ms, build_ms, _) = query(f, x, method, &mut progress.reborrow())?;
+            r.ms += ms;
+            r.build_ms += build_ms;
+            r.total += c.pairs.len();
+            r.hits.push(SceneHit { id, count: c.pairs.len(), ms, pairs: c.pairs });
+        }
+        if list {
+            let rest = self.colliding_models(&others, method, progress)?;
+            r.ms += rest.ms;
+            r.build_ms += rest.build_ms;
+            let mine = r.hits.iter().filter(|h| h.count > 0).map(|h| ModelPair {
+                a: focus.min(h.id),
+                b: focus.max(h.id),
+                count: h.count,
+            });
+            let mut models: Vec<ModelPair> = mine.chain(rest.pairs).collect();
+            models.sort_by_key(|p| (p.a, p.b));
+            r.models = Some(models);
+        }
+        Ok(r)
+    }
+
+    /// An upper bound on the exact tests of a classic query at these settings (see
+    /// [`classic::estimate`]). Builds the level trees if needed.
     pub fn classic_estimate(
         &self,
         a: MeshId,
@@ -248,126 +316,26 @@ impl Workspace {
         split: Split,
         progress: &mut Progress,
     ) -> Result<f64> {
-        let method = CollideMethod::Classic { levels, split };
-        let (Trees::Levels(ta), _, _) = self.trees_for(a, method, &mut progress.reborrow())? else { unreachable!() };
-        let (Trees::Levels(tb), _, _) = self.trees_for(b, method, &mut progress.reborrow())? else { unreachable!() };
-        let (ea, eb) = (self.get(a)?, self.get(b)?);
-        Ok(estimate(&ta, ea.transform(), &ea.stats().aabb, &tb, eb.transform(), &eb.stats().aabb))
-    }
-
-    /// The 2012 timing table on one pair: bvtt, then classic at levels `0..=max_levels` with the
-    /// fixed and the varying split. Each query is repeated (best of up to 5 runs, while the
-    /// repeats stay under ~150 ms) so short times are not a clock tick. A classic level whose
-    /// [`Workspace::classic_estimate`] passes `limit` (default `DEFAULTS.experiments.work_limit`) is skipped (its trees are still built: the
-    /// estimate needs them). Cancellable between queries.
-    pub fn collide_levels(
-        &self,
-        a: MeshId,
-        b: MeshId,
-        max_levels: u32,
-        limit: Option<f64>,
-        progress: &mut Progress,
-    ) -> Result<LevelsReport> {
-        let limit = limit.unwrap_or(DEFAULTS.experiments.work_limit);
-        if max_levels > MAX_LEVELS {
-            return Err(Error::InvalidArgument(format!("levels {max_levels}: expected 0 to {MAX_LEVELS}")));
-        }
-        let total = 1 + 2 * (max_levels as usize + 1);
-        let mut rows = Vec::with_capacity(total);
-        let mut step = 0usize;
-        let timed = |ws: &Workspace,
-                     method: CollideMethod,
-                     step: usize,
-                     progress: &mut Progress|
-         -> Result<(usize, f64, f64)> {
-            let first = ws.collide(a, b, method, &mut progress.reborrow())?;
-            let mut best = first.ms;
-            let mut spent = first.ms;
-            for _ in 0..4 {
-                if spent > 150.0 {
-                    break;
-                }
-                progress.report("timing", step as f64 / total as f64)?;
-                let r = ws.collide(a, b, method, &mut Progress::none())?;
-                best = best.min(r.ms);
-                spent += r.ms;
-            }
-            Ok((first.count, best, first.build_ms))
-        };
-        progress.report("timing", 0.0)?;
-        let (count, ms, build_ms) = timed(self, CollideMethod::Bvtt, step, progress)?;
-        rows.push(LevelTiming {
-            levels: None,
-            split: None,
-            count: Some(count),
-            ms: Some(ms),
-            build_ms,
-            estimate: 0.0,
-            skipped: false,
-        });
-        for split in [Split::Fixed, Split::Varying] {
-            for levels in 0..=max_levels {
-                step += 1;
-                progress.report("timing", step as f64 / total as f64)?;
-                let t0 = now_ms();
-                let est = self.classic_estimate(a, b, levels, split, &mut progress.reborrow())?;
-                let estimate_ms = now_ms() - t0;
-                let row = if est > limit {
-                    LevelTiming {
-                        levels: Some(levels),
-                        split: Some(split),
-                        count: None,
-                        ms: None,
-                        build_ms: estimate_ms,
-                        estimate: est,
-                        skipped: true,
-                    }
-                } else {
-                    let (count, ms, _) = timed(self, CollideMethod::Classic { levels, split }, step, progress)?;
-                    LevelTiming {
-                        levels: Some(levels),
-                        split: Some(split),
-                        count: Some(count),
-                        ms: Some(ms),
-                        build_ms: estimate_ms,
-                        estimate: est,
-                        skipped: false,
-                    }
-                };
-                rows.push(row);
-            }
-        }
-        progress.report("timing", 1.0)?;
-        Ok(LevelsReport { a, b, rows, limit })
+        estimate(self.instance(a)?, self.instance(b)?, levels, split, progress).map(|(e, _)| e)
     }
 }
 
-enum Trees {
-    Bvh(Rc<crate::bvh::sah::Bvh>),
-    Levels(Rc<LevelTree>),
-}
-
-/// See [`Workspace::classic_estimate`]: the classic walk's leaf loop without its triangle loops.
-fn estimate(ta: &LevelTree, pose_a: DMat4, box_a: &Aabb, tb: &LevelTree, pose_b: DMat4, box_b: &Aabb) -> f64 {
-    let frames = Frames::new(pose_a, pose_b, box_a, box_b);
-    let leaves = |t: &LevelTree| -> Vec<(usize, Aabb)> {
-        t.leaves()
-            .filter(|&i| !t.node_triangles(i).is_empty() && !t.node_box(i).is_empty())
-            .map(|i| (i, t.node_box(i)))
-            .collect()
+/// [`classic::estimate`] between two instances, and the ms spent building their trees.
+pub(super) fn estimate(
+    a: Instance,
+    b: Instance,
+    levels: u32,
+    split: Split,
+    progress: &mut Progress,
+) -> Result<(f64, f64)> {
+    let method = CollideMethod::Classic { levels, split };
+    let (Trees::Levels(ta), ms_a, _) = trees_for(a.shared, method, &mut progress.reborrow())? else {
+        return Err(Error::Internal("classic needs level trees".into()));
     };
-    let la = leaves(ta);
-    let lb: Vec<(usize, Aabb)> = leaves(tb).into_iter().map(|(i, b)| (i, frames.map_box(&b))).collect();
-    let mut sum = (la.len() * lb.len()) as f64;
-    for &(i, ba) in &la {
-        let na = ta.node_triangles(i).len() as f64;
-        for &(j, bb) in &lb {
-            if ba.overlaps(&bb) {
-                sum += na * tb.node_triangles(j).len() as f64;
-            }
-        }
-    }
-    sum
+    let (Trees::Levels(tb), ms_b, _) = trees_for(b.shared, method, &mut progress.reborrow())? else {
+        return Err(Error::Internal("classic needs level trees".into()));
+    };
+    Ok((classic::estimate(&ta, a.pose, &tb, b.pose, levels), ms_a + ms_b))
 }
 
 #[cfg(test)]
@@ -490,26 +458,51 @@ mod tests {
         let (ws, a, b) = ws_with_two();
         assert_eq!(ws.collide(a, 99, CollideMethod::Bvtt, &mut none()).unwrap_err(), Error::UnknownMesh(99));
         assert!(matches!(ws.collide(a, b, classic(13, Split::Fixed), &mut none()), Err(Error::InvalidArgument(_))));
-        let mut stop = |_: &str, _: f64| false;
+        let mut stop = |_: ProgressStage, _: f64| false;
         assert_eq!(ws.collide(a, b, CollideMethod::Bvtt, &mut Progress::new(&mut stop)).unwrap_err(), Error::Cancelled);
-        let mut stop = |s: &str, _: f64| s != "timing";
-        assert_eq!(ws.collide_levels(a, b, 3, None, &mut Progress::new(&mut stop)).unwrap_err(), Error::Cancelled);
     }
 
     #[test]
-    fn the_levels_experiment_agrees_with_bvtt_and_skips_by_its_estimate() {
+    fn the_scene_collision_is_the_focus_against_the_others_and_the_list() {
+        let mut ws = Workspace::new();
+        let ids: Vec<MeshId> =
+            (0..4).map(|i| ws.load_obj(&format!("{i}.obj"), OCTA.as_bytes(), &mut none()).unwrap()).collect();
+        for (k, x) in [0.0, 1.0, 10.0, 11.5].iter().enumerate() {
+            set(&mut ws, ids[k], DMat4::from_translation(DVec3::new(*x, 0.0, 0.0)));
+        }
+        let r = ws.collide_scene(ids[0], &ids, CollideMethod::Bvtt, true, &mut none()).unwrap();
+        assert_eq!(r.hits.iter().map(|h| h.id).collect::<Vec<_>>(), [ids[1]], "only boxes that meet are queried");
+        let direct = ws.collide(ids[0], ids[1], CollideMethod::Bvtt, &mut none()).unwrap();
+        assert_eq!((r.hits[0].count, &r.hits[0].pairs, r.total), (direct.count, &direct.pairs, direct.count));
+        let list: Vec<(MeshId, MeshId)> = r.models.unwrap().iter().map(|p| (p.a, p.b)).collect();
+        assert_eq!(list, [(ids[0], ids[1]), (ids[2], ids[3])]);
+        assert!(ws.collide_scene(ids[0], &ids, CollideMethod::Bvtt, false, &mut none()).unwrap().models.is_none());
+        assert!(ws.collide_scene(99, &ids, CollideMethod::Bvtt, false, &mut none()).is_err());
+    }
+
+    /// The smell: every placed-box cull scanned both meshes (`Mesh::bbox`, O(n)) on every drag
+    /// frame. The cached box serves every query.
+    #[test]
+    fn placed_box_culls_never_scan_the_mesh() {
         let (mut ws, a, b) = ws_with_two();
-        set(&mut ws, b, DMat4::from_translation(DVec3::new(0.7, 0.1, 0.0)));
-        let r = ws.collide_levels(a, b, 4, None, &mut none()).unwrap();
-        assert_eq!(r.rows.len(), 1 + 2 * 5);
-        let bvtt = r.rows[0].count.unwrap();
-        assert!(bvtt > 0);
-        assert!(r.rows.iter().all(|row| row.count == Some(bvtt) && !row.skipped));
-        // Level 0 of two 8-triangle models: at most 1 leaf pair + 8 × 8 tests.
-        assert_eq!(r.rows[1].estimate, 65.0);
-        let tight = ws.collide_levels(a, b, 2, Some(10.0), &mut none()).unwrap();
-        assert!(tight.rows[1..].iter().all(|row| row.skipped && row.ms.is_none()));
-        assert!(!tight.rows[0].skipped);
+        ws.collide(a, b, classic(3, Split::Varying), &mut none()).unwrap();
+        crate::mesh::BBOX_SCANS.with(|n| n.set(0));
+        for k in 0..50 {
+            set(&mut ws, b, DMat4::from_translation(DVec3::new(0.05 * k as f64, 0.0, 0.0)));
+            ws.placed_boxes_overlap(a, b).unwrap();
+            ws.collide(a, b, CollideMethod::Bvtt, &mut none()).unwrap();
+            ws.collide(a, b, classic(3, Split::Varying), &mut none()).unwrap();
+            ws.collide_scene(a, &[a, b], CollideMethod::Bvtt, true, &mut none()).unwrap();
+        }
+        assert_eq!(crate::mesh::BBOX_SCANS.with(|n| n.get()), 0);
+    }
+
+    /// The smell: `u32` work counters wrap past 4.3e9 (a classic level 0 of two 100k meshes is
+    /// 1e10 exact tests); they are `u64` and reach JSON as numbers.
+    #[test]
+    fn work_counters_hold_more_than_u32() {
+        let big = CollideStats { box_tests: 1, triangle_box_tests: 2, exact_tests: 10_000_000_000 };
+        assert_eq!(serde_json::to_value(big).unwrap()["exactTests"], 10_000_000_000u64);
     }
 
     #[test]

@@ -13,6 +13,9 @@
 // One file per feature, each adding its operations to `Workspace` in its own `impl` block.
 pub(crate) mod bounds;
 pub(crate) mod collide;
+pub(crate) mod experiments;
+pub(crate) mod lineage;
+pub(crate) mod proxies;
 pub(crate) mod recipe;
 pub(crate) mod scene;
 pub(crate) mod simplify;
@@ -22,7 +25,7 @@ pub use scene::{CopyOptions, EntryState, LoadOptions, ModelInfo, Origin, Pick, P
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::obj::{self, MaterialLibraries};
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use crate::schema::LIMITS;
 use crate::simplify::SimplifyMethod;
 use crate::stats::MeshStats;
@@ -244,9 +247,9 @@ fn load_shared(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progr
             LIMITS.max_triangles
         )));
     }
-    progress.report("measuring", 0.0)?;
+    progress.report(ProgressStage::Measuring, 0.0)?;
     let shared = Shared::new(loaded.mesh, loaded.warnings);
-    progress.report("measuring", 1.0)?;
+    progress.report(ProgressStage::Measuring, 1.0)?;
     Ok(shared)
 }
 
@@ -324,7 +327,7 @@ mod tests {
     #[test]
     fn a_cancelled_load_adds_nothing() {
         let mut ws = Workspace::new();
-        let mut stop = |_: &str, _: f64| false;
+        let mut stop = |_: ProgressStage, _: f64| false;
         assert_eq!(ws.load_obj("a.obj", TRI, &mut Progress::new(&mut stop)), Err(Error::Cancelled));
         assert_eq!(ws.ids().count(), 0);
         assert_eq!(ws.load_obj("a.obj", TRI, &mut none()).unwrap(), 1, "the cancelled load used no id");

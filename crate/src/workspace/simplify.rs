@@ -9,12 +9,12 @@
 //! `ms` in the report is the simplification alone: no error measurement, no stats, no copy.
 
 use super::{Entry, MeshId, Origin, Shared, Workspace};
-use crate::bvh::sah::Bvh;
+use crate::bvh::Bvh;
 use crate::clock::now_ms;
 use crate::distance::{surface_distance, Distance};
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use crate::schema::{DEFAULTS, LIMITS};
 use crate::simplify::{self, Method, Options, StopReason};
 use serde::Serialize;
@@ -133,15 +133,15 @@ impl Workspace {
         let original_triangles = ref_mesh.triangles().len();
         let last = stage_meshes.len();
         let mut stage_errors = Vec::with_capacity(last);
-        progress.report("measuring error", 0.0)?;
+        progress.report(ProgressStage::MeasuringError, 0.0)?;
         for (k, mesh) in stage_meshes.iter().enumerate().take(last.saturating_sub(1)) {
             let bvh = Bvh::build(mesh);
             stage_errors.push(surface_distance(ref_mesh, &ref_bvh, mesh, &bvh, distance_samples(ref_mesh, mesh)));
-            progress.report("measuring error", (k + 1) as f64 / last as f64)?;
+            progress.report(ProgressStage::MeasuringError, (k + 1) as f64 / last as f64)?;
         }
         let mesh = &result.mesh;
         let error = surface_distance(ref_mesh, &ref_bvh, mesh, &Bvh::build(mesh), distance_samples(ref_mesh, mesh));
-        progress.report("measuring error", 1.0)?;
+        progress.report(ProgressStage::MeasuringError, 1.0)?;
         drop(ref_bvh);
 
         let stages = result
@@ -325,12 +325,12 @@ mod tests {
         for o in [ratio(2.0), Options { method: Method::Classic, ..ratio(-1.0) }] {
             assert!(matches!(ws.simplify(a, &o, &mut Progress::none()), Err(Error::InvalidArgument(_))));
         }
-        let mut no = |_: &str, _: f64| false;
+        let mut no = |_: ProgressStage, _: f64| false;
         assert_eq!(ws.simplify(a, &ratio(0.1), &mut Progress::new(&mut no)).unwrap_err(), Error::Cancelled);
         let o = Options { method: Method::Classic, passes: Some(2), ..Options::default() };
         assert_eq!(ws.simplify(a, &o, &mut Progress::new(&mut no)).unwrap_err(), Error::Cancelled);
         // A cancel that arrives while the error is being measured still adds nothing.
-        let mut at_last = |stage: &str, f: f64| !(stage == "measuring error" && f >= 1.0);
+        let mut at_last = |stage: ProgressStage, f: f64| !(stage == ProgressStage::MeasuringError && f >= 1.0);
         assert_eq!(ws.simplify(a, &ratio(0.1), &mut Progress::new(&mut at_last)).unwrap_err(), Error::Cancelled);
         assert_eq!(ws.simplify(99, &ratio(0.1), &mut Progress::none()).unwrap_err(), Error::UnknownMesh(99));
         assert_eq!(ws.ids().collect::<Vec<_>>(), vec![a]);

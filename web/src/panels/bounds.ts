@@ -12,7 +12,6 @@ import { CoreError } from '../worker/client';
 import type { BoundsRequest, BoundsReport, ConvergenceReport, Fit, LevelData, SphereFit, Split } from '../worker/protocol';
 import { BoundsView } from '../viewer/bounds-view';
 import { persist } from '../state/url';
-import { matrixOf } from '../state/placement';
 import { Chart } from './chart';
 import { h } from './dom';
 import { download, fileName } from './download';
@@ -427,33 +426,8 @@ export function setupBoundsPanel(root: HTMLElement, app: App): void {
     if (!m) return;
     const o = options(m.id);
     try {
-      const r = await app.core.call('boundsExport', { id: m.id, options: o });
-      const round = (x: number) => Number(x.toPrecision(9));
-      const perLevel = (d: LevelData, width: number) => {
-        const out = new Map<number, number[][]>();
-        let i = 0;
-        d.levels.forEach((lvl, k) => {
-          const list: number[][] = [];
-          for (let j = 0; j < (d.counts[k] ?? 0); j++, i++) list.push(Array.from(d.data.subarray(i * width, i * width + width), round));
-          out.set(lvl, list);
-        });
-        return out;
-      };
-      const boxes = perLevel(r.boxes, 6);
-      const spheres = perLevel(r.spheres, 4);
-      const json = {
-        model: m.name,
-        coordinates: 'model (file) coordinates; transform (column-major 4x4, three.js Matrix4.elements) places them in the scene',
-        transform: matrixOf(m.placement),
-        split: o.split,
-        fit: o.fit,
-        sphereFit: o.sphereFit,
-        levels: r.boxes.levels.map((lvl) => ({
-          level: lvl,
-          boxes: (boxes.get(lvl) ?? []).map((b) => ({ min: b.slice(0, 3), max: b.slice(3, 6) })),
-          spheres: (spheres.get(lvl) ?? []).map((q) => ({ center: q.slice(0, 3), radius: q[3] })),
-        })),
-      };
+      // The core's collider-proxy format, the one `meshscope bounds --proxies` writes.
+      const json = await app.core.call('colliderProxies', { id: m.id, options: o });
       download(fileName(m.name, 'bounds', 'json'), new Blob([JSON.stringify(json)], { type: 'application/json' }));
     } catch (err) {
       status.textContent = `download failed: ${err instanceof Error ? err.message : String(err)}`;

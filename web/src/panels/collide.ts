@@ -13,7 +13,6 @@
 import type { App } from '../app';
 import { CoreError } from '../worker/client';
 import type { CollideMethod, LevelsReport, SceneCollision } from '../worker/protocol';
-import type { Placement } from '../state/placement';
 import { Highlights, HIGHLIGHT_FOCUS, HIGHLIGHT_OTHER, side } from '../viewer/highlight';
 import { Chart } from './chart';
 import { h } from './dom';
@@ -341,79 +340,30 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
     tableAbort?.abort();
     const abort = new AbortController();
     tableAbort = abort;
-    const signal = abort.signal;
-    const created: number[] = [];
     tableProgress.hidden = false;
-    tableCancel.hidden = false;
+    tableCancel.hidden = !app.core.canCancel;
     runTable.disabled = true;
     tableNote.dataset.state = 'running';
     tableNote.textContent = '';
     const m = currentMethod();
-    const check = () => {
-      if (signal.aborted) throw new CoreError('cancelled', 'cancelled');
-    };
     const [a, b] = pair;
     try {
-      const lods: { label: string; ids: [number, number] | null; why?: string }[] = [{ label: 'LoD 0 (100%)', ids: [a, b] }];
-      for (const [label, ratio] of [['LoD 1 (50%)', 0.5], ['LoD 2 (10%)', 0.1]] as const) {
-        tableStage.textContent = `simplifying to ${ratio * 100}%…`;
-        try {
-          const ids: number[] = [];
-          for (const id of [a, b]) {
-            check();
-            const r = await app.core.call('simplify', { id, options: { method: 'qem', target: { ratio } } }, { signal });
-            created.push(r.report.id);
-            ids.push(r.report.id);
-          }
-          lods.push({ label, ids: [ids[0]!, ids[1]!] });
-        } catch (err) {
-          if (err instanceof CoreError && err.cancelled) throw err;
-          lods.push({ label, ids: null, why: `simplifier unavailable: ${err instanceof Error ? err.message : String(err)}` });
-        }
-      }
-      const placements = new Map<number, Placement>([[a, app.scene.get(a)!.placement], [b, app.scene.get(b)!.placement]]);
-      // Copies go side by side along x, one pair width (plus a gap) apart.
-      const boxA = await app.core.call('placedBox', { id: a });
-      const boxB = await app.core.call('placedBox', { id: b });
-      const width = Math.max(boxA.max[0], boxB.max[0]) - Math.min(boxA.min[0], boxB.min[0]);
-      const dx = width * 1.25 + 1e-6;
-      const rows: HTMLTableRowElement[] = [h('tr', {}, h('th', {}, ''), ...[1, 5, 10].map((n) => h('th', {}, `${n}N pairs · ms`)))];
-      for (const lod of lods) {
-        if (!lod.ids) {
-          rows.push(h('tr', {}, h('td', {}, lod.label), h('td', { colspan: 3 }, lod.why ?? '')));
-          continue;
-        }
-        const cells: HTMLTableCellElement[] = [];
-        for (const n of [1, 5, 10]) {
-          check();
-          tableStage.textContent = `${lod.label}, ${n}N…`;
-          const ids: number[] = [...lod.ids];
-          const copies: number[] = [];
-          try {
-            for (let k = 1; k < n; k++) {
-              for (const [src, orig] of [[lod.ids[0], a], [lod.ids[1], b]] as const) {
-                check();
-                const t = placements.get(orig)!;
-                const moved: Placement = { ...t, position: [t.position[0] + k * dx, t.position[1], t.position[2]] };
-                const { info } = await app.core.call('copy', { id: src, placement: moved });
-                copies.push(info.id);
-                ids.push(info.id);
-              }
-            }
-            check();
-            const r = await app.core.call('collidingModels', { ids, method: m }, { signal });
-            const total = r.pairs.reduce((s, p) => s + p.count, 0);
-            cells.push(h('td', { 'data-lod': lod.label, 'data-n': n, 'data-pairs': total }, `${count(total)} · ${ms(r.ms)}`));
-          } finally {
-            for (const id of copies) await app.core.call('purge', { id }).catch(() => {});
-          }
-        }
-        rows.push(h('tr', {}, h('td', {}, lod.label), ...cells));
+      // The core runs the table (levels of detail, N copies side by side); nothing is added.
+      const r = await app.core.call('experiments', { a, b, options: { method: m } }, {
+        signal: abort.signal,
+        onProgress: (stage) => (tableStage.textContent = `${stage}…`),
+      });
+      const copies = r.rows[0]?.cells.map((c) => c.copies) ?? [];
+      const rows: HTMLTableRowElement[] = [h('tr', {}, h('th', {}, ''), ...copies.map((n) => h('th', {}, `${n}N pairs · ms`)))];
+      for (const row of r.rows) {
+        const label = `LoD ${row.lod} (${Math.round(row.ratio * 100)}%)`;
+        const cells = row.cells.map((c) => h('td', { 'data-lod': label, 'data-n': c.copies, 'data-pairs': c.pairs }, `${count(c.pairs)} · ${ms(c.ms)}`));
+        rows.push(h('tr', {}, h('td', {}, label), ...cells));
       }
       table.replaceChildren(...rows);
       table.hidden = false;
       const how = m.kind === 'bvtt' ? 'bvtt' : `classic, ${m.levels} levels, ${m.split}`;
-      tableNote.textContent = `${nameOf(a)} × ${nameOf(b)}, ${how}: triangle pairs · query ms of all N pairs (copies ${count(Math.round(dx * 1000) / 1000)} units apart).`;
+      tableNote.textContent = `${nameOf(a)} × ${nameOf(b)}, ${how}: triangle pairs · query ms of all N pairs (copies ${count(Math.round(r.step * 1000) / 1000)} units apart).`;
       tableNote.dataset.state = 'done';
     } catch (err) {
       if (tableAbort !== abort) return;
@@ -421,7 +371,6 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
       tableNote.textContent = cancelled ? 'Cancelled.' : `Failed: ${err instanceof Error ? err.message : String(err)}`;
       tableNote.dataset.state = cancelled ? 'cancelled' : 'error';
     } finally {
-      for (const id of created) await app.core.call('purge', { id }).catch(() => {});
       if (tableAbort === abort) {
         tableAbort = null;
         tableProgress.hidden = true;

@@ -16,11 +16,11 @@
 //   no progress) for `timeoutMs` (then its cancel flag is raised too, so the worker drops it as
 //   soon as it reports again).
 
-import type { Call, Defaults, ErrorCode, Init, Method, Methods, Reply } from './protocol';
+import type { Call, Defaults, ErrorCode, Init, Method, Methods, ProgressStage, Reply } from './protocol';
 
 export interface CallOptions {
   transfer?: Transferable[];
-  onProgress?: (stage: string, fraction: number) => void;
+  onProgress?: (stage: ProgressStage, fraction: number) => void;
   signal?: AbortSignal;
   /** Silence (no progress, no reply) after which the call fails. */
   timeoutMs?: number;

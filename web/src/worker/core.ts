@@ -2,11 +2,11 @@
 // mesh is drawn from.
 
 import type { Workspace } from '../wasm/meshscope.js';
-import type { Args, MeshBuffers, Method, Result } from './protocol';
+import type { Args, MeshBuffers, Method, ProgressStage, Result } from './protocol';
 
 export interface Context {
   /** The core's progress callback for this call: `false` means cancelled. */
-  progress: (stage: string, fraction: number) => boolean;
+  progress: (stage: ProgressStage, fraction: number) => boolean;
 }
 
 /** What a feature's handlers get from the worker: the live instance (it is replaced after a

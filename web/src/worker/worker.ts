@@ -9,7 +9,7 @@
 // rebuilt is reported `lost` with the error (code `crashed`).
 
 import init, { __wbg_reset_state, debugPanic, defaults, ReplaySources, takePanicMessage, Workspace, type SceneRecipe } from '../wasm/meshscope.js';
-import type { Call, ErrorCode, Init, Method, NamedBytes, Reply, SceneMethods } from './protocol';
+import type { Call, ErrorCode, Init, Method, NamedBytes, ProgressStage, Reply, SceneMethods } from './protocol';
 import { buffersOf, transferOf, type Context, type Env, type Handler, type Handlers } from './core';
 import { boundsHandlers } from './features/bounds';
 import { collideHandlers } from './features/collide';
@@ -43,7 +43,7 @@ function cancelled(slot: number | null): boolean {
 
 /** The core's progress callback for one call: posts progress (at most every 30 ms, and at
  * every new stage) and answers `false` once the page raised the call's cancel flag. */
-function progressFor(seq: number, slot: number | null): (stage: string, fraction: number) => boolean {
+function progressFor(seq: number, slot: number | null): (stage: ProgressStage, fraction: number) => boolean {
   let lastStage = '';
   let lastPost = 0;
   return (stage, fraction) => {

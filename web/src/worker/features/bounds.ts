@@ -1,10 +1,10 @@
 // Worker side of the bounds feature (messages in protocol/bounds.ts), over the WASM Workspace.
 
 import type { BoundsMethods, BoundsRequest, LevelData } from '../protocol';
-import type { Env, Handlers } from '../core';
+import type { Context, Env, Handlers } from '../core';
 
 export function boundsHandlers(env: Env): Handlers<keyof BoundsMethods> {
-  const everyLevel = (id: number, options: BoundsRequest, progress: (s: string, f: number) => boolean): { boxes: LevelData; spheres: LevelData } => {
+  const everyLevel = (id: number, options: BoundsRequest, progress: Context['progress']): { boxes: LevelData; spheres: LevelData } => {
     const ws = env.ws();
     const levels = Array.from({ length: options.levels + 1 }, (_, k) => k);
     const b = ws.boundsAllBoxes(id, options, progress);
@@ -34,9 +34,8 @@ export function boundsHandlers(env: Env): Handlers<keyof BoundsMethods> {
       const r = env.ws().boundsConvergence(id, steps ? new Float64Array(steps) : undefined, ctx.progress);
       return [r, []];
     },
-    boundsExport({ id, options }, ctx) {
-      const r = everyLevel(id, options, ctx.progress);
-      return [r, [r.boxes.data.buffer, r.spheres.data.buffer]];
+    colliderProxies({ id, options }, ctx) {
+      return [env.ws().colliderProxies(id, options, ctx.progress), []];
     },
     boundsDefaultStep({ id }) {
       return [env.ws().boundsDefaultStep(id), []];

@@ -2,9 +2,9 @@
 // the report and the boxes and spheres to draw, as Float32Arrays transferred, not copied. Trees
 // are cached in the core per mesh, so changing the level, the step or the view reuses them.
 
-import type { BoundsOptions, BoundsReport, ConvergenceReport } from '../../wasm/meshscope';
+import type { BoundsOptions, BoundsReport, ColliderProxies, ConvergenceReport } from '../../wasm/meshscope';
 
-export type { BoundsOptions, BoundsReport, ConvergenceReport, ConvergencePoint, LevelBounds, Split, Fit, SphereFit, Sphere } from '../../wasm/meshscope';
+export type { BoundsOptions, BoundsReport, ColliderProxies, ConvergenceReport, ConvergencePoint, LevelBounds, Split, Fit, SphereFit, Sphere } from '../../wasm/meshscope';
 
 /** The core's options with the depth always given. */
 export type BoundsRequest = BoundsOptions & { levels: number };
@@ -26,8 +26,9 @@ export interface BoundsMethods {
   };
   /** Sampled volume at each step (model units; default: longest side / 16 … 256) and the exact one. */
   boundsConvergence: { args: { id: number; steps: number[] | null }; result: ConvergenceReport };
-  /** Every level's boxes and spheres (for the JSON download). */
-  boundsExport: { args: { id: number; options: BoundsRequest }; result: { boxes: LevelData; spheres: LevelData } };
+  /** Every level's boxes and spheres as collider proxies: the JSON download, the same object
+   * `meshscope bounds --proxies` writes. */
+  colliderProxies: { args: { id: number; options: BoundsRequest }; result: ColliderProxies };
   /** The default sampling step (the bbox's longest side / 128). */
   boundsDefaultStep: { args: { id: number }; result: number };
 }

@@ -6,7 +6,7 @@
 // One file per feature (scene, simplify, bounds, collide) declares its methods; `Methods` is
 // their union. The handlers in worker/features/ implement them.
 
-import type { ErrorCode as CoreErrorCode, ModelInfo } from '../../wasm/meshscope';
+import type { ErrorCode as CoreErrorCode, ModelInfo, ProgressStage } from '../../wasm/meshscope';
 import type { BoundsMethods } from './bounds';
 import type { CollideMethods } from './collide';
 import type { SceneMethods } from './scene';
@@ -28,6 +28,7 @@ export type {
   Origin,
   Pick,
   Placement,
+  ProgressStage,
   SceneRecipe,
   ScenePatch,
   Up,
@@ -82,8 +83,8 @@ export interface Init {
   cancelFlags: Int32Array | null;
 }
 
-/** Progress stages are the core's (`ProgressStage`); a test spin reports "busy". */
+/** Progress stages are the core's `ProgressStage`: each code is the label a bar shows. */
 export type Reply =
   | { type: 'result'; seq: number; result: Methods[Method]['result'] }
   | { type: 'error'; seq: number; code: ErrorCode; message: string; line?: number; lost?: number[] }
-  | { type: 'progress'; seq: number; stage: string; fraction: number };
+  | { type: 'progress'; seq: number; stage: ProgressStage; fraction: number };
