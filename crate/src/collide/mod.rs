@@ -25,7 +25,8 @@
 
 pub mod bvtt;
 pub mod classic;
-pub mod predicates;
+// Only what the traversals use is shipped; the reference constructions are for tests.
+pub(crate) mod predicates;
 
 use crate::bounds::Aabb;
 use crate::bvh::Bvh;
@@ -78,7 +79,8 @@ pub fn world_point(pose: &DMat4, v: Vec3) -> DVec3 {
 }
 
 /// A copy of `mesh` with every vertex at [`world_point`]: what "transform the vertices, then
-/// test" means.
+/// test" means (for tests).
+#[cfg(any(test, feature = "testing"))]
 pub fn transformed_copy(mesh: &Mesh, pose: &DMat4) -> Mesh {
     let positions = mesh.positions().iter().map(|&v| world_point(pose, v).as_vec3()).collect();
     Mesh::new(positions, mesh.triangles().to_vec(), mesh.triangle_parts().to_vec(), mesh.parts().to_vec())
@@ -201,7 +203,8 @@ pub(crate) fn triangle_box(t: &[Vec3; 3]) -> Aabb {
 }
 
 /// Every pair whose world triangle boxes overlap, tested exactly: the reference the other
-/// methods are checked against (O(n·m); for tests and small meshes).
+/// methods are checked against (O(n·m); for tests).
+#[cfg(any(test, feature = "testing"))]
 pub fn brute_force(a: &Mesh, pose_a: DMat4, b: &Mesh, pose_b: DMat4) -> Collision {
     let wa: Vec<[DVec3; 3]> = (0..a.triangles().len()).map(|t| a.corners(t).map(|v| world_point(&pose_a, v))).collect();
     let wb: Vec<[DVec3; 3]> = (0..b.triangles().len()).map(|t| b.corners(t).map(|v| world_point(&pose_b, v))).collect();

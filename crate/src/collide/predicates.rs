@@ -37,9 +37,10 @@
 //! strictly on one side of the other's plane (the common case), and they are reused as the
 //! edges' plane signs.
 
+#[cfg(test)]
 use crate::bounds::Aabb;
 use crate::geom::predicates::{o3d_certain, orient2d_sign as o2, orient3d_sign, proj, sgn};
-use glam::{DVec3, Vec3};
+use glam::DVec3;
 
 /// 2D point (one coordinate projection).
 type P2 = [f64; 2];
@@ -112,6 +113,7 @@ fn seg_tri_signed(p: DVec3, q: DVec3, sp: i8, sq: i8, t: &[DVec3; 3], degenerate
     !((s1 < 0 || s2 < 0 || s3 < 0) && (s1 > 0 || s2 > 0 || s3 > 0))
 }
 
+#[cfg(test)]
 /// Closed segment pq meets closed triangle t (exact; any degeneracy).
 pub fn segment_triangle(p: DVec3, q: DVec3, t: &[DVec3; 3]) -> bool {
     let sp = orient3d_sign(t[0], t[1], t[2], p);
@@ -216,6 +218,7 @@ pub fn triangles_intersect(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
     false
 }
 
+#[cfg(test)]
 /// The plain construction (every edge of each against the other, no shared signs): the
 /// reference [`triangles_intersect`] is tested against.
 pub fn triangles_intersect_reference(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
@@ -227,12 +230,7 @@ pub fn triangles_intersect_reference(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
         || (0..3).any(|i| seg_tri_signed(b[i], b[(i + 1) % 3], sb[i], sb[(i + 1) % 3], a, deg_a))
 }
 
-/// f32 corners, converted exactly.
-#[inline]
-pub fn triangles_intersect_f32(a: &[Vec3; 3], b: &[Vec3; 3]) -> bool {
-    triangles_intersect(&a.map(|v| v.as_dvec3()), &b.map(|v| v.as_dvec3()))
-}
-
+#[cfg(test)]
 /// Box–box by the six inequalities of 2012 (closed boxes: touching faces overlap).
 #[inline]
 pub fn boxes_overlap(a: &Aabb, b: &Aabb) -> bool {
@@ -244,6 +242,7 @@ pub fn boxes_overlap(a: &Aabb, b: &Aabb) -> bool {
         && b.min.z <= a.max.z
 }
 
+#[cfg(test)]
 /// Triangle–box separating-axis test (Akenine-Möller's 13 axes) in f64, closed sets. Rounding
 /// can only add overlaps: each axis test allows a relative slack of 1e-12 of the magnitudes
 /// involved, so a filter built on it never drops a touching triangle.
@@ -300,6 +299,7 @@ pub fn triangle_box_overlap(t: &[DVec3; 3], b: &Aabb) -> bool {
 
 #[cfg(test)]
 mod tests {
+    use glam::Vec3;
     use super::*;
 
     fn t(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [DVec3; 3] {
