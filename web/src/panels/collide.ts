@@ -12,8 +12,8 @@
 
 import type { App } from '../app';
 import { CoreError } from '../worker/client';
-import type { CollideMethod, LevelsReport, SceneCollision } from '../worker/features/collide';
-import { matrixOf, type Placement } from '../state/placement';
+import type { CollideMethod, LevelsReport, SceneCollision } from '../worker/protocol';
+import type { Placement } from '../state/placement';
 import { Highlights, HIGHLIGHT_FOCUS, HIGHLIGHT_OTHER, side } from '../viewer/highlight';
 import { Chart } from './chart';
 import { h } from './dom';
@@ -393,12 +393,11 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
             for (let k = 1; k < n; k++) {
               for (const [src, orig] of [[lod.ids[0], a], [lod.ids[1], b]] as const) {
                 check();
-                const { info } = await app.core.call('copy', { id: src, name: `experiment copy ${k}` });
-                copies.push(info.id);
-                ids.push(info.id);
                 const t = placements.get(orig)!;
                 const moved: Placement = { ...t, position: [t.position[0] + k * dx, t.position[1], t.position[2]] };
-                await app.core.call('setTransform', { id: info.id, matrix: matrixOf(moved) });
+                const { info } = await app.core.call('copy', { id: src, placement: moved });
+                copies.push(info.id);
+                ids.push(info.id);
               }
             }
             check();
@@ -406,7 +405,7 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
             const total = r.pairs.reduce((s, p) => s + p.count, 0);
             cells.push(h('td', { 'data-lod': lod.label, 'data-n': n, 'data-pairs': total }, `${count(total)} · ${ms(r.ms)}`));
           } finally {
-            for (const id of copies) await app.core.call('remove', { id }).catch(() => {});
+            for (const id of copies) await app.core.call('purge', { id }).catch(() => {});
           }
         }
         rows.push(h('tr', {}, h('td', {}, lod.label), ...cells));
@@ -422,7 +421,7 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
       tableNote.textContent = cancelled ? 'Cancelled.' : `Failed: ${err instanceof Error ? err.message : String(err)}`;
       tableNote.dataset.state = cancelled ? 'cancelled' : 'error';
     } finally {
-      for (const id of created) await app.core.call('remove', { id }).catch(() => {});
+      for (const id of created) await app.core.call('purge', { id }).catch(() => {});
       if (tableAbort === abort) {
         tableAbort = null;
         tableProgress.hidden = true;
