@@ -14,6 +14,11 @@ pub enum Error {
     NotText { offset: usize },
     /// A failure inside tobj that the pre-pass did not foresee; tobj gives no line number.
     Obj(String),
+    /// A problem in a binary file (STL, PLY, GLB, 3MF), at a byte offset of the file.
+    At { offset: usize, message: String },
+    /// A file of a known format that could not be read, where no line or offset applies (a
+    /// glTF whose JSON names a missing buffer, a 3MF without a model part).
+    Format { format: &'static str, message: String },
     /// A mesh id the workspace does not hold (removed, or never loaded).
     UnknownMesh(u32),
     /// Geometry that violates a mesh invariant (index out of range, non-finite coordinate).
@@ -27,6 +32,18 @@ pub enum Error {
 impl Error {
     pub fn at(line: usize, message: impl Into<String>) -> Self {
         Error::Line { line, message: message.into() }
+    }
+
+    pub fn at_offset(offset: usize, message: impl Into<String>) -> Self {
+        Error::At { offset, message: message.into() }
+    }
+
+    /// The byte offset of the input the error refers to, when there is one.
+    pub fn offset(&self) -> Option<usize> {
+        match self {
+            Error::At { offset, .. } | Error::NotText { offset } => Some(*offset),
+            _ => None,
+        }
     }
 
     /// The input line the error refers to, when there is one.
@@ -47,6 +64,8 @@ impl fmt::Display for Error {
                 write!(f, "not a text OBJ file: binary data (a zero byte) at byte offset {offset}")
             }
             Error::Obj(message) => write!(f, "OBJ could not be read: {message}"),
+            Error::At { offset, message } => write!(f, "byte offset {offset}: {message}"),
+            Error::Format { format, message } => write!(f, "{format}: {message}"),
             Error::UnknownMesh(id) => write!(f, "no mesh with id {id}"),
             Error::InvalidMesh(message) => write!(f, "invalid mesh: {message}"),
             Error::Cancelled => write!(f, "cancelled"),

@@ -10,6 +10,7 @@ pub mod collide;
 pub mod distance;
 pub mod error;
 pub mod export;
+pub mod formats;
 pub mod mesh;
 pub mod obj;
 pub mod progress;

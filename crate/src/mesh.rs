@@ -54,19 +54,22 @@ pub struct TextureMaps {
 }
 
 impl TextureMaps {
+    /// Every slot: the three.js material property it feeds, its MTL keyword, its file.
+    pub fn slots(&self) -> [(&'static str, &'static str, Option<&str>); 7] {
+        [
+            ("map", "map_Kd", self.diffuse.as_deref()),
+            ("specularMap", "map_Ks", self.specular.as_deref()),
+            ("emissiveMap", "map_Ke", self.emissive.as_deref()),
+            ("normalMap", "norm", self.normal.as_deref()),
+            ("bumpMap", "map_Bump", self.bump.as_deref()),
+            ("alphaMap", "map_d", self.alpha.as_deref()),
+            ("displacementMap", "disp", self.displacement.as_deref()),
+        ]
+    }
+
     /// Every named map with the three.js material property it feeds.
     pub fn iter(&self) -> impl Iterator<Item = (&'static str, &str)> {
-        [
-            ("map", &self.diffuse),
-            ("specularMap", &self.specular),
-            ("emissiveMap", &self.emissive),
-            ("normalMap", &self.normal),
-            ("bumpMap", &self.bump),
-            ("alphaMap", &self.alpha),
-            ("displacementMap", &self.displacement),
-        ]
-        .into_iter()
-        .filter_map(|(k, v)| v.as_deref().map(|v| (k, v)))
+        self.slots().into_iter().filter_map(|(k, _, v)| v.map(|v| (k, v)))
     }
 
     pub fn is_empty(&self) -> bool {
