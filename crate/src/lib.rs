@@ -11,6 +11,7 @@ pub mod distance;
 pub mod error;
 pub mod export;
 pub mod formats;
+pub mod geom;
 pub mod mesh;
 pub mod obj;
 pub mod progress;
