@@ -12,6 +12,7 @@ pub mod collide;
 pub mod distance;
 pub mod error;
 pub mod export;
+pub mod formats;
 pub mod geom;
 pub mod mesh;
 pub mod obj;
