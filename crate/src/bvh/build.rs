@@ -107,7 +107,6 @@ struct Cut {
     n_left: usize,
 }
 
-
 impl Bvh {
     /// Builds the tree over every triangle of `mesh` (degenerate ones included: they still
     /// have a point box and can still touch).
@@ -444,5 +443,4 @@ mod tests {
         assert!(bvh.depth() <= 16, "depth {}", bvh.depth());
         assert_eq!(bvh.closest_point(&m, Vec3::new(0.0, 0.0, 2.0)).unwrap().2, 4.0);
     }
-
 }

@@ -32,7 +32,6 @@ pub const SAH_DEPTH: usize = 40;
 /// Upper bound on the depth of any tree (root = depth 0): `SAH_DEPTH` + 32 median levels.
 pub const MAX_DEPTH: usize = SAH_DEPTH + 33;
 
-
 /// One 32-byte node: an inner node when `count == 0` (children `index`, `index + 1`), else a
 /// leaf of `count` triangles starting at `index` in the leaf order.
 #[repr(C)]
@@ -61,7 +60,6 @@ impl Node {
         self.index as usize..(self.index + self.count) as usize
     }
 }
-
 
 #[derive(Debug, Clone, Default)]
 pub struct Bvh {
@@ -208,5 +206,4 @@ pub(crate) mod testutil {
         }
         mesh(pos, tris)
     }
-
 }

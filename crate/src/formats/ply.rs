@@ -1,6 +1,7 @@
-//! PLY (Stanford polygon files): ASCII, binary little and big endian. Written here: `ply-rs`
-//! 0.1.3 reads into a map per element instance (slow on scans) and panics on some malformed
-//! headers (see the formats README for the measurements).
+//! PLY (Stanford polygon files): ASCII, binary little and big endian. Written here rather than
+//! with `ply-rs` 0.1.3: it reads into a map per element instance, 21× our time on a binary
+//! bunny (248.5 vs 11.5 ms to our welded mesh) and 3.5× on ASCII, and its errors say no place
+//! ("Couldn't find a list element at index 1 … failed to fill whole buffer").
 //!
 //! Read: the `vertex` element's `x y z`, normals (`nx ny nz`), colours (`red green blue`, as
 //! bytes, shorts or floats) and UVs (`u v`, `s t`, `texture_u texture_v`…); the `face`

@@ -1,5 +1,8 @@
-//! STL, binary and ASCII. Written here rather than with `stl_io` (measured in the formats
-//! README: slower on binary files, and it accepts some truncated files silently).
+//! STL, binary and ASCII. Written here rather than with `stl_io` 0.11.0, measured on the
+//! bunny (69k triangles, native release, min of 7): as fast on binary (27.5 vs 26.2 ms), 0.67×
+//! its time on ASCII, no panics in either on 4,000 damaged files each; but it reads only the
+//! first `solid` of an ASCII file (a two-solid file gave one triangle of two) and its errors
+//! say no place ("failed to fill whole buffer", "invalid float literal").
 //!
 //! Binary: an 80-byte header, a little-endian triangle count, then 50 bytes per triangle
 //! (facet normal, three corners, a 16-bit attribute). A file is binary when its size is exactly

@@ -26,29 +26,33 @@ impl<const N: usize> Stream<N> {
         self.face.clear();
     }
 
-    /// The corner's slot (`None`: the corner has no such slot, or it is empty). Returns whether
-    /// the slot names a record that does not exist (a dangling reference).
-    pub fn corner(&mut self, slot: Option<&str>) -> bool {
-        let (index, dangling) = match slot {
-            None | Some("") => (MISSING, false),
-            Some(s) => match reference(s, self.values.len()) {
-                Some(i) => (i, false),
-                None => (MISSING, true),
-            },
-        };
-        self.face.push(index);
-        dangling
+    /// Corner `k`'s slot (`None`: the corner has no such slot, or it is empty). Returns whether
+    /// the slot names a record that does not exist (a dangling reference). Corners without a
+    /// usable record are not stored: a `v`-only face costs nothing here.
+    pub fn corner(&mut self, k: usize, slot: Option<&str>) -> bool {
+        let Some(s) = slot.filter(|s| !s.is_empty()) else { return false };
+        match reference(s, self.values.len()) {
+            Some(i) => {
+                self.face.resize(k, MISSING);
+                self.face.push(i);
+                false
+            }
+            None => true,
+        }
     }
 
-    /// Ends the face on `line` whose fan starts at triangle `first_triangle`.
-    pub fn end_face(&mut self, line: usize, first_triangle: usize) {
-        let any = self.face.iter().any(|&i| i != MISSING);
-        if self.face.contains(&MISSING) {
+    /// Ends the face of `corners` corners on `line` whose fan starts at triangle `first_triangle`.
+    pub fn end_face(&mut self, line: usize, first_triangle: usize, corners: usize) {
+        if self.face.len() < corners || self.face.contains(&MISSING) {
             self.faces_without.add(line);
         }
-        if self.index.is_empty() && !any {
+        if self.face.is_empty() {
+            if !self.index.is_empty() {
+                self.index.extend(std::iter::repeat_n([MISSING; 3], corners - 2));
+            }
             return;
         }
+        self.face.resize(corners, MISSING);
         self.index.resize(first_triangle, [MISSING; 3]);
         let f = &self.face;
         for k in 2..f.len() {
@@ -156,21 +160,25 @@ mod tests {
         let mut s = Stream::<2>::new();
         s.values = vec![[0.0, 0.0], [1.0, 0.0]];
         s.begin_face();
-        for _ in 0..3 {
-            s.corner(None);
+        for k in 0..3 {
+            s.corner(k, None);
         }
-        s.end_face(1, 0);
+        s.end_face(1, 0, 3);
         s.begin_face();
-        for slot in ["1", "2", "-1", "9"] {
-            s.corner(Some(slot));
+        for (k, slot) in ["1", "2", "-1", "9"].into_iter().enumerate() {
+            s.corner(k, Some(slot));
         }
-        s.end_face(2, 1);
-        let a = s.finish(4).unwrap();
-        assert_eq!(a.index, vec![[MISSING; 3], [0, 1, 1], [0, 1, MISSING], [MISSING; 3]]);
+        s.end_face(2, 1, 4);
+        s.begin_face();
+        s.corner(0, None);
+        s.end_face(3, 3, 3);
+        let a = s.finish(5).unwrap();
+        assert_eq!(a.index, vec![[MISSING; 3], [0, 1, 1], [0, 1, MISSING], [MISSING; 3], [MISSING; 3]]);
+        assert_eq!(a.index.len(), 5);
         let mut empty = Stream::<3>::new();
         empty.begin_face();
-        empty.corner(Some(""));
-        empty.end_face(1, 0);
+        empty.corner(0, Some(""));
+        empty.end_face(1, 0, 3);
         assert!(empty.finish(1).is_none());
     }
 

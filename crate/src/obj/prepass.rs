@@ -227,8 +227,8 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
                         Err(e) => bad = Some(e),
                     }
                     let vt = slots.next();
-                    missing_vt += s.uvs.corner(vt) as usize;
-                    missing_vn += s.normals.corner(vt.and_then(|_| slots.next())) as usize;
+                    missing_vt += s.uvs.corner(count - 1, vt) as usize;
+                    missing_vn += s.normals.corner(count - 1, vt.and_then(|_| slots.next())) as usize;
                 }
                 if count > MAX_FACE_VERTICES {
                     return Err(Error::at(
@@ -251,8 +251,8 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
                     s.runs.push((part, material));
                     last_run = (part, material);
                 }
-                s.uvs.end_face(line_no, s.triangles.len());
-                s.normals.end_face(line_no, s.triangles.len());
+                s.uvs.end_face(line_no, s.triangles.len(), count);
+                s.normals.end_face(line_no, s.triangles.len(), count);
                 let first = s.welder.id(s.corners[0]);
                 let mut prev = s.welder.id(s.corners[1]);
                 for k in 2..s.corners.len() {
