@@ -285,6 +285,15 @@ impl<'a> Reader<'a> {
     }
 }
 
+/// Counts one element instance, reporting every 65,536.
+fn tick(progress: &mut Progress, done: &mut usize, total: f64) -> Result<()> {
+    if (*done).is_multiple_of(65536) {
+        progress.report("parsing", *done as f64 / total)?;
+    }
+    *done += 1;
+    Ok(())
+}
+
 /// What a vertex property means to us.
 #[derive(Clone, Copy, PartialEq)]
 enum Role {
@@ -355,11 +364,8 @@ pub fn read(bytes: &[u8], progress: &mut Progress) -> Result<(Mesh, Vec<String>)
                     skipped.push(format!("vertex {}", p.name));
                 }
                 for i in 0..e.count {
-                    if i % 65536 == 0 {
-                        progress.report("parsing", done as f64 / total)?;
-                    }
-                    done += 1;
                     let what = || format!("vertex {i}");
+                    tick(progress, &mut done, total)?;
                     r.begin(&what)?;
                     let (mut p, mut n, mut c, mut uv) = ([0f32; 3], [0f32; 3], [0f32; 3], [0f32; 2]);
                     for (prop, &role) in e.properties.iter().zip(&roles) {
@@ -408,11 +414,8 @@ pub fn read(bytes: &[u8], progress: &mut Progress) -> Result<(Mesh, Vec<String>)
                 let mut corners: Vec<u32> = Vec::new();
                 let mut uvs: Vec<u32> = Vec::new();
                 for i in 0..e.count {
-                    if i % 65536 == 0 {
-                        progress.report("parsing", done as f64 / total)?;
-                    }
-                    done += 1;
                     let what = || format!("face {i}");
+                    tick(progress, &mut done, total)?;
                     r.begin(&what)?;
                     corners.clear();
                     uvs.clear();
