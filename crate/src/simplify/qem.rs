@@ -6,7 +6,7 @@
 //! then the heap for the last collapses, where the order matters most.
 
 use super::state::{Run, State};
-use super::{batched, heap, stop, Method, Options, Simplified};
+use super::{batched, heap, stop, Method, Options, Simplified, StopReason};
 use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::progress::Progress;
@@ -35,14 +35,14 @@ pub(super) fn simplify_with(
     let diag = mesh.bbox().diagonal();
     let target = count.unwrap_or(0);
     let max_error = options.target.max_error.map(|e| e * diag);
-    let finish = |out: Mesh, reason: &str, collapses: usize, max_err: f64| Simplified {
+    let finish = |out: Mesh, reason: StopReason, collapses: usize, max_err: f64| Simplified {
         method: Method::Qem,
         triangles_in: n_in,
         triangles_out: out.triangles().len(),
         vertices_out: out.positions().len(),
         mesh: out,
         collapses,
-        stop: reason.to_string(),
+        stop: reason,
         max_error_estimate: if diag > 0.0 { max_err / diag } else { 0.0 },
         stages: Vec::new(),
     };
