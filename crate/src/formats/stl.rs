@@ -39,10 +39,8 @@ pub fn looks_ascii(bytes: &[u8]) -> bool {
     let head = &bytes[..bytes.len().min(1024)];
     let text = String::from_utf8_lossy(head);
     let t = text.trim_start_matches('\u{feff}').trim_start();
-    t.len() >= 5
-        && t[..5].eq_ignore_ascii_case("solid")
-        && !head.contains(&0)
-        && (t.contains("facet") || t.contains("endsolid"))
+    let solid = t.as_bytes().get(..5).is_some_and(|w| w.eq_ignore_ascii_case(b"solid"));
+    solid && !head.contains(&0) && (t.contains("facet") || t.contains("endsolid"))
 }
 
 pub fn read_binary(bytes: &[u8], progress: &mut Progress) -> Result<(Mesh, Vec<String>)> {
@@ -275,6 +273,15 @@ mod tests {
         let err = read_ascii(b"solid x\nouter loop\nvertex 0 0 0\n", &mut none()).unwrap_err();
         assert_eq!(err.line(), Some(2));
         assert!(matches!(read_ascii(b"solid x\nendsolid x\n", &mut none()), Err(Error::NoFaces { .. })));
+    }
+
+    /// Regression (found by formats_fuzz): a multi-byte character in the first five bytes
+    /// panicked on slicing.
+    #[test]
+    fn a_header_with_multibyte_text_is_not_ascii_stl() {
+        assert!(!looks_ascii("Meshé scope facet".as_bytes()));
+        assert!(!looks_ascii("sol".as_bytes()));
+        assert!(looks_ascii(b"  SOLID x\nfacet"));
     }
 
     #[test]
