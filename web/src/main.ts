@@ -5,7 +5,7 @@
 import './style.css';
 import { App } from './app';
 import { copy, remove } from './commands/lifecycle';
-import { rename, setColor, setVisible } from './commands/update';
+import { rename, setColor, toggleVisible } from './commands/update';
 import { download, fileName } from './panels/download';
 import { setupHelp } from './panels/help';
 import { addShortcut, setupKeys } from './panels/keys';
@@ -43,31 +43,36 @@ const copyModel = (id: number) =>
     if (c?.copy != null && f) files.set(c.copy, f);
   });
 const removeModel = (id: number) => void app.run(() => remove(ed, id), nameOf(id));
-const showModel = (id: number, visible: boolean) => void app.run(() => setVisible(ed, id, visible), nameOf(id));
+const toggleModel = (id: number) => void app.run(() => toggleVisible(ed, id), nameOf(id));
 
 panel.actions = {
   remove: removeModel,
   select: (id) => app.scene.select(id),
   focus: (id) => viewer.focus(id),
-  setVisible: showModel,
+  toggleVisible: toggleModel,
   copy: copyModel,
   rename: (id, name) => void app.run(() => rename(ed, id, name), nameOf(id)),
   setColor: (id, c) => void app.run(() => setColor(ed, id, c), nameOf(id)),
   download: (id, placed) =>
     void app.exportObj(id, placed).then((blob) => {
       const m = app.scene.get(id);
-      if (blob && m) download(fileName(m.name, placed ? 'placed' : '', 'obj'), blob);
+      if (blob && m) download(placed ? fileName(m.fileName, 'placed') : m.fileName, blob);
     }),
 };
 
+// The core's defaults and limits, once, before any panel is built from them.
+const defaults = await app.core.defaults().catch((err: unknown) => {
+  app.fail('core', err);
+  throw err;
+});
 // Read first: panels registering a persisted setting get its shared value at once.
 const shared = readHash();
 const tabs = setupTabs(byId('tools'));
 const note = byId('selection-note');
 setupTransformPanel(byId('panel-transform'), app);
-setupBoundsPanel(byId('panel-bounds'), app);
-setupCollidePanel(byId('panel-collide'), app);
-setupSimplifyPanel(byId('panel-simplify'), app);
+setupBoundsPanel(byId('panel-bounds'), app, defaults);
+setupCollidePanel(byId('panel-collide'), app, defaults);
+setupSimplifyPanel(byId('panel-simplify'), app, defaults);
 
 const input = byId<HTMLInputElement>('file-input');
 setupOpen(input, byId('open'), byId('drop-overlay'), (list) => void app.openFiles(list));
@@ -109,7 +114,7 @@ addShortcut({ keys: 'Ctrl+Y', key: 'y', ctrl: true, label: 'redo', run: () => ap
 addShortcut({ keys: 'Delete', key: 'delete', label: 'delete the selected model', run: onSelected(removeModel) });
 addShortcut({ keys: 'Backspace', key: 'backspace', label: 'delete the selected model', run: onSelected(removeModel) });
 addShortcut({ keys: 'Ctrl+D', key: 'd', ctrl: true, label: 'copy the selected model', run: onSelected(copyModel) });
-addShortcut({ keys: 'H', key: 'h', label: 'hide / show the selected model', run: onSelected((id) => showModel(id, !app.scene.get(id)?.visible)) });
+addShortcut({ keys: 'H', key: 'h', label: 'hide / show the selected model', run: onSelected(toggleModel) });
 for (const [key, mode, label] of [['w', 'translate', 'move'], ['e', 'rotate', 'rotate'], ['r', 'scale', 'scale']] as const) {
   addShortcut({ keys: key.toUpperCase(), key, label: `gizmo: ${label}`, run: () => app.gizmo.setMode(mode) });
 }
@@ -184,11 +189,11 @@ async function loadBuiltIn(file: string, state?: ModelState): Promise<number | n
   const libs = await Promise.all(
     (BUILT_IN[file] ?? []).map(async (name) => ({ name, bytes: await fetchBytes(`models/${name}`).catch(() => new ArrayBuffer(0)) })),
   );
-  const id = await app.load(state?.name ?? file, () => fetchBytes(`models/${file}`), libs.filter((l) => l.bytes.byteLength > 0), state?.placement);
+  const id = await app.load(file, () => fetchBytes(`models/${file}`), libs.filter((l) => l.bytes.byteLength > 0), state?.placement);
   if (id === null) return null;
   files.set(id, file);
   // Restoring is not an edit: straight to the editor, past the history.
-  if (state) await ed.update(id, { up: state.up, visible: state.visible, color: state.color });
+  if (state) await ed.update(id, { name: state.name, up: state.up, visible: state.visible, color: state.color });
   return id;
 }
 

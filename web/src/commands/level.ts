@@ -6,7 +6,7 @@
 import type { Command } from './history';
 import type { SceneEditor } from './editor';
 import type { CallOptions } from '../worker/client';
-import type { SimplifyOptions, SimplifyReport } from '../worker/features/simplify';
+import type { SimplifyOptions, SimplifyReport } from '../worker/protocol';
 import { UpdateCommand, type Change } from './update';
 
 export class LevelCommand implements Command {
