@@ -46,24 +46,23 @@ test('every cancellable call holds its own slot, past 64 at once, and only its o
 });
 
 test('a call that timed out keeps its slot, flagged, until the worker answers it', async () => {
-  const { worker, core } = client({ timeoutMs: 20 });
-  const first = core.call('debugBusy', { ms: 10 }, { signal: new AbortController().signal });
+  const { worker, core } = client();
+  const first = core.call('debugBusy', { ms: 10 }, { signal: new AbortController().signal, timeoutMs: 20 });
   const err = await first.catch((e: CoreError) => e);
   expect(err).toBeInstanceOf(CoreError);
   expect((err as CoreError).code).toBe('timeout');
   const slot = worker.calls[0]!.cancelSlot!;
   expect(worker.raised(slot), 'the worker is told to drop it').toBe(true);
   // Still running in the worker: a new call must not get its slot.
-  // (Never answered: their timeouts must not reject later, unhandled, in another test.)
-  const pending = [core.call('debugBusy', { ms: 10 }, { signal: new AbortController().signal, timeoutMs: 60_000 }).catch(() => {})];
+  const second = core.call('debugBusy', { ms: 10 }, { signal: new AbortController().signal });
   expect(worker.calls[1]!.cancelSlot).not.toBe(slot);
   // Once the worker answers the timed-out call, the slot is free again (and lowered for its next holder).
   worker.answer({ type: 'error', seq: worker.calls[0]!.seq, code: 'cancelled', message: 'cancelled' });
-  pending.push(core.call('debugBusy', { ms: 10 }, { signal: new AbortController().signal, timeoutMs: 60_000 }).catch(() => {}));
+  const third = core.call('debugBusy', { ms: 10 }, { signal: new AbortController().signal });
   expect(worker.calls[2]!.cancelSlot).toBe(slot);
   expect(worker.raised(slot)).toBe(false);
   for (const c of worker.calls.slice(1)) worker.answer({ type: 'result', seq: c.seq, result: null });
-  await Promise.all(pending);
+  await Promise.all([second, third]);
 });
 
 test('a failed call rejects with the code and line the worker sent', async () => {
