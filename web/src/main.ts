@@ -13,11 +13,11 @@ import { ModelsPanel } from './panels/models';
 import { setupOpen } from './panels/open';
 import { setupTheme } from './panels/theme';
 import { setupToolbar } from './panels/toolbar';
-import { setupTabs, type Tab } from './panels/tools';
+import { setupTools } from './panels/tools';
 import { setupTransformPanel } from './panels/transform';
-import { setupBoundsPanel } from './panels/bounds';
-import { setupCollidePanel } from './panels/collide';
-import { setupSimplifyPanel } from './panels/simplify';
+import { boundsTool } from './panels/bounds';
+import { collideTool } from './panels/collide';
+import { simplifyTool } from './panels/simplify';
 import { onSettingChange, persist, readHash, writeHash, type ModelState } from './state/url';
 import { Viewer, type Shading } from './viewer/viewer';
 
@@ -67,12 +67,10 @@ const defaults = await app.core.defaults().catch((err: unknown) => {
 });
 // Read first: panels registering a persisted setting get its shared value at once.
 const shared = readHash();
-const tabs = setupTabs(byId('tools'));
 const note = byId('selection-note');
 setupTransformPanel(byId('panel-transform'), app);
-setupBoundsPanel(byId('panel-bounds'), app, defaults);
-setupCollidePanel(byId('panel-collide'), app, defaults);
-setupSimplifyPanel(byId('panel-simplify'), app, defaults);
+// The tool tabs, in this order: a new tool is its panel file and one entry here.
+const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool], app, defaults);
 
 const input = byId<HTMLInputElement>('file-input');
 setupOpen(input, byId('open'), byId('drop-overlay'), (list) => void app.openFiles(list));
@@ -149,7 +147,7 @@ app.scene.subscribe((e) => {
 });
 
 onSettingChange(() => scheduleHash());
-const tabChanged = persist('tab', () => tabs.current(), (v) => typeof v === 'string' && tabs.select(v as Tab));
+const tabChanged = persist('tab', () => tabs.current(), (v) => typeof v === 'string' && tabs.select(v));
 tabs.onChange(tabChanged);
 shadingChanged = persist('shading', () => shading, (v) => (v === 'smooth' || v === 'flat' || v === 'wireframe') && toolbar.select(v));
 
@@ -174,7 +172,7 @@ function scheduleHash(): void {
 declare global {
   interface Window {
     /** Test hooks: not an API. */
-    meshscope?: { app: App; gizmo: App['gizmo']; tabs: ReturnType<typeof setupTabs>; rendererInfo: () => string; inView: () => [number, boolean][] };
+    meshscope?: { app: App; gizmo: App['gizmo']; tabs: ReturnType<typeof setupTools>; rendererInfo: () => string; inView: () => [number, boolean][] };
   }
 }
 window.meshscope = { app, gizmo: app.gizmo, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };

@@ -8,6 +8,7 @@
 // been opened once; after that the drawn boxes/spheres follow the selection even on other tabs.
 
 import type { App } from '../app';
+import type { Tool } from './tools';
 import { CoreError } from '../worker/client';
 import type { BoundsRequest, BoundsReport, ConvergenceReport, Defaults, Fit, LevelData, SphereFit, Split } from '../worker/protocol';
 import { BoundsView } from '../viewer/bounds-view';
@@ -34,7 +35,9 @@ interface Settings {
 const FIT_NOTE =
   'Shrunk (the default): each half is shrunk to the part of its triangles inside it, so the boxes hug the surface and the coverage falls level by level towards the thin shell the surface occupies; that is what a bounding-volume hierarchy is for, and the classic collision walk tests fewer false pairs. Half: the plain halves of the parent, the spatial subdivision of the 2012 pictures, whose coverage stalls near a voxelised shell.';
 
-export function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void {
+export const boundsTool: Tool = { id: 'bounds', title: 'Bounds', setup: setupBoundsPanel };
+
+function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void {
   const d = defaults.bounds;
   const MAX_LEVEL = defaults.limits.maxLevels;
   const view = new BoundsView(app.viewer);

@@ -11,6 +11,7 @@
 // never waits. The count and the query time stay visible on every tab (mirrored in the footer).
 
 import type { App } from '../app';
+import type { Tool } from './tools';
 import { CoreError } from '../worker/client';
 import type { CollideMethod, Defaults, LevelsReport, SceneCollision } from '../worker/protocol';
 import type { Placement } from '../state/placement';
@@ -34,7 +35,9 @@ declare global {
   }
 }
 
-export function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): void {
+export const collideTool: Tool = { id: 'collide', title: 'Collide', setup: setupCollidePanel };
+
+function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): void {
   const start = defaults.collide;
   const maxLevels = defaults.limits.maxLevels;
   const lab = defaults.experiments;

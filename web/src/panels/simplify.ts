@@ -12,6 +12,7 @@
 // the collision check do not see, and it ends as soon as anything else is selected or shown.
 
 import type { App } from '../app';
+import type { Tool } from './tools';
 import { LevelCommand, showAlone } from '../commands/level';
 import { CoreError } from '../worker/client';
 import type { Defaults, SimplifyOptions, SimplifyReport } from '../worker/protocol';
@@ -43,7 +44,9 @@ type TargetKind = 'percent' | 'triangles' | 'error';
 
 const pct = (x: number) => `${num(x * 100)}%`;
 
-export function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): void {
+export const simplifyTool: Tool = { id: 'simplify', title: 'Simplify', setup: setupSimplifyPanel };
+
+function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): void {
   const start = defaults.simplify;
   const startRatio = 100 * given(start.target?.ratio, 'simplify.target.ratio');
   const startMethod = given(start.method, 'simplify.method');
