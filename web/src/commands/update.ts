@@ -71,7 +71,12 @@ export const rename = (editor: SceneEditor, id: number, name: string) => {
   const clean = name.trim();
   return clean ? change(editor, 'rename', id, { name: clean }) : null;
 };
-export const setVisible = (editor: SceneEditor, id: number, visible: boolean) => change(editor, visible ? 'show' : 'hide', id, { visible });
+/** Hide a shown model, show a hidden one (as it is when the command's turn comes: H pressed
+ * twice quickly hides, then shows). */
+export const toggleVisible = (editor: SceneEditor, id: number) => {
+  const visible = !editor.scene.get(id)?.visible;
+  return change(editor, visible ? 'show' : 'hide', id, { visible });
+};
 export const setColor = (editor: SceneEditor, id: number, color: number) => change(editor, 'colour', id, { color });
 
 function same(a: ModelPatch, b: ModelPatch): boolean {

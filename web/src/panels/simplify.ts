@@ -12,16 +12,20 @@
 // the collision check do not see, and it ends as soon as anything else is selected or shown.
 
 import type { App } from '../app';
+import type { Tool } from './tools';
 import { LevelCommand, showAlone } from '../commands/level';
 import { CoreError } from '../worker/client';
-import type { SimplifyOptions, SimplifyReport } from '../worker/protocol';
+import type { Defaults, SimplifyOptions, SimplifyReport } from '../worker/protocol';
+import { given } from '../state/defaults';
+import type { ModelEntry } from '../state/scene';
 import { Chart } from './chart';
 import { h } from './dom';
-import { download, fileName } from './download';
+import { download } from './download';
 import { count, num } from './format';
 
 /** One row of the stage table: a stage of a level (classic passes made in one Apply are several
- * rows of one level; only the last stands for the level in the scene). */
+ * rows of one level; only the last stands for the level in the scene). The level's numbers are
+ * the core's (`ModelInfo.level`); the error and folds come from the report that made it. */
 interface Row {
   level: number;
   /** The level's last stage: the row that selects the level. */
@@ -31,30 +35,27 @@ interface Row {
   pass: number | null;
   triangles: number;
   percent: number;
-  max: number;
-  mean: number;
+  max: number | null;
+  mean: number | null;
   folds: number | null;
-}
-
-interface Level {
-  original: number;
-  source: number;
-  report: SimplifyReport;
-  /** Classic passes from the original to this level (0 for qem levels and the original). */
-  passes: number;
 }
 
 type TargetKind = 'percent' | 'triangles' | 'error';
 
 const pct = (x: number) => `${num(x * 100)}%`;
 
-export function setupSimplifyPanel(root: HTMLElement, app: App): void {
+export const simplifyTool: Tool = { id: 'simplify', title: 'Simplify', setup: setupSimplifyPanel };
+
+function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): void {
+  const start = defaults.simplify;
+  const startRatio = 100 * given(start.target?.ratio, 'simplify.target.ratio');
+  const startMethod = given(start.method, 'simplify.method');
   const field = (label: string, el: HTMLElement) => h('label', {}, h('span', { class: 'field-label' }, label), el);
   const method = h(
     'select',
     { 'data-field': 'method', 'aria-label': 'Method' },
-    h('option', { value: 'qem' }, 'qem (quadrics, guarded)'),
-    h('option', { value: 'classic' }, 'classic (2012 passes)'),
+    h('option', { value: 'qem', selected: startMethod === 'qem' }, 'qem (quadrics, guarded)'),
+    h('option', { value: 'classic', selected: startMethod === 'classic' }, 'classic (2012 passes)'),
   );
   const kind = h(
     'select',
@@ -63,11 +64,11 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
     h('option', { value: 'triangles' }, 'triangle count'),
     h('option', { value: 'error' }, 'max error (qem)'),
   );
-  const ratio = h('input', { type: 'range', min: 0.5, max: 100, step: 0.5, value: 10, 'data-field': 'ratio', 'aria-label': 'Target: % of the original triangles' });
-  const ratioOut = h('output', { 'data-field': 'ratio-value' }, '10%');
+  const ratio = h('input', { type: 'range', min: 0.5, max: 100, step: 0.5, value: startRatio, 'data-field': 'ratio', 'aria-label': 'Target: % of the original triangles' });
+  const ratioOut = h('output', { 'data-field': 'ratio-value' }, `${startRatio}%`);
   const tris = h('input', { type: 'number', min: 0, step: 1, 'data-field': 'triangles', 'aria-label': 'Target triangle count' });
   const maxErr = h('input', { type: 'number', min: 0, step: 'any', value: 0.5, 'data-field': 'max-error', 'aria-label': 'Target max error (% of the bbox diagonal)' });
-  const lock = h('input', { type: 'checkbox', 'data-field': 'lock-border', 'aria-label': 'Lock border' });
+  const lock = h('input', { type: 'checkbox', checked: given(start.lockBorder, 'simplify.lockBorder'), 'data-field': 'lock-border', 'aria-label': 'Lock border' });
   const rowRatio = h('div', { class: 'row' }, ratio, ratioOut);
   const rowTris = field('Triangles', tris);
   const rowErr = field('Max error (% of diagonal)', maxErr);
@@ -121,16 +122,54 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
   });
   body.append(h('div', { class: 'row' }, compare, reset, save));
 
-  const levels = new Map<number, Level>();
-  const rows = new Map<number, Row[]>(); // by original
+  /** What made each level (its error, stages, folds): results, not scene state. */
+  const reports = new Map<number, SimplifyReport>();
   let busy: AbortController | null = null;
   /** "Show original" on a level: a view-only flip (the scene still shows the level). */
   let comparing: { level: number; original: number } | null = null;
   /** The last outcome, about one model: shown while that model is selected. */
   let outcome: { id: number; text: string; state?: string; triangles?: number } | null = null;
 
-  const originalOf = (id: number) => levels.get(id)?.original ?? id;
-  const lineage = (id: number) => app.scene.models.filter((m) => originalOf(m.id) === originalOf(id)).map((m) => m.id);
+  /** The model a level's chain started from: the nearest entry up its lineage that is not a
+   * level (the loaded model, or a copy of it), by the core's `origin` — still named when it
+   * has left the scene. Levels, and copies of levels, group by it. */
+  const baseOf = (id: number): number => {
+    let m = app.scene.get(id);
+    for (let hops = 0; m?.level && m.origin.kind !== 'loaded' && hops < 1000; hops++) {
+      const next = app.scene.get(m.origin.source);
+      if (!next) return m.origin.source;
+      m = next;
+    }
+    return m?.id ?? id;
+  };
+  const lineage = (id: number) => {
+    const base = baseOf(id);
+    return app.scene.models.filter((m) => baseOf(m.id) === base).map((m) => m.id);
+  };
+  /** The report behind a level, or behind the level a copy was made of. */
+  const reportOf = (m: ModelEntry): SimplifyReport | undefined => {
+    let cur: ModelEntry | undefined = m;
+    for (let hops = 0; cur && hops < 1000; hops++) {
+      const r = reports.get(cur.id);
+      if (r) return r;
+      if (cur.origin.kind !== 'copyOf') return undefined;
+      const source: number = cur.origin.source;
+      cur = app.scene.get(source) ?? undefined;
+      if (!cur) return reports.get(source);
+    }
+    return undefined;
+  };
+  const rowsOf = (m: ModelEntry): Row[] => {
+    const lvl = m.level;
+    if (!lvl) return [];
+    const r = reportOf(m);
+    const total = lvl.originalTriangles || 1;
+    if (r && r.method === 'classic' && r.stages.length > 0) {
+      const first = lvl.passes - r.stages.length;
+      return r.stages.map((st, k) => ({ level: m.id, last: k === r.stages.length - 1, method: 'classic', pass: first + st.pass, triangles: st.triangles, percent: st.triangles / total, max: st.error.max, mean: st.error.mean, folds: st.folds }));
+    }
+    return [{ level: m.id, last: true, method: lvl.method, pass: lvl.method === 'classic' ? lvl.passes : null, triangles: lvl.triangles, percent: lvl.percentOfOriginal / 100, max: r?.error.max ?? null, mean: r?.error.mean ?? null, folds: null }];
+  };
   const selected = () => app.scene.selected;
 
   const tell = (id: number, text: string, state?: string, triangles?: number) => {
@@ -167,17 +206,16 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
     if (mine?.triangles !== undefined) status.dataset.triangles = String(mine.triangles);
     else delete status.dataset.triangles;
     if (!m) return;
-    const orig = originalOf(m.id);
+    const orig = baseOf(m.id);
     const o = app.scene.get(orig);
-    const lvl = levels.get(m.id);
-    const base = o ?? m;
+    const lvl = m.level;
     subject.textContent = lvl
-      ? `${m.name}: ${count(m.stats.triangles)} triangles, a level of ${base.name} (${count(lvl.report.originalTriangles)})`
+      ? `${m.name}: ${count(m.stats.triangles)} triangles, a level of ${o?.name ?? 'a removed model'} (${count(lvl.originalTriangles)})`
       : `${m.name}: ${count(m.stats.triangles)} triangles (original)`;
     subject.dataset.triangles = String(m.stats.triangles);
     if (!tris.value || document.activeElement !== tris) tris.placeholder = String(Math.round(m.stats.triangles / 10));
 
-    const live = (rows.get(orig) ?? []).filter((r) => app.scene.get(r.level));
+    const live = app.scene.models.filter((x) => x.level && baseOf(x.id) === orig).flatMap(rowsOf);
     tbody.replaceChildren(
       ...live.map((r) => {
         const tr = h(
@@ -186,7 +224,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
           h('td', {}, r.pass === null ? 'qem' : String(r.pass)),
           h('td', {}, count(r.triangles)),
           h('td', {}, `${(r.percent * 100).toFixed(1)}%`),
-          h('td', { style: 'white-space: nowrap' }, `${num(r.max * 100)} / ${num(r.mean * 100)}`),
+          h('td', { style: 'white-space: nowrap' }, r.max === null || r.mean === null ? '–' : `${num(r.max * 100)} / ${num(r.mean * 100)}`),
           h('td', {}, r.folds === null ? '–' : count(r.folds)),
         );
         if (r.last) {
@@ -197,7 +235,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
         return tr;
       }),
     );
-    chart.setPoints(live.map((r) => ({ series: r.method === 'qem' ? 0 : 1, x: r.triangles, y: r.max * 100 })));
+    chart.setPoints(live.flatMap((r) => (r.max === null ? [] : [{ series: r.method === 'qem' ? 0 : 1, x: r.triangles, y: r.max * 100 }])));
 
     const isLevel = !!lvl;
     compare.disabled = !isLevel || !o || !!busy;
@@ -249,7 +287,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
   const run = async (forPass: boolean) => {
     const m = selected();
     if (!m || busy) return;
-    const orig = originalOf(m.id);
+    const orig = baseOf(m.id);
     // Apply starts from the original (its targets are fractions of it); One pass goes on from
     // the selected level, so pressing it again and again fills the table pass by pass.
     const sourceId = forPass || !app.scene.get(orig) ? m.id : orig;
@@ -278,20 +316,8 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
       const c = await app.history.run(() => new LevelCommand(app.editor, label, sourceId, opts, call, lineage));
       const report = c?.report;
       if (!report) return;
-      const base = levels.get(sourceId);
-      const passes = report.method === 'classic' ? (base?.passes ?? 0) + report.stages.length : 0;
-      levels.set(report.id, { original: report.original, source: sourceId, report, passes });
-      const list = rows.get(report.original) ?? [];
+      reports.set(report.id, report);
       const total = report.originalTriangles || 1;
-      if (report.method === 'classic' && report.stages.length > 0) {
-        const first = passes - report.stages.length;
-        report.stages.forEach((s, k) =>
-          list.push({ level: report.id, last: k === report.stages.length - 1, method: 'classic', pass: first + s.pass, triangles: s.triangles, percent: s.triangles / total, max: s.error.max, mean: s.error.mean, folds: s.folds }),
-        );
-      } else {
-        list.push({ level: report.id, last: true, method: report.method, pass: report.method === 'classic' ? passes : null, triangles: report.trianglesOut, percent: report.trianglesOut / total, max: report.error.max, mean: report.error.mean, folds: null });
-      }
-      rows.set(report.original, list);
       tell(
         report.id,
         `${count(report.trianglesOut)} triangles (${((100 * report.trianglesOut) / total).toFixed(1)}% of ${count(report.originalTriangles)}), ` +
@@ -324,8 +350,8 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
   cancel.addEventListener('click', () => busy?.abort());
   compare.addEventListener('click', () => {
     const m = selected();
-    if (!m || !levels.has(m.id)) return;
-    const orig = originalOf(m.id);
+    if (!m?.level) return;
+    const orig = baseOf(m.id);
     if (!app.scene.get(orig)) return;
     if (comparing && comparing.level === m.id) stopComparing();
     else {
@@ -337,7 +363,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
   reset.addEventListener('click', () => {
     const m = selected();
     if (!m) return;
-    const orig = originalOf(m.id);
+    const orig = baseOf(m.id);
     if (!app.scene.get(orig)) return;
     stopComparing();
     void app.run(() => showAlone(app.editor, `back to ${app.scene.get(orig)?.name ?? 'the original'}`, orig, lineage(orig))).then((c) => {
@@ -349,7 +375,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
     const m = selected();
     if (!m) return;
     void app.exportObj(m.id, false).then(
-      (blob) => blob && download(fileName(m.name, '', 'obj'), blob),
+      (blob) => blob && download(m.fileName, blob),
       (err: unknown) => app.fail(m.name, err),
     );
   });

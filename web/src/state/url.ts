@@ -13,7 +13,7 @@ export interface ModelState {
   placement: Placement;
   up: 'y' | 'z';
   visible: boolean;
-  color: number;
+  color: number | null;
 }
 
 export interface SceneHash {
