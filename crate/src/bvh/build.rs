@@ -1,227 +1,191 @@
-//! The build: above `MORTON_ABOVE` (64) triangles a node is cut on the Morton code of the
-//! centroids (one radix sort, then the highest differing code bit: no per-level pass over the
-//! triangles; boxes filled bottom-up). Below, binned SAH: up to 16 centroid bins on each of the
-//! three axes (one bin per triangle in small nodes), the cheapest cut (traversal cost 1,
-//! triangle cost 1), children's boxes taken from the bins and centroid boxes from the in-place
-//! partition, so no node re-scans its triangles; a node becomes a leaf when it has one
-//! triangle, or at most [`MAX_LEAF`] and splitting would not pay. When the bins cannot separate
-//! the centroids (all in one bin) or the tree is already [`SAH_DEPTH`] deep, the node is cut at
-//! the centroid median instead, so the depth stays below [`MAX_DEPTH`] whatever the input and
-//! the query stacks can be fixed arrays.
+//! The build: a Morton top, SAH subtrees, SIMD boxes (`Vec3A`: simd128 in WASM, SSE2
+//! natively), no allocation per node.
+//!
+//! - **Primitives.** One 32-byte box per triangle (`Vec3A` min/max), its centroid recomputed
+//!   when needed (halves first: the sum of two values near `f32::MAX` would overflow); the
+//!   triangle ids move beside them through the sort and every partition.
+//! - **Top.** Above [`MORTON_ABOVE`] triangles the tree is cut on the 30-bit Morton code of the
+//!   centroids: one LSD radix sort, then each range splits at its highest differing code bit
+//!   (a binary search, no pass over the triangles); the top's boxes are filled bottom-up at the
+//!   end. Ranges of at most `MORTON_ABOVE` triangles, or of one code, become subtree tasks that
+//!   share nothing but the slices they own (so they can run on separate threads).
+//! - **Subtrees of a Morton range** ([`sweep_subtree`]): the triangles stay in Morton order
+//!   and each node is cut where the order's prefix and suffix boxes give the cheapest SAH
+//!   (exact boxes, no bins, nothing moved). On the reference scenes this tests about 15% more
+//!   box pairs per query than binned SAH with axis partitions, for half the build time, and the
+//!   query (dominated by the exact triangle tests, which no tree changes) is as fast.
+//! - **Other subtrees** (a mesh of at most `MORTON_ABOVE` triangles, a range of one Morton code,
+//!   whose order says nothing): binned SAH, up to [`BINS`] centroid bins per axis filled in one
+//!   pass, children's boxes from the bins and centroid boxes from the in-place partition. When
+//!   the bins cannot separate the centroids (all in one bin) or the tree is already
+//!   [`SAH_DEPTH`] deep, the node is cut at the centroid median, so the depth stays below
+//!   [`MAX_DEPTH`] whatever the input and the query stacks can be fixed arrays.
+//! - **Cost model.** Visiting a node costs [`C_TRAV`] triangle tests: 2 keeps the query as fast
+//!   as 1 did and has 0.75 nodes per triangle instead of 1.2 (24 instead of 40 bytes). A node
+//!   becomes a leaf when it has one triangle, or at most [`MAX_LEAF`] and splitting would not pay.
+//! - **Leaves.** The corners are copied in leaf order (`Bvh::leaf_corners`): a leaf is one
+//!   contiguous read for every query.
+//! - **WASM tiering.** V8 runs a WASM function's first calls in its baseline compiler and never
+//!   replaces a running call (no on-stack replacement), so one long call would stay slow for
+//!   its whole length. The linear passes therefore run in chunks of [`CHUNK`] triangles and the
+//!   subtrees one call each: after a few calls each kernel runs optimised.
 
 use super::{Bvh, Node, MAX_DEPTH, MAX_LEAF, SAH_DEPTH};
+use crate::error::Result;
 use crate::mesh::Mesh;
-use glam::Vec3;
+use crate::progress::Progress;
+use glam::{Vec3, Vec3A};
 
-const BINS: usize = 16;
-/// Nodes with more triangles than this are split on Morton bits, smaller ones by binned SAH.
-const MORTON_ABOVE: usize = 64;
+/// Bins per axis for a node's SAH cut.
+pub const BINS: usize = 8;
+/// Nodes with more triangles than this are split on Morton bits, smaller ones by SAH.
+pub const MORTON_ABOVE: usize = 64;
+/// Cost of visiting a node, in units of one triangle test.
+pub const C_TRAV: f32 = 2.0;
+/// Triangles per call of the linear passes (see the module's note on tiering), and between
+/// progress reports.
+const CHUNK: usize = 4096;
+/// The progress stage of a build.
+pub const STAGE: &str = "building tree";
 
-/// A triangle during the build: its box and its id (32 bytes; the centroid is recomputed).
 #[derive(Clone, Copy)]
+#[repr(C)]
 struct Prim {
-    min: Vec3,
-    id: u32,
-    max: Vec3,
+    min: Vec3A,
+    max: Vec3A,
 }
 
 impl Prim {
-    /// Halves first: the sum of two values near f32::MAX would overflow.
     #[inline(always)]
-    fn cent(&self) -> Vec3 {
+    fn cent(&self) -> Vec3A {
         self.min * 0.5 + self.max * 0.5
     }
 }
 
-#[derive(Clone, Copy, Default)]
-struct Bin {
-    bbox: BoxF,
-    count: u32,
-}
-
-/// Box without the `Aabb` methods, for the build's hot loops.
+/// A box in SIMD lanes; `EMPTY` grows into anything.
 #[derive(Clone, Copy)]
-struct BoxF {
-    min: Vec3,
-    max: Vec3,
+struct BoxA {
+    min: Vec3A,
+    max: Vec3A,
 }
 
-impl Default for BoxF {
-    fn default() -> Self {
-        BoxF { min: Vec3::splat(f32::INFINITY), max: Vec3::splat(f32::NEG_INFINITY) }
-    }
-}
+impl BoxA {
+    const EMPTY: BoxA = BoxA { min: Vec3A::splat(f32::INFINITY), max: Vec3A::splat(f32::NEG_INFINITY) };
 
-impl BoxF {
     #[inline(always)]
-    fn grow(&mut self, o: &BoxF) {
-        self.min = self.min.min(o.min);
-        self.max = self.max.max(o.max);
+    fn grow(&mut self, min: Vec3A, max: Vec3A) {
+        self.min = self.min.min(min);
+        self.max = self.max.max(max);
     }
+
     #[inline(always)]
-    fn grow_point(&mut self, p: Vec3) {
-        self.min = self.min.min(p);
-        self.max = self.max.max(p);
+    fn grow_point(&mut self, p: Vec3A) {
+        self.grow(p, p);
     }
+
     /// Half the surface area, in f32 (an empty box has 0). Only compared, never accumulated.
     #[inline(always)]
     fn half_area(&self) -> f32 {
-        let s = (self.max - self.min).max(Vec3::ZERO);
+        let s = (self.max - self.min).max(Vec3A::ZERO);
         s.x * s.y + s.y * s.z + s.z * s.x
     }
+
+    /// The box and the centroid box of some primitives.
     #[inline]
-    fn of(slice: &[Prim]) -> (BoxF, BoxF) {
-        let mut bb = BoxF::default();
-        let mut cb = BoxF::default();
-        for p in slice {
-            bb.min = bb.min.min(p.min);
-            bb.max = bb.max.max(p.max);
+    fn of(prims: &[Prim]) -> (BoxA, BoxA) {
+        let mut bb = BoxA::EMPTY;
+        let mut cb = BoxA::EMPTY;
+        for p in prims {
+            bb.grow(p.min, p.max);
             cb.grow_point(p.cent());
         }
         (bb, cb)
     }
 }
 
-/// A node still to be built: its slot, its primitive range, depth, box and centroid box.
+/// A subtree still to be built: its node slot, its primitive range, depth, box, centroid box.
+#[derive(Clone, Copy)]
 struct Task {
-    node: usize,
-    start: usize,
-    end: usize,
-    depth: usize,
-    bb: BoxF,
-    cb: BoxF,
+    node: u32,
+    start: u32,
+    end: u32,
+    depth: u32,
+    bb: BoxA,
+    cb: BoxA,
 }
 
-/// The chosen cut of a node: axis, first bin of the right side, the bin mapping, the
-/// children's boxes and the left count.
-struct Cut {
-    axis: usize,
-    bin: usize,
-    lo: f32,
-    scale: f32,
-    /// Highest bin index (the binning's clamp bound).
-    top: i32,
-    cost: f32,
-    left: BoxF,
-    right: BoxF,
-    n_left: usize,
+/// The bins of one node, all three axes.
+struct Bins {
+    boxes: [[BoxA; BINS]; 3],
+    counts: [[u32; BINS]; 3],
 }
-
 
 impl Bvh {
     /// Builds the tree over every triangle of `mesh` (degenerate ones included: they still
     /// have a point box and can still touch).
     pub fn build(mesh: &Mesh) -> Bvh {
+        // Nothing cancels without a callback, so this is never the default.
+        Self::build_with_progress(mesh, &mut Progress::none()).unwrap_or_default()
+    }
+
+    /// [`Bvh::build`], reporting stage [`STAGE`] and honouring cancellation (a cancelled build
+    /// returns `Error::Cancelled` and keeps nothing).
+    pub fn build_with_progress(mesh: &Mesh, progress: &mut Progress) -> Result<Bvh> {
         let n = mesh.triangles().len();
         if n == 0 {
-            return Bvh::default();
+            return Ok(Bvh::default());
         }
-        let pos = mesh.positions();
-        // Primitives move with the partition (sequential reads), not just their ids.
-        let mut prims: Vec<Prim> = mesh
-            .triangles()
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                let [a, b, c] = t.map(|v| pos[v as usize]);
-                Prim { min: a.min(b).min(c), id: i as u32, max: a.max(b).max(c) }
-            })
-            .collect();
-        let mut nodes: Vec<Node> = Vec::with_capacity(2 * n);
-        let (bb, cb) = BoxF::of(&prims);
-        nodes.push(Node { min: bb.min, index: 0, max: bb.max, count: 0 });
-        let mut stack: Vec<Task> = Vec::with_capacity(2 * MAX_DEPTH + 2);
+        progress.report(STAGE, 0.0)?;
+        // Work units for the progress fraction, per triangle: 1 for each linear pass (boxes,
+        // codes, three radix passes, gather, corners), 4 for the subtrees.
+        let total = 11.0 * n as f64;
+        let mut done = 0.0;
+        let mut report = |progress: &mut Progress, work: f64| {
+            done += work;
+            progress.report(STAGE, done / total)
+        };
+
+        let mut prims: Vec<Prim> = Vec::with_capacity(n);
+        let (mut bb, mut cb) = (BoxA::EMPTY, BoxA::EMPTY);
+        for chunk in mesh.triangles().chunks(CHUNK) {
+            make_prims(mesh.positions(), chunk, &mut prims, &mut bb, &mut cb);
+            report(progress, chunk.len() as f64)?;
+        }
         let morton = n > MORTON_ABOVE;
+        // Nodes: about 0.75 per triangle with the default costs; grown if a mesh needs more.
+        let mut nodes: Vec<Node> = Vec::with_capacity(n);
+        nodes.push(node(bb, 0, 0));
+        let mut tasks: Vec<Task> = Vec::with_capacity(if morton { 2 * n / MORTON_ABOVE + 1 } else { 1 });
+        let mut ids: Vec<u32>;
         if morton {
-            // The top: split on Morton bits (the octree cells of the centroids), no per-level
-            // pass over the triangles; ranges of at most MORTON_ABOVE triangles (or of one
-            // code) go to the SAH stage below. Inner boxes are filled bottom-up at the end.
-            let codes = morton_sort(&mut prims, &cb);
-            let mut top: Vec<(usize, usize, usize, usize)> = vec![(0, 0, n, 0)];
-            while let Some((ni, start, end, depth)) = top.pop() {
-                if end - start <= MORTON_ABOVE || codes[start] == codes[end - 1] {
-                    let (bb, cb) = BoxF::of(&prims[start..end]);
-                    nodes[ni].min = bb.min;
-                    nodes[ni].max = bb.max;
-                    stack.push(Task { node: ni, start, end, depth, bb, cb });
-                    continue;
-                }
-                // Codes in the range agree above their highest differing bit.
-                let mask = 1u32 << (31 - (codes[start] ^ codes[end - 1]).leading_zeros());
-                let mid = start + codes[start..end].partition_point(|&c| c & mask == 0);
-                let left = nodes.len();
-                nodes.push(Node { min: Vec3::ZERO, index: 0, max: Vec3::ZERO, count: 0 });
-                nodes.push(Node { min: Vec3::ZERO, index: 0, max: Vec3::ZERO, count: 0 });
-                nodes[ni].index = left as u32;
-                top.push((left + 1, mid, end, depth + 1));
-                top.push((left, start, mid, depth + 1));
-            }
-            stack.reverse();
+            ids = vec![0; n];
+            let codes = morton_sort(&mut prims, &mut ids, &cb, progress, &mut report)?;
+            top(&codes, &prims, &mut nodes, &mut tasks);
         } else {
-            stack.push(Task { node: 0, start: 0, end: n, depth: 0, bb, cb });
+            ids = (0..n as u32).collect();
+            tasks.push(Task { node: 0, start: 0, end: n as u32, depth: 0, bb, cb });
         }
-        let mut scratch = [[Bin::default(); BINS]; 3];
-        while let Some(task) = stack.pop() {
-            let Task { node: ni, start, end, depth, bb, cb } = task;
-            let count = end - start;
-            let leaf = |nodes: &mut Vec<Node>| {
-                nodes[ni].index = start as u32;
-                nodes[ni].count = count as u32;
-            };
-            if count == 1 {
-                leaf(&mut nodes);
-                continue;
+        // The top's nodes come first; the subtrees append theirs.
+        let top_nodes = nodes.len();
+        let mut stack: Vec<Task> = Vec::with_capacity(2 * MAX_DEPTH + 2);
+        let mut sweep = Sweep::new();
+        let mut since = 0;
+        for task in tasks {
+            let (s, e) = (task.start as usize, task.end as usize);
+            if morton && e - s <= MORTON_ABOVE {
+                sweep_subtree(task, &prims[s..e], &mut nodes, &mut sweep);
+            } else {
+                subtree(task, &mut prims[s..e], &mut ids[s..e], &mut nodes, &mut stack);
             }
-            let slice = &mut prims[start..end];
-            let mut split: Option<(usize, BoxF, BoxF, BoxF, BoxF)> = None;
-            if depth < SAH_DEPTH {
-                if let Some(cut) = best_bin_split(slice, &cb, &bb, &mut scratch) {
-                    if count <= MAX_LEAF && count as f32 <= cut.cost {
-                        leaf(&mut nodes);
-                        continue;
-                    }
-                    let (m, lc, rc) = partition(slice, &cut);
-                    debug_assert_eq!(m, cut.n_left);
-                    if m > 0 && m < count {
-                        split = Some((m, cut.left, lc, cut.right, rc));
-                    }
-                }
+            since += e - s;
+            if since >= CHUNK {
+                report(progress, 4.0 * since as f64)?;
+                since = 0;
             }
-            let (mid, lb, lc, rb, rc) = match split {
-                Some(s) => s,
-                None => {
-                    if count <= MAX_LEAF {
-                        leaf(&mut nodes);
-                        continue;
-                    }
-                    // Centroid median on the widest centroid axis (or any halves when all
-                    // centroids coincide): guarantees progress and log depth.
-                    let ext = cb.max - cb.min;
-                    let axis = if ext.x >= ext.y && ext.x >= ext.z {
-                        0
-                    } else if ext.y >= ext.z {
-                        1
-                    } else {
-                        2
-                    };
-                    let m = count / 2;
-                    slice.select_nth_unstable_by(m, |p, q| p.cent()[axis].total_cmp(&q.cent()[axis]));
-                    let (lb, lc) = BoxF::of(&slice[..m]);
-                    let (rb, rc) = BoxF::of(&slice[m..]);
-                    (m, lb, lc, rb, rc)
-                }
-            };
-            let left = nodes.len();
-            nodes.push(Node { min: lb.min, index: 0, max: lb.max, count: 0 });
-            nodes.push(Node { min: rb.min, index: 0, max: rb.max, count: 0 });
-            nodes[ni].index = left as u32;
-            nodes[ni].count = 0;
-            stack.push(Task { node: left + 1, start: start + mid, end, depth: depth + 1, bb: rb, cb: rc });
-            stack.push(Task { node: left, start, end: start + mid, depth: depth + 1, bb: lb, cb: lc });
         }
         if morton {
             // Children always follow their parent: one backward pass fills the top's boxes.
-            for i in (0..nodes.len()).rev() {
+            for i in (0..top_nodes).rev() {
                 if nodes[i].count == 0 {
                     let l = nodes[i].index as usize;
                     let (x, y) = (nodes[l], nodes[l + 1]);
@@ -230,78 +194,380 @@ impl Bvh {
                 }
             }
         }
-        let tri_ids: Vec<u32> = prims.iter().map(|p| p.id).collect();
-        let corners = tri_ids.iter().map(|&t| mesh.corners(t as usize)).collect();
-        let tri_boxes = prims.iter().map(|p| [p.min, p.max]).collect();
-        Bvh { nodes, tri_ids, corners, tri_boxes }
+        drop(prims);
+        nodes.shrink_to_fit();
+        let mut corners: Vec<[Vec3; 3]> = Vec::with_capacity(n);
+        for chunk in ids.chunks(CHUNK) {
+            gather_corners(mesh, chunk, &mut corners);
+            report(progress, chunk.len() as f64)?;
+        }
+        progress.report(STAGE, 1.0)?;
+        Ok(Bvh { nodes, tri_ids: ids, corners })
     }
 }
 
-/// The cheapest binned SAH cut over the three centroid axes (traversal cost 1, triangle cost
-/// 1; `cost` is in units of the parent's area), or None when no axis can separate centroids.
-/// Small nodes use as many bins as triangles. `all` is scratch (reset here, as far as used).
-fn best_bin_split(slice: &[Prim], cb: &BoxF, bb: &BoxF, all: &mut [[Bin; BINS]; 3]) -> Option<Cut> {
-    let nbins = slice.len().clamp(2, BINS);
+#[inline(always)]
+fn node(b: BoxA, index: u32, count: u32) -> Node {
+    Node { min: b.min.into(), index, max: b.max.into(), count }
+}
+
+/// Boxes of some triangles, appended; grows the box and the centroid box.
+#[inline(never)]
+fn make_prims(pos: &[Vec3], tris: &[[u32; 3]], out: &mut Vec<Prim>, bb: &mut BoxA, cb: &mut BoxA) {
+    let (mut b, mut c) = (*bb, *cb);
+    for t in tris {
+        let p0 = Vec3A::from(pos[t[0] as usize]);
+        let p1 = Vec3A::from(pos[t[1] as usize]);
+        let p2 = Vec3A::from(pos[t[2] as usize]);
+        let p = Prim { min: p0.min(p1).min(p2), max: p0.max(p1).max(p2) };
+        b.grow(p.min, p.max);
+        c.grow_point(p.cent());
+        out.push(p);
+    }
+    (*bb, *cb) = (b, c);
+}
+
+#[inline(never)]
+fn gather_corners(mesh: &Mesh, ids: &[u32], out: &mut Vec<[Vec3; 3]>) {
+    let (pos, tris) = (mesh.positions(), mesh.triangles());
+    for &t in ids {
+        let [a, b, c] = tris[t as usize];
+        out.push([pos[a as usize], pos[b as usize], pos[c as usize]]);
+    }
+}
+
+/// Bit `i` of a byte moved to bit `3i`.
+const SPREAD: [u32; 256] = {
+    let mut t = [0u32; 256];
+    let mut v = 0;
+    while v < 256 {
+        let mut i = 0;
+        while i < 8 {
+            t[v] |= ((v as u32 >> i) & 1) << (3 * i);
+            i += 1;
+        }
+        v += 1;
+    }
+    t
+};
+
+/// Spreads the low 10 bits of `v` to every third bit (two table reads).
+#[inline(always)]
+fn spread(v: u32) -> u32 {
+    SPREAD[(v & 0xff) as usize] | (SPREAD[((v >> 8) & 3) as usize] << 24)
+}
+
+/// Morton codes of some primitives' centroids in `cb` (an axis of zero or overflowing extent
+/// contributes 0 bits), as `code << 32 | index` keys.
+#[inline(never)]
+fn morton_keys(prims: &[Prim], first: u32, lo: Vec3A, scale: Vec3A, out: &mut Vec<u64>) {
+    let top = Vec3A::splat(1023.0);
+    for (i, p) in prims.iter().enumerate() {
+        let q = ((p.cent() - lo) * scale).clamp(Vec3A::ZERO, top);
+        let code = (spread(q.x as u32) << 2) | (spread(q.y as u32) << 1) | spread(q.z as u32);
+        out.push(((code as u64) << 32) | (first as u64 + i as u64));
+    }
+}
+
+/// One LSD radix pass over 10 bits of the code (`hist` holds the pass's exclusive prefix sums).
+#[inline(never)]
+fn radix_pass(src: &[u64], dst: &mut [u64], shift: u32, hist: &mut [u32; 1024]) {
+    for &k in src {
+        let b = ((k >> (32 + shift)) & 0x3ff) as usize;
+        dst[hist[b] as usize] = k;
+        hist[b] += 1;
+    }
+}
+
+/// Sorts the primitives (and their ids) by the 30-bit Morton code of their centroid in `cb`;
+/// returns the sorted codes.
+fn morton_sort(
+    prims: &mut Vec<Prim>,
+    ids: &mut [u32],
+    cb: &BoxA,
+    progress: &mut Progress,
+    report: &mut impl FnMut(&mut Progress, f64) -> Result<()>,
+) -> Result<Vec<u32>> {
+    let n = prims.len();
     let ext = cb.max - cb.min;
-    let mut scale = [0f32; 3];
-    let mut usable = [false; 3];
-    for k in 0..3 {
-        let s = (nbins as f64 / ext[k] as f64) as f32;
-        if ext[k] > 0.0 && s.is_finite() && s > 0.0 {
-            scale[k] = s;
-            usable[k] = true;
+    let scale = Vec3A::select(ext.cmpgt(Vec3A::ZERO), Vec3A::splat(1024.0) / ext, Vec3A::ZERO);
+    let scale = Vec3A::select(scale.is_finite_mask(), scale, Vec3A::ZERO);
+    let mut keys: Vec<u64> = Vec::with_capacity(n);
+    for (c, chunk) in prims.chunks(CHUNK).enumerate() {
+        morton_keys(chunk, (c * CHUNK) as u32, cb.min, scale, &mut keys);
+    }
+    report(progress, n as f64)?;
+    // All three histograms in one pass, then three scatters.
+    let mut hist = [[0u32; 1024]; 3];
+    for &k in &keys {
+        let code = (k >> 32) as u32;
+        for (pass, h) in hist.iter_mut().enumerate() {
+            h[((code >> (10 * pass)) & 0x3ff) as usize] += 1;
         }
     }
-    if !usable.iter().any(|&u| u) {
-        return None;
-    }
-    for bins in all.iter_mut() {
-        bins[..nbins].fill(Bin::default());
-    }
-    let lo = cb.min;
-    let sc = Vec3::from(scale);
-    let top = (nbins - 1) as i32;
-    // One pass over the primitives fills the bins of all three axes.
-    for p in slice {
-        let bx = BoxF { min: p.min, max: p.max };
-        let f = (p.cent() - lo) * sc;
-        for k in 0..3 {
-            // `as` saturates and maps NaN to 0; an unusable axis (scale 0) lands in bin 0.
-            let b = (f[k] as i32).clamp(0, top) as usize;
-            let bin = &mut all[k][b];
-            bin.count += 1;
-            bin.bbox.grow(&bx);
+    let mut tmp = vec![0u64; n];
+    for (pass, h) in hist.iter_mut().enumerate() {
+        if h.iter().any(|&c| c as usize == n) {
+            continue; // every key has the same digit: the pass would not move anything
         }
+        let mut sum = 0;
+        for c in h.iter_mut() {
+            (*c, sum) = (sum, sum + *c);
+        }
+        radix_pass(&keys, &mut tmp, 10 * pass as u32, h);
+        std::mem::swap(&mut keys, &mut tmp);
+        report(progress, n as f64)?;
     }
-    // Sweeps compare left·n + right·n (areas unnormalized); the winner is rebuilt after.
-    let mut best = (usize::MAX, 0usize, f32::INFINITY);
-    for axis in 0..3 {
-        if !usable[axis] {
+    drop(tmp);
+    let mut sorted: Vec<Prim> = Vec::with_capacity(n);
+    let mut codes: Vec<u32> = Vec::with_capacity(n);
+    for chunk in keys.chunks(CHUNK) {
+        gather(prims, chunk, &mut sorted, ids, &mut codes);
+    }
+    *prims = sorted;
+    report(progress, n as f64)?;
+    Ok(codes)
+}
+
+/// The primitives and ids of some sorted keys, and their codes.
+#[inline(never)]
+fn gather(prims: &[Prim], keys: &[u64], out: &mut Vec<Prim>, ids: &mut [u32], codes: &mut Vec<u32>) {
+    let at = out.len();
+    for (j, &k) in keys.iter().enumerate() {
+        let i = k as u32 as usize;
+        out.push(prims[i]);
+        ids[at + j] = i as u32;
+        codes.push((k >> 32) as u32);
+    }
+}
+
+/// The Morton top: splits ranges of more than `MORTON_ABOVE` primitives at their highest
+/// differing code bit, and lists the remaining ranges as subtree tasks in depth-first order
+/// (so every subtree's nodes are contiguous).
+fn top(codes: &[u32], prims: &[Prim], nodes: &mut Vec<Node>, tasks: &mut Vec<Task>) {
+    let mut todo: Vec<(u32, usize, usize, u32)> = Vec::with_capacity(64);
+    todo.push((0, 0, codes.len(), 0));
+    while let Some((ni, start, end, depth)) = todo.pop() {
+        if end - start <= MORTON_ABOVE || codes[start] == codes[end - 1] {
+            let (bb, cb) = BoxA::of(&prims[start..end]);
+            tasks.push(Task { node: ni, start: start as u32, end: end as u32, depth, bb, cb });
             continue;
         }
-        let bins = &all[axis];
-        let mut right_area = [0f32; BINS];
-        let mut right_count = [0u32; BINS];
-        let mut acc = BoxF::default();
-        let mut cnt = 0;
-        for i in (1..nbins).rev() {
-            acc.grow(&bins[i].bbox);
-            cnt += bins[i].count;
-            right_area[i] = acc.half_area();
-            right_count[i] = cnt;
-        }
-        let mut acc = BoxF::default();
-        let mut cnt = 0;
-        for i in 0..nbins - 1 {
-            acc.grow(&bins[i].bbox);
-            cnt += bins[i].count;
-            let rc = right_count[i + 1];
-            if cnt == 0 || rc == 0 {
-                continue;
+        // Codes in the range agree above their highest differing bit.
+        let mask = 1u32 << (31 - (codes[start] ^ codes[end - 1]).leading_zeros());
+        let mid = start + codes[start..end].partition_point(|&c| c & mask == 0);
+        let left = nodes.len() as u32;
+        nodes.push(node(BoxA::EMPTY, 0, 0));
+        nodes.push(node(BoxA::EMPTY, 0, 0));
+        nodes[ni as usize].index = left;
+        todo.push((left + 1, mid, end, depth + 1));
+        todo.push((left, start, mid, depth + 1));
+    }
+}
+
+/// Scratch of [`sweep_subtree`]: its stack and the suffix boxes and costs of one node.
+struct Sweep {
+    stack: Vec<Task>,
+    right: [BoxA; MORTON_ABOVE],
+    right_cost: [f32; MORTON_ABOVE],
+}
+
+impl Sweep {
+    fn new() -> Sweep {
+        Sweep { stack: Vec::with_capacity(2 * MORTON_ABOVE), right: [BoxA::EMPTY; MORTON_ABOVE], right_cost: [0.0; MORTON_ABOVE] }
+    }
+}
+
+/// Builds one subtree over a range of at most `MORTON_ABOVE` primitives in Morton order without
+/// moving them: each node is cut at the position of the order with the cheapest SAH (exact
+/// prefix and suffix boxes, no bins, no partition). Below `SAH_DEPTH` it cuts at the middle.
+#[inline(never)]
+fn sweep_subtree(root: Task, prims: &[Prim], nodes: &mut Vec<Node>, sc: &mut Sweep) {
+    let base = root.start;
+    sc.stack.clear();
+    sc.stack.push(Task { start: 0, end: root.end - base, cb: BoxA::EMPTY, ..root });
+    while let Some(t) = sc.stack.pop() {
+        let Some((s, e)) = open_node(nodes, &t, base) else { continue };
+        let count = e - s;
+        let (depth, bb) = (t.depth, t.bb);
+        let cut = if (depth as usize) < SAH_DEPTH { sweep_cut(&prims[s..e], sc) } else { None };
+        let (mid, lb, rb) = match cut {
+            Some((cost, m, lb)) => {
+                let parent = bb.half_area();
+                let cost = if parent > 0.0 { C_TRAV + cost / parent } else { f32::INFINITY };
+                if count <= MAX_LEAF && count as f32 <= cost {
+                    continue;
+                }
+                (s + m, lb, sc.right[m])
             }
-            let cost = acc.half_area() * cnt as f32 + right_area[i + 1] * rc as f32;
-            if cost < best.2 {
-                best = (axis, i + 1, cost);
+            // Too deep, or areas overflowing f32: the middle of the order.
+            None if count <= MAX_LEAF => continue,
+            None => {
+                let m = s + count / 2;
+                (m, BoxA::of(&prims[s..m]).0, BoxA::of(&prims[m..e]).0)
+            }
+        };
+        split_node(nodes, &mut sc.stack, &t, mid - s, (lb, BoxA::EMPTY), (rb, BoxA::EMPTY));
+    }
+}
+
+/// Writes task `t`'s node as a leaf over its range (a split overwrites it): the range, or None
+/// when it is one triangle (a leaf for good).
+#[inline(always)]
+fn open_node(nodes: &mut [Node], t: &Task, base: u32) -> Option<(usize, usize)> {
+    nodes[t.node as usize] = node(t.bb, base + t.start, t.end - t.start);
+    (t.end - t.start > 1).then_some((t.start as usize, t.end as usize))
+}
+
+/// Makes task `t`'s node an inner node over two new children, the first `mid` primitives of
+/// its range and the rest, with their boxes and centroid boxes, and queues them (left on top).
+#[inline(always)]
+fn split_node(nodes: &mut Vec<Node>, stack: &mut Vec<Task>, t: &Task, mid: usize, l: (BoxA, BoxA), r: (BoxA, BoxA)) {
+    let left = nodes.len() as u32;
+    nodes.push(node(l.0, 0, 0));
+    nodes.push(node(r.0, 0, 0));
+    nodes[t.node as usize] = node(t.bb, left, 0);
+    let (mid, depth) = (t.start + mid as u32, t.depth + 1);
+    stack.push(Task { node: left + 1, start: mid, end: t.end, depth, bb: r.0, cb: r.1 });
+    stack.push(Task { node: left, start: t.start, end: mid, depth, bb: l.0, cb: l.1 });
+}
+
+/// The cheapest SAH cut of a run of primitives at a position of their order: (unnormalised
+/// cost, left count, left box), with the suffix boxes left in `sc.right` (indexed from the
+/// run's start). None when every cost overflows.
+#[inline(always)]
+fn sweep_cut(run: &[Prim], sc: &mut Sweep) -> Option<(f32, usize, BoxA)> {
+    let c = run.len();
+    let mut acc = BoxA::EMPTY;
+    for (i, p) in run.iter().enumerate().skip(1).rev() {
+        acc.grow(p.min, p.max);
+        sc.right[i] = acc;
+        sc.right_cost[i] = acc.half_area() * (c - i) as f32;
+    }
+    let mut acc = BoxA::EMPTY;
+    let mut best = (f32::INFINITY, 0, BoxA::EMPTY);
+    for (i, p) in run[..c - 1].iter().enumerate() {
+        acc.grow(p.min, p.max);
+        let cost = acc.half_area() * (i + 1) as f32 + sc.right_cost[i + 1];
+        if cost < best.0 {
+            best = (cost, i + 1, acc);
+        }
+    }
+    (best.1 > 0).then_some(best)
+}
+
+/// Builds one subtree over `prims` (the task's range; `ids` move with them) into `nodes`.
+#[inline(never)]
+fn subtree(root: Task, prims: &mut [Prim], ids: &mut [u32], nodes: &mut Vec<Node>, stack: &mut Vec<Task>) {
+    let base = root.start;
+    let mut bins = Bins { boxes: [[BoxA::EMPTY; BINS]; 3], counts: [[0; BINS]; 3] };
+    stack.clear();
+    stack.push(Task { start: 0, end: root.end - base, ..root });
+    while let Some(t) = stack.pop() {
+        let Some((s, e)) = open_node(nodes, &t, base) else { continue };
+        let (count, depth, bb, cb) = (e - s, t.depth, t.bb, t.cb);
+        let slice = &mut prims[s..e];
+        let mut split = None;
+        if (depth as usize) < SAH_DEPTH {
+            if let Some(cut) = best_cut(slice, &cb, &bb, &mut bins) {
+                if count <= MAX_LEAF && count as f32 <= cut.cost {
+                    continue;
+                }
+                let (m, lc, rc) = partition(slice, &mut ids[s..e], &cut);
+                if m > 0 && m < count {
+                    split = Some((m, cut.left, lc, cut.right, rc));
+                }
+            }
+        }
+        let (mid, lb, lc, rb, rc) = match split {
+            Some(x) => x,
+            None if count <= MAX_LEAF => continue,
+            None => median_split(slice, &mut ids[s..e], &cb),
+        };
+        split_node(nodes, stack, &t, mid, (lb, lc), (rb, rc));
+    }
+}
+
+/// The chosen cut of a node: axis, first bin of the right side, the bin mapping, its cost (in
+/// units of the parent's area) and the children's boxes.
+struct Cut {
+    axis: usize,
+    bin: usize,
+    map: BinMap,
+    cost: f32,
+    left: BoxA,
+    right: BoxA,
+}
+
+/// Centroid → bin, all three axes: binning and partition both call it, so they agree to the
+/// bit (and the children's boxes, taken from the bins, hold what the partition moved).
+#[derive(Clone, Copy)]
+struct BinMap {
+    lo: Vec3A,
+    scale: Vec3A,
+    top: Vec3A,
+}
+
+impl BinMap {
+    /// Bin coordinates (`as usize` of each lane; an unusable axis, scale 0, maps to bin 0).
+    #[inline(always)]
+    fn of(&self, c: Vec3A) -> Vec3A {
+        ((c - self.lo) * self.scale).clamp(Vec3A::ZERO, self.top)
+    }
+}
+
+/// The cheapest binned SAH cut over the three centroid axes, or None when no axis can
+/// separate centroids. Small nodes use as many bins as triangles.
+fn best_cut(prims: &[Prim], cb: &BoxA, bb: &BoxA, bins: &mut Bins) -> Option<Cut> {
+    let nb = prims.len().clamp(2, BINS);
+    let ext = cb.max - cb.min;
+    let scale = ext.to_array().map(|e| {
+        let s = nb as f32 / e;
+        if e > 0.0 && s.is_finite() && s > 0.0 {
+            s
+        } else {
+            0.0
+        }
+    });
+    if scale == [0.0; 3] {
+        return None;
+    }
+    for k in 0..3 {
+        bins.boxes[k][..nb].fill(BoxA::EMPTY);
+        bins.counts[k][..nb].fill(0);
+    }
+    let map = BinMap { lo: cb.min, scale: Vec3A::from(scale), top: Vec3A::splat((nb - 1) as f32) };
+    // One pass fills the bins of all three axes.
+    for p in prims {
+        let f = map.of(p.cent());
+        for (k, i) in [f.x as usize, f.y as usize, f.z as usize].into_iter().enumerate() {
+            bins.boxes[k][i].grow(p.min, p.max);
+            bins.counts[k][i] += 1;
+        }
+    }
+    // Sweeps compare left·n + right·n (areas unnormalised); the winner's boxes are kept.
+    let mut best = (usize::MAX, 0usize, f32::INFINITY);
+    for (k, (boxes, counts)) in bins.boxes.iter().zip(&bins.counts).enumerate() {
+        if scale[k] == 0.0 {
+            continue;
+        }
+        let mut right_cost = [0f32; BINS];
+        let mut acc = BoxA::EMPTY;
+        let mut cnt = 0;
+        for i in (1..nb).rev() {
+            acc.grow(boxes[i].min, boxes[i].max);
+            cnt += counts[i];
+            right_cost[i] = if cnt == 0 { f32::NAN } else { acc.half_area() * cnt as f32 };
+        }
+        let mut acc = BoxA::EMPTY;
+        let mut cnt = 0;
+        for i in 0..nb - 1 {
+            acc.grow(boxes[i].min, boxes[i].max);
+            cnt += counts[i];
+            // NaN (an empty right side) never wins.
+            let cost = acc.half_area() * cnt as f32 + right_cost[i + 1];
+            if cnt > 0 && cost < best.2 {
+                best = (k, i + 1, cost);
             }
         }
     }
@@ -309,102 +575,115 @@ fn best_bin_split(slice: &[Prim], cb: &BoxF, bb: &BoxF, all: &mut [[Bin; BINS]; 
     if axis == usize::MAX {
         return None;
     }
-    let bins = &all[axis];
-    let mut left = BoxF::default();
-    let mut right = BoxF::default();
+    let (mut left, mut right) = (BoxA::EMPTY, BoxA::EMPTY);
     let mut n_left = 0;
-    for (i, b) in bins[..nbins].iter().enumerate() {
+    for i in 0..nb {
+        let b = bins.boxes[axis][i];
         if i < bin {
-            left.grow(&b.bbox);
-            n_left += b.count as usize;
+            left.grow(b.min, b.max);
+            n_left += bins.counts[axis][i] as usize;
         } else {
-            right.grow(&b.bbox);
+            right.grow(b.min, b.max);
         }
     }
     let parent = bb.half_area();
     let cost = if parent > 0.0 && raw.is_finite() {
-        1.0 + raw / parent
+        C_TRAV + raw / parent
     } else {
-        1.0 + n_left.max(slice.len() - n_left) as f32
+        C_TRAV + n_left.max(prims.len() - n_left) as f32
     };
-    Some(Cut { axis, bin, lo: lo[axis], scale: scale[axis], top, cost, left, right, n_left })
+    Some(Cut { axis, bin, map, cost, left, right })
 }
 
-/// Sorts the primitives by the 30-bit Morton code of their centroid in `cb` (stable LSD radix
-/// sort, three 10-bit passes); returns the sorted codes.
-fn morton_sort(prims: &mut Vec<Prim>, cb: &BoxF) -> Vec<u32> {
-    let ext = cb.max - cb.min;
-    let scale = Vec3::select(ext.cmpgt(Vec3::ZERO), Vec3::splat(1024.0) / ext, Vec3::ZERO);
-    let spread = |v: u32| -> u32 {
-        let mut x = v & 0x3ff;
-        x = (x | (x << 16)) & 0x030000ff;
-        x = (x | (x << 8)) & 0x0300f00f;
-        x = (x | (x << 4)) & 0x030c30c3;
-        x = (x | (x << 2)) & 0x09249249;
-        x
-    };
-    let n = prims.len();
-    let mut keys: Vec<(u32, u32)> = prims
-        .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            let q = ((p.cent() - cb.min) * scale).clamp(Vec3::ZERO, Vec3::splat(1023.0));
-            let code = (spread(q.x as u32) << 2) | (spread(q.y as u32) << 1) | spread(q.z as u32);
-            (code, i as u32)
-        })
-        .collect();
-    let mut tmp = vec![(0u32, 0u32); n];
-    for pass in 0..3 {
-        let shift = 10 * pass;
-        let mut hist = [0u32; 1025];
-        for k in &keys {
-            hist[((k.0 >> shift) & 0x3ff) as usize + 1] += 1;
-        }
-        for i in 1..1025 {
-            hist[i] += hist[i - 1];
-        }
-        for k in &keys {
-            let b = ((k.0 >> shift) & 0x3ff) as usize;
-            tmp[hist[b] as usize] = *k;
-            hist[b] += 1;
-        }
-        std::mem::swap(&mut keys, &mut tmp);
-    }
-    *prims = keys.iter().map(|k| prims[k.1 as usize]).collect();
-    keys.into_iter().map(|k| k.0).collect()
-}
-
-/// Moves the primitives left of the cut to the front (the same bin expression as the
-/// binning); returns their count and both sides' centroid boxes.
-fn partition(s: &mut [Prim], cut: &Cut) -> (usize, BoxF, BoxF) {
-    let (axis, bin, top) = (cut.axis, cut.bin as i32, cut.top);
-    let is_left = |p: &Prim| -> bool { ((((p.cent()[axis] - cut.lo) * cut.scale) as i32).clamp(0, top)) < bin };
-    let mut lc = BoxF::default();
-    let mut rc = BoxF::default();
+/// Moves the primitives left of the cut to the front (ids alongside); returns their count and
+/// both sides' centroid boxes.
+fn partition(prims: &mut [Prim], ids: &mut [u32], cut: &Cut) -> (usize, BoxA, BoxA) {
+    let (axis, bin) = (cut.axis, cut.bin);
+    let (mut lc, mut rc) = (BoxA::EMPTY, BoxA::EMPTY);
     let mut i = 0;
-    let mut j = s.len();
+    let mut j = prims.len();
     while i < j {
-        if is_left(&s[i]) {
-            lc.grow_point(s[i].cent());
+        let c = prims[i].cent();
+        if (cut.map.of(c)[axis] as usize) < bin {
+            lc.grow_point(c);
             i += 1;
         } else {
             j -= 1;
-            s.swap(i, j);
-            rc.grow_point(s[j].cent());
+            prims.swap(i, j);
+            ids.swap(i, j);
+            rc.grow_point(c);
         }
     }
     (i, lc, rc)
+}
+
+/// Cut at the centroid median on the widest centroid axis (or any halves when all centroids
+/// coincide): guarantees progress and log depth. Returns the left count and both sides'
+/// boxes and centroid boxes.
+#[cold]
+fn median_split(prims: &mut [Prim], ids: &mut [u32], cb: &BoxA) -> (usize, BoxA, BoxA, BoxA, BoxA) {
+    let ext = cb.max - cb.min;
+    let axis = if ext.x >= ext.y && ext.x >= ext.z {
+        0
+    } else if ext.y >= ext.z {
+        1
+    } else {
+        2
+    };
+    let m = prims.len() / 2;
+    select_nth(prims, ids, m, axis);
+    let (lb, lc) = BoxA::of(&prims[..m]);
+    let (rb, rc) = BoxA::of(&prims[m..]);
+    (m, lb, lc, rb, rc)
+}
+
+/// Quickselect on the centroid coordinate `axis`, in place, ids alongside: afterwards no
+/// centroid before `m` is above the one at `m`, none after it below. Three-way partitions, so
+/// equal keys (the case that sends a node here) cost one pass.
+fn select_nth(prims: &mut [Prim], ids: &mut [u32], m: usize, axis: usize) {
+    let key = |p: &Prim| p.cent()[axis];
+    let (mut lo, mut hi) = (0, prims.len());
+    while hi - lo > 1 {
+        // Median of three as the pivot.
+        let (a, b, c) = (key(&prims[lo]), key(&prims[(lo + hi) / 2]), key(&prims[hi - 1]));
+        let pivot = a.max(b.min(c)).min(b.max(c));
+        // [lo, lt) < pivot, [lt, i) == pivot, [gt, hi) > pivot.
+        let (mut lt, mut i, mut gt) = (lo, lo, hi);
+        while i < gt {
+            let k = key(&prims[i]);
+            if k < pivot {
+                prims.swap(lt, i);
+                ids.swap(lt, i);
+                lt += 1;
+                i += 1;
+            } else if k > pivot {
+                gt -= 1;
+                prims.swap(i, gt);
+                ids.swap(i, gt);
+            } else {
+                i += 1;
+            }
+        }
+        if m < lt {
+            hi = lt;
+        } else if m >= gt {
+            lo = gt;
+        } else {
+            return;
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::super::testutil::*;
     use super::*;
+    use crate::error::Error;
 
     #[test]
     fn structure_is_sound() {
         let mut rng = Rng(0x9e3779b97f4a7c15);
-        for n in [0, 1, 2, 5, 17, 300, 2000] {
+        for n in [0, 1, 2, 5, 17, 300, 2000, 20000] {
             let m = random_soup(&mut rng, n, 1.0);
             let bvh = Bvh::build(&m);
             assert_eq!(std::mem::size_of::<Node>(), 32);
@@ -436,6 +715,14 @@ mod tests {
     }
 
     #[test]
+    fn spread_table_moves_bit_i_to_3i() {
+        for v in 0..1024u32 {
+            let want: u32 = (0..10).map(|i| ((v >> i) & 1) << (3 * i)).sum();
+            assert_eq!(spread(v), want, "{v}");
+        }
+    }
+
+    #[test]
     fn identical_triangles_stay_shallow() {
         let n = 5000;
         let pos = vec![Vec3::ZERO, Vec3::X, Vec3::Y];
@@ -445,4 +732,53 @@ mod tests {
         assert_eq!(bvh.closest_point(&m, Vec3::new(0.0, 0.0, 2.0)).unwrap().2, 4.0);
     }
 
+    /// Coordinates near the f32 limit (extents overflow to infinity) and large ones (box areas
+    /// overflow while extents do not): the tree is complete and its boxes hold their triangles.
+    #[test]
+    fn huge_coordinates_build_a_sound_tree() {
+        let mut rng = Rng(5);
+        let big = random_soup(&mut rng, 3000, 1.0);
+        let unit = |p: Vec3| ((p / 10.0 - 0.5) * 2.0).clamp(-Vec3::ONE, Vec3::ONE);
+        for scale in [3.3e38, 1e25] {
+            check_complete(&mesh(big.positions().iter().map(|&p| unit(p) * scale).collect(), big.triangles().to_vec()));
+        }
+    }
+
+    fn check_complete(m: &Mesh) {
+        let bvh = Bvh::build(m);
+        let mut ids: Vec<u32> = bvh.tri_ids().to_vec();
+        ids.sort();
+        assert_eq!(ids, (0..m.triangles().len() as u32).collect::<Vec<_>>());
+        for node in bvh.nodes().iter().filter(|n| n.is_leaf()) {
+            for s in node.tri_range() {
+                assert!(bvh.leaf_corners()[s].iter().all(|&c| node.bbox().contains_point(c)));
+            }
+        }
+        assert!(bvh.depth() <= MAX_DEPTH);
+    }
+
+    #[test]
+    fn progress_reports_and_cancels() {
+        let mut rng = Rng(11);
+        let m = random_soup(&mut rng, 50_000, 0.5);
+        let mut seen = vec![];
+        let mut f = |stage: &str, x: f64| {
+            assert_eq!(stage, STAGE);
+            seen.push(x);
+            true
+        };
+        let bvh = Bvh::build_with_progress(&m, &mut Progress::new(&mut f)).unwrap();
+        assert_eq!(bvh.nodes(), Bvh::build(&m).nodes());
+        assert!(seen.len() > 10, "{}", seen.len());
+        assert!(seen.windows(2).all(|w| w[0] <= w[1]) && seen[0] == 0.0 && *seen.last().unwrap() == 1.0);
+        // Cancelled half way: an error, not a tree.
+        let mut calls = 0;
+        let mut stop = |_: &str, x: f64| {
+            calls += 1;
+            x < 0.5
+        };
+        let r = Bvh::build_with_progress(&m, &mut Progress::new(&mut stop));
+        assert!(matches!(r, Err(Error::Cancelled)));
+        assert!(calls > 2);
+    }
 }

@@ -70,8 +70,6 @@ pub struct Bvh {
     pub(super) tri_ids: Vec<u32>,
     /// Corners of each leaf-order slot (a copy of the mesh's, for locality).
     pub(super) corners: Vec<[Vec3; 3]>,
-    /// Box (min, max) of each leaf-order slot's triangle, for the per-triangle culls.
-    pub(super) tri_boxes: Vec<[Vec3; 2]>,
 }
 
 impl Bvh {
@@ -97,11 +95,6 @@ impl Bvh {
     /// Corners of each leaf-order slot.
     pub fn leaf_corners(&self) -> &[[Vec3; 3]] {
         &self.corners
-    }
-
-    /// Box `[min, max]` of each leaf-order slot's triangle.
-    pub fn leaf_boxes(&self) -> &[[Vec3; 2]] {
-        &self.tri_boxes
     }
 
     /// Depth of the deepest leaf (root = 0).

@@ -12,10 +12,9 @@
 
 use super::predicates::triangles_intersect;
 use super::{CollideStats, Collision, Frames};
-use crate::bounds::Aabb;
-use crate::bvh::{Bvh, Node, MAX_DEPTH};
+use crate::bvh::{Bvh, Node, MAX_DEPTH, MAX_LEAF};
 use crate::mesh::Mesh;
-use glam::{DMat4, DVec3, Vec3};
+use glam::{DMat4, DVec3, Vec3, Vec3A};
 
 const STACK: usize = 2 * MAX_DEPTH + 8;
 /// Entries of the per-query cache of B's world triangles.
@@ -23,22 +22,34 @@ const CACHE: usize = 256;
 
 #[derive(Clone, Copy)]
 struct Item {
+    /// B's node box in A's frame.
+    bmin: Vec3A,
+    bmax: Vec3A,
     a: u32,
     b: u32,
-    /// B's node box in A's frame.
-    bmin: Vec3,
-    bmax: Vec3,
+}
+
+/// Closed boxes overlap (touching counts), in SIMD lanes.
+#[inline(always)]
+fn overlap(amin: Vec3A, amax: Vec3A, bmin: Vec3A, bmax: Vec3A) -> bool {
+    (amin.cmple(bmax) & bmin.cmple(amax)).all()
 }
 
 #[inline(always)]
-fn overlap(amin: Vec3, amax: Vec3, bmin: Vec3, bmax: Vec3) -> bool {
-    amin.x <= bmax.x && bmin.x <= amax.x && amin.y <= bmax.y && bmin.y <= amax.y && amin.z <= bmax.z && bmin.z <= amax.z
-}
-
-#[inline(always)]
-fn half_area(min: Vec3, max: Vec3) -> f32 {
+fn half_area(min: Vec3A, max: Vec3A) -> f32 {
     let s = max - min;
     s.x * s.y + s.y * s.z + s.z * s.x
+}
+
+#[inline(always)]
+fn node_box(n: &Node) -> (Vec3A, Vec3A) {
+    (n.min.into(), n.max.into())
+}
+
+#[inline(always)]
+fn tri_box(t: &[Vec3; 3]) -> (Vec3A, Vec3A) {
+    let (p0, p1, p2) = (Vec3A::from(t[0]), Vec3A::from(t[1]), Vec3A::from(t[2]));
+    (p0.min(p1).min(p2), p0.max(p1).max(p2))
 }
 
 /// All intersecting triangle pairs of A (posed by `pose_a`) and B (posed by `pose_b`).
@@ -55,41 +66,49 @@ pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose
     let ca = bvh_a.leaf_corners();
     let cb = bvh_b.leaf_corners();
     let (ida, idb) = (bvh_a.tri_ids(), bvh_b.tri_ids());
-    let boxes_a = bvh_a.leaf_boxes();
     // World corners of B's triangles, cached by leaf slot (direct-mapped): a B triangle meets
     // many A leaves in a row, and its world corners cost three f64 affine maps.
     let mut cache = [(u32::MAX, [DVec3::ZERO; 3]); CACHE];
 
-    let mut stack = [Item { a: 0, b: 0, bmin: Vec3::ZERO, bmax: Vec3::ZERO }; STACK];
-    let root_b = frames.map_box(&nb[0].bbox());
+    let mut stack = [Item { bmin: Vec3A::ZERO, bmax: Vec3A::ZERO, a: 0, b: 0 }; STACK];
+    let (rmin, rmax) = node_box(&nb[0]);
+    let (root_min, root_max) = frames.map_box_simd(rmin, rmax);
     stats.box_tests += 1;
-    if !overlap(na[0].min, na[0].max, root_b.min, root_b.max) {
+    let (amin, amax) = node_box(&na[0]);
+    if !overlap(amin, amax, root_min, root_max) {
         return Collision::finish(pairs, stats);
     }
-    stack[0] = Item { a: 0, b: 0, bmin: root_b.min, bmax: root_b.max };
+    stack[0] = Item { bmin: root_min, bmax: root_max, a: 0, b: 0 };
     let mut sp = 1usize;
     let mut box_tests = 1u32;
     let mut tri_box_tests = 0u32;
     let mut exact_tests = 0u32;
+    // A leaf's triangle boxes, computed once per leaf pair.
+    let mut boxes_a = [(Vec3A::ZERO, Vec3A::ZERO); MAX_LEAF];
     while sp > 0 {
         sp -= 1;
         let it = stack[sp];
         let x: &Node = &na[it.a as usize];
         let y: &Node = &nb[it.b as usize];
+        let (xmin, xmax) = node_box(x);
         match (x.is_leaf(), y.is_leaf()) {
             (true, true) => {
+                let ra = x.tri_range();
+                for (k, sa) in ra.clone().enumerate() {
+                    boxes_a[k] = tri_box(&ca[sa]);
+                }
                 for sb in y.tri_range() {
                     let tb = &cb[sb];
-                    let bb = frames.map_triangle_box(tb);
+                    let (bmin, bmax) = frames.map_triangle_box(tb);
                     tri_box_tests += 1;
-                    if !overlap(x.min, x.max, bb.min, bb.max) {
+                    if !overlap(xmin, xmax, bmin, bmax) {
                         continue;
                     }
                     let mut wb: Option<[DVec3; 3]> = None;
-                    for sa in x.tri_range() {
-                        let [amin, amax] = boxes_a[sa];
+                    for (k, sa) in ra.clone().enumerate() {
+                        let (amin, amax) = boxes_a[k];
                         tri_box_tests += 1;
-                        if !overlap(amin, amax, bb.min, bb.max) {
+                        if !overlap(amin, amax, bmin, bmax) {
                             continue;
                         }
                         exact_tests += 1;
@@ -107,13 +126,13 @@ pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose
                 }
             }
             (a_leaf, b_leaf) => {
-                let split_a = b_leaf || (!a_leaf && half_area(x.min, x.max) >= half_area(it.bmin, it.bmax));
+                let split_a = b_leaf || (!a_leaf && half_area(xmin, xmax) >= half_area(it.bmin, it.bmax));
                 if split_a {
                     let l = x.index as usize;
                     for c in [l + 1, l] {
-                        let n = &na[c];
+                        let (cmin, cmax) = node_box(&na[c]);
                         box_tests += 1;
-                        if overlap(n.min, n.max, it.bmin, it.bmax) {
+                        if overlap(cmin, cmax, it.bmin, it.bmax) {
                             stack[sp] = Item { a: c as u32, ..it };
                             sp += 1;
                         }
@@ -121,10 +140,11 @@ pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose
                 } else {
                     let l = y.index as usize;
                     for c in [l + 1, l] {
-                        let m: Aabb = frames.map_box(&nb[c].bbox());
+                        let (cmin, cmax) = node_box(&nb[c]);
+                        let (bmin, bmax) = frames.map_box_simd(cmin, cmax);
                         box_tests += 1;
-                        if overlap(x.min, x.max, m.min, m.max) {
-                            stack[sp] = Item { a: it.a, b: c as u32, bmin: m.min, bmax: m.max };
+                        if overlap(xmin, xmax, bmin, bmax) {
+                            stack[sp] = Item { bmin, bmax, a: it.a, b: c as u32 };
                             sp += 1;
                         }
                     }

@@ -30,7 +30,7 @@ pub mod predicates;
 use crate::bounds::Aabb;
 use crate::bvh::Bvh;
 use crate::mesh::Mesh;
-use glam::{DMat4, DVec3, Mat3, Vec3};
+use glam::{DMat4, DVec3, Mat3A, Vec3, Vec3A};
 use serde::Serialize;
 use tsify_next::Tsify;
 
@@ -104,24 +104,22 @@ pub(crate) struct Frames {
     pose_b: DMat4,
     a_identity: bool,
     b_identity: bool,
-    /// B's frame → A's frame.
-    m: Mat3,
-    m_abs: Mat3,
-    t: Vec3,
+    /// B's frame → A's frame (SIMD lanes: the culls run once per box pair).
+    m: Mat3A,
+    m_abs: Mat3A,
+    t: Vec3A,
     /// Absolute padding (A's frame) added to every mapped B box.
     pub pad: f32,
+    padv: Vec3A,
 }
 
 impl Frames {
     pub(crate) fn new(pose_a: DMat4, pose_b: DMat4, box_a: &Aabb, box_b: &Aabb) -> Frames {
         let rel = pose_a.inverse() * pose_b;
-        let m = Mat3::from_cols(
-            rel.x_axis.truncate().as_vec3(),
-            rel.y_axis.truncate().as_vec3(),
-            rel.z_axis.truncate().as_vec3(),
-        );
-        let m_abs = Mat3::from_cols(m.x_axis.abs(), m.y_axis.abs(), m.z_axis.abs());
-        let t = rel.w_axis.truncate().as_vec3();
+        let col = |c: glam::DVec4| Vec3A::from(c.truncate().as_vec3());
+        let m = Mat3A::from_cols(col(rel.x_axis), col(rel.y_axis), col(rel.z_axis));
+        let m_abs = m.abs();
+        let t = col(rel.w_axis);
         let mut f = Frames {
             pose_a,
             pose_b,
@@ -131,6 +129,7 @@ impl Frames {
             m_abs,
             t,
             pad: 0.0,
+            padv: Vec3A::ZERO,
         };
         // Magnitudes: coordinates in A's frame, and in the world scaled back to A's frame.
         let mag = |b: &Aabb| if b.is_empty() { 0.0 } else { b.min.abs().max(b.max.abs()).max_element() as f64 };
@@ -155,37 +154,47 @@ impl Frames {
         let world = world_box(&pose_a, box_a).max(world_box(&pose_b, box_b)) / scale_a;
         let pad = 4e-6 * local.max(world);
         f.pad = if pad.is_finite() { (pad as f32).max(f32::MIN_POSITIVE) } else { f32::MAX };
+        f.padv = Vec3A::splat(f.pad);
         f
     }
 
     #[inline]
     fn map_box_unpadded(&self, b: &Aabb) -> Aabb {
-        let c = b.min * 0.5 + b.max * 0.5;
-        let h = b.max * 0.5 - b.min * 0.5;
+        let (min, max) = self.map_box_a(b.min.into(), b.max.into(), Vec3A::ZERO);
+        Aabb { min: min.into(), max: max.into() }
+    }
+
+    /// The box of the mapped box, grown by `pad`: centre and half extents, halves first (a
+    /// sum near `f32::MAX` would overflow).
+    #[inline(always)]
+    fn map_box_a(&self, min: Vec3A, max: Vec3A, pad: Vec3A) -> (Vec3A, Vec3A) {
+        let c = min * 0.5 + max * 0.5;
+        let h = max * 0.5 - min * 0.5;
         let c2 = self.m * c + self.t;
-        let h2 = self.m_abs * h;
-        Aabb { min: c2 - h2, max: c2 + h2 }
+        let h2 = self.m_abs * h + pad;
+        (c2 - h2, c2 + h2)
     }
 
     /// A box of B's frame as a padded box of A's frame containing it.
     #[inline]
     pub(crate) fn map_box(&self, b: &Aabb) -> Aabb {
-        let c = b.min * 0.5 + b.max * 0.5;
-        let h = b.max * 0.5 - b.min * 0.5;
-        let c2 = self.m * c + self.t;
-        let h2 = self.m_abs * h + Vec3::splat(self.pad);
-        Aabb { min: c2 - h2, max: c2 + h2 }
+        let (min, max) = self.map_box_a(b.min.into(), b.max.into(), self.padv);
+        Aabb { min: min.into(), max: max.into() }
+    }
+
+    /// [`Frames::map_box`] in SIMD lanes.
+    #[inline(always)]
+    pub(crate) fn map_box_simd(&self, min: Vec3A, max: Vec3A) -> (Vec3A, Vec3A) {
+        self.map_box_a(min, max, self.padv)
     }
 
     /// The padded A-frame box of one of B's triangles.
-    #[inline]
-    pub(crate) fn map_triangle_box(&self, t: &[Vec3; 3]) -> Aabb {
-        // Written out (no `array::map`): this runs once per B triangle per leaf pair.
-        let p0 = self.m * t[0] + self.t;
-        let p1 = self.m * t[1] + self.t;
-        let p2 = self.m * t[2] + self.t;
-        let pad = Vec3::splat(self.pad);
-        Aabb { min: p0.min(p1).min(p2) - pad, max: p0.max(p1).max(p2) + pad }
+    #[inline(always)]
+    pub(crate) fn map_triangle_box(&self, t: &[Vec3; 3]) -> (Vec3A, Vec3A) {
+        let p0 = self.m * Vec3A::from(t[0]) + self.t;
+        let p1 = self.m * Vec3A::from(t[1]) + self.t;
+        let p2 = self.m * Vec3A::from(t[2]) + self.t;
+        (p0.min(p1).min(p2) - self.padv, p0.max(p1).max(p2) + self.padv)
     }
 
     #[inline]
