@@ -32,6 +32,8 @@ pub fn start() {
             *last = Some(info.to_string().replace('\n', " "));
         }
     }));
+    // Gets the tree build and pair query compiled optimised before their first real use.
+    crate::collide::warm_up();
 }
 
 /// The message of the last panic (a panic aborts into a `RuntimeError: unreachable` that

@@ -145,25 +145,34 @@ impl Bvh {
             progress.report(STAGE, done / total)
         };
 
-        let mut prims: Vec<Prim> = Vec::with_capacity(n);
+        // Peak memory matters (WASM memory never shrinks, and fresh pages cost a fault each on
+        // first touch): the triangle boxes are recomputed from the mesh in each pass rather
+        // than kept, and every scratch array is dropped before the next big one is made.
+        let (pos, tris) = (mesh.positions(), mesh.triangles());
         let (mut bb, mut cb) = (BoxA::EMPTY, BoxA::EMPTY);
-        for chunk in mesh.triangles().chunks(CHUNK) {
-            make_prims(mesh.positions(), chunk, &mut prims, &mut bb, &mut cb);
+        for chunk in tris.chunks(CHUNK) {
+            bounds(pos, chunk, &mut bb, &mut cb);
             report(progress, chunk.len() as f64)?;
         }
         let morton = n > MORTON_ABOVE;
+        let (mut ids, codes) = if morton {
+            let (ids, codes) = morton_order(pos, tris, &cb, progress, &mut report)?;
+            (ids, Some(codes))
+        } else {
+            ((0..n as u32).collect(), None)
+        };
+        let mut prims: Vec<Prim> = Vec::with_capacity(n);
+        for chunk in ids.chunks(CHUNK) {
+            make_prims(pos, tris, chunk, &mut prims);
+            report(progress, chunk.len() as f64)?;
+        }
         // Nodes: about 0.75 per triangle with the default costs; grown if a mesh needs more.
         let mut nodes: Vec<Node> = Vec::with_capacity(n);
         nodes.push(node(bb, 0, 0));
         let mut tasks: Vec<Task> = Vec::with_capacity(if morton { 2 * n / MORTON_ABOVE + 1 } else { 1 });
-        let mut ids: Vec<u32>;
-        if morton {
-            ids = vec![0; n];
-            let codes = morton_sort(&mut prims, &mut ids, &cb, progress, &mut report)?;
-            top(&codes, &prims, &mut nodes, &mut tasks);
-        } else {
-            ids = (0..n as u32).collect();
-            tasks.push(Task { node: 0, start: 0, end: n as u32, depth: 0, bb, cb });
+        match codes {
+            Some(codes) => top(&codes, &prims, &mut nodes, &mut tasks),
+            None => tasks.push(Task { node: 0, start: 0, end: n as u32, depth: 0, bb, cb }),
         }
         // The top's nodes come first; the subtrees append theirs.
         let top_nodes = nodes.len();
@@ -211,20 +220,30 @@ fn node(b: BoxA, index: u32, count: u32) -> Node {
     Node { min: b.min.into(), index, max: b.max.into(), count }
 }
 
-/// Boxes of some triangles, appended; grows the box and the centroid box.
+#[inline(always)]
+fn prim(pos: &[Vec3], t: &[u32; 3]) -> Prim {
+    let p0 = Vec3A::from(pos[t[0] as usize]);
+    let p1 = Vec3A::from(pos[t[1] as usize]);
+    let p2 = Vec3A::from(pos[t[2] as usize]);
+    Prim { min: p0.min(p1).min(p2), max: p0.max(p1).max(p2) }
+}
+
+/// Grows the box and the centroid box by some triangles.
 #[inline(never)]
-fn make_prims(pos: &[Vec3], tris: &[[u32; 3]], out: &mut Vec<Prim>, bb: &mut BoxA, cb: &mut BoxA) {
+fn bounds(pos: &[Vec3], tris: &[[u32; 3]], bb: &mut BoxA, cb: &mut BoxA) {
     let (mut b, mut c) = (*bb, *cb);
     for t in tris {
-        let p0 = Vec3A::from(pos[t[0] as usize]);
-        let p1 = Vec3A::from(pos[t[1] as usize]);
-        let p2 = Vec3A::from(pos[t[2] as usize]);
-        let p = Prim { min: p0.min(p1).min(p2), max: p0.max(p1).max(p2) };
+        let p = prim(pos, t);
         b.grow(p.min, p.max);
         c.grow_point(p.cent());
-        out.push(p);
     }
     (*bb, *cb) = (b, c);
+}
+
+/// The boxes of some triangles (by id), appended.
+#[inline(never)]
+fn make_prims(pos: &[Vec3], tris: &[[u32; 3]], ids: &[u32], out: &mut Vec<Prim>) {
+    out.extend(ids.iter().map(|&t| prim(pos, &tris[t as usize])));
 }
 
 #[inline(never)]
@@ -257,13 +276,13 @@ fn spread(v: u32) -> u32 {
     SPREAD[(v & 0xff) as usize] | (SPREAD[((v >> 8) & 3) as usize] << 24)
 }
 
-/// Morton codes of some primitives' centroids in `cb` (an axis of zero or overflowing extent
-/// contributes 0 bits), as `code << 32 | index` keys.
+/// Morton codes of some triangles' centroids in the centroid box (an axis of zero or
+/// overflowing extent contributes 0 bits), as `code << 32 | id` keys.
 #[inline(never)]
-fn morton_keys(prims: &[Prim], first: u32, lo: Vec3A, scale: Vec3A, out: &mut Vec<u64>) {
+fn morton_keys(pos: &[Vec3], tris: &[[u32; 3]], first: u32, lo: Vec3A, scale: Vec3A, out: &mut Vec<u64>) {
     let top = Vec3A::splat(1023.0);
-    for (i, p) in prims.iter().enumerate() {
-        let q = ((p.cent() - lo) * scale).clamp(Vec3A::ZERO, top);
+    for (i, t) in tris.iter().enumerate() {
+        let q = ((prim(pos, t).cent() - lo) * scale).clamp(Vec3A::ZERO, top);
         let code = (spread(q.x as u32) << 2) | (spread(q.y as u32) << 1) | spread(q.z as u32);
         out.push(((code as u64) << 32) | (first as u64 + i as u64));
     }
@@ -279,24 +298,24 @@ fn radix_pass(src: &[u64], dst: &mut [u64], shift: u32, hist: &mut [u32; 1024]) 
     }
 }
 
-/// Sorts the primitives (and their ids) by the 30-bit Morton code of their centroid in `cb`;
-/// returns the sorted codes.
-fn morton_sort(
-    prims: &mut Vec<Prim>,
-    ids: &mut [u32],
+/// The triangle ids sorted by the 30-bit Morton code of their centroid in `cb`, and the
+/// sorted codes.
+fn morton_order(
+    pos: &[Vec3],
+    tris: &[[u32; 3]],
     cb: &BoxA,
     progress: &mut Progress,
     report: &mut impl FnMut(&mut Progress, f64) -> Result<()>,
-) -> Result<Vec<u32>> {
-    let n = prims.len();
+) -> Result<(Vec<u32>, Vec<u32>)> {
+    let n = tris.len();
     let ext = cb.max - cb.min;
     let scale = Vec3A::select(ext.cmpgt(Vec3A::ZERO), Vec3A::splat(1024.0) / ext, Vec3A::ZERO);
     let scale = Vec3A::select(scale.is_finite_mask(), scale, Vec3A::ZERO);
     let mut keys: Vec<u64> = Vec::with_capacity(n);
-    for (c, chunk) in prims.chunks(CHUNK).enumerate() {
-        morton_keys(chunk, (c * CHUNK) as u32, cb.min, scale, &mut keys);
+    for (c, chunk) in tris.chunks(CHUNK).enumerate() {
+        morton_keys(pos, chunk, (c * CHUNK) as u32, cb.min, scale, &mut keys);
+        report(progress, chunk.len() as f64)?;
     }
-    report(progress, n as f64)?;
     // All three histograms in one pass, then three scatters.
     let mut hist = [[0u32; 1024]; 3];
     for &k in &keys {
@@ -314,31 +333,16 @@ fn morton_sort(
         for c in h.iter_mut() {
             (*c, sum) = (sum, sum + *c);
         }
-        radix_pass(&keys, &mut tmp, 10 * pass as u32, h);
+        for chunk in keys.chunks(CHUNK) {
+            radix_pass(chunk, &mut tmp, 10 * pass as u32, h);
+        }
         std::mem::swap(&mut keys, &mut tmp);
         report(progress, n as f64)?;
     }
     drop(tmp);
-    let mut sorted: Vec<Prim> = Vec::with_capacity(n);
-    let mut codes: Vec<u32> = Vec::with_capacity(n);
-    for chunk in keys.chunks(CHUNK) {
-        gather(prims, chunk, &mut sorted, ids, &mut codes);
-    }
-    *prims = sorted;
-    report(progress, n as f64)?;
-    Ok(codes)
-}
-
-/// The primitives and ids of some sorted keys, and their codes.
-#[inline(never)]
-fn gather(prims: &[Prim], keys: &[u64], out: &mut Vec<Prim>, ids: &mut [u32], codes: &mut Vec<u32>) {
-    let at = out.len();
-    for (j, &k) in keys.iter().enumerate() {
-        let i = k as u32 as usize;
-        out.push(prims[i]);
-        ids[at + j] = i as u32;
-        codes.push((k >> 32) as u32);
-    }
+    let ids = keys.iter().map(|&k| k as u32).collect();
+    let codes = keys.iter().map(|&k| (k >> 32) as u32).collect();
+    Ok((ids, codes))
 }
 
 /// The Morton top: splits ranges of more than `MORTON_ABOVE` primitives at their highest

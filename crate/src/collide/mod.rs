@@ -26,6 +26,7 @@
 pub mod bvtt;
 pub mod classic;
 pub mod predicates;
+pub mod warmup;
 
 use crate::bounds::Aabb;
 use crate::bvh::Bvh;
@@ -35,6 +36,7 @@ use serde::Serialize;
 use tsify_next::Tsify;
 
 pub use predicates::triangles_intersect;
+pub use warmup::warm_up;
 
 /// What a query found, and how much work it did.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Tsify)]
