@@ -4,7 +4,7 @@
 //! query, never into a rebuild.
 
 use crate::bvh::levels::{Fit, LevelTree, Split};
-use crate::bvh::sah::Bvh;
+use crate::bvh::Bvh;
 use crate::mesh::Mesh;
 use crate::progress::Progress;
 use crate::sphere::{BoundingSpheres, SphereFit, SphereTree};
@@ -33,6 +33,17 @@ impl Cache {
                 Rc::new(Bvh::build(mesh))
             })
             .clone()
+    }
+
+    /// [`Cache::bvh`], reporting progress and honouring cancellation (a cancelled build
+    /// caches nothing).
+    pub fn bvh_with_progress(&self, mesh: &Mesh, progress: &mut Progress) -> Result<Rc<Bvh>> {
+        if let Some(b) = self.bvh.get() {
+            return Ok(b.clone());
+        }
+        let b = Rc::new(Bvh::build_with_progress(mesh, progress)?);
+        self.builds.set(self.builds.get() + 1);
+        Ok(self.bvh.get_or_init(|| b).clone())
     }
 
     pub fn has_bvh(&self) -> bool {
@@ -125,4 +136,23 @@ fn shallowest_at_least<K, T>(
         .filter_map(|(k, t)| depth(k).filter(|&l| l >= levels).map(|l| (l, t)))
         .min_by_key(|&(l, _)| l)
         .map(|(_, t)| t.clone())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::Error;
+
+    #[test]
+    fn a_cancelled_tree_build_caches_nothing() {
+        let mesh = crate::testing::cube(1.0, glam::Vec3::ZERO);
+        let cache = Cache::default();
+        let mut stop = |_: &str, x: f64| x < 0.5;
+        let r = cache.bvh_with_progress(&mesh, &mut Progress::new(&mut stop));
+        assert_eq!(r.unwrap_err(), Error::Cancelled);
+        assert!(!cache.has_bvh() && cache.builds() == 0);
+        let t = cache.bvh_with_progress(&mesh, &mut Progress::none()).unwrap();
+        assert!(Rc::ptr_eq(&t, &cache.bvh(&mesh)));
+        assert_eq!(cache.builds(), 1);
+    }
 }

@@ -167,3 +167,4 @@ fn touching_meshes_are_reported_by_every_method() {
         assert_eq!(classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, DMat4::IDENTITY).pairs, want);
     }
 }
+

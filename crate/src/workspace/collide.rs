@@ -178,7 +178,7 @@ impl Workspace {
         let before = e.cache().builds();
         let t0 = now_ms();
         let trees = match method {
-            CollideMethod::Bvtt => Trees::Bvh(e.cache().bvh(e.mesh())),
+            CollideMethod::Bvtt => Trees::Bvh(e.cache().bvh_with_progress(e.mesh(), progress)?),
             CollideMethod::Classic { levels, split } => {
                 if levels > MAX_LEVELS {
                     return Err(Error::InvalidArgument(format!("levels {levels}: expected 0 to {MAX_LEVELS}")));
@@ -389,7 +389,7 @@ impl Workspace {
 }
 
 enum Trees {
-    Bvh(Rc<crate::bvh::sah::Bvh>),
+    Bvh(Rc<crate::bvh::Bvh>),
     Levels(Rc<LevelTree>),
 }
 
