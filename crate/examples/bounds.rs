@@ -111,14 +111,14 @@ fn main() {
             (Split::Fixed, Fit::Half),
         ] {
             let t = Instant::now();
-            let tree = LevelTree::build(&mesh, LEVELS, split, fit);
+            let tree = LevelTree::build(&mesh, LEVELS, split, fit).expect("at most 12 levels");
             println!("box tree {split:?}/{fit:?}, {LEVELS} levels: {:.1} ms", ms(t));
             trees.push(tree);
         }
         let mut sphere_trees = Vec::new();
         for fit in [SphereFit::Ritter, SphereFit::Exact] {
             let t = Instant::now();
-            let tree = SphereTree::build(&mesh, LEVELS, fit);
+            let tree = SphereTree::build(&mesh, LEVELS, fit).expect("at most 12 levels");
             println!("sphere tree {fit:?}, {LEVELS} levels: {:.1} ms", ms(t));
             sphere_trees.push(tree);
         }

@@ -113,6 +113,18 @@ fn main() {
             trees = Some((ta, tb));
         }
         let (ta, tb) = trees.unwrap();
+        // The 2012 level trees (12 levels, shrunk boxes), both models, best of three.
+        for split in [Split::Varying, Split::Fixed] {
+            let mut best = f64::INFINITY;
+            for _ in 0..3 {
+                let t = Timer::now();
+                let la = LevelTree::build(&a, 12, split, Fit::Shrunk).expect("at most 12 levels");
+                let lb = LevelTree::build(&b, 12, split, Fit::Shrunk).expect("at most 12 levels");
+                best = best.min(ms(t));
+                std::hint::black_box((la, lb));
+            }
+            println!("  level trees (12 levels, {split:?}, shrunk), both: {best:.1} ms");
+        }
         // Blocks of 10 queries timed together (CPU time is coarse per call); the best block.
         // The thread CPU clock advances in scheduler ticks, so the mean over all blocks is the
         // precise figure; the fastest block by wall time is printed beside it.
@@ -150,8 +162,8 @@ fn main() {
             for split in [Split::Fixed, Split::Varying] {
                 for levels in 0..=12u32 {
                     let t = Timer::now();
-                    let la = LevelTree::build(&a, levels, split, Fit::Shrunk);
-                    let lb = LevelTree::build(&b, levels, split, Fit::Shrunk);
+                    let la = LevelTree::build(&a, levels, split, Fit::Shrunk).expect("at most 12 levels");
+                    let lb = LevelTree::build(&b, levels, split, Fit::Shrunk).expect("at most 12 levels");
                     let build = ms(t);
                     let work = estimate(&a, &la, &b, &lb, pose_b);
                     if work > 4e8 {

@@ -299,12 +299,9 @@ pub struct SphereTree {
 }
 
 impl SphereTree {
-    /// Panics when `levels > 12` (use [`SphereTree::build_with_progress`] for an error).
-    pub fn build(mesh: &Mesh, levels: u32, fit: SphereFit) -> SphereTree {
-        match Self::build_with_progress(mesh, levels, fit, &mut Progress::none()) {
-            Ok(t) => t,
-            Err(e) => panic!("SphereTree::build: {e}"),
-        }
+    /// Builds the tree; an error for `levels > 12`.
+    pub fn build(mesh: &Mesh, levels: u32, fit: SphereFit) -> Result<SphereTree> {
+        Self::build_with_progress(mesh, levels, fit, &mut Progress::none())
     }
 
     /// Stage "sphere levels".
@@ -552,6 +549,21 @@ mod tests {
 
     fn cube_points() -> Vec<Vec3> {
         (0..8).map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32)).collect()
+    }
+
+    #[test]
+    fn sphere_tree_bad_input_is_an_error_not_a_panic() {
+        let m = crate::testing::cube(1.0, Vec3::ZERO);
+        for levels in [13, 63, 64, u32::MAX] {
+            assert!(matches!(SphereTree::build(&m, levels, SphereFit::Ritter), Err(Error::InvalidArgument(_))));
+        }
+        // Coordinates near the f32 limit: a tree of finite spheres.
+        let p = vec![Vec3::splat(-3.3e38), Vec3::new(3.3e38, -3.3e38, 0.0), Vec3::new(0.0, 3.3e38, 3.3e38)];
+        let m = Mesh::new(p, vec![[0, 1, 2]], vec![0], vec![crate::mesh::Part { name: None, color: None }]).unwrap();
+        for fit in [SphereFit::Ritter, SphereFit::Exact] {
+            let t = SphereTree::build(&m, 12, fit).unwrap();
+            assert!(t.level_spheres(12).all(|(_, s)| s.center.is_finite() && s.radius.is_finite()));
+        }
     }
 
     #[test]

@@ -131,7 +131,7 @@ fn closed_forms_cube_icosahedron_uv_sphere() {
         // Box coverage: level 0 is the bbox; level 1 halves are both full, for both fits.
         for split in [Split::Varying, Split::Fixed] {
             for fit in [Fit::Half, Fit::Shrunk] {
-                let tree = LevelTree::build(&m, 3, split, fit);
+                let tree = LevelTree::build(&m, 3, split, fit).unwrap();
                 for level in 0..=1 {
                     let c = coverage(&tree, level, v);
                     assert!(rel(c, bbox_volume / volume) < 1e-6, "{name} {split:?} {fit:?} level {level}: {c}");
@@ -139,7 +139,7 @@ fn closed_forms_cube_icosahedron_uv_sphere() {
             }
         }
         // Sphere coverage of level 0: the exact sphere's volume over the model's.
-        let st = SphereTree::build(&m, 0, SphereFit::Exact);
+        let st = SphereTree::build(&m, 0, SphereFit::Exact).unwrap();
         let root: Vec<Sphere> = st.level_spheres(0).map(|(_, s)| s).collect();
         let c = sphere::union_coverage(&root, 256, v).unwrap();
         let want = 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) / volume;
@@ -281,11 +281,11 @@ fn invariants_on_synthetic_shapes() {
     for (name, m) in [("cube", unit_cube()), ("icosahedron", icosahedron()), ("uv", uv_sphere(12, 20))] {
         for split in [Split::Varying, Split::Fixed] {
             for fit in [Fit::Half, Fit::Shrunk] {
-                check_level_tree(name, &m, &LevelTree::build(&m, 7, split, fit));
+                check_level_tree(name, &m, &LevelTree::build(&m, 7, split, fit).unwrap());
             }
         }
         for fit in [SphereFit::Ritter, SphereFit::Exact] {
-            check_sphere_tree(name, &m, &SphereTree::build(&m, 6, fit));
+            check_sphere_tree(name, &m, &SphereTree::build(&m, 6, fit).unwrap());
         }
     }
 }
@@ -322,7 +322,7 @@ fn level_trees_on_models() {
         let Some(m) = load(name) else { return };
         for split in [Split::Varying, Split::Fixed] {
             for fit in [Fit::Half, Fit::Shrunk] {
-                let tree = LevelTree::build(&m, 7, split, fit);
+                let tree = LevelTree::build(&m, 7, split, fit).unwrap();
                 check_level_tree(&format!("{name} {split:?} {fit:?}"), &m, &tree);
             }
         }
@@ -332,8 +332,8 @@ fn level_trees_on_models() {
             continue;
         }
         let v = exact_volume(&m);
-        let half = LevelTree::build(&m, 12, Split::Varying, Fit::Half);
-        let shrunk = LevelTree::build(&m, 12, Split::Varying, Fit::Shrunk);
+        let half = LevelTree::build(&m, 12, Split::Varying, Fit::Half).unwrap();
+        let shrunk = LevelTree::build(&m, 12, Split::Varying, Fit::Shrunk).unwrap();
         let mut seen = vec![false; m.triangles().len()];
         for i in shrunk.leaves() {
             for &t in shrunk.node_triangles(i) {
@@ -361,7 +361,7 @@ fn spheres_on_models() {
             b.ritter_excess_percent
         );
         for fit in [SphereFit::Ritter, SphereFit::Exact] {
-            check_sphere_tree(name, &m, &SphereTree::build(&m, 6, fit));
+            check_sphere_tree(name, &m, &SphereTree::build(&m, 6, fit).unwrap());
         }
     }
 }

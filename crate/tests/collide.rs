@@ -47,8 +47,8 @@ fn check_scene(fa: &str, fb: &str, scale: f64, shift: DVec3, want: usize, classi
     assert_eq!(swapped, r.pairs);
     for &levels in classic_levels {
         for split in [Split::Fixed, Split::Varying] {
-            let la = LevelTree::build(&a, levels, split, Fit::Shrunk);
-            let lb = LevelTree::build(&b, levels, split, Fit::Shrunk);
+            let la = LevelTree::build(&a, levels, split, Fit::Shrunk).unwrap();
+            let lb = LevelTree::build(&b, levels, split, Fit::Shrunk).unwrap();
             let c = classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b);
             assert_eq!(c.pairs, r.pairs, "classic {split:?} L{levels}");
         }
@@ -90,8 +90,8 @@ fn posed_queries_equal_transformed_copies_on_models() {
     let want = bvtt::collide(&a2, &Bvh::build(&a2), DMat4::IDENTITY, &b2, &Bvh::build(&b2), DMat4::IDENTITY);
     assert!(!want.pairs.is_empty());
     assert_eq!(r.pairs, want.pairs);
-    let la = LevelTree::build(&a, 7, Split::Varying, Fit::Shrunk);
-    let lb = LevelTree::build(&b, 7, Split::Varying, Fit::Shrunk);
+    let la = LevelTree::build(&a, 7, Split::Varying, Fit::Shrunk).unwrap();
+    let lb = LevelTree::build(&b, 7, Split::Varying, Fit::Shrunk).unwrap();
     assert_eq!(classic::collide(&a, &la, pose_a, &b, &lb, pose_b).pairs, want.pairs);
 }
 
@@ -132,11 +132,11 @@ proptest! {
         let got = bvtt::collide(&a, &Bvh::build(&a), pose_a, &b, &Bvh::build(&b), pose_b);
         prop_assert_eq!(&got.pairs, &want.pairs);
         let split = if varying { Split::Varying } else { Split::Fixed };
-        let la = LevelTree::build(&a, levels, split, Fit::Shrunk);
-        let lb = LevelTree::build(&b, levels, split, Fit::Shrunk);
+        let la = LevelTree::build(&a, levels, split, Fit::Shrunk).unwrap();
+        let lb = LevelTree::build(&b, levels, split, Fit::Shrunk).unwrap();
         prop_assert_eq!(&classic::collide(&a, &la, pose_a, &b, &lb, pose_b).pairs, &want.pairs);
-        let la = LevelTree::build(&a, levels, split, Fit::Half);
-        let lb = LevelTree::build(&b, levels, split, Fit::Half);
+        let la = LevelTree::build(&a, levels, split, Fit::Half).unwrap();
+        let lb = LevelTree::build(&b, levels, split, Fit::Half).unwrap();
         prop_assert_eq!(&classic::collide(&a, &la, pose_a, &b, &lb, pose_b).pairs, &want.pairs);
         // Posed query == query on the world copies.
         let (a2, b2) = (transformed_copy(&a, &pose_a), transformed_copy(&b, &pose_b));
@@ -162,8 +162,8 @@ fn touching_meshes_are_reported_by_every_method() {
     let r = bvtt::collide(&a, &Bvh::build(&a), DMat4::IDENTITY, &b, &Bvh::build(&b), DMat4::IDENTITY);
     assert_eq!(r.pairs, want);
     for levels in 0..4 {
-        let la = LevelTree::build(&a, levels, Split::Varying, Fit::Shrunk);
-        let lb = LevelTree::build(&b, levels, Split::Varying, Fit::Shrunk);
+        let la = LevelTree::build(&a, levels, Split::Varying, Fit::Shrunk).unwrap();
+        let lb = LevelTree::build(&b, levels, Split::Varying, Fit::Shrunk).unwrap();
         assert_eq!(classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, DMat4::IDENTITY).pairs, want);
     }
 }

@@ -127,16 +127,19 @@ pub fn level_range(level: u32) -> std::ops::Range<usize> {
 }
 
 impl LevelTree {
-    /// Builds the tree. Panics when `levels > MAX_LEVELS` (use [`LevelTree::build_with_progress`]
-    /// for an error instead).
-    pub fn build(mesh: &Mesh, levels: u32, split: Split, fit: Fit) -> LevelTree {
-        match Self::build_with_progress(mesh, levels, split, fit, &mut Progress::none()) {
-            Ok(t) => t,
-            Err(e) => panic!("LevelTree::build: {e}"),
-        }
+    /// Builds the tree; an error for `levels > MAX_LEVELS`.
+    pub fn build(mesh: &Mesh, levels: u32, split: Split, fit: Fit) -> Result<LevelTree> {
+        Self::build_with_progress(mesh, levels, split, fit, &mut Progress::none())
     }
 
     /// Builds the tree, reporting stage "box levels" and honouring cancellation.
+    ///
+    /// Each (node, triangle) entry carries the box of the triangle's part inside the node's
+    /// region (rounded outward to f32). A child's part is its parent's part whenever that part
+    /// lies strictly on one side of the cut, so only the entries whose part straddles (or
+    /// touches) the cut plane are clipped again; the rest cost one comparison per level. The
+    /// boxes are the same as clipping every entry from scratch, because rounding outward is
+    /// monotone (the rounded union is the union of the rounded parts).
     pub fn build_with_progress(
         mesh: &Mesh,
         levels: u32,
@@ -148,31 +151,34 @@ impl LevelTree {
             return Err(Error::InvalidArgument(format!("box levels {levels}: expected 0 to {MAX_LEVELS}")));
         }
         let n = node_count(levels);
-        let tris: Vec<[DVec3; 3]> =
-            (0..mesh.triangles().len()).map(|t| mesh.corners(t).map(|p| p.as_dvec3())).collect();
+        let nt = mesh.triangles().len();
         let mut boxes = vec![Aabb::EMPTY; n];
         let mut cuts = vec![(3u8, 0f32); n - (1usize << levels)];
         let mut offsets = Vec::with_capacity(n + 1);
-        let mut items: Vec<u32> = Vec::with_capacity(tris.len() * (levels as usize + 1) * 5 / 4);
-        boxes[0] = if tris.is_empty() { Aabb::EMPTY } else { mesh.bbox() };
+        let mut items: Vec<u32> = Vec::with_capacity(nt * (levels as usize + 1) * 5 / 4);
+        boxes[0] = if nt == 0 { Aabb::EMPTY } else { mesh.bbox() };
         offsets.push(0u32);
+        // The parts of the current level's entries, in entry order, and the next level's.
+        let mut parts: Vec<Aabb> = Vec::new();
         if !boxes[0].is_empty() {
-            items.extend(0..tris.len() as u32);
+            items.extend(0..nt as u32);
+            parts.extend((0..nt).map(|t| Aabb::of_points(mesh.corners(t))));
         }
         offsets.push(items.len() as u32);
-        let total = (tris.len().max(1) * levels.max(1) as usize) as f64;
+        let mut next_parts: Vec<Aabb> = Vec::with_capacity(parts.len() * 5 / 4);
+        let total = (nt.max(1) * levels.max(1) as usize) as f64;
         let mut done = 0usize;
         let mut next_report = 0usize;
         progress.report("box levels", 0.0)?;
-        let mut left: Vec<u32> = Vec::new();
-        let mut right: Vec<u32> = Vec::new();
+        let mut sides: [Vec<(u32, Aabb)>; 2] = [Vec::new(), Vec::new()];
         for level in 0..levels {
+            next_parts.clear();
+            let first = offsets[level_range(level).start] as usize;
             for i in level_range(level) {
                 let parent = boxes[i];
                 let (start, end) = (offsets[i] as usize, offsets[i + 1] as usize);
-                left.clear();
-                right.clear();
-                let mut ext = [(DVec3::INFINITY, DVec3::NEG_INFINITY); 2];
+                sides[0].clear();
+                sides[1].clear();
                 let mut halves = [Aabb::EMPTY; 2];
                 if !parent.is_empty() && start < end {
                     let axis = match split {
@@ -180,50 +186,20 @@ impl LevelTree {
                         Split::Fixed => (level % 3) as usize,
                     };
                     let (lo, hi) = (parent.min[axis], parent.max[axis]);
-                    let cut = (((lo as f64) + (hi as f64)) * 0.5) as f32;
-                    let cut = cut.clamp(lo, hi);
+                    let cut = ((((lo as f64) + (hi as f64)) * 0.5) as f32).clamp(lo, hi);
                     cuts[i] = (axis as u8, cut);
                     let (mut a, mut b) = (parent, parent);
                     a.max[axis] = cut;
                     b.min[axis] = cut;
                     halves = [a, b];
-                    let regions = [to_d(a), to_d(b)];
-                    for &t in &items[start..end] {
-                        let tri = &tris[t as usize];
-                        let mut placed = false;
-                        for side in 0..2 {
-                            if let Some((mn, mx)) = clip_extent(tri, regions[side].0, regions[side].1) {
-                                if side == 0 {
-                                    left.push(t)
-                                } else {
-                                    right.push(t)
-                                }
-                                ext[side].0 = ext[side].0.min(mn);
-                                ext[side].1 = ext[side].1.max(mx);
-                                placed = true;
-                            }
-                        }
-                        if !placed {
-                            // Rounding lost a measure-zero contact: keep it by its centroid.
-                            let c = (tri[0] + tri[1] + tri[2]) / 3.0;
-                            let side = if c[axis] <= cut as f64 { 0 } else { 1 };
-                            if side == 0 {
-                                left.push(t)
-                            } else {
-                                right.push(t)
-                            }
-                            let (mn, mx) = (tri[0].min(tri[1]).min(tri[2]), tri[0].max(tri[1]).max(tri[2]));
-                            ext[side].0 = ext[side].0.min(mn);
-                            ext[side].1 = ext[side].1.max(mx);
-                        }
-                    }
+                    split_entries(mesh, &items[start..end], &parts[start - first..end - first], axis, cut, &halves, &mut sides);
                     done += end - start;
                     if done >= next_report {
                         progress.report("box levels", done as f64 / total)?;
                         next_report = done + 8192;
                     }
                 }
-                for (side, list) in [&left, &right].into_iter().enumerate() {
+                for (side, list) in sides.iter().enumerate() {
                     let c = 2 * i + 1 + side;
                     boxes[c] = if list.is_empty() {
                         Aabb::EMPTY
@@ -231,16 +207,20 @@ impl LevelTree {
                         match fit {
                             Fit::Half => halves[side],
                             Fit::Shrunk => {
-                                let h = halves[side];
-                                let (mn, mx) = ext[side];
-                                Aabb::new(round_down(mn).max(h.min), round_up(mx).min(h.max))
+                                let mut u = Aabb::EMPTY;
+                                for (_, p) in list {
+                                    u.grow_box(p);
+                                }
+                                u.intersection(&halves[side])
                             }
                         }
                     };
-                    items.extend_from_slice(list);
+                    items.extend(list.iter().map(|e| e.0));
+                    next_parts.extend(list.iter().map(|e| e.1));
                     offsets.push(items.len() as u32);
                 }
             }
+            std::mem::swap(&mut parts, &mut next_parts);
         }
         progress.report("box levels", 1.0)?;
         items.shrink_to_fit();
@@ -324,6 +304,47 @@ impl LevelTree {
 pub fn coverage(tree: &LevelTree, level: u32, model_volume: f64) -> f64 {
     let volume: f64 = tree.level_boxes(level).map(|(_, b)| b.volume()).sum();
     volume / model_volume.abs()
+}
+
+/// Sends each entry of a node (triangle id, the box of its part in the node) to the halves
+/// its part meets, with its part's box there: unchanged when the part lies strictly on one
+/// side of the cut, clipped again from the triangle otherwise. A triangle that rounding loses
+/// from both halves is kept in the half holding its centroid.
+fn split_entries(
+    mesh: &Mesh,
+    items: &[u32],
+    parts: &[Aabb],
+    axis: usize,
+    cut: f32,
+    halves: &[Aabb; 2],
+    sides: &mut [Vec<(u32, Aabb)>; 2],
+) {
+    let regions = halves.map(to_d);
+    for (&t, part) in items.iter().zip(parts) {
+        if part.max[axis] < cut {
+            sides[0].push((t, *part));
+            continue;
+        }
+        if part.min[axis] > cut {
+            sides[1].push((t, *part));
+            continue;
+        }
+        let tri = mesh.corners(t as usize).map(|p| p.as_dvec3());
+        let mut placed = false;
+        for (side, (lo, hi)) in regions.iter().enumerate() {
+            if let Some((mn, mx)) = clip_extent(&tri, *lo, *hi) {
+                sides[side].push((t, Aabb::new(round_down(mn), round_up(mx))));
+                placed = true;
+            }
+        }
+        if !placed {
+            // Rounding lost a measure-zero contact: keep it by its centroid.
+            let c = (tri[0] + tri[1] + tri[2]) / 3.0;
+            let side = if c[axis] <= cut as f64 { 0 } else { 1 };
+            let (mn, mx) = (tri[0].min(tri[1]).min(tri[2]), tri[0].max(tri[1]).max(tri[2]));
+            sides[side].push((t, Aabb::new(round_down(mn), round_up(mx))));
+        }
+    }
 }
 
 fn to_d(b: Aabb) -> (DVec3, DVec3) {
@@ -431,7 +452,7 @@ mod tests {
         assert_eq!(node_count(12), 8191);
         assert_eq!(level_range(0), 0..1);
         assert_eq!(level_range(3), 7..15);
-        let t = LevelTree::build(&cube(), 3, Split::Varying, Fit::Half);
+        let t = LevelTree::build(&cube(), 3, Split::Varying, Fit::Half).unwrap();
         assert_eq!(t.node_count(), 15);
         assert_eq!(t.leaves(), 7..15);
         // Every child box lies in its parent at 2i+1 / 2i+2, on its side of the cut.
@@ -448,8 +469,8 @@ mod tests {
     fn cube_coverage_is_closed_form() {
         // The varying rule on a cube cuts x, y, z in turn: the same cells as the fixed one.
         for split in [Split::Varying, Split::Fixed] {
-            let half = LevelTree::build(&cube(), 6, split, Fit::Half);
-            let shrunk = LevelTree::build(&cube(), 6, split, Fit::Shrunk);
+            let half = LevelTree::build(&cube(), 6, split, Fit::Half).unwrap();
+            let shrunk = LevelTree::build(&cube(), 6, split, Fit::Shrunk).unwrap();
             for level in 0..=3 {
                 assert_eq!(coverage(&half, level, 1.0), 1.0);
                 assert_eq!(coverage(&shrunk, level, 1.0), 1.0);
@@ -474,15 +495,25 @@ mod tests {
     }
 
     #[test]
-    fn too_many_levels_is_an_error() {
-        let e = LevelTree::build_with_progress(&cube(), 13, Split::Fixed, Fit::Half, &mut Progress::none());
-        assert!(matches!(e, Err(Error::InvalidArgument(_))));
+    fn bad_input_is_an_error_not_a_panic() {
+        for levels in [13, 63, 64, u32::MAX] {
+            let e = LevelTree::build(&cube(), levels, Split::Fixed, Fit::Half);
+            assert!(matches!(e, Err(Error::InvalidArgument(_))), "{levels}");
+        }
+        // Coordinates near the f32 limit (extents overflow in f32): a tree, every box finite.
+        let p = [Vec3::splat(-3.3e38), Vec3::new(3.3e38, -3.3e38, 0.0), Vec3::new(0.0, 3.3e38, 3.3e38)];
+        let m = Mesh::new(p.to_vec(), vec![[0, 1, 2]], vec![0], vec![crate::mesh::Part { name: None, color: None }]).unwrap();
+        for fit in [Fit::Half, Fit::Shrunk] {
+            let t = LevelTree::build(&m, 12, Split::Varying, fit).unwrap();
+            assert!(t.level_boxes(12).all(|(_, b)| b.min.is_finite() && b.max.is_finite()));
+            assert!(t.level_boxes(12).count() > 0);
+        }
     }
 
     #[test]
     fn empty_mesh_gives_empty_boxes() {
         let m = Mesh::new(vec![], vec![], vec![], vec![]).unwrap();
-        let t = LevelTree::build(&m, 2, Split::Varying, Fit::Shrunk);
+        let t = LevelTree::build(&m, 2, Split::Varying, Fit::Shrunk).unwrap();
         assert!(t.node_box(0).is_empty());
         assert_eq!(t.level_boxes(0).count(), 0);
     }

@@ -526,7 +526,7 @@ f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
         assert_eq!(cache.sphere_builds(), spheres, "no new sphere tree");
         assert_eq!(&deep.levels[..4], &shallow.levels[..]);
         // The same numbers as a tree built for exactly 3 levels.
-        let exact3 = LevelTree::build(ws.get(id).unwrap().mesh(), 3, Split::Varying, Fit::Shrunk);
+        let exact3 = LevelTree::build(ws.get(id).unwrap().mesh(), 3, Split::Varying, Fit::Shrunk).unwrap();
         for l in 0..=3 {
             assert_eq!(exact3.level_box_array(l), ws.bounds_boxes(id, &opts(3), l, &mut none()).unwrap());
         }
