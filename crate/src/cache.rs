@@ -39,6 +39,17 @@ impl Cache {
             .clone()
     }
 
+    /// [`Cache::bvh`], reporting progress and honouring cancellation (a cancelled build
+    /// caches nothing).
+    pub fn bvh_with_progress(&self, mesh: &Mesh, progress: &mut Progress) -> Result<Rc<Bvh>> {
+        if let Some(b) = self.bvh.get() {
+            return Ok(b.clone());
+        }
+        let b = Rc::new(Bvh::build_with_progress(mesh, progress)?);
+        self.builds.set(self.builds.get() + 1);
+        Ok(self.bvh.get_or_init(|| b).clone())
+    }
+
     pub fn has_bvh(&self) -> bool {
         self.bvh.get().is_some()
     }
@@ -101,5 +112,24 @@ impl Cache {
     /// How many level and sphere trees are kept (tests: "one per setting, not one per depth").
     pub fn kept_trees(&self) -> usize {
         self.levels.borrow().len() + self.sphere_trees.borrow().len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::Error;
+
+    #[test]
+    fn a_cancelled_tree_build_caches_nothing() {
+        let mesh = crate::testing::cube(1.0, glam::Vec3::ZERO);
+        let cache = Cache::default();
+        let mut stop = |_: crate::progress::ProgressStage, x: f64| x < 0.5;
+        let r = cache.bvh_with_progress(&mesh, &mut Progress::new(&mut stop));
+        assert_eq!(r.unwrap_err(), Error::Cancelled);
+        assert!(!cache.has_bvh() && cache.builds() == 0);
+        let t = cache.bvh_with_progress(&mesh, &mut Progress::none()).unwrap();
+        assert!(Rc::ptr_eq(&t, &cache.bvh(&mesh)));
+        assert_eq!(cache.builds(), 1);
     }
 }

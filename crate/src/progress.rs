@@ -32,8 +32,10 @@ macro_rules! stages {
 }
 
 stages! {
-    /// Reading an OBJ's lines.
+    /// Reading a file's records (OBJ lines, STL facets, PLY elements, glTF accessors, 3MF XML).
     Parsing = "parsing",
+    /// Decompressing a zipped file (3MF).
+    Inflating = "inflating",
     /// Merging identical positions, building parts and materials.
     Indexing = "indexing",
     /// Topology and stats of a new mesh.
@@ -49,6 +51,8 @@ stages! {
     BoxLevels = "box levels",
     SphereLevels = "sphere levels",
     SphereCoverage = "sphere coverage",
+    /// One SAH tree (BVH) being built.
+    BuildingTree = "building tree",
     BuildingTrees = "building trees",
     Colliding = "colliding",
     CollidingModels = "colliding models",

@@ -299,8 +299,8 @@ pub fn triangle_box_overlap(t: &[DVec3; 3], b: &Aabb) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use glam::Vec3;
     use super::*;
+    use glam::Vec3;
 
     fn t(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [DVec3; 3] {
         [DVec3::from(a), DVec3::from(b), DVec3::from(c)]

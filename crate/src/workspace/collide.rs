@@ -154,7 +154,7 @@ pub(super) fn trees_for(x: &Shared, method: CollideMethod, progress: &mut Progre
     let before = x.cache.builds();
     let t0 = now_ms();
     let trees = match method {
-        CollideMethod::Bvtt => Trees::Bvh(x.cache.bvh(&x.mesh)),
+        CollideMethod::Bvtt => Trees::Bvh(x.cache.bvh_with_progress(&x.mesh, progress)?),
         CollideMethod::Classic { levels, split } => {
             if levels > MAX_LEVELS {
                 return Err(Error::InvalidArgument(format!("levels {levels}: expected 0 to {MAX_LEVELS}")));

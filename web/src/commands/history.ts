@@ -15,7 +15,7 @@ export interface Command {
 const LIMIT = 100;
 
 /** What the history just did (its listeners are told after every step, failed or not). */
-export type Step = 'run' | 'undo' | 'redo' | 'clear';
+export type Step = 'run' | 'undo' | 'redo';
 
 export class History {
   private done: Command[] = [];
@@ -37,15 +37,6 @@ export class History {
       this.done.push(made);
       while (this.done.length > LIMIT) this.done.shift()?.forget?.();
     }).then(() => made);
-  }
-
-  /** Forgets everything (a restored scene starts with nothing to undo). */
-  clear(): Promise<void> {
-    return this.enqueue('clear', async () => {
-      for (const c of [...this.done, ...this.undone]) c.forget?.();
-      this.done = [];
-      this.undone = [];
-    });
   }
 
   get canUndo(): boolean {
@@ -83,11 +74,6 @@ export class History {
       from.push(c);
       throw err;
     }
-  }
-
-  /** Resolves once everything queued so far has run (tests, and callers that read the scene). */
-  idle(): Promise<void> {
-    return this.queue;
   }
 
   private enqueue(kind: Step, step: () => Promise<void>): Promise<void> {

@@ -8,9 +8,11 @@
 // been opened once; after that the drawn boxes/spheres follow the selection even on other tabs.
 
 import type { App } from '../app';
+import type { Tool } from './tools';
 import { CoreError } from '../worker/client';
-import type { BoundsRequest, BoundsReport, ConvergenceReport, Fit, LevelData, SphereFit, Split } from '../worker/protocol';
+import type { BoundsRequest, BoundsReport, ConvergenceReport, Defaults, Fit, LevelData, SphereFit, Split } from '../worker/protocol';
 import { BoundsView } from '../viewer/bounds-view';
+import { given } from '../state/defaults';
 import { persist } from '../state/url';
 import { Chart } from './chart';
 import { h } from './dom';
@@ -29,15 +31,26 @@ interface Settings {
   stepDivisor: number;
 }
 
-const DEFAULTS: Settings = { boxes: true, spheres: false, level: 3, split: 'varying', fit: 'shrunk', sphereFit: 'exact', all: false, stepDivisor: 128 };
-const MAX_LEVEL = 12;
 
 const FIT_NOTE =
   'Shrunk (the default): each half is shrunk to the part of its triangles inside it, so the boxes hug the surface and the coverage falls level by level towards the thin shell the surface occupies; that is what a bounding-volume hierarchy is for, and the classic collision walk tests fewer false pairs. Half: the plain halves of the parent, the spatial subdivision of the 2012 pictures, whose coverage stalls near a voxelised shell.';
 
-export function setupBoundsPanel(root: HTMLElement, app: App): void {
+export const boundsTool: Tool = { id: 'bounds', title: 'Bounds', setup: setupBoundsPanel };
+
+function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void {
+  const d = defaults.bounds;
+  const MAX_LEVEL = defaults.limits.maxLevels;
   const view = new BoundsView(app.viewer);
-  const s: Settings = { ...DEFAULTS };
+  const s: Settings = {
+    boxes: true,
+    spheres: false,
+    level: given(d.levels, 'bounds.levels'),
+    split: given(d.split, 'bounds.split'),
+    fit: given(d.fit, 'bounds.fit'),
+    sphereFit: given(d.sphereFit, 'bounds.sphereFit'),
+    all: false,
+    stepDivisor: defaults.sampling.stepDivisor,
+  };
 
   // ---- controls
   const boxesOn = h('input', { type: 'checkbox', 'data-control': 'boxes', 'aria-label': 'Show boxes' });
@@ -428,7 +441,7 @@ export function setupBoundsPanel(root: HTMLElement, app: App): void {
     try {
       // The core's collider-proxy format, the one `meshscope bounds --proxies` writes.
       const json = await app.core.call('colliderProxies', { id: m.id, options: o });
-      download(fileName(m.name, 'bounds', 'json'), new Blob([JSON.stringify(json)], { type: 'application/json' }));
+      download(fileName(m.fileName, 'bounds', 'json'), new Blob([JSON.stringify(json)], { type: 'application/json' }));
     } catch (err) {
       status.textContent = `download failed: ${err instanceof Error ? err.message : String(err)}`;
     }
@@ -460,7 +473,7 @@ export function setupBoundsPanel(root: HTMLElement, app: App): void {
       if (p.fit === 'shrunk' || p.fit === 'half') s.fit = p.fit;
       if (p.sphereFit === 'exact' || p.sphereFit === 'ritter') s.sphereFit = p.sphereFit;
       if (typeof p.all === 'boolean') s.all = p.all;
-      if (typeof p.stepDivisor === 'number' && p.stepDivisor >= 1 && p.stepDivisor <= 2048) s.stepDivisor = p.stepDivisor;
+      if (typeof p.stepDivisor === 'number' && Number.isFinite(p.stepDivisor) && p.stepDivisor >= 1) s.stepDivisor = p.stepDivisor;
       syncControls();
     },
   );

@@ -11,8 +11,9 @@
 // never waits. The count and the query time stay visible on every tab (mirrored in the footer).
 
 import type { App } from '../app';
+import type { Tool } from './tools';
 import { CoreError } from '../worker/client';
-import type { CollideMethod, LevelsReport, SceneCollision } from '../worker/protocol';
+import type { CollideMethod, Defaults, LevelsReport, SceneCollision } from '../worker/protocol';
 import { Highlights, HIGHLIGHT_FOCUS, HIGHLIGHT_OTHER, side } from '../viewer/highlight';
 import { Chart } from './chart';
 import { h } from './dom';
@@ -33,7 +34,12 @@ declare global {
   }
 }
 
-export function setupCollidePanel(root: HTMLElement, app: App): void {
+export const collideTool: Tool = { id: 'collide', title: 'Collide', setup: setupCollidePanel };
+
+function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): void {
+  const start = defaults.collide;
+  const maxLevels = defaults.limits.maxLevels;
+  const lab = defaults.experiments;
   const highlights = new Highlights(app.viewer);
 
   // ---- status: in the panel and in the footer
@@ -44,11 +50,12 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
   // ---- controls
   const live = h('input', { type: 'checkbox', checked: true, 'data-control': 'live', 'aria-label': 'Check collisions live' });
   const method = h('select', { 'data-control': 'method', 'aria-label': 'Collision method' },
-    h('option', { value: 'bvtt' }, 'bvtt (SAH trees, default)'), h('option', { value: 'classic' }, 'classic 2012 (level trees)'));
-  const levels = h('input', { type: 'number', min: 0, max: 12, step: 1, value: 8, 'data-control': 'levels', 'aria-label': 'Levels' });
+    h('option', { value: 'bvtt', selected: start.method.kind === 'bvtt' }, `bvtt (SAH trees${start.method.kind === 'bvtt' ? ', default' : ''})`),
+    h('option', { value: 'classic', selected: start.method.kind === 'classic' }, 'classic 2012 (level trees)'));
+  const levels = h('input', { type: 'number', min: 0, max: maxLevels, step: 1, value: start.classicLevels, 'data-control': 'levels', 'aria-label': 'Levels' });
   const split = h('select', { 'data-control': 'split', 'aria-label': 'Split rule' },
-    h('option', { value: 'varying' }, 'varying axis'), h('option', { value: 'fixed' }, 'fixed axis'));
-  const classicRow = h('div', { class: 'row', hidden: true }, h('span', {}, 'Levels'), levels, split);
+    h('option', { value: 'varying', selected: start.split === 'varying' }, 'varying axis'), h('option', { value: 'fixed', selected: start.split === 'fixed' }, 'fixed axis'));
+  const classicRow = h('div', { class: 'row', hidden: start.method.kind !== 'classic' }, h('span', {}, 'Levels'), levels, split);
   const legend = h('p', { class: 'note' },
     h('span', { class: 'swatch', style: `display:inline-block;background:${hex(HIGHLIGHT_FOCUS)}` }), ' selected model  ',
     h('span', { class: 'swatch', style: `display:inline-block;background:${hex(HIGHLIGHT_OTHER)}` }), ' the others');
@@ -57,7 +64,7 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
   const listHead = h('h3', { hidden: true }, 'Colliding model pairs');
 
   // ---- levels experiment
-  const runLevels = h('button', { 'data-action': 'levels', title: 'Query time vs levels 0–12 for classic (fixed and varying axis) and bvtt, on the current pair' }, 'Run levels experiment');
+  const runLevels = h('button', { 'data-action': 'levels', title: `Query time vs levels 0–${lab.maxLevels} for classic (fixed and varying axis) and bvtt, on the current pair` }, 'Run levels experiment');
   const levelsStage = h('span', { class: 'note' });
   const levelsBar = h('progress', { max: 1, value: 0 });
   const levelsCancel = h('button', { 'data-action': 'cancel-levels' }, 'Cancel');
@@ -77,7 +84,8 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
   });
 
   // ---- the 2012 experiments table
-  const runTable = h('button', { 'data-action': 'experiments', title: 'Pair counts and query times for LoD 0/1/2 (100%, 50%, 10%) and N = 1, 5, 10 copies of the pair side by side' }, 'Run 2012 experiments');
+  const lods = lab.lodRatios.map((r, k) => `LoD ${k} (${r * 100}%)`);
+  const runTable = h('button', { 'data-action': 'experiments', title: `Pair counts and query times for ${lods.join(', ')} and N = ${lab.copies.join(', ')} copies of the pair side by side` }, 'Run 2012 experiments');
   const tableStage = h('span', { class: 'note' });
   const tableCancel = h('button', { 'data-action': 'cancel-experiments' }, 'Cancel');
   const tableProgress = h('div', { class: 'row', 'data-collide': 'experiments-progress', hidden: true }, tableStage, tableCancel);
@@ -102,11 +110,11 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
     const lines = ['model_a,model_b,triangle_a,triangle_b'];
     const quote = (s: string) => `"${s.replaceAll('"', '""')}"`;
     for (const r of pairRows()) for (const [ta, tb] of r.pairs) lines.push(`${quote(r.a)},${quote(r.b)},${ta},${tb}`);
-    download(fileName(nameOf(last?.focus ?? -1), 'pairs', 'csv'), new Blob([lines.join('\n') + '\n'], { type: 'text/csv' }));
+    download(fileName(fileOf(last?.focus ?? -1), 'pairs', 'csv'), new Blob([lines.join('\n') + '\n'], { type: 'text/csv' }));
   });
   jsonButton.addEventListener('click', () => {
     const body = JSON.stringify({ triangleIds: 'file order after fan triangulation', collisions: pairRows() });
-    download(fileName(nameOf(last?.focus ?? -1), 'pairs', 'json'), new Blob([body], { type: 'application/json' }));
+    download(fileName(fileOf(last?.focus ?? -1), 'pairs', 'json'), new Blob([body], { type: 'application/json' }));
   });
 
   root.append(
@@ -137,7 +145,7 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
 
   const currentMethod = (): CollideMethod => {
     if (method.value !== 'classic') return { kind: 'bvtt' };
-    const l = Math.max(0, Math.min(12, Math.round(Number.isFinite(levels.valueAsNumber) ? levels.valueAsNumber : 8)));
+    const l = Math.max(0, Math.min(maxLevels, Math.round(Number.isFinite(levels.valueAsNumber) ? levels.valueAsNumber : start.classicLevels)));
     return { kind: 'classic', levels: l, split: split.value === 'fixed' ? 'fixed' : 'varying' };
   };
 
@@ -152,6 +160,7 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
     return visibleModels()[0]?.id ?? null;
   };
   const nameOf = (id: number) => app.scene.get(id)?.name ?? `#${id}`;
+  const fileOf = (id: number) => app.scene.get(id)?.fileName ?? `model-${id}.obj`;
 
   const setStatus = (text: string, pairs: number | null, queryMs: number | null, state: string) => {
     status.textContent = text;

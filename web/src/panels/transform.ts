@@ -95,7 +95,12 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
         f.input.value = fmt(f.get(m.placement));
         return;
       }
-      void app.run(() => change(app.editor, 'move', m.id, { placement: f.set(m.placement, v) }), m.name);
+      // Built when its turn comes: an edit of another field just before may still be on its way.
+      const id = m.id;
+      void app.run(() => {
+        const now = app.scene.get(id);
+        return now ? change(app.editor, 'move', id, { placement: f.set(now.placement, v) }) : null;
+      }, m.name);
     });
   }
   // Undo and redo (Ctrl+Z works in these fields too) put the model's values back in every field.
