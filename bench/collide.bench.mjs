@@ -1,10 +1,18 @@
 // Collision: our WASM core (bvtt over SAH trees, and the 2012 classic leaf-box walk) against
 // three-mesh-bvh 0.9.18 (`bvhcast` collecting every intersecting triangle pair, plain and with a
 // per-triangle box cull), same Node process, same position and index arrays (copied out of our
-// core). Prints medians, the pair counts (ours must be the reference count) and our time as a
-// ratio of theirs; then classic at levels 0–12, fixed and varying split, beside bvtt. No
-// thresholds: numbers only. BENCH_RUNS (default 7) sets the repeats.
+// core), and MeshLib (native, TBB) as quoted in issue 14 for this machine kind. Per scene: both
+// trees' build, the first query and the warm one, for each. The first query is what a user
+// meets: a fresh process (its own WASM instance) loads both models, builds both trees and
+// queries once; FIRST_RUNS (default 5) such processes, min and median (three-mesh-bvh's first
+// likewise, in its own fresh processes: min). Then classic at levels
+// 0–12 beside bvtt. No thresholds: numbers only. BENCH_RUNS (default 7) sets the repeats.
+//
+// `node bench/collide.bench.mjs --first N` is the child: scene N, one fresh instance, prints
+// JSON {buildMs, firstMs, pairs, trianglesA, trianglesB, memory: {start, loaded, trees}};
+// `--peer-first N` (with `--cull`) the same for three-mesh-bvh.
 
+import { execFileSync } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -15,14 +23,17 @@ import { initSync, setPanicLogging, Workspace } from '../web/src/wasm/meshscope.
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
 const RUNS = Number(process.env.BENCH_RUNS ?? 7);
+const FIRST_RUNS = Number(process.env.FIRST_RUNS ?? 5);
 
-initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
+const wasm = initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
 setPanicLogging(false);
+const memoryBytes = () => wasm.memory.buffer.byteLength;
 
-/** B scaled about its origin, then moved (the issue's scenes); MeshLib/FCL quoted from issue 8. */
+/** B scaled about its origin, then moved (the issue's scenes); MeshLib quoted from issue 14
+ * (native, TBB, this machine kind): both trees, first query, warm query, ms. */
 const SCENES = [
-  { a: 'armadillo.obj', b: 'car.obj', scale: 0.02, move: [0, -0.3, 0], want: 1220, quoted: 'MeshLib 2.5–2.8 / 22, FCL 6.1 / 90 (native)' },
-  { a: 'armadillo-100k.obj', b: 'stanford-bunny.obj', scale: 400, move: [0, 20, 0], want: 2548, quoted: 'MeshLib 7.9 / 123, FCL 12.5 / 518 (native)' },
+  { a: 'armadillo.obj', b: 'car.obj', scale: 0.02, move: [0, -0.3, 0], want: 1220, meshlib: { build: 8.8, first: 2.2, warm: 1.7 } },
+  { a: 'armadillo-100k.obj', b: 'stanford-bunny.obj', scale: 400, move: [0, 20, 0], want: 2548, meshlib: { build: 42, first: 6.7, warm: 5.2 } },
 ];
 
 function stats(times) {
@@ -71,6 +82,14 @@ function peerQuery(bvhA, bvhB, toA, cull) {
   return pairs;
 }
 
+/** A fresh geometry for three-mesh-bvh (it reorders the index it is given). */
+function geometry(pos, ix) {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
+  g.setIndex(new THREE.BufferAttribute(ix.slice(), 1));
+  return g;
+}
+
 const fmt = (x) => (x === null || x === undefined ? '—' : x < 10 ? x.toFixed(2) : x.toFixed(1));
 const ratio = (ours, theirs) => `${(ours / theirs).toFixed(2)}×`;
 
@@ -79,8 +98,55 @@ if (!existsSync(models)) {
   process.exit(0);
 }
 
-console.log(`\nCollision, median of ${RUNS} runs (ms). Query = all intersecting triangle pairs; build = both trees.`);
-for (const s of SCENES) {
+const firstArg = process.argv.indexOf('--first');
+if (firstArg > 0) {
+  // The child: everything this instance does is the first time (but the warm-up at start).
+  const s = SCENES[Number(process.argv[firstArg + 1])];
+  const start = memoryBytes();
+  const ws = new Workspace();
+  const a = ws.loadObj(s.a, readFileSync(join(models, s.a)));
+  const b = ws.loadObj(s.b, readFileSync(join(models, s.b)));
+  ws.setTransform(b, new Float64Array(pose(s.scale, s.move).elements));
+  const loaded = memoryBytes();
+  const r = ws.collide(a, b, { kind: 'bvtt' });
+  const trianglesA = ws.indices(a).length / 3;
+  const trianglesB = ws.indices(b).length / 3;
+  console.log(JSON.stringify({ buildMs: r.buildMs, firstMs: r.ms, pairs: r.count, trianglesA, trianglesB, memory: { start, loaded, trees: memoryBytes() } }));
+  process.exit(0);
+}
+
+const peerArg = process.argv.indexOf('--peer-first');
+if (peerArg > 0) {
+  // The peer's child: arrays from our core, then three-mesh-bvh's first build and query.
+  const s = SCENES[Number(process.argv[peerArg + 1])];
+  const cull = process.argv.includes('--cull');
+  const ws = new Workspace();
+  const a = ws.loadObj(s.a, readFileSync(join(models, s.a)));
+  const b = ws.loadObj(s.b, readFileSync(join(models, s.b)));
+  let t0 = performance.now();
+  const bvhA = new MeshBVH(geometry(ws.positions(a), ws.indices(a)));
+  const bvhB = new MeshBVH(geometry(ws.positions(b), ws.indices(b)));
+  const buildMs = performance.now() - t0;
+  t0 = performance.now();
+  const pairs = peerQuery(bvhA, bvhB, pose(s.scale, s.move), cull).length / 2;
+  console.log(JSON.stringify({ buildMs, firstMs: performance.now() - t0, pairs }));
+  process.exit(0);
+}
+
+/** FIRST_RUNS fresh processes of scene `i` (`mode`: ours, or the peer plain or culled): min and
+ * median of the first build and query. */
+function firstRuns(i, ...mode) {
+  const runs = [];
+  for (let k = 0; k < FIRST_RUNS; k++) {
+    const args = [fileURLToPath(import.meta.url), ...(mode.length ? mode : ['--first']), String(i)];
+    const out = execFileSync(process.execPath, args, { encoding: 'utf8' });
+    runs.push(JSON.parse(out.trim().split('\n').pop()));
+  }
+  return { build: stats(runs.map((r) => r.buildMs)), first: stats(runs.map((r) => r.firstMs)), last: runs[runs.length - 1] };
+}
+
+console.log(`\nCollision (ms). Query = all intersecting triangle pairs; build = both trees. Warm: median of ${RUNS} runs in one process (min beside it); first: ${FIRST_RUNS} fresh processes, each loading, building and querying once (min / median).`);
+for (const [index, s] of SCENES.entries()) {
   const pa = join(models, s.a);
   const pb = join(models, s.b);
   if (!existsSync(pa) || !existsSync(pb)) {
@@ -118,17 +184,11 @@ for (const s of SCENES) {
   const positionsB = ws.positions(b);
   const indicesA = ws.indices(a);
   const indicesB = ws.indices(b);
-  const fresh = (pos, ix) => {
-    const g = new THREE.BufferGeometry();
-    g.setAttribute('position', new THREE.BufferAttribute(pos, 3));
-    g.setIndex(new THREE.BufferAttribute(ix.slice(), 1));
-    return g;
-  };
   let bvhA = null;
   let bvhB = null;
   const peerBuild = timeRuns(() => {
-    bvhA = new MeshBVH(fresh(positionsA, indicesA));
-    bvhB = new MeshBVH(fresh(positionsB, indicesB));
+    bvhA = new MeshBVH(geometry(positionsA, indicesA));
+    bvhB = new MeshBVH(geometry(positionsB, indicesB));
   });
   let plain = [];
   let culled = [];
@@ -144,13 +204,27 @@ for (const s of SCENES) {
   const same = oursSet.size === peerSet.size && [...oursSet].every((k) => peerSet.has(k));
   const best = Math.min(peerPlain.median, peerCulled.median);
 
-  console.log(`\n${s.a} × ${s.b} (B ×${s.scale}, moved ${s.move.join(', ')}): ours ${first.count} pairs (reference ${s.want}${first.count === s.want ? ', ok' : ', MISMATCH'}); three-mesh-bvh ${plain.length / 2} / ${culled.length / 2}${same ? ' — the same set' : ' — sets differ'}`);
-  console.log('  '.padEnd(36), 'query'.padStart(9), 'build'.padStart(9));
-  console.log('  meshscope bvtt (WASM, call)'.padEnd(36), fmt(ours.median).padStart(9), fmt(ourBuild.median).padStart(9));
-  console.log('  meshscope bvtt (core clock)'.padEnd(36), fmt(ourCore.median).padStart(9), ''.padStart(9), `min ${fmt(ourCore.min)}`);
-  console.log('  three-mesh-bvh bvhcast'.padEnd(36), fmt(peerPlain.median).padStart(9), fmt(peerBuild.median).padStart(9));
-  console.log('  three-mesh-bvh bvhcast + box cull'.padEnd(36), fmt(peerCulled.median).padStart(9), fmt(peerBuild.median).padStart(9));
-  console.log(`  ours / three-mesh-bvh best: query ${ratio(ours.median, best)}, build ${ratio(ourBuild.median, peerBuild.median)}   (quoted: ${s.quoted})`);
+  const fresh1 = firstRuns(index);
+  const peerPlainFirst = firstRuns(index, '--peer-first').first.min;
+  const peerCulledFirst = firstRuns(index, '--cull', '--peer-first').first.min;
+  const m = s.meshlib;
+  const nA = fresh1.last.trianglesA;
+  const nB = fresh1.last.trianglesB;
+  const perTri = (bytes) => (bytes / (nA + nB)).toFixed(0);
+  const mem = fresh1.last.memory;
+
+  console.log(`\n${s.a} (${nA} triangles) × ${s.b} (${nB}) (B ×${s.scale}, moved ${s.move.join(', ')}): ours ${first.count} pairs (reference ${s.want}${first.count === s.want ? ', ok' : ', MISMATCH'}); three-mesh-bvh ${plain.length / 2} / ${culled.length / 2}${same ? ' — the same set' : ' — sets differ'}`);
+  const row = (name, build, firstQ, warm, note = '') =>
+    console.log('  ' + name.padEnd(34) + fmt(build).padStart(9) + fmt(firstQ).padStart(9) + fmt(warm).padStart(9) + (note ? '   ' + note : ''));
+  console.log('  '.padEnd(36) + 'build'.padStart(9) + 'first'.padStart(9) + 'warm'.padStart(9));
+  row('meshscope bvtt (WASM, core clock)', ourBuild.median, fresh1.first.min, ourCore.median,
+    `build min ${fmt(ourBuild.min)} (${((nA + nB) / ourBuild.min / 1e3).toFixed(1)} M triangles/s); first min / median of ${FIRST_RUNS}: build ${fmt(fresh1.build.min)} / ${fmt(fresh1.build.median)}, query ${fmt(fresh1.first.min)} / ${fmt(fresh1.first.median)}; warm min ${fmt(ourCore.min)}`);
+  row('meshscope bvtt (WASM, JS call)', null, null, ours.median);
+  row('three-mesh-bvh bvhcast', peerBuild.median, peerPlainFirst, peerPlain.median);
+  row('three-mesh-bvh bvhcast + box cull', peerBuild.median, peerCulledFirst, peerCulled.median);
+  row('MeshLib (native, quoted)', m.build, m.first, m.warm);
+  console.log(`  ours / MeshLib: build ${ratio(ourBuild.median, m.build)}, first ${ratio(fresh1.first.min, m.first)}, warm ${ratio(ourCore.median, m.warm)}; ours / three-mesh-bvh best: build ${ratio(ourBuild.median, peerBuild.median)}, warm ${ratio(ours.median, best)}`);
+  console.log(`  WASM memory in the fresh process: ${perTri(mem.loaded - mem.start)} bytes per triangle after loading both, ${perTri(mem.trees - mem.start)} with both trees (${perTri(mem.trees)} with the instance's start)`);
 
   // The 2012 table: classic at levels 0–12 beside bvtt; a level whose exact-test estimate
   // would take over ~2 s is skipped.

@@ -113,6 +113,21 @@ fn main() {
             trees = Some((ta, tb));
         }
         let (ta, tb) = trees.unwrap();
+        // Resident bytes per triangle: the mesh's arrays (positions, triangles, part and
+        // material ids), the SAH tree, a 12-level 2012 tree.
+        for (name, m, t) in [(fa, &a, &ta), (fb, &b, &tb)] {
+            let n = m.triangles().len() as f64;
+            let mesh = (m.positions().len() * 12 + m.triangles().len() * 12 + m.triangle_parts().len() * 4 + m.triangle_materials().len() * 4) as f64;
+            let levels = LevelTree::build(m, 12, Split::Varying, Fit::Shrunk).expect("at most 12 levels").heap_bytes() as f64;
+            println!(
+                "  {name}: bytes per triangle: mesh {:.1} (positions {:.1}), SAH tree {:.1} (nodes {:.1}, ids 4, corners 36), 12-level tree {:.1}",
+                mesh / n,
+                m.positions().len() as f64 * 12.0 / n,
+                t.heap_bytes() as f64 / n,
+                t.node_count() as f64 * 32.0 / n,
+                levels / n
+            );
+        }
         // The 2012 level trees (12 levels, shrunk boxes), both models, best of three.
         for split in [Split::Varying, Split::Fixed] {
             let mut best = f64::INFINITY;

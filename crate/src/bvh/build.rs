@@ -1,9 +1,10 @@
 //! The build: a Morton top, SAH subtrees, SIMD boxes (`Vec3A`: simd128 in WASM, SSE2
 //! natively), no allocation per node.
 //!
-//! - **Primitives.** One 32-byte box per triangle (`Vec3A` min/max), its centroid recomputed
-//!   when needed (halves first: the sum of two values near `f32::MAX` would overflow); the
-//!   triangle ids move beside them through the sort and every partition.
+//! - **Primitives.** A 32-byte box per triangle (`Vec3A` min/max), its centroid recomputed
+//!   when needed (halves first: the sum of two values near `f32::MAX` would overflow). Boxes
+//!   exist only for the subtree being built (a scratch run, filled from the mesh); the
+//!   triangle ids move through the sort and every partition.
 //! - **Top.** Above [`MORTON_ABOVE`] triangles the tree is cut on the 30-bit Morton code of the
 //!   centroids: one LSD radix sort, then each range splits at its highest differing code bit
 //!   (a binary search, no pass over the triangles); the top's boxes are filled bottom-up at the
@@ -136,8 +137,8 @@ impl Bvh {
             return Ok(Bvh::default());
         }
         progress.report(STAGE, 0.0)?;
-        // Work units for the progress fraction, per triangle: 1 for each linear pass (boxes,
-        // codes, three radix passes, gather, corners), 4 for the subtrees.
+        // Work units for the progress fraction, per triangle: 1 for each linear pass (bounds,
+        // codes, three radix passes), 6 for the subtrees with their boxes and corners.
         let total = 11.0 * n as f64;
         let mut done = 0.0;
         let mut report = |progress: &mut Progress, work: f64| {
@@ -147,7 +148,7 @@ impl Bvh {
 
         // Peak memory matters (WASM memory never shrinks, and fresh pages cost a fault each on
         // first touch): the triangle boxes are recomputed from the mesh in each pass rather
-        // than kept, and every scratch array is dropped before the next big one is made.
+        // than kept, and the sort's arrays are gone before the tree's are made.
         let (pos, tris) = (mesh.positions(), mesh.triangles());
         let (mut bb, mut cb) = (BoxA::EMPTY, BoxA::EMPTY);
         for chunk in tris.chunks(CHUNK) {
@@ -161,34 +162,39 @@ impl Bvh {
         } else {
             ((0..n as u32).collect(), None)
         };
-        let mut prims: Vec<Prim> = Vec::with_capacity(n);
-        for chunk in ids.chunks(CHUNK) {
-            make_prims(pos, tris, chunk, &mut prims);
-            report(progress, chunk.len() as f64)?;
-        }
-        // Nodes: about 0.75 per triangle with the default costs; grown if a mesh needs more.
+        // Nodes: about 0.75 per triangle with the default costs (trimmed at the end).
         let mut nodes: Vec<Node> = Vec::with_capacity(n);
         nodes.push(node(bb, 0, 0));
         let mut tasks: Vec<Task> = Vec::with_capacity(if morton { 2 * n / MORTON_ABOVE + 1 } else { 1 });
         match codes {
-            Some(codes) => top(&codes, &prims, &mut nodes, &mut tasks),
+            Some(codes) => top(&codes, &mut nodes, &mut tasks),
             None => tasks.push(Task { node: 0, start: 0, end: n as u32, depth: 0, bb, cb }),
         }
-        // The top's nodes come first; the subtrees append theirs.
+        // The top's nodes come first; the subtrees append theirs. Each subtree reads its
+        // triangles' boxes into a scratch run and writes its corners right after (they are in
+        // cache): no array of boxes for the whole mesh.
         let top_nodes = nodes.len();
+        let mut corners: Vec<[Vec3; 3]> = Vec::with_capacity(n);
+        let mut run: Vec<Prim> = Vec::with_capacity(MORTON_ABOVE.min(n));
         let mut stack: Vec<Task> = Vec::with_capacity(2 * MAX_DEPTH + 2);
         let mut sweep = Sweep::new();
         let mut since = 0;
         for task in tasks {
             let (s, e) = (task.start as usize, task.end as usize);
+            debug_assert_eq!(s, corners.len(), "tasks cover the order left to right");
+            run.clear();
+            make_prims(pos, tris, &ids[s..e], &mut run);
+            let (bb, cb) = BoxA::of(&run);
+            let task = Task { bb, cb, ..task };
             if morton && e - s <= MORTON_ABOVE {
-                sweep_subtree(task, &prims[s..e], &mut nodes, &mut sweep);
+                sweep_subtree(task, &run, &mut nodes, &mut sweep);
             } else {
-                subtree(task, &mut prims[s..e], &mut ids[s..e], &mut nodes, &mut stack);
+                subtree(task, &mut run, &mut ids[s..e], &mut nodes, &mut stack);
             }
+            gather_corners(mesh, &ids[s..e], &mut corners);
             since += e - s;
             if since >= CHUNK {
-                report(progress, 4.0 * since as f64)?;
+                report(progress, 6.0 * since as f64)?;
                 since = 0;
             }
         }
@@ -203,13 +209,7 @@ impl Bvh {
                 }
             }
         }
-        drop(prims);
         nodes.shrink_to_fit();
-        let mut corners: Vec<[Vec3; 3]> = Vec::with_capacity(n);
-        for chunk in ids.chunks(CHUNK) {
-            gather_corners(mesh, chunk, &mut corners);
-            report(progress, chunk.len() as f64)?;
-        }
         progress.report(STAGE, 1.0)?;
         Ok(Bvh { nodes, tri_ids: ids, corners })
     }
@@ -346,15 +346,16 @@ fn morton_order(
 }
 
 /// The Morton top: splits ranges of more than `MORTON_ABOVE` primitives at their highest
-/// differing code bit, and lists the remaining ranges as subtree tasks in depth-first order
-/// (so every subtree's nodes are contiguous).
-fn top(codes: &[u32], prims: &[Prim], nodes: &mut Vec<Node>, tasks: &mut Vec<Task>) {
+/// differing code bit, and lists the remaining ranges as subtree tasks in depth-first order,
+/// left to right (so every subtree's nodes are contiguous, and its corners follow the last's).
+fn top(codes: &[u32], nodes: &mut Vec<Node>, tasks: &mut Vec<Task>) {
     let mut todo: Vec<(u32, usize, usize, u32)> = Vec::with_capacity(64);
     todo.push((0, 0, codes.len(), 0));
     while let Some((ni, start, end, depth)) = todo.pop() {
         if end - start <= MORTON_ABOVE || codes[start] == codes[end - 1] {
-            let (bb, cb) = BoxA::of(&prims[start..end]);
-            tasks.push(Task { node: ni, start: start as u32, end: end as u32, depth, bb, cb });
+            // Its boxes come when the subtree is built.
+            let e = BoxA::EMPTY;
+            tasks.push(Task { node: ni, start: start as u32, end: end as u32, depth, bb: e, cb: e });
             continue;
         }
         // Codes in the range agree above their highest differing bit.

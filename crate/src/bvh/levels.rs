@@ -231,6 +231,13 @@ impl LevelTree {
         self.levels
     }
 
+    /// Bytes the tree holds: boxes, cuts, offsets and the triangle lists of every level.
+    pub fn heap_bytes(&self) -> usize {
+        self.boxes.capacity() * std::mem::size_of::<Aabb>()
+            + self.cuts.capacity() * std::mem::size_of::<(u8, f32)>()
+            + (self.offsets.capacity() + self.items.capacity()) * 4
+    }
+
     pub fn split(&self) -> Split {
         self.split
     }

@@ -97,6 +97,14 @@ impl Bvh {
         &self.corners
     }
 
+    /// Bytes the tree holds: nodes, leaf-order ids and corners (about 24 + 4 + 36 per triangle
+    /// with the default costs).
+    pub fn heap_bytes(&self) -> usize {
+        self.nodes.capacity() * std::mem::size_of::<Node>()
+            + self.tri_ids.capacity() * 4
+            + self.corners.capacity() * std::mem::size_of::<[Vec3; 3]>()
+    }
+
     /// Depth of the deepest leaf (root = 0).
     pub fn depth(&self) -> usize {
         if self.nodes.is_empty() {
