@@ -104,9 +104,9 @@ if (firstArg > 0) {
   const s = SCENES[Number(process.argv[firstArg + 1])];
   const start = memoryBytes();
   const ws = new Workspace();
-  const a = ws.loadObj(s.a, readFileSync(join(models, s.a)));
-  const b = ws.loadObj(s.b, readFileSync(join(models, s.b)));
-  ws.setTransform(b, new Float64Array(pose(s.scale, s.move).elements));
+  const a = ws.loadObj(s.a, readFileSync(join(models, s.a))).id;
+  const b = ws.loadObj(s.b, readFileSync(join(models, s.b))).id;
+  ws.update(b, { placement: { position: s.move, rotation: [0, 0, 0], scale: s.scale } });
   const loaded = memoryBytes();
   const r = ws.collide(a, b, { kind: 'bvtt' });
   const trianglesA = ws.indices(a).length / 3;
@@ -121,8 +121,8 @@ if (peerArg > 0) {
   const s = SCENES[Number(process.argv[peerArg + 1])];
   const cull = process.argv.includes('--cull');
   const ws = new Workspace();
-  const a = ws.loadObj(s.a, readFileSync(join(models, s.a)));
-  const b = ws.loadObj(s.b, readFileSync(join(models, s.b)));
+  const a = ws.loadObj(s.a, readFileSync(join(models, s.a))).id;
+  const b = ws.loadObj(s.b, readFileSync(join(models, s.b))).id;
   let t0 = performance.now();
   const bvhA = new MeshBVH(geometry(ws.positions(a), ws.indices(a)));
   const bvhB = new MeshBVH(geometry(ws.positions(b), ws.indices(b)));
