@@ -7,8 +7,9 @@ import * as stats from './commands/stats.mjs';
 import * as bounds from './commands/bounds.mjs';
 import * as collide from './commands/collide.mjs';
 import * as simplify from './commands/simplify.mjs';
+import * as check from './commands/check.mjs';
 
-const COMMANDS = { stats, simplify, bounds, collide };
+const COMMANDS = { stats, simplify, bounds, collide, check };
 
 const HELP = `meshscope — the Meshscope geometry core from the command line
 

@@ -6,6 +6,7 @@ pub mod bindings;
 pub mod bounds;
 pub mod bvh;
 pub mod cache;
+pub mod check;
 pub mod collide;
 pub mod distance;
 pub mod error;

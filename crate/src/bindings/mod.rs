@@ -7,6 +7,7 @@
 
 // One file per feature, each adding methods to the `Workspace` class in its own block.
 mod bounds;
+mod check;
 mod collide;
 mod simplify;
 

@@ -26,6 +26,7 @@
 pub mod bvtt;
 pub mod classic;
 pub mod predicates;
+pub mod self_intersect;
 
 use crate::bounds::Aabb;
 use crate::bvh::sah::Bvh;

@@ -11,6 +11,7 @@
 
 // One file per feature, each adding its operations to `Workspace` in its own `impl` block.
 mod bounds;
+mod check;
 mod collide;
 mod simplify;
 

@@ -1,0 +1,866 @@
+//! Self-intersections: every pair of one mesh's triangles that intersect, exactly.
+//!
+//! # The rule
+//! Triangles are closed point sets (edges and vertices included), as in `predicates`. For two
+//! distinct triangles T and U (by id) let K be the vertex **indices** both use and C the convex
+//! hull of K's positions (nothing, a point, or a segment). The pair is reported iff **T and U
+//! have a common point outside C**:
+//! - |K| = 0: any common point, touching included (the collide rule: a vertex of one on the
+//!   other's face, an edge lying on the other, coplanar overlap);
+//! - |K| = 1 (a shared vertex v): a common point other than v. Neighbours around a vertex that
+//!   only meet at it are skipped; a fan folded onto itself, an edge of one lying on the other's
+//!   face, or one piercing the other is reported;
+//! - |K| = 2 (a shared edge vw): a common point off the segment vw. Neighbours hinged on their
+//!   edge are skipped at any dihedral angle but one: coplanar and folded onto the same side
+//!   (they overlap in area), which is reported;
+//! - |K| = 3 (the same three vertices: a duplicate face, in either orientation): reported,
+//!   always — it shares a face, not a vertex or an edge;
+//! - a zero-area triangle is the segment or point its corners span (a collapsed one, with a
+//!   repeated index, uses its distinct indices for K): a sliver lying along its neighbour's edge
+//!   is skipped, one sticking out beyond the shared part across another triangle is reported;
+//! - sharing is by index: two vertices at one position are two vertices (the loader merges
+//!   identical positions, so loaded meshes never have them), so triangles meeting only there
+//!   touch and are reported, as by collide.
+//!
+//! Every sign is exact (`orient3d_sign`, `robust::orient2d` on coordinate projections, exact
+//! coordinate comparisons), so the answer is the true one for the stored coordinates.
+//!
+//! # Deciding a pair
+//! C lies in both triangles and T ∩ U is convex, so T ∩ U has a point outside C iff one of its
+//! extreme points is outside C, and every extreme point lies on an edge of T or of U. So
+//! [`pair_intersects_general`] splits each edge e of either triangle into its pieces outside C:
+//! a closed piece apart from C meets the other triangle or not (`segment_triangle`); a piece
+//! (z, r] starting at a shared corner z meets it iff the direction r − z enters the other
+//! triangle at z (its tangent cone there: a wedge, a ray, a line or nothing). The fast path for
+//! two proper triangles is the same construction with cheap exact rejections in front:
+//! - shared vertex v (T = v a b, U = v c d): c and d strictly on one side of T's plane (or a and
+//!   b of U's) puts U∖{v} off T: skipped after two orient3d — almost every fan pair;
+//! - shared edge vw (T = v w a, U = v w b): `orient3d(v, w, a, b) ≠ 0` (not coplanar) skips;
+//!   coplanar pairs are reported iff a and b are strictly on the same side of vw.
+//!
+//! Most neighbour pairs never get that far: [`embedded_fans`] certifies, per vertex, that its
+//! whole fan is embedded around it, and every pair sharing a certified vertex is skipped. A fan
+//! is certified when its triangles, ordered around v (one cycle, or one chain at a boundary),
+//! all keep one non-zero orientation in one coordinate projection and their directions from v
+//! wind once (a chain: less than once) around it. Then the projection is one-to-one on each
+//! triangle and the projected triangles lie in sectors around v that meet only along the
+//! shared edges, so two of the fan's triangles meet only in what they share. All of it is
+//! `orient2d` on stored coordinates: flat CAD fans cost no orient3d at all.
+//!
+//! # Traversal
+//! The SAH tree against itself: a node pair (i, i) pushes its children's two self pairs and,
+//! when their boxes overlap, the pair (left, right); a pair of distinct nodes descends the
+//! larger, as `bvtt`. Each unordered leaf pair is met once (at its lowest common ancestor), so
+//! no pair is tested twice and nothing is deduplicated. Subtrees of up to 16 triangles are
+//! walked as one leaf (their slots are one contiguous range of the tree's leaf order), where
+//! one triangle's box is tested against four others at once (`Vec4`: SSE2 natively, simd128
+//! in WASM); a pair whose boxes overlap is then skipped if it shares a certified vertex, and
+//! only the rest reach a predicate: the neighbour rule, or the exact triangle test.
+
+use super::predicates::{collinear, orient3d_sign, segment_triangle, triangles_intersect};
+use crate::bvh::sah::{Bvh, Node};
+use crate::mesh::Mesh;
+use glam::{DVec3, Vec3, Vec4};
+use serde::Serialize;
+use tsify_next::Tsify;
+
+/// What a self-intersection query found, and how much work it did.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SelfIntersections {
+    /// `[a, b]` triangle ids with `a < b`, sorted, no duplicates.
+    pub pairs: Vec<[u32; 2]>,
+    pub stats: SelfStats,
+}
+
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Tsify)]
+#[serde(rename_all = "camelCase")]
+#[tsify(missing_as_null)]
+pub struct SelfStats {
+    /// Node pairs whose boxes were compared.
+    pub box_tests: u32,
+    /// Triangle-box comparisons at the leaves.
+    pub triangle_box_tests: u32,
+    /// Pairs sharing a vertex whose fan is certified embedded: skipped without a predicate.
+    pub fan_skips: u32,
+    /// Other pairs sharing a vertex or an edge, decided by the neighbour rule.
+    pub neighbour_pairs: u32,
+    /// Pairs sharing nothing, given to the exact triangle–triangle test.
+    pub exact_tests: u32,
+}
+
+#[inline(always)]
+fn overlap(amin: Vec3, amax: Vec3, bmin: Vec3, bmax: Vec3) -> bool {
+    amin.x <= bmax.x && bmin.x <= amax.x && amin.y <= bmax.y && bmin.y <= amax.y && amin.z <= bmax.z && bmin.z <= amax.z
+}
+
+/// Some entry of `a` is an entry of `b` (no early exit: nine compares, one branch).
+#[inline(always)]
+fn meet(a: &[u32; 3], b: &[u32; 3]) -> bool {
+    let m = |x: u32| (x == b[0]) | (x == b[1]) | (x == b[2]);
+    m(a[0]) | m(a[1]) | m(a[2])
+}
+
+#[inline(always)]
+fn half_area(min: Vec3, max: Vec3) -> f32 {
+    let s = max - min;
+    s.x * s.y + s.y * s.z + s.z * s.x
+}
+
+#[inline(always)]
+fn d3(t: &[Vec3; 3]) -> [DVec3; 3] {
+    [t[0].as_dvec3(), t[1].as_dvec3(), t[2].as_dvec3()]
+}
+
+/// Every self-intersecting pair of `mesh` (the module's rule), through its tree.
+pub fn self_intersections(mesh: &Mesh, bvh: &Bvh) -> SelfIntersections {
+    self_intersections_walk(mesh, bvh, LEAF_MAX)
+}
+
+/// Subtrees of at most this many triangles are walked as one leaf: the four-wide box test
+/// makes a leaf's triangles cheaper to scan than more node pairs (measured: 4 → 16 saves 6%
+/// of the instructions on armadillo-100k, 32 gains nothing more).
+const LEAF_MAX: usize = 16;
+
+/// A node of the walk: the tree's node with small subtrees collapsed into one leaf (`count`
+/// slots from `first`); inner nodes (`count == 0`) have their children at `first`, `first + 1`.
+#[derive(Clone, Copy)]
+struct WalkNode {
+    min: Vec3,
+    first: u32,
+    max: Vec3,
+    count: u32,
+}
+
+/// Branch-free box overlap (closed boxes).
+#[inline(always)]
+fn overlap_nb(amin: Vec3, amax: Vec3, bmin: Vec3, bmax: Vec3) -> bool {
+    (amin.x <= bmax.x)
+        & (bmin.x <= amax.x)
+        & (amin.y <= bmax.y)
+        & (bmin.y <= amax.y)
+        & (amin.z <= bmax.z)
+        & (bmin.z <= amax.z)
+}
+
+/// What the leaf loops read per slot, in leaf order.
+struct Slots<'a> {
+    ids: &'a [u32],
+    corners: &'a [[Vec3; 3]],
+    boxes: &'a [[Vec3; 2]],
+    /// The boxes again as six coordinate rows (min x, y, z, max x, y, z), each padded by three
+    /// empty boxes, for the four-wide test.
+    rows: [Vec<f32>; 6],
+    idx: Vec<[u32; 3]>,
+    cert: Vec<[u32; 3]>,
+}
+
+/// Local tallies (kept in registers by the hot loops, added to the stats once).
+#[derive(Default)]
+struct Tally {
+    tri_box: u32,
+    skips: u32,
+}
+
+impl Slots<'_> {
+    fn rows_of(boxes: &[[Vec3; 2]]) -> [Vec<f32>; 6] {
+        std::array::from_fn(|r| {
+            let (side, k) = (r / 3, r % 3);
+            let pad = if side == 0 { f32::INFINITY } else { f32::NEG_INFINITY };
+            boxes.iter().map(|b| b[side][k]).chain([pad; 3]).collect()
+        })
+    }
+
+    /// Bit i: slot t + i's box overlaps [amin, amax] (four at once).
+    #[inline(always)]
+    fn overlap4(&self, t: usize, amin: Vec4, amax: Vec4) -> u32 {
+        let r = |k: usize| Vec4::from_slice(&self.rows[k][t..t + 4]);
+        let x = r(0).cmple(Vec4::splat(amax.x)) & r(3).cmpge(Vec4::splat(amin.x));
+        let y = r(1).cmple(Vec4::splat(amax.y)) & r(4).cmpge(Vec4::splat(amin.y));
+        let z = r(2).cmple(Vec4::splat(amax.z)) & r(5).cmpge(Vec4::splat(amin.z));
+        (x & y & z).bitmask()
+    }
+
+    /// Slot `s` against slots `ts`.
+    #[inline(always)]
+    fn one_against(&self, s: usize, ts: std::ops::Range<usize>, tally: &mut Tally, out: &mut Found) {
+        let [amin, amax] = self.boxes[s];
+        let (amin, amax) = (amin.extend(0.0), amax.extend(0.0));
+        let cs = self.cert[s];
+        let mut t = ts.start;
+        while t < ts.end {
+            let left = ts.end - t;
+            let mut m = self.overlap4(t, amin, amax);
+            if left < 4 {
+                m &= (1 << left) - 1;
+            }
+            tally.tri_box += left.min(4) as u32;
+            while m != 0 {
+                let u = t + m.trailing_zeros() as usize;
+                m &= m - 1;
+                if meet(&cs, &self.idx[u]) {
+                    tally.skips += 1;
+                } else {
+                    self.decide_slots(s, u, out);
+                }
+            }
+            t += 4;
+        }
+    }
+
+    /// The rare path, out of line so the loops above stay small.
+    #[inline(never)]
+    fn decide_slots(&self, s: usize, t: usize, out: &mut Found) {
+        if decide(&self.idx[s], &self.corners[s], &self.idx[t], &self.corners[t], &mut out.stats) {
+            let (a, b) = (self.ids[s], self.ids[t]);
+            out.pairs.push(if a < b { [a, b] } else { [b, a] });
+        }
+    }
+}
+
+struct Found {
+    pairs: Vec<[u32; 2]>,
+    stats: SelfStats,
+}
+
+fn self_intersections_walk(mesh: &Mesh, bvh: &Bvh, leaf_max: usize) -> SelfIntersections {
+    debug_assert_eq!(mesh.triangles().len(), bvh.tri_ids().len());
+    let nodes = bvh.nodes();
+    let mut out = Found { pairs: Vec::new(), stats: SelfStats::default() };
+    if nodes.is_empty() {
+        return SelfIntersections::default();
+    }
+    let tris = mesh.triangles();
+    let embedded = embedded_fans(mesh);
+    // Vertex indices in leaf order, beside the corners, and the same with every vertex whose
+    // fan is not certified replaced by a value no index has: a pair is skipped when any entry
+    // of one's `cert` is an index of the other.
+    let idx: Vec<[u32; 3]> = bvh.tri_ids().iter().map(|&t| tris[t as usize]).collect();
+    let cert = idx.iter().map(|t| t.map(|v| if embedded[v as usize] { v } else { u32::MAX })).collect();
+    let boxes = bvh.leaf_boxes();
+    let slots = Slots { ids: bvh.tri_ids(), corners: bvh.leaf_corners(), boxes, rows: Slots::rows_of(boxes), idx, cert };
+    let walk = walk_nodes(nodes, leaf_max.max(1) as u32);
+    let mut tally = Tally::default();
+    let mut box_tests = 0u32;
+    let mut stack: Vec<(u32, u32)> = Vec::with_capacity(256);
+    stack.push((0, 0));
+    while let Some((i, j)) = stack.pop() {
+        let (x, y) = (walk[i as usize], walk[j as usize]);
+        if i == j {
+            if x.count != 0 {
+                let end = (x.first + x.count) as usize;
+                for s in x.first as usize..end {
+                    slots.one_against(s, s + 1..end, &mut tally, &mut out);
+                }
+            } else {
+                let l = x.first;
+                let (p, q) = (walk[l as usize], walk[l as usize + 1]);
+                box_tests += 1;
+                if overlap_nb(p.min, p.max, q.min, q.max) {
+                    stack.push((l, l + 1));
+                }
+                stack.push((l + 1, l + 1));
+                stack.push((l, l));
+            }
+            continue;
+        }
+        match (x.count != 0, y.count != 0) {
+            (true, true) => {
+                let ys = y.first as usize..(y.first + y.count) as usize;
+                for s in x.first as usize..(x.first + x.count) as usize {
+                    let [amin, amax] = slots.boxes[s];
+                    tally.tri_box += 1;
+                    if overlap_nb(amin, amax, y.min, y.max) {
+                        slots.one_against(s, ys.clone(), &mut tally, &mut out);
+                    }
+                }
+            }
+            (x_leaf, y_leaf) => {
+                // Descend the larger node (a leaf never).
+                let split_x = y_leaf || (!x_leaf && half_area(x.min, x.max) >= half_area(y.min, y.max));
+                let (keep, k, split) = if split_x { (j, y, x) } else { (i, x, y) };
+                let l = split.first;
+                for c in [l + 1, l] {
+                    let n = walk[c as usize];
+                    box_tests += 1;
+                    if overlap_nb(n.min, n.max, k.min, k.max) {
+                        stack.push((c, keep));
+                    }
+                }
+            }
+        }
+    }
+    let mut stats = out.stats;
+    stats.box_tests = box_tests;
+    stats.triangle_box_tests = tally.tri_box;
+    stats.fan_skips = tally.skips;
+    let mut pairs = out.pairs;
+    pairs.sort_unstable();
+    SelfIntersections { pairs, stats }
+}
+
+/// The tree's nodes for the walk, subtrees of at most `leaf_max` slots as one leaf. Each
+/// subtree's slots are one range (the build partitions in place), filled bottom-up: children
+/// follow their parent.
+fn walk_nodes(nodes: &[Node], leaf_max: u32) -> Vec<WalkNode> {
+    let mut range: Vec<(u32, u32)> = nodes.iter().map(|n| (n.index, n.count)).collect();
+    for i in (0..nodes.len()).rev() {
+        if !nodes[i].is_leaf() {
+            let l = nodes[i].index as usize;
+            range[i] = (range[l].0, range[l].1 + range[l + 1].1);
+        }
+    }
+    nodes
+        .iter()
+        .zip(&range)
+        .map(|(n, &(first, count))| {
+            if n.is_leaf() || count <= leaf_max {
+                WalkNode { min: n.min, first, max: n.max, count }
+            } else {
+                WalkNode { min: n.min, first: n.index, max: n.max, count: 0 }
+            }
+        })
+        .collect()
+}
+
+/// Per vertex: whether its fan is certified embedded (see the module doc), so that no two
+/// triangles around it meet beyond what they share. A vertex with fewer than two triangles is
+/// trivially so. Non-manifold, inconsistently oriented, pinched or zero-area fans are not
+/// certified; their pairs go to the pairwise rule.
+pub fn embedded_fans(mesh: &Mesh) -> Vec<bool> {
+    let pos = mesh.positions();
+    let tris = mesh.triangles();
+    let fans = mesh.vertex_triangles();
+    let mut out = vec![false; pos.len()];
+    let mut links: Vec<(u32, u32)> = Vec::new();
+    let mut ring: Vec<P2> = Vec::new();
+    let mut ids: Vec<u32> = Vec::new();
+    for (v, ok) in out.iter_mut().enumerate() {
+        let fan = fans.row(v);
+        if fan.len() < 2 {
+            *ok = true;
+            continue;
+        }
+        *ok = certify_fan(v as u32, fan, tris, pos, &mut links, &mut ring, &mut ids);
+    }
+    out
+}
+
+/// Fans above this many triangles (polygon fans) are left to the pairwise rule: finding a
+/// chain's start is a quadratic scan.
+const MAX_FAN: usize = 64;
+
+/// The coordinate axis along which `n` is largest, and the sign of that component (0 for a
+/// zero vector).
+#[inline]
+fn dominant_axis(n: Vec3) -> (usize, i8) {
+    let a = n.abs();
+    let axis = if a.x >= a.y && a.x >= a.z {
+        0
+    } else if a.y >= a.z {
+        1
+    } else {
+        2
+    };
+    (axis, (n[axis] > 0.0) as i8 - (n[axis] < 0.0) as i8)
+}
+
+/// The fan test for one vertex; `links`, `ring` and `ids` are scratch.
+fn certify_fan(
+    v: u32,
+    fan: &[u32],
+    tris: &[[u32; 3]],
+    pos: &[Vec3],
+    links: &mut Vec<(u32, u32)>,
+    ring: &mut Vec<P2>,
+    ids: &mut Vec<u32>,
+) -> bool {
+    if fan.len() > MAX_FAN {
+        return false;
+    }
+    links.clear();
+    // Each triangle as its link edge a → b (v a b in its own orientation).
+    for &t in fan {
+        let [i, j, k] = tris[t as usize];
+        let (a, b) = if i == v {
+            (j, k)
+        } else if j == v {
+            (k, i)
+        } else {
+            (i, j)
+        };
+        if a == v || b == v || a == b {
+            return false;
+        }
+        links.push((a, b));
+    }
+    let pv = pos[v as usize];
+    let normal_of = |(a, b): (u32, u32)| (pos[a as usize] - pv).cross(pos[b as usize] - pv);
+    // Walk the links from the first: one cycle through all of them returns to its start after
+    // exactly k steps and not before (each step takes the first link leaving the current
+    // vertex, so k distinct vertices mean k distinct links).
+    let k = links.len();
+    let first = links[0].0;
+    ids.clear();
+    let mut cur = first;
+    for step in 0..k {
+        match links.iter().find(|l| l.0 == cur) {
+            Some(&(_, b)) if b != first || step == k - 1 => {
+                ids.push(cur);
+                cur = b;
+            }
+            _ => break,
+        }
+    }
+    if ids.len() < k || cur != first {
+        // A chain (boundary vertex) or worse. The normal only picks the projection: f32 is
+        // plenty.
+        let (axis, sigma) = dominant_axis(links.iter().map(|&l| normal_of(l)).sum());
+        if sigma == 0 {
+            return false;
+        }
+        let c = proj(pv.as_dvec3(), axis);
+        let at = |u: u32| proj(pos[u as usize].as_dvec3(), axis);
+        if links.iter().any(|&(a, b)| o2(c, at(a), at(b)) != sigma) {
+            return false;
+        }
+        return certify_chain(links, ring, c, &at, sigma);
+    }
+    // A cycle (of three or more: two triangles on the same two edges turn opposite ways, so
+    // they fail below). Project along the first triangle's dominant axis (the fan is usually
+    // flat enough), else along the summed normal's.
+    let try_axis = |(axis, sigma): (usize, i8), ring: &mut Vec<P2>| {
+        if sigma == 0 {
+            return false;
+        }
+        ring.clear();
+        ring.extend(ids.iter().map(|&u| proj(pos[u as usize].as_dvec3(), axis)));
+        cycle_winds_once(proj(pv.as_dvec3(), axis), ring, sigma)
+    };
+    let first_axis = dominant_axis(normal_of(links[0]));
+    if try_axis(first_axis, ring) {
+        return true;
+    }
+    let summed = dominant_axis(links.iter().map(|&l| normal_of(l)).sum());
+    summed != first_axis && try_axis(summed, ring)
+}
+
+/// The projected link cycle `d` around `c`: every step turns the same way (`sigma`, so under
+/// 180°), and the turns wind once. The winding counts the steps crossing the ray from c along
+/// the projection's first axis (half-open: a step ending on it counts, one starting on it does
+/// not) in the frame where the turns are counter-clockwise (mirrored for sigma < 0): exact
+/// coordinate comparisons.
+#[inline]
+fn cycle_winds_once(c: P2, d: &[P2], sigma: i8) -> bool {
+    let below = |p: P2| if sigma > 0 { p[1] < c[1] } else { p[1] > c[1] };
+    let mut crossings = 0;
+    let mut prev = d[d.len() - 1];
+    for &p in d {
+        if o2(c, prev, p) != sigma {
+            return false;
+        }
+        crossings += (below(prev) && !below(p)) as u32;
+        prev = p;
+    }
+    crossings == 1
+}
+
+/// A boundary vertex: the links must form one chain whose directions from v sweep less than
+/// a full turn. `links` already passed the orientation test.
+fn certify_chain(links: &[(u32, u32)], ring: &mut Vec<P2>, c: P2, at: &impl Fn(u32) -> P2, sigma: i8) -> bool {
+    let k = links.len();
+    if links.iter().enumerate().any(|(i, l)| links[..i].iter().any(|m| m.0 == l.0 || m.1 == l.1)) {
+        return false;
+    }
+    // The chain starts at the one link vertex no link ends at.
+    let mut starts = links.iter().filter(|l| !links.iter().any(|m| m.1 == l.0));
+    let (Some(&(first, _)), None) = (starts.next(), starts.next()) else { return false };
+    ring.clear();
+    let mut cur = first;
+    for _ in 0..k {
+        let Some(&(_, b)) = links.iter().find(|l| l.0 == cur) else { return false };
+        ring.push(at(cur));
+        cur = b;
+    }
+    if links.iter().any(|l| l.0 == cur) {
+        return false;
+    }
+    ring.push(at(cur));
+    // No step after the first passes the first direction: the sweep stays under a full turn.
+    let d = &ring[..];
+    !(1..k).any(|i| o2(c, d[i], d[0]) == sigma && o2(c, d[0], d[i + 1]) != -sigma)
+}
+
+/// Every pair of `mesh`'s triangles by [`pair_intersects_general`], with no tree and no fast
+/// path: the reference [`self_intersections`] is tested against (O(n²) box tests).
+pub fn brute_force_self(mesh: &Mesh) -> SelfIntersections {
+    let n = mesh.triangles().len();
+    let corners: Vec<[Vec3; 3]> = (0..n).map(|t| mesh.corners(t)).collect();
+    let boxes: Vec<(Vec3, Vec3)> = corners.iter().map(|c| (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))).collect();
+    let tris = mesh.triangles();
+    let mut stats = SelfStats::default();
+    let mut pairs = Vec::new();
+    for s in 0..n {
+        for t in s + 1..n {
+            // Disjoint boxes: disjoint triangles, whatever they share.
+            if !overlap(boxes[s].0, boxes[s].1, boxes[t].0, boxes[t].1) {
+                continue;
+            }
+            stats.exact_tests += 1;
+            if pair_intersects_general(&tris[s], &d3(&corners[s]), &tris[t], &d3(&corners[t])) {
+                pairs.push([s as u32, t as u32]);
+            }
+        }
+    }
+    SelfIntersections { pairs, stats }
+}
+
+/// Whether triangles `s` and `t` of `mesh` are a self-intersecting pair (the module's rule).
+pub fn pair_intersects(mesh: &Mesh, s: usize, t: usize) -> bool {
+    s != t && decide(&mesh.triangles()[s], &mesh.corners(s), &mesh.triangles()[t], &mesh.corners(t), &mut SelfStats::default())
+}
+
+/// The fast path: classifies the pair by shared indices and decides it, falling back to the
+/// general construction for zero-area triangles and collapsed ones.
+#[inline]
+fn decide(ti: &[u32; 3], tc: &[Vec3; 3], ui: &[u32; 3], uc: &[Vec3; 3], stats: &mut SelfStats) -> bool {
+    // Bit i: T's corner i is one of U's, `at[i]` the matching corner of U.
+    let mut mask = 0u32;
+    let mut at = [0usize; 3];
+    for (i, v) in ti.iter().enumerate() {
+        for (j, u) in ui.iter().enumerate() {
+            if v == u {
+                mask |= 1 << i;
+                at[i] = j;
+            }
+        }
+    }
+    if mask == 0 {
+        stats.exact_tests += 1;
+        return triangles_intersect(&d3(tc), &d3(uc));
+    }
+    stats.neighbour_pairs += 1;
+    let collapsed = |x: &[u32; 3]| x[0] == x[1] || x[1] == x[2] || x[2] == x[0];
+    if collapsed(ti) || collapsed(ui) {
+        return pair_intersects_general(ti, &d3(tc), ui, &d3(uc));
+    }
+    let (t, u) = (d3(tc), d3(uc));
+    match mask.count_ones() {
+        1 => {
+            let i = mask.trailing_zeros() as usize;
+            let j = at[i];
+            let v = t[i];
+            let (a, b) = (t[(i + 1) % 3], t[(i + 2) % 3]);
+            let (c, d) = (u[(j + 1) % 3], u[(j + 2) % 3]);
+            let sc = orient3d_sign(v, a, b, c);
+            let sd = orient3d_sign(v, a, b, d);
+            if sc == sd && sc != 0 {
+                return false;
+            }
+            let sa = orient3d_sign(v, c, d, a);
+            let sb = orient3d_sign(v, c, d, b);
+            if sa == sb && sa != 0 {
+                return false;
+            }
+            if sa == 0 && sb == 0 || sc == 0 && sd == 0 {
+                // Coplanar, or one of them has no plane: the general construction.
+                return pair_intersects_general(ti, &t, ui, &u);
+            }
+            // Both proper (a non-zero sign on each plane). Pieces of the edges outside v: the
+            // far edges whole, the edges from v by their direction at v.
+            segment_triangle(a, b, &u)
+                || segment_triangle(c, d, &t)
+                || (sa == 0 && in_cone(&u, v, a))
+                || (sb == 0 && in_cone(&u, v, b))
+                || (sc == 0 && in_cone(&t, v, c))
+                || (sd == 0 && in_cone(&t, v, d))
+        }
+        2 => {
+            let k = (!mask & 7).trailing_zeros() as usize;
+            let a = t[k];
+            let (v, w) = (t[(k + 1) % 3], t[(k + 2) % 3]);
+            let b = u[3 - at[(k + 1) % 3] - at[(k + 2) % 3]];
+            if orient3d_sign(v, w, a, b) != 0 {
+                // Not coplanar, so both are proper and meet only on the line vw, which each
+                // meets in the shared edge.
+                return false;
+            }
+            match proper_projection(v, w, a) {
+                // Coplanar: overlapping in area iff a and b are on the same side of vw.
+                Some((k, s)) => {
+                    let sb = o2(proj(v, k), proj(w, k), proj(b, k));
+                    if sb == 0 {
+                        pair_intersects_general(ti, &t, ui, &u)
+                    } else {
+                        sb == s
+                    }
+                }
+                None => pair_intersects_general(ti, &t, ui, &u),
+            }
+        }
+        _ => true,
+    }
+}
+
+/// 2D point (one coordinate projection).
+type P2 = [f64; 2];
+
+/// Projection dropping axis k.
+#[inline]
+fn proj(p: DVec3, k: usize) -> P2 {
+    match k {
+        0 => [p.y, p.z],
+        1 => [p.z, p.x],
+        _ => [p.x, p.y],
+    }
+}
+
+#[inline]
+fn o2(a: P2, b: P2, c: P2) -> i8 {
+    let d = robust::orient2d(
+        robust::Coord { x: a[0], y: a[1] },
+        robust::Coord { x: b[0], y: b[1] },
+        robust::Coord { x: c[0], y: c[1] },
+    );
+    (d > 0.0) as i8 - (d < 0.0) as i8
+}
+
+/// A coordinate projection in which triangle abc keeps a non-zero area, and its orientation
+/// sign there; `None` for collinear corners.
+#[inline]
+fn proper_projection(a: DVec3, b: DVec3, c: DVec3) -> Option<(usize, i8)> {
+    (0..3).find_map(|k| {
+        let s = o2(proj(a, k), proj(b, k), proj(c, k));
+        (s != 0).then_some((k, s))
+    })
+}
+
+/// r on the closed segment pq, exactly (p = q allowed).
+fn on_segment(r: DVec3, p: DVec3, q: DVec3) -> bool {
+    r.cmpge(p.min(q)).all() && r.cmple(p.max(q)).all() && collinear(p, q, r)
+}
+
+/// For r on the line through z and c (both ≠ z): r on c's side of z. The line varies in some
+/// coordinate where c differs from z, and there the sides are exact comparisons.
+fn same_side(z: DVec3, c: DVec3, r: DVec3) -> bool {
+    let k = (0..3).find(|&k| c[k] != z[k]).expect("c differs from z");
+    (c[k] > z[k]) == (r[k] > z[k])
+}
+
+/// Whether the direction r − z (r ≠ z) enters the closed triangle `tri` at its corner z: lies
+/// in its tangent cone there, spanned by the directions to its other corners (a wedge, a ray,
+/// a line for a sliver with z inside it, or nothing for a point triangle).
+fn in_cone(tri: &[DVec3; 3], z: DVec3, r: DVec3) -> bool {
+    debug_assert!(tri.contains(&z) && r != z);
+    let mut g = [DVec3::ZERO; 2];
+    let mut n = 0;
+    for &c in tri {
+        if c != z && n < 2 {
+            g[n] = c;
+            n += 1;
+        }
+    }
+    let ray = |c: DVec3| collinear(z, c, r) && same_side(z, c, r);
+    match n {
+        0 => false,
+        1 => ray(g[0]),
+        _ => {
+            let (c, d) = (g[0], g[1]);
+            if collinear(z, c, d) {
+                if same_side(z, c, d) {
+                    ray(c)
+                } else {
+                    collinear(z, c, r)
+                }
+            } else {
+                if orient3d_sign(z, c, d, r) != 0 {
+                    return false;
+                }
+                let (k, s) = proper_projection(z, c, d).expect("not collinear");
+                let (zp, cp, dp, rp) = (proj(z, k), proj(c, k), proj(d, k), proj(r, k));
+                o2(zp, cp, rp) * s >= 0 && o2(zp, rp, dp) * s >= 0
+            }
+        }
+    }
+}
+
+/// The hull of the shared corners' positions.
+#[derive(Clone, Copy)]
+enum Hull {
+    Point(DVec3),
+    Segment(DVec3, DVec3),
+}
+
+/// Whether the closed segment pq (an edge of one triangle, C inside that triangle) has a point
+/// outside C in the closed triangle `other` (which has C's corners among its own).
+fn edge_meets_beyond(p: DVec3, q: DVec3, c: Hull, other: &[DVec3; 3]) -> bool {
+    // Pieces starting at a corner z of C: (z, r] for each end r other than z.
+    let from = |z: DVec3| (p != z && in_cone(other, z, p)) || (q != z && in_cone(other, z, q));
+    match c {
+        Hull::Point(z) => {
+            if on_segment(z, p, q) {
+                from(z)
+            } else {
+                segment_triangle(p, q, other)
+            }
+        }
+        Hull::Segment(c0, c1) => {
+            if collinear(c0, c1, p) && collinear(c0, c1, q) {
+                // One line: order along a coordinate in which it varies.
+                let k = (0..3).find(|&k| c0[k] != c1[k]).expect("a segment");
+                let (cl, ch) = if c0[k] < c1[k] { (c0, c1) } else { (c1, c0) };
+                let (el, eh) = if p[k] <= q[k] { (p, q) } else { (q, p) };
+                let below = el[k] < cl[k] && if eh[k] < cl[k] { segment_triangle(el, eh, other) } else { in_cone(other, cl, el) };
+                let above = eh[k] > ch[k] && if el[k] > ch[k] { segment_triangle(el, eh, other) } else { in_cone(other, ch, eh) };
+                below || above
+            } else if on_segment(c0, p, q) {
+                // Not along C: the edge meets C at most at one of its corners (both lie in one
+                // triangle, whose edges meet only at corners).
+                from(c0)
+            } else if on_segment(c1, p, q) {
+                from(c1)
+            } else {
+                segment_triangle(p, q, other)
+            }
+        }
+    }
+}
+
+/// The module's rule by the plain construction, for any pair (zero-area, collapsed, repeated
+/// positions): every edge of each triangle, split at C, against the other triangle.
+pub fn pair_intersects_general(ti: &[u32; 3], t: &[DVec3; 3], ui: &[u32; 3], u: &[DVec3; 3]) -> bool {
+    // Distinct shared indices and their positions.
+    let mut shared: [Option<(u32, DVec3)>; 3] = [None; 3];
+    let mut n = 0;
+    for i in 0..3 {
+        if ui.contains(&ti[i]) && !shared[..n].iter().any(|s| s.is_some_and(|(k, _)| k == ti[i])) {
+            shared[n] = Some((ti[i], t[i]));
+            n += 1;
+        }
+    }
+    let hull = match n {
+        0 => return triangles_intersect(t, u),
+        3 => return true,
+        1 => Hull::Point(shared[0].unwrap().1),
+        _ => {
+            let (p, q) = (shared[0].unwrap().1, shared[1].unwrap().1);
+            if p == q {
+                Hull::Point(p)
+            } else {
+                Hull::Segment(p, q)
+            }
+        }
+    };
+    (0..3).any(|i| edge_meets_beyond(t[i], t[(i + 1) % 3], hull, u))
+        || (0..3).any(|i| edge_meets_beyond(u[i], u[(i + 1) % 3], hull, t))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::testing::single_part;
+
+    fn v(x: f32, y: f32, z: f32) -> Vec3 {
+        Vec3::new(x, y, z)
+    }
+
+    /// The pair (0, 1) of a two-triangle mesh, both ways round.
+    fn pair(p: Vec<Vec3>, t0: [u32; 3], t1: [u32; 3]) -> bool {
+        let m = single_part(p.clone(), vec![t0, t1]);
+        let r = pair_intersects(&m, 0, 1);
+        assert_eq!(r, pair_intersects(&m, 1, 0), "symmetric");
+        let m2 = single_part(p, vec![[t0[1], t0[2], t0[0]], [t1[2], t1[1], t1[0]]]);
+        assert_eq!(r, pair_intersects(&m2, 0, 1), "corner order");
+        let g = pair_intersects_general(&m.triangles()[0], &d3(&m.corners(0)), &m.triangles()[1], &d3(&m.corners(1)));
+        assert_eq!(r, g, "fast path equals the general construction");
+        r
+    }
+
+    #[test]
+    fn edge_neighbours() {
+        let p = vec![v(0., 0., 0.), v(1., 0., 0.), v(0., 1., 0.), v(0.5, -1., 0.), v(0.5, 0.5, 1.), v(0.2, 0.2, 0.)];
+        // Flat, folded up, folded down: skipped.
+        assert!(!pair(p.clone(), [0, 1, 2], [1, 0, 3]));
+        assert!(!pair(p.clone(), [0, 1, 2], [1, 0, 4]));
+        // Folded flat onto the same side: they overlap in area.
+        assert!(pair(p.clone(), [0, 1, 2], [1, 0, 5]));
+        // Same orientation walk (inconsistent neighbours) changes nothing.
+        assert!(!pair(p.clone(), [0, 1, 2], [0, 1, 3]));
+        assert!(pair(p, [0, 1, 2], [0, 1, 5]));
+    }
+
+    #[test]
+    fn vertex_neighbours() {
+        let p = vec![
+            v(0., 0., 0.),
+            v(1., 0., 0.),
+            v(0., 1., 0.),
+            v(-1., 0., 0.5),
+            v(0., -1., 0.5),
+            v(0.5, 0.25, 0.),  // 5: on T's face
+            v(0.3, 0.3, -1.),  // 6
+            v(0.3, 0.3, 1.),   // 7
+            v(-1., -1., 0.),   // 8: coplanar, on the other side
+            v(1., 1., 0.),     // 9
+            v(0.25, 0.5, 0.),  // 10: on T's face
+        ];
+        // Meeting only at the shared vertex: skipped.
+        assert!(!pair(p.clone(), [0, 1, 2], [0, 3, 4]));
+        assert!(!pair(p.clone(), [0, 1, 2], [0, 8, 4]));
+        // U's edge from v lies on T's face (vertex 5 on T): reported.
+        assert!(pair(p.clone(), [0, 1, 2], [0, 5, 4]));
+        // U pierces T.
+        assert!(pair(p.clone(), [0, 1, 2], [0, 6, 7]));
+        // Coplanar and overlapping: a fan folded onto itself.
+        assert!(pair(p.clone(), [0, 1, 2], [0, 5, 10]));
+        assert!(pair(p.clone(), [0, 1, 2], [0, 9, 8]));
+        // Coplanar, touching T only at v from outside its angle.
+        assert!(!pair(p, [0, 1, 2], [0, 8, 3]));
+    }
+
+    #[test]
+    fn duplicates_and_strangers() {
+        let p = vec![v(0., 0., 0.), v(1., 0., 0.), v(0., 1., 0.), v(0., 0., 1.), v(1., 1., 1.), v(0.25, 0.25, 0.)];
+        assert!(pair(p.clone(), [0, 1, 2], [0, 1, 2]));
+        assert!(pair(p.clone(), [0, 1, 2], [2, 1, 0]));
+        // Nothing shared: the collide rule (touching counts).
+        assert!(pair(p.clone(), [0, 1, 2], [5, 3, 4]));
+        assert!(!pair(p, [0, 1, 2], [3, 4, 3]));
+    }
+
+    #[test]
+    fn zero_area_triangles() {
+        let p = vec![
+            v(0., 0., 0.),
+            v(2., 0., 0.),
+            v(0., 2., 0.),
+            v(1., 0., 0.),  // 3: middle of edge 0-1
+            v(3., 0., 0.),  // 4: beyond 1 on the line
+            v(0.5, 0.5, 0.), // 5: in T
+            v(2., 0., -1.), // 6
+        ];
+        // A sliver along the shared edge (T-junction filler): skipped.
+        assert!(!pair(p.clone(), [0, 1, 2], [0, 3, 1]));
+        assert!(!pair(p.clone(), [0, 1, 2], [3, 1, 0]));
+        // A sliver sharing v and lying along T's edge beyond the shared part: reported.
+        assert!(pair(p.clone(), [0, 1, 2], [0, 3, 3]));
+        assert!(pair(p.clone(), [0, 1, 2], [0, 5, 5]));
+        // Collapsed on the shared edge: its segment is the edge: skipped.
+        assert!(!pair(p.clone(), [0, 1, 2], [0, 1, 1]));
+        // A collapsed triangle from v: pointing away, skipped; along T's edge 0-1 (and on
+        // past it), reported.
+        assert!(!pair(p.clone(), [0, 1, 2], [0, 6, 6]));
+        assert!(pair(p.clone(), [0, 1, 2], [0, 4, 4]));
+        // A sliver 0-3-4 sharing 0 with T: its segment [0, 3] part is on T's edge beyond 0.
+        assert!(pair(p.clone(), [0, 1, 2], [0, 3, 4]));
+        // A sliver 1-4-3 sharing vertex 1: it covers [1, 3] inside T's edge beyond the shared
+        // vertex.
+        assert!(pair(p, [0, 1, 2], [1, 4, 3]));
+    }
+
+    #[test]
+    fn unwelded_touching_is_reported() {
+        // Two vertices at one position are two vertices.
+        let p = vec![v(0., 0., 0.), v(1., 0., 0.), v(0., 1., 0.), v(0., 0., 0.), v(-1., 0., 1.), v(0., -1., 1.)];
+        assert!(pair(p, [0, 1, 2], [3, 4, 5]));
+    }
+}

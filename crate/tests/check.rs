@@ -1,0 +1,295 @@
+//! Inspection kernels against brute force: self-intersections (random soups full of shared
+//! vertices, coplanar and zero-area triangles; perturbed real meshes; every shared model).
+//! The model tests skip when `../shared/models` is absent (fail instead under CI=true).
+
+use glam::Vec3;
+use meshscope::bvh::sah::Bvh;
+use meshscope::collide::self_intersect::{brute_force_self, embedded_fans, self_intersections};
+use meshscope::testing::{load_model, single_part};
+use meshscope::Mesh;
+use proptest::prelude::*;
+
+fn same_as_brute_force(mesh: &Mesh) -> usize {
+    let fast = self_intersections(mesh, &Bvh::build(mesh));
+    let slow = brute_force_self(mesh);
+    assert_eq!(fast.pairs, slow.pairs);
+    assert!(fast.pairs.windows(2).all(|w| w[0] < w[1]) && fast.pairs.iter().all(|p| p[0] < p[1]));
+    fast.pairs.len()
+}
+
+/// A copy of `mesh` with new positions (same triangles and parts).
+fn with_positions(mesh: &Mesh, positions: Vec<Vec3>) -> Mesh {
+    Mesh::new(positions, mesh.triangles().to_vec(), mesh.triangle_parts().to_vec(), mesh.parts().to_vec()).unwrap()
+}
+
+/// A copy of `mesh` with extra triangles appended (one part).
+fn with_triangles(mesh: &Mesh, extra: &[[u32; 3]]) -> Mesh {
+    let mut t = mesh.triangles().to_vec();
+    t.extend_from_slice(extra);
+    single_part(mesh.positions().to_vec(), t)
+}
+
+/// Small-integer corners over a small vertex pool: shared vertices and edges, coplanar folds,
+/// collinear and repeated corners, duplicates.
+fn pooled_soup() -> impl Strategy<Value = Mesh> {
+    (
+        prop::collection::vec(prop::array::uniform3(0u8..4), 4..14),
+        prop::collection::vec(prop::array::uniform3(0usize..64), 1..40),
+    )
+        .prop_map(|(pool, picks)| {
+            let positions: Vec<Vec3> = pool.iter().map(|p| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32)).collect();
+            let n = positions.len();
+            let tris = picks.iter().map(|t| t.map(|i| (i % n) as u32)).collect();
+            single_part(positions, tris)
+        })
+}
+
+/// The 4 × 4 cells of a 5 × 5 vertex grid, two triangles each, all turning the same way.
+fn grid_triangles() -> Vec<[u32; 3]> {
+    let mut tris = Vec::new();
+    for y in 0..4u32 {
+        for x in 0..4u32 {
+            let v = y * 5 + x;
+            tris.push([v, v + 1, v + 6]);
+            tris.push([v, v + 6, v + 5]);
+        }
+    }
+    tris
+}
+
+/// A grid surface z = f(x, y) with random heights (a height field: every fan embedded in the
+/// z projection unless a fold is added), plus random extra triangles over the same vertices.
+fn folded_grid() -> impl Strategy<Value = Mesh> {
+    (
+        prop::collection::vec(-3i8..4, 25),
+        prop::collection::vec(prop::array::uniform3(0usize..25), 0..6),
+    )
+        .prop_map(|(h, extra)| {
+            let positions = (0..25).map(|i| Vec3::new((i % 5) as f32, (i / 5) as f32, h[i] as f32 * 0.5)).collect();
+            let mut tris = grid_triangles();
+            tris.extend(extra.iter().map(|t| t.map(|i| i as u32)));
+            single_part(positions, tris)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 400, ..ProptestConfig::default() })]
+
+    #[test]
+    fn pooled_soups_agree_with_brute_force(mesh in pooled_soup()) {
+        same_as_brute_force(&mesh);
+    }
+
+    #[test]
+    fn folded_grids_agree_with_brute_force(mesh in folded_grid()) {
+        same_as_brute_force(&mesh);
+    }
+}
+
+#[test]
+fn a_flat_grid_has_none_and_every_fan_is_embedded() {
+    let p = (0..25).map(|i| Vec3::new((i % 5) as f32, (i / 5) as f32, 0.0)).collect();
+    let grid = single_part(p, grid_triangles());
+    assert_eq!(same_as_brute_force(&grid), 0);
+    assert!(embedded_fans(&grid).iter().all(|&e| e), "interior cycles and border chains");
+    // Fold the interior vertex 12 over its neighbour 13 (in the plane): its fan winds wrong
+    // and the folded triangles overlap their neighbours.
+    let mut p = grid.positions().to_vec();
+    p[12] = Vec3::new(3.5, 2.2, 0.0);
+    let folded = with_positions(&grid, p);
+    assert!(!embedded_fans(&folded)[12]);
+    assert!(same_as_brute_force(&folded) > 0);
+}
+
+#[test]
+fn a_fan_wound_twice_is_not_embedded() {
+    // Vertex 0 with a link that goes round twice (a branched cover): every triangle turns the
+    // same way, but the sectors overlap.
+    let mut p = vec![Vec3::ZERO];
+    let k = 7;
+    for i in 0..k {
+        let a = (i as f32) * 4.0 * std::f32::consts::PI / k as f32;
+        p.push(Vec3::new(a.cos(), a.sin(), 0.1 * i as f32));
+    }
+    let tris = (0..k).map(|i| [0, 1 + i, 1 + (i + 1) % k]).collect();
+    let m = single_part(p, tris);
+    assert!(!embedded_fans(&m)[0]);
+    assert!(same_as_brute_force(&m) > 0);
+}
+
+/// Real meshes with moves that make self-intersections: vertices pushed across the surface,
+/// vertices dropped onto a neighbour's plane, duplicated and flipped faces.
+#[test]
+fn perturbed_real_meshes_agree_with_brute_force() {
+    for name in ["spot.obj", "car-infiniti-q50.obj", "teapot.obj", "suzanne.obj"] {
+        let Some(mesh) = load_model(name) else { return };
+        let n = mesh.positions().len();
+        let diag = mesh.bbox().size().length() as f32;
+        let mut seed = 0x9e3779b97f4a7c15u64 ^ n as u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for round in 0..3 {
+            let mut p = mesh.positions().to_vec();
+            for _ in 0..(n / 50).max(4) {
+                let v = (rnd() % n as u64) as usize;
+                let d = Vec3::new(rnd() as f32, rnd() as f32, rnd() as f32) / u64::MAX as f32 - 0.5;
+                p[v] += d * diag * 0.05 * (round + 1) as f32;
+            }
+            // Snap a few vertices exactly onto another vertex's position plus an edge (exact
+            // coplanar and collinear cases).
+            for _ in 0..8 {
+                let (a, b) = ((rnd() % n as u64) as usize, (rnd() % n as u64) as usize);
+                p[a] = p[b];
+            }
+            let moved = with_positions(&mesh, p);
+            let extra: Vec<[u32; 3]> = (0..6)
+                .map(|i| {
+                    let t = moved.triangles()[(rnd() % moved.triangles().len() as u64) as usize];
+                    if i % 2 == 0 {
+                        t
+                    } else {
+                        [t[0], t[2], t[1]]
+                    }
+                })
+                .collect();
+            let m = with_triangles(&moved, &extra);
+            let count = same_as_brute_force(&m);
+            assert!(count >= extra.len(), "{name}: duplicates are always reported");
+        }
+    }
+}
+
+/// Every shared model: the tree query equals brute force (models under 30k triangles), and the
+/// counts stay pinned (closed scans: none; the car parts touch and cross each other).
+#[test]
+fn shared_models_have_their_counts() {
+    let expect = [
+        ("armadillo.obj", 0),
+        ("car-infiniti-q50.obj", 1051),
+        ("car.obj", 440),
+        ("catmark_torus_creases0.obj", 0),
+        ("concave_polygon.obj", 128),
+        ("cornell_box.obj", 20),
+        ("fandisk.obj", 0),
+        ("groups.obj", 0),
+        ("issue-319-002.obj", 6),
+        ("reference.obj", 0),
+        ("regr01.obj", 4186),
+        ("spider.obj", 317),
+        ("spot.obj", 0),
+        ("suzanne.obj", 91),
+        ("teapot.obj", 161),
+        ("wallhole.obj", 58),
+    ];
+    for (name, want) in expect {
+        let Some(mesh) = load_model(name) else { return };
+        assert_eq!(same_as_brute_force(&mesh), want, "{name}");
+    }
+    for (name, want) in [("armadillo-100k.obj", 0), ("stanford-bunny.obj", 0)] {
+        let Some(mesh) = load_model(name) else { return };
+        assert_eq!(self_intersections(&mesh, &Bvh::build(&mesh)).pairs.len(), want, "{name}");
+    }
+}
+
+/// The counts on every shared model: (self-intersections, boundary loops, non-manifold edges,
+/// non-manifold vertices, inconsistent edges, degenerate triangles).
+const DEFECTS: [(&str, [usize; 6]); 19] = [
+    ("armadillo-100k.obj", [0, 0, 0, 0, 0, 0]),
+    ("armadillo.obj", [0, 0, 0, 0, 0, 0]),
+    ("car-infiniti-q50.obj", [1051, 163, 54, 48, 46, 0]),
+    ("car-relative-indices.obj", [440, 0, 0, 0, 0, 0]),
+    ("car.obj", [440, 0, 0, 0, 0, 0]),
+    ("catmark_torus_creases0.obj", [0, 0, 0, 0, 0, 0]),
+    ("concave_polygon.obj", [128, 2, 2, 0, 1, 0]),
+    ("cornell_box.obj", [20, 2, 0, 0, 0, 0]),
+    ("fandisk.obj", [0, 0, 0, 0, 0, 0]),
+    ("groups.obj", [0, 0, 0, 0, 0, 0]),
+    ("issue-319-002.obj", [6, 3, 0, 0, 0, 1]),
+    ("reference.obj", [0, 2, 0, 0, 0, 0]),
+    ("regr01.obj", [4186, 10, 35, 16, 0, 4]),
+    ("spider.obj", [317, 6, 0, 0, 10, 56]),
+    ("spot.obj", [0, 0, 0, 0, 0, 0]),
+    ("stanford-bunny.obj", [0, 5, 0, 0, 0, 0]),
+    ("suzanne.obj", [91, 4, 1, 2, 0, 0]),
+    ("teapot.obj", [161, 6, 0, 1, 0, 0]),
+    ("wallhole.obj", [58, 0, 1, 0, 0, 11]),
+];
+
+/// Every shared model: the defect counts, agreeing with `MeshStats` where both count the same
+/// thing, every boundary edge on exactly one chain, and what prevents a volume agreeing with
+/// the stats' reason.
+#[test]
+fn defects_of_every_shared_model() {
+    use meshscope::check::{defects, DefectKind};
+    use meshscope::topology::EdgeTable;
+    use meshscope::MeshStats;
+    for (name, want) in DEFECTS {
+        let Some(mesh) = load_model(name) else { return };
+        let pairs = self_intersections(&mesh, &Bvh::build(&mesh)).pairs;
+        let d = defects(&mesh, &pairs);
+        let c = d.counts();
+        let got = [
+            c.self_intersections,
+            c.boundary_loops,
+            c.non_manifold_edges,
+            c.non_manifold_vertices,
+            c.inconsistent_edges,
+            c.degenerate,
+        ];
+        assert_eq!(got, want, "{name}");
+        let s = MeshStats::of(&mesh);
+        assert_eq!(c.non_manifold_edges, s.non_manifold_edges, "{name}");
+        assert_eq!(c.inconsistent_edges, s.inconsistent_edges, "{name}");
+        assert_eq!(c.degenerate, s.degenerate_triangles, "{name}");
+        let table = EdgeTable::of(&mesh);
+        let loops = d.group(DefectKind::BoundaryLoop);
+        let on_loops: usize = loops.iter().map(|l| l.triangles.len()).sum();
+        assert_eq!(on_loops, s.boundary_edges, "{name}: every boundary edge once");
+        for l in loops {
+            let n = l.vertices.len();
+            let steps = if l.closed { n } else { n - 1 };
+            for i in 0..steps {
+                let (a, b) = (l.vertices[i], l.vertices[(i + 1) % n]);
+                assert_eq!(table.find(a, b).map(|e| e.uses()), Some(1), "{name}: {a}–{b} is a boundary edge");
+            }
+        }
+        assert_eq!(d.volume.reason, s.volume_reason, "{name}");
+        assert_eq!(d.volume.blocked_by.is_empty(), s.volume.is_some(), "{name}");
+    }
+}
+
+/// `PROVENANCE.md` counts on the file's indices as written; the loader merges identical
+/// positions first. Where that changes nothing (car-infiniti: 54 non-manifold edges, 48
+/// pinched vertices) the counts are the same; the teapot's 38 pinched vertices are fans split
+/// by its 403 duplicated positions (seams through the lid and body poles): built unwelded it
+/// has 38, welded 1.
+#[test]
+fn pinched_vertices_match_provenance() {
+    use meshscope::check::pinched::pinched_vertices;
+    let Some(dir) = meshscope::testing::models_dir() else { return };
+    let car = load_model("car-infiniti-q50.obj").unwrap();
+    assert_eq!(pinched_vertices(&car).len(), 48);
+    assert_eq!(meshscope::MeshStats::of(&car).non_manifold_edges, 54);
+    // The teapot's `v` and `f` lines taken as written (plain positive indices).
+    let text = std::fs::read_to_string(dir.join("teapot.obj")).unwrap();
+    let (mut p, mut t) = (Vec::new(), Vec::new());
+    for line in text.lines() {
+        let f: Vec<&str> = line.split_whitespace().collect();
+        match f.first() {
+            Some(&"v") => p.push(Vec3::new(f[1].parse().unwrap(), f[2].parse().unwrap(), f[3].parse().unwrap())),
+            Some(&"f") => {
+                let i: Vec<u32> = f[1..].iter().map(|s| s.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect();
+                for k in 1..i.len() - 1 {
+                    t.push([i[0], i[k], i[k + 1]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    assert_eq!(pinched_vertices(&single_part(p, t)).len(), 38);
+    assert_eq!(pinched_vertices(&load_model("teapot.obj").unwrap()).len(), 1);
+}
