@@ -29,7 +29,7 @@ pub mod predicates;
 pub mod self_intersect;
 
 use crate::bounds::Aabb;
-use crate::bvh::sah::Bvh;
+use crate::bvh::Bvh;
 use crate::mesh::Mesh;
 use glam::{DMat4, DVec3, Mat3, Vec3};
 use serde::Serialize;
