@@ -8,7 +8,7 @@
 //! MODELS_DIR defaults to `$MESHSCOPE_MODELS` or `../../shared/models`. `--brute` also runs
 //! the O(n²) reference on the models under 30k triangles and checks the pair sets agree.
 
-use meshscope::bvh::sah::Bvh;
+use meshscope::bvh::Bvh;
 use meshscope::collide::self_intersect::{brute_force_self, self_intersections};
 use meshscope::{MaterialLibraries, Mesh, Progress};
 use std::path::PathBuf;

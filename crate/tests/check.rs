@@ -3,7 +3,7 @@
 //! The model tests skip when `../shared/models` is absent (fail instead under CI=true).
 
 use glam::Vec3;
-use meshscope::bvh::sah::Bvh;
+use meshscope::bvh::Bvh;
 use meshscope::collide::self_intersect::{brute_force_self, embedded_fans, self_intersections};
 use meshscope::testing::{load_model, single_part};
 use meshscope::Mesh;

@@ -57,8 +57,9 @@
 //! in WASM); a pair whose boxes overlap is then skipped if it shares a certified vertex, and
 //! only the rest reach a predicate: the neighbour rule, or the exact triangle test.
 
-use super::predicates::{collinear, orient3d_sign, segment_triangle, triangles_intersect};
-use crate::bvh::sah::{Bvh, Node};
+use super::predicates::{collinear, segment_triangle, triangles_intersect};
+use crate::bvh::{Bvh, Node};
+use crate::geom::predicates::{orient2d_sign as o2, orient3d_sign, proj};
 use crate::mesh::Mesh;
 use glam::{DVec3, Vec3, Vec4};
 use serde::Serialize;
@@ -603,26 +604,6 @@ fn decide(ti: &[u32; 3], tc: &[Vec3; 3], ui: &[u32; 3], uc: &[Vec3; 3], stats: &
 
 /// 2D point (one coordinate projection).
 type P2 = [f64; 2];
-
-/// Projection dropping axis k.
-#[inline]
-fn proj(p: DVec3, k: usize) -> P2 {
-    match k {
-        0 => [p.y, p.z],
-        1 => [p.z, p.x],
-        _ => [p.x, p.y],
-    }
-}
-
-#[inline]
-fn o2(a: P2, b: P2, c: P2) -> i8 {
-    let d = robust::orient2d(
-        robust::Coord { x: a[0], y: a[1] },
-        robust::Coord { x: b[0], y: b[1] },
-        robust::Coord { x: c[0], y: c[1] },
-    );
-    (d > 0.0) as i8 - (d < 0.0) as i8
-}
 
 /// A coordinate projection in which triangle abc keeps a non-zero area, and its orientation
 /// sign there; `None` for collinear corners.
