@@ -15,6 +15,7 @@ pub mod geom;
 pub mod mesh;
 pub mod obj;
 pub mod progress;
+pub mod section;
 pub mod simplify;
 pub mod sphere;
 pub mod stats;

@@ -1,5 +1,6 @@
 //! Inspection kernels against brute force: self-intersections (random soups full of shared
-//! vertices, coplanar and zero-area triangles; perturbed real meshes; every shared model).
+//! vertices, coplanar and zero-area triangles; perturbed real meshes; every shared model),
+//! defects by location, section planes.
 //! The model tests skip when `../shared/models` is absent (fail instead under CI=true).
 
 use glam::Vec3;
@@ -292,4 +293,113 @@ fn pinched_vertices_match_provenance() {
     }
     assert_eq!(pinched_vertices(&single_part(p, t)).len(), 38);
     assert_eq!(pinched_vertices(&load_model("teapot.obj").unwrap()).len(), 1);
+}
+
+/// An icosphere of radius 1: the icosahedron split `levels` times, pushed onto the sphere.
+fn icosphere(levels: u32) -> Mesh {
+    let t = (1.0 + 5f32.sqrt()) / 2.0;
+    let mut p: Vec<Vec3> = [
+        [-1., t, 0.], [1., t, 0.], [-1., -t, 0.], [1., -t, 0.],
+        [0., -1., t], [0., 1., t], [0., -1., -t], [0., 1., -t],
+        [t, 0., -1.], [t, 0., 1.], [-t, 0., -1.], [-t, 0., 1.],
+    ]
+    .iter()
+    .map(|&a| Vec3::from(a).normalize())
+    .collect();
+    let mut f: Vec<[u32; 3]> = vec![
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2],
+        [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5],
+        [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+    ];
+    for _ in 0..levels {
+        let mut mid = std::collections::HashMap::new();
+        let mut m = |a: u32, b: u32, p: &mut Vec<Vec3>| {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                p.push(((p[a as usize] + p[b as usize]) * 0.5).normalize());
+                p.len() as u32 - 1
+            })
+        };
+        f = f
+            .iter()
+            .flat_map(|&[a, b, c]| {
+                let (ab, bc, ca) = (m(a, b, &mut p), m(b, c, &mut p), m(c, a, &mut p));
+                [[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]
+            })
+            .collect();
+    }
+    single_part(p, f)
+}
+
+/// A sphere's sections are circles: a fine icosphere's polygons come within its tessellation
+/// of 2πρ and πρ², closed, one loop each; the cap covers the loop's area.
+#[test]
+fn sphere_sections_are_circles() {
+    use meshscope::section::{section, Plane};
+    let s = icosphere(5);
+    let bvh = Bvh::build(&s);
+    for h in [0.0, 0.3, -0.55, 0.8] {
+        for axis in 0..3 {
+            let c = section(&s, &bvh, &Plane::axis(axis, h));
+            let rho = (1.0 - h * h).sqrt();
+            assert_eq!(c.polylines.len(), 1);
+            assert!(c.polylines[0].closed);
+            let (len, area) = (2.0 * std::f64::consts::PI * rho, std::f64::consts::PI * rho * rho);
+            assert!((c.length / len - 1.0).abs() < 0.005, "h {h}: length {} vs {len}", c.length);
+            assert!((c.area / area - 1.0).abs() < 0.01, "h {h}: area {} vs {area}", c.area);
+            assert!((c.signed_area - c.area).abs() < 1e-12);
+            let cap: f64 = c
+                .cap_triangles
+                .iter()
+                .map(|t| {
+                    let [a, b, d] = t.map(|i| glam::DVec3::from_array(c.cap_points[i as usize]));
+                    (b - a).cross(d - a).length() * 0.5
+                })
+                .sum();
+            assert!((cap - c.area).abs() < 1e-9 * area, "cap {cap} vs {}", c.area);
+        }
+    }
+    // A tilted plane through the centre: a great circle.
+    let c = section(&s, &bvh, &Plane::through(glam::DVec3::ZERO, glam::DVec3::new(1.0, 2.0, -0.5)).unwrap());
+    assert!((c.length / (2.0 * std::f64::consts::PI) - 1.0).abs() < 0.005);
+}
+
+/// Real meshes at random planes: the tree's section equals the one over every triangle, loops
+/// of closed meshes are all closed, and the cap covers the enclosed area.
+#[test]
+fn sections_agree_with_brute_force() {
+    use meshscope::section::{section, section_brute_force, Plane};
+    let mut seed = 0x2545f4914f6cdd1du64;
+    let mut r = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for name in ["spot.obj", "armadillo.obj", "fandisk.obj", "stanford-bunny.obj", "car-infiniti-q50.obj"] {
+        let Some(mesh) = load_model(name) else { return };
+        let bvh = Bvh::build(&mesh);
+        let b = mesh.bbox();
+        let closed = meshscope::MeshStats::of(&mesh).closed;
+        for i in 0..12 {
+            let at = b.min.as_dvec3() + (b.max - b.min).as_dvec3() * glam::DVec3::new(r(), r(), r());
+            let plane = if i % 3 == 0 {
+                // Axis planes through a vertex's coordinate: vertices exactly on the plane.
+                let v = mesh.positions()[(r() * mesh.positions().len() as f64) as usize];
+                Plane::axis(i % 3, v[i % 3] as f64)
+            } else {
+                Plane::through(at, glam::DVec3::new(r() - 0.5, r() - 0.5, r() - 0.5)).unwrap()
+            };
+            let fast = section(&mesh, &bvh, &plane);
+            let slow = section_brute_force(&mesh, &plane);
+            // The same triangles cut, chained the same way: equal to the bit.
+            assert_eq!(fast.cut_triangles, slow.cut_triangles, "{name} {plane:?}");
+            assert_eq!(fast.polylines, slow.polylines, "{name} {plane:?}");
+            assert_eq!((fast.length, fast.area, &fast.cap_triangles), (slow.length, slow.area, &slow.cap_triangles));
+            if closed {
+                assert!(fast.polylines.iter().all(|l| l.closed), "{name}: a closed mesh's loops close");
+                assert!(fast.area >= 0.0 && (fast.signed_area - fast.area).abs() <= 1e-9 * fast.area.max(1.0));
+            }
+            assert!(fast.nodes_visited <= bvh.node_count());
+        }
+    }
 }
