@@ -12,6 +12,7 @@ pub mod distance;
 pub mod error;
 pub mod export;
 pub mod geom;
+pub mod measure;
 pub mod mesh;
 pub mod obj;
 pub mod progress;

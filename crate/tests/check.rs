@@ -403,3 +403,73 @@ fn sections_agree_with_brute_force() {
         }
     }
 }
+
+/// A pose: scale about the origin, rotation (radians, about x then y then z), translation.
+fn pose(scale: f64, rot: [f64; 3], shift: [f64; 3]) -> glam::DMat4 {
+    let r = glam::DQuat::from_euler(glam::EulerRot::ZYX, rot[2], rot[1], rot[0]);
+    glam::DMat4::from_scale_rotation_translation(glam::DVec3::splat(scale), r, glam::DVec3::from(shift))
+}
+
+/// Clearance through both trees equals the minimum over every triangle pair, for posed real
+/// meshes apart, near and touching; the closest points are that far apart.
+#[test]
+fn clearance_agrees_with_brute_force() {
+    use meshscope::measure::{clearance, clearance_brute_force};
+    let (Some(a), Some(b)) = (load_model("suzanne.obj"), load_model("groups.obj")) else { return };
+    let (ta, tb) = (Bvh::build(&a), Bvh::build(&b));
+    // groups.obj is about 9 wide, suzanne about 2.7: B shrunk and moved round A.
+    for (i, shift) in [[4.0, 0.0, 0.0], [0.0, 2.2, 0.3], [-1.0, -1.5, 2.0], [0.3, 0.2, 0.1]].into_iter().enumerate() {
+        let pose_a = pose(1.0 + 0.1 * i as f64, [0.1 * i as f64, 0.0, 0.3], [0.0; 3]);
+        let pose_b = pose(0.25, [0.5, -0.2 * i as f64, 1.0], shift);
+        let fast = clearance(&a, &ta, pose_a, &b, &tb, pose_b).unwrap();
+        let slow = clearance_brute_force(&a, pose_a, &b, pose_b).unwrap();
+        assert_eq!(fast.distance, slow.distance, "shift {shift:?}");
+        assert_eq!(fast.touching, slow.touching);
+        let gap = (glam::DVec3::from(fast.point_a) - glam::DVec3::from(fast.point_b)).length();
+        assert!((gap - fast.distance).abs() <= 1e-9 * (1.0 + fast.distance), "{gap} vs {}", fast.distance);
+        assert!(fast.triangle_pairs < slow.triangle_pairs / 10, "the trees prune: {}", fast.triangle_pairs);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// Random soups, random poses: the trees' clearance is the brute force's.
+    #[test]
+    fn soup_clearance_agrees_with_brute_force(
+        ta in prop::collection::vec(prop::array::uniform3(prop::array::uniform3(-1.0f32..1.0)), 1..40),
+        tb in prop::collection::vec(prop::array::uniform3(prop::array::uniform3(-1.0f32..1.0)), 1..40),
+        shift in prop::array::uniform3(-3.0f64..3.0),
+        rot in prop::array::uniform3(-3.2f64..3.2),
+        scale in 0.2f64..3.0,
+    ) {
+        use meshscope::measure::{clearance, clearance_brute_force};
+        let soup = |t: &[[[f32; 3]; 3]]| {
+            let p = t.iter().flatten().map(|&c| Vec3::from(c)).collect();
+            single_part(p, (0..t.len() as u32).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect())
+        };
+        let (a, b) = (soup(&ta), soup(&tb));
+        let pose_b = pose(scale, rot, shift);
+        let fast = clearance(&a, &Bvh::build(&a), glam::DMat4::IDENTITY, &b, &Bvh::build(&b), pose_b).unwrap();
+        let slow = clearance_brute_force(&a, glam::DMat4::IDENTITY, &b, pose_b).unwrap();
+        prop_assert_eq!(fast.distance, slow.distance);
+    }
+}
+
+/// The A/B ramp: each vertex's distance to the other surface through the tree equals the
+/// minimum over every triangle, posed or not.
+#[test]
+fn vertex_distances_agree_with_brute_force() {
+    use meshscope::measure::{vertex_distances, vertex_distances_brute_force};
+    let (Some(a), Some(b)) = (load_model("suzanne.obj"), load_model("spot.obj")) else { return };
+    let tb = Bvh::build(&b);
+    for (pa, pb) in [
+        (glam::DMat4::IDENTITY, glam::DMat4::IDENTITY),
+        (pose(0.5, [0.3, 0.0, 0.0], [0.2, 0.0, 0.0]), pose(2.0, [0.0, 1.0, 0.5], [0.0, -0.5, 0.3])),
+    ] {
+        let fast = vertex_distances(&a, pa, &b, &tb, pb);
+        let slow = vertex_distances_brute_force(&a, pa, &b, pb);
+        assert_eq!(fast, slow);
+        assert!(fast.iter().all(|d| d.is_finite() && *d >= 0.0));
+    }
+}
