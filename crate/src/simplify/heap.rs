@@ -8,7 +8,7 @@
 //! asked to.
 
 use super::state::{Run, State};
-use super::stop;
+use super::{stop, StopReason};
 use crate::error::Result;
 use crate::progress::Progress;
 
@@ -122,7 +122,7 @@ pub(super) fn run(
     max_error: Option<f64>,
     progress: &mut Progress,
     run: &mut Run,
-) -> Result<&'static str> {
+) -> Result<StopReason> {
     if target.is_some_and(|t| st.live <= t) {
         return Ok(stop::TARGET_REACHED);
     }

@@ -14,7 +14,7 @@
 import type { App } from '../app';
 import { LevelCommand, showAlone } from '../commands/level';
 import { CoreError } from '../worker/client';
-import type { SimplifyOptions, SimplifyReport } from '../worker/features/simplify';
+import type { SimplifyOptions, SimplifyReport } from '../worker/protocol';
 import { Chart } from './chart';
 import { h } from './dom';
 import { download, fileName } from './download';
@@ -296,7 +296,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
         report.id,
         `${count(report.trianglesOut)} triangles (${((100 * report.trianglesOut) / total).toFixed(1)}% of ${count(report.originalTriangles)}), ` +
           `error max ${pct(report.error.max)} / mean ${pct(report.error.mean)} of the diagonal, ${num(report.ms)} ms` +
-          (report.stop === 'target reached' || report.stop === 'passes done' ? '' : ` — ${report.stop}`),
+          (report.stop === 'target-reached' || report.stop === 'passes-done' ? '' : ` — ${report.stopNote}`),
         'done',
         report.trianglesOut,
       );
@@ -304,7 +304,7 @@ export function setupSimplifyPanel(root: HTMLElement, app: App): void {
       if (err instanceof CoreError && err.cancelled) tell(m.id, 'Cancelled: nothing changed.', 'cancelled');
       else {
         tell(m.id, err instanceof Error ? err.message : String(err), 'error');
-        if (err instanceof CoreError && err.kind === 'crashed') app.fail(m.name, err);
+        if (err instanceof CoreError && err.code === 'crashed') app.fail(m.name, err);
       }
     } finally {
       busy = null;
