@@ -45,11 +45,6 @@ fn load(dir: &std::path::Path, name: &str) -> Mesh {
     meshscope::obj::load(&bytes, &MaterialLibraries::default(), &mut Progress::none()).expect(name).mesh
 }
 
-/// This thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`, nanosecond resolution), so figures stay
-/// meaningful on a loaded machine; wall time where that clock is missing.
-#[derive(Clone, Copy)]
-struct Timer(Instant, Option<u64>);
-
 #[repr(C)]
 struct Timespec {
     sec: i64,
@@ -60,27 +55,17 @@ extern "C" {
     fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
 }
 
-fn cpu_ns() -> Option<u64> {
-    if !cfg!(target_os = "linux") {
-        return None;
-    }
+/// This thread's CPU time in ms (`CLOCK_THREAD_CPUTIME_ID`, nanosecond resolution), so figures
+/// stay meaningful on a loaded machine; wall time since the first call where that clock is
+/// missing.
+fn clock_ms() -> f64 {
+    static START: std::sync::OnceLock<Instant> = std::sync::OnceLock::new();
     let mut ts = Timespec { sec: 0, nsec: 0 };
     // SAFETY: a valid out-pointer; clock 3 is CLOCK_THREAD_CPUTIME_ID on Linux.
-    let r = unsafe { clock_gettime(3, &mut ts) };
-    (r == 0).then(|| ts.sec as u64 * 1_000_000_000 + ts.nsec as u64)
-}
-
-impl Timer {
-    fn now() -> Timer {
-        Timer(Instant::now(), cpu_ns())
+    if cfg!(target_os = "linux") && unsafe { clock_gettime(3, &mut ts) } == 0 {
+        return ts.sec as f64 * 1e3 + ts.nsec as f64 / 1e6;
     }
-}
-
-fn ms(t: Timer) -> f64 {
-    match (t.1, cpu_ns()) {
-        (Some(a), Some(b)) => (b - a) as f64 / 1e6,
-        _ => t.0.elapsed().as_secs_f64() * 1e3,
-    }
+    START.get_or_init(Instant::now).elapsed().as_secs_f64() * 1e3
 }
 
 fn main() {
@@ -99,22 +84,22 @@ fn main() {
     println!("model | triangles | pairs | build ms | first query ms | warm ms (best of {reps}) | stats");
     for &name in models {
         let mesh = load(&dir, name);
-        let t = Timer::now();
+        let t = clock_ms();
         let bvh = Bvh::build(&mesh);
-        let build = ms(t);
-        let t = Timer::now();
+        let build = clock_ms() - t;
+        let t = clock_ms();
         let first = self_intersections(&mesh, &bvh);
-        let first_ms = ms(t);
+        let first_ms = clock_ms() - t;
         // Blocks of queries lasting about 20 ms each; the best block's mean per query.
         let per_block = (20.0 / first_ms.max(0.05)).ceil() as usize;
         let mut best = f64::INFINITY;
         for _ in 0..reps {
-            let t = Timer::now();
+            let t = clock_ms();
             for _ in 0..per_block {
                 let r = std::hint::black_box(self_intersections(&mesh, &bvh));
                 assert_eq!(r.pairs.len(), first.pairs.len());
             }
-            best = best.min(ms(t) / per_block as f64);
+            best = best.min((clock_ms() - t) / per_block as f64);
         }
         println!(
             "{name} | {} | {} | {build:.2} | {first_ms:.2} | {best:.3} | {:?}",
@@ -123,9 +108,9 @@ fn main() {
             first.stats
         );
         if brute && mesh.triangles().len() < 30_000 {
-            let t = Timer::now();
+            let t = clock_ms();
             let b = brute_force_self(&mesh);
-            println!("  brute force: {} pairs in {:.0} ms, equal: {}", b.pairs.len(), ms(t), b.pairs == first.pairs);
+            println!("  brute force: {} pairs in {:.0} ms, equal: {}", b.pairs.len(), (clock_ms() - t), b.pairs == first.pairs);
         }
     }
 }
