@@ -15,3 +15,7 @@ mod materials_per_run;
 mod utf16;
 #[path = "repro/watertight_non_manifold.rs"]
 mod watertight_non_manifold;
+#[path = "repro/simplify_huge_coordinates.rs"]
+mod simplify_huge_coordinates;
+#[path = "repro/level_tree_far_triangle.rs"]
+mod level_tree_far_triangle;
