@@ -5,7 +5,7 @@
 use glam::{DMat3, DMat4, DVec3, Vec3};
 use meshscope::align::principal_frame;
 use meshscope::bvh::levels::{coverage, Fit, LevelTree, Split};
-use meshscope::bvh::sah::Bvh;
+use meshscope::bvh::Bvh;
 use meshscope::collide::transformed_copy;
 use meshscope::distance::surface_distance;
 use meshscope::simplify::{simplify, Method, Options, Target};

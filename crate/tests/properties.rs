@@ -22,7 +22,7 @@ mod oracle;
 
 use glam::{DMat3, DMat4, DVec3, Vec3};
 use meshscope::bvh::levels::{Fit, LevelTree, Split};
-use meshscope::bvh::sah::Bvh;
+use meshscope::bvh::Bvh;
 use meshscope::collide::{self, brute_force, bvtt, transformed_copy, triangles_intersect};
 use meshscope::simplify::{simplify, Method, Options, Target};
 use meshscope::testing::{load_model, models_dir, single_part};

@@ -9,7 +9,7 @@ use glam::DMat4;
 use libfuzzer_sys::arbitrary::{Result, Unstructured};
 use libfuzzer_sys::fuzz_target;
 use meshscope::bvh::levels::{Fit, LevelTree, Split};
-use meshscope::bvh::sah::Bvh;
+use meshscope::bvh::Bvh;
 use meshscope::collide::{brute_force, bvtt, classic};
 use meshscope_fuzz::{mesh_of, oracle_pairs, pose, soup};
 
