@@ -50,8 +50,8 @@ pub fn triangles_meet(a: &Tri, b: &Tri) -> bool {
     for i in 0..3 {
         v.push(sub(a[(i + 1) % 3], a[i]));
         v.push(sub(b[(i + 1) % 3], b[i]));
-        for j in 0..3 {
-            v.push(sub(a[i], b[j]));
+        for &bj in b {
+            v.push(sub(a[i], bj));
         }
     }
     if v.iter().any(|&s| separates(s, a, b)) {
