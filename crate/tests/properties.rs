@@ -25,7 +25,7 @@ use meshscope::bvh::levels::{Fit, LevelTree, Split};
 use meshscope::bvh::Bvh;
 use meshscope::collide::{self, brute_force, bvtt, transformed_copy, triangles_intersect};
 use meshscope::simplify::{simplify, Method, Options, Target};
-use meshscope::testing::{load_model, models_dir, single_part};
+use meshscope::testing::{cube, load_model, models_dir, single_part};
 use meshscope::{stats, volume, Mesh, Progress};
 use proptest::prelude::*;
 
@@ -82,25 +82,24 @@ proptest! {
 
 // ---------------------------------------------------------------- meshes and poses
 
-/// A closed, consistently oriented torus of `nu`×`nv` quads, radii perturbed by `noise`.
-fn torus(nu: u32, nv: u32, noise: &[f32]) -> Mesh {
-    let mut p = Vec::new();
-    for i in 0..nu {
-        for j in 0..nv {
-            let (u, v) = (i as f32 / nu as f32 * std::f32::consts::TAU, j as f32 / nv as f32 * std::f32::consts::TAU);
-            let r = 1.0 + 0.2 * noise[(i * nv + j) as usize % noise.len()];
-            p.push(Vec3::new((3.0 + r * v.cos()) * u.cos(), (3.0 + r * v.cos()) * u.sin(), r * v.sin()));
-        }
-    }
-    let id = |i: u32, j: u32| (i % nu) * nv + (j % nv);
-    let mut t = Vec::new();
-    for i in 0..nu {
-        for j in 0..nv {
-            t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    single_part(p, t)
+/// The closed cube [−1, 1]³ with each of its 8 corners moved by up to ±0.45 on each axis
+/// (`noise`, cycled): closed and consistently oriented whatever the noise, and irregular.
+fn noisy_cube(noise: &[f32]) -> Mesh {
+    let cube = cube(2.0, Vec3::splat(-1.0));
+    let p = cube
+        .positions()
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            v + 0.45
+                * Vec3::new(
+                    noise[(3 * i) % noise.len()],
+                    noise[(3 * i + 1) % noise.len()],
+                    noise[(3 * i + 2) % noise.len()],
+                )
+        })
+        .collect();
+    single_part(p, cube.triangles().to_vec())
 }
 
 fn general_pose() -> impl Strategy<Value = (f64, DMat4)> {
@@ -126,7 +125,7 @@ fn exact_pose() -> impl Strategy<Value = (f64, DMat4)> {
 }
 
 fn volume_of(m: &Mesh) -> f64 {
-    volume::enclosed_volume(m, &meshscope::topology::Topology::of(m)).expect("a closed torus has a volume")
+    volume::enclosed_volume(m, &meshscope::topology::Topology::of(m)).expect("a closed mesh has a volume")
 }
 
 /// Relative error the f32 rounding of world coordinates allows: a few ulps of the largest
@@ -141,7 +140,7 @@ proptest! {
 
     #[test]
     fn volume_and_area_follow_rigid_motions_and_scale(noise in prop::collection::vec(-1.0f32..1.0, 1..64), (s, pose) in general_pose()) {
-        let m = torus(24, 12, &noise);
+        let m = noisy_cube(&noise);
         let w = transformed_copy(&m, &pose);
         let tol = rounding_tolerance(&w);
         let (v, v2) = (volume_of(&m), volume_of(&w));
@@ -175,8 +174,8 @@ proptest! {
         turn in prop::array::uniform3(-30.0f64..30.0),
         shift in prop::array::uniform3(-1.0f64..1.0),
     ) {
-        // B near A: A's pose, then a small relative motion, so the tori overlap in most cases.
-        let (a, b) = (torus(16, 8, &noise), torus(12, 6, &noise[1..]));
+        // B near A: A's pose, then a small relative motion, so the cubes overlap in most cases.
+        let (a, b) = (noisy_cube(&noise), noisy_cube(&noise[1..]));
         let pose_b = pose_a * collide::pose(1.0, DVec3::from(turn), DVec3::from(shift));
         let got = bvtt::collide(&a, &Bvh::build(&a), pose_a, &b, &Bvh::build(&b), pose_b);
         let (a2, b2) = (transformed_copy(&a, &pose_a), transformed_copy(&b, &pose_b));
@@ -232,6 +231,24 @@ fn simplify_keeps_every_invariant_on_every_shared_model() {
             let outcome = std::panic::catch_unwind(|| checks::check_simplified(&m, &r, method == Method::Qem));
             assert!(outcome.is_ok(), "{name} {method:?} at {ratio}: an invariant broke (message above)");
         }
+    }
+}
+
+/// Triangles with a repeated index in the input (what `f 1 1 2` loads as) carry no edge: every
+/// simplification that runs leaves them out, and never makes new ones.
+#[test]
+fn simplify_drops_collapsed_input_triangles() {
+    let Some(m) = load_model("armadillo.obj") else { return };
+    let mut tris = m.triangles().to_vec();
+    let n = tris.len() as u32;
+    tris.extend((0..50).map(|k| [k, k, (k * 7 + 1) % n]));
+    tris.push([9, 9, 9]);
+    let with = single_part(m.positions().to_vec(), tris);
+    for method in [Method::Qem, Method::Classic] {
+        let o = Options { method, target: Target { ratio: Some(0.5), ..Target::default() }, ..Options::default() };
+        let r = simplify(&with, &o, &mut Progress::none()).unwrap();
+        checks::check_simplified(&with, &r, method == Method::Qem);
+        assert!(r.mesh.triangles().iter().all(|t| t[0] != t[1] && t[1] != t[2] && t[2] != t[0]), "{method:?}");
     }
 }
 

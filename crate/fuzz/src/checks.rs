@@ -128,15 +128,17 @@ pub fn check_simplified(input: &Mesh, r: &Simplified, qem: bool) {
     assert_eq!(r.vertices_out, out.positions().len());
     assert!(r.triangles_out <= r.triangles_in, "{} out of {}", r.triangles_out, r.triangles_in);
     assert_eq!(out.parts(), input.parts(), "the part table is kept");
-    // Triangles with a repeated index are only those the input had (they carry no edge, so
-    // no collapse touches them); none is created.
+    // A run drops the input's triangles with a repeated index (they carry no edge) and creates
+    // none. "Nothing to do" returns the input either as it was (classic) or without those
+    // triangles (qem): nothing else changes.
     let collapsed = |m: &Mesh| m.triangles().iter().filter(|t| t[0] == t[1] || t[1] == t[2] || t[0] == t[2]).count();
-    assert!(
-        collapsed(out) <= collapsed(input),
-        "repeated indices created: {} from {}",
-        collapsed(out),
-        collapsed(input)
-    );
+    let (n, c) = (input.triangles().len(), collapsed(input));
+    if r.stop == meshscope::simplify::stop::AT_OR_ABOVE_INPUT {
+        let kept = (out.triangles().len(), collapsed(out));
+        assert!(kept == (n, c) || kept == (n - c, 0), "nothing to do, yet {kept:?} from {n} with {c} collapsed");
+    } else {
+        assert_eq!(collapsed(out), 0, "repeated indices in the output ({c} in the input)");
+    }
     assert!(r.max_error_estimate.is_finite() && r.max_error_estimate >= 0.0);
     if qem {
         let slivers = |m: &Mesh| (0..m.triangles().len()).filter(|&t| zero_area(m, t)).count();
