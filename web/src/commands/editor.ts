@@ -4,10 +4,8 @@
 // these; nothing else writes to the mirror.
 
 import type { CallOptions, CoreClient } from '../worker/client';
-import type { MeshBuffers, MeshStats, NamedBytes } from '../worker/protocol';
-import type { SimplifyOptions, SimplifyReport } from '../worker/features/simplify';
-import type { BoxStats } from '../worker/protocol';
-import { matrixOf, placeNext, placementOf, type Placement } from '../state/placement';
+import type { BoxStats, MeshBuffers, MeshStats, NamedBytes, SimplifyOptions, SimplifyReport } from '../worker/protocol';
+import type { Placement } from '../state/placement';
 import type { ModelEntry, ModelPatch, SceneState } from '../state/scene';
 import { paletteColor } from '../viewer/model-view';
 
@@ -17,8 +15,6 @@ export interface ModelObjects {
   prepareCopy(id: number, source: number): boolean;
   dispose(id: number): void;
 }
-
-const GAP = 0.25;
 
 export class SceneEditor {
   /** Deleted entries: the core keeps their mesh so undo can bring them back. */
@@ -41,10 +37,11 @@ export class SceneEditor {
   /** Opens one file as a new model, placed next to the others unless `placement` says where. */
   async load(name: string, bytes: ArrayBuffer, materials: NamedBytes[], options: CallOptions, placement?: Placement): Promise<number> {
     const unique = this.uniqueName(name);
-    const { info, buffers } = await this.core.call('load', { name: unique, bytes, materials }, { ...options, transfer: [bytes, ...materials.map((m) => m.bytes)] });
-    const p = placement ?? placeNext(this.scene.models, info.stats);
-    await this.core.call('setTransform', { id: info.id, matrix: matrixOf(p) });
     const color = paletteColor(this.colours++);
+    const args = { name, bytes, materials, color, ...(placement ? { placement } : {}) };
+    const { info, buffers } = await this.core.call('load', args, { ...options, transfer: [bytes, ...materials.map((m) => m.bytes)] });
+    if (info.name !== unique) await this.core.call('update', { id: info.id, patch: { name: unique } });
+    const p = info.placement;
     this.objects.prepare(info.id, buffers, info.stats, p, color);
     this.scene.add({ id: info.id, name: unique, stats: info.stats, warnings: info.warnings, color, placement: p, visible: true, up: 'y' });
     return info.id;
@@ -53,14 +50,14 @@ export class SceneEditor {
   async update(id: number, patch: ModelPatch): Promise<void> {
     const m = this.scene.get(id);
     if (!m) throw new Error(`model ${id} is not in the scene`);
-    if (patch.placement) await this.core.call('setTransform', { id, matrix: matrixOf(patch.placement) });
-    if (patch.name !== undefined && patch.name !== m.name) await this.core.call('rename', { id, name: patch.name });
-    this.scene.patch(id, patch);
+    const { info } = await this.core.call('update', { id, patch });
+    this.scene.patch(id, patch.name !== undefined ? { ...patch, name: info.name } : patch);
   }
 
   async delete(id: number): Promise<void> {
     const m = this.scene.get(id);
     if (!m) throw new Error(`model ${id} is not in the scene`);
+    await this.core.call('delete', { id });
     this.tombstones.set(id, m);
     this.scene.remove(id);
   }
@@ -68,6 +65,7 @@ export class SceneEditor {
   async restore(id: number): Promise<void> {
     const m = this.tombstones.get(id);
     if (!m) throw new Error(`model ${id} can no longer be brought back`);
+    await this.core.call('restore', { id });
     this.tombstones.delete(id);
     this.scene.add(m);
   }
@@ -76,20 +74,16 @@ export class SceneEditor {
   async purge(id: number): Promise<void> {
     if (!this.tombstones.delete(id)) return;
     this.objects.dispose(id);
-    await this.core.call('remove', { id });
+    await this.core.call('purge', { id });
   }
 
   /** A copy beside its source: shares the core's immutable mesh (and its trees), nothing else. */
   async copy(id: number): Promise<number> {
     const src = this.scene.get(id);
     if (!src) throw new Error(`model ${id} is not in the scene`);
-    const name = this.uniqueName(src.name);
-    const { info } = await this.core.call('copy', { id, name });
-    const box = await this.core.call('placedBox', { id });
-    const p = src.placement;
-    const placement: Placement = { ...p, position: [p.position[0] + box.max[0] - box.min[0] + GAP, p.position[1], p.position[2]] };
-    await this.core.call('setTransform', { id: info.id, matrix: matrixOf(placement) });
     const color = paletteColor(this.colours++);
+    const { info } = await this.core.call('copy', { id, color });
+    const { name, placement } = info;
     this.objects.prepareCopy(info.id, id);
     this.scene.add({ ...src, id: info.id, name, placement, color, visible: true });
     return info.id;
@@ -102,26 +96,24 @@ export class SceneEditor {
     const { report, info, buffers } = await this.core.call('simplify', { id: source, options }, call);
     const id = info.id;
     try {
-      const name = this.uniqueName(info.name);
-      if (name !== info.name) await this.core.call('rename', { id, name });
-      await this.core.call('setTransform', { id, matrix: matrixOf(src.placement) });
+      const name = info.name;
       this.objects.prepare(id, buffers, info.stats, src.placement, src.color);
       this.scene.add({ id, name, stats: info.stats, warnings: info.warnings, color: src.color, placement: src.placement, visible: true, up: src.up });
       return report;
     } catch (err) {
-      void this.core.call('remove', { id }).catch(() => {});
+      void this.core.call('purge', { id }).catch(() => {});
       throw err;
     }
   }
 
   /** The box around model `id` as placed, or as it would be under `placement` (nothing moves). */
   placedBox(id: number, placement?: Placement): Promise<BoxStats> {
-    return this.core.call('placedBox', placement ? { id, matrix: matrixOf(placement) } : { id });
+    return this.core.call('placedBox', placement ? { id, placement } : { id });
   }
 
   /** The placement that puts model `id` on its principal axes (scale and centroid kept). */
   async alignedPlacement(id: number): Promise<Placement> {
-    return placementOf(await this.core.call('alignedTransform', { id }));
+    return this.core.call('alignedPlacement', { id });
   }
 
   /** The crash replay could not rebuild these: they are gone from the core. */
