@@ -21,10 +21,10 @@ fuzz_target!(|data: &[u8]| {
     }
     let ratio = *a as f64 / 255.0;
     let target = match b & 3 {
-        0 => Target { ratio: Some(ratio), triangles: None, max_error: None },
-        1 => Target { ratio: None, triangles: Some(*a as usize), max_error: None },
-        2 => Target { ratio: None, triangles: None, max_error: Some(ratio * ratio * 0.1) },
-        _ => Target { ratio: Some(ratio), triangles: None, max_error: Some(ratio * 0.01) },
+        0 => Target { ratio: Some(ratio), triangles: None, max_error: None, ..Target::default() },
+        1 => Target { ratio: None, triangles: Some(*a as usize), max_error: None, ..Target::default() },
+        2 => Target { ratio: None, triangles: None, max_error: Some(ratio * ratio * 0.1), ..Target::default() },
+        _ => Target { ratio: Some(ratio), triangles: None, max_error: Some(ratio * 0.01), ..Target::default() },
     };
     let lock_border = b & 4 != 0;
     let max_normal_change_deg = [75.0, 180.0, 30.0, 1.0][((b >> 3) & 3) as usize];
@@ -38,7 +38,7 @@ fuzz_target!(|data: &[u8]| {
     }
     // Classic: a ratio (passes until it is reached) or a number of passes.
     let passes = if b & 32 != 0 { Some(1 + (b >> 6) as u32) } else { None };
-    let target = Target { ratio: Some(ratio), triangles: None, max_error: None };
+    let target = Target { ratio: Some(ratio), triangles: None, max_error: None, ..Target::default() };
     let classic = Options { method: Method::Classic, target, passes, ..Options::default() };
     let r = simplify(m, &classic, &mut Progress::none()).unwrap_or_else(|e| panic!("classic {classic:?}: {e}"));
     check_simplified(m, &r, false);

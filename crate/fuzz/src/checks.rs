@@ -133,7 +133,7 @@ pub fn check_simplified(input: &Mesh, r: &Simplified, qem: bool) {
     // triangles (qem): nothing else changes.
     let collapsed = |m: &Mesh| m.triangles().iter().filter(|t| t[0] == t[1] || t[1] == t[2] || t[0] == t[2]).count();
     let (n, c) = (input.triangles().len(), collapsed(input));
-    if r.stop == meshscope::simplify::stop::AT_OR_ABOVE_INPUT {
+    if r.stop == meshscope::simplify::StopReason::AtOrAboveInput {
         let kept = (out.triangles().len(), collapsed(out));
         assert!(kept == (n, c) || kept == (n - c, 0), "nothing to do, yet {kept:?} from {n} with {c} collapsed");
     } else {

@@ -10,7 +10,7 @@ const HUGE_TETRA: &str = "v -3e38 -3e38 -3e38\nv 3e38 -3e38 -3e38\nv -3e38 3e38 
 
 fn simplified_positions_are_finite(method: Method) {
     let m = load(HUGE_TETRA.as_bytes(), &MaterialLibraries::default(), &mut Progress::none()).unwrap().mesh;
-    let target = Target { ratio: Some(0.1), triangles: None, max_error: None };
+    let target = Target { ratio: Some(0.1), triangles: None, max_error: None, ..Target::default() };
     let o = Options { method, target, passes: Some(1), ..Options::default() };
     let r = std::panic::catch_unwind(|| simplify(&m, &o, &mut Progress::none()));
     let r = r.unwrap_or_else(|_| panic!("{method:?} panicked on a valid file"));
