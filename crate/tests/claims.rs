@@ -58,8 +58,8 @@ fn armadillo_coverage_per_level_is_the_readme_table() {
     let Some(m) = load_model("armadillo.obj") else { return };
     let volume = meshscope::MeshStats::of(&m).volume.unwrap();
     assert!(printed(volume, 0.232378, 1e-6), "exact volume {volume}");
-    let boxes = LevelTree::build(&m, 12, Split::Varying, Fit::Shrunk);
-    let spheres = SphereTree::build(&m, 12, SphereFit::Exact);
+    let boxes = LevelTree::build(&m, 12, Split::Varying, Fit::Shrunk).unwrap();
+    let spheres = SphereTree::build(&m, 12, SphereFit::Exact).unwrap();
     let want_boxes = [(0, 9.34, 0.01), (3, 4.25, 0.01), (6, 2.19, 0.01), (9, 0.92, 0.01), (12, 0.36, 0.01)];
     // Level 3 is 7.0648 here, which prints as 7.06: the README's 7.07 is off by one in the last
     // digit (reported); pinned to the computed value at the README's precision + 1 digit.

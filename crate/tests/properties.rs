@@ -180,8 +180,8 @@ proptest! {
         let got = bvtt::collide(&a, &Bvh::build(&a), pose_a, &b, &Bvh::build(&b), pose_b);
         let (a2, b2) = (transformed_copy(&a, &pose_a), transformed_copy(&b, &pose_b));
         prop_assert_eq!(&got.pairs, &brute_force(&a2, DMat4::IDENTITY, &b2, DMat4::IDENTITY).pairs);
-        let la = LevelTree::build(&a, 5, Split::Varying, Fit::Shrunk);
-        let lb = LevelTree::build(&b, 5, Split::Varying, Fit::Shrunk);
+        let la = LevelTree::build(&a, 5, Split::Varying, Fit::Shrunk).unwrap();
+        let lb = LevelTree::build(&b, 5, Split::Varying, Fit::Shrunk).unwrap();
         prop_assert_eq!(&meshscope::collide::classic::collide(&a, &la, pose_a, &b, &lb, pose_b).pairs, &got.pairs);
     }
 
@@ -255,7 +255,7 @@ fn simplify_drops_collapsed_input_triangles() {
 #[test]
 fn level_12_and_self_collision_on_every_shared_model() {
     for (name, m) in shared_models() {
-        let tree = LevelTree::build(&m, 12, Split::Varying, Fit::Shrunk);
+        let tree = LevelTree::build(&m, 12, Split::Varying, Fit::Shrunk).unwrap();
         let mut seen = vec![false; m.triangles().len()];
         tree.leaves().flat_map(|i| tree.node_triangles(i)).for_each(|&t| seen[t as usize] = true);
         assert!(seen.iter().all(|&s| s), "{name}: level 12 loses a triangle");

@@ -15,9 +15,9 @@ fn run(u: &mut Unstructured) -> Result<()> {
     let levels = u.int_in_range(0..=8)?;
     let split = if u.arbitrary()? { Split::Fixed } else { Split::Varying };
     let fit = if u.arbitrary()? { Fit::Shrunk } else { Fit::Half };
-    check_level_tree(&m, &LevelTree::build(&m, levels, split, fit));
+    check_level_tree(&m, &LevelTree::build(&m, levels, split, fit).expect("levels 0..=8 are valid"));
     let fit = if u.arbitrary()? { SphereFit::Exact } else { SphereFit::Ritter };
-    check_sphere_tree(&m, &SphereTree::build(&m, levels.min(6), fit));
+    check_sphere_tree(&m, &SphereTree::build(&m, levels.min(6), fit).expect("levels 0..=6 are valid"));
     Ok(())
 }
 

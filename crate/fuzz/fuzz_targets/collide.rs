@@ -31,7 +31,8 @@ fn run(u: &mut Unstructured) -> Result<()> {
     let levels = u.int_in_range(0..=5)?;
     for split in [Split::Fixed, Split::Varying] {
         for fit in [Fit::Shrunk, Fit::Half] {
-            let (la, lb) = (LevelTree::build(&a, levels, split, fit), LevelTree::build(&b, levels, split, fit));
+            let build = |m| LevelTree::build(m, levels, split, fit).expect("levels 0..=5 are valid");
+            let (la, lb) = (build(&a), build(&b));
             let c = classic::collide(&a, &la, pose_a, &b, &lb, pose_b).pairs;
             assert_eq!(c, brute, "classic {split:?} {fit:?} L{levels} vs brute force");
         }

@@ -20,7 +20,7 @@ fn every_node_box_meets_its_triangles() {
     ];
     let positions = tris.iter().flatten().map(|&p| Vec3::from(p)).collect();
     let m = single_part(positions, vec![[0, 1, 2], [3, 4, 5], [6, 7, 8]]);
-    let tree = LevelTree::build(&m, 5, Split::Varying, Fit::Shrunk);
+    let tree = LevelTree::build(&m, 5, Split::Varying, Fit::Shrunk).unwrap();
     for level in 0..=5 {
         for i in level_range(level) {
             let b = tree.node_box(i);
