@@ -213,7 +213,7 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
       ? `${m.name}: ${count(m.stats.triangles)} triangles, a level of ${o?.name ?? 'a removed model'} (${count(lvl.originalTriangles)})`
       : `${m.name}: ${count(m.stats.triangles)} triangles (original)`;
     subject.dataset.triangles = String(m.stats.triangles);
-    if (!tris.value || document.activeElement !== tris) tris.placeholder = String(Math.round(m.stats.triangles / 10));
+    if (!tris.value || document.activeElement !== tris) tris.placeholder = String(Math.round((m.stats.triangles * startRatio) / 100));
 
     const live = app.scene.models.filter((x) => x.level && baseOf(x.id) === orig).flatMap(rowsOf);
     tbody.replaceChildren(
