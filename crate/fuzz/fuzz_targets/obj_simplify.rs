@@ -28,7 +28,7 @@ fuzz_target!(|data: &[u8]| {
     };
     let lock_border = b & 4 != 0;
     let max_normal_change_deg = [75.0, 180.0, 30.0, 1.0][((b >> 3) & 3) as usize];
-    let qem = Options { method: Method::Qem, target, lock_border, passes: None, max_normal_change_deg };
+    let qem = Options { method: Method::Qem, target, lock_border, passes: None, max_normal_change_deg, ..Options::default() };
     let r = simplify(m, &qem, &mut Progress::none()).unwrap_or_else(|e| panic!("qem {qem:?}: {e}"));
     check_simplified(m, &r, true);
     // Known bug, skipped so the search goes past it: classic midpoints overflow f32 near its
