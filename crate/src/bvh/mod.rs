@@ -32,7 +32,6 @@ pub const SAH_DEPTH: usize = 40;
 /// Upper bound on the depth of any tree (root = depth 0): `SAH_DEPTH` + 32 median levels.
 pub const MAX_DEPTH: usize = SAH_DEPTH + 33;
 
-
 /// One 32-byte node: an inner node when `count == 0` (children `index`, `index + 1`), else a
 /// leaf of `count` triangles starting at `index` in the leaf order.
 #[repr(C)]
@@ -62,7 +61,6 @@ impl Node {
     }
 }
 
-
 #[derive(Debug, Clone, Default)]
 pub struct Bvh {
     pub(super) nodes: Vec<Node>,
@@ -70,8 +68,6 @@ pub struct Bvh {
     pub(super) tri_ids: Vec<u32>,
     /// Corners of each leaf-order slot (a copy of the mesh's, for locality).
     pub(super) corners: Vec<[Vec3; 3]>,
-    /// Box (min, max) of each leaf-order slot's triangle, for the per-triangle culls.
-    pub(super) tri_boxes: Vec<[Vec3; 2]>,
 }
 
 impl Bvh {
@@ -97,11 +93,6 @@ impl Bvh {
     /// Corners of each leaf-order slot.
     pub fn leaf_corners(&self) -> &[[Vec3; 3]] {
         &self.corners
-    }
-
-    /// Box `[min, max]` of each leaf-order slot's triangle.
-    pub fn leaf_boxes(&self) -> &[[Vec3; 2]] {
-        &self.tri_boxes
     }
 
     /// Depth of the deepest leaf (root = 0).
@@ -208,5 +199,4 @@ pub(crate) mod testutil {
         }
         mesh(pos, tris)
     }
-
 }

@@ -237,8 +237,14 @@ fn self_intersections_walk(mesh: &Mesh, bvh: &Bvh, leaf_max: usize) -> SelfInter
     // of one's `cert` is an index of the other.
     let idx: Vec<[u32; 3]> = bvh.tri_ids().iter().map(|&t| tris[t as usize]).collect();
     let cert = idx.iter().map(|t| t.map(|v| if embedded[v as usize] { v } else { u32::MAX })).collect();
-    let boxes = bvh.leaf_boxes();
-    let slots = Slots { ids: bvh.tri_ids(), corners: bvh.leaf_corners(), boxes, rows: Slots::rows_of(boxes), idx, cert };
+    // The tree keeps corners only (its build has no box array for the whole mesh); the walk
+    // tests every triangle box many times, so they are made once here, in leaf order.
+    let boxes: Vec<[Vec3; 2]> = bvh
+        .leaf_corners()
+        .iter()
+        .map(|&[a, b, c]| [a.min(b).min(c), a.max(b).max(c)])
+        .collect();
+    let slots = Slots { ids: bvh.tri_ids(), corners: bvh.leaf_corners(), boxes: &boxes, rows: Slots::rows_of(&boxes), idx, cert };
     let walk = walk_nodes(nodes, leaf_max.max(1) as u32);
     let mut tally = Tally::default();
     let mut box_tests = 0u32;

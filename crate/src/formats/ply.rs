@@ -1,6 +1,7 @@
-//! PLY (Stanford polygon files): ASCII, binary little and big endian. Written here: `ply-rs`
-//! 0.1.3 reads into a map per element instance (slow on scans) and panics on some malformed
-//! headers (see the formats README for the measurements).
+//! PLY (Stanford polygon files): ASCII, binary little and big endian. Written here rather than
+//! with `ply-rs` 0.1.3: it reads into a map per element instance, 21× our time on a binary
+//! bunny (248.5 vs 11.5 ms to our welded mesh) and 3.5× on ASCII, and its errors say no place
+//! ("Couldn't find a list element at index 1 … failed to fill whole buffer").
 //!
 //! Read: the `vertex` element's `x y z`, normals (`nx ny nz`), colours (`red green blue`, as
 //! bytes, shorts or floats) and UVs (`u v`, `s t`, `texture_u texture_v`…); the `face`
@@ -284,6 +285,15 @@ impl<'a> Reader<'a> {
     }
 }
 
+/// Counts one element instance, reporting every 65,536.
+fn tick(progress: &mut Progress, done: &mut usize, total: f64) -> Result<()> {
+    if (*done).is_multiple_of(65536) {
+        progress.report("parsing", *done as f64 / total)?;
+    }
+    *done += 1;
+    Ok(())
+}
+
 /// What a vertex property means to us.
 #[derive(Clone, Copy, PartialEq)]
 enum Role {
@@ -354,11 +364,8 @@ pub fn read(bytes: &[u8], progress: &mut Progress) -> Result<(Mesh, Vec<String>)
                     skipped.push(format!("vertex {}", p.name));
                 }
                 for i in 0..e.count {
-                    if i % 65536 == 0 {
-                        progress.report("parsing", done as f64 / total)?;
-                    }
-                    done += 1;
                     let what = || format!("vertex {i}");
+                    tick(progress, &mut done, total)?;
                     r.begin(&what)?;
                     let (mut p, mut n, mut c, mut uv) = ([0f32; 3], [0f32; 3], [0f32; 3], [0f32; 2]);
                     for (prop, &role) in e.properties.iter().zip(&roles) {
@@ -407,11 +414,8 @@ pub fn read(bytes: &[u8], progress: &mut Progress) -> Result<(Mesh, Vec<String>)
                 let mut corners: Vec<u32> = Vec::new();
                 let mut uvs: Vec<u32> = Vec::new();
                 for i in 0..e.count {
-                    if i % 65536 == 0 {
-                        progress.report("parsing", done as f64 / total)?;
-                    }
-                    done += 1;
                     let what = || format!("face {i}");
+                    tick(progress, &mut done, total)?;
                     r.begin(&what)?;
                     corners.clear();
                     uvs.clear();

@@ -11,8 +11,9 @@
 // never waits. The count and the query time stay visible on every tab (mirrored in the footer).
 
 import type { App } from '../app';
+import type { Tool } from './tools';
 import { CoreError } from '../worker/client';
-import type { CollideMethod, LevelsReport, SceneCollision } from '../worker/protocol';
+import type { CollideMethod, Defaults, LevelsReport, SceneCollision } from '../worker/protocol';
 import type { Placement } from '../state/placement';
 import { Highlights, HIGHLIGHT_FOCUS, HIGHLIGHT_OTHER, side } from '../viewer/highlight';
 import { Chart } from './chart';
@@ -34,7 +35,12 @@ declare global {
   }
 }
 
-export function setupCollidePanel(root: HTMLElement, app: App): void {
+export const collideTool: Tool = { id: 'collide', title: 'Collide', setup: setupCollidePanel };
+
+function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): void {
+  const start = defaults.collide;
+  const maxLevels = defaults.limits.maxLevels;
+  const lab = defaults.experiments;
   const highlights = new Highlights(app.viewer);
 
   // ---- status: in the panel and in the footer
@@ -45,11 +51,12 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
   // ---- controls
   const live = h('input', { type: 'checkbox', checked: true, 'data-control': 'live', 'aria-label': 'Check collisions live' });
   const method = h('select', { 'data-control': 'method', 'aria-label': 'Collision method' },
-    h('option', { value: 'bvtt' }, 'bvtt (SAH trees, default)'), h('option', { value: 'classic' }, 'classic 2012 (level trees)'));
-  const levels = h('input', { type: 'number', min: 0, max: 12, step: 1, value: 8, 'data-control': 'levels', 'aria-label': 'Levels' });
+    h('option', { value: 'bvtt', selected: start.method.kind === 'bvtt' }, `bvtt (SAH trees${start.method.kind === 'bvtt' ? ', default' : ''})`),
+    h('option', { value: 'classic', selected: start.method.kind === 'classic' }, 'classic 2012 (level trees)'));
+  const levels = h('input', { type: 'number', min: 0, max: maxLevels, step: 1, value: start.classicLevels, 'data-control': 'levels', 'aria-label': 'Levels' });
   const split = h('select', { 'data-control': 'split', 'aria-label': 'Split rule' },
-    h('option', { value: 'varying' }, 'varying axis'), h('option', { value: 'fixed' }, 'fixed axis'));
-  const classicRow = h('div', { class: 'row', hidden: true }, h('span', {}, 'Levels'), levels, split);
+    h('option', { value: 'varying', selected: start.split === 'varying' }, 'varying axis'), h('option', { value: 'fixed', selected: start.split === 'fixed' }, 'fixed axis'));
+  const classicRow = h('div', { class: 'row', hidden: start.method.kind !== 'classic' }, h('span', {}, 'Levels'), levels, split);
   const legend = h('p', { class: 'note' },
     h('span', { class: 'swatch', style: `display:inline-block;background:${hex(HIGHLIGHT_FOCUS)}` }), ' selected model  ',
     h('span', { class: 'swatch', style: `display:inline-block;background:${hex(HIGHLIGHT_OTHER)}` }), ' the others');
@@ -58,7 +65,7 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
   const listHead = h('h3', { hidden: true }, 'Colliding model pairs');
 
   // ---- levels experiment
-  const runLevels = h('button', { 'data-action': 'levels', title: 'Query time vs levels 0–12 for classic (fixed and varying axis) and bvtt, on the current pair' }, 'Run levels experiment');
+  const runLevels = h('button', { 'data-action': 'levels', title: `Query time vs levels 0–${lab.maxLevels} for classic (fixed and varying axis) and bvtt, on the current pair` }, 'Run levels experiment');
   const levelsStage = h('span', { class: 'note' });
   const levelsBar = h('progress', { max: 1, value: 0 });
   const levelsCancel = h('button', { 'data-action': 'cancel-levels' }, 'Cancel');
@@ -78,7 +85,8 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
   });
 
   // ---- the 2012 experiments table
-  const runTable = h('button', { 'data-action': 'experiments', title: 'Pair counts and query times for LoD 0/1/2 (100%, 50%, 10%) and N = 1, 5, 10 copies of the pair side by side' }, 'Run 2012 experiments');
+  const lods = lab.lodRatios.map((r, k) => `LoD ${k} (${r * 100}%)`);
+  const runTable = h('button', { 'data-action': 'experiments', title: `Pair counts and query times for ${lods.join(', ')} and N = ${lab.copies.join(', ')} copies of the pair side by side` }, 'Run 2012 experiments');
   const tableStage = h('span', { class: 'note' });
   const tableCancel = h('button', { 'data-action': 'cancel-experiments' }, 'Cancel');
   const tableProgress = h('div', { class: 'row', 'data-collide': 'experiments-progress', hidden: true }, tableStage, tableCancel);
@@ -103,11 +111,11 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
     const lines = ['model_a,model_b,triangle_a,triangle_b'];
     const quote = (s: string) => `"${s.replaceAll('"', '""')}"`;
     for (const r of pairRows()) for (const [ta, tb] of r.pairs) lines.push(`${quote(r.a)},${quote(r.b)},${ta},${tb}`);
-    download(fileName(nameOf(last?.focus ?? -1), 'pairs', 'csv'), new Blob([lines.join('\n') + '\n'], { type: 'text/csv' }));
+    download(fileName(fileOf(last?.focus ?? -1), 'pairs', 'csv'), new Blob([lines.join('\n') + '\n'], { type: 'text/csv' }));
   });
   jsonButton.addEventListener('click', () => {
     const body = JSON.stringify({ triangleIds: 'file order after fan triangulation', collisions: pairRows() });
-    download(fileName(nameOf(last?.focus ?? -1), 'pairs', 'json'), new Blob([body], { type: 'application/json' }));
+    download(fileName(fileOf(last?.focus ?? -1), 'pairs', 'json'), new Blob([body], { type: 'application/json' }));
   });
 
   root.append(
@@ -138,7 +146,7 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
 
   const currentMethod = (): CollideMethod => {
     if (method.value !== 'classic') return { kind: 'bvtt' };
-    const l = Math.max(0, Math.min(12, Math.round(Number.isFinite(levels.valueAsNumber) ? levels.valueAsNumber : 8)));
+    const l = Math.max(0, Math.min(maxLevels, Math.round(Number.isFinite(levels.valueAsNumber) ? levels.valueAsNumber : start.classicLevels)));
     return { kind: 'classic', levels: l, split: split.value === 'fixed' ? 'fixed' : 'varying' };
   };
 
@@ -153,6 +161,7 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
     return visibleModels()[0]?.id ?? null;
   };
   const nameOf = (id: number) => app.scene.get(id)?.name ?? `#${id}`;
+  const fileOf = (id: number) => app.scene.get(id)?.fileName ?? `model-${id}.obj`;
 
   const setStatus = (text: string, pairs: number | null, queryMs: number | null, state: string) => {
     status.textContent = text;
@@ -354,8 +363,13 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
     };
     const [a, b] = pair;
     try {
-      const lods: { label: string; ids: [number, number] | null; why?: string }[] = [{ label: 'LoD 0 (100%)', ids: [a, b] }];
-      for (const [label, ratio] of [['LoD 1 (50%)', 0.5], ['LoD 2 (10%)', 0.1]] as const) {
+      const levelsOfDetail: { label: string; ids: [number, number] | null; why?: string }[] = [];
+      for (const [k, ratio] of lab.lodRatios.entries()) {
+        const label = lods[k] ?? `LoD ${k}`;
+        if (ratio >= 1) {
+          levelsOfDetail.push({ label, ids: [a, b] });
+          continue;
+        }
         tableStage.textContent = `simplifying to ${ratio * 100}%…`;
         try {
           const ids: number[] = [];
@@ -365,10 +379,10 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
             created.push(r.report.id);
             ids.push(r.report.id);
           }
-          lods.push({ label, ids: [ids[0]!, ids[1]!] });
+          levelsOfDetail.push({ label, ids: [ids[0]!, ids[1]!] });
         } catch (err) {
           if (err instanceof CoreError && err.cancelled) throw err;
-          lods.push({ label, ids: null, why: `simplifier unavailable: ${err instanceof Error ? err.message : String(err)}` });
+          levelsOfDetail.push({ label, ids: null, why: `simplifier unavailable: ${err instanceof Error ? err.message : String(err)}` });
         }
       }
       const placements = new Map<number, Placement>([[a, app.scene.get(a)!.placement], [b, app.scene.get(b)!.placement]]);
@@ -376,15 +390,15 @@ export function setupCollidePanel(root: HTMLElement, app: App): void {
       const boxA = await app.core.call('placedBox', { id: a });
       const boxB = await app.core.call('placedBox', { id: b });
       const width = Math.max(boxA.max[0], boxB.max[0]) - Math.min(boxA.min[0], boxB.min[0]);
-      const dx = width * 1.25 + 1e-6;
-      const rows: HTMLTableRowElement[] = [h('tr', {}, h('th', {}, ''), ...[1, 5, 10].map((n) => h('th', {}, `${n}N pairs · ms`)))];
-      for (const lod of lods) {
+      const dx = width * lab.spacing + 1e-6;
+      const rows: HTMLTableRowElement[] = [h('tr', {}, h('th', {}, ''), ...lab.copies.map((n) => h('th', {}, `${n}N pairs · ms`)))];
+      for (const lod of levelsOfDetail) {
         if (!lod.ids) {
-          rows.push(h('tr', {}, h('td', {}, lod.label), h('td', { colspan: 3 }, lod.why ?? '')));
+          rows.push(h('tr', {}, h('td', {}, lod.label), h('td', { colspan: lab.copies.length }, lod.why ?? '')));
           continue;
         }
         const cells: HTMLTableCellElement[] = [];
-        for (const n of [1, 5, 10]) {
+        for (const n of lab.copies) {
           check();
           tableStage.textContent = `${lod.label}, ${n}N…`;
           const ids: number[] = [...lod.ids];

@@ -11,8 +11,11 @@ export function download(name: string, data: Blob): void {
   setTimeout(() => URL.revokeObjectURL(url), 10_000);
 }
 
-/** "car.obj" → "car-placed.obj"; names stay readable on every OS. */
-export function fileName(base: string, suffix: string, ext: string): string {
-  const stem = base.replace(/\.[^.]*$/, '').replace(/[^\w.-]+/g, '_');
-  return `${stem}${suffix ? `-${suffix}` : ''}.${ext}`;
+/** A model's download name (the core's `ModelInfo.fileName`, from lineage: "cow-qem-10pct.obj")
+ * with a suffix and maybe another extension: ("car.obj", "placed") → "car-placed.obj",
+ * ("car.obj", "bounds", "json") → "car-bounds.json". Names stay readable on every OS. */
+export function fileName(modelFile: string, suffix: string, ext?: string): string {
+  const dot = modelFile.lastIndexOf('.');
+  const stem = (dot > 0 ? modelFile.slice(0, dot) : modelFile).replace(/[^\w.-]+/g, '_');
+  return `${stem}${suffix ? `-${suffix}` : ''}.${ext ?? (dot > 0 ? modelFile.slice(dot + 1) : 'obj')}`;
 }
