@@ -9,6 +9,7 @@
 //! One file per feature, each adding methods to the one `Workspace` class.
 
 mod bounds;
+mod check;
 mod collide;
 mod scene;
 mod simplify;

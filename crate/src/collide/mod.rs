@@ -26,6 +26,7 @@
 pub mod bvtt;
 pub mod classic;
 pub mod predicates;
+pub mod self_intersect;
 pub mod warmup;
 
 use crate::bounds::Aabb;
