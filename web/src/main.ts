@@ -5,7 +5,7 @@
 import './style.css';
 import { App } from './app';
 import { copy, remove } from './commands/lifecycle';
-import { rename, setColor, setVisible } from './commands/update';
+import { rename, setColor, toggleVisible } from './commands/update';
 import { download, fileName } from './panels/download';
 import { setupHelp } from './panels/help';
 import { addShortcut, setupKeys } from './panels/keys';
@@ -13,11 +13,11 @@ import { ModelsPanel } from './panels/models';
 import { setupOpen } from './panels/open';
 import { setupTheme } from './panels/theme';
 import { setupToolbar } from './panels/toolbar';
-import { setupTabs, type Tab } from './panels/tools';
+import { setupTools } from './panels/tools';
 import { setupTransformPanel } from './panels/transform';
-import { setupBoundsPanel } from './panels/bounds';
-import { setupCollidePanel } from './panels/collide';
-import { setupSimplifyPanel } from './panels/simplify';
+import { boundsTool } from './panels/bounds';
+import { collideTool } from './panels/collide';
+import { simplifyTool } from './panels/simplify';
 import { onSettingChange, persist, readHash, writeHash, type ModelState } from './state/url';
 import { Viewer, type Shading } from './viewer/viewer';
 
@@ -43,31 +43,34 @@ const copyModel = (id: number) =>
     if (c?.copy != null && f) files.set(c.copy, f);
   });
 const removeModel = (id: number) => void app.run(() => remove(ed, id), nameOf(id));
-const showModel = (id: number, visible: boolean) => void app.run(() => setVisible(ed, id, visible), nameOf(id));
+const toggleModel = (id: number) => void app.run(() => toggleVisible(ed, id), nameOf(id));
 
 panel.actions = {
   remove: removeModel,
   select: (id) => app.scene.select(id),
   focus: (id) => viewer.focus(id),
-  setVisible: showModel,
+  toggleVisible: toggleModel,
   copy: copyModel,
   rename: (id, name) => void app.run(() => rename(ed, id, name), nameOf(id)),
   setColor: (id, c) => void app.run(() => setColor(ed, id, c), nameOf(id)),
   download: (id, placed) =>
     void app.exportObj(id, placed).then((blob) => {
       const m = app.scene.get(id);
-      if (blob && m) download(fileName(m.name, placed ? 'placed' : '', 'obj'), blob);
+      if (blob && m) download(placed ? fileName(m.fileName, 'placed') : m.fileName, blob);
     }),
 };
 
+// The core's defaults and limits, once, before any panel is built from them.
+const defaults = await app.core.defaults().catch((err: unknown) => {
+  app.fail('core', err);
+  throw err;
+});
 // Read first: panels registering a persisted setting get its shared value at once.
 const shared = readHash();
-const tabs = setupTabs(byId('tools'));
 const note = byId('selection-note');
 setupTransformPanel(byId('panel-transform'), app);
-setupBoundsPanel(byId('panel-bounds'), app);
-setupCollidePanel(byId('panel-collide'), app);
-setupSimplifyPanel(byId('panel-simplify'), app);
+// The tool tabs, in this order: a new tool is its panel file and one entry here.
+const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool], app, defaults);
 
 const input = byId<HTMLInputElement>('file-input');
 setupOpen(input, byId('open'), byId('drop-overlay'), (list) => void app.openFiles(list));
@@ -109,7 +112,7 @@ addShortcut({ keys: 'Ctrl+Y', key: 'y', ctrl: true, label: 'redo', run: () => ap
 addShortcut({ keys: 'Delete', key: 'delete', label: 'delete the selected model', run: onSelected(removeModel) });
 addShortcut({ keys: 'Backspace', key: 'backspace', label: 'delete the selected model', run: onSelected(removeModel) });
 addShortcut({ keys: 'Ctrl+D', key: 'd', ctrl: true, label: 'copy the selected model', run: onSelected(copyModel) });
-addShortcut({ keys: 'H', key: 'h', label: 'hide / show the selected model', run: onSelected((id) => showModel(id, !app.scene.get(id)?.visible)) });
+addShortcut({ keys: 'H', key: 'h', label: 'hide / show the selected model', run: onSelected(toggleModel) });
 for (const [key, mode, label] of [['w', 'translate', 'move'], ['e', 'rotate', 'rotate'], ['r', 'scale', 'scale']] as const) {
   addShortcut({ keys: key.toUpperCase(), key, label: `gizmo: ${label}`, run: () => app.gizmo.setMode(mode) });
 }
@@ -144,7 +147,7 @@ app.scene.subscribe((e) => {
 });
 
 onSettingChange(() => scheduleHash());
-const tabChanged = persist('tab', () => tabs.current(), (v) => typeof v === 'string' && tabs.select(v as Tab));
+const tabChanged = persist('tab', () => tabs.current(), (v) => typeof v === 'string' && tabs.select(v));
 tabs.onChange(tabChanged);
 shadingChanged = persist('shading', () => shading, (v) => (v === 'smooth' || v === 'flat' || v === 'wireframe') && toolbar.select(v));
 
@@ -169,7 +172,7 @@ function scheduleHash(): void {
 declare global {
   interface Window {
     /** Test hooks: not an API. */
-    meshscope?: { app: App; gizmo: App['gizmo']; tabs: ReturnType<typeof setupTabs>; rendererInfo: () => string; inView: () => [number, boolean][] };
+    meshscope?: { app: App; gizmo: App['gizmo']; tabs: ReturnType<typeof setupTools>; rendererInfo: () => string; inView: () => [number, boolean][] };
   }
 }
 window.meshscope = { app, gizmo: app.gizmo, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
@@ -184,11 +187,11 @@ async function loadBuiltIn(file: string, state?: ModelState): Promise<number | n
   const libs = await Promise.all(
     (BUILT_IN[file] ?? []).map(async (name) => ({ name, bytes: await fetchBytes(`models/${name}`).catch(() => new ArrayBuffer(0)) })),
   );
-  const id = await app.load(state?.name ?? file, () => fetchBytes(`models/${file}`), libs.filter((l) => l.bytes.byteLength > 0), state?.placement);
+  const id = await app.load(file, () => fetchBytes(`models/${file}`), libs.filter((l) => l.bytes.byteLength > 0), state?.placement);
   if (id === null) return null;
   files.set(id, file);
   // Restoring is not an edit: straight to the editor, past the history.
-  if (state) await ed.update(id, { up: state.up, visible: state.visible, color: state.color });
+  if (state) await ed.update(id, { name: state.name, up: state.up, visible: state.visible, color: state.color });
   return id;
 }
 

@@ -18,7 +18,7 @@ export interface CollideResult extends CollideReport {
 "#;
 
 /// `object.pairs = Uint32Array(pairs)`, the one way a pair list leaves.
-fn attach_pairs(object: &JsValue, pairs: &[[u32; 2]]) -> JsResult<()> {
+pub(super) fn attach_pairs(object: &JsValue, pairs: &[[u32; 2]]) -> JsResult<()> {
     let flat: Vec<u32> = pairs.iter().flatten().copied().collect();
     js_sys::Reflect::set(object, &"pairs".into(), &js_sys::Uint32Array::from(flat.as_slice()))
         .map(|_| ())

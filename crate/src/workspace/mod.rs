@@ -12,6 +12,7 @@
 
 // One file per feature, each adding its operations to `Workspace` in its own `impl` block.
 pub(crate) mod bounds;
+pub(crate) mod check;
 pub(crate) mod collide;
 pub(crate) mod recipe;
 pub(crate) mod scene;

@@ -2,6 +2,7 @@
 // model changes), a card per file that failed, and a progress card while a file loads.
 
 import type { ModelEntry, SceneState } from '../state/scene';
+import { shownColor } from '../viewer/model-view';
 import { h } from './dom';
 import { count, num, plural, precise, size } from './format';
 
@@ -15,7 +16,7 @@ export interface ModelActions {
   remove(id: number): void;
   select(id: number): void;
   focus(id: number): void;
-  setVisible(id: number, visible: boolean): void;
+  toggleVisible(id: number): void;
   copy(id: number): void;
   rename(id: number, name: string): void;
   setColor(id: number, color: number): void;
@@ -105,7 +106,7 @@ export class ModelsPanel {
     // The card below moves up under the pointer as this one goes: the second click of a
     // double click (detail 2) must not remove it too. A click elsewhere is a click.
     const remove = button('remove', '×', (e) => e.detail < 2 && a?.remove(m.id));
-    const eye = button('visibility', '', () => a?.setVisible(m.id, !m.visible));
+    const eye = button('visibility', '', () => a?.toggleVisible(m.id));
     const swatch = h('input', { type: 'color', class: 'swatch', title: 'Colour' });
     swatch.addEventListener('click', (e) => e.stopPropagation());
     swatch.addEventListener('change', () => a?.setColor(m.id, parseInt(swatch.value.slice(1), 16)));
@@ -193,7 +194,7 @@ export class ModelsPanel {
       card.classList.toggle('hidden-model', !m.visible);
       title.textContent = m.name;
       title.title = `${m.name} (double-click to rename)`;
-      const hex = `#${m.color.toString(16).padStart(6, '0')}`;
+      const hex = `#${shownColor(m.color, m.id).toString(16).padStart(6, '0')}`;
       if (swatch.value !== hex) swatch.value = hex;
       swatch.setAttribute('aria-label', `Colour of ${m.name}`);
       eye.textContent = m.visible ? '◉' : '○';

@@ -1,25 +1,16 @@
-// The page's mirror of the core's scene: what each live model is called, where it stands, whether
-// it shows, its colour. Nothing here decides anything: the editor (commands/editor.ts) writes
-// what the worker answered, and the viewer, the cards and the panels draw from it. Models are
-// kept in id order, the core's order, so a model brought back by undo takes its old place.
+// The page's mirror of the core's scene: each live model's `ModelInfo` as the worker last
+// answered it (name, lineage, placement, visibility, colour, up axis, stats, download name).
+// Nothing here decides anything: the editor (commands/editor.ts) writes every answer in with
+// `apply`, and the viewer, the cards and the panels draw from it. Models are kept in id order,
+// the core's order, so a model brought back by undo takes its old place.
 
-import type { MeshStats } from '../worker/protocol';
-import type { Placement } from './placement';
+import type { ModelInfo, ScenePatch } from '../worker/protocol';
+import { samePlacement } from './placement';
 
-export interface ModelEntry {
-  id: number;
-  name: string;
-  stats: MeshStats;
-  warnings: string[];
-  placement: Placement;
-  color: number;
-  visible: boolean;
-  /** Which file axis points up in the scene (Z-up files get a quarter turn about x). */
-  up: 'y' | 'z';
-}
+export type ModelEntry = ModelInfo;
 
 /** The attributes an `update` changes; the undo of an update is an update with the old values. */
-export type ModelPatch = Partial<Pick<ModelEntry, 'name' | 'placement' | 'visible' | 'color' | 'up'>>;
+export type ModelPatch = ScenePatch;
 
 export type SceneEvent =
   | { kind: 'added'; model: ModelEntry }
@@ -57,23 +48,23 @@ export class SceneState {
     this.listeners.push(listener);
   }
 
-  /** A model the core has (again): the newest model becomes the selected one. */
-  add(model: ModelEntry): void {
-    const had = this.entries.has(model.id);
-    this.entries.set(model.id, model);
-    if (!had) this.entries = new Map([...this.entries].sort((a, b) => a[0] - b[0]));
-    this.emit(had ? { kind: 'changed', id: model.id, patch: model } : { kind: 'added', model });
-    this.select(model.id);
+  /** What the core said about an entry: a model that is new here (loaded, copied, made, or
+   * brought back) is added and selected, a deleted one leaves, any other is updated. */
+  apply(info: ModelInfo): void {
+    if (info.deleted) return this.remove(info.id);
+    const old = this.entries.get(info.id);
+    this.entries.set(info.id, info);
+    if (!old) {
+      this.entries = new Map([...this.entries].sort((a, b) => a[0] - b[0]));
+      this.emit({ kind: 'added', model: info });
+      this.select(info.id);
+      return;
+    }
+    const patch = changes(old, info);
+    if (Object.keys(patch).length > 0) this.emit({ kind: 'changed', id: info.id, patch });
   }
 
-  /** Attributes of a live model changed in the core. */
-  patch(id: number, patch: ModelPatch): void {
-    const m = this.entries.get(id);
-    if (!m) return;
-    Object.assign(m, patch);
-    this.emit({ kind: 'changed', id, patch });
-  }
-
+  /** The core lost or freed the entry. */
   remove(id: number): void {
     if (!this.entries.delete(id)) return;
     this.emit({ kind: 'removed', id });
@@ -83,4 +74,15 @@ export class SceneState {
   private emit(e: SceneEvent): void {
     for (const l of this.listeners) l(e);
   }
+}
+
+/** The attributes that differ from `a` to `b`, with `b`'s values. */
+function changes(a: ModelEntry, b: ModelEntry): ModelPatch {
+  const patch: ModelPatch = {};
+  if (a.name !== b.name) patch.name = b.name;
+  if (a.visible !== b.visible) patch.visible = b.visible;
+  if (a.color !== b.color) patch.color = b.color;
+  if (a.up !== b.up) patch.up = b.up;
+  if (!samePlacement(a.placement, b.placement)) patch.placement = b.placement;
+  return patch;
 }

@@ -13,6 +13,12 @@ export function paletteColor(index: number): number {
   return PALETTE[index % PALETTE.length] ?? 0xcccccc;
 }
 
+/** The colour a model is drawn in: its own, or (when the core has none for it) one from the
+ * palette by id. */
+export function shownColor(color: number | null, id: number): number {
+  return color ?? paletteColor(id);
+}
+
 /** The viewer sets the shading when it adds the object. */
 export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placement: Placement, baseColor: number): THREE.Object3D {
   const geometry = new THREE.BufferGeometry();

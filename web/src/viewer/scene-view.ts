@@ -8,7 +8,7 @@ import type * as THREE from 'three';
 import type { MeshBuffers, MeshStats } from '../worker/protocol';
 import type { SceneState } from '../state/scene';
 import type { Placement } from '../state/placement';
-import { applyPlacement, buildModelObject, cloneModelObject, setModelColor } from './model-view';
+import { applyPlacement, buildModelObject, cloneModelObject, setModelColor, shownColor } from './model-view';
 import type { Viewer } from './viewer';
 
 export class SceneView {
@@ -28,7 +28,7 @@ export class SceneView {
           this.parked.delete(e.model.id);
           if (!object) return;
           applyPlacement(object, e.model.placement);
-          setModelColor(object, e.model.stats, e.model.color);
+          setModelColor(object, e.model.stats, shownColor(e.model.color, e.model.id));
           this.viewer.add(e.model.id, object);
           this.showVisibility(e.model.id);
           return;
@@ -44,7 +44,7 @@ export class SceneView {
           const object = this.viewer.object(e.id);
           if (!m || !object) return;
           if (e.patch.placement) applyPlacement(object, m.placement);
-          if (e.patch.color !== undefined) setModelColor(object, m.stats, m.color);
+          if (e.patch.color !== undefined) setModelColor(object, m.stats, shownColor(m.color, m.id));
           if (e.patch.visible !== undefined) this.showVisibility(e.id);
           this.viewer.requestRender();
           return;
@@ -57,8 +57,8 @@ export class SceneView {
   }
 
   /** The object for a model about to be added from its buffers (a load, a simplified level). */
-  prepare(id: number, buffers: MeshBuffers, stats: MeshStats, placement: Placement, color: number): void {
-    this.ready.set(id, buildModelObject(buffers, stats, placement, color));
+  prepare(id: number, buffers: MeshBuffers, stats: MeshStats, placement: Placement, color: number | null): void {
+    this.ready.set(id, buildModelObject(buffers, stats, placement, shownColor(color, id)));
   }
 
   /** The object for a copy of `source`: the GPU buffers are shared, the materials are not. */
