@@ -8,8 +8,9 @@ import * as bounds from './commands/bounds.mjs';
 import * as collide from './commands/collide.mjs';
 import * as simplify from './commands/simplify.mjs';
 import * as experiments from './commands/experiments.mjs';
+import * as check from './commands/check.mjs';
 
-const COMMANDS = { stats, simplify, bounds, collide, experiments };
+const COMMANDS = { stats, simplify, bounds, collide, experiments, check };
 
 const HELP = `meshscope — the Meshscope geometry core from the command line
 

@@ -56,6 +56,10 @@ stages! {
     BuildingTrees = "building trees",
     Colliding = "colliding",
     CollidingModels = "colliding models",
+    /// One model against itself (the check).
+    SelfIntersections = "self-intersections",
+    /// Boundary loops, non-manifold places, orientation and degenerate triangles.
+    Defects = "defects",
     /// The 2012 experiments' simplified levels of detail.
     Simplifying = "simplifying",
     /// The 2012 experiments' timed queries.

@@ -6,6 +6,10 @@
 //! with it, and the panels and the CLI read it from there.
 
 pub use crate::bvh::levels::{Fit, Split};
+pub use crate::check::{Defect, DefectCounts, DefectGroup, DefectKind, Defects, VolumeCheck};
+pub use crate::collide::self_intersect::SelfStats;
+pub use crate::measure::Clearance;
+pub use crate::section::{Plane, Polyline, Section};
 pub use crate::collide::CollideStats;
 pub use crate::distance::Distance;
 pub use crate::error::ErrorCode;
@@ -16,6 +20,9 @@ pub use crate::stats::{BoxStats, MaterialStats, MeshStats, PartStats};
 pub use crate::volume::sampled::SampledVolume;
 pub use crate::workspace::bounds::{
     BoundsOptions, BoundsReport, ConvergencePoint, ConvergenceReport, CoverageBasis, LevelBounds, VolumeReport,
+};
+pub use crate::workspace::check::{
+    CheckReport, ClearanceReport, SectionReport, SelfIntersectReport, VertexDistanceReport,
 };
 pub use crate::workspace::collide::{
     CollideMethod, CollideReport, ModelPair, ModelPairsReport, SceneCollision, SceneHit,

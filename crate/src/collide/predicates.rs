@@ -113,7 +113,6 @@ fn seg_tri_signed(p: DVec3, q: DVec3, sp: i8, sq: i8, t: &[DVec3; 3], degenerate
     !((s1 < 0 || s2 < 0 || s3 < 0) && (s1 > 0 || s2 > 0 || s3 > 0))
 }
 
-#[cfg(test)]
 /// Closed segment pq meets closed triangle t (exact; any degeneracy).
 pub fn segment_triangle(p: DVec3, q: DVec3, t: &[DVec3; 3]) -> bool {
     let sp = orient3d_sign(t[0], t[1], t[2], p);
