@@ -16,6 +16,7 @@ import { setupToolbar } from './panels/toolbar';
 import { setupTools } from './panels/tools';
 import { setupTransformPanel } from './panels/transform';
 import { boundsTool } from './panels/bounds';
+import { checkTool, showVolumeBlockers } from './panels/check';
 import { collideTool } from './panels/collide';
 import { simplifyTool } from './panels/simplify';
 import { onSettingChange, persist, readHash, writeHash, type ModelState } from './state/url';
@@ -58,6 +59,11 @@ panel.actions = {
       const m = app.scene.get(id);
       if (blob && m) download(placed ? fileName(m.fileName, 'placed') : m.fileName, blob);
     }),
+  inspect: (id) => {
+    tabs.select('check');
+    tabChanged();
+    showVolumeBlockers(id);
+  },
 };
 
 // The core's defaults and limits, once, before any panel is built from them.
@@ -70,7 +76,7 @@ const shared = readHash();
 const note = byId('selection-note');
 setupTransformPanel(byId('panel-transform'), app);
 // The tool tabs, in this order: a new tool is its panel file and one entry here.
-const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool], app, defaults);
+const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool, checkTool], app, defaults);
 
 const input = byId<HTMLInputElement>('file-input');
 setupOpen(input, byId('open'), byId('drop-overlay'), (list) => void app.openFiles(list));

@@ -21,6 +21,8 @@ export interface ModelActions {
   rename(id: number, name: string): void;
   setColor(id: number, color: number): void;
   download(id: number, placed: boolean): void;
+  /** Opens the Check tab on what prevents the model's volume. */
+  inspect?(id: number): void;
 }
 
 /** What a card shows that can change; the rest (the measurements) never does. */
@@ -183,6 +185,15 @@ export class ModelsPanel {
           ),
         ),
     );
+    if (s.volume === null && a?.inspect) {
+      const why = h('a', { href: '#', 'data-action': 'volume-blockers', title: 'Which defects prevent a volume, in the Check tab' }, 'what prevents it');
+      why.addEventListener('click', (e) => {
+        e.preventDefault();
+        e.stopPropagation();
+        a.inspect?.(m.id);
+      });
+      card.querySelector('[data-stat="volume"]')?.after(h('dt', {}), h('dd', { 'data-stat': 'volume-blockers' }, why));
+    }
     card.addEventListener('click', (e) => {
       if (!(e.target instanceof HTMLElement && e.target.closest('button, summary, details, input'))) a?.select(m.id);
     });

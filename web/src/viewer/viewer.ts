@@ -193,7 +193,8 @@ export class Viewer {
     this.requestRender();
   }
 
-  private frameBox(box: THREE.Box3): void {
+  /** Points the camera at a box (a model, a defect), filling the view. */
+  frameBox(box: THREE.Box3): void {
     const sphere = box.getBoundingSphere(new THREE.Sphere());
     const fov = THREE.MathUtils.degToRad(this.camera.fov);
     const fitV = sphere.radius / Math.sin(fov / 2);

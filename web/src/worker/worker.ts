@@ -12,6 +12,7 @@ import init, { __wbg_reset_state, debugPanic, defaults, ReplaySources, takePanic
 import type { Call, ErrorCode, Init, Method, NamedBytes, ProgressStage, Reply, SceneMethods } from './protocol';
 import { buffersOf, transferOf, type Context, type Env, type Handler, type Handlers } from './core';
 import { boundsHandlers } from './features/bounds';
+import { checkHandlers } from './features/check';
 import { collideHandlers } from './features/collide';
 import { simplifyHandlers } from './features/simplify';
 
@@ -120,7 +121,7 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
 };
 
 const env: Env = { ws: () => ws };
-const handlers: Handlers<Method> = { ...sceneHandlers, ...simplifyHandlers(env), ...boundsHandlers(env), ...collideHandlers(env) };
+const handlers: Handlers<Method> = { ...sceneHandlers, ...simplifyHandlers(env), ...boundsHandlers(env), ...collideHandlers(env), ...checkHandlers(env) };
 
 /** Keeps the core's recipe, and of the file bytes only those it names. */
 function remember(): void {

@@ -8,11 +8,13 @@
 
 import type { ErrorCode as CoreErrorCode, ModelInfo, ProgressStage } from '../../wasm/meshscope';
 import type { BoundsMethods } from './bounds';
+import type { CheckMethods } from './check';
 import type { CollideMethods } from './collide';
 import type { SceneMethods } from './scene';
 import type { SimplifyMethods } from './simplify';
 
 export type * from './bounds';
+export type * from './check';
 export type * from './collide';
 export type * from './scene';
 export type * from './simplify';
@@ -58,7 +60,7 @@ export interface NamedBytes {
 }
 
 /** Every command the worker takes: its arguments and its result. */
-export interface Methods extends SceneMethods, SimplifyMethods, BoundsMethods, CollideMethods {}
+export interface Methods extends SceneMethods, SimplifyMethods, BoundsMethods, CollideMethods, CheckMethods {}
 
 export type Method = keyof Methods;
 

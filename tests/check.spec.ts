@@ -1,0 +1,118 @@
+// The Check tab: a shared model's defect counts against PROVENANCE.md's (an independent
+// script's), every group drawn on the model, Next framing one defect (the camera's target inside
+// its box), and a card's volume line leading to the groups that prevent a volume.
+
+import type { Page } from '@playwright/test';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { PNG } from 'pngjs';
+import { expect, openApp, test, card } from './fixtures';
+import { modelPath, modelsDir, skipWithoutModels } from './shared';
+
+const panel = (page: Page) => page.locator('#panel-check');
+const row = (page: Page, kind: string) => panel(page).locator(`tr[data-kind="${kind}"]`);
+
+/** The counts PROVENANCE.md's "Messy features" cell gives for one file (absent: 0). */
+function provenanceDefects(file: string): { nonManifoldEdges: number; pinched: number; inconsistent: number } {
+  const line = readFileSync(join(modelsDir, 'PROVENANCE.md'), 'utf8').split('\n').find((l) => l.startsWith(`| \`${file}\``));
+  if (!line) throw new Error(`${file} missing from PROVENANCE.md`);
+  const n = (re: RegExp) => Number(re.exec(line)?.[1] ?? 0);
+  return {
+    nonManifoldEdges: n(/non-manifold edges: (\d+)/),
+    pinched: n(/non-manifold \(pinched\) vertices: (\d+)/),
+    inconsistent: n(/inconsistently oriented edges: (\d+)/),
+  };
+}
+
+async function openChecked(page: Page, file: string): Promise<void> {
+  await openApp(page, '?scene=empty');
+  await page.locator('#file-input').setInputFiles(modelPath(file));
+  await expect(card(page, file)).toHaveClass(/selected/, { timeout: 30_000 });
+  await page.locator('[role="tab"][data-tab="check"]').click();
+  await expect(panel(page).locator('[data-check="status"]')).toHaveAttribute('data-state', 'done', { timeout: 30_000 });
+}
+
+/** Canvas pixels within 30 of `rgb` on every channel. */
+async function pixels(page: Page, rgb: [number, number, number]): Promise<number> {
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const img = PNG.sync.read(await page.locator('#canvas').screenshot());
+  let n = 0;
+  for (let i = 0; i < img.data.length; i += 4) {
+    if ([0, 1, 2].every((k) => Math.abs(img.data[i + k]! - rgb[k]!) <= 30)) n++;
+  }
+  return n;
+}
+
+const count = async (page: Page, kind: string) => Number(await row(page, kind).getAttribute('data-count'));
+
+test.describe('with the shared models', () => {
+  test.skip(...skipWithoutModels());
+
+  test('car-infiniti-q50: the counts PROVENANCE.md gives, every group drawn', async ({ page }) => {
+    await openChecked(page, 'car-infiniti-q50.obj');
+    const want = provenanceDefects('car-infiniti-q50.obj');
+    expect(want).toMatchObject({ nonManifoldEdges: 54, pinched: 48 });
+    expect(await count(page, 'nonManifoldEdge')).toBe(want.nonManifoldEdges);
+    expect(await count(page, 'nonManifoldVertex')).toBe(want.pinched);
+    // Inconsistent edges: PROVENANCE says 5, by a rule it does not state. Counted from the
+    // file's indices as written, 8 edges have two triangles walking them the same way and 46
+    // edges with two or more uses are not walked equally each way (38 of them non-manifold):
+    // the core counts the 46 (the volume's condition) and the panel says how many are the 8.
+    expect(Number(await row(page, 'inconsistentEdge').getAttribute('data-two'))).toBe(8);
+    expect(await count(page, 'inconsistentEdge')).toBe(46);
+    await expect(row(page, 'inconsistentEdge')).toContainText('46 (8 two-triangle)');
+    // The rest agree with the model's card (its edge line counts 818 boundary edges).
+    await expect(card(page, 'car-infiniti-q50.obj').locator('[data-stat="edges"]')).toContainText('818 boundary');
+    expect(await count(page, 'boundaryLoop')).toBeGreaterThan(0);
+    expect(await count(page, 'selfIntersection')).toBeGreaterThan(0);
+    // Each non-empty group has triangles drawn on the model, in its colour.
+    const drawn = await page.evaluate(() => {
+      const m = window.meshscope!.app.scene.selected!;
+      const v = window.meshscopeCheck!.view;
+      return ['boundaryLoop', 'nonManifoldEdge', 'nonManifoldVertex', 'inconsistentEdge', 'selfIntersection'].map((k) => v.drawn(m.id, k));
+    });
+    for (const d of drawn) expect(d).toBeGreaterThan(0);
+    expect(await pixels(page, [0xff, 0x8a, 0x00])).toBeGreaterThan(0); // boundary rims, orange
+  });
+
+  test('Next frames a non-manifold edge: the camera target inside its box; Previous goes back', async ({ page }) => {
+    await openChecked(page, 'car-infiniti-q50.obj');
+    await row(page, 'nonManifoldEdge').click();
+    const where = panel(page).locator('[data-check="focused"]');
+    await expect(where).toHaveAttribute('data-index', '0');
+    await panel(page).locator('[data-action="next"]').click();
+    await expect(where).toHaveAttribute('data-index', '1');
+    await expect(where).toContainText('non-manifold edges 2 of 54');
+    const inside = () =>
+      page.evaluate(() => {
+        const f = window.meshscopeCheck!.focused()!;
+        const t = window.meshscope!.app.viewer.orbit.target.toArray();
+        const eps = 1e-6;
+        return { kind: f.kind, index: f.index, inside: t.every((x, k) => x >= f.box.min[k]! - eps && x <= f.box.max[k]! + eps) };
+      });
+    expect(await inside()).toEqual({ kind: 'nonManifoldEdge', index: 1, inside: true });
+    // The focused defect is white on screen, its box drawn through the surface.
+    expect(await pixels(page, [0xff, 0xff, 0xff])).toBeGreaterThan(0);
+    await panel(page).locator('[data-action="previous"]').click();
+    await panel(page).locator('[data-action="previous"]').click();
+    await expect(where).toHaveAttribute('data-index', '53');
+    expect(await inside()).toEqual({ kind: 'nonManifoldEdge', index: 53, inside: true });
+  });
+
+  test("a card's volume line leads to what prevents the volume", async ({ page }) => {
+    await openApp(page, '?scene=empty');
+    await page.locator('#file-input').setInputFiles(modelPath('car-infiniti-q50.obj'));
+    const link = card(page, 'car-infiniti-q50.obj').locator('[data-action="volume-blockers"]');
+    await link.click();
+    await expect(panel(page)).toBeVisible();
+    await expect(panel(page).locator('[data-check="volume"]')).toHaveAttribute('data-blocked-by', 'boundaryLoop inconsistentEdge');
+    await expect(panel(page).locator('[data-check="focused"]')).toHaveAttribute('data-kind', 'boundaryLoop');
+    await expect(panel(page).locator('[data-check="focused"]')).toHaveAttribute('data-index', '0');
+    // A closed model has a volume and no such link.
+    await page.locator('#file-input').setInputFiles(modelPath('spot.obj'));
+    await expect(card(page, 'spot.obj').locator('[data-action="volume-blockers"]')).toHaveCount(0);
+    await expect(panel(page).locator('[data-check="status"]')).toHaveAttribute('data-state', 'done', { timeout: 30_000 });
+    await expect(panel(page).locator('[data-check="volume"]')).toContainText('Volume 0.718');
+    expect(await count(page, 'selfIntersection')).toBe(0);
+  });
+});
