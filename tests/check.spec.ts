@@ -116,3 +116,29 @@ test.describe('with the shared models', () => {
     expect(await count(page, 'selfIntersection')).toBe(0);
   });
 });
+
+test.describe('after a simplify', () => {
+  test.skip(...skipWithoutModels());
+
+  test("every new level is checked: the stage table's column holds its self-intersections beyond the original's", async ({ page }) => {
+    await openApp(page, '?scene=empty');
+    await page.locator('#file-input').setInputFiles(modelPath('spot.obj'));
+    await expect(card(page, 'spot.obj')).toHaveClass(/selected/, { timeout: 30_000 });
+    const simplify = page.locator('#panel-simplify');
+    await simplify.locator('[data-field="method"]').selectOption('classic');
+    await simplify.locator('[data-field="ratio"]').fill('5');
+    await simplify.getByRole('button', { name: 'Apply' }).click();
+    await expect(simplify.locator('[data-simplify="status"]')).toHaveAttribute('data-state', 'done', { timeout: 30_000 });
+    const cell = simplify.locator('[data-simplify="stages"] tbody tr').last().locator('[data-stat="new-self"]');
+    await expect(cell).toHaveAttribute('data-value', /^-?\d+$/);
+    // The same numbers the core gives for the level and the original, asked afresh.
+    const want = await page.evaluate(async () => {
+      const { app } = window.meshscope!;
+      const [orig, level] = app.scene.models;
+      const count = async (id: number) => (await app.core.call('selfIntersections', { id })).report.count;
+      return (await count(level!.id)) - (await count(orig!.id));
+    });
+    await expect(cell).toHaveAttribute('data-value', String(want));
+    await expect(cell).toHaveText(want.toLocaleString('en-US'));
+  });
+});

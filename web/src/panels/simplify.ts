@@ -38,6 +38,8 @@ interface Row {
   max: number | null;
   mean: number | null;
   folds: number | null;
+  /** Self-intersecting pairs the level has beyond its original's (the last stage only). */
+  newSelf: number | null;
 }
 
 type TargetKind = 'percent' | 'triangles' | 'error';
@@ -86,7 +88,7 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
   const table = h(
     'table',
     { 'data-simplify': 'stages' },
-    h('thead', {}, h('tr', {}, h('th', {}, 'Pass'), h('th', {}, 'Triangles'), h('th', {}, '% of orig.'), h('th', { title: 'Two-sided surface distance to the original: max / mean, % of its bbox diagonal' }, 'Error % max / mean'), h('th', { title: 'Triangles turned over by the pass (classic)' }, 'Folds'))),
+    h('thead', {}, h('tr', {}, h('th', {}, 'Pass'), h('th', {}, 'Triangles'), h('th', {}, '% of orig.'), h('th', { title: 'Two-sided surface distance to the original: max / mean, % of its bbox diagonal' }, 'Error % max / mean'), h('th', { title: 'Triangles turned over by the pass (classic)' }, 'Folds'), h('th', { title: 'Self-intersecting triangle pairs the level has beyond the original (checked after every simplify)' }, 'New self-int.'))),
     tbody,
   );
   const compare = h('button', { 'data-action': 'compare', 'aria-pressed': 'false', title: 'Flip between this level and the original' }, 'Show original');
@@ -124,6 +126,8 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
 
   /** What made each level (its error, stages, folds): results, not scene state. */
   const reports = new Map<number, SimplifyReport>();
+  /** Self-intersecting pairs per entry (a mesh never changes under its id). */
+  const selfPairs = new Map<number, number>();
   let busy: AbortController | null = null;
   /** "Show original" on a level: a view-only flip (the scene still shows the level). */
   let comparing: { level: number; original: number } | null = null;
@@ -166,11 +170,25 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
     const total = lvl.originalTriangles || 1;
     if (r && r.method === 'classic' && r.stages.length > 0) {
       const first = lvl.passes - r.stages.length;
-      return r.stages.map((st, k) => ({ level: m.id, last: k === r.stages.length - 1, method: 'classic', pass: first + st.pass, triangles: st.triangles, percent: st.triangles / total, max: st.error.max, mean: st.error.mean, folds: st.folds }));
+      return r.stages.map((st, k) => ({ level: m.id, last: k === r.stages.length - 1, method: 'classic', pass: first + st.pass, triangles: st.triangles, percent: st.triangles / total, max: st.error.max, mean: st.error.mean, folds: st.folds, newSelf: k === r.stages.length - 1 ? newSelf(r) : null }));
     }
-    return [{ level: m.id, last: true, method: lvl.method, pass: lvl.method === 'classic' ? lvl.passes : null, triangles: lvl.triangles, percent: lvl.percentOfOriginal / 100, max: r?.error.max ?? null, mean: r?.error.mean ?? null, folds: null }];
+    return [{ level: m.id, last: true, method: lvl.method, pass: lvl.method === 'classic' ? lvl.passes : null, triangles: lvl.triangles, percent: lvl.percentOfOriginal / 100, max: r?.error.max ?? null, mean: r?.error.mean ?? null, folds: null, newSelf: r ? newSelf(r) : null }];
   };
   const selected = () => app.scene.selected;
+  const newSelf = (r: SimplifyReport): number | null => {
+    const level = selfPairs.get(r.id);
+    const original = selfPairs.get(r.original);
+    return level === undefined || original === undefined ? null : level - original;
+  };
+  /** Every new level is checked for self-intersections, and its original once. */
+  const checkLevel = async (r: SimplifyReport) => {
+    for (const id of [r.original, r.id]) {
+      if (selfPairs.has(id)) continue;
+      const c = await app.core.call('selfIntersections', { id });
+      selfPairs.set(id, c.report.count);
+    }
+    render();
+  };
 
   const tell = (id: number, text: string, state?: string, triangles?: number) => {
     outcome = { id, text, ...(state ? { state } : {}), ...(triangles !== undefined ? { triangles } : {}) };
@@ -226,6 +244,7 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
           h('td', {}, `${(r.percent * 100).toFixed(1)}%`),
           h('td', { style: 'white-space: nowrap' }, r.max === null || r.mean === null ? '–' : `${num(r.max * 100)} / ${num(r.mean * 100)}`),
           h('td', {}, r.folds === null ? '–' : count(r.folds)),
+          h('td', { 'data-stat': 'new-self', ...(r.newSelf === null ? {} : { 'data-value': r.newSelf }) }, r.newSelf === null ? '–' : count(r.newSelf)),
         );
         if (r.last) {
           tr.style.cursor = 'pointer';
@@ -317,6 +336,7 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
       const report = c?.report;
       if (!report) return;
       reports.set(report.id, report);
+      void checkLevel(report).catch((err: unknown) => app.fail(`check of ${report.id}`, err));
       const total = report.originalTriangles || 1;
       tell(
         report.id,
