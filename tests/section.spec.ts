@@ -1,0 +1,118 @@
+// The Section tab: a unit box made here cut by each axis plane gives an outline of length 4
+// and an area of 1 (in the box's file units, whatever scale it was placed at), drawn as 8
+// outline segments and a cap; the box's surfaces are clipped; and the default scene's two
+// models are cut together (what the Collide tab shows in section).
+
+import type { Page } from '@playwright/test';
+import { PNG } from 'pngjs';
+import { expect, openApp, test, card } from './fixtures';
+import { skipWithoutModels } from './shared';
+
+const panel = (page: Page) => page.locator('#panel-section');
+
+/** The unit cube [0, 1]³, outward-facing, two triangles per side. */
+const BOX =
+  'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n' +
+  'f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\nf 1 5 3\nf 3 5 7\nf 2 4 6\nf 4 8 6\n';
+
+async function openSection(page: Page): Promise<void> {
+  await page.locator('[role="tab"][data-tab="section"]').click();
+  await expect(panel(page)).toBeVisible();
+}
+
+async function capPixels(page: Page): Promise<number> {
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const img = PNG.sync.read(await page.locator('#canvas').screenshot());
+  let n = 0;
+  for (let i = 0; i < img.data.length; i += 4) {
+    // #d9534f, unlit
+    if (Math.abs(img.data[i]! - 0xd9) < 12 && Math.abs(img.data[i + 1]! - 0x53) < 12 && Math.abs(img.data[i + 2]! - 0x4f) < 12) n++;
+  }
+  return n;
+}
+
+test('a unit box cut by x, y and z planes: length 4, area 1, drawn as 8 segments and a cap', async ({ page }) => {
+  await openApp(page, '?scene=empty');
+  await page.locator('#file-input').setInputFiles({ name: 'box.obj', mimeType: 'model/obj', buffer: Buffer.from(BOX) });
+  await expect(card(page, 'box.obj')).toHaveClass(/selected/);
+  await openSection(page);
+  expect(await capPixels(page)).toBe(0);
+  await panel(page).locator('[data-control="on"]').check();
+  const item = panel(page).locator('[data-section="models"] li');
+  for (const [axis, at] of [['y', '0.5'], ['x', '0.25'], ['z', '0.8']] as const) {
+    await panel(page).locator('[data-control="axis"]').selectOption(axis);
+    await panel(page).locator('[data-control="position"]').fill(at);
+    await expect(panel(page).locator('[data-section="summary"]')).toHaveAttribute('data-state', 'done');
+    await expect(item).toHaveCount(1);
+    // The plane stands where the slider says across the box as placed.
+    const plane = await page.evaluate(() => window.meshscopeSection!.plane()!);
+    const box = await page.evaluate(() => {
+      const { app } = window.meshscope!;
+      return app.scene.models[0]!.placement;
+    });
+    const k = ({ x: 0, y: 1, z: 2 } as const)[axis];
+    expect(plane.normal).toEqual([0, 1, 2].map((i) => (i === k ? 1 : 0)));
+    expect(plane.offset).toBeCloseTo(box.position[k]! + Number(at) * box.scale, 5);
+    await expect.poll(async () => Number(await item.getAttribute('data-file-length'))).toBeCloseTo(4, 9);
+    expect(Number(await item.getAttribute('data-file-area'))).toBeCloseTo(1, 9);
+    expect(Number(await item.getAttribute('data-length'))).toBeCloseTo(4 * box.scale, 9);
+    // Two triangles per side, each cut once: 8 segments; the square's cap.
+    await expect(item).toHaveAttribute('data-segments', '8');
+    expect(Number(await item.getAttribute('data-cap-triangles'))).toBeGreaterThanOrEqual(2);
+  }
+  expect(await page.evaluate(() => window.meshscopeSection!.view.isClipped(window.meshscope!.app.scene.models[0]!.id))).toBe(true);
+  // Looking at the cut side, the cap shows.
+  await page.evaluate(() => window.meshscope!.app.viewer.frameAll());
+  expect(await capPixels(page)).toBeGreaterThan(100);
+  // Off: no clipping, nothing drawn.
+  await panel(page).locator('[data-control="on"]').uncheck();
+  await expect(item).toHaveCount(0);
+  expect(await page.evaluate(() => window.meshscopeSection!.view.isClipped(window.meshscope!.app.scene.models[0]!.id))).toBe(false);
+  expect(await capPixels(page)).toBe(0);
+});
+
+test('a plane above the box cuts nothing; the free plane faces the camera', async ({ page }) => {
+  await openApp(page, '?scene=empty');
+  await page.locator('#file-input').setInputFiles({ name: 'box.obj', mimeType: 'model/obj', buffer: Buffer.from(BOX) });
+  await expect(card(page, 'box.obj')).toHaveClass(/selected/);
+  await openSection(page);
+  await panel(page).locator('[data-control="on"]').check();
+  const offset = panel(page).locator('[data-control="offset"]');
+  await offset.fill('5');
+  await offset.press('Enter');
+  const item = panel(page).locator('[data-section="models"] li');
+  await expect(item).toHaveAttribute('data-length', '0');
+  await expect(item).toHaveAttribute('data-segments', '0');
+  await panel(page).locator('[data-control="axis"]').selectOption('view');
+  await panel(page).locator('[data-control="position"]').fill('0.5');
+  await expect.poll(async () => Number(await item.getAttribute('data-length'))).toBeGreaterThan(0);
+  const [n, d] = await page.evaluate(() => {
+    const cam = window.meshscope!.app.viewer.threeCamera;
+    const dir = cam.getWorldDirection(cam.position.clone());
+    return [window.meshscopeSection!.plane()!.normal, dir.toArray()];
+  });
+  for (let k = 0; k < 3; k++) expect(n[k]!).toBeCloseTo(-d[k]!, 6);
+});
+
+test.describe('with the shared models', () => {
+  test.skip(...skipWithoutModels());
+
+  test('the default scene: both models cut by one plane, each with closed loops', async ({ page }) => {
+    await openApp(page);
+    await openSection(page);
+    await panel(page).locator('[data-control="axis"]').selectOption('y');
+    await panel(page).locator('[data-control="on"]').check();
+    await panel(page).locator('[data-control="position"]').fill('0.4');
+    const items = panel(page).locator('[data-section="models"] li');
+    await expect(items).toHaveCount(2);
+    await expect(panel(page).locator('[data-section="summary"]')).toHaveAttribute('data-state', 'done');
+    for (const i of [0, 1]) {
+      expect(Number(await items.nth(i).getAttribute('data-area'))).toBeGreaterThan(0);
+      expect(Number(await items.nth(i).getAttribute('data-segments'))).toBeGreaterThan(8);
+    }
+    // The cut stays on the Collide tab.
+    await page.locator('[role="tab"][data-tab="collide"]').click();
+    const ids = await page.evaluate(() => window.meshscope!.app.scene.models.map((m) => window.meshscopeSection!.view.isClipped(m.id)));
+    expect(ids).toEqual([true, true]);
+  });
+});
