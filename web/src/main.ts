@@ -18,6 +18,7 @@ import { setupTransformPanel } from './panels/transform';
 import { boundsTool } from './panels/bounds';
 import { checkTool, showVolumeBlockers } from './panels/check';
 import { collideTool } from './panels/collide';
+import { measureTool, takeCanvasClick } from './panels/measure';
 import { sectionTool } from './panels/section';
 import { simplifyTool } from './panels/simplify';
 import { onSettingChange, persist, readHash, writeHash, type ModelState } from './state/url';
@@ -77,7 +78,7 @@ const shared = readHash();
 const note = byId('selection-note');
 setupTransformPanel(byId('panel-transform'), app);
 // The tool tabs, in this order: a new tool is its panel file and one entry here.
-const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool, checkTool, sectionTool], app, defaults);
+const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool, checkTool, sectionTool, measureTool], app, defaults);
 
 const input = byId<HTMLInputElement>('file-input');
 setupOpen(input, byId('open'), byId('drop-overlay'), (list) => void app.openFiles(list));
@@ -137,6 +138,7 @@ canvas.addEventListener('pointerup', (e) => {
   down = null;
   if (app.gizmo.consumeClick()) return;
   const r = canvas.getBoundingClientRect();
+  if (takeCanvasClick(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1)) return;
   void app.pickAt(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1).then((id) => {
     if (id !== null) app.scene.select(id);
   });
