@@ -18,6 +18,7 @@ import { setupTransformPanel } from './panels/transform';
 import { boundsTool } from './panels/bounds';
 import { checkTool, showVolumeBlockers } from './panels/check';
 import { collideTool } from './panels/collide';
+import { compareTool } from './panels/compare';
 import { measureTool, takeCanvasClick } from './panels/measure';
 import { sectionTool } from './panels/section';
 import { simplifyTool } from './panels/simplify';
@@ -78,7 +79,7 @@ const shared = readHash();
 const note = byId('selection-note');
 setupTransformPanel(byId('panel-transform'), app);
 // The tool tabs, in this order: a new tool is its panel file and one entry here.
-const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool, checkTool, sectionTool, measureTool], app, defaults);
+const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool, checkTool, sectionTool, measureTool, compareTool], app, defaults);
 
 const input = byId<HTMLInputElement>('file-input');
 setupOpen(input, byId('open'), byId('drop-overlay'), (list) => void app.openFiles(list));

@@ -13,6 +13,11 @@ const POINT_COLOR = 0x40e0ff;
 const LINE_COLOR = 0xffffff;
 const FACE_COLOR = 0x40e0ff;
 
+/** A model object's shaded mesh: it holds it first (model-view.ts), highlights after it. */
+export function shadedMesh(object: THREE.Object3D | undefined): THREE.Mesh | null {
+  return object?.children.find((c): c is THREE.Mesh => c instanceof THREE.Mesh && !c.userData.highlight) ?? null;
+}
+
 export class MeasureView {
   private readonly root = new THREE.Group();
   private readonly ball = new THREE.SphereGeometry(1, 16, 12);
@@ -26,8 +31,7 @@ export class MeasureView {
 
   /** Model `id`'s triangle `t` as placed: its corners and unit normal (scene coordinates). */
   triangle(id: number, t: number): { corners: [THREE.Vector3, THREE.Vector3, THREE.Vector3]; normal: Vec3 } | null {
-    // A model's object holds its shaded mesh first (model-view.ts), highlights after it.
-    const mesh = this.viewer.object(id)?.children.find((c): c is THREE.Mesh => c instanceof THREE.Mesh && !c.userData.highlight) ?? null;
+    const mesh = shadedMesh(this.viewer.object(id));
     const index = mesh?.geometry.getIndex();
     if (!mesh || !index || 3 * t + 2 >= index.count) return null;
     mesh.updateMatrixWorld(true);

@@ -1,0 +1,69 @@
+// The Compare tab: a level of spot.obj coloured by each vertex's distance to the original
+// (every vertex coloured, the legend's top the largest distance, never above the level's
+// two-sided error, which measures every vertex too), the ramp on screen; moving A clears it.
+
+import type { Page } from '@playwright/test';
+import { PNG } from 'pngjs';
+import { expect, openApp, test, card } from './fixtures';
+import { modelPath, skipWithoutModels } from './shared';
+
+const panel = (page: Page) => page.locator('#panel-compare');
+
+/** Canvas pixels of the ramp's two ends: [blue-ish, red-ish]. */
+async function rampPixels(page: Page): Promise<[number, number]> {
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const img = PNG.sync.read(await page.locator('#canvas').screenshot());
+  let blue = 0;
+  let red = 0;
+  for (let i = 0; i < img.data.length; i += 4) {
+    const [r, g, b] = [img.data[i]!, img.data[i + 1]!, img.data[i + 2]!];
+    if (b > 200 && r < 60 && g < 120) blue++;
+    if (r > 200 && g < 80 && b < 60) red++;
+  }
+  return [blue, red];
+}
+
+test.describe('with the shared models', () => {
+  test.skip(...skipWithoutModels());
+
+  test('a 5% level of spot.obj against its original: every vertex coloured, the legend up to the largest distance', async ({ page }) => {
+    await openApp(page, '?scene=empty');
+    await page.locator('#file-input').setInputFiles(modelPath('spot.obj'));
+    await expect(card(page, 'spot.obj')).toHaveClass(/selected/, { timeout: 30_000 });
+    const simplify = page.locator('#panel-simplify');
+    await simplify.locator('[data-field="ratio"]').fill('5');
+    await simplify.getByRole('button', { name: 'Apply' }).click();
+    await expect(simplify.locator('[data-simplify="status"]')).toHaveAttribute('data-state', 'done', { timeout: 30_000 });
+    const before = await rampPixels(page);
+    await page.locator('[role="tab"][data-tab="compare"]').click();
+    await expect(panel(page).locator('[data-control="against"]')).toContainText('spot.obj (its original)');
+    await panel(page).locator('[data-action="compare-ab"]').click();
+    const status = panel(page).locator('[data-compare="status"]');
+    await expect(status).toHaveAttribute('data-state', 'done');
+    const r = await page.evaluate(() => {
+      const { app } = window.meshscope!;
+      const level = app.scene.selected!;
+      return { vertices: level.stats.vertices, colored: window.meshscopeCompare!.view.colored(level.id), last: window.meshscopeCompare!.last()! };
+    });
+    expect(r.colored).toBe(r.vertices);
+    expect(r.last.max).toBeGreaterThan(0);
+    expect(Number(await status.getAttribute('data-max'))).toBe(r.last.max);
+    expect(Number(await status.getAttribute('data-max-percent'))).toBeCloseTo((100 * r.last.max) / r.last.diagonal, 9);
+    // The level's error (two-sided, every vertex among the samples, % of the original's
+    // diagonal) bounds the largest vertex distance.
+    const error = Number((await simplify.locator('[data-simplify="status"]').textContent())!.match(/error max ([\d.]+)%/)![1]);
+    expect((100 * r.last.max) / r.last.diagonal).toBeLessThanOrEqual(error * 1.01 + 1e-9);
+    await expect(panel(page).locator('[data-compare="legend"]')).toBeVisible();
+    await expect(panel(page).locator('[data-compare="legend"] [data-tick="1"]')).toContainText('%');
+    // The ramp is on screen: blue where the level lies on the original (the gizmo's own red
+    // and blue are there before and after).
+    const after = await rampPixels(page);
+    expect(after[0]).toBeGreaterThan(before[0] + 50);
+    await page.screenshot({ path: test.info().outputPath('compare.png') });
+    // Moving A ends the comparison.
+    await page.locator('#panel-transform [data-field="position-x"]').fill('3');
+    await page.locator('#panel-transform [data-field="position-x"]').press('Tab');
+    await expect(status).toHaveAttribute('data-state', 'idle');
+    expect(await page.evaluate(() => window.meshscopeCompare!.view.colored(window.meshscope!.app.scene.selected!.id))).toBe(0);
+  });
+});
