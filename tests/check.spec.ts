@@ -7,6 +7,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { PNG } from 'pngjs';
 import { expect, openApp, test, card } from './fixtures';
+import { openLevel } from './inspect';
 import { modelPath, modelsDir, skipWithoutModels } from './shared';
 
 const panel = (page: Page) => page.locator('#panel-check');
@@ -121,14 +122,8 @@ test.describe('after a simplify', () => {
   test.skip(...skipWithoutModels());
 
   test("every new level is checked: the stage table's column holds its self-intersections beyond the original's", async ({ page }) => {
-    await openApp(page, '?scene=empty');
-    await page.locator('#file-input').setInputFiles(modelPath('spot.obj'));
-    await expect(card(page, 'spot.obj')).toHaveClass(/selected/, { timeout: 30_000 });
+    await openLevel(page, 'spot.obj', 'classic', 5);
     const simplify = page.locator('#panel-simplify');
-    await simplify.locator('[data-field="method"]').selectOption('classic');
-    await simplify.locator('[data-field="ratio"]').fill('5');
-    await simplify.getByRole('button', { name: 'Apply' }).click();
-    await expect(simplify.locator('[data-simplify="status"]')).toHaveAttribute('data-state', 'done', { timeout: 30_000 });
     const cell = simplify.locator('[data-simplify="stages"] tbody tr').last().locator('[data-stat="new-self"]');
     await expect(cell).toHaveAttribute('data-value', /^-?\d+$/);
     // The same numbers the core gives for the level and the original, asked afresh.

@@ -4,8 +4,9 @@
 
 import type { Page } from '@playwright/test';
 import { PNG } from 'pngjs';
-import { expect, openApp, test, card } from './fixtures';
-import { modelPath, skipWithoutModels } from './shared';
+import { expect, test } from './fixtures';
+import { openLevel } from './inspect';
+import { skipWithoutModels } from './shared';
 
 const panel = (page: Page) => page.locator('#panel-compare');
 
@@ -27,13 +28,8 @@ test.describe('with the shared models', () => {
   test.skip(...skipWithoutModels());
 
   test('a 5% level of spot.obj against its original: every vertex coloured, the legend up to the largest distance', async ({ page }) => {
-    await openApp(page, '?scene=empty');
-    await page.locator('#file-input').setInputFiles(modelPath('spot.obj'));
-    await expect(card(page, 'spot.obj')).toHaveClass(/selected/, { timeout: 30_000 });
+    await openLevel(page, 'spot.obj', 'qem', 5);
     const simplify = page.locator('#panel-simplify');
-    await simplify.locator('[data-field="ratio"]').fill('5');
-    await simplify.getByRole('button', { name: 'Apply' }).click();
-    await expect(simplify.locator('[data-simplify="status"]')).toHaveAttribute('data-state', 'done', { timeout: 30_000 });
     const before = await rampPixels(page);
     await page.locator('[role="tab"][data-tab="compare"]').click();
     await expect(panel(page).locator('[data-control="against"]')).toContainText('spot.obj (its original)');
