@@ -24,6 +24,23 @@ async function rampPixels(page: Page): Promise<[number, number]> {
   return [blue, red];
 }
 
+/** Per canvas half: pixels of the ramp's cyan-to-green middle, and of the plain model colour. */
+async function halves(page: Page): Promise<[{ ramp: number; model: number }, { ramp: number; model: number }]> {
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const img = PNG.sync.read(await page.locator('#canvas').screenshot());
+  const out: [{ ramp: number; model: number }, { ramp: number; model: number }] = [{ ramp: 0, model: 0 }, { ramp: 0, model: 0 }];
+  for (let y = 0; y < img.height; y++) {
+    for (let x = 0; x < img.width; x++) {
+      const i = 4 * (y * img.width + x);
+      const [r, g, b] = [img.data[i]!, img.data[i + 1]!, img.data[i + 2]!];
+      const half = out[x < img.width / 2 ? 0 : 1];
+      if (g > 180 && b > 150 && r < 100) half.ramp++;
+      if (r > g && g > b && r - b > 40) half.model++;
+    }
+  }
+  return out;
+}
+
 test.describe('with the shared models', () => {
   test.skip(...skipWithoutModels());
 
@@ -56,6 +73,14 @@ test.describe('with the shared models', () => {
     const after = await rampPixels(page);
     expect(after[0]).toBeGreaterThan(before[0] + 50);
     await page.screenshot({ path: test.info().outputPath('compare.png') });
+    // Split: A (coloured) alone on the left half, B (plain) alone on the right, one camera.
+    await panel(page).locator('[data-control="split"]').check();
+    await expect.poll(() => page.evaluate(() => window.meshscopeCompare!.view.splitFrames)).toBeGreaterThan(0);
+    const [left, right] = await halves(page);
+    expect(left.ramp).toBeGreaterThan(50);
+    expect(right.ramp).toBe(0);
+    expect(right.model).toBeGreaterThan(200);
+    await panel(page).locator('[data-control="split"]').uncheck();
     // Moving A ends the comparison.
     await page.locator('#panel-transform [data-field="position-x"]').fill('3');
     await page.locator('#panel-transform [data-field="position-x"]').press('Tab');

@@ -1,8 +1,9 @@
 // The Compare tab (A/B): the selected model (A, typically a simplified level) against another
 // (B, by default the original its chain of levels started from), overlaid: A coloured per
 // vertex by its distance to B's surface, both as placed (the core's `vertexDistances`), with a
-// legend in scene units and in % of B's diagonal, and B as a faint wireframe ghost. The colours
-// go when A or B moves or goes, or on Clear.
+// legend in scene units and in % of B's diagonal, and B as a faint wireframe ghost; or split:
+// A on the left half of the view, B on the right, with one camera (a click still picks through
+// the whole view, not through its half). The colours go when A or B moves or goes, or on Clear.
 
 import type { App } from '../app';
 import type { Tool } from './tools';
@@ -26,6 +27,7 @@ function setupComparePanel(root: HTMLElement, app: App): void {
   const subject = h('p', { class: 'result', 'data-compare': 'subject' });
   const against = h('select', { 'data-control': 'against', 'aria-label': 'Compare against' });
   const ghost = h('input', { type: 'checkbox', checked: true, 'data-control': 'ghost', 'aria-label': 'Show B as a wireframe ghost' });
+  const split = h('input', { type: 'checkbox', 'data-control': 'split', 'aria-label': 'Split view' });
   const run = h('button', { 'data-action': 'compare-ab', title: 'Colour A by the distance of each vertex to B' }, 'Compare');
   const clear = h('button', { 'data-action': 'clear-compare' }, 'Clear');
   const status = h('p', { class: 'result', 'data-compare': 'status', 'aria-live': 'polite' });
@@ -37,6 +39,7 @@ function setupComparePanel(root: HTMLElement, app: App): void {
     subject,
     h('label', {}, h('span', {}, 'B'), against),
     h('label', {}, ghost, 'Show B as a wireframe ghost'),
+    h('label', { title: 'A on the left, B on the right, one camera: they orbit together' }, split, 'Split view (A | B)'),
     h('div', { class: 'row' }, run, clear),
     status,
     legend,
@@ -97,6 +100,7 @@ function setupComparePanel(root: HTMLElement, app: App): void {
       if (!view.show(a, buffers, d.distances, r.max)) throw new Error('the model is not drawn');
       view.setGhost(ghost.checked ? b : null);
       shown = { a, b };
+      view.setSplit(split.checked ? shown : null);
       last = r;
       const pct = (x: number) => (r.diagonal > 0 ? `${num((100 * x) / r.diagonal)}%` : '—');
       ticks.replaceChildren(...[0, 0.5, 1].map((f) => h('span', { 'data-tick': f }, `${precise(f * r.max)} (${pct(f * r.max)})`)));
@@ -112,6 +116,7 @@ function setupComparePanel(root: HTMLElement, app: App): void {
   });
   clear.addEventListener('click', () => reset());
   ghost.addEventListener('change', () => shown && view.setGhost(ghost.checked ? shown.b : null));
+  split.addEventListener('change', () => shown && view.setSplit(split.checked ? shown : null));
   app.scene.subscribe((e) => {
     // Distances are of the scene as it stood.
     if (shown && (e.kind === 'removed' || (e.kind === 'changed' && e.patch.placement)) && (e.id === shown.a || e.id === shown.b)) reset('A or B moved or went: compare again.');

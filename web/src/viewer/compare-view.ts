@@ -1,6 +1,7 @@
 // An A/B comparison on screen: model A drawn over by a copy of its mesh coloured per vertex by
 // its distance to B's surface (blue at 0 through green and yellow to red at the largest), and
-// optionally B as a faint wireframe ghost where it stands. The coloured copy is built from the
+// optionally B as a faint wireframe ghost where it stands, or a split view (A left, B right,
+// through one camera, so both halves orbit together). The coloured copy is built from the
 // core's own positions and triangles (not from A's draw buffers, which may split vertices for
 // textures), and hangs under A's object so it follows every move; the ghost copies B's matrix.
 
@@ -24,6 +25,8 @@ export function rampGradient(): string {
 export class CompareView {
   private overlay: { id: number; mesh: THREE.Mesh; parent: THREE.Object3D } | null = null;
   private ghost: { id: number; object: THREE.Mesh } | null = null;
+  private split: { a: number; b: number } | null = null;
+  private frames = 0;
 
   constructor(private readonly viewer: Viewer) {
     viewer.onBeforeRender(() => this.followGhost());
@@ -72,9 +75,50 @@ export class CompareView {
     if (id === null || !source) return;
     const object = new THREE.Mesh(source.geometry, new THREE.MeshBasicMaterial({ color: 0xffffff, wireframe: true, transparent: true, opacity: 0.18, depthWrite: false }));
     object.matrixAutoUpdate = false;
+    object.visible = this.split === null;
     this.ghost = { id, object };
     this.followGhost();
     this.viewer.addOverlay(object);
+  }
+
+  /** A split view: A alone on the left half, B alone on the right, one camera for both (so
+   * they orbit together); null: one view. The ghost is for the overlay, not drawn meanwhile. */
+  setSplit(pair: { a: number; b: number } | null): void {
+    this.split = pair;
+    if (this.ghost) this.ghost.object.visible = pair === null;
+    this.viewer.setFrameDrawer(pair ? (r, scene, camera) => this.drawSplit(r, scene, camera) : null);
+  }
+
+  /** Frames drawn split so far (tests). */
+  get splitFrames(): number {
+    return this.frames;
+  }
+
+  private drawSplit(r: THREE.WebGLRenderer, scene: THREE.Scene, camera: THREE.PerspectiveCamera): void {
+    if (!this.split) return;
+    const a = this.viewer.object(this.split.a);
+    const b = this.viewer.object(this.split.b);
+    const shown = [a?.visible ?? false, b?.visible ?? false];
+    const size = r.getSize(new THREE.Vector2());
+    const w = Math.floor(size.x / 2);
+    const aspect = camera.aspect;
+    camera.aspect = w / size.y;
+    camera.updateProjectionMatrix();
+    r.setScissorTest(true);
+    for (const [k, on, off] of [[0, a, b], [1, b, a]] as const) {
+      if (on) on.visible = true;
+      if (off) off.visible = false;
+      r.setViewport(k * w, 0, w, size.y);
+      r.setScissor(k * w, 0, w, size.y);
+      r.render(scene, camera);
+    }
+    r.setScissorTest(false);
+    r.setViewport(0, 0, size.x, size.y);
+    camera.aspect = aspect;
+    camera.updateProjectionMatrix();
+    if (a) a.visible = shown[0]!;
+    if (b) b.visible = shown[1]!;
+    this.frames++;
   }
 
   /** Vertices coloured now (tests). */
@@ -85,6 +129,7 @@ export class CompareView {
   clear(): void {
     this.clearOverlay();
     this.setGhost(null);
+    this.setSplit(null);
   }
 
   private clearOverlay(): void {

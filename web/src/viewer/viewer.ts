@@ -17,6 +17,7 @@ export class Viewer {
   private shading: Shading = 'smooth';
   private selectedId: number | null = null;
   private readonly beforeRender: (() => void)[] = [];
+  private drawFrame: ((renderer: THREE.WebGLRenderer, scene: THREE.Scene, camera: THREE.PerspectiveCamera) => void) | null = null;
   private readonly selection = new THREE.BoxHelper(new THREE.Object3D(), 0x7fb0d8);
 
   constructor(private readonly canvas: HTMLCanvasElement) {
@@ -258,8 +259,16 @@ export class Viewer {
       this.frameRequested = false;
       for (const f of this.beforeRender) f();
       if (this.selection.visible) this.updateSelectionBoxQuiet();
-      this.renderer.render(this.scene, this.camera);
+      if (this.drawFrame) this.drawFrame(this.renderer, this.scene, this.camera);
+      else this.renderer.render(this.scene, this.camera);
     });
+  }
+
+  /** Replaces how a frame is drawn (a split view draws the scene twice, side by side, with the
+   * one camera); null draws it whole again. */
+  setFrameDrawer(f: ((renderer: THREE.WebGLRenderer, scene: THREE.Scene, camera: THREE.PerspectiveCamera) => void) | null): void {
+    this.drawFrame = f;
+    this.requestRender();
   }
 
   private resize(): void {
