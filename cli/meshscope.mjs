@@ -7,9 +7,10 @@ import * as stats from './commands/stats.mjs';
 import * as bounds from './commands/bounds.mjs';
 import * as collide from './commands/collide.mjs';
 import * as simplify from './commands/simplify.mjs';
+import * as experiments from './commands/experiments.mjs';
 import * as check from './commands/check.mjs';
 
-const COMMANDS = { stats, simplify, bounds, collide, check };
+const COMMANDS = { stats, simplify, bounds, collide, experiments, check };
 
 const HELP = `meshscope — the Meshscope geometry core from the command line
 

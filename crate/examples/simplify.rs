@@ -34,9 +34,9 @@ fn main() {
         let mut last = cpu_ns();
         let mut last_stage = String::from("start");
         let mut rows: Vec<(String, f64)> = Vec::new();
-        let mut f = |stage: &str, _: f64| {
+        let mut f = |stage: meshscope::progress::ProgressStage, _: f64| {
             let now = cpu_ns();
-            rows.push((std::mem::replace(&mut last_stage, stage.to_string()), (now - last) as f64 / 1e6));
+            rows.push((std::mem::replace(&mut last_stage, stage.label().to_string()), (now - last) as f64 / 1e6));
             last = now;
             true
         };
@@ -46,7 +46,11 @@ fn main() {
             println!("  {stage:<12} {ms:8.2} ms");
         }
     }
-    let runs = if mesh.triangles().len() > 200_000 { 1 } else { 3 };
+    let runs = std::env::var("RUNS").ok().and_then(|r| r.parse().ok()).unwrap_or(if mesh.triangles().len() > 200_000 {
+        1
+    } else {
+        3
+    });
     let mut best = f64::INFINITY;
     let mut best_cpu = f64::INFINITY;
     let mut result = None;

@@ -4,12 +4,13 @@
 
 use glam::{DMat3, DMat4, DVec3, Vec3};
 use meshscope::align::principal_frame;
-use meshscope::bvh::levels::{coverage, Fit, LevelTree, Split};
+use meshscope::bvh::levels::{Fit, LevelTree, Split};
 use meshscope::bvh::Bvh;
 use meshscope::collide::transformed_copy;
 use meshscope::distance::surface_distance;
 use meshscope::simplify::{simplify, Method, Options, Target};
-use meshscope::sphere::{bounding_spheres, union_coverage, SphereFit, SphereTree};
+use meshscope::sphere::{bounding_spheres, union_volume, SphereFit, SphereTree};
+use meshscope::volume::coverage;
 use meshscope::testing::{load_model, single_part};
 use meshscope::{Mesh, Progress};
 
@@ -41,7 +42,7 @@ fn exact_and_ritter_spheres_are_the_readme_radii() {
         [("armadillo.obj", 0.903002, 0.914394, 1e-6), ("car.obj", 36.1973, 36.2018, 1e-4)]
     {
         let Some(m) = load_model(file) else { return };
-        let s = bounding_spheres(&m);
+        let s = bounding_spheres(&m).expect("a model has points");
         assert!(printed(s.exact.radius, exact, unit), "{file}: exact radius {}", s.exact.radius);
         assert!(printed(s.ritter.radius, ritter, unit), "{file}: Ritter radius {}", s.ritter.radius);
         if file == "armadillo.obj" {
@@ -65,10 +66,10 @@ fn armadillo_coverage_per_level_is_the_readme_table() {
     // digit (reported); pinned to the computed value at the README's precision + 1 digit.
     let want_spheres = [(0, 13.3, 0.1), (3, 7.065, 0.001), (6, 3.83, 0.01), (9, 1.88, 0.01), (12, 0.96, 0.01)];
     for ((level, b, bu), (_, s, su)) in want_boxes.into_iter().zip(want_spheres) {
-        let c = coverage(&boxes, level, volume);
+        let c = coverage(boxes.level_volume(level), volume).unwrap();
         assert!(printed(c, b, bu), "box coverage at level {level}: {c}, README {b}");
         let level_spheres: Vec<_> = spheres.level_spheres(level).map(|(_, s)| s).collect();
-        let c = union_coverage(&level_spheres, 128, volume).unwrap();
+        let c = coverage(union_volume(&level_spheres, 128).unwrap().volume, volume).unwrap();
         assert!(printed(c, s, su), "sphere coverage at level {level}: {c}, README {s}");
     }
 }

@@ -33,7 +33,7 @@ fn run(u: &mut Unstructured) -> Result<()> {
         for fit in [Fit::Shrunk, Fit::Half] {
             let build = |m| LevelTree::build(m, levels, split, fit).expect("levels 0..=5 are valid");
             let (la, lb) = (build(&a), build(&b));
-            let c = classic::collide(&a, &la, pose_a, &b, &lb, pose_b).pairs;
+            let c = classic::collide(&a, &la, pose_a, &b, &lb, pose_b, levels).pairs;
             assert_eq!(c, brute, "classic {split:?} {fit:?} L{levels} vs brute force");
         }
     }

@@ -43,8 +43,9 @@ fuzz_target!(|data: &[u8]| {
     if pts.is_empty() {
         return;
     }
-    let (exact, support) = minimal_with_support(&pts);
-    let rit = ritter(&pts);
+    // Non-empty points always have a sphere: None here is a bug.
+    let (exact, support) = minimal_with_support(&pts).expect("points give a sphere");
+    let rit = ritter(&pts).expect("points give a sphere");
     assert!(exact.radius.is_finite() && exact.radius >= 0.0 && exact.center.is_finite(), "{exact:?}");
     let tol = 1e-9 * exact.radius + 1e-10 * magnitude(&pts);
     for p in &pts {

@@ -34,7 +34,7 @@
 use super::{Bvh, Node, MAX_DEPTH, MAX_LEAF, SAH_DEPTH};
 use crate::error::Result;
 use crate::mesh::Mesh;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use glam::{Vec3, Vec3A};
 
 /// Bins per axis for a node's SAH cut.
@@ -47,7 +47,7 @@ pub const C_TRAV: f32 = 2.0;
 /// progress reports.
 const CHUNK: usize = 4096;
 /// The progress stage of a build.
-pub const STAGE: &str = "building tree";
+pub const STAGE: ProgressStage = ProgressStage::BuildingTree;
 
 #[derive(Clone, Copy)]
 #[repr(C)]
@@ -379,7 +379,11 @@ struct Sweep {
 
 impl Sweep {
     fn new() -> Sweep {
-        Sweep { stack: Vec::with_capacity(2 * MORTON_ABOVE), right: [BoxA::EMPTY; MORTON_ABOVE], right_cost: [0.0; MORTON_ABOVE] }
+        Sweep {
+            stack: Vec::with_capacity(2 * MORTON_ABOVE),
+            right: [BoxA::EMPTY; MORTON_ABOVE],
+            right_cost: [0.0; MORTON_ABOVE],
+        }
     }
 }
 
@@ -767,7 +771,7 @@ mod tests {
         let mut rng = Rng(11);
         let m = random_soup(&mut rng, 50_000, 0.5);
         let mut seen = vec![];
-        let mut f = |stage: &str, x: f64| {
+        let mut f = |stage: ProgressStage, x: f64| {
             assert_eq!(stage, STAGE);
             seen.push(x);
             true
@@ -778,7 +782,7 @@ mod tests {
         assert!(seen.windows(2).all(|w| w[0] <= w[1]) && seen[0] == 0.0 && *seen.last().unwrap() == 1.0);
         // Cancelled half way: an error, not a tree.
         let mut calls = 0;
-        let mut stop = |_: &str, x: f64| {
+        let mut stop = |_: ProgressStage, x: f64| {
             calls += 1;
             x < 0.5
         };

@@ -80,9 +80,9 @@ pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose
     }
     stack[0] = Item { bmin: root_min, bmax: root_max, a: 0, b: 0 };
     let mut sp = 1usize;
-    let mut box_tests = 1u32;
-    let mut tri_box_tests = 0u32;
-    let mut exact_tests = 0u32;
+    let mut box_tests = 1u64;
+    let mut tri_box_tests = 0u64;
+    let mut exact_tests = 0u64;
     // A leaf's triangle boxes, computed once per leaf pair.
     let mut boxes_a = [(Vec3A::ZERO, Vec3A::ZERO); MAX_LEAF];
     while sp > 0 {

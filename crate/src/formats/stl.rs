@@ -18,7 +18,7 @@ use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::obj::lines::decode;
 use crate::obj::prepass::parse_number;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use glam::{DMat4, DVec3, Vec3};
 
 const HEADER: usize = 84;
@@ -69,7 +69,7 @@ pub fn read_binary(bytes: &[u8], progress: &mut Progress) -> Result<(Mesh, Vec<S
     let mut b = Builder::with_capacity(n * 3, n);
     for t in 0..n {
         if t % 65536 == 0 {
-            progress.report("parsing", t as f64 / n.max(1) as f64)?;
+            progress.report(ProgressStage::Parsing, t as f64 / n.max(1) as f64)?;
         }
         let at = HEADER + t * RECORD;
         for k in 0..3 {
@@ -86,7 +86,7 @@ pub fn read_binary(bytes: &[u8], progress: &mut Progress) -> Result<(Mesh, Vec<S
         let r = (3 * t) as u32;
         b.triangle([r, r + 1, r + 2], None, None).map_err(|_| Error::at_offset(at, "corner index"))?;
     }
-    progress.report("parsing", 1.0)?;
+    progress.report(ProgressStage::Parsing, 1.0)?;
     let (mesh, mut w) = b.finish("binary STL")?;
     warnings.append(&mut w);
     Ok((mesh, warnings))
@@ -104,7 +104,7 @@ pub fn read_ascii(bytes: &[u8], progress: &mut Progress) -> Result<(Mesh, Vec<St
     let mut next_report = 0usize;
     for (line, at, raw) in text_lines(&text) {
         if at >= next_report {
-            progress.report("parsing", at as f64 / text.len().max(1) as f64)?;
+            progress.report(ProgressStage::Parsing, at as f64 / text.len().max(1) as f64)?;
             next_report = at + (1 << 20);
         }
         let mut words = raw.split_whitespace();
@@ -169,7 +169,7 @@ pub fn read_ascii(bytes: &[u8], progress: &mut Progress) -> Result<(Mesh, Vec<St
     if solids == 0 {
         return Err(Error::at(1, "not an ASCII STL: no 'solid' line"));
     }
-    progress.report("parsing", 1.0)?;
+    progress.report(ProgressStage::Parsing, 1.0)?;
     let (mesh, mut warnings) = b.finish("ASCII STL")?;
     if unknown.0 > 0 {
         warnings.insert(0, format!("skipped lines with unknown keywords: {} (first at line {})", unknown.0, unknown.1));

@@ -9,7 +9,7 @@ use super::builder::Builder;
 use super::zip;
 use crate::error::{Error, Result};
 use crate::mesh::{Material, Mesh};
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use ahash::AHashMap as HashMap;
 use glam::{DMat4, DVec4, Vec3};
 use quick_xml::events::{BytesStart, Event};
@@ -48,7 +48,7 @@ pub fn read(bytes: &[u8], progress: &mut Progress) -> Result<(Mesh, Vec<String>)
             format: "3MF",
             message: format!("the package has no model part ('{model_name}')"),
         })?;
-    progress.report("inflating", 0.0)?;
+    progress.report(ProgressStage::Inflating, 0.0)?;
     let xml = zip::read(bytes, entry, MAX_PART)?;
     let xml = String::from_utf8(xml).map_err(|e| Error::Format {
         format: "3MF",
@@ -122,7 +122,7 @@ fn parse_model(xml: &str, part: &str, progress: &mut Progress) -> Result<(Mesh, 
     loop {
         let at = r.buffer_position() as usize;
         if at >= next_report {
-            progress.report("parsing", at as f64 / xml.len().max(1) as f64)?;
+            progress.report(ProgressStage::Parsing, at as f64 / xml.len().max(1) as f64)?;
             next_report = at + (1 << 20);
         }
         let event = r.read_event().map_err(|e| err(r.error_position() as usize, format!("XML: {e}")))?;
@@ -233,7 +233,7 @@ fn parse_model(xml: &str, part: &str, progress: &mut Progress) -> Result<(Mesh, 
             _ => {}
         }
     }
-    progress.report("parsing", 1.0)?;
+    progress.report(ProgressStage::Parsing, 1.0)?;
     let mut warnings = Vec::new();
     if build.is_empty() {
         warnings.push("the 3MF has no build items: every mesh object is read once, untransformed".into());

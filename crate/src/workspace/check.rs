@@ -111,13 +111,13 @@ impl Workspace {
 
     /// The self-intersecting triangle pairs of entry `id`, through its cached tree.
     pub fn self_intersections(&self, id: MeshId, progress: &mut Progress) -> Result<SelfIntersectReport> {
-        progress.report("building tree", 0.0)?;
+        progress.report(crate::progress::ProgressStage::BuildingTree, 0.0)?;
         let (bvh, build_ms) = self.tree(id)?;
-        progress.report("self-intersections", 0.0)?;
+        progress.report(crate::progress::ProgressStage::SelfIntersections, 0.0)?;
         let t0 = now_ms();
         let r = self_intersections(self.get(id)?.mesh(), &bvh);
         let ms = now_ms() - t0;
-        progress.report("self-intersections", 1.0)?;
+        progress.report(crate::progress::ProgressStage::SelfIntersections, 1.0)?;
         Ok(SelfIntersectReport { count: r.pairs.len(), pairs: r.pairs, id, ms, build_ms, stats: r.stats })
     }
 
@@ -126,11 +126,11 @@ impl Workspace {
     /// vertices and box, and what prevents a volume.
     pub fn check(&self, id: MeshId, progress: &mut Progress) -> Result<CheckReport> {
         let si = self.self_intersections(id, &mut progress.reborrow())?;
-        progress.report("defects", 0.0)?;
+        progress.report(crate::progress::ProgressStage::Defects, 0.0)?;
         let t0 = now_ms();
         let d = defects(self.get(id)?.mesh(), &si.pairs);
         let defects_ms = now_ms() - t0;
-        progress.report("defects", 1.0)?;
+        progress.report(crate::progress::ProgressStage::Defects, 1.0)?;
         Ok(CheckReport { id, counts: d.counts(), defects: d, ms: si.ms, build_ms: si.build_ms, defects_ms })
     }
 
