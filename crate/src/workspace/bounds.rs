@@ -594,7 +594,7 @@ f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
         assert!(errors[4] < errors[0], "{errors:?}");
         assert!((c.points[0].divisor - 16.0).abs() < 1e-9 && (c.points[4].divisor - 256.0).abs() < 1e-9);
         for p in &c.points {
-            assert!((p.volume - exact).abs() / exact * 100.0 - p.error_percent.unwrap().abs() < 1e-9);
+            assert!(((p.volume - exact).abs() / exact * 100.0 - p.error_percent.unwrap().abs()).abs() < 1e-9);
         }
         // Given steps are used as given.
         let c = ws.bounds_convergence(id, Some(&[0.5, 0.1]), &mut none()).unwrap();
