@@ -52,7 +52,7 @@ fn exact_and_ritter_spheres_are_the_readme_radii() {
 }
 
 /// "Box coverage (varying, shrunk) level 0 / 3 / 6 / 9 / 12: armadillo 9.34 / 4.25 / 2.19 /
-/// 0.92 / 0.36"; "sphere coverage: armadillo 13.3 / 7.07 / 3.83 / 1.88 / 0.96" (exact node
+/// 0.92 / 0.36"; "sphere coverage: armadillo 13.3 / 7.06 / 3.83 / 1.88 / 0.96" (exact node
 /// spheres, unions on the default 128 grid, relative to the exact volume 0.232378).
 #[test]
 fn armadillo_coverage_per_level_is_the_readme_table() {
@@ -62,8 +62,8 @@ fn armadillo_coverage_per_level_is_the_readme_table() {
     let boxes = LevelTree::build(&m, 12, Split::Varying, Fit::Shrunk).unwrap();
     let spheres = SphereTree::build(&m, 12, SphereFit::Exact).unwrap();
     let want_boxes = [(0, 9.34, 0.01), (3, 4.25, 0.01), (6, 2.19, 0.01), (9, 0.92, 0.01), (12, 0.36, 0.01)];
-    // Level 3 is 7.0648 here, which prints as 7.06: the README's 7.07 is off by one in the last
-    // digit (reported); pinned to the computed value at the README's precision + 1 digit.
+    // Level 3 is 7.0648 (the README prints 7.06): pinned one digit finer, so a drift that still
+    // rounds to 7.06 is caught too.
     let want_spheres = [(0, 13.3, 0.1), (3, 7.065, 0.001), (6, 3.83, 0.01), (9, 1.88, 0.01), (12, 0.96, 0.01)];
     for ((level, b, bu), (_, s, su)) in want_boxes.into_iter().zip(want_spheres) {
         let c = coverage(boxes.level_volume(level), volume).unwrap();
