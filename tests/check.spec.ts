@@ -74,6 +74,11 @@ test.describe('with the shared models', () => {
     });
     for (const d of drawn) expect(d).toBeGreaterThan(0);
     expect(await pixels(page, [0xff, 0x8a, 0x00])).toBeGreaterThan(0); // boundary rims, orange
+    // A group turned off is not drawn, and still counted.
+    await row(page, 'boundaryLoop').locator('[data-control="show"]').uncheck();
+    await expect(row(page, 'boundaryLoop').locator('[data-stat="drawn"]')).toHaveText('0');
+    expect(await pixels(page, [0xff, 0x8a, 0x00])).toBe(0);
+    expect(await count(page, 'boundaryLoop')).toBeGreaterThan(0);
   });
 
   test('Next frames a non-manifold edge: the camera target inside its box; Previous goes back', async ({ page }) => {

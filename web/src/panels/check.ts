@@ -73,6 +73,8 @@ function setupCheckPanel(root: HTMLElement, app: App): void {
   let current: DefectKind | null = null;
   let index = -1;
   let drawnFor: number | null = null;
+  /** Groups the user turned off: not drawn (they still count, and can still be walked). */
+  const hiddenKinds = new Set<DefectKind>();
   /** A card asked for this model's volume blockers before its report was in. */
   let wantBlockers: number | null = null;
 
@@ -105,12 +107,25 @@ function setupCheckPanel(root: HTMLElement, app: App): void {
     const skip = new Set(focusedItem?.triangles ?? []);
     for (const { kind, color } of KINDS) {
       const tris = new Set<number>();
-      for (const d of group(r, kind)) for (const t of d.triangles) if (!(kind === current && skip.has(t))) tris.add(t);
+      if (!hiddenKinds.has(kind)) for (const d of group(r, kind)) for (const t of d.triangles) if (!(kind === current && skip.has(t))) tris.add(t);
       view.setGroup(r.id, kind, Uint32Array.from(tris), color);
     }
     if (focusedItem) view.setFocus(r.id, focusedItem.triangles, focusedItem.bbox);
     else view.clearFocus();
     drawnFor = r.id;
+  };
+
+  /** The checkbox that draws a group or not (a click on it does not walk the group). */
+  const toggle = (r: CheckReport, kind: DefectKind, title: string) => {
+    const box = h('input', { type: 'checkbox', checked: !hiddenKinds.has(kind), 'data-control': 'show', 'aria-label': `Draw ${title.toLowerCase()}` });
+    box.addEventListener('click', (e) => e.stopPropagation());
+    box.addEventListener('change', () => {
+      if (box.checked) hiddenKinds.delete(kind);
+      else hiddenKinds.add(kind);
+      draw(r);
+      render();
+    });
+    return box;
   };
 
   const render = () => {
@@ -178,7 +193,7 @@ function setupCheckPanel(root: HTMLElement, app: App): void {
         const tr = h(
           'tr',
           { 'data-kind': kind, 'data-count': items.length, ...(two === null ? {} : { 'data-two': two }), class: kind === current ? 'selected' : '', title: items.length ? 'Walk this group with Previous / Next' : 'None' },
-          h('td', { style: 'text-align:left' }, h('span', { class: 'swatch', style: `display:inline-block;background:${hex(color)}` }), ' ', title),
+          h('td', { style: 'text-align:left' }, toggle(r, kind, title), h('span', { class: 'swatch', style: `display:inline-block;background:${hex(color)}` }), ' ', title),
           h('td', { 'data-stat': 'count', title: two === null ? '' : `${count(two)} between two triangles that disagree, ${count(items.length - two)} non-manifold edges with unbalanced uses` }, count(items.length) + (two !== null && two !== items.length ? ` (${count(two)} two-triangle)` : '')),
           h('td', { 'data-stat': 'drawn' }, count(view.drawn(r.id, kind) + (kind === current && index >= 0 ? (items[index]?.triangles.length ?? 0) : 0))),
         );
