@@ -9,6 +9,7 @@ import { History, type Command } from './commands/history';
 import { SceneEditor } from './commands/editor';
 import { move } from './commands/update';
 import { SceneState } from './state/scene';
+import { SceneStore, type SavedScene } from './state/persist';
 import type { Placement } from './state/placement';
 import { Gizmo } from './viewer/gizmo';
 import { SceneView } from './viewer/scene-view';
@@ -21,6 +22,8 @@ export class App {
   readonly scene = new SceneState();
   readonly core = new CoreClient();
   readonly history = new History();
+  /** The scene saved in this browser: what a reload, or a worker that died, rebuilds from. */
+  readonly store = new SceneStore();
   readonly views: SceneView;
   readonly editor: SceneEditor;
   readonly gizmo: Gizmo;
@@ -32,6 +35,9 @@ export class App {
     this.views = new SceneView(viewer, this.scene);
     this.editor = new SceneEditor(this.core, this.scene, this.views, (err) => this.fail('core', err));
     panel.bind(this.scene);
+    this.core.recovery = (recipe) => this.store.bytes(recipe);
+    this.core.onRecipe((recipe) => this.store.recipeChanged(recipe));
+    this.core.onRestart((lost, message) => this.fail('core', new CoreError(message, 'crashed', undefined, lost)));
     this.gizmo = new Gizmo(viewer, {
       placement: (id) => this.scene.get(id)?.placement,
       preview: (id, p) => void this.preview(id, p),
@@ -97,7 +103,12 @@ export class App {
     const card = this.panel.addPending(fileName, this.core.canCancel ? () => abort.abort() : null);
     try {
       const bytes = await read();
-      const id = await this.editor.load(fileName, bytes, materials, { onProgress: (s, f) => card.progress(s, f), signal: abort.signal }, placement);
+      const token = this.store.stage(bytes, materials);
+      const id = await this.editor.load(fileName, bytes, materials, { onProgress: (s, f) => card.progress(s, f), signal: abort.signal }, placement).catch((err: unknown) => {
+        this.store.discard(token);
+        throw err;
+      });
+      this.store.commit(token, id);
       card.element.remove();
       this.viewer.frameAll();
       return id;
@@ -121,6 +132,17 @@ export class App {
     if (!this.scene.get(id)) return null;
     const bytes = await this.core.call('exportObj', { id, placed });
     return new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'model/obj' });
+  }
+
+  /** Rebuilds the scene saved in this browser (on boot, before anything else is loaded). */
+  async restore(saved: SavedScene): Promise<void> {
+    try {
+      const lost = await this.editor.replay(saved.recipe, await this.store.bytes(saved.recipe));
+      if (lost.length > 0) this.panel.showError('saved scene', `${lost.length} saved model(s) could not be rebuilt (their files are missing from this browser's storage)`);
+    } catch (err) {
+      this.fail('saved scene', err);
+    }
+    this.viewer.frameAll();
   }
 
   /** For the crash-recovery test: makes the core panic. */

@@ -1,10 +1,11 @@
-// Boot: build the viewer, panels and app, then load the default scene (the armadillo and the
-// car of the 2012 project) unless the URL asks for an empty one (`?scene=empty`) or carries a
-// shared scene in its hash.
+// Boot: build the viewer, panels and app, then bring back the scene saved in this browser, or
+// load the default scene (the armadillo and the car of the 2012 project) unless the URL asks
+// for an empty one (`?scene=empty`) or carries a shared scene in its hash. A saved scene wins
+// over the hash it wrote itself (a reload), not over another one (a shared link).
 
 import './style.css';
 import { App } from './app';
-import { copy, remove } from './commands/lifecycle';
+import { copy, remove, removeAll } from './commands/lifecycle';
 import { rename, setColor, toggleVisible } from './commands/update';
 import { download, fileName } from './panels/download';
 import { setupHelp } from './panels/help';
@@ -166,16 +167,17 @@ function scheduleHash(): void {
       models.push({ file, name: m.name, placement: m.placement, up: m.up, visible: m.visible, color: m.color });
     }
     writeHash(models, selected);
+    app.store.pageChanged(location.hash, Object.fromEntries(files));
   }, 150);
 }
 
 declare global {
   interface Window {
     /** Test hooks: not an API. */
-    meshscope?: { app: App; gizmo: App['gizmo']; tabs: ReturnType<typeof setupTools>; rendererInfo: () => string; inView: () => [number, boolean][] };
+    meshscope?: { app: App; store: App['store']; gizmo: App['gizmo']; tabs: ReturnType<typeof setupTools>; rendererInfo: () => string; inView: () => [number, boolean][] };
   }
 }
-window.meshscope = { app, gizmo: app.gizmo, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
+window.meshscope = { app, store: app.store, gizmo: app.gizmo, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
 
 async function fetchBytes(path: string): Promise<ArrayBuffer> {
   const res = await fetch(new URL(path, document.baseURI));
@@ -197,17 +199,50 @@ async function loadBuiltIn(file: string, state?: ModelState): Promise<number | n
 
 let booted = false;
 
+const savedNote = byId('saved-note');
+const emptyHint = byId('empty-hint');
+const showEmptyHint = () => (emptyHint.hidden = !booted || app.scene.models.length > 0);
+app.scene.subscribe(showEmptyHint);
+
+byId('clear-saved').addEventListener('click', () =>
+  void app.store.clear().then(() => {
+    savedNote.textContent = 'Saved scene cleared: a reload starts with the default scene (this page saves nothing more).';
+  }),
+);
+// One undoable step takes every model away, then the built-in models are loaded (loading is no step).
+byId('default-scene').addEventListener('click', () =>
+  void app
+    .run(() => removeAll(ed, app.scene.models.map((m) => m.id)))
+    .then(async () => {
+      await loadBuiltIn('armadillo.obj');
+      await loadBuiltIn('car.obj');
+      viewer.frameAll();
+    }),
+);
+
 async function boot(): Promise<void> {
-  if (shared) {
+  const query = new URLSearchParams(location.search).get('scene');
+  const saved = query === 'empty' ? null : await app.store.read();
+  if (saved && (!shared || saved.hash === location.hash)) {
+    for (const [id, file] of Object.entries(saved.builtIn)) files.set(Number(id), file);
+    await app.restore(saved);
+    const n = app.scene.models.length;
+    savedNote.textContent = `Restored the scene saved in this browser (${n} model${n === 1 ? '' : 's'}).`;
+    if (shared?.selected != null) {
+      const builtIn = app.scene.models.filter((m) => files.has(m.id));
+      app.scene.select(builtIn[shared.selected]?.id ?? null);
+    }
+  } else if (shared) {
     const ids: (number | null)[] = [];
     for (const m of shared.models) ids.push(BUILT_IN[m.file] ? await loadBuiltIn(m.file, m) : null);
     if (shared.selected !== null) app.scene.select(ids[shared.selected] ?? null);
-  } else if (new URLSearchParams(location.search).get('scene') !== 'empty') {
+  } else if (query !== 'empty') {
     await loadBuiltIn('armadillo.obj');
     await loadBuiltIn('car.obj');
   }
   viewer.frameAll();
   booted = true;
+  showEmptyHint();
   scheduleHash();
   document.body.dataset.ready = 'true';
 }

@@ -4,8 +4,8 @@
 // level. Commands compose these; nothing else writes to the mirror. Names, placements of new
 // models and lineage are the core's; the page only picks colours from its palette.
 
-import type { CallOptions, CoreClient } from '../worker/client';
-import type { BoxStats, MeshBuffers, MeshStats, NamedBytes, SimplifyOptions, SimplifyReport } from '../worker/protocol';
+import type { CallOptions, CoreClient, ReplayBytes } from '../worker/client';
+import type { BoxStats, MeshBuffers, MeshStats, NamedBytes, SceneRecipe, SimplifyOptions, SimplifyReport } from '../worker/protocol';
 import type { Placement } from '../state/placement';
 import type { ModelPatch, SceneState } from '../state/scene';
 import { paletteColor } from '../viewer/model-view';
@@ -91,6 +91,20 @@ export class SceneEditor {
   /** The placement that puts model `id` on its principal axes (scale and centroid kept). */
   alignedPlacement(id: number): Promise<Placement> {
     return this.core.call('alignedPlacement', { id });
+  }
+
+  /** Rebuilds a saved scene in the (empty) core and draws it; tombstones are freed (no
+   * history survives a reload to bring them back). Returns the ids the core could not rebuild. */
+  async replay(recipe: SceneRecipe, bytes: ReplayBytes): Promise<number[]> {
+    const { lost, models } = await this.core.call('replay', { recipe, ...bytes });
+    for (const e of recipe.entries) if (e.state === 'deleted' && !lost.includes(e.id)) await this.core.call('purge', { id: e.id });
+    for (const info of models) {
+      const buffers = await this.core.call('buffers', { id: info.id });
+      this.colours++;
+      this.objects.prepare(info.id, buffers, info.stats, info.placement, info.color);
+      this.scene.apply(info);
+    }
+    return lost;
   }
 
   /** The crash replay could not rebuild these: they are gone from the core. */

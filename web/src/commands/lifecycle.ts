@@ -64,3 +64,27 @@ export class CopyCommand implements Command {
 /** A delete command, or null when the model is not (or no longer) in the scene. */
 export const remove = (editor: SceneEditor, id: number) => (editor.scene.get(id) ? new DeleteCommand(editor, id) : null);
 export const copy = (editor: SceneEditor, id: number) => (editor.scene.get(id) ? new CopyCommand(editor, id) : null);
+
+/** Deleting several models as one step (the "Default scene" action clears the scene this way). */
+export class DeleteAllCommand implements Command {
+  readonly label = 'clear the scene';
+
+  constructor(private readonly parts: DeleteCommand[]) {}
+
+  async do(): Promise<void> {
+    for (const p of this.parts) await p.do();
+  }
+
+  async undo(): Promise<void> {
+    for (const p of [...this.parts].reverse()) await p.undo();
+  }
+
+  forget(): void {
+    for (const p of this.parts) p.forget();
+  }
+}
+
+export const removeAll = (editor: SceneEditor, ids: number[]) => {
+  const parts = ids.filter((id) => editor.scene.get(id)).map((id) => new DeleteCommand(editor, id));
+  return parts.length > 0 ? new DeleteAllCommand(parts) : null;
+};

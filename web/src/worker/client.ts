@@ -15,8 +15,13 @@
 // - Every call ends: a reply, an error, or a timeout when the worker goes silent (no result and
 //   no progress) for `timeoutMs` (then its cancel flag is raised too, so the worker drops it as
 //   soon as it reports again).
+// - The worker may die (its script fails after it ran, or `restart` is called: a test, or a
+//   caller that gave up on it). The client keeps the core's scene recipe from the replies; on
+//   a death it starts a fresh worker, asks `recovery` for the bytes the recipe names and has the
+//   core `replay` it under the same ids before any other call runs. The calls that were in
+//   flight reject with code `crashed`; `onRestart` listeners hear what could not be rebuilt.
 
-import type { Call, Defaults, ErrorCode, Init, Method, Methods, ProgressStage, Reply } from './protocol';
+import type { Call, Defaults, ErrorCode, Init, Method, Methods, NamedBytes, ProgressStage, Reply, SceneRecipe } from './protocol';
 
 export interface CallOptions {
   transfer?: Transferable[];
@@ -49,11 +54,22 @@ export interface WorkerPort {
   postMessage(message: unknown, options?: { transfer?: Transferable[] }): void;
   onmessage: ((event: MessageEvent<Reply>) => void) | null;
   onerror: ((event: ErrorEvent) => void) | null;
+  terminate?(): void;
+}
+
+/** What a replay reads besides the recipe: the loaded entries' bytes by id, and the material
+ * libraries in the recipe's order. */
+export interface ReplayBytes {
+  files: { id: number; bytes: ArrayBuffer }[];
+  libraries: NamedBytes[];
 }
 
 export interface ClientOptions {
   /** Default: the module worker next to this file. */
   worker?: WorkerPort;
+  /** Starts a worker again after one died (default: the module worker, unless `worker` was
+   * given; without one a death is final). */
+  spawn?: () => WorkerPort;
   /** Whether calls can be cancelled through shared memory (default: the page's isolation). */
   sharedMemory?: boolean;
   /** Silence after which a call fails, unless the call says otherwise (`Defaults.callTimeoutMs`). */
@@ -84,8 +100,21 @@ interface Waiting {
   reject: (e: unknown) => void;
 }
 
+const moduleWorker = () => new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' }) as unknown as WorkerPort;
+
 export class CoreClient {
-  private readonly worker: WorkerPort;
+  private worker: WorkerPort;
+  private readonly spawn: (() => WorkerPort) | null;
+  /** The core's scene recipe as the last reply left it. */
+  recipe: SceneRecipe | null = null;
+  private readonly recipeListeners: ((r: SceneRecipe) => void)[] = [];
+  private readonly restartListeners: ((lost: number[], message: string) => void)[] = [];
+  /** Where a replay after a death reads the bytes of the files (the page's saved scene). */
+  recovery: ((recipe: SceneRecipe) => Promise<ReplayBytes>) | null = null;
+  /** Set while a fresh worker replays the scene: calls wait for it. */
+  private restarting: Promise<unknown> | null = null;
+  /** Whether the worker has answered anything (an error before that is a failed start). */
+  private answered = false;
   private readonly pending = new Map<number, Pending>();
   /** Calls that timed out here but that the worker has not answered: their slots stay held. */
   private readonly unanswered = new Map<number, number | null>();
@@ -99,18 +128,76 @@ export class CoreClient {
   timeoutMs: number;
 
   constructor(options: ClientOptions = {}) {
-    this.worker = options.worker ?? (new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' }) as unknown as WorkerPort);
+    this.spawn = options.spawn ?? (options.worker ? null : moduleWorker);
+    this.worker = options.worker ?? moduleWorker();
     this.shared = options.sharedMemory ?? (typeof SharedArrayBuffer !== 'undefined' && globalThis.crossOriginIsolated === true);
     this.timeoutMs = options.timeoutMs ?? BOOT_TIMEOUT_MS;
+    this.attach();
+  }
+
+  /** Shares the cancel flags with the current worker and listens to it. */
+  private attach(): void {
     if (this.shared) this.addPage();
     else this.worker.postMessage({ type: 'init', page: 0, cancelFlags: null } satisfies Init);
     this.worker.onmessage = (event: MessageEvent<Reply>) => this.receive(event.data);
     // worker.ts catches every failure of a call and replies with it, so an error event here
-    // means the worker script itself could not load or run: nothing will answer any more.
+    // means the worker script itself failed: before any answer it could not start (nothing
+    // will answer any more); after one, it died and a fresh one takes over.
     this.worker.onerror = (event: ErrorEvent) => {
       event.preventDefault();
-      this.failAll(`the core worker failed: ${event.message || 'it could not be started'}`);
+      const why = `the core worker failed: ${event.message || 'it could not be started'}`;
+      if (this.answered && this.spawn) void this.restart(why);
+      else this.failAll(why);
     };
+  }
+
+  /** Every recipe the core reports (after each call that changed the scene). */
+  onRecipe(listener: (r: SceneRecipe) => void): void {
+    this.recipeListeners.push(listener);
+  }
+
+  /** After a fresh worker replayed the scene: the ids it could not rebuild. */
+  onRestart(listener: (lost: number[], message: string) => void): void {
+    this.restartListeners.push(listener);
+  }
+
+  /** Ends the worker (if it is still there) and starts a fresh one that replays the last
+   * recipe before any other call runs; the calls in flight reject with code `crashed`.
+   * Resolves to the ids that could not be rebuilt. */
+  restart(reason = 'the core worker was stopped'): Promise<number[]> {
+    if (!this.spawn) {
+      this.failAll(reason);
+      return Promise.resolve([]);
+    }
+    this.worker.onmessage = null;
+    this.worker.onerror = null;
+    this.worker.terminate?.();
+    const message = `${reason}; the core was restarted`;
+    for (const seq of [...this.pending.keys()]) this.settle(seq)?.reject(new CoreError(message, 'crashed'));
+    // The old worker took its slots with it: a fresh worker gets fresh pages.
+    this.unanswered.clear();
+    this.pages.length = 0;
+    this.freeSlots.length = 0;
+    this.worker = this.spawn();
+    this.attach();
+    const recipe = this.recipe;
+    const replay = (async (): Promise<number[]> => {
+      if (!recipe || recipe.entries.length === 0) return [];
+      const shown = recipe.entries.filter((e) => e.state !== 'retained').map((e) => e.id);
+      try {
+        if (!this.recovery) return shown;
+        const bytes = await this.recovery(recipe);
+        return (await this.send('replay', { recipe, ...bytes })).lost;
+      } catch {
+        return shown;
+      }
+    })();
+    this.restarting = replay;
+    return replay.then((lost) => {
+      if (this.restarting === replay) this.restarting = null;
+      for (const f of this.restartListeners) f(lost, message);
+      return lost;
+    });
   }
 
   private defaultsRead: Promise<Defaults> | null = null;
@@ -149,6 +236,12 @@ export class CoreClient {
   }
 
   call<M extends Method>(method: M, args: Methods[M]['args'], options: CallOptions = {}): Promise<Methods[M]['result']> {
+    const gate = this.restarting;
+    if (gate) return gate.then(() => this.call(method, args, options));
+    return this.send(method, args, options);
+  }
+
+  private send<M extends Method>(method: M, args: Methods[M]['args'], options: CallOptions = {}): Promise<Methods[M]['result']> {
     const seq = ++this.seq;
     if (this.dead) return Promise.reject(new CoreError(this.dead, 'worker-dead'));
     if (options.signal?.aborted) return Promise.reject(new CoreError('cancelled', 'cancelled'));
@@ -229,6 +322,13 @@ export class CoreClient {
   }
 
   private receive(reply: Reply): void {
+    if (reply.type !== 'progress') {
+      this.answered = true;
+      if (reply.recipe) {
+        this.recipe = reply.recipe;
+        for (const f of this.recipeListeners) f(reply.recipe);
+      }
+    }
     if (reply.type !== 'progress' && this.unanswered.has(reply.seq)) {
       const slot = this.unanswered.get(reply.seq) ?? null;
       this.unanswered.delete(reply.seq);

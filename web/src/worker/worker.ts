@@ -16,8 +16,9 @@ import { collideHandlers } from './features/collide';
 import { simplifyHandlers } from './features/simplify';
 
 let ws: Workspace;
-/** The core's recipe after the last call. */
+/** The core's recipe after the last call, and as last sent to the page (JSON). */
 let recipe: SceneRecipe | null = null;
+let recipeSent = JSON.stringify(null);
 /** File bytes of the loaded entries the recipe names, by id. */
 const files = new Map<number, ArrayBuffer>();
 /** Material libraries in the order the core registered them. */
@@ -109,6 +110,21 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
   memory() {
     return [{ wasmBytes: memory?.buffer.byteLength ?? 0 }, []];
   },
+  replay({ recipe: saved, files: bytes, libraries: libs }) {
+    const sources = new ReplaySources();
+    try {
+      for (const lib of libs) sources.addLibrary(lib.name, new Uint8Array(lib.bytes));
+      for (const f of bytes) sources.addFile(f.id, new Uint8Array(f.bytes));
+      const lost = Array.from(ws.replay(saved, sources).lost);
+      // What a later trap replays from: the same bytes.
+      libraries.length = 0;
+      libraries.push(...libs.slice(0, saved.libraries.length));
+      for (const f of bytes) files.set(f.id, f.bytes);
+      return [{ lost, models: ws.scene().models }, []];
+    } finally {
+      sources.free();
+    }
+  },
   debugPanic({ message }) {
     debugPanic(message);
     return [null, []];
@@ -122,11 +138,17 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
 const env: Env = { ws: () => ws };
 const handlers: Handlers<Method> = { ...sceneHandlers, ...simplifyHandlers(env), ...boundsHandlers(env), ...collideHandlers(env) };
 
-/** Keeps the core's recipe, and of the file bytes only those it names. */
-function remember(): void {
+/** Keeps the core's recipe, and of the file bytes only those it names. Returns the recipe
+ * when the page has not seen it yet (or always, `force`). */
+function remember(force = false): SceneRecipe | undefined {
+  if (!memory) return undefined; // the instance never started
   recipe = ws.sceneRecipe();
   const loaded = new Set(recipe.entries.filter((e) => e.origin.kind === 'loaded').map((e) => e.id));
   for (const id of [...files.keys()]) if (!loaded.has(id)) files.delete(id);
+  const json = JSON.stringify(recipe);
+  if (!force && json === recipeSent) return undefined;
+  recipeSent = json;
+  return recipe;
 }
 
 /** A fresh instance, then the core's replay of the last recipe. Returns the ids lost. */
@@ -160,16 +182,16 @@ function restartCore(): number[] {
 
 const CORE_CODES = new Set<string>(['bad-input', 'invalid-argument', 'unknown-model', 'cancelled', 'limit', 'internal']);
 
-function fail(seq: number, code: ErrorCode, message: string, extra: { line?: number; lost?: number[] } = {}): void {
-  post({ type: 'error', seq, code, message, ...extra });
+function fail(seq: number, code: ErrorCode, message: string, extra: { line?: number; lost?: number[] } = {}, recipe = remember()): void {
+  post({ type: 'error', seq, code, message, ...extra, ...(recipe ? { recipe } : {}) });
 }
 
 function handle(call: Call): void {
   const ctx: Context = { progress: progressFor(call.seq, call.cancelSlot) };
   try {
     const [result, transfer] = (handlers[call.method] as Handler<Method>)(call.args, ctx);
-    remember();
-    post({ type: 'result', seq: call.seq, result }, transfer);
+    const changed = remember();
+    post({ type: 'result', seq: call.seq, result, ...(changed ? { recipe: changed } : {}) }, transfer);
   } catch (err) {
     if (err instanceof WebAssembly.RuntimeError) {
       let panic: string | undefined;
@@ -179,8 +201,7 @@ function handle(call: Call): void {
         // The trapped instance may refuse even this; the trap's own message will do.
       }
       const lost = restartCore();
-      remember();
-      fail(call.seq, 'crashed', `internal error in the core (${panic ?? err.message}); the core was restarted`, { lost });
+      fail(call.seq, 'crashed', `internal error in the core (${panic ?? err.message}); the core was restarted`, { lost }, remember(true));
       return;
     }
     const e = err as { code?: unknown; line?: unknown; message?: unknown };

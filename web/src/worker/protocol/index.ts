@@ -6,7 +6,7 @@
 // One file per feature (scene, simplify, bounds, collide) declares its methods; `Methods` is
 // their union. The handlers in worker/features/ implement them.
 
-import type { ErrorCode as CoreErrorCode, ModelInfo, ProgressStage } from '../../wasm/meshscope';
+import type { ErrorCode as CoreErrorCode, ModelInfo, ProgressStage, SceneRecipe } from '../../wasm/meshscope';
 import type { BoundsMethods } from './bounds';
 import type { CollideMethods } from './collide';
 import type { SceneMethods } from './scene';
@@ -83,8 +83,10 @@ export interface Init {
   cancelFlags: Int32Array | null;
 }
 
-/** Progress stages are the core's `ProgressStage`: each code is the label a bar shows. */
+/** Progress stages are the core's `ProgressStage`: each code is the label a bar shows. A reply
+ * after which the core's scene recipe is not the one last sent carries it (`recipe`): the page
+ * keeps it to rebuild the scene if the worker dies, and saves it for a reload. */
 export type Reply =
-  | { type: 'result'; seq: number; result: Methods[Method]['result'] }
-  | { type: 'error'; seq: number; code: ErrorCode; message: string; line?: number; lost?: number[] }
+  | { type: 'result'; seq: number; result: Methods[Method]['result']; recipe?: SceneRecipe }
+  | { type: 'error'; seq: number; code: ErrorCode; message: string; line?: number; lost?: number[]; recipe?: SceneRecipe }
   | { type: 'progress'; seq: number; stage: ProgressStage; fraction: number };

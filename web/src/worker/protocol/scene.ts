@@ -1,7 +1,7 @@
 // The scene's messages: the core owns the scene (names, lineage, placement, visibility, colour,
 // up axis, tombstones); every call that changes it answers with the entry's `ModelInfo`.
 
-import type { BoxStats, Defaults, ModelInfo, Pick, Placement, ScenePatch } from '../../wasm/meshscope';
+import type { BoxStats, Defaults, ModelInfo, Pick, Placement, SceneRecipe, ScenePatch } from '../../wasm/meshscope';
 import type { MeshBuffers, NamedBytes, Vec3Tuple } from './index';
 
 export interface SceneMethods {
@@ -38,6 +38,13 @@ export interface SceneMethods {
   buffers: { args: { id: number }; result: MeshBuffers };
   /** Size of the WASM instance's memory (it only grows). */
   memory: { args: Record<string, never>; result: { wasmBytes: number } };
+  /** Rebuilds a saved scene in this (empty) core under its ids (after the worker died, or on a
+   * reload): `files` are the loaded entries' bytes by id, `libraries` in the recipe's order.
+   * `models` are the live entries afterwards; `lost` what could not be rebuilt. */
+  replay: {
+    args: { recipe: SceneRecipe; files: { id: number; bytes: ArrayBuffer }[]; libraries: NamedBytes[] };
+    result: { lost: number[]; models: ModelInfo[] };
+  };
   /** Panics inside the core on purpose (tests and the crash-recovery path). */
   debugPanic: { args: { message: string }; result: null };
   /** Spins in the core until cancelled or `ms` pass, reporting progress after the first

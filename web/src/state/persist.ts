@@ -1,0 +1,244 @@
+// The scene kept in this browser, so a reload (or a worker that died) loses nothing: the core's
+// scene recipe and the bytes it names (loaded files by id, material libraries in order) in
+// IndexedDB. Nothing here is ever sent anywhere; it stays in this origin's storage until
+// "Clear saved scene".
+//
+// Bytes are copied when a file is opened, before they are transferred to the worker, and
+// written under a key of their own; a load that succeeds ties its id to that
+// key (`commit`). The recipe comes from the core with every reply that changed it; the record
+// (`meta`) is rewritten a moment after the last change, so a drag writes once. Bytes no record
+// names are deleted at the next boot, not at once: a worker that dies after "Clear saved scene"
+// still finds them.
+//
+// Without IndexedDB (a private window that refuses it) the bytes stay in memory: crash recovery
+// still works, a reload starts over.
+
+import type { ReplayBytes } from '../worker/client';
+import type { NamedBytes, SceneRecipe } from '../worker/protocol';
+
+const DB_NAME = 'meshscope';
+const BYTES = 'bytes';
+const META = 'meta';
+const RECORD = 'scene';
+/** The quiet time before the record is rewritten (a drag changes the recipe every frame). */
+const WRITE_DELAY_MS = 100;
+
+/** What is saved: the recipe, where its bytes are, and what the page needs besides the core's
+ * scene (the hash it last wrote, which models are built-in ones). */
+export interface SavedScene {
+  version: 1;
+  recipe: SceneRecipe;
+  /** Loaded entry id → key of its bytes. */
+  files: Record<number, string>;
+  /** The recipe's material libraries, in order: name and key of its bytes. */
+  libraries: { name: string; key: string }[];
+  hash: string;
+  /** Model id → built-in file name (models/NAME), for the URL hash. */
+  builtIn: Record<number, string>;
+  savedAt: number;
+}
+
+function request<T>(r: IDBRequest<T>): Promise<T> {
+  return new Promise((resolve, reject) => {
+    r.onsuccess = () => resolve(r.result);
+    r.onerror = () => reject(r.error ?? new Error('IndexedDB request failed'));
+  });
+}
+
+function openDb(): Promise<IDBDatabase | null> {
+  if (typeof indexedDB === 'undefined') return Promise.resolve(null);
+  return new Promise((resolve) => {
+    let r: IDBOpenDBRequest;
+    try {
+      r = indexedDB.open(DB_NAME, 1);
+    } catch {
+      resolve(null);
+      return;
+    }
+    r.onupgradeneeded = () => {
+      r.result.createObjectStore(BYTES);
+      r.result.createObjectStore(META);
+    };
+    r.onsuccess = () => resolve(r.result);
+    r.onerror = () => resolve(null);
+    r.onblocked = () => resolve(null);
+  });
+}
+
+export class SceneStore {
+  private readonly db = openDb();
+  /** Bytes by key when there is no database. */
+  private readonly memory = new Map<string, ArrayBuffer>();
+  private files = new Map<number, string>();
+  private libraries: { name: string; key: string }[] = [];
+  private recipe: SceneRecipe | null = null;
+  private hash = '';
+  private builtIn: Record<number, string> = {};
+  private keys = 0;
+  private timer: ReturnType<typeof setTimeout> | null = null;
+  private writes: Promise<void> = Promise.resolve();
+  /** After "Clear saved scene": nothing is written until the page is loaded again. */
+  private paused = false;
+
+  /** Keeps a file's bytes (and the material libraries sent with it) before they go to the
+   * worker; the token names them until the load answers (`commit` or `discard`). */
+  stage(bytes: ArrayBuffer, materials: NamedBytes[]): string {
+    const key = this.key('file');
+    this.put(key, bytes);
+    for (const m of materials) {
+      const k = this.key('mtl');
+      this.put(k, m.bytes);
+      this.libraries.push({ name: m.name, key: k });
+    }
+    return key;
+  }
+
+  commit(token: string, id: number): void {
+    this.files.set(id, token);
+    this.schedule();
+  }
+
+  discard(token: string): void {
+    this.remove([token]);
+  }
+
+  /** The core's latest recipe: what the record saves, and what says which bytes are still needed. */
+  recipeChanged(recipe: SceneRecipe): void {
+    this.recipe = recipe;
+    // A library registered by a call that trapped is not in the recipe (the core dropped it).
+    this.libraries.length = Math.min(this.libraries.length, recipe.libraries.length);
+    const loaded = new Set(recipe.entries.filter((e) => e.origin.kind === 'loaded').map((e) => e.id));
+    const gone = [...this.files].filter(([id]) => !loaded.has(id));
+    for (const [id] of gone) this.files.delete(id);
+    if (this.paused) return;
+    this.remove(gone.map(([, key]) => key));
+    this.schedule();
+  }
+
+  /** The page's own part of the record: its URL hash and which models are built-in ones. */
+  pageChanged(hash: string, builtIn: Record<number, string>): void {
+    this.hash = hash;
+    this.builtIn = builtIn;
+    this.schedule();
+  }
+
+  /** The saved scene, if there is one (and its bytes' keys are taken over, so later saves
+   * name them too), after deleting the bytes it does not name. */
+  async read(): Promise<SavedScene | null> {
+    const db = await this.db;
+    if (!db) return null;
+    try {
+      const saved = (await request(db.transaction(META).objectStore(META).get(RECORD))) as SavedScene | undefined;
+      const keep = new Set(saved ? [...Object.values(saved.files), ...saved.libraries.map((l) => l.key)] : []);
+      const all = (await request(db.transaction(BYTES).objectStore(BYTES).getAllKeys())) as string[];
+      this.remove(all.filter((k) => !keep.has(k)));
+      if (!saved || saved.version !== 1) return null;
+      this.files = new Map(Object.entries(saved.files).map(([id, key]) => [Number(id), key]));
+      this.libraries = saved.libraries.slice();
+      this.recipe = saved.recipe;
+      this.hash = saved.hash;
+      this.builtIn = saved.builtIn;
+      return saved;
+    } catch {
+      return null;
+    }
+  }
+
+  /** What a replay of `recipe` reads: the bytes of its loaded entries and libraries (a file
+   * whose bytes are missing is left out, and the replay reports it lost). */
+  async bytes(recipe: SceneRecipe): Promise<ReplayBytes> {
+    const files: ReplayBytes['files'] = [];
+    for (const e of recipe.entries) {
+      const key = e.origin.kind === 'loaded' ? this.files.get(e.id) : undefined;
+      const bytes = key && (await this.get(key));
+      if (bytes) files.push({ id: e.id, bytes });
+    }
+    const libraries: NamedBytes[] = [];
+    for (const l of this.libraries.slice(0, recipe.libraries.length)) {
+      const bytes = await this.get(l.key);
+      if (!bytes) break;
+      libraries.push({ name: l.name, bytes });
+    }
+    return { files, libraries };
+  }
+
+  /** Forgets the saved record (a reload then starts with the default scene) and saves nothing
+   * more from this page. */
+  async clear(): Promise<void> {
+    this.paused = true;
+    if (this.timer) clearTimeout(this.timer);
+    this.timer = null;
+    await this.writes;
+    const db = await this.db;
+    if (db) await request(db.transaction(META, 'readwrite').objectStore(META).delete(RECORD)).catch(() => undefined);
+  }
+
+  /** Resolves once every write asked for so far is done (tests, and before a reload). */
+  async idle(): Promise<void> {
+    if (this.timer) {
+      clearTimeout(this.timer);
+      this.timer = null;
+      this.write();
+    }
+    await this.writes;
+  }
+
+  private key(kind: string): string {
+    return `${kind}-${Date.now().toString(36)}-${(this.keys++).toString(36)}`;
+  }
+
+  private schedule(): void {
+    if (this.paused || !this.recipe) return;
+    if (this.timer) clearTimeout(this.timer);
+    this.timer = setTimeout(() => {
+      this.timer = null;
+      this.write();
+    }, WRITE_DELAY_MS);
+  }
+
+  private write(): void {
+    const recipe = this.recipe;
+    if (this.paused || !recipe) return;
+    const record: SavedScene = {
+      version: 1,
+      recipe,
+      files: Object.fromEntries(this.files),
+      libraries: this.libraries.slice(0, recipe.libraries.length),
+      hash: this.hash,
+      builtIn: this.builtIn,
+      savedAt: Date.now(),
+    };
+    this.writes = this.writes.then(async () => {
+      const db = await this.db;
+      if (db) await request(db.transaction(META, 'readwrite').objectStore(META).put(record, RECORD)).catch(() => undefined);
+    });
+  }
+
+  private put(key: string, bytes: ArrayBuffer): void {
+    // Copied now: the caller transfers `bytes` to the worker right after.
+    const copy = bytes.slice(0);
+    this.writes = this.writes.then(async () => {
+      const db = await this.db;
+      if (!db) this.memory.set(key, copy);
+      else await request(db.transaction(BYTES, 'readwrite').objectStore(BYTES).put(copy, key)).catch(() => undefined);
+    });
+  }
+
+  private async get(key: string): Promise<ArrayBuffer | undefined> {
+    const db = await this.db;
+    if (!db) return this.memory.get(key);
+    await this.writes;
+    return (await request(db.transaction(BYTES).objectStore(BYTES).get(key)).catch(() => undefined)) as ArrayBuffer | undefined;
+  }
+
+  private remove(keys: string[]): void {
+    if (keys.length === 0) return;
+    for (const k of keys) this.memory.delete(k);
+    this.writes = this.writes.then(async () => {
+      const db = await this.db;
+      if (!db) return;
+      const store = db.transaction(BYTES, 'readwrite').objectStore(BYTES);
+      await Promise.all(keys.map((k) => request(store.delete(k)).catch(() => undefined)));
+    });
+  }
+}
