@@ -1,0 +1,132 @@
+// What a file from the internet cannot do to the page. The built app (vite preview, as the
+// suite serves it) carries a Content-Security-Policy in its index.html and as a header (the one
+// public/_headers gives a static host); using every tool raises no violation, while an inline
+// script is refused (so the listener and the policy are both live). Names and comments from a
+// file are text, never HTML.
+
+import { type Page } from '@playwright/test';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { card, cards, expect, openApp as open, test } from './fixtures';
+import { repoRoot } from './shared';
+
+const HTML = '<img src=x onerror=alert(1)>';
+
+/** Records every CSP violation of the page (and of its worker, reported to the page's console). */
+async function watchViolations(page: Page): Promise<string[]> {
+  const seen: string[] = [];
+  await page.exposeFunction('__cspViolation', (v: string) => seen.push(v));
+  await page.addInitScript(() => {
+    document.addEventListener('securitypolicyviolation', (e) => {
+      (window as unknown as { __cspViolation: (v: string) => void }).__cspViolation(`${e.violatedDirective} ${e.blockedURI}`);
+    });
+  });
+  page.on('console', (m) => {
+    if (/Content Security Policy/i.test(m.text())) seen.push(m.text());
+  });
+  return seen;
+}
+
+const directives = (policy: string) => new Map(policy.split(';').map((d) => d.trim().split(/\s+/)).filter((d) => d[0]).map((d) => [d[0]!, d.slice(1).join(' ')]));
+
+test('the built index.html and the served headers carry the policy, the same as public/_headers', async ({ page }) => {
+  const built = readFileSync(join(repoRoot, 'dist', 'index.html'), 'utf8');
+  const meta = /<meta http-equiv="Content-Security-Policy" content="([^"]+)"/.exec(built)?.[1];
+  expect(meta, 'a CSP meta tag in dist/index.html').toBeTruthy();
+  expect(built, 'no inline script in the built page').not.toMatch(/<script(?![^>]*\bsrc=)[^>]*>/);
+  const headers = readFileSync(join(repoRoot, 'public', '_headers'), 'utf8');
+  const header = /Content-Security-Policy: (.+)/.exec(headers)?.[1];
+  expect(header).toBeTruthy();
+  const m = directives(meta!.replaceAll('&#39;', "'"));
+  const h = directives(header!);
+  expect(h.get('frame-ancestors')).toBe("'none'");
+  h.delete('frame-ancestors');
+  expect(m).toEqual(h);
+  expect(m.get('script-src')).toBe("'self' 'wasm-unsafe-eval'");
+  expect(m.get('connect-src')).toBe("'self'");
+  for (const v of m.values()) expect(v).not.toMatch(/unsafe-inline|'unsafe-eval'|\*/);
+
+  const res = await page.goto('/?scene=empty');
+  expect(res!.headers()['content-security-policy']).toBe(header);
+});
+
+test('every tool on the built app raises no CSP violation; an inline script is refused', async ({ page }) => {
+  const seen = await watchViolations(page);
+  await open(page);
+  await expect(cards(page)).toHaveCount(2);
+  for (const tab of ['Simplify', 'Bounds', 'Collide']) {
+    await page.getByRole('tab', { name: tab }).click();
+    await expect(page.locator(`#panel-${tab.toLowerCase()}`)).toBeVisible();
+  }
+  await page.getByRole('tab', { name: 'Simplify' }).click();
+  await page.locator('#panel-simplify').getByRole('button', { name: 'Apply' }).click();
+  await expect(page.locator('#panel-simplify [data-simplify="status"]')).toHaveAttribute('data-state', 'done', { timeout: 60_000 });
+  const [png] = await Promise.all([page.waitForEvent('download'), page.locator('#snapshot').click()]);
+  expect(png.suggestedFilename()).toMatch(/\.png$/);
+  await page.keyboard.press('Shift+?');
+  await page.keyboard.press('Escape');
+  expect(seen, 'violations while using the app').toEqual([]);
+
+  // The policy is live: an injected inline script does not run and is reported.
+  const ran = await page.evaluate(() => {
+    const s = document.createElement('script');
+    s.textContent = 'window.__inlineRan = true';
+    document.body.append(s);
+    return (window as unknown as { __inlineRan?: boolean }).__inlineRan === true;
+  });
+  expect(ran).toBe(false);
+  await expect.poll(() => seen.length).toBeGreaterThan(0);
+  expect(seen.join('\n')).toMatch(/script-src/);
+});
+
+test('file, part, group and material names and OBJ comments show as text, never as HTML', async ({ page }) => {
+  const dialogs: string[] = [];
+  page.on('dialog', (d) => {
+    dialogs.push(d.message());
+    void d.dismiss();
+  });
+  const seen = await watchViolations(page);
+  await open(page, '?scene=empty');
+  const images = () => page.evaluate(() => document.querySelectorAll('img, [onerror]').length);
+  expect(await images()).toBe(0);
+  const obj = [
+    `# ${HTML}`,
+    `mtllib ${HTML}.mtl`,
+    `o ${HTML}`,
+    `g ${HTML}`,
+    `usemtl ${HTML}`,
+    'v 0 0 0',
+    'v 1 0 0',
+    'v 0 1 0',
+    'v 0 0 1',
+    `frobnicate ${HTML}`,
+    'f 1 2 3',
+    'f 1 2 4',
+    `f 1 2 # ${HTML}`,
+  ].join('\n');
+  const mtl = `newmtl ${HTML}\nKd 1 0 0\n`;
+  await page.locator('#file-input').setInputFiles([
+    { name: `${HTML}.obj`, mimeType: 'model/obj', buffer: Buffer.from(obj) },
+    { name: `${HTML}.mtl`, mimeType: 'text/plain', buffer: Buffer.from(mtl) },
+  ]);
+  await expect(cards(page)).toHaveCount(1);
+  const c = card(page, HTML);
+  await expect(c.locator('h3')).toHaveText(`${HTML}.obj`);
+  // The warnings quote the file's lines: as text.
+  await expect(c).toContainText('frobnicate');
+  // A failing file named with HTML: its error card, as text.
+  await page.locator('#file-input').setInputFiles({ name: `${HTML}bad.obj`, mimeType: 'model/obj', buffer: Buffer.from(`v 0 0 0\nv nan 0 0\nf 1 2 3 # ${HTML}\n`) });
+  await expect(page.locator('.card.error')).toContainText(`${HTML}bad.obj`);
+  // Rename to HTML, and every tab with the model selected (names in the panels).
+  await c.locator('h3').dblclick();
+  await page.getByLabel('New name').fill(`${HTML} renamed`);
+  await page.getByLabel('New name').press('Enter');
+  await expect(c.locator('h3')).toHaveText(`${HTML} renamed`);
+  for (const tab of ['Simplify', 'Bounds', 'Collide']) await page.getByRole('tab', { name: tab }).click();
+  await page.evaluate(() => new Promise((r) => setTimeout(r, 300)));
+  expect(await images(), 'no element made from a name').toBe(0);
+  expect(dialogs, 'no script ran').toEqual([]);
+  expect(seen).toEqual([]);
+  // The text really is on the page (so the checks above looked at it).
+  expect(await page.evaluate(() => document.body.textContent ?? '')).toContain(HTML);
+});
