@@ -32,7 +32,8 @@ async function expectTriangles(page: Page, name: string, count: number): Promise
 
 test('WebGL is a real SwiftShader context', async ({ page }) => {
   await open(page, '?scene=empty');
-  await expect(page.locator('#renderer')).toContainText('SwiftShader');
+  // The long renderer string is a tooltip, not the footer's width.
+  await expect(page.locator('#renderer')).toHaveAttribute('title', /SwiftShader/);
   const info = await page.evaluate(() => window.meshscope?.rendererInfo() ?? '');
   expect(info).toContain('SwiftShader');
   expect(info).toContain('WebGL 2.0');

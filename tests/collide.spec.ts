@@ -170,7 +170,8 @@ test.describe('collision in the app', () => {
     await press(page, 'f');
     await press(page, 'r');
     const canvas = await page.locator('#canvas').boundingBox();
-    const handle = await page.evaluate(() => window.meshscope!.gizmo.handlePoint('X'));
+    // Scale mode has only the uniform (centre) handle.
+    const handle = await page.evaluate(() => window.meshscope!.gizmo.handlePoint('XYZ'));
     expect(handle).not.toBeNull();
     await page.mouse.move(canvas!.x + handle!.x, canvas!.y + handle!.y);
     await page.mouse.down();

@@ -15,7 +15,7 @@ async function screenPoint(page: Page, name: string): Promise<{ x: number; y: nu
   }, name);
 }
 
-test('clicking a model in the view selects it (through the core BVH); Escape deselects', async ({ page }) => {
+test('clicking a model in the view selects it (through the core BVH); empty space and Escape deselect', async ({ page }) => {
   await open(page);
   await expect(cards(page)).toHaveCount(2);
   const canvas = page.locator('#canvas');
@@ -25,8 +25,10 @@ test('clicking a model in the view selects it (through the core BVH); Escape des
     await expect(card(page, name)).toHaveClass(/selected/);
   }
   await expect(card(page, 'armadillo.obj')).not.toHaveClass(/selected/);
-  // Empty space selects nothing new.
+  // Empty space deselects (as in the three.js editor); Escape does too.
   await canvas.click({ position: { x: 5, y: 5 } });
+  await expect(cards(page).and(page.locator('.selected'))).toHaveCount(0);
+  await canvas.click({ position: await screenPoint(page, 'car.obj') });
   await expect(card(page, 'car.obj')).toHaveClass(/selected/);
   await page.keyboard.press('Escape');
   await expect(cards(page).and(page.locator('.selected'))).toHaveCount(0);
@@ -173,12 +175,14 @@ test('downloads parse: OBJ re-opens with the same counts, PNG has its signature'
 test('the URL hash restores transforms, selection and the tab after a reload', async ({ page }) => {
   await open(page);
   await card(page, 'car.obj').locator('dl').click();
-  const x = page.locator('#panel-transform [data-field="position-x"]');
-  await x.fill('3.25');
-  await x.press('Enter');
+  // The turn first: a typed turn keeps the box centre (the pivot) in place and so moves the origin.
   const r = page.locator('#panel-transform [data-field="rotation-y"]');
   await r.fill('30');
   await r.press('Enter');
+  await expect.poll(() => page.evaluate(() => window.meshscope!.app.scene.selected!.placement.rotation[1])).toBeCloseTo(Math.PI / 6, 9);
+  const x = page.locator('#panel-transform [data-field="position-x"]');
+  await x.fill('3.25');
+  await x.press('Enter');
   await page.getByRole('tab', { name: 'Collide' }).click();
   await expect.poll(() => page.evaluate(() => decodeURIComponent(location.hash))).toContain('"tab":"collide"');
   expect(await page.evaluate(() => decodeURIComponent(location.hash))).toContain('3.25');

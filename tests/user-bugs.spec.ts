@@ -32,7 +32,7 @@ async function gizmo(page: Page): Promise<{ onSelection: boolean; handle: { x: n
     type Hook = NonNullable<typeof window.meshscope>['gizmo'];
     const g = window.meshscope!.gizmo ?? (window as unknown as { meshscopeCollide: { gizmo: Hook } }).meshscopeCollide.gizmo;
     const id = app.scene.selected?.id;
-    const object = g.controls.object;
+    const object = g.target;
     return { onSelection: id !== undefined && object !== undefined && object === app.viewer.object(id), handle: g.handlePoint('X') };
   });
 }

@@ -34,6 +34,7 @@ export class App {
     panel.bind(this.scene);
     this.gizmo = new Gizmo(viewer, {
       placement: (id) => this.scene.get(id)?.placement,
+      bbox: (id) => this.scene.get(id)?.stats.bbox,
       preview: (id, p) => void this.preview(id, p),
       commit: (id, before, after) => void this.run(() => move(this.editor, id, before, after)),
     });

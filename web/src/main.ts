@@ -83,11 +83,17 @@ const toolbar = setupToolbar(byId('toolbar'), {
     shadingChanged();
   },
   frame: () => viewer.frameAll(),
+  frameSelected: () => viewer.frameSelected(app.scene.selected?.id ?? null),
+  view: (v) => viewer.setView(v),
   open: () => input.click(),
 });
 const help = setupHelp(byId('help-button'));
 const theme = setupTheme(byId('theme'), (t) => viewer.setTheme(t));
-byId('renderer').textContent = viewer.rendererInfo();
+// The renderer string is long ("WebGL 2.0 (OpenGL ES 3.0 Chromium) · ANGLE (…SwiftShader…)"):
+// a tooltip, not the footer's width.
+const rendererInfo = viewer.rendererInfo();
+byId('renderer').title = `WebGL: ${rendererInfo}`;
+byId('renderer').setAttribute('aria-label', `WebGL: ${rendererInfo}`);
 
 const undoButton = byId<HTMLButtonElement>('undo');
 const redoButton = byId<HTMLButtonElement>('redo');
@@ -99,7 +105,7 @@ app.history.subscribe(() => {
   undoButton.title = app.history.nextUndo ? `Undo ${app.history.nextUndo} (Ctrl+Z)` : 'Nothing to undo';
   redoButton.title = app.history.nextRedo ? `Redo ${app.history.nextRedo} (Ctrl+Shift+Z)` : 'Nothing to redo';
 });
-byId('snapshot').addEventListener('click', () => void viewer.snapshot().then((b) => download('meshscope-view.png', b)));
+byId('snapshot').addEventListener('click', (e) => void viewer.snapshot(e.shiftKey).then((b) => download('meshscope-view.png', b)));
 
 const selectedId = () => app.scene.selected?.id;
 const onSelected = (f: (id: number) => void) => () => {
@@ -130,9 +136,8 @@ canvas.addEventListener('pointerup', (e) => {
   down = null;
   if (app.gizmo.consumeClick()) return;
   const r = canvas.getBoundingClientRect();
-  void app.pickAt(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1).then((id) => {
-    if (id !== null) app.scene.select(id);
-  });
+  // Empty space deselects, as in the three.js editor and Blender.
+  void app.pickAt(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1).then((id) => app.scene.select(id));
 });
 canvas.addEventListener('dblclick', (e) => {
   const r = canvas.getBoundingClientRect();

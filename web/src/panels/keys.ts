@@ -8,6 +8,9 @@ export interface Shortcut {
   label: string;
   /** Matched against `KeyboardEvent.key` (case-insensitive) and the modifiers. */
   key: string;
+  /** Matched against `KeyboardEvent.code` instead when given (numpad keys, whose `key` is the
+   * same digit as the top row's). */
+  code?: string;
   ctrl?: boolean;
   shift?: boolean;
   run: () => void;
@@ -29,7 +32,9 @@ export const MOUSE: [string, string][] = [
   ['Right-drag', 'pan'],
   ['Wheel', 'zoom'],
   ['Click a model', 'select it'],
+  ['Click empty space', 'deselect'],
   ['Double-click a model', 'focus on it'],
+  ['Shift while dragging the gizmo', 'snap (15°, grid step, ×0.1 scale)'],
   ['Drop files', 'open them'],
 ];
 
@@ -51,7 +56,8 @@ export function setupKeys(): void {
     if (document.querySelector('dialog[open]') && e.key !== '?') return;
     const ctrl = e.ctrlKey || e.metaKey;
     const key = e.key.toLowerCase();
-    const s = registry.find((r) => r.key.toLowerCase() === key && !!r.ctrl === ctrl && (r.shift === undefined || r.shift === e.shiftKey));
+    const mods = (r: Shortcut) => !!r.ctrl === ctrl && (r.shift === undefined || r.shift === e.shiftKey);
+    const s = registry.find((r) => r.code === e.code && mods(r)) ?? registry.find((r) => r.code === undefined && r.key.toLowerCase() === key && mods(r));
     if (!s) return;
     e.preventDefault();
     s.run();

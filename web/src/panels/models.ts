@@ -1,5 +1,7 @@
 // The model list: a card per model of the scene mirror (in id order, updated in place as the
-// model changes), a card per file that failed, and a progress card while a file loads.
+// model changes), a card per file that failed, and a progress card while a file loads. A
+// model's simplified levels stand right under its card, indented, and fold away with its
+// "levels" button: grouped by the core's lineage (`original`, `level`), never by name.
 
 import type { ModelEntry, SceneState } from '../state/scene';
 import { shownColor } from '../viewer/model-view';
@@ -32,6 +34,9 @@ interface CardParts {
 export class ModelsPanel {
   actions: ModelActions | null = null;
   private readonly cards = new Map<number, CardParts>();
+  private readonly entries = new Map<number, ModelEntry>();
+  /** Roots whose levels are folded away. */
+  private readonly folded = new Set<number>();
 
   constructor(
     private readonly list: HTMLElement,
@@ -82,13 +87,70 @@ export class ModelsPanel {
     };
   }
 
-  /** A card for a model, in id order among the others. */
+  /** A card for a model, in id order among the others (a level under its original's), and
+   * scrolled into view: a file opened at the bottom of a long list is seen arriving. */
   showModel(m: ModelEntry): void {
     this.removeModel(m.id);
     const card = this.render(m);
     this.cards.set(m.id, card);
-    const after = [...this.list.querySelectorAll<HTMLElement>('.card.model')].find((c) => Number(c.dataset.modelId) > m.id);
-    this.list.insertBefore(card.element, after ?? null);
+    this.entries.set(m.id, m);
+    this.layout();
+    card.element.scrollIntoView({ block: 'nearest' });
+  }
+
+  /** The group a level belongs to: its lineage root, while that root has a card. */
+  private groupOf(id: number): number | null {
+    const m = this.entries.get(id);
+    return m && m.level !== null && m.original !== id && this.cards.has(m.original) ? m.original : null;
+  }
+
+  /** Puts every model card in its place: roots and ungrouped models in id order, each followed
+   * by its levels; each root's button counts its levels and folds them. */
+  private layout(): void {
+    const ids = [...this.cards.keys()].sort((a, b) => a - b);
+    const levels = new Map<number, number[]>();
+    for (const id of ids) {
+      const g = this.groupOf(id);
+      if (g !== null) levels.set(g, [...(levels.get(g) ?? []), id]);
+    }
+    const pending = this.list.querySelector(':scope > .card.pending');
+    for (const id of ids) {
+      if (this.groupOf(id) !== null) continue;
+      const root = this.cards.get(id);
+      if (!root) continue;
+      this.list.insertBefore(root.element, pending);
+      const mine = levels.get(id) ?? [];
+      const toggle = root.element.querySelector<HTMLButtonElement>('button.levels-toggle');
+      if (toggle) {
+        toggle.hidden = mine.length === 0;
+        const open = !this.folded.has(id);
+        toggle.textContent = `${open ? '▾' : '▸'} ${plural(mine.length, 'level')}`;
+        toggle.setAttribute('aria-expanded', String(open));
+      }
+      for (const l of mine) {
+        const el = this.cards.get(l)?.element;
+        if (!el) continue;
+        el.classList.add('level');
+        el.dataset.levelOf = String(id);
+        el.hidden = this.folded.has(id);
+        this.list.insertBefore(el, pending);
+      }
+    }
+    for (const id of ids) {
+      if (this.groupOf(id) !== null) continue;
+      const el = this.cards.get(id)?.element;
+      if (el?.classList.contains('level')) {
+        el.classList.remove('level');
+        delete el.dataset.levelOf;
+        el.hidden = false;
+      }
+    }
+  }
+
+  private toggleLevels(id: number): void {
+    if (this.folded.has(id)) this.folded.delete(id);
+    else this.folded.add(id);
+    this.layout();
   }
 
   private render(model: ModelEntry): CardParts {
@@ -131,10 +193,13 @@ export class ModelsPanel {
       title.replaceWith(input);
       input.select();
     });
+    const levelsToggle = button('levels-toggle', '', () => this.toggleLevels(m.id));
+    levelsToggle.hidden = true;
+    levelsToggle.title = 'Show or fold the simplified levels of this model';
     const copyButton = button('copy', 'Copy', () => a?.copy(m.id));
     const placed = button('download', 'OBJ', () => a?.download(m.id, true));
     const inFile = button('download-file', 'OBJ (file)', () => a?.download(m.id, false));
-    const tools = h('div', { class: 'card-actions' }, copyButton, placed, inFile);
+    const tools = h('div', { class: 'card-actions' }, copyButton, placed, inFile, levelsToggle);
     const scale = h('p', { class: 'note', 'data-stat': 'scale' });
     const volume =
       s.volume !== null
@@ -261,7 +326,11 @@ export class ModelsPanel {
   }
 
   removeModel(id: number): void {
+    const had = this.cards.has(id);
     this.cards.get(id)?.element.remove();
     this.cards.delete(id);
+    this.entries.delete(id);
+    this.folded.delete(id);
+    if (had) this.layout();
   }
 }

@@ -7,6 +7,7 @@ import type { App } from '../app';
 import { change } from '../commands/update';
 import { align as alignCommand, sameSizeForAll, setSize, setUp } from '../commands/placement';
 import { sizeOf, type Placement, type SizeMode } from '../state/placement';
+import { aboutPivot, type PivotMode } from '../viewer/pivot';
 import { h } from './dom';
 import { num } from './format';
 
@@ -28,12 +29,21 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
   const upY = h('input', { type: 'radio', name: 'up-axis', value: 'y', 'aria-label': 'Y up' });
   const upZ = h('input', { type: 'radio', name: 'up-axis', value: 'z', 'aria-label': 'Z up' });
   const placed = h('p', { class: 'result', 'data-stat': 'placed-size' });
+  const heading = h('h3', { 'data-stat': 'placement-of' }, 'Placement');
+  const pivot = h(
+    'select',
+    { 'aria-label': 'Pivot', title: 'What the gizmo and the rotation and scale fields turn about' },
+    h('option', { value: 'centre' }, 'box centre'),
+    h('option', { value: 'origin' }, 'file origin'),
+  );
+  pivot.addEventListener('change', () => app.gizmo.setPivot(pivot.value as PivotMode));
 
   root.append(
-    h('h3', {}, 'Placement'),
+    heading,
     h('div', { class: 'vec-fields' }, ...pos.map((f) => f.row)),
     h('div', { class: 'vec-fields' }, ...rot.map((f) => f.row)),
     scale.row,
+    h('label', { class: 'row' }, h('span', {}, 'Pivot:'), pivot),
     h('div', { class: 'row' }, h('span', {}, 'Up:'), h('label', {}, upY, 'Y'), h('label', {}, upZ, 'Z')),
     placed,
     h('div', { class: 'row' }, sizeValue, sizeMode, apply),
@@ -41,6 +51,12 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
   );
 
   // What each field shows of a placement (rotation in degrees) and how a typed value goes back.
+  // A turn or a scale keeps the gizmo's pivot where it is (the box centre by default), as a
+  // drag on the gizmo does; a typed position moves the file origin.
+  const turned = (p: Placement, next: Placement): Placement => {
+    const m = app.scene.selected;
+    return m ? aboutPivot(p, next, app.gizmo.pivotLocal(m.id)) : next;
+  };
   const fields: { input: HTMLInputElement; get: (p: Placement) => number; set: (p: Placement, v: number) => Placement }[] = [
     ...pos.map((f, k) => ({
       input: f.input,
@@ -50,9 +66,9 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
     ...rot.map((f, k) => ({
       input: f.input,
       get: (p: Placement) => (p.rotation[k] ?? 0) * DEG,
-      set: (p: Placement, v: number): Placement => ({ ...p, rotation: p.rotation.map((x, j) => (j === k ? v / DEG : x)) as Placement['rotation'] }),
+      set: (p: Placement, v: number): Placement => turned(p, { ...p, rotation: p.rotation.map((x, j) => (j === k ? v / DEG : x)) as Placement['rotation'] }),
     })),
-    { input: scale.input, get: (p: Placement) => p.scale, set: (p: Placement, v: number): Placement => ({ ...p, scale: v }) },
+    { input: scale.input, get: (p: Placement) => p.scale, set: (p: Placement, v: number): Placement => turned(p, { ...p, scale: v }) },
   ];
   /** Fields the user has typed in since they last showed the model's value. */
   const typed = new Set<HTMLInputElement>();
@@ -62,6 +78,8 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
     const m = app.scene.selected;
     root.hidden = !m;
     if (!m) return;
+    heading.textContent = `Placement — ${m.name}`;
+    heading.title = `The placement of ${m.name} in the scene`;
     // A field the user is typing in keeps what they typed.
     for (const f of fields) if (!typed.has(f.input)) f.input.value = fmt(f.get(m.placement));
     upY.checked = m.up === 'y';

@@ -6,6 +6,18 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
 export type Shading = 'smooth' | 'flat' | 'wireframe';
 
+/** Standard views: where the camera looks from (y up, the front faces +z). */
+export const VIEWS = {
+  front: [0, 0, 1],
+  back: [0, 0, -1],
+  right: [1, 0, 0],
+  left: [-1, 0, 0],
+  top: [0, 1, 0],
+  bottom: [0, -1, 0],
+  iso: [1, 1, 1],
+} as const satisfies Record<string, [number, number, number]>;
+export type ViewName = keyof typeof VIEWS;
+
 export class Viewer {
   readonly renderer: THREE.WebGLRenderer;
   private readonly scene = new THREE.Scene();
@@ -18,6 +30,9 @@ export class Viewer {
   private selectedId: number | null = null;
   private readonly beforeRender: (() => void)[] = [];
   private readonly selection = new THREE.BoxHelper(new THREE.Object3D(), 0x7fb0d8);
+  /** Overlays that help editing (gizmo, selection box, axis indicator): left out of a PNG. */
+  private readonly chrome = new Set<THREE.Object3D>();
+  private readonly axes = new AxisIndicator();
 
   constructor(private readonly canvas: HTMLCanvasElement) {
     this.renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
@@ -36,6 +51,7 @@ export class Viewer {
     this.scene.add(this.grid);
     this.selection.visible = false;
     this.scene.add(this.selection);
+    this.chrome.add(this.selection);
 
     this.camera.position.set(0, 1.5, 4);
     this.controls = new OrbitControls(this.camera, canvas);
@@ -148,10 +164,47 @@ export class Viewer {
     if (object) this.frameBox(new THREE.Box3().setFromObject(object));
   }
 
-  /** The current view as a PNG. */
-  snapshot(): Promise<Blob> {
-    this.renderer.render(this.scene, this.camera);
-    return new Promise((resolve, reject) => this.canvas.toBlob((b) => (b ? resolve(b) : reject(new Error('the canvas gave no image'))), 'image/png'));
+  /** Frames the model, or every model when none is given. */
+  frameSelected(id: number | null): void {
+    if (id !== null && this.models.get(id)?.visible) this.focus(id);
+    else this.frameAll();
+  }
+
+  /** Looks at the same target from a standard direction, at the same distance. */
+  setView(view: ViewName): void {
+    const d = new THREE.Vector3(...VIEWS[view]).normalize();
+    const distance = this.camera.position.distanceTo(this.controls.target);
+    this.camera.position.copy(this.controls.target).addScaledVector(d, distance);
+    // Straight down or up, "up" is ambiguous: the top view keeps −z at the top of the screen.
+    this.camera.up.set(0, 1, 0);
+    if (Math.abs(d.y) > 0.999) this.camera.position.z += distance * 1e-4;
+    this.camera.lookAt(this.controls.target);
+    this.controls.update();
+    this.requestRender();
+  }
+
+  /** The camera's direction from its target (tests: which view is on). */
+  viewDirection(): [number, number, number] {
+    return this.camera.position.clone().sub(this.controls.target).normalize().toArray() as [number, number, number];
+  }
+
+  /** An overlay that is drawn while editing but left out of a PNG. */
+  addChrome(object: THREE.Object3D): void {
+    this.chrome.add(object);
+    this.addOverlay(object);
+  }
+
+  /** The current view as a PNG: without the gizmo, the selection box and the axis indicator
+   * unless `withChrome`. */
+  snapshot(withChrome = false): Promise<Blob> {
+    const shown = [...this.chrome].filter((o) => o.visible);
+    if (!withChrome) for (const o of shown) o.visible = false;
+    this.draw(withChrome);
+    for (const o of shown) o.visible = true;
+    const blob = new Promise<Blob>((resolve, reject) => this.canvas.toBlob((b) => (b ? resolve(b) : reject(new Error('the canvas gave no image'))), 'image/png'));
+    // The screen gets its overlays back at the next frame; the image was taken above.
+    void blob.finally(() => this.requestRender());
+    return blob;
   }
 
   setTheme(theme: 'light' | 'dark'): void {
@@ -226,6 +279,11 @@ export class Viewer {
     return result;
   }
 
+  /** The grid's cell size in scene units (the gizmo snaps moves to it). */
+  gridStep(): number {
+    return (10 / 20) * this.grid.scale.x;
+  }
+
   /** Other views (bounds, highlights, gizmo) hang their objects here. */
   addOverlay(object: THREE.Object3D): void {
     this.scene.add(object);
@@ -257,8 +315,13 @@ export class Viewer {
       this.frameRequested = false;
       for (const f of this.beforeRender) f();
       if (this.selection.visible) this.updateSelectionBoxQuiet();
-      this.renderer.render(this.scene, this.camera);
+      this.draw(true);
     });
+  }
+
+  private draw(withAxes: boolean): void {
+    this.renderer.render(this.scene, this.camera);
+    if (withAxes) this.axes.draw(this.renderer, this.camera);
   }
 
   private resize(): void {
@@ -283,4 +346,71 @@ function shade(object: THREE.Object3D, shading: Shading): void {
       }
     }
   });
+}
+
+/** A small x/y/z tripod in the bottom-left corner, turned with the camera: which way is up
+ * and which side the user looks at, at a glance. Drawn in its own pass over the view. */
+class AxisIndicator {
+  private readonly scene = new THREE.Scene();
+  private readonly camera = new THREE.OrthographicCamera(-1.6, 1.6, 1.6, -1.6, 0.1, 10);
+  private readonly root = new THREE.Group();
+  /** CSS pixels of the square it takes. */
+  static readonly SIZE = 84;
+
+  constructor() {
+    const axes: [THREE.Vector3, number, string][] = [
+      [new THREE.Vector3(1, 0, 0), 0xe5534b, 'X'],
+      [new THREE.Vector3(0, 1, 0), 0x57ab5a, 'Y'],
+      [new THREE.Vector3(0, 0, 1), 0x539bf5, 'Z'],
+    ];
+    // Solid shafts and heads: a one-pixel line would vanish at this size.
+    const shaft = new THREE.CylinderGeometry(0.06, 0.06, 0.8, 8).translate(0, 0.4, 0);
+    const head = new THREE.ConeGeometry(0.14, 0.3, 12).translate(0, 0.95, 0);
+    for (const [dir, color, name] of axes) {
+      const material = new THREE.MeshBasicMaterial({ color });
+      const arrow = new THREE.Group();
+      arrow.add(new THREE.Mesh(shaft, material), new THREE.Mesh(head, material));
+      arrow.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), dir);
+      this.root.add(arrow);
+      const label = new THREE.Sprite(new THREE.SpriteMaterial({ map: letter(name, color), depthTest: false }));
+      label.position.copy(dir).multiplyScalar(1.3);
+      label.scale.setScalar(0.45);
+      this.root.add(label);
+    }
+    this.scene.add(this.root);
+    this.camera.position.set(0, 0, 5);
+  }
+
+  draw(renderer: THREE.WebGLRenderer, main: THREE.Camera): void {
+    this.root.quaternion.copy(main.quaternion).invert();
+    const size = new THREE.Vector2();
+    renderer.getSize(size);
+    const s = AxisIndicator.SIZE;
+    const autoClear = renderer.autoClear;
+    renderer.autoClear = false;
+    renderer.clearDepth();
+    renderer.setViewport(0, 0, s, s);
+    renderer.setScissor(0, 0, s, s);
+    renderer.setScissorTest(true);
+    renderer.render(this.scene, this.camera);
+    renderer.setScissorTest(false);
+    renderer.setViewport(0, 0, size.x, size.y);
+    renderer.autoClear = autoClear;
+  }
+}
+
+function letter(text: string, color: number): THREE.CanvasTexture {
+  const c = document.createElement('canvas');
+  c.width = c.height = 64;
+  const g = c.getContext('2d');
+  if (g) {
+    g.font = 'bold 44px system-ui, sans-serif';
+    g.textAlign = 'center';
+    g.textBaseline = 'middle';
+    g.fillStyle = `#${color.toString(16).padStart(6, '0')}`;
+    g.fillText(text, 32, 34);
+  }
+  const t = new THREE.CanvasTexture(c);
+  t.colorSpace = THREE.SRGBColorSpace;
+  return t;
 }
