@@ -224,6 +224,11 @@ test.describe('collision in the app', () => {
     expect(bySeries(0).length).toBeGreaterThan(5);
     expect(bySeries(1).length).toBeGreaterThan(5);
     await expect(page.locator('#panel-collide [data-collide="levels-table"] tr[data-level="12"]')).toContainText('1,220');
+    // Skipped levels (0–2: too many exact tests) show a dash, not "0" pairs; ticks fall on whole levels.
+    await expect(page.locator('#panel-collide [data-collide="levels-table"] tr[data-level="0"] [data-stat="pairs"]')).toHaveText('—');
+    const ticks = await page.locator('#panel-collide [data-collide="levels-chart"] .chart').evaluate((el) => (el as HTMLElement & { chart?: { xTicks(): number[] } }).chart?.xTicks() ?? []);
+    expect(ticks.length).toBeGreaterThan(1);
+    expect(ticks.every((t) => Number.isInteger(t))).toBe(true);
   });
 });
 

@@ -4,10 +4,12 @@
 
 import { type Download, type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
 import { PNG } from 'pngjs';
 import { card, cards, expect, openApp as open, test } from './fixtures';
 import { torusObj } from './generate';
 import { difference } from './image';
+import { cliJson, repoRoot } from './shared';
 
 const direction = (page: Page) => page.evaluate(() => window.meshscope!.app.viewer.viewDirection());
 
@@ -148,4 +150,110 @@ test('the PNG leaves out the gizmo, the selection box and the axis indicator; Sh
   expect(difference(plain, withChrome)).toBeGreaterThan(0.002);
   const s = PNG.sync.read(plain);
   expect(s.width).toBeGreaterThan(100);
+});
+
+// ---- the bounds overlay
+
+const bounds = (page: Page) => page.locator('#panel-bounds');
+
+async function boundsSettled(page: Page): Promise<void> {
+  await expect(bounds(page).locator('[data-stat="status"]')).toHaveAttribute('data-state', 'done', { timeout: 60_000 });
+  await expect(bounds(page)).toHaveAttribute('data-busy', 'false');
+}
+
+async function frameShot(page: Page): Promise<Buffer> {
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  return page.locator('#canvas').screenshot();
+}
+
+test('the toolbar Bounds toggle owns the overlay: on with the tab, kept on other tabs only while on', async ({ page }) => {
+  await open(page);
+  await card(page, 'armadillo.obj').locator('dl').click();
+  const toggle = page.locator('#bounds-overlay');
+  await expect(toggle).toHaveAttribute('aria-pressed', 'false');
+  const none = await frameShot(page);
+  await page.getByRole('tab', { name: 'Bounds' }).click();
+  await boundsSettled(page);
+  await expect(toggle).toHaveAttribute('aria-pressed', 'true');
+  const drawn = bounds(page).locator('[data-stat="drawn"]');
+  await expect(drawn).not.toHaveAttribute('data-segments', '0');
+  const on = await frameShot(page);
+  expect(difference(none, on)).toBeGreaterThan(0.002);
+  // Another tab: still drawn, because the toggle is on (and says so).
+  await page.getByRole('tab', { name: 'Simplify' }).click();
+  expect(difference(on, await frameShot(page))).toBeLessThan(0.001);
+  // Off: gone from the picture, on this tab too.
+  await toggle.click();
+  await expect(toggle).toHaveAttribute('aria-pressed', 'false');
+  await expect(drawn).toHaveAttribute('data-segments', '0');
+  expect(difference(none, await frameShot(page))).toBeLessThan(0.001);
+  // A new selection on another tab with the toggle off computes and draws nothing.
+  await card(page, 'car.obj').locator('dl').click();
+  await expect(drawn).toHaveAttribute('data-segments', '0');
+  // On again from the toolbar, without opening the tab: the car's boxes are drawn.
+  await toggle.click();
+  await expect(drawn).not.toHaveAttribute('data-segments', '0', { timeout: 60_000 });
+  await expect(bounds(page)).toBeHidden();
+});
+
+test('all levels of a deep tree say they are heavy; one level is light; "1 box" at level 0', async ({ page }) => {
+  test.setTimeout(120_000);
+  await open(page);
+  await card(page, 'armadillo.obj').locator('dl').click();
+  await page.getByRole('tab', { name: 'Bounds' }).click();
+  const p = bounds(page);
+  await p.locator('[data-control="level"]').fill('0');
+  await boundsSettled(page);
+  await expect(p.locator('[data-stat="boxes"]')).toHaveText('1 box');
+  await expect(p.locator('[data-stat="spheres"]')).toHaveText('1 sphere');
+  const drawn = p.locator('[data-stat="drawn"]');
+  await expect(drawn).toContainText('1 box (12 edges)');
+  // The coverage chart's level axis ticks on whole levels only (no 2.5 or 7.5).
+  await p.locator('[data-control="level"]').fill('10');
+  await boundsSettled(page);
+  const ticks = await p.locator('[data-chart="coverage"]').evaluate((el) => (el as HTMLElement & { chart?: { xTicks(): number[] } }).chart?.xTicks() ?? []);
+  expect(ticks.length).toBeGreaterThan(2);
+  expect(ticks.every((t) => Number.isInteger(t))).toBe(true);
+  await p.locator('[data-control="level"]').fill('9');
+  await p.locator('[data-control="spheres"]').check();
+  await boundsSettled(page);
+  await expect(drawn).toHaveAttribute('data-heavy', 'false');
+  await p.locator('[data-control="level"]').fill('12');
+  await p.locator('[data-control="show"]').selectOption('all');
+  await boundsSettled(page);
+  await expect(drawn).toHaveAttribute('data-heavy', 'true');
+  await expect(drawn).toContainText('heavy');
+  const total = Number(await drawn.getAttribute('data-boxes')) + Number(await drawn.getAttribute('data-spheres'));
+  expect(total).toBeGreaterThan(3000);
+});
+
+test('the volume line, its chart and the CLI give one number at the default step; no "-0.00%"', async ({ page }) => {
+  test.setTimeout(120_000);
+  await open(page);
+  await card(page, 'armadillo.obj').locator('dl').click();
+  await page.getByRole('tab', { name: 'Bounds' }).click();
+  await boundsSettled(page);
+  const p = bounds(page);
+  const line = p.locator('[data-stat="sampled-error"]');
+  await expect(p.locator('[data-stat="convergence"]')).toHaveText(/from the exact one/, { timeout: 60_000 });
+  const step = Number(await line.getAttribute('data-step'));
+  const cliStep = cliJson<{ volume: { step: number; sampled: number } }>('bounds', join(repoRoot, 'public', 'models', 'armadillo.obj'), '--levels', '3');
+  expect(step).toBe(cliStep.volume.step);
+  const sampled = Number(await p.locator('[data-stat="sampled-volume"]').getAttribute('data-value'));
+  expect(sampled).toBe(cliStep.volume.sampled);
+  // The text's percentage is the chart's side/128 point.
+  const text = (await line.textContent()) ?? '';
+  const pct = Number(/([-+]?\d+\.\d+)% vs exact/.exec(text)?.[1]);
+  const cp = JSON.parse((await p.locator('[data-chart="convergence"]').getAttribute('data-points')) ?? '[]') as { series: number; x: number; y: number }[];
+  const at128 = cp.filter((q) => q.series === 0 && Math.abs(2 ** q.x - 128) < 1e-3);
+  expect(at128).toHaveLength(1);
+  expect(pct).toBeCloseTo(at128[0]!.y, 2);
+  // Typing the shown step back gives the same computation.
+  const field = p.locator('[data-control="step"]');
+  await expect(field).toHaveValue(String(step));
+  await field.fill(String(step));
+  await field.press('Enter');
+  await boundsSettled(page);
+  expect(Number(await p.locator('[data-stat="sampled-volume"]').getAttribute('data-value'))).toBe(sampled);
+  for (const t of [text, (await p.locator('[data-stat="convergence"]').textContent()) ?? '']) expect(t).not.toContain('-0.00%');
 });

@@ -4,8 +4,10 @@
 //
 // Everything is computed in the worker (trees cached per mesh in the core), with progress and
 // Cancel; the panel stays usable while a tree builds: a new setting supersedes (and cancels) the
-// running request, and only the newest answer is shown. Nothing is computed until the tab has
-// been opened once; after that the drawn boxes/spheres follow the selection even on other tabs.
+// running request, and only the newest answer is shown. What is drawn is owned by the toolbar's
+// "Bounds" toggle: opening the tab turns it on, and on other tabs the boxes and spheres are
+// drawn (and follow the selection) only while it is on. Past HEAVY boxes and spheres the panel
+// says the drawing is heavy, so a slow orbit has a visible cause.
 
 import type { App } from '../app';
 import type { Tool } from './tools';
@@ -17,7 +19,17 @@ import { persist } from '../state/url';
 import { Chart } from './chart';
 import { h } from './dom';
 import { download, fileName } from './download';
-import { count, num, precise } from './format';
+import { count, num, plural, precise } from './format';
+
+/** "+0.61%", "−1.12%", and "0.00%" for what rounds to zero (never "-0.00%"). */
+export function signedPercent(x: number): string {
+  const t = x.toFixed(2);
+  return `${Number(t) === 0 ? '0.00' : t}%`;
+}
+
+/** Boxes and spheres drawn at once past which the panel calls the drawing heavy: a 100k model's
+ * every level (8,191 boxes and 7,568 spheres) orbited at 1.3 fps on software WebGL. */
+const HEAVY = 3000;
 
 interface Settings {
   boxes: boolean;
@@ -41,6 +53,7 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
   const d = defaults.bounds;
   const MAX_LEVEL = defaults.limits.maxLevels;
   const view = new BoundsView(app.viewer);
+  view.setEnabled(false);
   const s: Settings = {
     boxes: true,
     spheres: false,
@@ -109,7 +122,7 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
     progress,
     status,
     h('p', { class: 'result', 'data-bounds': 'level-summary' },
-      'Level ', summaryLevel, ': ', boxCount, ' boxes, coverage ', boxCoverage, ' · ', sphereCount, ' spheres, coverage ', sphereCoverage),
+      'Level ', summaryLevel, ': ', boxCount, ', coverage ', boxCoverage, ' · ', sphereCount, ', coverage ', sphereCoverage),
     drawn,
     basis,
   );
@@ -121,6 +134,7 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
       { label: 'spheres', color: '#ffa348', format: (y) => num(y) },
     ],
     formatX: (x) => String(x),
+    integerX: true,
   });
   coverageChart.element.dataset.chart = 'coverage';
   body.append(
@@ -165,11 +179,14 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
   body.append(convergenceNote, h('div', { class: 'row' }, downloadButton));
 
   // ---- state
-  let opened = false;
+  /** The toolbar toggle: whether the overlay is drawn. */
+  let overlayOn = false;
   let running: AbortController | null = null;
   let convergenceRun: AbortController | null = null;
   let shown: { id: number; report: BoundsReport } | null = null;
   const convergence = new Map<number, ConvergenceReport>();
+  /** Steps the user typed, per model, sent exactly as typed. */
+  const typedStep = new Map<number, number>();
 
   const side = (id: number): number => {
     const b = app.scene.get(id)?.stats.bbox;
@@ -182,7 +199,10 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
     split: s.split,
     fit: s.fit,
     sphereFit: s.sphereFit,
-    step: side(id) / s.stepDivisor,
+    // The default step is the core's (its exact box's longest side / 128, as the CLI and the
+    // convergence chart take it); a typed step goes as typed. Only another remembered divisor
+    // is turned into a step here.
+    step: typedStep.get(id) ?? (s.stepDivisor === defaults.sampling.stepDivisor ? null : side(id) / s.stepDivisor),
   });
 
   const syncControls = () => {
@@ -195,7 +215,9 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
     sphereFit.value = s.sphereFit;
     show.value = s.all ? 'all' : 'leaves';
     const m = app.scene.selected;
-    if (m && document.activeElement !== stepInput) stepInput.value = String(Number((side(m.id) / s.stepDivisor).toPrecision(4)));
+    // The step the last report used, in full: typing it back asks for the same computation.
+    const used = m && shown?.id === m.id ? shown.report.volume.sampled.step : m ? (typedStep.get(m.id) ?? side(m.id) / s.stepDivisor) : null;
+    if (used !== null && document.activeElement !== stepInput) stepInput.value = String(used);
     stepHint.textContent = `side / ${Number(s.stepDivisor.toPrecision(4))}`;
     view.setBoxesVisible(s.boxes);
     view.setSpheresVisible(s.spheres);
@@ -207,8 +229,25 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
     drawn.dataset.segments = String(segments);
     drawn.dataset.boxes = String(segments / 12);
     drawn.dataset.spheres = String(view.drawnSpheres);
-    drawn.textContent = `drawn: ${count(segments / 12)} boxes (${count(segments)} edges), ${count(view.drawnSpheres)} spheres`;
+    const total = segments / 12 + view.drawnSpheres;
+    const heavy = total > HEAVY;
+    drawn.dataset.heavy = String(heavy);
+    drawn.classList.toggle('warning', heavy);
+    drawn.textContent =
+      (overlayOn ? `drawn: ${plural(segments / 12, 'box', 'boxes')} (${count(segments)} edges), ${plural(view.drawnSpheres, 'sphere')}` : 'not drawn (the toolbar\'s Bounds toggle is off)') +
+      (heavy ? ` — heavy: ${count(total)} boxes and spheres may slow orbiting; draw one level to make it light` : '');
   };
+
+  const overlayButton = document.getElementById('bounds-overlay');
+  const setOverlay = (on: boolean) => {
+    overlayOn = on;
+    view.setEnabled(on);
+    overlayButton?.setAttribute('aria-pressed', String(on));
+    showDrawn();
+    const m = app.scene.selected;
+    if (on && m && shown?.id !== m.id) void compute(m.id);
+  };
+  overlayButton?.addEventListener('click', () => setOverlay(!overlayOn));
 
   const setBusy = (on: boolean) => {
     progress.hidden = !on;
@@ -216,7 +255,8 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
     root.dataset.busy = String(on);
   };
 
-  const active = () => opened || !root.hidden;
+  /** Work for the selection: while the tab shows, or the overlay is drawn on another tab. */
+  const active = () => overlayOn || !root.hidden;
 
   const refresh = () => {
     const m = app.scene.selected;
@@ -319,11 +359,11 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
     const leaf = r.levels[r.levels.length - 1];
     if (leaf) {
       summaryLevel.textContent = String(leaf.level);
-      boxCount.textContent = count(leaf.boxes);
+      boxCount.textContent = plural(leaf.boxes, 'box', 'boxes');
       boxCount.dataset.value = String(leaf.boxes);
       boxCoverage.textContent = fmtCoverage(leaf.coverage);
       boxCoverage.dataset.value = String(leaf.coverage);
-      sphereCount.textContent = count(leaf.spheres);
+      sphereCount.textContent = plural(leaf.spheres, 'sphere');
       sphereCount.dataset.value = String(leaf.spheres);
       sphereCoverage.textContent = fmtCoverage(leaf.sphereCoverage);
       sphereCoverage.dataset.value = String(leaf.sphereCoverage);
@@ -354,8 +394,9 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
     sampledVolume.textContent = precise(v.sampled.volume);
     sampledVolume.dataset.value = String(v.sampled.volume);
     sampledVs.textContent =
-      `at h = ${num(v.sampled.step)} (${count(v.sampled.rows)} rows, ${count(v.sampled.points)} points)` +
-      (v.exact ? `, ${((v.sampled.volume / Math.abs(v.exact) - 1) * 100).toFixed(2)}% vs exact` : '');
+      `at h = ${String(v.sampled.step)} (${count(v.sampled.rows)} rows, ${count(v.sampled.points)} points)` +
+      (v.exact ? `, ${signedPercent((v.sampled.volume / Math.abs(v.exact) - 1) * 100)} vs exact` : '');
+    sampledVs.dataset.step = String(v.sampled.step);
     parity.hidden = v.sampled.parityValid;
     parity.textContent = v.sampled.parityValid
       ? ''
@@ -377,7 +418,7 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
     convergenceNote.textContent = !c.parityValid
       ? 'Open surface: parity sampling does not converge to a volume.'
       : finest && finest.errorPercent !== null
-        ? `At side/${Math.round(finest.divisor)} the sampled volume is ${finest.errorPercent.toFixed(2)}% from the exact one.`
+        ? `At side/${Math.round(finest.divisor)} the sampled volume is ${signedPercent(finest.errorPercent)} from the exact one.`
         : 'No exact volume to compare with.';
   };
 
@@ -426,6 +467,7 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
       return;
     }
     s.stepDivisor = side(m.id) / hStep;
+    typedStep.set(m.id, hStep);
     changed();
   });
   cancel.addEventListener('click', () => {
@@ -447,10 +489,10 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
     }
   };
 
-  // The tab's visibility: the first opening starts the work.
+  // Opening the tab turns the overlay on (leaving it leaves the toggle as it is).
   new MutationObserver(() => {
-    if (!root.hidden && !opened) {
-      opened = true;
+    if (!root.hidden) {
+      setOverlay(true);
       refresh();
     }
   }).observe(root, { attributes: true, attributeFilter: ['hidden'] });

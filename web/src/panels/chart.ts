@@ -25,7 +25,12 @@ export interface ChartOptions {
   /** Logarithmic y axis (times spanning decades: classic at level 3 vs bvtt). */
   logY?: boolean;
   formatX?: (x: number) => string;
+  /** Integer x ticks only (levels): no 2.5 or 7.5 between them. */
+  integerX?: boolean;
 }
+
+/** Tick increments for an integer axis. */
+const INTEGER_INCRS = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000];
 
 /** One point of series `series` (an index into `ChartOptions.series`). */
 export interface ChartPoint {
@@ -54,6 +59,7 @@ export class Chart {
     this.points = points.filter((p) => Number.isFinite(p.x) && Number.isFinite(p.y));
     this.element.dataset.points = JSON.stringify(this.points);
     this.element.hidden = this.points.length === 0;
+    (this.element as HTMLElement & { chart?: Chart }).chart = this;
     if (this.points.length === 0) {
       this.plot?.destroy();
       this.plot = null;
@@ -62,6 +68,13 @@ export class Chart {
     const data = this.aligned();
     if (!this.plot) this.plot = new uPlot(this.uplotOptions(), data, this.element);
     else this.plot.setData(data);
+  }
+
+  /** The x axis's tick values as last drawn (tests: integer level ticks). uPlot keeps them on
+   * the axis as `_splits`, outside its typings. */
+  xTicks(): number[] {
+    const axis = this.plot?.axes[0] as { _splits?: number[] } | undefined;
+    return axis?._splits ?? [];
   }
 
   destroy(): void {
@@ -109,7 +122,7 @@ export class Chart {
       },
       legend: { show: true, live: false },
       cursor: { drag: { x: false, y: false } },
-      axes: [axis(o.xLabel, (_u, splits) => splits.map(fx)), axis(o.yLabel, (_u, splits) => splits.map((y) => (o.series[0]?.format ?? String)(y)))],
+      axes: [{ ...axis(o.xLabel, (_u, splits) => splits.map(fx)), ...(o.integerX ? { incrs: INTEGER_INCRS } : {}) }, axis(o.yLabel, (_u, splits) => splits.map((y) => (o.series[0]?.format ?? String)(y)))],
       series: [
         { label: o.xLabel, value: (_u, x) => (x === null ? '–' : fx(x)) },
         ...o.series.map(

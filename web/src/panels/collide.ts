@@ -20,6 +20,11 @@ import { h } from './dom';
 import { download, fileName } from './download';
 import { count } from './format';
 
+/** A levels row's pair count: from a timed run, or "—" when every run of the row was skipped. */
+const timedPairs = (...runs: ({ skipped: boolean; count: number | null } | undefined)[]): string => {
+  const timed = runs.find((r) => r && !r.skipped && r.count !== null);
+  return timed?.count != null ? timed.count.toLocaleString('en-US') : '—';
+};
 const ms = (x: number | null | undefined) => (x === null || x === undefined ? '—' : x < 10 ? x.toFixed(2) : x < 100 ? x.toFixed(1) : x.toFixed(0));
 const hex = (c: number) => `#${c.toString(16).padStart(6, '0')}`;
 
@@ -76,6 +81,7 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
     xLabel: 'levels',
     yLabel: 'query ms (log)',
     logY: true,
+    integerX: true,
     series: [
       { label: 'classic fixed', color: '#e0a040', format: ms },
       { label: 'classic varying', color: '#60b0e0', format: ms },
@@ -289,7 +295,7 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
       if (v && !v.skipped && v.ms !== null) points.push({ series: 1, x: l, y: v.ms });
       if (bvtt?.ms !== null && bvtt?.ms !== undefined) points.push({ series: 2, x: l, y: bvtt.ms });
       const cell = (x: typeof f) => h('td', { title: x ? `estimate ${x.estimate.toExponential(2)} exact tests` : '' }, x?.skipped ? 'skipped' : ms(x?.ms));
-      body.push(h('tr', { 'data-level': l }, h('td', {}, String(l)), cell(f), cell(v), h('td', {}, ms(bvtt?.ms)), h('td', {}, count(f?.count ?? v?.count ?? 0))));
+      body.push(h('tr', { 'data-level': l }, h('td', {}, String(l)), cell(f), cell(v), h('td', {}, ms(bvtt?.ms)), h('td', { 'data-stat': 'pairs' }, timedPairs(f, v))));
     }
     chart.setPoints(points);
     levelsTable.replaceChildren(...body);

@@ -30,6 +30,8 @@ export class BoundsView {
   private modelId: number | null = null;
   private boxesOn = true;
   private spheresOn = false;
+  /** The toolbar toggle: off hides everything whatever the panel shows. */
+  private enabled = true;
 
   constructor(private readonly viewer: Viewer) {
     this.root.name = 'bounds-overlay';
@@ -54,6 +56,15 @@ export class BoundsView {
     this.viewer.requestRender();
   }
 
+  setEnabled(on: boolean): void {
+    this.enabled = on;
+    this.viewer.requestRender();
+  }
+
+  get isEnabled(): boolean {
+    return this.enabled;
+  }
+
   setBoxesVisible(on: boolean): void {
     this.boxesOn = on;
     if (this.boxes) this.boxes.visible = on;
@@ -68,13 +79,13 @@ export class BoundsView {
 
   /** Line segments in the drawn box geometry (12 per box); 0 when the boxes are off. */
   get drawnSegments(): number {
-    if (!this.boxes || !this.boxes.visible) return 0;
+    if (!this.enabled || !this.boxes || !this.boxes.visible) return 0;
     return this.boxes.geometry.getAttribute('position').count / 2;
   }
 
   /** Sphere instances drawn; 0 when the spheres are off. */
   get drawnSpheres(): number {
-    return this.spheres && this.spheres.visible ? this.spheres.count : 0;
+    return this.enabled && this.spheres && this.spheres.visible ? this.spheres.count : 0;
   }
 
   get shownModel(): number | null {
@@ -106,7 +117,7 @@ export class BoundsView {
     object.updateMatrixWorld();
     this.root.matrix.copy(object.matrixWorld);
     this.root.matrixWorldNeedsUpdate = true;
-    this.root.visible = object.visible;
+    this.root.visible = object.visible && this.enabled;
   }
 }
 
