@@ -13,13 +13,17 @@ use wasm_bindgen::prelude::*;
 #[wasm_bindgen(typescript_custom_section)]
 const TS: &'static str = r#"
 /** `Workspace.collide`: the core's `CollideReport` plus its pairs, 2 per pair (triangle of a,
- * triangle of b), sorted, no duplicates. */
+ * triangle of b), sorted, no duplicates, and where they cross: 6 floats per segment (two world
+ * points), pairs that only touch or are coplanar have none. */
 export interface CollideResult extends CollideReport {
     pairs: Uint32Array;
+    segments: Float32Array;
 }
-/** One hit of `Workspace.collideScene`, with its pairs (triangle of the focus, triangle of `id`). */
+/** One hit of `Workspace.collideScene`, with its pairs (triangle of the focus, triangle of `id`)
+ * and their intersection segments (6 floats each, world coordinates). */
 export interface SceneHitResult extends SceneHit {
     pairs: Uint32Array;
+    segments: Float32Array;
 }
 /** `Workspace.collideScene`: the core's `SceneCollision` with each hit's pairs. */
 export interface SceneCollisionResult extends Omit<SceneCollision, "hits"> {
@@ -35,6 +39,13 @@ pub(super) fn attach_pairs(object: &JsValue, pairs: &[[u32; 2]]) -> JsResult<()>
         .map_err(|_| crate::Error::Internal("could not attach a pair list".into()).into())
 }
 
+/// `object.segments = Float32Array(segments)`.
+fn attach_segments(object: &JsValue, segments: &[f32]) -> JsResult<()> {
+    js_sys::Reflect::set(object, &"segments".into(), &js_sys::Float32Array::from(segments))
+        .map(|_| ())
+        .map_err(|_| crate::Error::Internal("could not attach the segments".into()).into())
+}
+
 #[wasm_bindgen(js_class = Workspace)]
 impl Workspace {
     /// Every intersecting triangle pair of entries `a` and `b` as they are placed, by `method`
@@ -47,6 +58,7 @@ impl Workspace {
         let report = with_progress(progress, |p| self.inner.collide(a, b, method, p))?;
         let out = to_js(&report)?;
         attach_pairs(&out, &report.pairs)?;
+        attach_segments(&out, &report.segments)?;
         Ok(out)
     }
 
@@ -85,7 +97,9 @@ impl Workspace {
         let out = to_js(&report)?;
         let hits = js_sys::Reflect::get(&out, &"hits".into()).map_err(|_| crate::Error::Internal("no hits".into()))?;
         for (k, hit) in report.hits.iter().enumerate() {
-            attach_pairs(&js_sys::Reflect::get_u32(&hits, k as u32).unwrap_or(JsValue::UNDEFINED), &hit.pairs)?;
+            let object = js_sys::Reflect::get_u32(&hits, k as u32).unwrap_or(JsValue::UNDEFINED);
+            attach_pairs(&object, &hit.pairs)?;
+            attach_segments(&object, &hit.segments)?;
         }
         Ok(out)
     }

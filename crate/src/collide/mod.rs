@@ -27,6 +27,7 @@ pub mod bvtt;
 pub mod classic;
 // Only what the traversals use is shipped; the reference constructions are for tests.
 pub(crate) mod predicates;
+pub mod segments;
 pub mod self_intersect;
 pub mod warmup;
 

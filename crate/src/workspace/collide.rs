@@ -47,6 +47,10 @@ pub struct CollideReport {
     /// hands it over as a typed array.
     #[serde(skip)]
     pub pairs: Vec<[u32; 2]>,
+    /// Where the pairs cross, world coordinates, 6 per segment (see `collide::segments` for
+    /// which pairs have one). Not serialized: the binding hands it over as a `Float32Array`.
+    #[serde(skip)]
+    pub segments: Vec<f32>,
     pub a: MeshId,
     pub b: MeshId,
     /// Number of pairs.
@@ -98,6 +102,9 @@ pub struct SceneHit {
     /// `[triangle of the focus, triangle of id]`; the binding hands it over as a typed array.
     #[serde(skip)]
     pub pairs: Vec<[u32; 2]>,
+    /// Where those pairs cross (world, 6 floats per segment); handed over as a typed array.
+    #[serde(skip)]
+    pub segments: Vec<f32>,
 }
 
 /// What the collide panel shows for the scene.
@@ -114,6 +121,8 @@ pub struct SceneCollision {
     pub ms: f64,
     /// Tree building done by this call, ms (0 once every tree is cached).
     pub build_ms: f64,
+    /// Constructing the intersection segments of every hit, ms.
+    pub segments_ms: f64,
     /// Every colliding pair of models among the ids (when asked for the list), else `null`.
     pub models: Option<Vec<ModelPair>>,
 }
@@ -132,6 +141,11 @@ impl<'a> Instance<'a> {
         let (min, max) = self.shared.stats.aabb.transformed(&self.pose)?;
         let pad = (max - min).max_element().max(max.abs().max_element()) * 1e-6;
         Some((min - DVec3::splat(pad), max + DVec3::splat(pad)))
+    }
+
+    /// Where `pairs` (triangle of self, triangle of other) cross, in world coordinates.
+    fn segments(&self, other: &Instance, pairs: &[[u32; 2]]) -> Vec<f32> {
+        collide::segments::segments(&self.shared.mesh, self.pose, &other.shared.mesh, other.pose, pairs)
     }
 
     fn boxes_overlap(&self, other: &Instance) -> bool {
@@ -239,8 +253,21 @@ impl Workspace {
         method: CollideMethod,
         progress: &mut Progress,
     ) -> Result<CollideReport> {
-        let (c, ms, build_ms, built) = query(self.instance(a)?, self.instance(b)?, method, progress)?;
-        Ok(CollideReport { count: c.pairs.len(), pairs: c.pairs, a, b, method, ms, build_ms, built, stats: c.stats })
+        let (x, y) = (self.instance(a)?, self.instance(b)?);
+        let (c, ms, build_ms, built) = query(x, y, method, progress)?;
+        let segments = x.segments(&y, &c.pairs);
+        Ok(CollideReport {
+            count: c.pairs.len(),
+            pairs: c.pairs,
+            segments,
+            a,
+            b,
+            method,
+            ms,
+            build_ms,
+            built,
+            stats: c.stats,
+        })
     }
 
     /// Whether the placed boxes of two entries overlap (a cheap test before a query).
@@ -278,7 +305,8 @@ impl Workspace {
         let mut others: Vec<MeshId> = ids.iter().copied().filter(|&id| id != focus).collect();
         others.sort_unstable();
         others.dedup();
-        let mut r = SceneCollision { focus, hits: vec![], total: 0, ms: 0.0, build_ms: 0.0, models: None };
+        let mut r =
+            SceneCollision { focus, hits: vec![], total: 0, ms: 0.0, build_ms: 0.0, segments_ms: 0.0, models: None };
         for &id in &others {
             let x = self.instance(id)?;
             if !f.boxes_overlap(&x) {
@@ -288,7 +316,10 @@ impl Workspace {
             r.ms += ms;
             r.build_ms += build_ms;
             r.total += c.pairs.len();
-            r.hits.push(SceneHit { id, count: c.pairs.len(), ms, pairs: c.pairs });
+            let t0 = now_ms();
+            let segments = f.segments(&x, &c.pairs);
+            r.segments_ms += now_ms() - t0;
+            r.hits.push(SceneHit { id, count: c.pairs.len(), ms, pairs: c.pairs, segments });
         }
         if list {
             let rest = self.colliding_models(&others, method, progress)?;
@@ -369,6 +400,31 @@ mod tests {
 
     fn classic(levels: u32, split: Split) -> CollideMethod {
         CollideMethod::Classic { levels, split }
+    }
+
+    /// Two unit balls (b moved and turned): their segments, in world coordinates, lie on both
+    /// spheres and close into a loop of about the length of the circle where the spheres meet,
+    /// as `collide_scene` hands them out too.
+    #[test]
+    fn two_balls_cross_in_a_closed_loop_in_world_coordinates() {
+        let (mut ws, ids) = crate::testing::balls(&["a.obj", "b.obj"]);
+        let (a, b) = (ids[0], ids[1]);
+        let shift = DVec3::new(0.9, 0.13, 0.07);
+        set(&mut ws, b, collide::pose(1.0, DVec3::new(3.0, 5.0, 17.0), shift));
+        let r = ws.collide(a, b, CollideMethod::Bvtt, &mut none()).unwrap();
+        assert!(r.count > 20 && r.segments.len() % 6 == 0);
+        assert!(r.segments.len() / 6 <= r.count);
+        let ends: Vec<DVec3> = r.segments.chunks(3).map(|c| glam::Vec3::from_slice(c).as_dvec3()).collect();
+        let length: f64 = ends.chunks(2).map(|s| s[0].distance(s[1])).sum();
+        let want = 2.0 * std::f64::consts::PI * (1.0 - shift.length_squared() / 4.0).sqrt();
+        // A 528-triangle ball: chords inside the sphere, a few per cent short.
+        assert!(length < want && length > 0.95 * want, "{length} vs {want}");
+        for e in &ends {
+            assert!((e.length() - 1.0).abs() < 0.05 && (e.distance(shift) - 1.0).abs() < 0.05, "{e}");
+            assert_eq!(ends.iter().filter(|f| f.distance(*e) < 1e-5).count(), 2, "closed at {e}");
+        }
+        let scene = ws.collide_scene(a, &[a, b], CollideMethod::Bvtt, false, &mut none()).unwrap();
+        assert_eq!(scene.hits[0].segments, r.segments);
     }
 
     #[test]
