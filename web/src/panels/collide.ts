@@ -1,5 +1,7 @@
 // The Collide tab: every intersecting triangle pair between the selected model and the others,
-// live while the user moves a model (gizmo or the numeric fields), highlighted on both sides; the
+// live while the user moves a model (gizmo or the numeric fields), highlighted on both sides, and
+// the curve where the surfaces cross drawn as lines (the core's intersection segments; "see
+// through" draws them through the surfaces); the
 // list of colliding model pairs when the scene holds more than two models; the 2012 "levels"
 // experiment as a chart; and the 2012 experiments table (levels of detail, N copies).
 //
@@ -9,12 +11,17 @@
 // for the list. Each scene change asks the worker through `latest('collide')`: while a query
 // runs, newer requests replace the waiting one, so a drag never queues work and the main thread
 // never waits. The count and the query time stay visible on every tab (mirrored in the footer).
+//
+// A live step's cost is kept as spans (`performance.now()`, page and worker) for the bench
+// (bench/live-collide.bench.mjs): request → reply, the worker's handler, the core's query and
+// segments, the page's highlight and line updates.
 
 import type { App } from '../app';
 import type { Tool } from './tools';
 import { CoreError } from '../worker/client';
 import type { CollideMethod, Defaults, LevelsReport, SceneCollision } from '../worker/protocol';
 import { Highlights, HIGHLIGHT_FOCUS, HIGHLIGHT_OTHER, side } from '../viewer/highlight';
+import { CONTACT_COLOR, ContactLines } from '../viewer/contacts';
 import { Chart } from './chart';
 import { h } from './dom';
 import { download, fileName } from './download';
@@ -28,10 +35,32 @@ declare global {
     /** Test hooks of the collide panel: not an API. */
     meshscopeCollide?: {
       highlights: Highlights;
+      lines: ContactLines;
       last: () => SceneCollision | null;
       requests: () => number;
+      /** Results shown so far. */
+      shown: () => number;
+      /** No request waiting or running. */
+      idle: () => boolean;
+      /** One entry per result shown, oldest first (cleared by the caller). */
+      spans: LiveSpan[];
     };
   }
+}
+
+/** Where one live step's time went, ms. */
+export interface LiveSpan {
+  /** From the scene change to the reply on the page (the worker's queue, the call, transfers). */
+  roundTrip: number;
+  /** The worker's handler (core call and conversion). */
+  worker: number;
+  /** The core's queries and segment construction. */
+  query: number;
+  segments: number;
+  /** Distinct triangles per side and the highlight uploads on the page. */
+  highlight: number;
+  lines: number;
+  pairs: number;
 }
 
 export const collideTool: Tool = { id: 'collide', title: 'Collide', setup: setupCollidePanel };
@@ -41,6 +70,9 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
   const maxLevels = defaults.limits.maxLevels;
   const lab = defaults.experiments;
   const highlights = new Highlights(app.viewer);
+  const contacts = new ContactLines(app.viewer);
+  const spans: LiveSpan[] = [];
+  let shownCount = 0;
 
   // ---- status: in the panel and in the footer
   const status = h('p', { class: 'result', 'data-collide': 'status', 'aria-live': 'polite' }, 'no collision check yet');
@@ -58,7 +90,10 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
   const classicRow = h('div', { class: 'row', hidden: start.method.kind !== 'classic' }, h('span', {}, 'Levels'), levels, split);
   const legend = h('p', { class: 'note' },
     h('span', { class: 'swatch', style: `display:inline-block;background:${hex(HIGHLIGHT_FOCUS)}` }), ' selected model  ',
-    h('span', { class: 'swatch', style: `display:inline-block;background:${hex(HIGHLIGHT_OTHER)}` }), ' the others');
+    h('span', { class: 'swatch', style: `display:inline-block;background:${hex(HIGHLIGHT_OTHER)}` }), ' the others  ',
+    h('span', { class: 'swatch', style: `display:inline-block;background:${hex(CONTACT_COLOR)}` }), ' where they cross');
+  const showLines = h('input', { type: 'checkbox', checked: true, 'data-control': 'contact-lines', 'aria-label': 'Draw the intersection lines' });
+  const seeThrough = h('input', { type: 'checkbox', 'data-control': 'see-through', 'aria-label': 'Intersection lines through the surfaces' });
   const modes = h('p', { class: 'note' }, 'Gizmo on the selected model: W move, E rotate, R scale (uniform). Or type the numbers under Placement.');
   const list = h('ul', { 'data-collide': 'models', class: 'note' });
   const listHead = h('h3', { hidden: true }, 'Colliding model pairs');
@@ -123,6 +158,8 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
     h('div', { class: 'row' }, csvButton, jsonButton),
     legend,
     h('label', {}, live, 'Check live (selected model against the others)'),
+    h('label', { title: 'The curve where the surfaces cross, computed exactly by the core (touching-only and coplanar pairs have none)' }, showLines, 'Intersection lines'),
+    h('label', { title: 'Draw the intersection lines through the surfaces in front of them' }, seeThrough, 'See through'),
     h('label', {}, h('span', {}, 'Method'), method),
     classicRow,
     modes,
@@ -151,6 +188,8 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
 
   let last: SceneCollision | null = null;
   let requests = 0;
+  let requestedAt = 0;
+  let inFlight = 0;
   let latestSeq = 0;
 
   const visibleModels = () => app.scene.models.filter((m) => m.visible);
@@ -174,21 +213,34 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
     }
   };
 
-  const show = (r: SceneCollision) => {
+  const show = (r: SceneCollision & { workerMs?: number }) => {
     last = r;
+    const t0 = performance.now();
     const shown = new Set<number>();
-    const focusTris: number[] = [];
-    for (const hit of r.hits) {
-      if (hit.count === 0) continue;
-      for (let i = 0; i < hit.pairs.length; i += 2) focusTris.push(hit.pairs[i]!);
+    const hits = r.hits.filter((hit) => hit.count > 0);
+    for (const hit of hits) {
       highlights.set(hit.id, side(hit.pairs, 1), HIGHLIGHT_OTHER);
       shown.add(hit.id);
     }
-    if (focusTris.length > 0) {
-      highlights.set(r.focus, Uint32Array.from(new Set(focusTris)).sort(), HIGHLIGHT_FOCUS);
+    if (hits.length > 0) {
+      // The focus side of every hit at once (one list, one upload).
+      const all = new Uint32Array(hits.reduce((n, hit) => n + hit.pairs.length, 0));
+      let at = 0;
+      for (const hit of hits) {
+        all.set(hit.pairs, at);
+        at += hit.pairs.length;
+      }
+      highlights.set(r.focus, side(all, 0), HIGHLIGHT_FOCUS);
       shown.add(r.focus);
     }
-    for (const id of highlights.ids()) if (!shown.has(id)) highlights.clear(id);
+    highlights.hideOthers(shown);
+    const t1 = performance.now();
+    contacts.set(hits.map((hit) => hit.segments));
+    const t2 = performance.now();
+    shownCount++;
+    if (spans.length < 10_000) {
+      spans.push({ roundTrip: t0 - requestedAt, worker: r.workerMs ?? 0, query: r.ms, segments: r.segmentsMs, highlight: t1 - t0, lines: t2 - t1, pairs: r.total });
+    }
     const others = r.hits.filter((x) => x.count > 0).map((x) => nameOf(x.id));
     const what = `${count(r.total)} triangle ${r.total === 1 ? 'pair' : 'pairs'} · query ${ms(r.ms)} ms`;
     const withWhom = others.length > 0 ? ` (${nameOf(r.focus)} × ${others.join(', ')})` : '';
@@ -208,6 +260,7 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
   const clearAll = (why: string) => {
     last = null;
     highlights.clearAll();
+    contacts.clear();
     list.replaceChildren();
     listHead.hidden = true;
     setStatus(why, null, null, 'idle');
@@ -227,6 +280,8 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
       return;
     }
     requests++;
+    requestedAt = performance.now();
+    inFlight++;
     try {
       const r = await app.core.latest('collide', 'collideScene', { focus, ids, method: currentMethod(), list: ids.length > 2 }, {
         onProgress: (stage) => {
@@ -241,6 +296,8 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
       if (seq !== latestSeq) return;
       const message = err instanceof Error ? err.message : String(err);
       setStatus(`collision check failed: ${message}`, null, null, 'error');
+    } finally {
+      inFlight--;
     }
   };
 
@@ -263,6 +320,8 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
   levels.addEventListener('change', schedule);
   split.addEventListener('change', schedule);
   live.addEventListener('change', schedule);
+  showLines.addEventListener('change', () => contacts.setVisible(showLines.checked));
+  seeThrough.addEventListener('change', () => contacts.setSeeThrough(seeThrough.checked));
 
   /** The pair the experiments run on: the focus model and the first model it collides with (or
    * the first other visible model). */
@@ -388,6 +447,6 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
     }
   };
 
-  window.meshscopeCollide = { highlights, last: () => last, requests: () => requests };
+  window.meshscopeCollide = { highlights, lines: contacts, last: () => last, requests: () => requests, shown: () => shownCount, idle: () => inFlight === 0 && !pending, spans };
   schedule();
 }

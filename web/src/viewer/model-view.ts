@@ -65,6 +65,10 @@ export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placeme
  * own, so recolouring the copy leaves the source alone. */
 export function cloneModelObject(object: THREE.Object3D): THREE.Object3D {
   const clone = object.clone(true);
+  // A collision highlight on the source is not the copy's.
+  const highlights: THREE.Object3D[] = [];
+  clone.traverse((o) => void (o.userData.highlight && highlights.push(o)));
+  for (const o of highlights) o.removeFromParent();
   clone.traverse((o) => {
     if (o instanceof THREE.Mesh) o.material = Array.isArray(o.material) ? o.material.map((m) => m.clone()) : o.material.clone();
   });

@@ -7,12 +7,13 @@ import type { Env, Handlers } from '../core';
 export function collideHandlers(env: Env): Handlers<keyof CollideMethods> {
   return {
     collide({ a, b, method }, ctx) {
-      const { pairs, ...report } = env.ws().collide(a, b, method, ctx.progress);
-      return [{ report, pairs }, [pairs.buffer]];
+      const { pairs, segments, ...report } = env.ws().collide(a, b, method, ctx.progress);
+      return [{ report, pairs, segments }, [pairs.buffer, segments.buffer]];
     },
     collideScene({ focus, ids, method, list }, ctx) {
+      const t0 = performance.now();
       const r = env.ws().collideScene(focus, new Uint32Array(ids), method, list, ctx.progress);
-      return [r, r.hits.map((h) => h.pairs.buffer)];
+      return [{ ...r, workerMs: performance.now() - t0 }, r.hits.flatMap((h) => [h.pairs.buffer, h.segments.buffer])];
     },
     collidingModels({ ids, method }, ctx) {
       return [env.ws().collidingModels(new Uint32Array(ids), method, ctx.progress), []];

@@ -31,10 +31,10 @@ export type {
 
 export interface CollideMethods {
   /** Every intersecting triangle pair of `a` and `b` as placed. */
-  collide: { args: { a: number; b: number; method: CollideMethod }; result: { report: CollideReport; pairs: Uint32Array } };
+  collide: { args: { a: number; b: number; method: CollideMethod }; result: { report: CollideReport; pairs: Uint32Array; segments: Float32Array } };
   /** The focus model against every other of `ids` (their pairs for the highlight), and with
    * `list` every colliding pair of models among `ids` (the scene list). */
-  collideScene: { args: { focus: number; ids: number[]; method: CollideMethod; list: boolean }; result: SceneCollisionResult };
+  collideScene: { args: { focus: number; ids: number[]; method: CollideMethod; list: boolean }; result: SceneCollisionResult & { workerMs: number } };
   /** Which pairs of `ids` collide. */
   collidingModels: { args: { ids: number[]; method: CollideMethod }; result: ModelPairsReport };
   /** The 2012 levels experiment on one pair (bvtt, classic fixed and varying at levels 0…max);
