@@ -389,7 +389,7 @@ pub fn read(
                 b.normal(placed_normal(*n, Some(normal_matrix)));
             }
             for uv in uvs.iter().flatten() {
-                b.uv(*uv);
+                b.uv(flip_v(*uv));
             }
             let indices = match prim.indices() {
                 Some(a) => read_indices(&a, &data)?,
@@ -435,6 +435,12 @@ fn fan_or_strip(mode: Mode, i: &[u32]) -> Vec<[u32; 3]> {
     }
 }
 
+/// glTF's UV origin is the image's top left, OBJ's (and the core's, and three.js's with its
+/// default `flipY`) the bottom left: v becomes 1 − v both ways.
+fn flip_v([u, v]: [f32; 2]) -> [f32; 2] {
+    [u, 1.0 - v]
+}
+
 fn material_of(m: &gltf::Material, image_names: &[String]) -> Material {
     if m.index().is_none() {
         return Material::default();
@@ -464,21 +470,15 @@ pub fn write_glb(mesh: &Mesh, name: &str, transform: Option<DMat4>, images: &[Im
     let uvs = mesh.uvs();
     let normals = mesh.file_normals();
     let colors = mesh.vertex_colors();
-    // Split vertices: one glTF vertex per distinct (position, UV, normal) of the corners.
-    let mut key_to_vertex: HashMap<(u32, u32, u32), u32> = HashMap::new();
-    let mut vertices: Vec<(u32, u32, u32)> = Vec::new();
-    let mut corner_vertex = Vec::with_capacity(mesh.triangles().len() * 3);
-    for (t, tri) in mesh.triangles().iter().enumerate() {
-        for (k, &v) in tri.iter().enumerate() {
-            let key = (v, uvs.map_or(0, |u| u.index[t][k]), normals.map_or(0, |n| n.index[t][k]));
-            let next = vertices.len() as u32;
-            let v = *key_to_vertex.entry(key).or_insert_with(|| {
-                vertices.push(key);
-                next
-            });
-            corner_vertex.push(v);
-        }
-    }
+    // One glTF vertex per distinct (position, UV, normal) of the corners.
+    let split = super::split::Split::of(mesh);
+    let vertices: Vec<(u32, u32, u32)> = (0..split.vertex.len())
+        .map(|d| {
+            let of = |l: &Option<Vec<u32>>| l.as_ref().map_or(0, |l| l[d]);
+            (split.vertex[d], of(&split.uv), of(&split.normal))
+        })
+        .collect();
+    let corner_vertex = split.corners;
     let mut bin: Vec<u8> = Vec::new();
     let mut views = Vec::new();
     let mut accessors = Vec::new();
@@ -517,7 +517,7 @@ pub fn write_glb(mesh: &Mesh, name: &str, transform: Option<DMat4>, images: &[Im
         attributes["NORMAL"] = (accessors.len() - 1).into();
     }
     if let Some(u) = uvs {
-        let bytes = floats(&mut vertices.iter().flat_map(|&(_, i, _)| u.values[i as usize]));
+        let bytes = floats(&mut vertices.iter().flat_map(|&(_, i, _)| flip_v(u.values[i as usize])));
         let view = push_view(&mut bin, &bytes, Some(34962));
         accessors.push(
             serde_json::json!({ "bufferView": view, "componentType": 5126, "count": vertices.len(), "type": "VEC2" }),
@@ -532,9 +532,20 @@ pub fn write_glb(mesh: &Mesh, name: &str, transform: Option<DMat4>, images: &[Im
         );
         attributes["COLOR_0"] = (accessors.len() - 1).into();
     }
-    // Materials and their images.
-    let mut gl_images = Vec::new();
-    let mut textures = Vec::new();
+    // Materials and their images (each image embedded once, however many maps use it).
+    let mut gl_images: Vec<serde_json::Value> = Vec::new();
+    let mut image_names: Vec<&str> = Vec::new();
+    let mut texture_of = |bin: &mut Vec<u8>, map: Option<&str>| -> Option<usize> {
+        let img = images.iter().find(|im| Some(im.name.as_str()) == map)?;
+        if let Some(k) = image_names.iter().position(|&n| n == img.name) {
+            return Some(k);
+        }
+        let view = push_view(bin, &img.bytes, None);
+        let mime = img.mime.clone().unwrap_or_else(|| super::mime_of_name(&img.name).to_string());
+        gl_images.push(serde_json::json!({ "bufferView": view, "mimeType": mime, "name": img.name }));
+        image_names.push(&img.name);
+        Some(gl_images.len() - 1)
+    };
     let materials: Vec<serde_json::Value> = mesh
         .materials()
         .iter()
@@ -542,16 +553,24 @@ pub fn write_glb(mesh: &Mesh, name: &str, transform: Option<DMat4>, images: &[Im
         .map(|(i, m)| {
             let c = m.color.unwrap_or([1.0; 3]);
             let mut pbr = serde_json::json!({ "baseColorFactor": [c[0], c[1], c[2], 1.0], "metallicFactor": 0.0 });
-            if let Some(img) = m.maps.diffuse.as_deref().and_then(|d| images.iter().find(|im| im.name == d)) {
-                let view = push_view(&mut bin, &img.bytes, None);
-                let mime = img.mime.clone().unwrap_or_else(|| if img.name.to_lowercase().ends_with(".jpg") || img.name.to_lowercase().ends_with(".jpeg") { "image/jpeg".into() } else { "image/png".into() });
-                gl_images.push(serde_json::json!({ "bufferView": view, "mimeType": mime, "name": img.name }));
-                textures.push(serde_json::json!({ "source": gl_images.len() - 1 }));
-                pbr["baseColorTexture"] = serde_json::json!({ "index": textures.len() - 1 });
+            let name = m.name.clone().unwrap_or_else(|| format!("material{i}"));
+            let mut out = serde_json::json!({ "name": name });
+            if let Some(k) = texture_of(&mut bin, m.maps.diffuse.as_deref()) {
+                pbr["baseColorTexture"] = serde_json::json!({ "index": k });
             }
-            serde_json::json!({ "name": m.name.clone().unwrap_or_else(|| format!("material{i}")), "pbrMetallicRoughness": pbr })
+            if let Some(k) = texture_of(&mut bin, m.maps.normal.as_deref()) {
+                out["normalTexture"] = serde_json::json!({ "index": k });
+            }
+            if let Some(k) = texture_of(&mut bin, m.maps.emissive.as_deref()) {
+                out["emissiveTexture"] = serde_json::json!({ "index": k });
+                out["emissiveFactor"] = serde_json::json!([1.0, 1.0, 1.0]);
+            }
+            out["pbrMetallicRoughness"] = pbr;
+            out
         })
         .collect();
+    // One texture per image, same index.
+    let textures: Vec<serde_json::Value> = (0..gl_images.len()).map(|k| serde_json::json!({ "source": k })).collect();
     // A primitive per run of one material, in triangle order.
     let mut primitives = Vec::new();
     let tm = mesh.triangle_materials();

@@ -13,6 +13,7 @@ pub(crate) mod builder;
 pub mod gltf;
 pub mod obj_out;
 pub mod ply;
+pub mod split;
 pub mod stl;
 pub mod threemf;
 pub mod zip;
@@ -118,7 +119,51 @@ pub fn load(name: &str, bytes: &[u8], libraries: &MaterialLibraries, progress: &
         Format::Gltf | Format::Glb => gltf::read(bytes, libraries, progress)?,
         Format::ThreeMf => no_images(threemf::read(bytes, progress)?),
     };
+    let mut warnings = warnings;
+    let (_, missing) = textures(&mesh, &images, libraries);
+    warnings.extend(missing);
     Ok(Loaded { mesh, warnings, images, format })
+}
+
+/// The MIME type an image's file name implies (PNG when it implies none).
+pub fn mime_of_name(name: &str) -> &'static str {
+    let lower = name.to_ascii_lowercase();
+    if lower.ends_with(".jpg") || lower.ends_with(".jpeg") {
+        "image/jpeg"
+    } else if lower.ends_with(".webp") {
+        "image/webp"
+    } else {
+        "image/png"
+    }
+}
+
+/// The images the mesh's materials name (every map slot), each once, by the name the material
+/// gives it: from `embedded` (the file's own, a GLB's) or else from `companions` (the files
+/// opened with it, matched by file name). The second list is the warning for those found in
+/// neither: the model is drawn without them.
+pub fn textures(mesh: &Mesh, embedded: &[Image], companions: &MaterialLibraries) -> (Vec<Image>, Vec<String>) {
+    let mut found: Vec<Image> = Vec::new();
+    let mut missing: Vec<String> = Vec::new();
+    for m in mesh.materials() {
+        for (_, file) in m.maps.iter() {
+            if found.iter().any(|i| i.name == file) || missing.iter().any(|n| n == file) {
+                continue;
+            }
+            if let Some(i) = embedded.iter().find(|i| i.name == file) {
+                found.push(i.clone());
+            } else if let Some(bytes) = companions.get(file) {
+                found.push(Image { name: file.to_string(), mime: Some(mime_of_name(file).into()), bytes: bytes.to_vec() });
+            } else {
+                missing.push(file.to_string());
+            }
+        }
+    }
+    let warning = (!missing.is_empty()).then(|| {
+        let list: Vec<String> = missing.iter().take(5).map(|n| format!("'{n}'")).collect();
+        let more = if missing.len() > 5 { format!(" and {} more", missing.len() - 5) } else { String::new() };
+        format!("texture images not given, drawn without them: {}{more} (open them with the model)", list.join(", "))
+    });
+    (found, warning.into_iter().collect())
 }
 
 fn no_images((mesh, warnings): (Mesh, Vec<String>)) -> (Mesh, Vec<String>, Vec<Image>) {

@@ -111,6 +111,12 @@ fn material_names(materials: &[Material]) -> Vec<Option<String>> {
         .collect()
 }
 
+/// The file name a texture is written under beside the OBJ (and named by in its MTL): the
+/// last component of the name its material gives, since a download has no folders.
+pub fn map_file_name(map: &str) -> String {
+    map.rsplit(['/', '\\']).next().unwrap_or(map).to_string()
+}
+
 fn mtl_text(materials: &[Material], names: &[Option<String>]) -> String {
     let mut out = String::from("# written by Meshscope\n");
     let mut written: Vec<&str> = Vec::new();
@@ -126,7 +132,7 @@ fn mtl_text(materials: &[Material], names: &[Option<String>]) -> String {
         }
         for (_, key, file) in m.maps.slots() {
             if let Some(file) = file {
-                let _ = writeln!(out, "{key} {file}");
+                let _ = writeln!(out, "{key} {}", map_file_name(file));
             }
         }
     }

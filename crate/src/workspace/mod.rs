@@ -13,15 +13,17 @@
 // One file per feature, each adding its operations to `Workspace` in its own `impl` block.
 pub(crate) mod bounds;
 pub(crate) mod collide;
+pub(crate) mod export;
 pub(crate) mod recipe;
 pub(crate) mod scene;
 pub(crate) mod simplify;
 
+pub use export::{ExportFormat, ExportOptions, ExportedFile};
 pub use scene::{CopyOptions, EntryState, LoadOptions, ModelInfo, Origin, Pick, Placement, ScenePatch, Up};
 
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use crate::obj::{self, MaterialLibraries};
+use crate::obj::MaterialLibraries;
 use crate::progress::Progress;
 use crate::schema::LIMITS;
 use crate::simplify::SimplifyMethod;
@@ -42,12 +44,14 @@ pub struct Shared {
     pub stats: MeshStats,
     pub warnings: Vec<String>,
     pub cache: crate::cache::Cache,
+    /// Images the file carried inside it (a GLB's textures); what is made from it draws with them.
+    pub images: Vec<crate::formats::Image>,
 }
 
 impl Shared {
     pub fn new(mesh: Mesh, warnings: Vec<String>) -> Shared {
         let stats = MeshStats::of(&mesh);
-        Shared { mesh, stats, warnings, cache: Default::default() }
+        Shared { mesh, stats, warnings, cache: Default::default(), images: Vec::new() }
     }
 }
 
@@ -151,7 +155,8 @@ impl Workspace {
         }
     }
 
-    /// Makes an `.mtl` the user supplied available to later loads that name it.
+    /// Makes a companion file the user supplied (an `.mtl`, a glTF `.bin`, a texture image)
+    /// available, by its file name, to later loads and exports that name it.
     pub fn add_material_library(&mut self, name: &str, bytes: Vec<u8>) {
         self.libraries.insert(name, bytes);
         self.library_names.push(name.to_string());
@@ -162,13 +167,14 @@ impl Workspace {
         self.load(file, bytes, &LoadOptions::default(), progress)
     }
 
-    /// Parses an OBJ and keeps it, named after its file (numbered if the name is taken). On
-    /// error (or cancel) nothing is added and no id is used.
+    /// Reads a mesh file of any format the core reads ([`crate::formats::load`]: by content,
+    /// then by `file`'s extension) and keeps it, named after its file (numbered if the name is
+    /// taken). On error (or cancel) nothing is added and no id is used.
     pub fn load(&mut self, file: &str, bytes: &[u8], options: &LoadOptions, progress: &mut Progress) -> Result<MeshId> {
         if let Some(p) = &options.placement {
             p.check()?;
         }
-        let shared = load_shared(bytes, &self.libraries, progress)?;
+        let shared = load_shared(file, bytes, &self.libraries, progress)?;
         let placement = match options.placement {
             Some(p) => p,
             None if options.arrange => self.arranged(&shared.stats),
@@ -228,7 +234,7 @@ impl Workspace {
 }
 
 /// Bytes → mesh, stats and warnings, within [`LIMITS`].
-fn load_shared(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress) -> Result<Shared> {
+fn load_shared(file: &str, bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress) -> Result<Shared> {
     if bytes.len() > LIMITS.max_file_bytes {
         return Err(Error::Limit(format!(
             "the file has {} bytes; the limit is {} bytes",
@@ -236,7 +242,7 @@ fn load_shared(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progr
             LIMITS.max_file_bytes
         )));
     }
-    let loaded = obj::load(bytes, libraries, progress)?;
+    let loaded = crate::formats::load(file, bytes, libraries, progress)?;
     if loaded.mesh.triangles().len() > LIMITS.max_triangles {
         return Err(Error::Limit(format!(
             "the model has {} triangles; the limit is {}",
@@ -245,7 +251,8 @@ fn load_shared(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progr
         )));
     }
     progress.report("measuring", 0.0)?;
-    let shared = Shared::new(loaded.mesh, loaded.warnings);
+    let mut shared = Shared::new(loaded.mesh, loaded.warnings);
+    shared.images = loaded.images;
     progress.report("measuring", 1.0)?;
     Ok(shared)
 }

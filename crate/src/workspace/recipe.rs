@@ -130,9 +130,9 @@ impl Workspace {
     fn remake(&self, r: &RecipeEntry, sources: &ReplaySources) -> Result<(Rc<Shared>, Option<LevelStep>)> {
         let source = |id: MeshId| self.any(id);
         Ok(match &r.origin {
-            Origin::Loaded { .. } => {
+            Origin::Loaded { file } => {
                 let bytes = sources.files.get(&r.id).ok_or(Error::UnknownMesh(r.id))?;
-                (Rc::new(super::load_shared(bytes, &self.libraries, &mut Progress::none())?), None)
+                (Rc::new(super::load_shared(file, bytes, &self.libraries, &mut Progress::none())?), None)
             }
             Origin::CopyOf { source: s } => (source(*s)?.shared.clone(), None),
             Origin::SimplifiedFrom { source: s, options } => {
