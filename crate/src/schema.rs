@@ -6,9 +6,14 @@
 //! with it, and the panels and the CLI read it from there.
 
 pub use crate::bvh::levels::{Fit, Split};
+pub use crate::check::{Defect, DefectCounts, DefectGroup, DefectKind, Defects, VolumeCheck};
+pub use crate::collide::self_intersect::SelfStats;
+pub use crate::measure::Clearance;
+pub use crate::section::{Plane, Polyline, Section};
 pub use crate::collide::CollideStats;
 pub use crate::distance::Distance;
 pub use crate::error::ErrorCode;
+pub use crate::progress::ProgressStage;
 pub use crate::simplify::{AttributeWeights, SimplifyMethod, SimplifyOptions, StopReason, Target};
 pub use crate::sphere::{BoundingSpheres, Sphere, SphereFit};
 pub use crate::stats::{BoxStats, MaterialStats, MeshStats, PartStats};
@@ -16,9 +21,17 @@ pub use crate::volume::sampled::SampledVolume;
 pub use crate::workspace::bounds::{
     BoundsOptions, BoundsReport, ConvergencePoint, ConvergenceReport, CoverageBasis, LevelBounds, VolumeReport,
 };
-pub use crate::workspace::collide::{
-    CollideMethod, CollideReport, LevelTiming, LevelsReport, ModelPair, ModelPairsReport,
+pub use crate::workspace::check::{
+    CheckReport, ClearanceReport, SectionReport, SelfIntersectReport, VertexDistanceReport,
 };
+pub use crate::workspace::collide::{
+    CollideMethod, CollideReport, ModelPair, ModelPairsReport, SceneCollision, SceneHit,
+};
+pub use crate::workspace::experiments::{
+    CopiesCell, ExperimentsOptions, ExperimentsReport, LevelTiming, LevelsOptions, LevelsReport, LodRow,
+};
+pub use crate::workspace::export::{ExportFormat, ExportOptions};
+pub use crate::workspace::proxies::{ColliderProxies, ProxyBox, ProxyLevel, ProxySphere};
 pub use crate::workspace::recipe::{RecipeEntry, ReplayReport, SceneRecipe};
 pub use crate::workspace::scene::{
     CopyOptions, EntryState, LevelInfo, LoadOptions, ModelInfo, Origin, Pick, Placement, SceneInfo, ScenePatch, Up,

@@ -18,7 +18,7 @@ use super::{mirrors, placed_normal, placed_positions, Image};
 use crate::error::{Error, Result};
 use crate::mesh::{Material, Mesh, TextureMaps};
 use crate::obj::MaterialLibraries;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use ahash::AHashMap as HashMap;
 use base64::Engine as _;
 use glam::{DMat4, Vec3};
@@ -270,7 +270,7 @@ pub fn read(
         data.buffers.push(buffer);
         data.names.push(name);
     }
-    progress.report("parsing", 0.1)?;
+    progress.report(ProgressStage::Parsing, 0.1)?;
 
     // Images: a name for each (its file name, its own name, or a made-up one), and the bytes
     // of those inside the file.
@@ -334,7 +334,7 @@ pub fn read(
         }
         let Some(mesh) = node.mesh() else { continue };
         done += 1;
-        progress.report("parsing", 0.1 + 0.9 * (done as f64 / meshes as f64).min(1.0))?;
+        progress.report(ProgressStage::Parsing, 0.1 + 0.9 * (done as f64 / meshes as f64).min(1.0))?;
         let name = node.name().or(mesh.name()).map_or_else(|| format!("node {}", node.index()), str::to_string);
         b.part(Some(name));
         let normal_matrix = world.inverse().transpose();

@@ -164,9 +164,9 @@ mod tests {
         let s = Split::of(&m);
         assert_eq!(s.vertex.len(), 36, "every corner has its own UV");
         for (t, tri) in m.triangles().iter().enumerate() {
-            for k in 0..3 {
+            for (k, &v) in tri.iter().enumerate() {
                 let d = s.corners[3 * t + k] as usize;
-                assert_eq!(s.vertex[d], tri[k], "drawn triangle {t} is core triangle {t}");
+                assert_eq!(s.vertex[d], v, "drawn triangle {t} is core triangle {t}");
                 assert_eq!(m.uvs().unwrap().values[s.uv.as_ref().unwrap()[d] as usize], m.uvs().unwrap().triangle(t)[k]);
             }
         }

@@ -12,8 +12,12 @@
 
 // One file per feature, each adding its operations to `Workspace` in its own `impl` block.
 pub(crate) mod bounds;
+pub(crate) mod check;
 pub(crate) mod collide;
+pub(crate) mod experiments;
 pub(crate) mod export;
+pub(crate) mod lineage;
+pub(crate) mod proxies;
 pub(crate) mod recipe;
 pub(crate) mod scene;
 pub(crate) mod simplify;
@@ -24,7 +28,7 @@ pub use scene::{CopyOptions, EntryState, LoadOptions, ModelInfo, Origin, Pick, P
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::obj::MaterialLibraries;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use crate::schema::LIMITS;
 use crate::simplify::SimplifyMethod;
 use crate::stats::MeshStats;
@@ -250,10 +254,10 @@ fn load_shared(file: &str, bytes: &[u8], libraries: &MaterialLibraries, progress
             LIMITS.max_triangles
         )));
     }
-    progress.report("measuring", 0.0)?;
+    progress.report(ProgressStage::Measuring, 0.0)?;
     let mut shared = Shared::new(loaded.mesh, loaded.warnings);
     shared.images = loaded.images;
-    progress.report("measuring", 1.0)?;
+    progress.report(ProgressStage::Measuring, 1.0)?;
     Ok(shared)
 }
 
@@ -331,7 +335,7 @@ mod tests {
     #[test]
     fn a_cancelled_load_adds_nothing() {
         let mut ws = Workspace::new();
-        let mut stop = |_: &str, _: f64| false;
+        let mut stop = |_: ProgressStage, _: f64| false;
         assert_eq!(ws.load_obj("a.obj", TRI, &mut Progress::new(&mut stop)), Err(Error::Cancelled));
         assert_eq!(ws.ids().count(), 0);
         assert_eq!(ws.load_obj("a.obj", TRI, &mut none()).unwrap(), 1, "the cancelled load used no id");
