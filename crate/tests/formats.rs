@@ -196,12 +196,13 @@ fn round_trips_of_every_writer() {
             let want = if uvs { uv_class(&m) } else { "none" };
             assert_eq!(uv_class(&back.mesh), want, "{source} → {name}: UVs");
             if uvs && m.uvs().is_some() {
+                // glTF's v runs the other way: 1 - (1 - v) in f32 is v within an ulp of 1, not
+                // always bit for bit; the other writers keep the bits.
+                let tol = if name.ends_with(".glb") { f32::EPSILON } else { 0.0 };
                 for t in 0..m.triangles().len() {
-                    assert_eq!(
-                        back.mesh.uvs().unwrap().triangle(t),
-                        m.uvs().unwrap().triangle(t),
-                        "{source} → {name}: UVs of {t}"
-                    );
+                    let (got, want) = (back.mesh.uvs().unwrap().triangle(t), m.uvs().unwrap().triangle(t));
+                    let close = got.iter().zip(&want).all(|(g, w)| (g[0] - w[0]).abs() <= tol && (g[1] - w[1]).abs() <= tol);
+                    assert!(close, "{source} → {name}: UVs of {t}: {got:?} vs {want:?}");
                 }
             }
             if normals {
