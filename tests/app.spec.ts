@@ -155,7 +155,7 @@ test('shading: smooth, flat and wireframe draw differently, by button and by key
   await open(page);
   await expect(cards(page)).toHaveCount(2);
   const smooth = await shoot(page);
-  await page.getByLabel('Wireframe').check();
+  await page.getByRole('radio', { name: 'Wireframe' }).check();
   const wire = await shoot(page);
   expect(difference(smooth, wire)).toBeGreaterThan(0.02);
   await page.locator('body').press('2');

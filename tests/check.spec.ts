@@ -73,12 +73,19 @@ test.describe('with the shared models', () => {
       return ['boundaryLoop', 'nonManifoldEdge', 'nonManifoldVertex', 'inconsistentEdge', 'selfIntersection'].map((k) => v.drawn(m.id, k));
     });
     for (const d of drawn) expect(d).toBeGreaterThan(0);
-    expect(await pixels(page, [0xff, 0x8a, 0x00])).toBeGreaterThan(0); // boundary rims, orange
+    // The model's own materials may hold a few orange-ish pixels: the rims are what the boundary
+    // group adds over the picture with only that group off.
+    const orange = () => pixels(page, [0xff, 0x8a, 0x00]);
+    const withRims = await orange();
     // A group turned off is not drawn, and still counted.
     await row(page, 'boundaryLoop').locator('[data-control="show"]').uncheck();
     await expect(row(page, 'boundaryLoop').locator('[data-stat="drawn"]')).toHaveText('0');
-    expect(await pixels(page, [0xff, 0x8a, 0x00])).toBe(0);
+    const without = await orange();
+    expect(withRims).toBeGreaterThan(without + 50); // boundary rims, orange
     expect(await count(page, 'boundaryLoop')).toBeGreaterThan(0);
+    // On again: the same picture as before.
+    await row(page, 'boundaryLoop').locator('[data-control="show"]').check();
+    expect(await orange()).toBe(withRims);
   });
 
   test('Next frames a non-manifold edge: the camera target inside its box; Previous goes back', async ({ page }) => {
