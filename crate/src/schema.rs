@@ -141,6 +141,9 @@ pub struct Limits {
     pub max_samples: usize,
     /// Finest sphere-union grid (points along the longest side).
     pub max_sphere_grid: u32,
+    /// Heap bytes of the cached trees (BVHs, level and sphere trees) of every mesh together:
+    /// past it the least recently used are dropped and rebuilt when next asked (`cache.rs`).
+    pub max_cache_bytes: usize,
 }
 
 pub const LIMITS: Limits = Limits {
@@ -149,6 +152,7 @@ pub const LIMITS: Limits = Limits {
     max_triangles: 20_000_000,
     max_samples: 10_000_000,
     max_sphere_grid: 4096,
+    max_cache_bytes: 512 << 20,
 };
 
 pub const DEFAULTS: Defaults = Defaults {

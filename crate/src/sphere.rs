@@ -364,6 +364,13 @@ impl SphereTree {
         Ok(SphereTree { levels, fit, spheres, ranges, order })
     }
 
+    /// Bytes the tree holds: node spheres, triangle ranges and the triangle order.
+    pub fn heap_bytes(&self) -> usize {
+        self.spheres.capacity() * std::mem::size_of::<Option<Sphere>>()
+            + self.ranges.capacity() * std::mem::size_of::<(u32, u32)>()
+            + self.order.capacity() * 4
+    }
+
     pub fn levels(&self) -> u32 {
         self.levels
     }

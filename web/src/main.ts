@@ -199,6 +199,20 @@ async function loadBuiltIn(file: string, state?: ModelState): Promise<number | n
 
 let booted = false;
 
+// The footer's memory line, from the core: its WASM memory and what its caches hold.
+const memoryLine = byId('memory');
+const mb = (b: number) => `${(b / 2 ** 20).toFixed(b < 10 * 2 ** 20 ? 1 : 0)} MB`;
+async function showMemory(): Promise<void> {
+  if (document.hidden) return;
+  const m = await app.core.call('memory', {}).catch(() => null);
+  if (!m) return;
+  memoryLine.textContent = `memory: WASM ${mb(m.wasmBytes)} · caches ${mb(m.cache.bytes)} / ${mb(m.cache.budget)}`;
+  memoryLine.dataset.wasmBytes = String(m.wasmBytes);
+  memoryLine.dataset.cacheBytes = String(m.cache.bytes);
+}
+setInterval(() => void showMemory(), 2000);
+app.history.subscribe(() => void showMemory());
+
 const savedNote = byId('saved-note');
 const emptyHint = byId('empty-hint');
 const showEmptyHint = () => (emptyHint.hidden = !booted || app.scene.models.length > 0);

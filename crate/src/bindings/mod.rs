@@ -75,6 +75,12 @@ pub fn defaults() -> crate::schema::Defaults {
     crate::schema::DEFAULTS
 }
 
+/// What the cached trees of every mesh hold (bytes, count, budget, evictions).
+#[wasm_bindgen(js_name = cacheUsage)]
+pub fn cache_usage() -> crate::cache::CacheUsage {
+    crate::cache::usage()
+}
+
 /// A failure of the core as JavaScript sees it: an `Error` with `code` (and `line`).
 pub struct CoreError(Error);
 

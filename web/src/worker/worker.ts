@@ -8,7 +8,7 @@
 // core's `replay(recipe, sources)`, which rebuilds every entry under its id; what cannot be
 // rebuilt is reported `lost` with the error (code `crashed`).
 
-import init, { __wbg_reset_state, debugPanic, defaults, ReplaySources, takePanicMessage, Workspace, type SceneRecipe } from '../wasm/meshscope.js';
+import init, { __wbg_reset_state, cacheUsage, debugPanic, defaults, ReplaySources, takePanicMessage, Workspace, type SceneRecipe } from '../wasm/meshscope.js';
 import type { Call, ErrorCode, Init, Method, NamedBytes, ProgressStage, Reply, SceneMethods } from './protocol';
 import { buffersOf, transferOf, type Context, type Env, type Handler, type Handlers } from './core';
 import { boundsHandlers } from './features/bounds';
@@ -108,7 +108,7 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
     return [buffers, transferOf(buffers)];
   },
   memory() {
-    return [{ wasmBytes: memory?.buffer.byteLength ?? 0 }, []];
+    return [{ wasmBytes: memory?.buffer.byteLength ?? 0, cache: cacheUsage() }, []];
   },
   replay({ recipe: saved, files: bytes, libraries: libs }) {
     const sources = new ReplaySources();

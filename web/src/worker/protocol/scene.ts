@@ -1,7 +1,7 @@
 // The scene's messages: the core owns the scene (names, lineage, placement, visibility, colour,
 // up axis, tombstones); every call that changes it answers with the entry's `ModelInfo`.
 
-import type { BoxStats, Defaults, ModelInfo, Pick, Placement, SceneRecipe, ScenePatch } from '../../wasm/meshscope';
+import type { BoxStats, CacheUsage, Defaults, ModelInfo, Pick, Placement, SceneRecipe, ScenePatch } from '../../wasm/meshscope';
 import type { MeshBuffers, NamedBytes, Vec3Tuple } from './index';
 
 export interface SceneMethods {
@@ -36,8 +36,9 @@ export interface SceneMethods {
   exportObj: { args: { id: number; placed: boolean }; result: Uint8Array };
   /** The draw buffers of an entry (after a crash rebuilt it, or to draw it again). */
   buffers: { args: { id: number }; result: MeshBuffers };
-  /** Size of the WASM instance's memory (it only grows). */
-  memory: { args: Record<string, never>; result: { wasmBytes: number } };
+  /** Size of the WASM instance's memory (it only grows) and what the core's tree caches hold
+   * of it (bounded by `limits.maxCacheBytes`, least recently used dropped first). */
+  memory: { args: Record<string, never>; result: { wasmBytes: number; cache: CacheUsage } };
   /** Rebuilds a saved scene in this (empty) core under its ids (after the worker died, or on a
    * reload): `files` are the loaded entries' bytes by id, `libraries` in the recipe's order.
    * `models` are the live entries afterwards; `lost` what could not be rebuilt. */
