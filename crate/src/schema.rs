@@ -133,9 +133,12 @@ pub struct CliDefaults {
 pub struct Limits {
     /// Deepest level of the 2012 box and sphere trees (4,096 leaves).
     pub max_levels: u32,
-    /// Largest OBJ file (the bytes are copied into WASM memory, which ends at 4 GiB).
+    /// Largest OBJ file (the bytes are copied into WASM memory, which ends at 4 GiB): about
+    /// 14M triangles of text, parsed in about 1.6 GiB before the triangle limit refuses them.
     pub max_file_bytes: usize,
-    /// Most triangles of one mesh (about 120 bytes each in memory before any tree).
+    /// Most triangles of one mesh. Measured on a generated 2M-triangle torus
+    /// (tests/limits.spec.ts): 117 bytes of WASM memory per triangle after the load, 455 at
+    /// the peak of load + simplify + collide with a copy; 4 GiB / 455 B ≈ 9.4M, so 8M.
     pub max_triangles: usize,
     /// Most area samples of one surface distance.
     pub max_samples: usize,
@@ -148,8 +151,8 @@ pub struct Limits {
 
 pub const LIMITS: Limits = Limits {
     max_levels: 12,
-    max_file_bytes: 1 << 30,
-    max_triangles: 20_000_000,
+    max_file_bytes: 512 << 20,
+    max_triangles: 8_000_000,
     max_samples: 10_000_000,
     max_sphere_grid: 4096,
     max_cache_bytes: 512 << 20,

@@ -1,0 +1,105 @@
+// Hours of use in one tab: 100 cycles of load → simplify → bounds → collide → remove through the
+// page's own editor (so the views, cards, saved bytes and the core's caches are all exercised).
+// After the first cycle neither the WASM memory (which never shrinks: the test is that it stops
+// growing) nor the page's JS objects (after a forced GC, from a heap snapshot) grow by more than
+// 10%, and the core's caches hold after each cycle exactly what they held before it (the kept
+// model's trees).
+//
+// The JS heap is the snapshot's objects, strings, arrays and closures: V8's total also counts
+// its compiled code and Chromium's performance-timeline entries (long tasks, layout shifts),
+// which a snapshot diff showed to be all of the total's growth here (it is printed beside).
+
+import { expect, openApp as open, test } from './fixtures';
+import { torusObj } from './generate';
+
+const CYCLES = Number(process.env.MESHSCOPE_CYCLES ?? 100);
+
+test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS heap stay within 10% of cycle 1', async ({ page }) => {
+  test.setTimeout(600_000);
+  await open(page, '?scene=empty');
+  const cdp = await page.context().newCDPSession(page);
+  const total = async () => {
+    await cdp.send('HeapProfiler.collectGarbage');
+    await cdp.send('HeapProfiler.collectGarbage');
+    return (await cdp.send('Runtime.getHeapUsage')).usedSize;
+  };
+  /** Bytes of the page's JS objects (everything in a heap snapshot but code and native). */
+  const heap = async () => {
+    await total();
+    const chunks: string[] = [];
+    const on = (e: { chunk: string }) => chunks.push(e.chunk);
+    cdp.on('HeapProfiler.addHeapSnapshotChunk', on);
+    await cdp.send('HeapProfiler.takeHeapSnapshot', { reportProgress: false });
+    cdp.off('HeapProfiler.addHeapSnapshotChunk', on);
+    const snapshot = JSON.parse(chunks.join('')) as { snapshot: { meta: { node_fields: string[]; node_types: [string[]] } }; nodes: number[] };
+    const fields = snapshot.snapshot.meta.node_fields;
+    const types = snapshot.snapshot.meta.node_types[0];
+    const [type, size] = [fields.indexOf('type'), fields.indexOf('self_size')];
+    const skip = new Set(['code', 'native', 'synthetic', 'hidden']);
+    let bytes = 0;
+    for (let i = 0; i < snapshot.nodes.length; i += fields.length) if (!skip.has(types[snapshot.nodes[i + type]!]!)) bytes += snapshot.nodes[i + size]!;
+    return bytes;
+  };
+  const obj = torusObj(48, 24);
+  await page.evaluate(async (text) => {
+    const { app } = window.meshscope!;
+    const id = await app.load('kept.obj', async () => new TextEncoder().encode(text).buffer);
+    (window as unknown as { kept: number }).kept = id!;
+  }, torusObj(32, 16, 1.2, 0.3));
+
+  const cycle = (n: number) =>
+    page.evaluate(
+      async ({ text, n }) => {
+        const { app } = window.meshscope!;
+        const kept = (window as unknown as { kept: number }).kept;
+        const d = await app.core.defaults();
+        const out: { cache: number; pairs: number; wasm: number }[] = [];
+        for (let i = 0; i < n; i++) {
+          // Where the kept torus stands, so the two overlap and collide finds pairs.
+          const at = app.scene.get(kept)!.placement;
+          const id = await app.load('cycle.obj', async () => new TextEncoder().encode(text).buffer, [], at);
+          if (id === null) throw new Error('load failed');
+          const level = (await app.editor.simplify(id, { target: { ratio: 0.5 } }, {})).id;
+          await app.core.call('bounds', { id: level, options: { ...d.bounds, levels: 6 }, all: false });
+          const hit = await app.core.call('collide', { a: id, b: kept, method: { kind: 'bvtt' } });
+          for (const x of [level, id]) {
+            await app.editor.delete(x);
+            await app.editor.purge(x);
+          }
+          const m = await app.core.call('memory', {});
+          out.push({ cache: m.cache.bytes, pairs: hit.report.count, wasm: m.wasmBytes });
+        }
+        await app.store.idle();
+        return out;
+      },
+      { text: obj, n },
+    );
+
+  const started = Date.now();
+  const first = await cycle(1);
+  const wasm1 = first[0]!.wasm;
+  const heap1 = await heap();
+  const total1 = await total();
+  const rest: Awaited<ReturnType<typeof cycle>> = [];
+  const heaps = [heap1];
+  for (let done = 1; done < CYCLES; done += 33) {
+    rest.push(...(await cycle(Math.min(33, CYCLES - done))));
+    heaps.push(await heap());
+  }
+  const wasmN = rest.at(-1)!.wasm;
+  const heapN = heaps.at(-1)!;
+  const totalN = await total();
+  console.log(`JS objects after cycles 1, 34, 67, 100: ${heaps.join(', ')} bytes; V8 heap in all ${total1} → ${totalN} (${((totalN / total1 - 1) * 100).toFixed(1)}%)`);
+  const seconds = (Date.now() - started) / 1000;
+  console.log(
+    `memory: ${CYCLES} cycles in ${seconds.toFixed(1)} s; WASM ${wasm1} → ${wasmN} bytes (${((wasmN / wasm1 - 1) * 100).toFixed(1)}%); ` +
+      `JS objects ${heap1} → ${heapN} bytes (${((heapN / heap1 - 1) * 100).toFixed(1)}%); cache ${first[0]!.cache} bytes after each cycle`,
+  );
+  // The collide really ran against something: the moved-in torus overlaps the kept one.
+  expect(first[0]!.pairs).toBeGreaterThan(0);
+  // Removing a model frees what it held: the caches after every cycle as after the first.
+  expect(new Set(rest.map((r) => r.cache))).toEqual(new Set([first[0]!.cache]));
+  expect(wasmN).toBeLessThanOrEqual(wasm1 * 1.1);
+  expect(heapN).toBeLessThanOrEqual(heap1 * 1.1);
+  expect(await page.evaluate(() => window.meshscope!.app.scene.models.length)).toBe(1);
+});
