@@ -1,10 +1,11 @@
 // The `test` every browser spec uses: the page may load nothing from outside its own origin
 // (files never leave the tab, and nothing is fetched from elsewhere either). Each request is
-// recorded and checked when the test ends, so a stray CDN font or analytics call fails it.
+// recorded and checked when the test ends, so a stray CDN font or analytics call fails it. The
+// record is the fixture's value (`sameOrigin`): the guard's self-test reads it.
 
 import { test as base, expect, type Page } from '@playwright/test';
 
-export const test = base.extend<{ sameOrigin: void }>({
+export const test = base.extend<{ sameOrigin: string[] }>({
   sameOrigin: [
     async ({ page, baseURL }, use) => {
       const origin = new URL(baseURL ?? 'http://localhost:4173/').origin;
@@ -14,7 +15,7 @@ export const test = base.extend<{ sameOrigin: void }>({
         if (url.protocol === 'data:' || url.protocol === 'blob:') return;
         if (url.origin !== origin) foreign.push(r.url());
       });
-      await use();
+      await use(foreign);
       expect(foreign, 'requests that left the page origin').toEqual([]);
     },
     { auto: true },

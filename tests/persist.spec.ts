@@ -109,3 +109,28 @@ test('a removed model stays removed after a reload; an empty scene shows the hin
   await page.evaluate(() => window.meshscope!.app.undo());
   await expect(card(page, 'c.obj')).toHaveCount(1);
 });
+
+test('the URL hash alone (another browser, nothing saved) restores visibility, colour and panel settings', async ({ page, browser, baseURL }) => {
+  await open(page);
+  await expect(cards(page)).toHaveCount(2);
+  await card(page, 'car.obj').getByRole('button', { name: /^hide /i }).click();
+  await card(page, 'armadillo.obj').locator('input.swatch').fill('#12ab34');
+  await page.getByLabel('Wireframe').check();
+  await page.getByRole('tab', { name: 'Bounds' }).click();
+  await expect.poll(() => page.evaluate(() => decodeURIComponent(location.hash))).toContain('"shading":"wireframe"');
+  await expect.poll(() => page.evaluate(() => decodeURIComponent(location.hash))).toContain('"tab":"bounds"');
+  await expect.poll(() => page.evaluate(() => decodeURIComponent(location.hash))).toContain('"visible":false');
+  const hash = await page.evaluate(() => location.hash);
+  const want = await page.evaluate(() => window.meshscope!.app.scene.models.map((m) => ({ name: m.name, visible: m.visible, color: m.color, placement: m.placement })));
+  expect(want.find((m) => m.name === 'armadillo.obj')!.color).toBe(0x12ab34);
+
+  const other = await browser.newContext({ baseURL: baseURL! });
+  const fresh = await other.newPage();
+  await fresh.goto(`/${hash}`);
+  await expect(fresh.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+  await expect(fresh.locator('#saved-note')).not.toContainText('Restored');
+  expect(await fresh.evaluate(() => window.meshscope!.app.scene.models.map((m) => ({ name: m.name, visible: m.visible, color: m.color, placement: m.placement })))).toEqual(want);
+  await expect(fresh.getByLabel('Wireframe')).toBeChecked();
+  expect(await fresh.evaluate(() => window.meshscope!.tabs.current())).toBe('bounds');
+  await other.close();
+});

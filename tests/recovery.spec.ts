@@ -109,11 +109,14 @@ test('the worker ended mid-operation: a fresh worker replays the saved scene, th
   await page.evaluate(() => window.meshscope!.store.idle());
   const outcome = await page.evaluate(async () => {
     const { app } = window.meshscope!;
-    const busy = app.core.call('debugBusy', { ms: 20_000 }).then(
+    let started: () => void = () => {};
+    const running = new Promise<void>((r) => (started = r));
+    const busy = app.core.call('debugBusy', { ms: 20_000, silentMs: 0 }, { onProgress: () => started() }).then(
       () => 'finished',
       (e: { code?: string }) => e.code,
     );
-    await new Promise((r) => setTimeout(r, 200));
+    // Ended while the core is busy with it: its first progress says it runs.
+    await running;
     const lost = await app.core.restart('ended by the test');
     return { inFlight: await busy, lost };
   });

@@ -38,8 +38,12 @@ test('align + set size on the car: the shown diagonal is the typed value; undo r
   const placed = page.locator('#panel-transform [data-stat="placed-size"]');
   await expect(placed).toContainText('As placed');
   const before = Number(await placed.getAttribute('data-diagonal'));
+  const placement = () => page.evaluate(() => window.meshscope!.app.scene.selected!.placement);
+  const original = await placement();
   await page.getByRole('button', { name: 'Align to local axes' }).click();
   await expect(page.locator('#undo')).toBeEnabled();
+  await page.evaluate(() => window.meshscope!.app.history.run(() => null));
+  const aligned = await placement();
   const size = page.locator('#panel-transform [data-field="size"]');
   await size.fill('2.5');
   await page.getByRole('button', { name: 'Set size' }).click();
@@ -52,8 +56,9 @@ test('align + set size on the car: the shown diagonal is the typed value; undo r
   });
   expect(box.min[1]).toBeCloseTo(0, 6);
   await page.keyboard.press('Control+z');
-  await expect.poll(async () => Number(await placed.getAttribute('data-diagonal'))).not.toBeCloseTo(2.5, 3);
+  await expect.poll(placement, 'undo of set size: the aligned placement exactly').toEqual(aligned);
   await page.keyboard.press('Control+z');
+  await expect.poll(placement, 'undo of align: the original placement exactly').toEqual(original);
   await expect.poll(async () => Number(await placed.getAttribute('data-diagonal'))).toBeCloseTo(before, 6);
   await page.keyboard.press('Control+Shift+z');
   await page.keyboard.press('Control+Shift+z');
@@ -69,7 +74,8 @@ test('same size for all gives every model the selected one\'s diagonal', async (
   await page.getByRole('button', { name: 'Same size for all' }).click();
   const diagonals = await page.evaluate(async () => {
     const { app } = window.meshscope!;
-    await new Promise((r) => setTimeout(r, 200));
+    // Once every step queued so far has run (a step built after them is built last).
+    await app.history.run(() => null);
     const out: number[] = [];
     for (const m of app.scene.models) {
       const b = await app.core.call('placedBox', { id: m.id });
@@ -212,6 +218,13 @@ test('a big upload shows progress, the page keeps taking input, cancel leaves no
   await expect(pending).toHaveCount(0);
   await expect(cards(page)).toHaveCount(0);
   await expect(page.locator('.card.error')).toHaveCount(0);
+  // Nothing left in the worker either: the next load gets the id the cancelled one would have
+  // had, and the core's scene is empty but for it.
+  await page.locator('#file-input').setInputFiles({ name: 'small.obj', mimeType: 'model/obj', buffer: Buffer.from(torusObj(8, 4)) });
+  await expect(cards(page)).toHaveCount(1);
+  const after = await page.evaluate(async () => (await window.meshscope!.app.core.call('scene', {})).models.map((m) => m.id));
+  expect(after).toEqual([1]);
+  expect(await page.evaluate(() => window.meshscope!.app.core.recipe?.nextId)).toBe(2);
 });
 
 test('help lists every shortcut; the theme toggles and is remembered', async ({ page }) => {
@@ -233,12 +246,19 @@ test('help lists every shortcut; the theme toggles and is remembered', async ({ 
   expect(await page.evaluate(() => getComputedStyle(document.body).backgroundColor)).toBe(bg);
 });
 
-test('the origin guard itself fails a test that sends a request elsewhere', async ({ page }) => {
-  test.fail(true, 'the sameOrigin fixture must catch this request');
-  await open(page, '?scene=empty');
-  // A loopback address with nothing listening: the request is made and refused at once.
-  await page.evaluate(() => fetch('http://127.0.0.2:9/probe', { mode: 'no-cors' }).catch(() => null));
-  await page.waitForTimeout(300);
+test('the origin guard records a request that leaves the origin, from the page and from a worker', async ({ page, sameOrigin }) => {
+  // The app's CSP refuses such requests outright (security.spec.ts), so the probes run on a
+  // blank page without one: what is checked here is the guard's own record.
+  await page.setContent('<p>probe</p>');
+  // Loopback addresses with nothing listening: each request is made and refused at once.
+  await page.evaluate(() => {
+    void fetch('http://127.0.0.2:9/page-probe', { mode: 'no-cors' }).catch(() => null);
+    const src = "fetch('http://127.0.0.2:9/worker-probe', { mode: 'no-cors' }).catch(() => null)";
+    new Worker(URL.createObjectURL(new Blob([src], { type: 'text/javascript' })));
+  });
+  await expect.poll(() => [...sameOrigin].sort()).toEqual(['http://127.0.0.2:9/page-probe', 'http://127.0.0.2:9/worker-probe']);
+  // Recorded, so the fixture would fail this test: empty it so the test can pass.
+  sameOrigin.length = 0;
 });
 
 test('copy then simplify the copy: the original keeps its count and its own mesh', async ({ page }) => {

@@ -77,6 +77,10 @@ test('every tool on the built app raises no CSP violation; an inline script is r
   expect(ran).toBe(false);
   await expect.poll(() => seen.length).toBeGreaterThan(0);
   expect(seen.join('\n')).toMatch(/script-src/);
+  // And a request to another origin is refused before it is made (the origin guard sees none).
+  const fetched = await page.evaluate(() => fetch('http://127.0.0.2:9/csp-probe', { mode: 'no-cors' }).then(() => 'sent', () => 'refused'));
+  expect(fetched).toBe('refused');
+  await expect.poll(() => seen.join('\n')).toMatch(/connect-src/);
 });
 
 test('file, part, group and material names and OBJ comments show as text, never as HTML', async ({ page }) => {
@@ -122,8 +126,11 @@ test('file, part, group and material names and OBJ comments show as text, never 
   await page.getByLabel('New name').fill(`${HTML} renamed`);
   await page.getByLabel('New name').press('Enter');
   await expect(c.locator('h3')).toHaveText(`${HTML} renamed`);
-  for (const tab of ['Simplify', 'Bounds', 'Collide']) await page.getByRole('tab', { name: tab }).click();
-  await page.evaluate(() => new Promise((r) => setTimeout(r, 300)));
+  for (const tab of ['Simplify', 'Bounds', 'Collide']) {
+    await page.getByRole('tab', { name: tab }).click();
+    await expect(page.locator(`#panel-${tab.toLowerCase()}`)).toBeVisible();
+  }
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
   expect(await images(), 'no element made from a name').toBe(0);
   expect(dialogs, 'no script ran').toEqual([]);
   expect(seen).toEqual([]);
