@@ -218,8 +218,18 @@ test.describe('collision in the app', () => {
     await expect(page.locator('#panel-collide [data-collide="levels-note"]')).toHaveAttribute('data-state', 'done', { timeout: 120_000 });
     const points = JSON.parse((await page.locator('#panel-collide [data-collide="levels-chart"] .chart').getAttribute('data-points')) ?? '[]') as { series: number; x: number; y: number }[];
     const bySeries = (s: number) => points.filter((p) => p.series === s);
-    expect(bySeries(2).length).toBeGreaterThan(5); // bvtt, flat
-    expect(new Set(bySeries(2).map((p) => p.y)).size).toBe(1);
+    // bvtt does not depend on the levels: the panel draws its one measured time at every level,
+    // so what can be checked is that the flat line is that measurement (the note's figure),
+    // drawn at each level of the table, and that the classic series are not flat.
+    const bvtt = bySeries(2);
+    expect(bvtt.length).toBeGreaterThan(5);
+    const note = (await page.locator('#panel-collide [data-collide="levels-note"]').textContent()) ?? '';
+    const shown = /bvtt ([\d.]+) ms/.exec(note)?.[1];
+    const fmt = (x: number) => (x < 10 ? x.toFixed(2) : x < 100 ? x.toFixed(1) : x.toFixed(0));
+    expect(bvtt.map((p) => fmt(p.y))).toEqual(bvtt.map(() => shown));
+    const rowLevels = await page.locator('#panel-collide [data-collide="levels-table"] tr[data-level]').evaluateAll((rs) => rs.map((r) => Number((r as HTMLElement).dataset.level)));
+    expect(bvtt.map((p) => p.x)).toEqual(rowLevels);
+    expect(new Set(bySeries(1).map((p) => p.y)).size, 'classic varying changes with the levels').toBeGreaterThan(1);
     expect(bySeries(0).length).toBeGreaterThan(5);
     expect(bySeries(1).length).toBeGreaterThan(5);
     await expect(page.locator('#panel-collide [data-collide="levels-table"] tr[data-level="12"]')).toContainText('1,220');
