@@ -17,7 +17,11 @@ import { setupToolbar } from './panels/toolbar';
 import { setupTools } from './panels/tools';
 import { setupTransformPanel } from './panels/transform';
 import { boundsTool } from './panels/bounds';
+import { checkTool, showVolumeBlockers } from './panels/check';
 import { collideTool } from './panels/collide';
+import { compareTool } from './panels/compare';
+import { measureTool, takeCanvasClick } from './panels/measure';
+import { sectionTool } from './panels/section';
 import { simplifyTool } from './panels/simplify';
 import { onSettingChange, persist, readHash, writeHash, type ModelState } from './state/url';
 import { Viewer, type Shading } from './viewer/viewer';
@@ -59,6 +63,11 @@ panel.actions = {
       const m = app.scene.get(id);
       if (blob && m) download(placed ? fileName(m.fileName, 'placed') : m.fileName, blob);
     }),
+  inspect: (id) => {
+    tabs.select('check');
+    tabChanged();
+    showVolumeBlockers(id);
+  },
 };
 
 // The core's defaults and limits, once, before any panel is built from them.
@@ -71,7 +80,7 @@ const shared = readHash();
 const note = byId('selection-note');
 setupTransformPanel(byId('panel-transform'), app);
 // The tool tabs, in this order: a new tool is its panel file and one entry here.
-const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool], app, defaults);
+const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool, checkTool, sectionTool, measureTool, compareTool], app, defaults);
 
 const input = byId<HTMLInputElement>('file-input');
 setupOpen(input, byId('open'), byId('drop-overlay'), (list) => void app.openFiles(list));
@@ -84,11 +93,17 @@ const toolbar = setupToolbar(byId('toolbar'), {
     shadingChanged();
   },
   frame: () => viewer.frameAll(),
+  frameSelected: () => viewer.frameSelected(app.scene.selected?.id ?? null),
+  view: (v) => viewer.setView(v),
   open: () => input.click(),
 });
 const help = setupHelp(byId('help-button'));
 const theme = setupTheme(byId('theme'), (t) => viewer.setTheme(t));
-byId('renderer').textContent = viewer.rendererInfo();
+// The renderer string is long ("WebGL 2.0 (OpenGL ES 3.0 Chromium) · ANGLE (…SwiftShader…)"):
+// a tooltip, not the footer's width.
+const rendererInfo = viewer.rendererInfo();
+byId('renderer').title = `WebGL: ${rendererInfo}`;
+byId('renderer').setAttribute('aria-label', `WebGL: ${rendererInfo}`);
 
 const undoButton = byId<HTMLButtonElement>('undo');
 const redoButton = byId<HTMLButtonElement>('redo');
@@ -100,7 +115,7 @@ app.history.subscribe(() => {
   undoButton.title = app.history.nextUndo ? `Undo ${app.history.nextUndo} (Ctrl+Z)` : 'Nothing to undo';
   redoButton.title = app.history.nextRedo ? `Redo ${app.history.nextRedo} (Ctrl+Shift+Z)` : 'Nothing to redo';
 });
-byId('snapshot').addEventListener('click', () => void viewer.snapshot().then((b) => download('meshscope-view.png', b)));
+byId('snapshot').addEventListener('click', (e) => void viewer.snapshot(e.shiftKey).then((b) => download('meshscope-view.png', b)));
 
 const selectedId = () => app.scene.selected?.id;
 const onSelected = (f: (id: number) => void) => () => {
@@ -131,9 +146,10 @@ canvas.addEventListener('pointerup', (e) => {
   down = null;
   if (app.gizmo.consumeClick()) return;
   const r = canvas.getBoundingClientRect();
-  void app.pickAt(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1).then((id) => {
-    if (id !== null) app.scene.select(id);
-  });
+  const x = ((e.clientX - r.left) / r.width) * 2 - 1, y = -((e.clientY - r.top) / r.height) * 2 + 1;
+  if (takeCanvasClick(x, y)) return;
+  // Empty space deselects, as in the three.js editor and Blender.
+  void app.pickAt(x, y).then((id) => app.scene.select(id));
 });
 canvas.addEventListener('dblclick', (e) => {
   const r = canvas.getBoundingClientRect();
