@@ -115,7 +115,7 @@ test('the URL hash alone (another browser, nothing saved) restores visibility, c
   await expect(cards(page)).toHaveCount(2);
   await card(page, 'car.obj').getByRole('button', { name: /^hide /i }).click();
   await card(page, 'armadillo.obj').locator('input.swatch').fill('#12ab34');
-  await page.getByLabel('Wireframe').check();
+  await page.getByRole('radio', { name: 'Wireframe' }).check();
   await page.getByRole('tab', { name: 'Bounds' }).click();
   await expect.poll(() => page.evaluate(() => decodeURIComponent(location.hash))).toContain('"shading":"wireframe"');
   await expect.poll(() => page.evaluate(() => decodeURIComponent(location.hash))).toContain('"tab":"bounds"');
@@ -130,7 +130,7 @@ test('the URL hash alone (another browser, nothing saved) restores visibility, c
   await expect(fresh.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
   await expect(fresh.locator('#saved-note')).not.toContainText('Restored');
   expect(await fresh.evaluate(() => window.meshscope!.app.scene.models.map((m) => ({ name: m.name, visible: m.visible, color: m.color, placement: m.placement })))).toEqual(want);
-  await expect(fresh.getByLabel('Wireframe')).toBeChecked();
+  await expect(fresh.getByRole('radio', { name: 'Wireframe' })).toBeChecked();
   expect(await fresh.evaluate(() => window.meshscope!.tabs.current())).toBe('bounds');
   await other.close();
 });

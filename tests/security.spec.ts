@@ -54,9 +54,12 @@ test('every tool on the built app raises no CSP violation; an inline script is r
   const seen = await watchViolations(page);
   await open(page);
   await expect(cards(page)).toHaveCount(2);
-  for (const tab of ['Simplify', 'Bounds', 'Collide']) {
-    await page.getByRole('tab', { name: tab }).click();
-    await expect(page.locator(`#panel-${tab.toLowerCase()}`)).toBeVisible();
+  // Every tool tab, whatever main.ts lists.
+  const tabs = await page.locator('#tools [role="tab"]').evaluateAll((ts) => ts.map((t) => (t as HTMLElement).dataset.tab!));
+  expect(tabs.length).toBeGreaterThanOrEqual(3);
+  for (const tab of tabs) {
+    await page.locator(`#tools [role="tab"][data-tab="${tab}"]`).click();
+    await expect(page.locator(`#panel-${tab}`)).toBeVisible();
   }
   await page.getByRole('tab', { name: 'Simplify' }).click();
   await page.locator('#panel-simplify').getByRole('button', { name: 'Apply' }).click();
@@ -126,9 +129,9 @@ test('file, part, group and material names and OBJ comments show as text, never 
   await page.getByLabel('New name').fill(`${HTML} renamed`);
   await page.getByLabel('New name').press('Enter');
   await expect(c.locator('h3')).toHaveText(`${HTML} renamed`);
-  for (const tab of ['Simplify', 'Bounds', 'Collide']) {
-    await page.getByRole('tab', { name: tab }).click();
-    await expect(page.locator(`#panel-${tab.toLowerCase()}`)).toBeVisible();
+  for (const tab of await page.locator('#tools [role="tab"]').evaluateAll((ts) => ts.map((t) => (t as HTMLElement).dataset.tab!))) {
+    await page.locator(`#tools [role="tab"][data-tab="${tab}"]`).click();
+    await expect(page.locator(`#panel-${tab}`)).toBeVisible();
   }
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
   expect(await images(), 'no element made from a name').toBe(0);
