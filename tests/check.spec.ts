@@ -79,6 +79,12 @@ test.describe('with the shared models', () => {
     await expect(row(page, 'boundaryLoop').locator('[data-stat="drawn"]')).toHaveText('0');
     expect(await pixels(page, [0xff, 0x8a, 0x00])).toBe(0);
     expect(await count(page, 'boundaryLoop')).toBeGreaterThan(0);
+    // Drawn only while the tab is open: another tab clears them, coming back draws them again.
+    const nonManifold = () => page.evaluate(() => window.meshscopeCheck!.view.drawn(window.meshscope!.app.scene.selected!.id, 'nonManifoldEdge'));
+    await page.locator('[role="tab"][data-tab="collide"]').click();
+    await expect.poll(nonManifold).toBe(0);
+    await page.locator('[role="tab"][data-tab="check"]').click();
+    await expect.poll(nonManifold).toBeGreaterThan(0);
   });
 
   test('Next frames a non-manifold edge: the camera target inside its box; Previous goes back', async ({ page }) => {

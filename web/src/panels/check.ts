@@ -233,7 +233,7 @@ function setupCheckPanel(root: HTMLElement, app: App): void {
     if (m?.id === id && r) {
       current = null;
       index = -1;
-      draw(r);
+      if (visible()) draw(r);
       // Opened from a card's volume line: straight to what prevents the volume.
       const blocker = r.defects.volume.blockedBy[0];
       if (wantBlockers === id && blocker) choose(blocker);
@@ -301,14 +301,21 @@ function setupCheckPanel(root: HTMLElement, app: App): void {
         view.clear();
         drawnFor = null;
         const r = m ? reports.get(m.id) : undefined;
-        if (r) draw(r);
+        if (r && visible()) draw(r);
       }
       maybeRun();
     }
     render();
   });
-  // The tab opening is a change of `hidden` on this panel.
+  // The tab opening or closing is a change of `hidden` on this panel: the defects are drawn
+  // only while it is open (the Collide tab's highlights would read as defects).
   new MutationObserver(() => {
+    const m = selected();
+    const r = m ? reports.get(m.id) : undefined;
+    if (root.hidden) {
+      view.clear();
+      drawnFor = null;
+    } else if (r && drawnFor !== r.id) draw(r);
     maybeRun();
     render();
   }).observe(root, { attributes: true, attributeFilter: ['hidden'] });
