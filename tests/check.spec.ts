@@ -145,6 +145,13 @@ test.describe('after a simplify', () => {
       return (await count(level!.id)) - (await count(orig!.id));
     });
     await expect(cell).toHaveAttribute('data-value', String(want));
-    await expect(cell).toHaveText(want.toLocaleString('en-US'));
+    // And the triangles turned over against the original's surface, asked afresh too.
+    const flipped = await page.evaluate(async () => {
+      const { app } = window.meshscope!;
+      const [orig, level] = app.scene.models;
+      return (await app.core.call('flippedFaces', { a: level!.id, b: orig!.id })).count;
+    });
+    await expect(cell).toHaveAttribute('data-flipped', String(flipped));
+    await expect(cell).toHaveText(`${want.toLocaleString('en-US')} / ${flipped.toLocaleString('en-US')}`);
   });
 });

@@ -20,6 +20,14 @@
 //! # Per-vertex distance
 //! Each vertex of A as placed, taken into B's frame, then `Bvh::closest_point` on B; the
 //! distance is scaled back to world units by B's scale.
+//!
+//! # Flipped faces
+//! A triangle of A (as placed) is flipped against B when its normal and the normal of B's
+//! triangle nearest to its centroid (B as placed) point apart (negative dot product): the
+//! faces a simplification turned over, whatever its method kept track of. Zero-area triangles
+//! of either side count as not flipped. Where B is thinner than A's triangles (a sheet folded
+//! within a triangle's reach) the nearest triangle can be the far side, so this is the count a
+//! user reads, not a proof.
 
 use crate::bvh::{Bvh, Node};
 use crate::collide::predicates::{segment_triangle, triangles_intersect};
@@ -282,6 +290,45 @@ pub fn vertex_distances(a: &Mesh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose_b: 
         .collect()
 }
 
+/// The triangles of A turned over against B (see the module comment), both as placed.
+pub fn flipped_faces(a: &Mesh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose_b: DMat4) -> usize {
+    let to_b = pose_b.inverse() * pose_a;
+    (0..a.triangles().len())
+        .filter(|&t| {
+            let (n, c) = normal_and_centroid(a, t, to_b);
+            n != DVec3::ZERO && bvh_b.closest_point(b, c.as_vec3()).is_some_and(|(u, _, _)| flipped(n, b, u as usize))
+        })
+        .count()
+}
+
+/// [`flipped_faces`] with the nearest triangle of B found over all of them: its reference.
+pub fn flipped_faces_brute_force(a: &Mesh, pose_a: DMat4, b: &Mesh, pose_b: DMat4) -> usize {
+    let to_b = pose_b.inverse() * pose_a;
+    let tris: Vec<[DVec3; 3]> = (0..b.triangles().len()).map(|t| b.corners(t).map(|v| v.as_dvec3())).collect();
+    (0..a.triangles().len())
+        .filter(|&t| {
+            let (n, c) = normal_and_centroid(a, t, to_b);
+            let c = c.as_vec3().as_dvec3();
+            let near = (0..tris.len()).min_by(|&i, &j| {
+                let d = |k: usize| (closest_on_triangle(c, tris[k][0], tris[k][1], tris[k][2]) - c).length_squared();
+                d(i).total_cmp(&d(j))
+            });
+            n != DVec3::ZERO && near.is_some_and(|u| flipped(n, b, u))
+        })
+        .count()
+}
+
+/// Triangle `t` of `a` taken into B's frame by `to_b`: its (unnormalised) normal and centroid.
+fn normal_and_centroid(a: &Mesh, t: usize, to_b: DMat4) -> (DVec3, DVec3) {
+    let [p, q, r] = a.corners(t).map(|v| to_b.transform_point3(v.as_dvec3()));
+    ((q - p).cross(r - p), (p + q + r) / 3.0)
+}
+
+fn flipped(n: DVec3, b: &Mesh, u: usize) -> bool {
+    let [x, y, z] = b.corners(u).map(|v| v.as_dvec3());
+    n.dot((y - x).cross(z - x)) < 0.0
+}
+
 /// [`vertex_distances`] over every triangle of B: its reference.
 pub fn vertex_distances_brute_force(a: &Mesh, pose_a: DMat4, b: &Mesh, pose_b: DMat4) -> Vec<f32> {
     let to_b = pose_b.inverse() * pose_a;
@@ -350,6 +397,32 @@ mod tests {
         // Overlapping: touching, 0.
         let r = clearance(&c, &bvh, DMat4::IDENTITY, &c, &bvh, DMat4::from_translation(DVec3::splat(0.5))).unwrap();
         assert!(r.touching && r.distance == 0.0);
+    }
+
+    #[test]
+    fn flipped_faces_of_a_cube() {
+        let c = cube(1.0, Vec3::ZERO);
+        let bvh = Bvh::build(&c);
+        assert_eq!(flipped_faces(&c, DMat4::IDENTITY, &c, &bvh, DMat4::IDENTITY), 0);
+        // Two triangles turned over; placed the same, scaled and turned together: still two.
+        let mut t = c.triangles().to_vec();
+        for k in [0, 7] {
+            t[k] = [t[k][0], t[k][2], t[k][1]];
+        }
+        let bad = crate::testing::single_part(c.positions().to_vec(), t);
+        let pose = DMat4::from_translation(DVec3::new(1.0, 2.0, 3.0))
+            * DMat4::from_rotation_y(0.7)
+            * DMat4::from_scale(DVec3::splat(2.5));
+        for p in [DMat4::IDENTITY, pose] {
+            assert_eq!(flipped_faces(&bad, p, &c, &bvh, p), 2);
+            assert_eq!(flipped_faces_brute_force(&bad, p, &c, p), 2);
+        }
+        // A cube turned inside out against the cube: every face.
+        let inside_out = crate::testing::single_part(
+            c.positions().to_vec(),
+            c.triangles().iter().map(|&[x, y, z]| [x, z, y]).collect(),
+        );
+        assert_eq!(flipped_faces(&inside_out, DMat4::IDENTITY, &c, &bvh, DMat4::IDENTITY), 12);
     }
 
     #[test]

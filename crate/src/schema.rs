@@ -22,7 +22,7 @@ pub use crate::workspace::bounds::{
     BoundsOptions, BoundsReport, ConvergencePoint, ConvergenceReport, CoverageBasis, LevelBounds, VolumeReport,
 };
 pub use crate::workspace::check::{
-    CheckReport, ClearanceReport, SectionReport, SelfIntersectReport, VertexDistanceReport,
+    CheckReport, ClearanceReport, FlippedReport, SectionReport, SelfIntersectReport, VertexDistanceReport,
 };
 pub use crate::workspace::collide::{
     CollideMethod, CollideReport, ModelPair, ModelPairsReport, SceneCollision, SceneHit,

@@ -4,7 +4,7 @@
 
 use super::collide::attach_pairs;
 use super::{to_js, with_progress, Arg, JsResult, Workspace};
-use crate::schema::{CheckReport, ClearanceReport, Plane, SectionReport};
+use crate::schema::{CheckReport, ClearanceReport, FlippedReport, Plane, SectionReport};
 use js_sys::Function;
 use wasm_bindgen::prelude::*;
 
@@ -51,6 +51,12 @@ impl Workspace {
     /// The minimum distance between entries `a` and `b` as placed, the closest point on each.
     pub fn clearance(&self, a: u32, b: u32) -> JsResult<ClearanceReport> {
         Ok(self.inner.clearance(a, b)?)
+    }
+
+    /// How many triangles of `a` are turned over against `b`'s surface, both as placed.
+    #[wasm_bindgen(js_name = flippedFaces)]
+    pub fn flipped_faces(&self, a: u32, b: u32) -> JsResult<FlippedReport> {
+        Ok(self.inner.flipped_faces(a, b)?)
     }
 
     /// The distance of each vertex of `a` to `b`'s surface, both as placed (the A/B ramp).

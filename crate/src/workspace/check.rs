@@ -5,7 +5,8 @@
 //!   placement moves every triangle together and changes nothing).
 //! - [`Workspace::section`]: a scene-space plane through an entry as placed: the plane goes into
 //!   the model's frame, the cut comes back out, lengths and areas in scene units.
-//! - [`Workspace::clearance`], [`Workspace::vertex_distances`]: two entries as placed.
+//! - [`Workspace::clearance`], [`Workspace::vertex_distances`], [`Workspace::flipped_faces`]:
+//!   two entries as placed.
 //!
 //! As for collide, a report keeps the query time (`ms`) apart from the time this call spent
 //! building trees (`build_ms`, 0 once cached).
@@ -15,7 +16,7 @@ use crate::check::{defects, DefectCounts, Defects};
 use crate::clock::now_ms;
 use crate::collide::self_intersect::{self_intersections, SelfStats};
 use crate::error::{Error, Result};
-use crate::measure::{clearance, vertex_distances, Clearance};
+use crate::measure::{clearance, flipped_faces, vertex_distances, Clearance};
 use crate::progress::Progress;
 use crate::section::{section, Plane, Section};
 use glam::{DMat3, DVec3};
@@ -99,6 +100,20 @@ pub struct VertexDistanceReport {
     pub build_ms: f64,
 }
 
+/// How many triangles of `a` are turned over against `b`'s surface, both as placed.
+#[derive(Debug, Clone, PartialEq, Serialize, Tsify)]
+#[serde(rename_all = "camelCase")]
+#[tsify(missing_as_null, into_wasm_abi)]
+pub struct FlippedReport {
+    pub a: MeshId,
+    pub b: MeshId,
+    pub count: usize,
+    /// Triangles of `a`.
+    pub triangles: usize,
+    pub ms: f64,
+    pub build_ms: f64,
+}
+
 impl Workspace {
     /// An entry's tree, built now if missing, and the ms that took (0 when cached).
     fn tree(&self, id: MeshId) -> Result<(std::rc::Rc<crate::bvh::Bvh>, f64)> {
@@ -175,6 +190,15 @@ impl Workspace {
         Ok(ClearanceReport { a, b, clearance: c, ms: now_ms() - t0, build_ms: ma + mb })
     }
 
+    /// The triangles of `a` turned over against `b` (a level against its original), as placed.
+    pub fn flipped_faces(&self, a: MeshId, b: MeshId) -> Result<FlippedReport> {
+        let (ea, eb) = (self.get(a)?, self.get(b)?);
+        let (tb, build_ms) = self.tree(b)?;
+        let t0 = now_ms();
+        let count = flipped_faces(ea.mesh(), ea.transform(), eb.mesh(), &tb, eb.transform());
+        Ok(FlippedReport { a, b, count, triangles: ea.mesh().triangles().len(), ms: now_ms() - t0, build_ms })
+    }
+
     /// The distance of each vertex of `a` to `b`'s surface, both as placed.
     pub fn vertex_distances(&self, a: MeshId, b: MeshId) -> Result<VertexDistanceReport> {
         let (ea, eb) = (self.get(a)?, self.get(b)?);
@@ -222,6 +246,7 @@ mod tests {
         let (ws, a, b) = two_cubes();
         let c = ws.clearance(a, b).unwrap().clearance.unwrap();
         assert!(c.distance > 2.0 && c.distance < 3.0 && !c.touching);
+        assert_eq!(ws.flipped_faces(a, a).unwrap().count, 0);
         let d = ws.vertex_distances(a, a).unwrap();
         assert_eq!(d.distances, vec![0.0; 8]);
         let d = ws.vertex_distances(a, b).unwrap();

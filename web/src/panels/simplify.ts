@@ -38,8 +38,10 @@ interface Row {
   max: number | null;
   mean: number | null;
   folds: number | null;
-  /** Self-intersecting pairs the level has beyond its original's (the last stage only). */
+  /** Self-intersecting pairs the level has beyond its original's, and its triangles turned
+   * over against the original's surface (the last stage only). */
   newSelf: number | null;
+  flipped: number | null;
 }
 
 type TargetKind = 'percent' | 'triangles' | 'error';
@@ -88,7 +90,7 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
   const table = h(
     'table',
     { 'data-simplify': 'stages' },
-    h('thead', {}, h('tr', {}, h('th', {}, 'Pass'), h('th', {}, 'Triangles'), h('th', {}, '% of orig.'), h('th', { title: 'Two-sided surface distance to the original: max / mean, % of its bbox diagonal' }, 'Error % max / mean'), h('th', { title: 'Triangles turned over by the pass (classic)' }, 'Folds'), h('th', { title: 'Self-intersecting triangle pairs the level has beyond the original (checked after every simplify)' }, 'New self-int.'))),
+    h('thead', {}, h('tr', {}, h('th', {}, 'Pass'), h('th', {}, 'Triangles'), h('th', {}, '% of orig.'), h('th', { title: 'Two-sided surface distance to the original: max / mean, % of its bbox diagonal' }, 'Error % max / mean'), h('th', { title: 'Triangles turned over by the pass (classic)' }, 'Folds'), h('th', { title: 'Self-intersecting triangle pairs the level has beyond the original, and its triangles turned over against the original\'s surface (checked after every simplify)' }, 'New self-int. / flipped'))),
     tbody,
   );
   const compare = h('button', { 'data-action': 'compare', 'aria-pressed': 'false', title: 'Flip between this level and the original' }, 'Show original');
@@ -126,8 +128,10 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
 
   /** What made each level (its error, stages, folds): results, not scene state. */
   const reports = new Map<number, SimplifyReport>();
-  /** Self-intersecting pairs per entry (a mesh never changes under its id). */
+  /** Self-intersecting pairs per entry (a mesh never changes under its id), and each level's
+   * triangles turned over against its original. */
   const selfPairs = new Map<number, number>();
+  const flips = new Map<number, number>();
   let busy: AbortController | null = null;
   /** "Show original" on a level: a view-only flip (the scene still shows the level). */
   let comparing: { level: number; original: number } | null = null;
@@ -170,9 +174,9 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
     const total = lvl.originalTriangles || 1;
     if (r && r.method === 'classic' && r.stages.length > 0) {
       const first = lvl.passes - r.stages.length;
-      return r.stages.map((st, k) => ({ level: m.id, last: k === r.stages.length - 1, method: 'classic', pass: first + st.pass, triangles: st.triangles, percent: st.triangles / total, max: st.error.max, mean: st.error.mean, folds: st.folds, newSelf: k === r.stages.length - 1 ? newSelf(r) : null }));
+      return r.stages.map((st, k) => ({ level: m.id, last: k === r.stages.length - 1, method: 'classic', pass: first + st.pass, triangles: st.triangles, percent: st.triangles / total, max: st.error.max, mean: st.error.mean, folds: st.folds, newSelf: k === r.stages.length - 1 ? newSelf(r) : null, flipped: k === r.stages.length - 1 ? (flips.get(r.id) ?? null) : null }));
     }
-    return [{ level: m.id, last: true, method: lvl.method, pass: lvl.method === 'classic' ? lvl.passes : null, triangles: lvl.triangles, percent: lvl.percentOfOriginal / 100, max: r?.error.max ?? null, mean: r?.error.mean ?? null, folds: null, newSelf: r ? newSelf(r) : null }];
+    return [{ level: m.id, last: true, method: lvl.method, pass: lvl.method === 'classic' ? lvl.passes : null, triangles: lvl.triangles, percent: lvl.percentOfOriginal / 100, max: r?.error.max ?? null, mean: r?.error.mean ?? null, folds: null, newSelf: r ? newSelf(r) : null, flipped: r ? (flips.get(r.id) ?? null) : null }];
   };
   const selected = () => app.scene.selected;
   const newSelf = (r: SimplifyReport): number | null => {
@@ -187,6 +191,7 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
       const c = await app.core.call('selfIntersections', { id });
       selfPairs.set(id, c.report.count);
     }
+    if (!flips.has(r.id)) flips.set(r.id, (await app.core.call('flippedFaces', { a: r.id, b: r.original })).count);
     render();
   };
 
@@ -244,7 +249,11 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
           h('td', {}, `${(r.percent * 100).toFixed(1)}%`),
           h('td', { style: 'white-space: nowrap' }, r.max === null || r.mean === null ? '–' : `${num(r.max * 100)} / ${num(r.mean * 100)}`),
           h('td', {}, r.folds === null ? '–' : count(r.folds)),
-          h('td', { 'data-stat': 'new-self', ...(r.newSelf === null ? {} : { 'data-value': r.newSelf }) }, r.newSelf === null ? '–' : count(r.newSelf)),
+          h(
+            'td',
+            { 'data-stat': 'new-self', ...(r.newSelf === null ? {} : { 'data-value': r.newSelf }), ...(r.flipped === null ? {} : { 'data-flipped': r.flipped }) },
+            r.newSelf === null ? '–' : `${count(r.newSelf)} / ${r.flipped === null ? '…' : count(r.flipped)}`,
+          ),
         );
         if (r.last) {
           tr.style.cursor = 'pointer';

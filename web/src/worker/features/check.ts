@@ -49,6 +49,9 @@ export function checkHandlers(env: Env): Handlers<keyof CheckMethods> {
     clearance({ a, b }) {
       return [env.ws().clearance(a, b), []];
     },
+    flippedFaces({ a, b }) {
+      return [env.ws().flippedFaces(a, b), []];
+    },
     vertexDistances({ a, b }) {
       const { distances, ...report } = env.ws().vertexDistances(a, b);
       return [{ report, distances }, [distances.buffer]];

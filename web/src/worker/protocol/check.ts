@@ -2,7 +2,7 @@
 // clearance and per-vertex distances. Pair lists, section outlines and caps, and distances
 // leave as transferred typed arrays; the rest is the core's own reports.
 
-import type { CheckReport, ClearanceReport, Plane, SelfIntersectReport, VertexDistanceReport } from '../../wasm/meshscope';
+import type { CheckReport, ClearanceReport, FlippedReport, Plane, SelfIntersectReport, VertexDistanceReport } from '../../wasm/meshscope';
 
 export type {
   CheckReport,
@@ -13,6 +13,7 @@ export type {
   DefectGroup,
   DefectKind,
   Defects,
+  FlippedReport,
   Plane,
   SelfIntersectReport,
   VertexDistanceReport,
@@ -44,6 +45,9 @@ export interface CheckMethods {
   section: { args: { id: number; plane: Plane }; result: SectionCut };
   /** Minimum distance between `a` and `b` as placed, with the closest points. */
   clearance: { args: { a: number; b: number }; result: ClearanceReport };
+  /** How many triangles of `a` are turned over against `b`'s surface (a level against its
+   * original), both as placed. */
+  flippedFaces: { args: { a: number; b: number }; result: FlippedReport };
   /** The distance of every vertex of `a` to `b`'s surface, both as placed. */
   vertexDistances: { args: { a: number; b: number }; result: { report: VertexDistanceReport; distances: Float32Array } };
 }
