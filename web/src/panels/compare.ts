@@ -26,7 +26,7 @@ function setupComparePanel(root: HTMLElement, app: App): void {
   const view = new CompareView(app.viewer);
   const subject = h('p', { class: 'result', 'data-compare': 'subject' });
   const against = h('select', { 'data-control': 'against', 'aria-label': 'Compare against' });
-  const ghost = h('input', { type: 'checkbox', checked: true, 'data-control': 'ghost', 'aria-label': 'Show B as a wireframe ghost' });
+  const ghost = h('input', { type: 'checkbox', checked: true, 'data-control': 'ghost', 'aria-label': 'Show B as a faint ghost' });
   const split = h('input', { type: 'checkbox', 'data-control': 'split', 'aria-label': 'Split view' });
   const run = h('button', { 'data-action': 'compare-ab', title: 'Colour A by the distance of each vertex to B' }, 'Compare');
   const clear = h('button', { 'data-action': 'clear-compare' }, 'Clear');
@@ -38,7 +38,7 @@ function setupComparePanel(root: HTMLElement, app: App): void {
     h('h3', {}, 'Compare (A/B)'),
     subject,
     h('label', {}, h('span', {}, 'B'), against),
-    h('label', {}, ghost, 'Show B as a wireframe ghost'),
+    h('label', {}, ghost, 'Show B as a faint ghost (its edges)'),
     h('label', { title: 'A on the left, B on the right, one camera: they orbit together' }, split, 'Split view (A | B)'),
     h('div', { class: 'row' }, run, clear),
     status,
