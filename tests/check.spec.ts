@@ -73,11 +73,13 @@ test.describe('with the shared models', () => {
       return ['boundaryLoop', 'nonManifoldEdge', 'nonManifoldVertex', 'inconsistentEdge', 'selfIntersection'].map((k) => v.drawn(m.id, k));
     });
     for (const d of drawn) expect(d).toBeGreaterThan(0);
-    expect(await pixels(page, [0xff, 0x8a, 0x00])).toBeGreaterThan(0); // boundary rims, orange
-    // A group turned off is not drawn, and still counted.
+    const orange = await pixels(page, [0xff, 0x8a, 0x00]); // boundary rims
+    expect(orange).toBeGreaterThan(200);
+    // A group turned off is not drawn, and still counted (a few orange-ish pixels may remain
+    // where other overlays' edges blend).
     await row(page, 'boundaryLoop').locator('[data-control="show"]').uncheck();
     await expect(row(page, 'boundaryLoop').locator('[data-stat="drawn"]')).toHaveText('0');
-    expect(await pixels(page, [0xff, 0x8a, 0x00])).toBe(0);
+    expect(await pixels(page, [0xff, 0x8a, 0x00])).toBeLessThan(orange / 20);
     expect(await count(page, 'boundaryLoop')).toBeGreaterThan(0);
     // Drawn only while the tab is open: another tab clears them, coming back draws them again.
     const nonManifold = () => page.evaluate(() => window.meshscopeCheck!.view.drawn(window.meshscope!.app.scene.selected!.id, 'nonManifoldEdge'));
