@@ -210,9 +210,14 @@ test('two quick × on two cards remove both; undo brings both back', async ({ pa
     const b = (await card(page, name).getByRole('button', { name: `Remove ${name}` }).boundingBox())!;
     return { x: b.x + b.width / 2, y: b.y + b.height / 2 };
   };
+  // A new file's card is scrolled into view (the last one here): bring the first back, so both
+  // buttons are on screen where the mouse clicks them.
+  await card(page, 'a.obj').scrollIntoViewIfNeeded();
   // The last card first: nothing moves up under the second click.
   const c = await centre('c.obj');
   const a = await centre('a.obj');
+  const viewport = page.viewportSize()!;
+  for (const p of [a, c]) expect(p.y > 0 && p.y < viewport.height).toBe(true);
   await page.mouse.click(c.x, c.y);
   await page.mouse.click(a.x, a.y);
   await expect(cards(page)).toHaveCount(1);

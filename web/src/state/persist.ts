@@ -79,6 +79,8 @@ export class SceneStore {
   private writes: Promise<void> = Promise.resolve();
   /** After "Clear saved scene": nothing is written until the page is loaded again. */
   private paused = false;
+  /** This page has had a model (or restored a saved scene): from then on every change is saved. */
+  private held = false;
 
   /** Keeps a file's bytes (and the material libraries sent with it) before they go to the
    * worker; the token names them until the load answers (`commit` or `discard`). */
@@ -138,6 +140,7 @@ export class SceneStore {
       this.recipe = saved.recipe;
       this.hash = saved.hash;
       this.builtIn = saved.builtIn;
+      this.held = true;
       return saved;
     } catch {
       return null;
@@ -188,7 +191,11 @@ export class SceneStore {
   }
 
   private schedule(): void {
-    if (this.paused || !this.recipe) return;
+    // A page that never held a model (`?scene=empty` before anything is opened) saves nothing:
+    // it would replace the saved scene with an empty one, and the next plain visit would open
+    // empty. Once it has held one, an emptied scene is the user's and is kept.
+    if (this.recipe && this.recipe.entries.length > 0) this.held = true;
+    if (this.paused || !this.recipe || !this.held) return;
     if (this.timer) clearTimeout(this.timer);
     this.timer = setTimeout(() => {
       this.timer = null;
