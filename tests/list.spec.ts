@@ -5,6 +5,7 @@
 import { type Page } from '@playwright/test';
 import { card, cards, expect, openApp as open, test } from './fixtures';
 import { torusObj } from './generate';
+import { summarize } from './image';
 
 async function openGenerated(page: Page, name: string): Promise<void> {
   await page.locator('#file-input').setInputFiles({ name, mimeType: 'model/obj', buffer: Buffer.from(torusObj(40, 20)) });
@@ -76,7 +77,7 @@ test('three classic passes on rocker-arm.obj: grouped under its card, foldable, 
   await expect(cards(page).and(page.locator('.level'))).toHaveCount(3);
 });
 
-test('a qem level of cow.obj downloads as cow-qem-10pct.obj', async ({ page }) => {
+test('a qem level of cow.obj downloads as cow-qem-10pct.obj; its chart draws the run\'s whole curve', async ({ page }) => {
   await open(page, '?scene=empty');
   await openGenerated(page, 'cow.obj');
   await page.getByRole('tab', { name: 'Simplify' }).click();
@@ -88,6 +89,20 @@ test('a qem level of cow.obj downloads as cow-qem-10pct.obj', async ({ page }) =
   const name = await downloadName(page, () => simplify(page).getByRole('button', { name: 'Download OBJ' }).click());
   expect(name).toBe('cow-qem-10pct.obj');
   await expect(cards(page).nth(1)).toHaveClass(/level/);
+  // One qem run draws the whole error-vs-triangles curve, not a single point: from the input's
+  // count at no error down to the level's count, never falling in error.
+  const chart = simplify(page).locator('[data-chart="simplify"]');
+  const points = JSON.parse((await chart.getAttribute('data-points')) ?? '[]') as { series: number; x: number; y: number }[];
+  const curve = points.filter((q) => q.series === 2).sort((a, b) => b.x - a.x);
+  expect(curve.length).toBeGreaterThan(20);
+  expect(curve[0]).toMatchObject({ x: 1600, y: 0 });
+  expect(curve.at(-1)!.x).toBe(Number(await cards(page).nth(1).getAttribute('data-triangles')));
+  expect(curve.every((q, k) => k === 0 || q.y >= curve[k - 1]!.y)).toBe(true);
+  expect(curve.at(-1)!.y).toBeGreaterThan(0);
+  // The measured level stays its own point beside the curve.
+  expect(points.filter((q) => q.series === 0)).toHaveLength(1);
+  const img = summarize(await chart.locator('canvas').screenshot());
+  expect(img.colours).toBeGreaterThan(3);
 });
 
 test('the placement panel names its model; the scale field shows its value whole; the renderer string is a tooltip', async ({ page }) => {

@@ -57,10 +57,12 @@ test('spot.obj to 10%: a new level within 1% of the target, its error shown; the
   const levelCard = cards(page).filter({ has: page.locator('h3', { hasText: level!.name }) });
   await expect(levelCard).toHaveAttribute('data-triangles', String(shown));
   await expect(levelCard.locator('[data-stat="triangles"]')).toHaveText(shown.toLocaleString('en-US'));
-  // One row in the table, one point in the chart.
+  // One row in the table, one measured point in the chart (series 0; series 2 is the run's
+  // estimated curve, tested in list.spec.ts).
   await expect(rows(page)).toHaveCount(1);
   await expect(rows(page).first()).toHaveAttribute('data-triangles', String(shown));
-  const points = JSON.parse((await panel(page).locator('.chart').getAttribute('data-points')) ?? '[]') as { x: number; y: number }[];
+  const all = JSON.parse((await panel(page).locator('.chart').getAttribute('data-points')) ?? '[]') as { series: number; x: number; y: number }[];
+  const points = all.filter((q) => q.series === 0);
   expect(points).toHaveLength(1);
   expect(points[0]!.x).toBe(shown);
   expect(points[0]!.y).toBeGreaterThan(0);

@@ -36,6 +36,7 @@ pub use crate::workspace::scene::{
     CopyOptions, EntryState, LevelInfo, LoadOptions, ModelInfo, Origin, Pick, Placement, SceneInfo, ScenePatch, Up,
 };
 pub use crate::workspace::simplify::{SimplifyReport, StageReport};
+pub use crate::simplify::CurvePoint;
 
 use serde::{Deserialize, Serialize};
 use tsify_next::Tsify;

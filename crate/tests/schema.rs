@@ -153,6 +153,9 @@ fn reports_encode_as_declared() {
     encodes_as_declared(&report);
     encodes_as_declared(&report.stages[0]);
     encodes_as_declared(&report.error);
+    let (_, qem) = ws.simplify(a, &SimplifyOptions::default(), &mut Progress::none()).unwrap();
+    encodes_as_declared(&qem);
+    encodes_as_declared(&qem.curve[0]);
     let level = ws.info(l).unwrap();
     encodes_as_declared(&level);
     encodes_as_declared(&level.level.unwrap());

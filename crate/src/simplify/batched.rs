@@ -152,6 +152,7 @@ pub(super) fn passes(
             lock[c.remove as usize] = pass;
             run.collapses += 1;
             run.max_err = run.max_err.max(err);
+            run.curve.sample(st.live, run.max_err);
         }
         std::mem::swap(&mut cands, &mut prev);
         std::mem::swap(&mut cstart, &mut prev_start);

@@ -168,6 +168,7 @@ pub(super) fn run(
         run.collapses += 1;
         local += 1;
         run.max_err = run.max_err.max(err);
+        run.curve.sample(st.live, run.max_err);
         // Push the survivor's edges anew.
         let k = plan.keep;
         st.neighbours(k, &mut neighbours);

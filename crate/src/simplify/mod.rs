@@ -20,6 +20,8 @@
 mod batched;
 pub(crate) mod classic;
 mod collapse;
+mod curve;
+pub use curve::CurvePoint;
 mod heap;
 mod qem;
 mod quadric;
@@ -196,6 +198,8 @@ pub struct Simplified {
     pub max_error_estimate: f64,
     /// One per classic pass (empty for qem).
     pub stages: Vec<Stage>,
+    /// qem: the error-vs-triangles curve of the run (empty for classic).
+    pub curve: Vec<CurvePoint>,
 }
 
 /// The triangle count `target` asks for on a mesh of `n` triangles (`None`: no count target):

@@ -5,6 +5,7 @@
 //! always the cheapest). The default runs the passes down to `HEAP_BELOW` × the count target,
 //! then the heap for the last collapses, where the order matters most.
 
+use super::curve::{CurvePoint, ErrorCurve};
 use super::state::{Run, State};
 use super::{batched, heap, stop, Method, Options, Simplified, StopReason};
 use crate::error::Result;
@@ -35,7 +36,7 @@ pub(super) fn simplify_with(
     let diag = mesh.bbox().diagonal();
     let target = count.unwrap_or(0);
     let max_error = options.target.max_error.map(|e| e * diag);
-    let finish = |out: Mesh, reason: StopReason, collapses: usize, max_err: f64| Simplified {
+    let finish = |out: Mesh, reason: StopReason, collapses: usize, max_err: f64, curve: Vec<CurvePoint>| Simplified {
         method: Method::Qem,
         triangles_in: n_in,
         triangles_out: out.triangles().len(),
@@ -45,16 +46,17 @@ pub(super) fn simplify_with(
         stop: reason,
         max_error_estimate: if diag > 0.0 { max_err / diag } else { 0.0 },
         stages: Vec::new(),
+        curve,
     };
     let live = mesh.triangles().iter().filter(|t| !super::collapse::has_repeat(t)).count();
     if count.is_some_and(|c| c >= live) && options.target.max_error.is_none() {
         let alive: Vec<bool> = mesh.triangles().iter().map(|t| !super::collapse::has_repeat(t)).collect();
         let out = super::collapse::compact(mesh, mesh.positions(), mesh.triangles(), &alive);
-        return Ok(finish(out, stop::AT_OR_ABOVE_INPUT, 0, 0.0));
+        return Ok(finish(out, stop::AT_OR_ABOVE_INPUT, 0, 0.0, Vec::new()));
     }
     progress.report(ProgressStage::Quadrics, 0.0)?;
     let mut st = State::new(mesh, options.lock_border, options.max_normal_change_deg);
-    let mut run = Run { collapses: 0, max_err: 0.0, skipped_for_error: false, live_in: live };
+    let mut run = Run { collapses: 0, max_err: 0.0, skipped_for_error: false, live_in: live, curve: ErrorCurve::new(live) };
     if heap_below.is_finite() && count.is_none_or(|_| (target as f64 * heap_below) < live as f64) {
         // Batched passes down to HEAP_BELOW × the count target (or until they stall), then
         // the exact heap for the rest.
@@ -63,7 +65,8 @@ pub(super) fn simplify_with(
     }
     let reason = heap::run(&mut st, count.map(|_| target), max_error, progress, &mut run)?;
     progress.report(ProgressStage::Compacting, 1.0)?;
-    Ok(finish(st.into_mesh(mesh), reason, run.collapses, run.max_err))
+    let curve = std::mem::take(&mut run.curve).finish(st.live, run.max_err, diag);
+    Ok(finish(st.into_mesh(mesh), reason, run.collapses, run.max_err, curve))
 }
 
 #[cfg(test)]

@@ -615,6 +615,8 @@ pub(super) struct Run {
     pub(super) skipped_for_error: bool,
     /// Live triangles at the start (for progress).
     pub(super) live_in: usize,
+    /// The error-vs-triangles curve so far.
+    pub(super) curve: super::curve::ErrorCurve,
 }
 
 #[cfg(test)]

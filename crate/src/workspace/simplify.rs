@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::progress::{Progress, ProgressStage};
 use crate::schema::{DEFAULTS, LIMITS};
-use crate::simplify::{self, Method, Options, StopReason};
+use crate::simplify::{self, CurvePoint, Method, Options, StopReason};
 use serde::Serialize;
 use std::rc::Rc;
 use tsify_next::Tsify;
@@ -78,6 +78,9 @@ pub struct SimplifyReport {
     pub ms: f64,
     /// One per classic pass (empty for qem).
     pub stages: Vec<StageReport>,
+    /// qem: the run's error-vs-triangles curve (triangles left, QEM's own estimate relative to
+    /// the source's bbox diagonal), thinned to a few dozen points; empty for classic.
+    pub curve: Vec<CurvePoint>,
 }
 
 /// Simplifies `mesh`; classic runs the engine's pass loop here so that, with `keep_stages`,
@@ -174,6 +177,7 @@ impl Workspace {
             error,
             ms,
             stages,
+            curve: result.curve.clone(),
         };
         let level = (result.method, result.stages.len() as u32);
         let new = self.add_level(id, name, options, result.mesh, level)?;
@@ -246,6 +250,27 @@ mod tests {
         assert!(r.ms >= 0.0);
         assert!(r.stages.is_empty());
         assert!(e.name.starts_with("ball.obj · qem "), "{}", e.name);
+    }
+
+    #[test]
+    fn one_qem_run_reports_its_whole_error_curve() {
+        let mut ws = Workspace::new();
+        let a = load(&mut ws, 48, 24);
+        let n = ws.get(a).unwrap().stats().triangles;
+        let (_, r) = ws.simplify(a, &ratio(0.1), &mut Progress::none()).unwrap();
+        let c = &r.curve;
+        // From the input with no error down to the result at the run's own estimate, in a few
+        // dozen points, falling in triangles and never falling in error.
+        assert!(c.len() > 20 && c.len() < 80, "{} points", c.len());
+        assert_eq!((c[0].triangles, c[0].error), (n, 0.0));
+        let last = c.last().unwrap();
+        assert_eq!(last.triangles, r.triangles_out);
+        assert!((last.error - r.max_error_estimate).abs() <= 1e-12 * r.max_error_estimate.max(1.0));
+        assert!(c.windows(2).all(|w| w[1].triangles < w[0].triangles && w[1].error >= w[0].error), "{c:?}");
+        assert!(last.error > 0.0);
+        // Classic has stages instead.
+        let classic = Options { method: Method::Classic, passes: Some(1), ..Options::default() };
+        assert!(ws.simplify(a, &classic, &mut Progress::none()).unwrap().1.curve.is_empty());
     }
 
     #[test]

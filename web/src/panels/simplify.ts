@@ -118,8 +118,10 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
     series: [
       { label: 'qem', color: '#7fb0d8', format: (y) => num(y) },
       { label: 'classic', color: '#d58b8b', format: (y) => num(y) },
+      { label: 'qem run (estimate)', color: '#a3c586', format: (y) => num(y) },
     ],
   });
+  chart.element.dataset.chart = 'simplify';
   body.append(h('div', { class: 'row' }, compare, reset, save));
 
   /** What made each level (its error, stages, folds): results, not scene state. */
@@ -235,7 +237,15 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
         return tr;
       }),
     );
-    chart.setPoints(live.flatMap((r) => (r.max === null ? [] : [{ series: r.method === 'qem' ? 0 : 1, x: r.triangles, y: r.max * 100 }])));
+    // One qem run's collapse sequence is the whole error-vs-triangles curve (QEM's own
+    // estimate): the selected level's, or the newest qem level's of this model.
+    const qemLevels = app.scene.models.filter((x) => x.level?.method === 'qem' && baseOf(x.id) === orig);
+    const run = reportOf(lvl?.method === 'qem' ? m : (qemLevels.at(-1) ?? m));
+    const curve = run?.method === 'qem' ? run.curve : [];
+    chart.setPoints([
+      ...live.flatMap((r) => (r.max === null ? [] : [{ series: r.method === 'qem' ? 0 : 1, x: r.triangles, y: r.max * 100 }])),
+      ...curve.map((p) => ({ series: 2, x: p.triangles, y: p.error * 100 })),
+    ]);
 
     const isLevel = !!lvl;
     compare.disabled = !isLevel || !o || !!busy;
