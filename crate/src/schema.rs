@@ -14,6 +14,7 @@ pub use crate::collide::CollideStats;
 pub use crate::distance::Distance;
 pub use crate::error::ErrorCode;
 pub use crate::progress::ProgressStage;
+pub use crate::simplify::CurvePoint;
 pub use crate::simplify::{AttributeWeights, SimplifyMethod, SimplifyOptions, StopReason, Target};
 pub use crate::sphere::{BoundingSpheres, Sphere, SphereFit};
 pub use crate::stats::{BoxStats, MaterialStats, MeshStats, PartStats};
@@ -36,7 +37,6 @@ pub use crate::workspace::scene::{
     CopyOptions, EntryState, LevelInfo, LoadOptions, ModelInfo, Origin, Pick, Placement, SceneInfo, ScenePatch, Up,
 };
 pub use crate::workspace::simplify::{SimplifyReport, StageReport};
-pub use crate::simplify::CurvePoint;
 
 use serde::{Deserialize, Serialize};
 use tsify_next::Tsify;

@@ -56,7 +56,8 @@ pub(super) fn simplify_with(
     }
     progress.report(ProgressStage::Quadrics, 0.0)?;
     let mut st = State::new(mesh, options.lock_border, options.max_normal_change_deg);
-    let mut run = Run { collapses: 0, max_err: 0.0, skipped_for_error: false, live_in: live, curve: ErrorCurve::new(live) };
+    let mut run =
+        Run { collapses: 0, max_err: 0.0, skipped_for_error: false, live_in: live, curve: ErrorCurve::new(live) };
     if heap_below.is_finite() && count.is_none_or(|_| (target as f64 * heap_below) < live as f64) {
         // Batched passes down to HEAP_BELOW × the count target (or until they stall), then
         // the exact heap for the rest.

@@ -231,7 +231,7 @@ mod tests {
     }
 
     #[test]
-    fn qem_level_is_a_new_entry_with_its_error() {
+    fn qem_level_is_a_new_entry_with_its_error_and_curve() {
         let mut ws = Workspace::new();
         let a = load(&mut ws, 48, 24);
         let n = ws.get(a).unwrap().stats().triangles;
@@ -250,14 +250,7 @@ mod tests {
         assert!(r.ms >= 0.0);
         assert!(r.stages.is_empty());
         assert!(e.name.starts_with("ball.obj · qem "), "{}", e.name);
-    }
-
-    #[test]
-    fn one_qem_run_reports_its_whole_error_curve() {
-        let mut ws = Workspace::new();
-        let a = load(&mut ws, 48, 24);
-        let n = ws.get(a).unwrap().stats().triangles;
-        let (_, r) = ws.simplify(a, &ratio(0.1), &mut Progress::none()).unwrap();
+        // The run's whole error-vs-triangles curve comes with it.
         let c = &r.curve;
         // From the input with no error down to the result at the run's own estimate, in a few
         // dozen points, falling in triangles and never falling in error.
