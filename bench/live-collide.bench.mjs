@@ -4,9 +4,10 @@
 // 20 steps the way the gizmo moves it (`app.preview`, one placement per step). A step is timed
 // from the move to the end of the frame that shows it (`gl.finish()` after the render, so the
 // software rasteriser's work is inside): with live collision off, the move and its frame; with it
-// on, the move, the collision reply, the highlight and line updates and their frame. Off and on
-// alternate in the same page, three rounds each; the minimum round is reported, then where a
-// live step's time went (the collide panel's spans: page and worker, `performance.now()`).
+// on, the move, the collision reply, the highlight and line updates and their frame. Each step is
+// timed on and off back to back (the order alternating), so both see the same load; the medians,
+// the frames drawn per step, and where a live step's time went (the collide panel's spans: page
+// and worker, `performance.now()`) are printed.
 //
 // `node bench/live-collide.bench.mjs` after `npm run build`. Numbers only, no thresholds.
 
@@ -23,7 +24,7 @@ const serve = process.env.BENCH_ROOT ?? root;
 const PORT = Number(process.env.MESHSCOPE_PW_PORT ?? 4181);
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
 const STEPS = 20;
-const ROUNDS = Number(process.env.BENCH_ROUNDS ?? 3);
+const ROUNDS = Number(process.env.BENCH_ROUNDS ?? 2);
 
 /** A closed ball of about `triangles` triangles (UV grid), radius r, as OBJ text. */
 function ball(triangles, r) {
@@ -76,6 +77,8 @@ const server = spawn(process.execPath, [join(root, 'node_modules', 'vite', 'bin'
 const s = scene();
 try {
   await new Promise((r) => setTimeout(r, 1500));
+  // A port already taken would time someone else's server.
+  if (server.exitCode !== null) throw new Error(`vite preview could not serve on port ${PORT} (set MESHSCOPE_PW_PORT)`);
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'] });
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   await page.goto(`http://localhost:${PORT}/?scene=empty`);
@@ -93,71 +96,95 @@ try {
     app.viewer.frameAll();
   }, s.b);
   await page.getByRole('tab', { name: 'Collide' }).click();
-  const live = page.locator('#panel-collide [data-control="live"]');
   // Trees built before timing (the first query builds them).
   await page.waitForFunction(() => window.meshscopeCollide.last() !== null, null, { timeout: 120_000 });
 
-  /** One round of STEPS moves; per step ms from the move to the end of its frame. */
-  const round = (on) =>
+  /** One round of STEPS moves, each step made twice in a row (live on, then off, or the other
+   * way round, alternating), so both see the same load: per step ms from the move to the end
+   * of its frame, and the frames drawn for it. */
+  const round = (first) =>
     page.evaluate(
-      async ({ on, b, step, steps }) => {
+      async ({ first, b, step, steps }) => {
         const { app } = window.meshscope;
         const c = window.meshscopeCollide;
         const gl = app.viewer.renderer.getContext();
+        const info = app.viewer.renderer.info.render;
         const id = app.scene.models[1].id;
+        const live = document.querySelector('#panel-collide [data-control="live"]');
+        const pause = () => new Promise((r) => setTimeout(r, 0));
         // The end of the next frame: rAF callbacks run in order, the viewer's render first.
         const frame = () => new Promise((r) => requestAnimationFrame(() => (gl.finish(), r())));
+        const settle = async () => {
+          while (!(c.idle?.() ?? true)) await pause();
+          await frame();
+        };
+        const setLive = async (on) => {
+          if (live.checked !== on) {
+            live.checked = on;
+            live.dispatchEvent(new Event('change'));
+          }
+          await settle();
+        };
         // (`spans` is absent in builds before it: the bench also times those, `BENCH_ROOT`.)
         const spans = c.spans ?? [];
-        spans.length = 0;
-        const times = [];
+        // Shader programs linked (a material disposed and made again each step relinks one).
+        if (!gl.__links) {
+          gl.__links = 0;
+          const link = gl.linkProgram.bind(gl);
+          gl.linkProgram = (p) => (gl.__links++, link(p));
+        }
+        const out = { on: [], off: [], framesOn: [], framesOff: [], linksOn: [], linksOff: [], spans: [] };
         for (let k = 1; k <= steps; k++) {
           const p = { ...b, position: b.position.map((x, i) => x + step[i] * k) };
-          const shown = c.last();
-          const t0 = performance.now();
-          await app.preview(id, p);
-          if (on) while (c.last() === shown || !(c.idle?.() ?? true)) await new Promise((r) => setTimeout(r, 0));
-          app.viewer.requestRender();
-          await frame();
-          times.push(performance.now() - t0);
+          const order = (k + first) % 2 ? [true, false] : [false, true];
+          for (const on of order) {
+            await setLive(on);
+            // From the step before, so the move is a move.
+            await app.preview(id, { ...b, position: b.position.map((x, i) => x + step[i] * (k - 1)) });
+            await settle();
+            spans.length = 0;
+            const shown = c.last();
+            const frames = info.frame;
+            const links = gl.__links;
+            const t0 = performance.now();
+            await app.preview(id, p);
+            if (on) while (c.last() === shown || !(c.idle?.() ?? true)) await pause();
+            app.viewer.requestRender();
+            await frame();
+            const ms = performance.now() - t0;
+            (on ? out.on : out.off).push(ms);
+            (on ? out.framesOn : out.framesOff).push(info.frame - frames);
+            (on ? out.linksOn : out.linksOff).push(gl.__links - links);
+            if (on && spans[0]) out.spans.push({ ...spans[spans.length - 1] });
+          }
         }
-        // Back to the start for the next round.
-        const shown = c.last();
-        await app.preview(id, b);
-        if (on) while (c.last() === shown || !(c.idle?.() ?? true)) await new Promise((r) => setTimeout(r, 0));
-        return { times, spans: spans.slice(0, steps), pairs: spans.map((x) => x.pairs) };
+        return out;
       },
-      { on, b: s.b, step: s.step, steps: STEPS },
+      { first, b: s.b, step: s.step, steps: STEPS },
     );
 
-  const totals = { off: [], on: [] };
-  let spans = [];
-  let pairs = [];
+  const all = { on: [], off: [], framesOn: [], framesOff: [], linksOn: [], linksOff: [], spans: [] };
   for (let r = 0; r < ROUNDS; r++) {
-    for (const on of [false, true]) {
-      if ((await live.isChecked()) !== on) await live.setChecked(on);
-      await page.evaluate(() => new Promise((r) => setTimeout(r, 200)));
-      const res = await round(on);
-      const total = res.times.reduce((a, x) => a + x, 0);
-      totals[on ? 'on' : 'off'].push(total);
-      if (on && (spans.length === 0 || total <= Math.min(...totals.on))) {
-        spans = res.spans;
-        pairs = res.pairs;
-      }
-    }
+    const res = await round(r);
+    for (const k of Object.keys(all)) all[k].push(...res[k]);
   }
   await browser.close();
 
-  const min = (xs) => Math.min(...xs);
   const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)] ?? NaN;
+  const sum = (xs) => xs.reduce((a, x) => a + x, 0);
   const f = (x) => x.toFixed(1);
-  console.log(`scene: ${s.what}; ${STEPS} steps, ${ROUNDS} rounds each (machine shared: compare within the run)`);
-  if (pairs.length) console.log(`pairs during the drag: ${min(pairs)}–${Math.max(...pairs)}`);
-  console.log(`live off: ${totals.off.map(f).join(' / ')} ms per ${STEPS} steps; min ${f(min(totals.off))} (${f(min(totals.off) / STEPS)} ms a step)`);
-  console.log(`live on:  ${totals.on.map(f).join(' / ')} ms per ${STEPS} steps; min ${f(min(totals.on))} (${f(min(totals.on) / STEPS)} ms a step)`);
-  console.log(`live collision adds ${f(((min(totals.on) - min(totals.off)) / min(totals.off)) * 100)}% to a drag step (min vs min)`);
-  if (spans.length) console.log('where a live step went (median ms over the fastest round):');
-  if (spans.length) for (const k of ['roundTrip', 'worker', 'query', 'segments', 'highlight', 'lines']) console.log(`  ${k.padEnd(10)} ${f(median(spans.map((x) => x[k])))}`);
+  const n = all.on.length;
+  const diffs = all.on.map((x, i) => x - all.off[i]);
+  console.log(`scene: ${s.what}; ${STEPS} steps × ${ROUNDS} rounds, each step timed with live collision on and off back to back (machine shared: compare within the run)`);
+  if (all.spans.length) console.log(`pairs during the drag: ${Math.min(...all.spans.map((x) => x.pairs))}–${Math.max(...all.spans.map((x) => x.pairs))}`);
+  console.log(`live off: median ${f(median(all.off))} ms a step (all ${n}: ${f(sum(all.off))} ms), ${f(sum(all.framesOff) / n)} frames and ${f(sum(all.linksOff) / n)} shader links a step`);
+  console.log(`live on:  median ${f(median(all.on))} ms a step (all ${n}: ${f(sum(all.on))} ms), ${f(sum(all.framesOn) / n)} frames and ${f(sum(all.linksOn) / n)} shader links a step`);
+  const pct = (a, b) => `${a >= b ? '+' : ''}${f(((a - b) / b) * 100)}%`;
+  console.log(`live collision adds ${pct(median(all.on), median(all.off))} to a drag step (medians), ${pct(sum(all.on), sum(all.off))} (sums); median paired difference ${f(median(diffs))} ms`);
+  if (all.spans.length) {
+    console.log('where a live step went (median ms):');
+    for (const k of ['roundTrip', 'worker', 'query', 'segments', 'highlight', 'lines']) console.log(`  ${k.padEnd(10)} ${f(median(all.spans.map((x) => x[k])))}`);
+  }
 } finally {
   server.kill();
   s.cleanup();

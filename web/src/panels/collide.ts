@@ -48,6 +48,9 @@ declare global {
   }
 }
 
+/** How long a frame may wait for the collision of the change it draws, ms. */
+const HOLD_MS = 60;
+
 /** Where one live step's time went, ms. */
 export interface LiveSpan {
   /** From the scene change to the reply on the page (the worker's queue, the call, transfers). */
@@ -283,11 +286,15 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
     requestedAt = performance.now();
     inFlight++;
     try {
-      const r = await app.core.latest('collide', 'collideScene', { focus, ids, method: currentMethod(), list: ids.length > 2 }, {
+      const call = app.core.latest('collide', 'collideScene', { focus, ids, method: currentMethod(), list: ids.length > 2 }, {
         onProgress: (stage) => {
           if (seq === latestSeq && stage === 'building trees') status.dataset.state = 'building';
         },
       });
+      // The move and its collision in one frame (a query is a few ms; a frame on a software
+      // rasteriser is 100 ms or more); a slow query lets the frame go after HOLD_MS.
+      app.viewer.hold(call, HOLD_MS);
+      const r = await call;
       if (r.dropped) return;
       // A reply for models that are gone since: the next request redraws.
       if (!app.scene.get(r.result.focus)) return;

@@ -17,6 +17,8 @@ export class Viewer {
   private shading: Shading = 'smooth';
   private selectedId: number | null = null;
   private readonly beforeRender: (() => void)[] = [];
+  /** Frames wait while this is set (see `hold`). */
+  private held: Promise<void> | null = null;
   private readonly selection = new THREE.BoxHelper(new THREE.Object3D(), 0x7fb0d8);
 
   constructor(private readonly canvas: HTMLCanvasElement) {
@@ -250,11 +252,24 @@ export class Viewer {
     this.beforeRender.push(f);
   }
 
+  /** Holds frames until `until` settles or `maxMs` pass, then draws: an overlay that follows a
+   * scene change (live collision's highlights) shows in the same frame as the change, so a drag
+   * step costs one frame, not two. */
+  hold(until: Promise<unknown>, maxMs: number): void {
+    const release: Promise<void> = Promise.race([until.then(() => undefined, () => undefined), new Promise<void>((r) => setTimeout(r, maxMs))]).then(() => {
+      if (this.held !== release) return;
+      this.held = null;
+      this.requestRender();
+    });
+    this.held = release;
+  }
+
   requestRender(): void {
     if (this.frameRequested) return;
     this.frameRequested = true;
     requestAnimationFrame(() => {
       this.frameRequested = false;
+      if (this.held) return;
       for (const f of this.beforeRender) f();
       if (this.selection.visible) this.updateSelectionBoxQuiet();
       this.renderer.render(this.scene, this.camera);
