@@ -30,6 +30,7 @@ pub use crate::workspace::collide::{
 pub use crate::workspace::experiments::{
     CopiesCell, ExperimentsOptions, ExperimentsReport, LevelTiming, LevelsOptions, LevelsReport, LodRow,
 };
+pub use crate::workspace::export::{ExportFormat, ExportOptions};
 pub use crate::workspace::proxies::{ColliderProxies, ProxyBox, ProxyLevel, ProxySphere};
 pub use crate::workspace::recipe::{RecipeEntry, ReplayReport, SceneRecipe};
 pub use crate::workspace::scene::{
