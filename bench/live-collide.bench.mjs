@@ -6,10 +6,12 @@
 // software rasteriser's work is inside): with live collision off, the move and its frame; with it
 // on, the move, the collision reply, the highlight and line updates and their frame. Each step is
 // timed on and off back to back (the order alternating), so both see the same load; the medians,
-// the frames drawn per step, and where a live step's time went (the collide panel's spans: page
-// and worker, `performance.now()`) are printed.
+// the frames drawn and the shader programs linked per step, and where a live step's time went
+// (the collide panel's spans: page and worker, `performance.now()`) are printed.
 //
 // `node bench/live-collide.bench.mjs` after `npm run build`. Numbers only, no thresholds.
+// MESHSCOPE_PW_PORT: the preview server's port (it stops if the port is taken); BENCH_ROUNDS:
+// rounds of 20 steps (2); BENCH_ROOT: serve another checkout's dist/ (a build to compare with).
 
 import { chromium } from '@playwright/test';
 import { spawn } from 'node:child_process';
