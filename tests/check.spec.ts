@@ -73,12 +73,25 @@ test.describe('with the shared models', () => {
       return ['boundaryLoop', 'nonManifoldEdge', 'nonManifoldVertex', 'inconsistentEdge', 'selfIntersection'].map((k) => v.drawn(m.id, k));
     });
     for (const d of drawn) expect(d).toBeGreaterThan(0);
-    expect(await pixels(page, [0xff, 0x8a, 0x00])).toBeGreaterThan(0); // boundary rims, orange
+    // The model's own materials may hold a few orange-ish pixels: the rims are what the boundary
+    // group adds over the picture with only that group off.
+    const orange = () => pixels(page, [0xff, 0x8a, 0x00]);
+    const withRims = await orange();
     // A group turned off is not drawn, and still counted.
     await row(page, 'boundaryLoop').locator('[data-control="show"]').uncheck();
     await expect(row(page, 'boundaryLoop').locator('[data-stat="drawn"]')).toHaveText('0');
-    expect(await pixels(page, [0xff, 0x8a, 0x00])).toBe(0);
+    const without = await orange();
+    expect(withRims).toBeGreaterThan(without + 200); // boundary rims, orange
     expect(await count(page, 'boundaryLoop')).toBeGreaterThan(0);
+    // On again: the same picture as before.
+    await row(page, 'boundaryLoop').locator('[data-control="show"]').check();
+    expect(await orange()).toBe(withRims);
+    // Drawn only while the tab is open: another tab clears them, coming back draws them again.
+    const nonManifold = () => page.evaluate(() => window.meshscopeCheck!.view.drawn(window.meshscope!.app.scene.selected!.id, 'nonManifoldEdge'));
+    await page.locator('[role="tab"][data-tab="collide"]').click();
+    await expect.poll(nonManifold).toBe(0);
+    await page.locator('[role="tab"][data-tab="check"]').click();
+    await expect.poll(nonManifold).toBeGreaterThan(0);
   });
 
   test('Next frames a non-manifold edge: the camera target inside its box; Previous goes back', async ({ page }) => {
@@ -139,6 +152,13 @@ test.describe('after a simplify', () => {
       return (await count(level!.id)) - (await count(orig!.id));
     });
     await expect(cell).toHaveAttribute('data-value', String(want));
-    await expect(cell).toHaveText(want.toLocaleString('en-US'));
+    // And the triangles turned over against the original's surface, asked afresh too.
+    const flipped = await page.evaluate(async () => {
+      const { app } = window.meshscope!;
+      const [orig, level] = app.scene.models;
+      return (await app.core.call('flippedFaces', { a: level!.id, b: orig!.id })).count;
+    });
+    await expect(cell).toHaveAttribute('data-flipped', String(flipped));
+    await expect(cell).toHaveText(`${want.toLocaleString('en-US')} / ${flipped.toLocaleString('en-US')}`);
   });
 });
