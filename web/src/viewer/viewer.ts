@@ -30,6 +30,9 @@ export class Viewer {
   private selectedId: number | null = null;
   private readonly beforeRender: (() => void)[] = [];
   private drawFrame: ((renderer: THREE.WebGLRenderer, scene: THREE.Scene, camera: THREE.PerspectiveCamera) => void) | null = null;
+  /** Frames wait while this is set (see `hold`). */
+  private held: Promise<void> | null = null;
+  private heldUntil = 0;
   private readonly selection = new THREE.BoxHelper(new THREE.Object3D(), 0x7fb0d8);
   /** Overlays that help editing (gizmo, selection box, axis indicator): left out of a PNG. */
   private readonly chrome = new Set<THREE.Object3D>();
@@ -310,11 +313,28 @@ export class Viewer {
     this.beforeRender.push(f);
   }
 
+  /** Holds frames until `until` settles or `maxMs` pass, then draws: an overlay that follows a
+   * scene change (live collision's highlights) shows in the same frame as the change, so a drag
+   * step costs one frame, not two. A newer hold replaces the last but keeps its deadline, so a
+   * stream of them never starves the view. */
+  hold(until: Promise<unknown>, maxMs: number): void {
+    const now = performance.now();
+    if (!this.held) this.heldUntil = now + maxMs;
+    const wait = Math.max(0, this.heldUntil - now);
+    const release: Promise<void> = Promise.race([until.then(() => undefined, () => undefined), new Promise<void>((r) => setTimeout(r, wait))]).then(() => {
+      if (this.held !== release) return;
+      this.held = null;
+      this.requestRender();
+    });
+    this.held = release;
+  }
+
   requestRender(): void {
     if (this.frameRequested) return;
     this.frameRequested = true;
     requestAnimationFrame(() => {
       this.frameRequested = false;
+      if (this.held) return;
       for (const f of this.beforeRender) f();
       if (this.selection.visible) this.updateSelectionBoxQuiet();
       this.draw(true);
