@@ -1,7 +1,9 @@
 // Simplification: our WASM core (qem, the default) against meshoptimizer 1.3's
-// `MeshoptSimplifier.simplify`, same process, same input arrays (our welded positions and
-// triangle indices), at 10% and 1% of the triangles. Times are medians; ours is the core's own
-// `ms` (simplification alone, performance.now inside the call), theirs is timed around the call.
+// `MeshoptSimplifier.simplify` with its `Prune` flag (as its docs recommend), same process, same
+// input arrays (our welded positions and triangle indices), at 10% and 1% of the triangles.
+// Both warm (a first run of each is thrown away), then the minimum of BENCH_RUNS runs each,
+// interleaved so a busy machine slows both alike; ours is the core's own `ms` (simplification
+// alone, performance.now inside the call), theirs is timed around the call.
 // Both outputs are measured by the same code: our two-sided sampled surface distance to the
 // input (`Workspace.surfaceDistance`), max and mean as % of the input's bbox diagonal. No
 // thresholds: numbers only.
@@ -14,9 +16,9 @@ import { initSync, setPanicLogging, Workspace } from '../web/src/wasm/meshscope.
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
-const FILES = ['armadillo.obj', 'armadillo-100k.obj', 'stanford-bunny.obj'];
+const FILES = ['armadillo.obj', 'armadillo-100k.obj', 'stanford-bunny.obj', 'fandisk.obj'];
 const RATIOS = [0.1, 0.01];
-const RUNS = Number(process.env.BENCH_RUNS ?? 5);
+const RUNS = Number(process.env.BENCH_RUNS ?? 7);
 
 initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
 setPanicLogging(false);
@@ -27,7 +29,6 @@ if (!existsSync(models)) {
   process.exit(0);
 }
 
-const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 
 /** OBJ text of the triangles `indices` over `positions`, only the vertices they use. */
 function objText(positions, indices) {
@@ -45,8 +46,8 @@ function objText(positions, indices) {
 
 const pct = (x) => (x * 100).toFixed(3);
 
-console.log(`Simplify, median of ${RUNS} runs — meshscope qem vs meshoptimizer ${'1.3'} simplify (same input arrays, same process)`);
-console.log('error: two-sided sampled surface distance to the input, % of its bbox diagonal (same code for both)');
+console.log(`Simplify, minimum of ${RUNS} warm runs — meshscope qem vs meshoptimizer 1.3 simplify + Prune (same input arrays, same process)`);
+console.log('speed: their ms / ours (above 1: ours is faster); error: two-sided sampled surface distance to the input, % of its bbox diagonal (same code for both)');
 console.log(
   [
     'file'.padEnd(20),
@@ -56,7 +57,7 @@ console.log(
     'theirs'.padStart(7),
     'ms ours'.padStart(9),
     'ms theirs'.padStart(10),
-    'ratio'.padStart(7),
+    'speed'.padStart(7),
     'Mtri/s ours'.padStart(12),
     'theirs'.padStart(7),
     'max ours'.padStart(9),
@@ -78,22 +79,20 @@ for (const file of FILES) {
   const indices = ws.indices(id);
   const n = indices.length / 3;
   for (const ratio of RATIOS) {
-    // Ours: a level per run; `ms` is the simplification alone. The last run's level is measured.
-    const oursMs = [];
-    let ours = null;
-    for (let i = 0; i <= RUNS; i++) {
-      const r = ws.simplify(id, { method: 'qem', target: { ratio } });
-      if (i > 0) oursMs.push(r.ms); // run 0 warms up the JIT and the allocator
-      if (ours) ws.remove(ours.id);
-      ours = r;
-    }
-    // Theirs: the same arrays, target index count for the same triangle count, no error limit.
+    // Ours: a level per run, `ms` the simplification alone; theirs: the same arrays, the same
+    // triangle count, no error limit. Run 0 of each warms up the JIT and the allocator.
     const targetIndices = Math.round(ratio * n) * 3;
+    const oursMs = [];
     const theirsMs = [];
+    let ours = null;
     let out = null;
     for (let i = 0; i <= RUNS; i++) {
+      const r = ws.simplify(id, { method: 'qem', target: { ratio } });
+      if (i > 0) oursMs.push(r.ms);
+      if (ours) ws.remove(ours.id);
+      ours = r;
       const t0 = performance.now();
-      const [idx] = MeshoptSimplifier.simplify(indices, positions, 3, targetIndices, 1.0);
+      const [idx] = MeshoptSimplifier.simplify(indices, positions, 3, targetIndices, 1.0, ['Prune']);
       const dt = performance.now() - t0;
       if (i > 0) theirsMs.push(dt);
       out = idx;
@@ -103,7 +102,7 @@ for (const file of FILES) {
     const theirsTris = out.length / 3;
     ws.remove(theirsId);
     ws.remove(ours.id);
-    const [mo, mt] = [median(oursMs), median(theirsMs)];
+    const [mo, mt] = [Math.min(...oursMs), Math.min(...theirsMs)];
     console.log(
       [
         file.padEnd(20),
@@ -113,7 +112,7 @@ for (const file of FILES) {
         String(theirsTris).padStart(7),
         mo.toFixed(1).padStart(9),
         mt.toFixed(1).padStart(10),
-        `${(mo / mt).toFixed(2)}×`.padStart(7),
+        `${(mt / mo).toFixed(2)}×`.padStart(7),
         (n / mo / 1e3).toFixed(2).padStart(12),
         (n / mt / 1e3).toFixed(2).padStart(7),
         pct(ours.error.max).padStart(9),

@@ -445,3 +445,36 @@ fn armadillo_100k_meets_its_targets_deterministically() {
         assert_eq!(r.mesh.positions(), again.mesh.positions());
     }
 }
+
+#[test]
+fn scale_and_offset_change_nothing_but_the_units() {
+    // Costs used to be ordered as f32 in model units: at 1e9 scale they overflowed to infinity
+    // (and at 1e-9 underflowed to 0), so every edge tied. Normalised, a power-of-two scale
+    // leaves the result identical; 1e9, and an offset (which rounds the f32 input), give the
+    // same count and about the same error.
+    let m = noisy_torus(48, 24, 5);
+    let moved = |m: &Mesh, s: f32, d: f32| {
+        let p = m.positions().iter().map(|p| *p * s + Vec3::splat(d)).collect();
+        Mesh::new(p, m.triangles().to_vec(), m.triangle_parts().to_vec(), m.parts().to_vec()).unwrap()
+    };
+    let base = run(&m, &qem(0.1));
+    for (s, d) in [(2f32.powi(30), 0.0), (2f32.powi(-30), 0.0)] {
+        let r = run(&moved(&m, s, d), &qem(0.1));
+        assert_eq!(r.mesh.triangles(), base.mesh.triangles(), "scale {s} offset {d}");
+        assert_eq!(r.max_error_estimate, base.max_error_estimate);
+    }
+    for (s, d) in [(1e9f32, 0.0), (1e-9, 0.0), (1e9, 3e9), (2f32.powi(30), 2f32.powi(33))] {
+        let big = moved(&m, s, d);
+        let r = run(&big, &qem(0.1));
+        check_output(&big, &r, true);
+        assert_target(&r, 0.1);
+        assert!(r.mesh.positions().iter().all(|p| p.is_finite()));
+        let rel = r.max_error_estimate / base.max_error_estimate;
+        assert!(
+            (0.9..1.1).contains(&rel),
+            "scale {s}: error estimate {} vs {}",
+            r.max_error_estimate,
+            base.max_error_estimate
+        );
+    }
+}

@@ -1,45 +1,76 @@
 //! Batched QEM passes, in meshoptimizer's manner, ahead of the exact heap.
 //!
-//! One pass: plan every live edge once (one linear sweep over the vertices, each edge from its
-//! higher endpoint) and keep its cost and placement; radix-sort the plans by cost; walk them in
-//! order and collapse each whose two endpoints no earlier collapse of this pass has touched,
-//! then lock both. A plan whose endpoints are untouched is exact (its cost and placement only
-//! depend on their quadrics and positions), and every guard is checked on the live mesh at the
-//! moment of the collapse, so a pass keeps all of them; what it gives up is only the order:
-//! an edge made cheaper by a collapse of this pass waits for the next pass. To keep that
-//! close to the exact order, a pass stops after a share of the remaining reduction and at an
-//! error threshold (a factor over the cost of the goal-th cheapest plan), so the cheapest edges
-//! go first. Passes run down to `HEAP_BELOW` × the count target, or until one stalls; the
-//! heap (`heap.rs`) does the rest exactly.
+//! One pass walks the plans of every live edge in cost order and collapses each whose two
+//! endpoints no earlier collapse of this pass has touched, then locks both. A plan whose
+//! endpoints are untouched is exact (its cost and placement only depend on their quadrics and
+//! positions), and every guard is checked on the live mesh at the moment of the collapse, so a
+//! pass keeps all of them; what it gives up is only the order: an edge made cheaper by a
+//! collapse of this pass waits for the next pass. To keep that close to the exact order, a pass
+//! stops after a share of the remaining reduction and at an error threshold (a factor over the
+//! cost of the goal-th cheapest plan), so the cheapest edges go first. Passes run down to
+//! `HEAP_BELOW` × the count target, or until one stalls; the heap (`heap.rs`) does the rest.
 //!
-//! Why it is faster: the plans are computed in memory order rather than one neighbourhood at a
-//! time as collapses scatter over the mesh, there is no heap to sift, and the walk touches the
-//! candidates in cost order but the mesh only where it collapses.
+//! The sorted plans persist from pass to pass: the first pass plans every edge (one linear
+//! sweep over the vertices, each edge from its higher end); each later one drops the plans its
+//! predecessor touched, plans the edges of the vertices it changed (about seven per collapse),
+//! radix-sorts those and merges them in. So a pass costs a linear filter and merge plus work
+//! in proportion to its collapses, and many small passes (each close to the exact order) cost
+//! little more than a few big ones.
+//!
+//! Why it is faster than the heap: the first plans are made in memory order rather than one
+//! neighbourhood at a time as collapses scatter over the mesh, there is no heap to sift, and
+//! the walk touches the candidates in cost order but the mesh only where it collapses.
 
 use super::collapse::radix_sort_high;
 use super::state::{Plan, Run, State};
 use crate::error::Result;
 use crate::progress::Progress;
-use glam::DVec3;
+use glam::Vec3;
 
-/// The batched passes hand over to the exact heap at this many times the count target.
-pub(super) const HEAP_BELOW: f64 = 2.0;
+/// The batched passes hand over to the exact heap at this many times the count target: 1, the
+/// passes run all the way and the heap only finishes what a stalled pass leaves. Measured with
+/// hausdorff.py at 10% on armadillo, armadillo-100k, bunny and fandisk, handing over at 2×
+/// changed no max or mean by more than 0.5% (and the heap alone no more either), while the
+/// heap's build and sifts cost about a tenth of the run.
+pub(super) const HEAP_BELOW: f64 = 1.0;
 /// A pass aims at this share of the triangles still to remove (down to the hand-over point).
 const PASS_SHARE: f64 = 0.5;
 /// A pass stops at this factor over the cost of its goal-th cheapest plan.
-const ERROR_FACTOR: f64 = 1.1;
+const ERROR_FACTOR: f32 = 1.1;
 /// A pass that removes less than this share of the live triangles ends the passes.
 const STALL_SHARE: f64 = 0.01;
 
-/// One planned collapse: `remove` into `keep` at `pos` (exact in f32: placements are rounded
-/// to f32, and kept positions came from f32 input or earlier placements).
+/// One planned collapse: `remove` into `keep` at `pos`, already on the output's f32 grid (model
+/// units), so an unmoved keep stays exactly in place.
 #[derive(Clone, Copy, Debug)]
 struct Candidate {
-    cost: f64,
-    err: f64,
+    cost: f32,
+    weight: f32,
     keep: u32,
     remove: u32,
     pos: [f32; 3],
+}
+
+impl Candidate {
+    fn of(st: &State, p: &Plan) -> Candidate {
+        Candidate {
+            cost: p.cost as f32,
+            weight: p.weight as f32,
+            keep: p.keep,
+            remove: p.remove,
+            pos: st.snapped(p).1.to_array(),
+        }
+    }
+
+    fn plan(&self, st: &State) -> Plan {
+        Plan {
+            keep: self.keep,
+            remove: self.remove,
+            pos: st.frame.inward(Vec3::from(self.pos)),
+            cost: f64::from(self.cost),
+            weight: f64::from(self.weight),
+        }
+    }
 }
 
 /// Runs passes until at most `stop_at` live triangles remain, a pass stalls, or no edge can be
@@ -54,11 +85,11 @@ pub(super) fn passes(
 ) -> Result<()> {
     let nv = st.vertices() as usize;
     let mut lock = vec![0u32; nv];
-    let mut cands: Vec<Candidate> = Vec::new();
-    let mut prev: Vec<Candidate> = Vec::new();
-    let mut cstart = vec![0u32; nv + 1];
-    let mut prev_start = vec![0u32; nv + 1];
-    let mut walk: Vec<Candidate> = Vec::new();
+    // Every live edge's plan, cheapest first (ties in the order they were made).
+    let mut sorted: Vec<Candidate> = Vec::new();
+    let mut merged: Vec<Candidate> = Vec::new();
+    let mut fresh: Vec<Candidate> = Vec::new();
+    let mut changed: Vec<u32> = (0..nv as u32).collect();
     let mut keys: Vec<u64> = Vec::new();
     let mut scratch: Vec<u64> = Vec::new();
     let mut lower: Vec<u32> = Vec::with_capacity(64);
@@ -67,97 +98,95 @@ pub(super) fn passes(
     while st.live > stop_at {
         pass += 1;
         progress.report("collapsing", (run.live_in - st.live) as f64 / span)?;
-        st.compact_refs();
+        st.maybe_compact_refs();
 
-        // Plan every edge once, from its lower endpoint. A plan of the previous pass whose two
-        // endpoints that pass left alone still holds: reuse it (found among the previous
-        // plans of the higher endpoint, which sit together).
-        cands.clear();
-        for v in 0..nv as u32 {
-            cstart[v as usize] = cands.len() as u32;
-            st.lower_neighbours(v, &mut lower);
-            let v_same = pass > 1 && lock[v as usize] != pass - 1;
-            let old = prev_start[v as usize] as usize..prev_start[v as usize + 1] as usize;
-            for &u in &lower {
-                if v_same && lock[u as usize] != pass - 1 {
-                    // Not found: it had no plan then (the classes and the edge's triangles are
-                    // the same), and has none now.
-                    if let Some(c) = prev[old.clone()].iter().find(|c| c.keep == u || c.remove == u) {
-                        cands.push(*c);
-                    }
-                } else if let Some(p) = st.plan(v, u) {
-                    cands.push(Candidate {
-                        cost: p.cost,
-                        err: p.err,
-                        keep: p.keep,
-                        remove: p.remove,
-                        pos: p.pos.as_vec3().to_array(),
-                    });
-                }
-            }
+        // The plans of the previous pass whose endpoints it left alone still hold (a plan only
+        // depends on its two vertices' quadrics and positions); the edges of the vertices it
+        // changed are planned anew (an edge of two changed vertices from its higher end).
+        sorted.retain(|c| lock[c.keep as usize] != pass - 1 && lock[c.remove as usize] != pass - 1);
+        fresh.clear();
+        // In vertex order, not the walk's: neighbouring vertices' quadrics share cache lines.
+        changed.sort_unstable();
+        for &v in &changed {
+            st.neighbours_where(v, &mut lower, |u| lock[u as usize] != pass - 1 || u < v);
+            fresh.extend(lower.iter().filter_map(|&u| st.plan(v, u)).map(|p| Candidate::of(st, &p)));
         }
-        cstart[nv] = cands.len() as u32;
-        if cands.is_empty() {
-            return Ok(());
-        }
-
-        // Cheapest first: f32 bits of a non-negative cost order like the cost; the index in
+        // Cheapest first: the f32 bits of a non-negative cost order like the cost; the index in
         // the low half makes the order total and deterministic.
         keys.clear();
-        keys.extend(cands.iter().enumerate().map(|(i, c)| (u64::from((c.cost as f32).to_bits()) << 32) | i as u64));
-        radix_sort_high(&mut keys, &mut scratch);
+        keys.extend(fresh.iter().enumerate().map(|(i, c)| (u64::from(c.cost.to_bits()) << 32) | i as u64));
+        radix_sort_high(&mut keys, &mut scratch, 32);
+        merge(&sorted, keys.iter().map(|&k| fresh[k as u32 as usize]), &mut merged);
+        std::mem::swap(&mut sorted, &mut merged);
+        changed.clear();
+        if sorted.is_empty() {
+            return Ok(());
+        }
 
         let live0 = st.live;
         let goal = (((live0 - target) as f64 * PASS_SHARE).ceil() as usize).clamp(1, live0 - stop_at);
         // Most collapses remove two triangles.
         let goal_edges = goal / 2;
-        let threshold = if goal_edges < keys.len() {
-            cands[keys[goal_edges] as u32 as usize].cost * ERROR_FACTOR
-        } else {
-            f64::INFINITY
-        };
-        // Gather the plans under the threshold in order first (independent loads overlap).
-        walk.clear();
-        for &key in &keys {
-            let c = cands[key as u32 as usize];
-            if c.cost > threshold {
-                break;
-            }
-            walk.push(c);
-        }
-        for c in &walk {
-            if live0 - st.live >= goal || st.live <= stop_at {
+        let threshold = sorted.get(goal_edges).map_or(f32::INFINITY, |c| c.cost * ERROR_FACTOR);
+        for c in &sorted {
+            if c.cost > threshold || live0 - st.live >= goal || st.live <= stop_at {
                 break;
             }
             if lock[c.keep as usize] == pass || lock[c.remove as usize] == pass {
                 continue;
             }
-            let plan = Plan {
-                keep: c.keep,
-                remove: c.remove,
-                pos: DVec3::from(c.pos.map(f64::from)),
-                cost: c.cost,
-                err: c.err,
-            };
-            let err = c.err;
+            let plan = c.plan(st);
+            let err = plan.err();
             if max_error.is_some_and(|limit| err > limit) {
                 run.skipped_for_error = true;
                 continue;
             }
-            if !st.allowed(&plan) {
+            if !st.try_collapse(&plan) {
                 continue;
             }
-            st.apply(&plan);
             lock[c.keep as usize] = pass;
             lock[c.remove as usize] = pass;
+            changed.push(c.keep);
             run.collapses += 1;
             run.max_err = run.max_err.max(err);
         }
-        std::mem::swap(&mut cands, &mut prev);
-        std::mem::swap(&mut cstart, &mut prev_start);
         if ((live0 - st.live) as f64) < STALL_SHARE * live0 as f64 {
             return Ok(());
         }
     }
     Ok(())
+}
+
+/// `out` = the two cost-ordered runs merged, `a`'s first on ties (stable, deterministic).
+fn merge(a: &[Candidate], b: impl Iterator<Item = Candidate>, out: &mut Vec<Candidate>) {
+    out.clear();
+    out.reserve(a.len() + b.size_hint().0);
+    let mut i = 0;
+    for c in b {
+        while i < a.len() && a[i].cost <= c.cost {
+            out.push(a[i]);
+            i += 1;
+        }
+        out.push(c);
+    }
+    out.extend_from_slice(&a[i..]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cand(cost: f32, keep: u32) -> Candidate {
+        Candidate { cost, weight: 1.0, keep, remove: 0, pos: [0.0; 3] }
+    }
+
+    #[test]
+    fn merge_keeps_cost_order_and_the_first_run_first_on_ties() {
+        let a = [cand(1.0, 0), cand(2.0, 1), cand(2.0, 2), cand(5.0, 3)];
+        let b = [cand(0.5, 10), cand(2.0, 11), cand(6.0, 12)];
+        let mut out = Vec::new();
+        merge(&a, b.iter().copied(), &mut out);
+        let keeps: Vec<u32> = out.iter().map(|c| c.keep).collect();
+        assert_eq!(keeps, vec![10, 0, 1, 2, 11, 3, 12]);
+    }
 }

@@ -30,11 +30,13 @@ pub(crate) fn edge_table(triangles: &[[u32; 3]], keep: impl Fn(usize) -> bool) -
     keys
 }
 
-/// Sorts `keys` by their high 32 bits, stably (LSD radix, 11-bit digits).
-pub(crate) fn radix_sort_high(keys: &mut Vec<u64>, scratch: &mut Vec<u64>) {
+/// Sorts `keys` by their bits from `lowest` up, stably (LSD radix, 11-bit digits): `32` sorts
+/// by the whole high half.
+pub(crate) fn radix_sort_high(keys: &mut Vec<u64>, scratch: &mut Vec<u64>, lowest: u32) {
     scratch.clear();
     scratch.resize(keys.len(), 0);
-    for shift in [32u32, 43, 54] {
+    let mut shift = lowest;
+    while shift < 64 {
         let mut hist = [0usize; 2048];
         for &k in keys.iter() {
             hist[((k >> shift) & 0x7ff) as usize] += 1;
@@ -51,6 +53,7 @@ pub(crate) fn radix_sort_high(keys: &mut Vec<u64>, scratch: &mut Vec<u64>) {
             hist[d] += 1;
         }
         std::mem::swap(keys, scratch);
+        shift += 11;
     }
 }
 
@@ -145,8 +148,14 @@ pub(crate) mod tests {
             (0..5000u64).map(|i| (u64::from((((i * 2_654_435_761) % 100_003) as f32).to_bits()) << 32) | i).collect();
         let mut want = keys.clone();
         want.sort_by_key(|k| (k >> 32, *k as u32));
-        radix_sort_high(&mut keys, &mut Vec::new());
+        radix_sort_high(&mut keys, &mut Vec::new(), 32);
         assert_eq!(keys, want);
+        // From bit 41 up: keys equal above it keep their input order.
+        let mut coarse: Vec<u64> = (0..3000u64).map(|i| ((i * 7919) % 1000) << 39 | i).collect();
+        let mut want = coarse.clone();
+        want.sort_by_key(|k| k >> 41);
+        radix_sort_high(&mut coarse, &mut Vec::new(), 41);
+        assert_eq!(coarse, want);
     }
 
     #[test]

@@ -127,12 +127,11 @@ pub(super) fn run(
         return Ok(stop::TARGET_REACHED);
     }
     st.compact_refs();
-    let initial_refs = st.refs.len();
     progress.report("edge heap", 0.0)?;
-    let mut entries: Vec<Entry> = Vec::with_capacity(initial_refs / 2 + 8);
+    let mut entries: Vec<Entry> = Vec::with_capacity(st.live * 3 / 2 + 8);
     let mut neighbours: Vec<u32> = Vec::with_capacity(64);
     for v in 0..st.vertices() {
-        st.lower_neighbours(v, &mut neighbours);
+        st.neighbours_where(v, &mut neighbours, |u| u < v);
         entries.extend(neighbours.iter().filter_map(|&u| entry(st, v, u)));
     }
     let mut heap = Heap::from(entries);
@@ -150,27 +149,26 @@ pub(super) fn run(
         if stamp_of(st, e.a, e.b) != e.stamp {
             continue;
         }
-        if st.count[e.a as usize] == 0 || st.count[e.b as usize] == 0 {
+        if !st.is_live(e.a) || !st.is_live(e.b) {
             continue;
         }
         let Some(plan) = st.plan(e.a, e.b) else { continue };
-        let err = plan.err;
+        let err = plan.err();
         if let Some(limit) = max_error {
             if err > limit {
                 skipped_for_error = true;
                 continue;
             }
         }
-        if !st.allowed(&plan) {
+        if !st.try_collapse(&plan) {
             continue;
         }
-        st.apply(&plan);
         run.collapses += 1;
         local += 1;
         run.max_err = run.max_err.max(err);
         // Push the survivor's edges anew.
         let k = plan.keep;
-        st.neighbours(k, &mut neighbours);
+        st.neighbours_where(k, &mut neighbours, |_| true);
         for &v in &neighbours {
             if let Some(e) = entry(st, k, v) {
                 heap.push(e);
@@ -178,7 +176,7 @@ pub(super) fn run(
         }
         if local.is_multiple_of(4096) {
             progress.report("collapsing", (run.live_in - st.live) as f64 / span)?;
-            st.maybe_compact_refs(initial_refs);
+            st.maybe_compact_refs();
         }
         // Drop stale entries when they outnumber the live edges (about 1.5 per triangle):
         // a smaller heap misses the cache less.

@@ -2,9 +2,10 @@
 //! driver. The mesh's state (quadrics, classes, lists, guards) is `state.rs`; the two ways of
 //! ordering collapses over it are `batched.rs` (passes: plan every edge, sort, collapse the
 //! cheapest ones whose endpoints the pass has not touched) and `heap.rs` (one at a time,
-//! always the cheapest). The default runs the passes down to `HEAP_BELOW` × the count target,
-//! then the heap for the last collapses, where the order matters most.
+//! always the cheapest). The default runs the passes all the way (`batched::HEAP_BELOW`); the
+//! heap finishes what a stalled pass leaves.
 
+use super::collapse::{compact, has_repeat};
 use super::state::{Run, State};
 use super::{batched, heap, stop, Method, Options, Simplified};
 use crate::error::Result;
@@ -32,9 +33,10 @@ pub(super) fn simplify_with(
     heap_below: f64,
 ) -> Result<Simplified> {
     let n_in = mesh.triangles().len();
-    let diag = mesh.bbox().diagonal();
+    let bbox = mesh.bbox();
+    let diag = bbox.diagonal();
     let target = count.unwrap_or(0);
-    let max_error = options.target.max_error.map(|e| e * diag);
+    let live = mesh.triangles().iter().filter(|t| !has_repeat(t)).count();
     let finish = |out: Mesh, reason: &str, collapses: usize, max_err: f64| Simplified {
         method: Method::Qem,
         triangles_in: n_in,
@@ -43,32 +45,34 @@ pub(super) fn simplify_with(
         mesh: out,
         collapses,
         stop: reason.to_string(),
-        max_error_estimate: if diag > 0.0 { max_err / diag } else { 0.0 },
+        max_error_estimate: max_err,
         stages: Vec::new(),
     };
-    let live = mesh.triangles().iter().filter(|t| !super::collapse::has_repeat(t)).count();
     if count.is_some_and(|c| c >= live) && options.target.max_error.is_none() {
-        let alive: Vec<bool> = mesh.triangles().iter().map(|t| !super::collapse::has_repeat(t)).collect();
-        let out = super::collapse::compact(mesh, mesh.positions(), mesh.triangles(), &alive);
+        let alive: Vec<bool> = mesh.triangles().iter().map(|t| !has_repeat(t)).collect();
+        let out = compact(mesh, mesh.positions(), mesh.triangles(), &alive);
         return Ok(finish(out, stop::AT_OR_ABOVE_INPUT, 0, 0.0));
     }
     progress.report("quadrics", 0.0)?;
-    let mut st = State::new(mesh, options.lock_border, options.max_normal_change_deg);
+    let mut st = State::new(mesh, &bbox, options.lock_border, &[], options.max_normal_change_deg);
+    // Errors inside are in the state's units: relative ones scale by its diagonal.
+    let diag_in = st.frame.length_in(diag);
+    let max_error = options.target.max_error.map(|e| e * diag_in);
     let mut run = Run { collapses: 0, max_err: 0.0, skipped_for_error: false, live_in: live };
     if heap_below.is_finite() && count.is_none_or(|_| (target as f64 * heap_below) < live as f64) {
-        // Batched passes down to HEAP_BELOW × the count target (or until they stall), then
+        // Batched passes down to `heap_below` × the count target (or until they stall), then
         // the exact heap for the rest.
         let switch = count.map_or(0, |_| (target as f64 * heap_below) as usize);
         batched::passes(&mut st, switch, target, max_error, progress, &mut run)?;
     }
     let reason = heap::run(&mut st, count.map(|_| target), max_error, progress, &mut run)?;
     progress.report("compacting", 1.0)?;
-    Ok(finish(st.into_mesh(mesh), reason, run.collapses, run.max_err))
+    let max_err = if diag_in > 0.0 { run.max_err / diag_in } else { 0.0 };
+    Ok(finish(st.into_mesh(mesh), reason, run.collapses, max_err))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::super::collapse::has_repeat;
     use super::*;
     use glam::Vec3;
 
@@ -145,7 +149,7 @@ mod tests {
         let m = bumpy_torus(120, 60);
         for ratio in [0.1, 0.02] {
             let heap = run_with(&m, ratio, f64::INFINITY);
-            let hybrid = run_with(&m, ratio, batched::HEAP_BELOW);
+            let hybrid = run_with(&m, ratio, 2.0);
             let batched = run_with(&m, ratio, 1.0);
             assert_eq!(hybrid.triangles_out, heap.triangles_out);
             assert_eq!(euler(&hybrid.mesh), 0);

@@ -6,7 +6,7 @@
 //! model's size to the error (in f32 that leaves noise below about 0.04% of the extent, where
 //! fandisk's whole 10% run lives).
 
-use glam::{DMat3, DVec3};
+use glam::DVec3;
 
 /// λ = REGULARIZE · trace(A) in the placement system. Measured: 1e-3 and above cost up to
 /// 40% of max error on fandisk (it pulls vertices off creases); this small a λ only settles
@@ -74,15 +74,24 @@ impl Quadric {
         let mid = (a + b) * 0.5;
         let tr = q[0] + q[4] + q[7];
         let lam = REGULARIZE * tr;
-        let m = DMat3::from_cols(
-            DVec3::new(q[0] + lam, q[1], q[2]),
-            DVec3::new(q[1], q[4] + lam, q[5]),
-            DVec3::new(q[2], q[5], q[7] + lam),
-        );
-        let rhs = DVec3::new(-q[3], -q[6], -q[8]) + lam * mid;
-        let det = m.determinant();
+        let (m00, m01, m02, m11, m12, m22) = (q[0] + lam, q[1], q[2], q[4] + lam, q[5], q[7] + lam);
+        // The symmetric system by its cofactors: one division, half the products of a general
+        // inverse (this runs for every edge of every pass).
+        let c00 = m11 * m22 - m12 * m12;
+        let c01 = m02 * m12 - m01 * m22;
+        let c02 = m01 * m12 - m02 * m11;
+        let det = m00 * c00 + m01 * c01 + m02 * c02;
         if tr > 0.0 && det.abs() > 1e-12 * tr * tr * tr {
-            let x = m.inverse() * rhs;
+            let c11 = m00 * m22 - m02 * m02;
+            let c12 = m01 * m02 - m00 * m12;
+            let c22 = m00 * m11 - m01 * m01;
+            let r = DVec3::new(lam * mid.x - q[3], lam * mid.y - q[6], lam * mid.z - q[8]);
+            let inv = 1.0 / det;
+            let x = DVec3::new(
+                (c00 * r.x + c01 * r.y + c02 * r.z) * inv,
+                (c01 * r.x + c11 * r.y + c12 * r.z) * inv,
+                (c02 * r.x + c12 * r.y + c22 * r.z) * inv,
+            );
             if x.is_finite() {
                 return x;
             }
@@ -125,6 +134,26 @@ mod tests {
         let q = Quadric::plane(DVec3::Z, 0.0, 1.0, 1.0);
         let p = q.minimize(DVec3::new(0.0, 0.0, 0.0), DVec3::new(2.0, 0.0, 0.0));
         assert!((p - DVec3::new(1.0, 0.0, 0.0)).length() < 1e-9, "{p}");
+    }
+
+    #[test]
+    fn placement_solves_a_general_system_like_an_inverse() {
+        // Three skew planes: the cofactor solve must agree with glam's inverse.
+        let mut q = Quadric::default();
+        for (n, d) in
+            [(DVec3::new(1.0, 2.0, 0.5), -1.0), (DVec3::new(-0.3, 1.0, 2.0), 0.7), (DVec3::new(2.0, -1.0, 1.0), 0.2)]
+        {
+            q.add(&Quadric::plane(n.normalize(), d / n.length(), 1.5, 1.5));
+        }
+        let x = q.minimize(DVec3::ZERO, DVec3::ONE);
+        let lam = REGULARIZE * (q.q[0] + q.q[4] + q.q[7]);
+        let m = glam::DMat3::from_cols(
+            DVec3::new(q.q[0] + lam, q.q[1], q.q[2]),
+            DVec3::new(q.q[1], q.q[4] + lam, q.q[5]),
+            DVec3::new(q.q[2], q.q[5], q.q[7] + lam),
+        );
+        let want = m.inverse() * (DVec3::new(-q.q[3], -q.q[6], -q.q[8]) + lam * DVec3::splat(0.5));
+        assert!((x - want).length() < 1e-12 * want.length().max(1.0), "{x} vs {want}");
     }
 
     #[test]

@@ -1,6 +1,11 @@
 //! The mesh as the QEM strategies see it while they collapse edges: built once, changed only
-//! through [`State::apply`], read through the guards and the plans.
+//! through [`State::try_collapse`], read through the plans.
 //!
+//! - Coordinates: the bbox centre moved to the origin and the longest side scaled to about 1 (by
+//!   a power of two). Quadric costs then stay far from f32's range whatever the model's units
+//!   (a model at 1e9 scale ordered its costs as infinities once), and a model far from the
+//!   origin keeps its digits. The output keeps each unmoved vertex's input position bit for bit
+//!   and gives each placed one the f32 nearest its placement in model units.
 //! - Quadrics (`quadric.rs`), each triangle's plane weighted by its area. Boundary edges (one
 //!   triangle) and part-border edges (two triangles of different parts) add a penalty plane
 //!   through the edge, perpendicular to its triangle, weighted by `BORDER_WEIGHT`·|edge|².
@@ -8,24 +13,27 @@
 //!   weighted RMS distance to the merged planes.
 //! - Vertex classes: *free* (interior of one part), *border* (on exactly two boundary or
 //!   part-border edges and nothing else), *fixed* (border corners, vertices on non-manifold
-//!   edges, vertices where parts meet at a point, and every border vertex with `lock_border`).
-//!   A free vertex may go into anything; a border vertex only into a border or fixed neighbour
-//!   along a border edge (so borders and part borders keep their shape and parts never merge);
-//!   a fixed vertex never moves or goes; a collapse into a border/fixed vertex keeps its position.
-//! - Placement: the quadric's regularised minimiser, rounded to f32 (the output's precision)
-//!   before any guard looks at it, so the guards hold for the output exactly.
-//! - Guards ([`State::allowed`]): the link condition (the common neighbours of the two vertices
-//!   are exactly the edge's opposite vertices: no edge gets a third triangle), no triangle turns
-//!   more than `max_normal_change_deg` (so none flips), no new triangle has (near) zero area, no
-//!   duplicate triangle, no component vanishes.
+//!   edges, vertices where parts meet at a point, every border vertex with `lock_border`, and
+//!   the vertices the caller locks). A free vertex may go into anything; a border vertex only
+//!   into a border or fixed neighbour along a border edge (so borders and part borders keep
+//!   their shape and parts never merge); a fixed vertex never moves or goes; a collapse into a
+//!   border/fixed vertex keeps its position.
+//! - Placement: the quadric's regularised minimiser, snapped to the output's f32 grid before
+//!   any guard looks at it, so the guards hold for the output exactly.
+//! - Guards ([`State::try_collapse`]): the link condition (the common neighbours of the two
+//!   vertices are exactly the edge's opposite vertices: no edge gets a third triangle), no
+//!   triangle turns more than `max_normal_change_deg` (so none flips), no new triangle has
+//!   (near) zero area, no duplicate triangle, no component vanishes.
 //! - Flat arrays throughout: per-vertex triangle lists live in one `refs` array (a vertex's
 //!   merged list is appended at its end), marks are stamped, not cleared: no allocation per
 //!   collapse beyond the amortised growth of `refs`.
+//! - Internal order: vertices along a Morton curve, triangles by their lowest vertex (see
+//!   [`Renumbering`]); invisible outside.
 
 use super::collapse::{compact, cross, has_repeat, radix_sort_high};
 use super::quadric::Quadric;
-use crate::mesh::Mesh;
-use glam::DVec3;
+use crate::mesh::{Aabb, Mesh};
+use glam::{DVec3, Vec3};
 
 /// Penalty-plane weight for boundary and part-border edges (times |edge|²).
 const BORDER_WEIGHT: f64 = 10.0;
@@ -34,48 +42,109 @@ pub(super) const FREE: u8 = 0;
 pub(super) const BORDER: u8 = 1;
 pub(super) const FIXED: u8 = 2;
 
-/// What a collapse of an edge would do: `remove` goes into `keep`, which moves to `pos`.
+/// What a collapse of an edge would do: `remove` goes into `keep`, which moves to `pos`
+/// (normalised coordinates).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Plan {
     pub(super) keep: u32,
     pub(super) remove: u32,
     pub(super) pos: DVec3,
     pub(super) cost: f64,
-    /// QEM's error estimate: sqrt(cost / the merged quadric's total weight).
-    pub(super) err: f64,
+    /// The merged quadric's total weight (area and border penalties).
+    pub(super) weight: f64,
 }
 
-fn round_f32(p: DVec3) -> DVec3 {
-    p.as_vec3().as_dvec3()
+impl Plan {
+    /// QEM's error estimate in normalised units: sqrt(cost / weight), a weighted RMS distance
+    /// to the merged planes. Computed on demand: far fewer plans are applied than made.
+    pub(super) fn err(&self) -> f64 {
+        if self.weight > 0.0 {
+            (self.cost / self.weight).sqrt()
+        } else {
+            0.0
+        }
+    }
+}
+
+/// A live triangle of a vertex's list, with its corners (the guards and the collapse read
+/// each list once).
+type Corner = (u32, [u32; 3]);
+
+/// Model units ↔ the state's coordinates: `(p − centre) · scale`, `scale` a power of two.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Frame {
+    centre: DVec3,
+    scale: f64,
+}
+
+impl Frame {
+    fn of(bbox: &Aabb) -> Frame {
+        if bbox.is_empty() {
+            return Frame { centre: DVec3::ZERO, scale: 1.0 };
+        }
+        let half = (bbox.max.as_dvec3() - bbox.min.as_dvec3()).max_element() * 0.5;
+        let scale = if half > 0.0 { (-half.log2().ceil()).exp2() } else { 1.0 };
+        Frame { centre: bbox.center(), scale }
+    }
+
+    pub(super) fn inward(&self, p: Vec3) -> DVec3 {
+        (p.as_dvec3() - self.centre) * self.scale
+    }
+
+    pub(super) fn outward(&self, x: DVec3) -> Vec3 {
+        (x / self.scale + self.centre).as_vec3()
+    }
+
+    /// A length in model units, in the state's.
+    pub(super) fn length_in(&self, l: f64) -> f64 {
+        l * self.scale
+    }
 }
 
 pub(super) struct State {
-    pub(super) pos: Vec<DVec3>,
+    /// Positions, normalised; each the image of `out`'s f32 position.
+    pos: Vec<DVec3>,
+    /// Positions in model units, as the output will have them.
+    out: Vec<Vec3>,
     quad: Vec<Quadric>,
     class: Vec<u8>,
     /// Bumped by every collapse that moves or removes the vertex (the heap's staleness test).
     pub(super) version: Vec<u32>,
-    pub(super) tris: Vec<[u32; 3]>,
+    tris: Vec<[u32; 3]>,
     part: Vec<u32>,
-    pub(super) alive: Vec<bool>,
+    alive: Vec<bool>,
     start: Vec<u32>,
     /// Entries of the vertex's list in `refs` (dead triangles included until compaction);
     /// 0 once the vertex is gone.
-    pub(super) count: Vec<u32>,
-    pub(super) refs: Vec<u32>,
+    count: Vec<u32>,
+    refs: Vec<u32>,
+    /// Live entries of `refs` when it was last compacted.
+    compacted_refs: usize,
     mark: Vec<u32>,
     stamp: u32,
     /// Live triangles.
     pub(super) live: usize,
     cos_limit: f64,
+    pub(super) frame: Frame,
     order: Renumbering,
+    /// Scratch for [`State::try_collapse`]: the live triangles of keep and remove.
+    keep_tris: Vec<Corner>,
+    remove_tris: Vec<Corner>,
 }
 
 impl State {
-    /// The state of `mesh` before any collapse: lists, quadrics, classes.
-    pub(super) fn new(mesh: &Mesh, lock_border: bool, max_normal_change_deg: f64) -> State {
+    /// The state of `mesh` (whose bbox is `bbox`) before any collapse: lists, quadrics,
+    /// classes. `locked` are vertex ids of `mesh` that must neither move nor go.
+    pub(super) fn new(
+        mesh: &Mesh,
+        bbox: &Aabb,
+        lock_border: bool,
+        locked: &[u32],
+        max_normal_change_deg: f64,
+    ) -> State {
         let nv = mesh.positions().len();
-        let order = Renumbering::spatial(mesh);
+        let frame = Frame::of(bbox);
+        let order = Renumbering::spatial(mesh, bbox);
         let tris: Vec<[u32; 3]> = order
             .tri_orig
             .iter()
@@ -87,38 +156,32 @@ impl State {
 
         // Per-vertex triangle lists (CSR, as the start of `refs`).
         let mut count = vec![0u32; nv];
-        for (t, tri) in tris.iter().enumerate() {
-            if alive[t] {
-                for &v in tri {
-                    count[v as usize] += 1;
-                }
+        for (tri, _) in tris.iter().zip(&alive).filter(|(_, &a)| a) {
+            for &v in tri {
+                count[v as usize] += 1;
             }
         }
         let mut start = vec![0u32; nv];
         let mut acc = 0u32;
-        for v in 0..nv {
-            start[v] = acc;
-            acc += count[v];
+        for (s, &c) in start.iter_mut().zip(&count) {
+            *s = acc;
+            acc += c;
         }
         let mut refs = vec![0u32; acc as usize];
-        refs.reserve(acc as usize * 2);
+        refs.reserve(acc as usize);
         let mut fill = start.clone();
-        for (t, tri) in tris.iter().enumerate() {
-            if alive[t] {
-                for &v in tri {
-                    refs[fill[v as usize] as usize] = t as u32;
-                    fill[v as usize] += 1;
-                }
+        for (t, tri) in tris.iter().enumerate().filter(|&(t, _)| alive[t]) {
+            for &v in tri {
+                refs[fill[v as usize] as usize] = t as u32;
+                fill[v as usize] += 1;
             }
         }
         drop(fill);
 
-        let pos: Vec<DVec3> = order.vertex_old.iter().map(|&v| mesh.positions()[v as usize].as_dvec3()).collect();
+        let out: Vec<Vec3> = order.vertex_old.iter().map(|&v| mesh.positions()[v as usize]).collect();
+        let pos: Vec<DVec3> = out.iter().map(|&p| frame.inward(p)).collect();
         let mut quad = vec![Quadric::default(); nv];
-        for (t, tri) in tris.iter().enumerate() {
-            if !alive[t] {
-                continue;
-            }
+        for (tri, _) in tris.iter().zip(&alive).filter(|(_, &a)| a) {
             let [a, b, c] = tri.map(|v| pos[v as usize]);
             let n = cross(a, b, c);
             let len = n.length();
@@ -131,8 +194,10 @@ impl State {
             }
         }
         let cos_limit = max_normal_change_deg.to_radians().cos().min(1.0 - 1e-9);
+        let compacted_refs = refs.len();
         let mut st = State {
             pos,
+            out,
             quad,
             class: vec![FREE; nv],
             version: vec![0; nv],
@@ -142,80 +207,91 @@ impl State {
             start,
             count,
             refs,
+            compacted_refs,
             mark: vec![0; nv],
             stamp: 0,
             live,
             cos_limit,
+            frame,
             order,
+            keep_tris: Vec::with_capacity(32),
+            remove_tris: Vec::with_capacity(32),
         };
         st.classify(lock_border);
+        for &v in locked {
+            if let Some(&new) = st.order.vertex_new.get(v as usize) {
+                st.class[new as usize] = FIXED;
+            }
+        }
         st
     }
 
-    /// Vertex classes (see the module comment) and the border penalty planes.
+    /// Vertex classes (see the module comment) and the border penalty planes: each vertex
+    /// gathers its live triangles once and counts, for every neighbour, the triangles they
+    /// share (one: a boundary edge; two of different parts: a part border; three or more:
+    /// non-manifold).
     fn classify(&mut self, lock_border: bool) {
         let nv = self.pos.len();
-        let mut border_edges = vec![0u8; nv];
-        let mut fixed = vec![false; nv];
-        // Parts meeting at a vertex without sharing an edge there: fixed.
-        let mut vpart = vec![u32::MAX; nv];
-        for (t, tri) in self.tris.iter().enumerate() {
-            if self.alive[t] {
-                for &v in tri {
-                    let p = &mut vpart[v as usize];
-                    if *p == u32::MAX {
-                        *p = self.part[t];
-                    } else if *p != self.part[t] {
-                        *p = u32::MAX - 1;
+        let mut ring: Vec<(u32, u32, u32)> = Vec::with_capacity(32); // (neighbour, triangle, part)
+        let mut borders: Vec<u32> = Vec::with_capacity(8);
+        for a in 0..nv as u32 {
+            ring.clear();
+            let mut first_part = u32::MAX;
+            let mut multi_part = false;
+            for &t in &self.refs[self.list(a)] {
+                let p = self.part[t as usize];
+                multi_part |= first_part != u32::MAX && p != first_part;
+                first_part = p;
+                for v in self.tris[t as usize] {
+                    if v != a {
+                        ring.push((v, t, p));
                     }
                 }
             }
-        }
-        let mut lower = Vec::with_capacity(16);
-        let mut on_edge = Vec::with_capacity(4);
-        for a in 0..nv as u32 {
-            self.lower_neighbours(a, &mut lower);
-            for &b in &lower {
-                self.edge_triangles(a, b, &mut on_edge);
-                let border = match on_edge.len() {
+            let mut fixed = false;
+            let mut border_edges = 0u32;
+            borders.clear();
+            for (i, &(b, t, p)) in ring.iter().enumerate() {
+                // Each neighbour once: at its first occurrence.
+                if ring[..i].iter().any(|&(c, _, _)| c == b) {
+                    continue;
+                }
+                let mut n = 1;
+                let mut other = (t, p);
+                for &(c, t2, p2) in &ring[i + 1..] {
+                    if c == b {
+                        n += 1;
+                        other = (t2, p2);
+                    }
+                }
+                let border = match n {
                     1 => true,
-                    2 => self.part[on_edge[0] as usize] != self.part[on_edge[1] as usize],
+                    2 => other.1 != p,
                     _ => {
-                        fixed[a as usize] = true;
-                        fixed[b as usize] = true;
+                        fixed = true;
                         false
                     }
                 };
                 if border {
-                    for &t in &on_edge {
-                        let c = self.tris[t as usize].map(|v| self.pos[v as usize]);
-                        let n = cross(c[0], c[1], c[2]);
-                        let (pa, pb) = (self.pos[a as usize], self.pos[b as usize]);
-                        let dir = pb - pa;
-                        let m = dir.cross(n).normalize_or_zero();
-                        if m != DVec3::ZERO {
-                            let w = BORDER_WEIGHT * dir.length_squared();
-                            let q = Quadric::plane(m, -m.dot(pa), w, w);
-                            self.quad[a as usize].add(&q);
-                            self.quad[b as usize].add(&q);
+                    border_edges += 1;
+                    if b < a {
+                        borders.push(b);
+                        borders.push(t);
+                        if n == 2 {
+                            borders.push(b);
+                            borders.push(other.0);
                         }
                     }
-                    border_edges[a as usize] = border_edges[a as usize].saturating_add(1);
-                    border_edges[b as usize] = border_edges[b as usize].saturating_add(1);
                 }
             }
-        }
-        for v in 0..nv {
-            let multi_part = vpart[v] == u32::MAX - 1;
-            self.class[v] = if fixed[v] {
+            for pair in borders.chunks_exact(2) {
+                self.add_border_plane(a, pair[0], pair[1]);
+            }
+            self.class[a as usize] = if fixed || (border_edges == 0 && multi_part) {
                 FIXED
-            } else if border_edges[v] == 0 {
-                if multi_part {
-                    FIXED
-                } else {
-                    FREE
-                }
-            } else if border_edges[v] == 2 && !lock_border {
+            } else if border_edges == 0 {
+                FREE
+            } else if border_edges == 2 && !lock_border {
                 BORDER
             } else {
                 FIXED
@@ -223,7 +299,23 @@ impl State {
         }
     }
 
-    pub(super) fn list(&self, v: u32) -> std::ops::Range<usize> {
+    /// The penalty plane through the border edge `a`–`b`, perpendicular to its triangle `t`,
+    /// into both endpoints' quadrics.
+    fn add_border_plane(&mut self, a: u32, b: u32, t: u32) {
+        let c = self.tris[t as usize].map(|v| self.pos[v as usize]);
+        let n = cross(c[0], c[1], c[2]);
+        let (pa, pb) = (self.pos[a as usize], self.pos[b as usize]);
+        let dir = pb - pa;
+        let m = dir.cross(n).normalize_or_zero();
+        if m != DVec3::ZERO {
+            let w = BORDER_WEIGHT * dir.length_squared();
+            let q = Quadric::plane(m, -m.dot(pa), w, w);
+            self.quad[a as usize].add(&q);
+            self.quad[b as usize].add(&q);
+        }
+    }
+
+    fn list(&self, v: u32) -> std::ops::Range<usize> {
         let s = self.start[v as usize] as usize;
         s..s + self.count[v as usize] as usize
     }
@@ -231,6 +323,11 @@ impl State {
     /// Vertices of the vertex array (live or gone).
     pub(super) fn vertices(&self) -> u32 {
         self.pos.len() as u32
+    }
+
+    /// Whether `v` is still in the mesh.
+    pub(super) fn is_live(&self, v: u32) -> bool {
+        self.count[v as usize] != 0
     }
 
     fn next_stamp(&mut self, n: u32) -> u32 {
@@ -243,57 +340,31 @@ impl State {
         s
     }
 
-    /// The neighbours `u < v` of `v` over its live triangles, each once, in the order its list
-    /// meets them: every edge once when `v` runs over all vertices. This is the one loop that
-    /// enumerates edges (classification, the batched plans, the heap). From the higher end:
-    /// walking `v` upwards, the lower neighbours' quadrics and triangles were just visited, so
-    /// they are still in the cache (in the spatial order, neighbours are close by).
-    pub(super) fn lower_neighbours(&mut self, v: u32, out: &mut Vec<u32>) {
+    /// The neighbours `u` of `v` over its live triangles that `keep(u)` accepts, each once, in
+    /// the order its list meets them. This is the one loop that enumerates edges: with `u < v`
+    /// as `v` runs over all vertices, every edge once (the first batched pass, the heap), from
+    /// its higher end, so walking `v` upwards the lower neighbours' quadrics and triangles were
+    /// just visited and are still in the cache (in the spatial order, neighbours are close by);
+    /// around a changed vertex, the edges to plan anew.
+    pub(super) fn neighbours_where(&mut self, v: u32, out: &mut Vec<u32>, keep: impl Fn(u32) -> bool) {
         out.clear();
         if self.count[v as usize] == 0 {
             return;
         }
         let s = self.next_stamp(1);
-        for i in self.list(v) {
-            let t = self.refs[i] as usize;
-            if !self.alive[t] {
-                continue;
-            }
-            for u in self.tris[t] {
-                if u < v && self.mark[u as usize] != s {
-                    self.mark[u as usize] = s;
-                    out.push(u);
-                }
-            }
-        }
-    }
-
-    /// Every neighbour of `v` (any index), each once.
-    pub(super) fn neighbours(&mut self, v: u32, out: &mut Vec<u32>) {
-        out.clear();
-        let s = self.next_stamp(1);
         self.mark[v as usize] = s;
-        for i in self.list(v) {
-            let t = self.refs[i] as usize;
-            if !self.alive[t] {
+        let (refs, tris, alive, mark) = (&self.refs, &self.tris, &self.alive, &mut self.mark);
+        for &t in &refs[self.start[v as usize] as usize..][..self.count[v as usize] as usize] {
+            if !alive[t as usize] {
                 continue;
             }
-            for u in self.tris[t] {
-                if self.mark[u as usize] != s {
-                    self.mark[u as usize] = s;
-                    out.push(u);
+            for u in tris[t as usize] {
+                if mark[u as usize] != s {
+                    mark[u as usize] = s;
+                    if keep(u) {
+                        out.push(u);
+                    }
                 }
-            }
-        }
-    }
-
-    /// The live triangles holding both `a` and `b`, in list order.
-    fn edge_triangles(&self, a: u32, b: u32, out: &mut Vec<u32>) {
-        out.clear();
-        for i in self.list(a) {
-            let t = self.refs[i];
-            if self.alive[t as usize] && self.tris[t as usize].contains(&b) {
-                out.push(t);
             }
         }
     }
@@ -303,8 +374,8 @@ impl State {
         let mut n = 0;
         let mut first_part = u32::MAX;
         let mut mixed = false;
-        for i in self.list(a) {
-            let t = self.refs[i] as usize;
+        for &t in &self.refs[self.list(a)] {
+            let t = t as usize;
             if self.alive[t] && self.tris[t].contains(&b) {
                 n += 1;
                 if first_part == u32::MAX {
@@ -319,10 +390,30 @@ impl State {
 
     /// The collapse of edge `a`–`b` the classes allow, with its placement and cost; `None` if
     /// they allow none.
+    #[inline]
     pub(super) fn plan(&self, a: u32, b: u32) -> Option<Plan> {
         let (ca, cb) = (self.class[a as usize], self.class[b as usize]);
+        if ca == FREE && cb == FREE {
+            return Some(self.plan_as(a, b, true));
+        }
+        self.plan_constrained(a, b, ca, cb)
+    }
+
+    #[inline]
+    fn plan_as(&self, keep: u32, remove: u32, placed: bool) -> Plan {
+        let q = self.quad[keep as usize].sum(&self.quad[remove as usize]);
+        let pos = if placed {
+            q.minimize(self.pos[keep as usize], self.pos[remove as usize])
+        } else {
+            self.pos[keep as usize]
+        };
+        Plan { keep, remove, pos, cost: q.eval(pos), weight: q.area }
+    }
+
+    /// [`State::plan`] when a border or fixed vertex is involved.
+    #[inline(never)]
+    fn plan_constrained(&self, a: u32, b: u32, ca: u8, cb: u8) -> Option<Plan> {
         let (keep, remove, placed) = match (ca, cb) {
-            (FREE, FREE) => (a, b, true),
             (FREE, _) => (b, a, false),
             (_, FREE) => (a, b, false),
             (FIXED, FIXED) => return None,
@@ -338,26 +429,29 @@ impl State {
             }
             _ => return None,
         };
-        let q = self.quad[keep as usize].sum(&self.quad[remove as usize]);
-        let pos = if placed {
-            round_f32(q.minimize(self.pos[keep as usize], self.pos[remove as usize]))
-        } else {
-            self.pos[keep as usize]
-        };
-        let cost = q.eval(pos);
-        let err = if q.area > 0.0 { (cost / q.area).sqrt() } else { 0.0 };
-        Some(Plan { keep, remove, pos, cost, err })
+        Some(self.plan_as(keep, remove, placed))
     }
 
-    /// May triangle `t` have its vertex `v` moved to `p`?
-    fn move_ok(&self, t: usize, v: u32, p: DVec3) -> bool {
-        let tri = self.tris[t];
+    /// The plan with its placement snapped to the output's f32 grid (model units), in the
+    /// state's coordinates; an unmoved keep stays exactly where it is.
+    pub(super) fn snapped(&self, plan: &Plan) -> (Plan, Vec3) {
+        let k = plan.keep as usize;
+        if plan.pos == self.pos[k] {
+            return (*plan, self.out[k]);
+        }
+        let out = self.frame.outward(plan.pos);
+        (Plan { pos: self.frame.inward(out), ..*plan }, out)
+    }
+
+    /// May triangle `tri` have its vertex `v` moved to `p`?
+    #[inline]
+    fn move_ok(&self, tri: [u32; 3], v: u32, p: DVec3) -> bool {
         let c = tri.map(|i| self.pos[i as usize]);
         let n_old = cross(c[0], c[1], c[2]);
         let moved = tri.map(|i| if i == v { p } else { self.pos[i as usize] });
         let n_new = cross(moved[0], moved[1], moved[2]);
         let e = [moved[1] - moved[0], moved[2] - moved[1], moved[0] - moved[2]];
-        let longest = e.iter().map(|e| e.length_squared()).fold(0.0, f64::max);
+        let longest = e[0].length_squared().max(e[1].length_squared()).max(e[2].length_squared());
         let nn = n_new.length_squared();
         // Zero (or f32-noise) area: |n| = |e1||e2| sin θ, demand sin θ above 1e-6.
         if nn.is_nan() || nn <= 1e-12 * longest * longest {
@@ -367,37 +461,62 @@ impl State {
         if no == 0.0 {
             return true;
         }
-        n_old.dot(n_new) >= self.cos_limit * (no * nn).sqrt()
+        // n_old·n_new ≥ cos·|n_old||n_new| without the square root (cos > 0 below 90°).
+        let d = n_old.dot(n_new);
+        let c2 = self.cos_limit * self.cos_limit * no * nn;
+        if self.cos_limit >= 0.0 {
+            d >= 0.0 && d * d >= c2
+        } else {
+            d >= 0.0 || d * d <= c2
+        }
     }
 
-    /// All the guards for collapsing `plan.remove` into `plan.keep` at `plan.pos`.
-    pub(super) fn allowed(&mut self, plan: &Plan) -> bool {
+    /// The live triangles of `v`'s list.
+    fn gather(&self, v: u32, out: &mut Vec<Corner>) {
+        out.clear();
+        for &t in &self.refs[self.list(v)] {
+            if self.alive[t as usize] {
+                out.push((t, self.tris[t as usize]));
+            }
+        }
+    }
+
+    /// Collapses `plan.remove` into `plan.keep` at `plan.pos` (snapped to the output grid
+    /// first) if every guard allows it.
+    pub(super) fn try_collapse(&mut self, plan: &Plan) -> bool {
+        let (plan, out) = self.snapped(plan);
+        let mut kt = std::mem::take(&mut self.keep_tris);
+        let mut rt = std::mem::take(&mut self.remove_tris);
+        self.gather(plan.keep, &mut kt);
+        self.gather(plan.remove, &mut rt);
+        let ok = self.allowed(&plan, &kt, &rt);
+        if ok {
+            self.apply(&plan, out, &kt, &rt);
+        }
+        self.keep_tris = kt;
+        self.remove_tris = rt;
+        ok
+    }
+
+    /// All the guards (see the module comment); `kt` and `rt` are the live triangles of keep
+    /// and remove.
+    fn allowed(&mut self, plan: &Plan, kt: &[Corner], rt: &[Corner]) -> bool {
         let (k, r) = (plan.keep, plan.remove);
         let s = self.next_stamp(3);
         // Neighbours of r.
-        for i in self.list(r) {
-            let t = self.refs[i] as usize;
-            if self.alive[t] {
-                for v in self.tris[t] {
-                    self.mark[v as usize] = s;
-                }
+        for (_, tri) in rt {
+            for &v in tri {
+                self.mark[v as usize] = s;
             }
         }
         // Common neighbours (other than k, r themselves).
         let mut common = 0;
         let mut shared = 0;
-        let mut live_k = 0;
-        for i in self.list(k) {
-            let t = self.refs[i] as usize;
-            if !self.alive[t] {
-                continue;
-            }
-            live_k += 1;
-            let tri = self.tris[t];
+        for (_, tri) in kt {
             if tri.contains(&r) {
                 shared += 1;
             }
-            for v in tri {
+            for &v in tri {
                 if v != k && v != r && self.mark[v as usize] == s {
                     self.mark[v as usize] = s + 1;
                     common += 1;
@@ -410,17 +529,14 @@ impl State {
         // Opposite vertices of the edge's triangles, distinct.
         let mut opposite = 0;
         let mut opp = [u32::MAX; 2];
-        for i in self.list(k) {
-            let t = self.refs[i] as usize;
-            if self.alive[t] && self.tris[t].contains(&r) {
-                for v in self.tris[t] {
-                    if v != k && v != r && self.mark[v as usize] == s + 1 {
-                        self.mark[v as usize] = s + 2;
-                        if opposite < 2 {
-                            opp[opposite] = v;
-                        }
-                        opposite += 1;
+        for (_, tri) in kt.iter().filter(|(_, tri)| tri.contains(&r)) {
+            for &v in tri {
+                if v != k && v != r && self.mark[v as usize] == s + 1 {
+                    self.mark[v as usize] = s + 2;
+                    if opposite < 2 {
+                        opp[opposite] = v;
                     }
+                    opposite += 1;
                 }
             }
         }
@@ -428,65 +544,46 @@ impl State {
             return false;
         }
         // Nothing would be left of this piece of surface.
-        let live_r = self.list(r).filter(|&i| self.alive[self.refs[i] as usize]).count();
-        if live_k + live_r - shared == shared {
+        if kt.len() + rt.len() - shared == shared {
             return false;
         }
         // Geometry of the triangles that move; and duplicates of [k, o1, o2] / [r, o1, o2].
+        let has_opp_pair = |tri: &[u32; 3]| opposite == 2 && tri.contains(&opp[0]) && tri.contains(&opp[1]);
         let mut r_has_opp_pair = false;
-        for i in self.list(r) {
-            let t = self.refs[i] as usize;
-            if !self.alive[t] || self.tris[t].contains(&k) {
-                continue;
-            }
-            if opposite == 2 && self.tris[t].contains(&opp[0]) && self.tris[t].contains(&opp[1]) {
-                r_has_opp_pair = true;
-            }
-            if !self.move_ok(t, r, plan.pos) {
+        for &(_, tri) in rt.iter().filter(|(_, tri)| !tri.contains(&k)) {
+            r_has_opp_pair |= has_opp_pair(&tri);
+            if !self.move_ok(tri, r, plan.pos) {
                 return false;
             }
         }
         let k_moves = plan.pos != self.pos[k as usize];
-        for i in self.list(k) {
-            let t = self.refs[i] as usize;
-            if !self.alive[t] || self.tris[t].contains(&r) {
-                continue;
-            }
-            if r_has_opp_pair && self.tris[t].contains(&opp[0]) && self.tris[t].contains(&opp[1]) {
+        for &(_, tri) in kt.iter().filter(|(_, tri)| !tri.contains(&r)) {
+            if r_has_opp_pair && has_opp_pair(&tri) {
                 return false;
             }
-            if k_moves && !self.move_ok(t, k, plan.pos) {
+            if k_moves && !self.move_ok(tri, k, plan.pos) {
                 return false;
             }
         }
         true
     }
 
-    /// Collapses `plan.remove` into `plan.keep` (the guards are the caller's to check first).
-    pub(super) fn apply(&mut self, plan: &Plan) {
+    /// The collapse itself: the edge's triangles die, remove's others are rewired to keep, and
+    /// keep's merged list is appended to `refs`.
+    fn apply(&mut self, plan: &Plan, out: Vec3, kt: &[Corner], rt: &[Corner]) {
         let (k, r) = (plan.keep, plan.remove);
         let start = self.refs.len() as u32;
-        for i in self.list(k) {
-            let t = self.refs[i] as usize;
-            if self.alive[t] && self.tris[t].contains(&r) {
-                self.alive[t] = false;
+        for &(t, tri) in kt {
+            if tri.contains(&r) {
+                self.alive[t as usize] = false;
                 self.live -= 1;
-            }
-        }
-        for i in self.list(k) {
-            let t = self.refs[i];
-            if self.alive[t as usize] {
+            } else {
                 self.refs.push(t);
             }
         }
-        for i in self.list(r) {
-            let t = self.refs[i];
-            if self.alive[t as usize] {
-                for v in &mut self.tris[t as usize] {
-                    if *v == r {
-                        *v = k;
-                    }
-                }
+        for &(t, tri) in rt {
+            if !tri.contains(&k) {
+                self.tris[t as usize] = tri.map(|v| if v == r { k } else { v });
                 self.refs.push(t);
             }
         }
@@ -494,15 +591,16 @@ impl State {
         self.count[k as usize] = self.refs.len() as u32 - start;
         self.count[r as usize] = 0;
         self.pos[k as usize] = plan.pos;
+        self.out[k as usize] = out;
         let qr = self.quad[r as usize];
         self.quad[k as usize].add(&qr);
         self.version[k as usize] = self.version[k as usize].wrapping_add(1);
         self.version[r as usize] = self.version[r as usize].wrapping_add(1);
     }
 
-    /// Rewrites the lists compactly when the appended garbage outweighs the live entries.
-    pub(super) fn maybe_compact_refs(&mut self, live_refs_hint: usize) {
-        if self.refs.len() >= 4 * live_refs_hint.max(1024) {
+    /// Rewrites the lists compactly when the appended lists outgrow the live ones.
+    pub(super) fn maybe_compact_refs(&mut self) {
+        if self.refs.len() >= 3 * self.compacted_refs.max(1024) {
             self.compact_refs();
         }
     }
@@ -512,8 +610,7 @@ impl State {
         let mut fresh = Vec::with_capacity(self.refs.len() / 2 + 1024);
         for v in 0..self.start.len() {
             let s = fresh.len() as u32;
-            for i in self.list(v as u32) {
-                let t = self.refs[i];
+            for &t in &self.refs[self.list(v as u32)] {
                 if self.alive[t as usize] {
                     fresh.push(t);
                 }
@@ -521,6 +618,7 @@ impl State {
             self.start[v] = s;
             self.count[v] = fresh.len() as u32 - s;
         }
+        self.compacted_refs = fresh.len();
         self.refs = fresh;
     }
 
@@ -529,7 +627,7 @@ impl State {
     pub(super) fn into_mesh(self, mesh: &Mesh) -> Mesh {
         let mut pos = mesh.positions().to_vec();
         for (new, &old) in self.order.vertex_old.iter().enumerate() {
-            pos[old as usize] = self.pos[new].as_vec3();
+            pos[old as usize] = self.out[new];
         }
         let n = self.tris.len();
         let mut tris = vec![[0u32; 3]; n];
@@ -558,22 +656,23 @@ struct Renumbering {
 }
 
 impl Renumbering {
-    fn spatial(mesh: &Mesh) -> Renumbering {
+    fn spatial(mesh: &Mesh, bbox: &Aabb) -> Renumbering {
         let p = mesh.positions();
         let nv = p.len();
-        let bbox = mesh.bbox();
         let (lo, size) = (bbox.min.as_dvec3(), (bbox.max - bbox.min).as_dvec3());
         let scale = DVec3::select(size.cmpgt(DVec3::ZERO), 1023.0 / size, DVec3::ZERO);
         let mut keys: Vec<u64> = p
             .iter()
             .enumerate()
             .map(|(v, q)| {
+                // Unreferenced vertices may lie outside the bbox (or make NaN of an empty one):
+                // clamped, or 0.
                 let c = ((q.as_dvec3() - lo) * scale).clamp(DVec3::ZERO, DVec3::splat(1023.0));
                 let m = spread(c.x as u32) | spread(c.y as u32) << 1 | spread(c.z as u32) << 2;
                 u64::from(m) << 32 | v as u64
             })
             .collect();
-        radix_sort_high(&mut keys, &mut Vec::new());
+        radix_sort_high(&mut keys, &mut Vec::new(), 32);
         let vertex_old: Vec<u32> = keys.iter().map(|&k| k as u32).collect();
         let mut vertex_new = vec![0u32; nv];
         for (new, &old) in vertex_old.iter().enumerate() {
@@ -610,6 +709,7 @@ fn spread(x: u32) -> u32 {
 /// The running totals of one simplification, shared by the batched passes and the heap.
 pub(super) struct Run {
     pub(super) collapses: usize,
+    /// Largest error estimate of a collapse made, normalised units.
     pub(super) max_err: f64,
     /// Some collapse was passed over because its error exceeded `max_error`.
     pub(super) skipped_for_error: bool,
@@ -634,7 +734,7 @@ mod tests {
     #[test]
     fn renumbering_is_a_permutation_with_triangles_by_their_lowest_vertex() {
         let m = grid(7, 5);
-        let o = Renumbering::spatial(&m);
+        let o = Renumbering::spatial(&m, &m.bbox());
         let mut seen = vec![false; m.positions().len()];
         for (new, &old) in o.vertex_old.iter().enumerate() {
             assert!(!seen[old as usize]);
@@ -648,5 +748,17 @@ mod tests {
         assert!(o.tri_orig.windows(2).all(|w| low(w[0]) <= low(w[1])));
         // Morton order: the corner vertex (0, 0) comes first.
         assert_eq!(o.vertex_old[0], 0);
+    }
+
+    #[test]
+    fn the_frame_is_a_power_of_two_about_the_centre_and_round_trips() {
+        let b = Aabb::new(Vec3::new(1e9, -3e9, 5.0), Vec3::new(3e9, 1e9, 7.0));
+        let f = Frame::of(&b);
+        assert_eq!(f.scale.log2().fract(), 0.0);
+        assert!(f.scale * 2e9 <= 1.0 && f.scale * 2e9 > 0.5, "{}", f.scale);
+        for p in [b.min, b.max, Vec3::new(2e9 + 128.0, 0.0, 6.0)] {
+            assert_eq!(f.outward(f.inward(p)), p);
+        }
+        assert_eq!(Frame::of(&Aabb::EMPTY).scale, 1.0);
     }
 }
