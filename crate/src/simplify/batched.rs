@@ -40,36 +40,45 @@ const ERROR_FACTOR: f32 = 1.1;
 /// A pass that removes less than this share of the live triangles ends the passes.
 const STALL_SHARE: f64 = 0.01;
 
-/// One planned collapse: `remove` into `keep` at `pos`, already on the output's f32 grid (model
-/// units), so an unmoved keep stays exactly in place.
+/// One planned collapse: `remove` into `keep` at `pos` (the state's coordinates, in f32: a
+/// placement is snapped to the output grid only when it is tried), or at keep's own position
+/// when `placed` is false (so an unmoved keep stays exactly in place).
 #[derive(Clone, Copy, Debug)]
 struct Candidate {
     cost: f32,
     weight: f32,
     keep: u32,
+    /// Remove's id, with `PLACED` set when keep moves to `pos`.
     remove: u32,
     pos: [f32; 3],
 }
 
+const PLACED: u32 = 1 << 31;
+
 impl Candidate {
-    fn of(st: &State, p: &Plan) -> Candidate {
+    fn of(p: &Plan, placed: bool) -> Candidate {
         Candidate {
             cost: p.cost as f32,
             weight: p.weight as f32,
             keep: p.keep,
-            remove: p.remove,
-            pos: st.snapped(p).1.to_array(),
+            remove: p.remove | if placed { PLACED } else { 0 },
+            pos: p.pos.as_vec3().to_array(),
         }
     }
 
+    fn remove(&self) -> u32 {
+        self.remove & !PLACED
+    }
+
+    /// The sort key: the cost's f32 bits without the sign (costs are ≥ 0) and the 9 lowest
+    /// mantissa bits (costs within 1e-4 of each other tie), so two radix digits sort it.
+    fn key(&self) -> u32 {
+        self.cost.to_bits() >> 9
+    }
+
     fn plan(&self, st: &State) -> Plan {
-        Plan {
-            keep: self.keep,
-            remove: self.remove,
-            pos: st.frame.inward(Vec3::from(self.pos)),
-            cost: f64::from(self.cost),
-            weight: f64::from(self.weight),
-        }
+        let pos = if self.remove & PLACED != 0 { Vec3::from(self.pos).as_dvec3() } else { st.position(self.keep) };
+        Plan { keep: self.keep, remove: self.remove(), pos, cost: f64::from(self.cost), weight: f64::from(self.weight) }
     }
 }
 
@@ -103,20 +112,24 @@ pub(super) fn passes(
         // The plans of the previous pass whose endpoints it left alone still hold (a plan only
         // depends on its two vertices' quadrics and positions); the edges of the vertices it
         // changed are planned anew (an edge of two changed vertices from its higher end).
-        sorted.retain(|c| lock[c.keep as usize] != pass - 1 && lock[c.remove as usize] != pass - 1);
         fresh.clear();
         // In vertex order, not the walk's: neighbouring vertices' quadrics share cache lines.
         changed.sort_unstable();
         for &v in &changed {
             st.neighbours_where(v, &mut lower, |u| lock[u as usize] != pass - 1 || u < v);
-            fresh.extend(lower.iter().filter_map(|&u| st.plan(v, u)).map(|p| Candidate::of(st, &p)));
+            for &u in &lower {
+                if let Some((p, placed)) = st.plan(v, u) {
+                    fresh.push(Candidate::of(&p, placed));
+                }
+            }
         }
-        // Cheapest first: the f32 bits of a non-negative cost order like the cost; the index in
-        // the low half makes the order total and deterministic.
+        // Cheapest first by `Candidate::key` (22 bits, on top); the index below makes the order
+        // total and deterministic.
         keys.clear();
-        keys.extend(fresh.iter().enumerate().map(|(i, c)| (u64::from(c.cost.to_bits()) << 32) | i as u64));
-        radix_sort_high(&mut keys, &mut scratch, 32);
-        merge(&sorted, keys.iter().map(|&k| fresh[k as u32 as usize]), &mut merged);
+        keys.extend(fresh.iter().enumerate().map(|(i, c)| (u64::from(c.key()) << 42) | i as u64));
+        radix_sort_high(&mut keys, &mut scratch, 42);
+        let stale = |c: &Candidate| lock[c.keep as usize] == pass - 1 || lock[c.remove() as usize] == pass - 1;
+        merge(&sorted, stale, keys.iter().map(|&k| fresh[k as u32 as usize]), &mut merged);
         std::mem::swap(&mut sorted, &mut merged);
         changed.clear();
         if sorted.is_empty() {
@@ -132,7 +145,7 @@ pub(super) fn passes(
             if c.cost > threshold || live0 - st.live >= goal || st.live <= stop_at {
                 break;
             }
-            if lock[c.keep as usize] == pass || lock[c.remove as usize] == pass {
+            if lock[c.keep as usize] == pass || lock[c.remove() as usize] == pass {
                 continue;
             }
             let plan = c.plan(st);
@@ -145,7 +158,7 @@ pub(super) fn passes(
                 continue;
             }
             lock[c.keep as usize] = pass;
-            lock[c.remove as usize] = pass;
+            lock[c.remove() as usize] = pass;
             changed.push(c.keep);
             run.collapses += 1;
             run.max_err = run.max_err.max(err);
@@ -157,19 +170,28 @@ pub(super) fn passes(
     Ok(())
 }
 
-/// `out` = the two cost-ordered runs merged, `a`'s first on ties (stable, deterministic).
-fn merge(a: &[Candidate], b: impl Iterator<Item = Candidate>, out: &mut Vec<Candidate>) {
+/// `out` = the key-ordered runs `a` (less what `drop` rejects) and `b` merged, `a`'s first on
+/// ties (stable, deterministic).
+fn merge(
+    a: &[Candidate],
+    drop: impl Fn(&Candidate) -> bool,
+    b: impl Iterator<Item = Candidate>,
+    out: &mut Vec<Candidate>,
+) {
     out.clear();
     out.reserve(a.len() + b.size_hint().0);
     let mut i = 0;
     for c in b {
-        while i < a.len() && a[i].cost <= c.cost {
-            out.push(a[i]);
+        let key = c.key();
+        while i < a.len() && a[i].key() <= key {
+            if !drop(&a[i]) {
+                out.push(a[i]);
+            }
             i += 1;
         }
         out.push(c);
     }
-    out.extend_from_slice(&a[i..]);
+    out.extend(a[i..].iter().filter(|c| !drop(c)));
 }
 
 #[cfg(test)]
@@ -182,11 +204,16 @@ mod tests {
 
     #[test]
     fn merge_keeps_cost_order_and_the_first_run_first_on_ties() {
-        let a = [cand(1.0, 0), cand(2.0, 1), cand(2.0, 2), cand(5.0, 3)];
+        let a = [cand(1.0, 0), cand(2.0, 1), cand(2.0, 2), cand(3.0, 4), cand(5.0, 3)];
         let b = [cand(0.5, 10), cand(2.0, 11), cand(6.0, 12)];
         let mut out = Vec::new();
-        merge(&a, b.iter().copied(), &mut out);
+        merge(&a, |c| c.keep == 4, b.iter().copied(), &mut out);
         let keeps: Vec<u32> = out.iter().map(|c| c.keep).collect();
         assert_eq!(keeps, vec![10, 0, 1, 2, 11, 3, 12]);
+        // Costs a few ulps apart share a key: they keep their run order.
+        let (x, y) = (cand(1.0, 0), cand(f32::from_bits(1.0f32.to_bits() + 3), 1));
+        assert_eq!(x.key(), y.key());
+        merge(&[y], |_| false, [x].into_iter(), &mut out);
+        assert_eq!(out.iter().map(|c| c.keep).collect::<Vec<_>>(), vec![1, 0]);
     }
 }

@@ -111,7 +111,7 @@ fn stamp_of(st: &State, a: u32, b: u32) -> u32 {
 }
 
 fn entry(st: &State, a: u32, b: u32) -> Option<Entry> {
-    st.plan(a, b).map(|p| Entry { cost: p.cost as f32, a, b, stamp: stamp_of(st, a, b) })
+    st.plan(a, b).map(|(p, _)| Entry { cost: p.cost as f32, a, b, stamp: stamp_of(st, a, b) })
 }
 
 /// The exact, one-collapse-at-a-time loop: a heap of every live edge, cheapest first, with lazy
@@ -152,7 +152,7 @@ pub(super) fn run(
         if !st.is_live(e.a) || !st.is_live(e.b) {
             continue;
         }
-        let Some(plan) = st.plan(e.a, e.b) else { continue };
+        let Some((plan, _)) = st.plan(e.a, e.b) else { continue };
         let err = plan.err();
         if let Some(limit) = max_error {
             if err > limit {

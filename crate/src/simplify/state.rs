@@ -154,45 +154,10 @@ impl State {
         let alive: Vec<bool> = tris.iter().map(|t| !has_repeat(t)).collect();
         let live = alive.iter().filter(|&&a| a).count();
 
-        // Per-vertex triangle lists (CSR, as the start of `refs`).
-        let mut count = vec![0u32; nv];
-        for (tri, _) in tris.iter().zip(&alive).filter(|(_, &a)| a) {
-            for &v in tri {
-                count[v as usize] += 1;
-            }
-        }
-        let mut start = vec![0u32; nv];
-        let mut acc = 0u32;
-        for (s, &c) in start.iter_mut().zip(&count) {
-            *s = acc;
-            acc += c;
-        }
-        let mut refs = vec![0u32; acc as usize];
-        refs.reserve(acc as usize);
-        let mut fill = start.clone();
-        for (t, tri) in tris.iter().enumerate().filter(|&(t, _)| alive[t]) {
-            for &v in tri {
-                refs[fill[v as usize] as usize] = t as u32;
-                fill[v as usize] += 1;
-            }
-        }
-        drop(fill);
-
+        let (start, count, refs) = vertex_lists(&tris, &alive, nv);
         let out: Vec<Vec3> = order.vertex_old.iter().map(|&v| mesh.positions()[v as usize]).collect();
         let pos: Vec<DVec3> = out.iter().map(|&p| frame.inward(p)).collect();
-        let mut quad = vec![Quadric::default(); nv];
-        for (tri, _) in tris.iter().zip(&alive).filter(|(_, &a)| a) {
-            let [a, b, c] = tri.map(|v| pos[v as usize]);
-            let n = cross(a, b, c);
-            let len = n.length();
-            if len > 0.0 {
-                let u = n / len;
-                let q = Quadric::plane(u, -u.dot(a), len * 0.5, len * 0.5);
-                for &v in tri {
-                    quad[v as usize].add(&q);
-                }
-            }
-        }
+        let quad = face_quadrics(&pos, &tris, &alive);
         let cos_limit = max_normal_change_deg.to_radians().cos().min(1.0 - 1e-9);
         let compacted_refs = refs.len();
         let mut st = State {
@@ -227,46 +192,54 @@ impl State {
     }
 
     /// Vertex classes (see the module comment) and the border penalty planes: each vertex
-    /// gathers its live triangles once and counts, for every neighbour, the triangles they
-    /// share (one: a boundary edge; two of different parts: a part border; three or more:
-    /// non-manifold).
+    /// tallies, for every neighbour, the live triangles they share (one: a boundary edge; two
+    /// of different parts: a part border; three or more: non-manifold).
+    #[inline(never)]
     fn classify(&mut self, lock_border: bool) {
         let nv = self.pos.len();
-        let mut ring: Vec<(u32, u32, u32)> = Vec::with_capacity(32); // (neighbour, triangle, part)
-        let mut borders: Vec<u32> = Vec::with_capacity(8);
+        // Per neighbour of the vertex at hand (valid where `mark` has its stamp): the shared
+        // triangles' count, the first and the second of them.
+        let mut tally = vec![0u32; nv];
+        let mut first = vec![0u32; nv];
+        let mut second = vec![0u32; nv];
+        let mut ring: Vec<u32> = Vec::with_capacity(32);
+        let mut borders: Vec<(u32, u32)> = Vec::with_capacity(8);
+        // Stamps of its own (the vertex id: it runs once).
+        let mut mark = vec![u32::MAX; nv];
         for a in 0..nv as u32 {
+            let s = a;
             ring.clear();
-            let mut first_part = u32::MAX;
+            let mut parts = u32::MAX;
             let mut multi_part = false;
-            for &t in &self.refs[self.list(a)] {
-                let p = self.part[t as usize];
-                multi_part |= first_part != u32::MAX && p != first_part;
-                first_part = p;
-                for v in self.tris[t as usize] {
-                    if v != a {
-                        ring.push((v, t, p));
+            let (refs, tris, part) = (&self.refs[..], &self.tris[..], &self.part[..]);
+            for &t in &refs[self.start[a as usize] as usize..][..self.count[a as usize] as usize] {
+                let p = part[t as usize];
+                multi_part |= parts != u32::MAX && p != parts;
+                parts = p;
+                for v in tris[t as usize] {
+                    if v == a {
+                        continue;
+                    }
+                    let u = v as usize;
+                    if mark[u] != s {
+                        mark[u] = s;
+                        tally[u] = 1;
+                        first[u] = t;
+                        ring.push(v);
+                    } else {
+                        tally[u] += 1;
+                        second[u] = t;
                     }
                 }
             }
             let mut fixed = false;
             let mut border_edges = 0u32;
             borders.clear();
-            for (i, &(b, t, p)) in ring.iter().enumerate() {
-                // Each neighbour once: at its first occurrence.
-                if ring[..i].iter().any(|&(c, _, _)| c == b) {
-                    continue;
-                }
-                let mut n = 1;
-                let mut other = (t, p);
-                for &(c, t2, p2) in &ring[i + 1..] {
-                    if c == b {
-                        n += 1;
-                        other = (t2, p2);
-                    }
-                }
-                let border = match n {
+            for &b in &ring {
+                let u = b as usize;
+                let border = match tally[u] {
                     1 => true,
-                    2 => other.1 != p,
+                    2 => part[first[u] as usize] != part[second[u] as usize],
                     _ => {
                         fixed = true;
                         false
@@ -274,18 +247,17 @@ impl State {
                 };
                 if border {
                     border_edges += 1;
+                    // Each border edge's planes once, from its higher end.
                     if b < a {
-                        borders.push(b);
-                        borders.push(t);
-                        if n == 2 {
-                            borders.push(b);
-                            borders.push(other.0);
+                        borders.push((b, first[u]));
+                        if tally[u] == 2 {
+                            borders.push((b, second[u]));
                         }
                     }
                 }
             }
-            for pair in borders.chunks_exact(2) {
-                self.add_border_plane(a, pair[0], pair[1]);
+            for &(b, t) in &borders {
+                self.add_border_plane(a, b, t);
             }
             self.class[a as usize] = if fixed || (border_edges == 0 && multi_part) {
                 FIXED
@@ -388,15 +360,20 @@ impl State {
         n == 1 || (n == 2 && mixed)
     }
 
-    /// The collapse of edge `a`–`b` the classes allow, with its placement and cost; `None` if
-    /// they allow none.
+    /// The collapse of edge `a`–`b` the classes allow, with its placement and cost, and whether
+    /// keep moves (is placed) in it; `None` if they allow none.
     #[inline]
-    pub(super) fn plan(&self, a: u32, b: u32) -> Option<Plan> {
+    pub(super) fn plan(&self, a: u32, b: u32) -> Option<(Plan, bool)> {
         let (ca, cb) = (self.class[a as usize], self.class[b as usize]);
         if ca == FREE && cb == FREE {
-            return Some(self.plan_as(a, b, true));
+            return Some((self.plan_as(a, b, true), true));
         }
         self.plan_constrained(a, b, ca, cb)
+    }
+
+    /// Where `v` is now (the state's coordinates).
+    pub(super) fn position(&self, v: u32) -> DVec3 {
+        self.pos[v as usize]
     }
 
     #[inline]
@@ -412,7 +389,7 @@ impl State {
 
     /// [`State::plan`] when a border or fixed vertex is involved.
     #[inline(never)]
-    fn plan_constrained(&self, a: u32, b: u32, ca: u8, cb: u8) -> Option<Plan> {
+    fn plan_constrained(&self, a: u32, b: u32, ca: u8, cb: u8) -> Option<(Plan, bool)> {
         let (keep, remove, placed) = match (ca, cb) {
             (FREE, _) => (b, a, false),
             (_, FREE) => (a, b, false),
@@ -429,7 +406,7 @@ impl State {
             }
             _ => return None,
         };
-        Some(self.plan_as(keep, remove, placed))
+        Some((self.plan_as(keep, remove, placed), placed))
     }
 
     /// The plan with its placement snapped to the output's f32 grid (model units), in the
@@ -446,13 +423,20 @@ impl State {
     /// May triangle `tri` have its vertex `v` moved to `p`?
     #[inline]
     fn move_ok(&self, tri: [u32; 3], v: u32, p: DVec3) -> bool {
-        let c = tri.map(|i| self.pos[i as usize]);
-        let n_old = cross(c[0], c[1], c[2]);
-        let moved = tri.map(|i| if i == v { p } else { self.pos[i as usize] });
-        let n_new = cross(moved[0], moved[1], moved[2]);
-        let e = [moved[1] - moved[0], moved[2] - moved[1], moved[0] - moved[2]];
-        let longest = e[0].length_squared().max(e[1].length_squared()).max(e[2].length_squared());
+        // The other two corners in the triangle's cyclic order: [v, a, b] keeps its normal.
+        let (a, b) = if tri[0] == v {
+            (tri[1], tri[2])
+        } else if tri[1] == v {
+            (tri[2], tri[0])
+        } else {
+            (tri[0], tri[1])
+        };
+        let (a, b, o) = (self.pos[a as usize], self.pos[b as usize], self.pos[v as usize]);
+        let (pa, pb) = (a - p, b - p);
+        let n_new = pa.cross(pb);
+        let n_old = (a - o).cross(b - o);
         let nn = n_new.length_squared();
+        let longest = pa.length_squared().max(pb.length_squared()).max((b - a).length_squared());
         // Zero (or f32-noise) area: |n| = |e1||e2| sin θ, demand sin θ above 1e-6.
         if nn.is_nan() || nn <= 1e-12 * longest * longest {
             return false;
@@ -461,7 +445,7 @@ impl State {
         if no == 0.0 {
             return true;
         }
-        // n_old·n_new ≥ cos·|n_old||n_new| without the square root (cos > 0 below 90°).
+        // n_old·n_new ≥ cos·|n_old||n_new|, squared (no root; cos > 0 below 90°).
         let d = n_old.dot(n_new);
         let c2 = self.cos_limit * self.cos_limit * no * nn;
         if self.cos_limit >= 0.0 {
@@ -474,9 +458,10 @@ impl State {
     /// The live triangles of `v`'s list.
     fn gather(&self, v: u32, out: &mut Vec<Corner>) {
         out.clear();
+        let (tris, alive) = (&self.tris[..], &self.alive[..]);
         for &t in &self.refs[self.list(v)] {
-            if self.alive[t as usize] {
-                out.push((t, self.tris[t as usize]));
+            if alive[t as usize] {
+                out.push((t, tris[t as usize]));
             }
         }
     }
@@ -503,10 +488,11 @@ impl State {
     fn allowed(&mut self, plan: &Plan, kt: &[Corner], rt: &[Corner]) -> bool {
         let (k, r) = (plan.keep, plan.remove);
         let s = self.next_stamp(3);
+        let mark = &mut self.mark[..];
         // Neighbours of r.
         for (_, tri) in rt {
             for &v in tri {
-                self.mark[v as usize] = s;
+                mark[v as usize] = s;
             }
         }
         // Common neighbours (other than k, r themselves).
@@ -517,8 +503,8 @@ impl State {
                 shared += 1;
             }
             for &v in tri {
-                if v != k && v != r && self.mark[v as usize] == s {
-                    self.mark[v as usize] = s + 1;
+                if v != k && v != r && mark[v as usize] == s {
+                    mark[v as usize] = s + 1;
                     common += 1;
                 }
             }
@@ -531,8 +517,8 @@ impl State {
         let mut opp = [u32::MAX; 2];
         for (_, tri) in kt.iter().filter(|(_, tri)| tri.contains(&r)) {
             for &v in tri {
-                if v != k && v != r && self.mark[v as usize] == s + 1 {
-                    self.mark[v as usize] = s + 2;
+                if v != k && v != r && mark[v as usize] == s + 1 {
+                    mark[v as usize] = s + 2;
                     if opposite < 2 {
                         opp[opposite] = v;
                     }
@@ -573,20 +559,23 @@ impl State {
     fn apply(&mut self, plan: &Plan, out: Vec3, kt: &[Corner], rt: &[Corner]) {
         let (k, r) = (plan.keep, plan.remove);
         let start = self.refs.len() as u32;
+        let (refs, tris, alive) = (&mut self.refs, &mut self.tris[..], &mut self.alive[..]);
+        let mut died = 0;
         for &(t, tri) in kt {
             if tri.contains(&r) {
-                self.alive[t as usize] = false;
-                self.live -= 1;
+                alive[t as usize] = false;
+                died += 1;
             } else {
-                self.refs.push(t);
+                refs.push(t);
             }
         }
         for &(t, tri) in rt {
             if !tri.contains(&k) {
-                self.tris[t as usize] = tri.map(|v| if v == r { k } else { v });
-                self.refs.push(t);
+                tris[t as usize] = tri.map(|v| if v == r { k } else { v });
+                refs.push(t);
             }
         }
+        self.live -= died;
         self.start[k as usize] = start;
         self.count[k as usize] = self.refs.len() as u32 - start;
         self.count[r as usize] = 0;
@@ -640,6 +629,53 @@ impl State {
     }
 }
 
+/// Per-vertex lists of the live triangles (CSR: `refs[start[v]..][..count[v]]`), with room for
+/// as much again to append merged lists.
+#[inline(never)]
+fn vertex_lists(tris: &[[u32; 3]], alive: &[bool], nv: usize) -> (Vec<u32>, Vec<u32>, Vec<u32>) {
+    let mut count = vec![0u32; nv];
+    for (tri, _) in tris.iter().zip(alive).filter(|(_, &a)| a) {
+        for &v in tri {
+            count[v as usize] += 1;
+        }
+    }
+    let mut start = vec![0u32; nv];
+    let mut acc = 0u32;
+    for (s, &c) in start.iter_mut().zip(&count) {
+        *s = acc;
+        acc += c;
+    }
+    let mut refs = vec![0u32; acc as usize];
+    refs.reserve(acc as usize);
+    let mut fill = start.clone();
+    for (t, tri) in tris.iter().enumerate().filter(|&(t, _)| alive[t]) {
+        for &v in tri {
+            refs[fill[v as usize] as usize] = t as u32;
+            fill[v as usize] += 1;
+        }
+    }
+    (start, count, refs)
+}
+
+/// Each vertex's quadric: the planes of its live triangles, weighted by their areas.
+#[inline(never)]
+fn face_quadrics(pos: &[DVec3], tris: &[[u32; 3]], alive: &[bool]) -> Vec<Quadric> {
+    let mut quad = vec![Quadric::default(); pos.len()];
+    for (tri, _) in tris.iter().zip(alive).filter(|(_, &a)| a) {
+        let [a, b, c] = tri.map(|v| pos[v as usize]);
+        let n = cross(a, b, c);
+        let len = n.length();
+        if len > 0.0 {
+            let u = n / len;
+            let q = Quadric::plane(u, -u.dot(a), len * 0.5, len * 0.5);
+            for &v in tri {
+                quad[v as usize].add(&q);
+            }
+        }
+    }
+    quad
+}
+
 /// The order the state keeps vertices and triangles in: vertices along a Morton curve of their
 /// positions, triangles by their lowest vertex. Scanned meshes come in no useful order (a third
 /// of the armadillo's and the bunny's edges join vertices over a thousand apart in the file), so
@@ -656,6 +692,7 @@ struct Renumbering {
 }
 
 impl Renumbering {
+    #[inline(never)]
     fn spatial(mesh: &Mesh, bbox: &Aabb) -> Renumbering {
         let p = mesh.positions();
         let nv = p.len();
