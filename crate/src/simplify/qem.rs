@@ -7,7 +7,7 @@
 
 use super::collapse::{compact, has_repeat};
 use super::state::{Run, State};
-use super::{batched, heap, stop, Method, Options, Simplified};
+use super::{batched, heap, stop, Method, Options, Simplified, StopReason};
 use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::progress::Progress;
@@ -37,14 +37,14 @@ pub(super) fn simplify_with(
     let diag = bbox.diagonal();
     let target = count.unwrap_or(0);
     let live = mesh.triangles().iter().filter(|t| !has_repeat(t)).count();
-    let finish = |out: Mesh, reason: &str, collapses: usize, max_err: f64| Simplified {
+    let finish = |out: Mesh, reason: StopReason, collapses: usize, max_err: f64| Simplified {
         method: Method::Qem,
         triangles_in: n_in,
         triangles_out: out.triangles().len(),
         vertices_out: out.positions().len(),
         mesh: out,
         collapses,
-        stop: reason.to_string(),
+        stop: reason,
         max_error_estimate: max_err,
         stages: Vec::new(),
     };
