@@ -1,9 +1,10 @@
 //! Native timing/quality driver for the simplifier.
 //!
-//! `cargo run --release --example simplify -- FILE RATIO [OUT.obj] [--classic[=PASSES]] [--lock-border] [--trace]`
+//! `cargo run --release --example simplify -- FILE RATIO [OUT.obj] [--classic[=PASSES]] [--lock-border] [--max-error=E] [--trace]`
 //! prints the triangle counts, the stop reason, QEM's error estimate and the simplify time alone
 //! (best of a few runs; no I/O), and writes OUT.obj (plain `v`/`f`) for ../shared/tools/hausdorff.py.
-//! `--trace` first prints the CPU time spent in each progress stage of one run (one row per
+//! `--max-error=E` replaces the ratio by a bound E (relative to the bbox diagonal) and prints
+//! the distance the engine measured to hold it. `--trace` first prints the CPU time spent in each progress stage of one run (one row per
 //! report: the batched passes report once each), the profile a change should be judged by.
 
 use meshscope::simplify::{self, Method, Options, Target};
@@ -27,6 +28,8 @@ fn main() {
             options.passes = rest.strip_prefix('=').map(|p| p.parse().expect("passes"));
         } else if *f == "--lock-border" {
             options.lock_border = true;
+        } else if let Some(e) = f.strip_prefix("--max-error=") {
+            options.target = Target { max_error: Some(e.parse().expect("max error")), ..Target::NONE };
         }
     }
     if flags.iter().any(|f| *f == "--trace") {
@@ -75,6 +78,13 @@ fn main() {
         best_cpu,
         r.triangles_in as f64 / best_cpu / 1e3
     );
+    if let Some(d) = r.measured_error {
+        println!(
+            "  measured (two-sided sampled, as the report): max {:.4}% mean {:.5}%",
+            100.0 * d.max,
+            100.0 * d.mean
+        );
+    }
     for s in &r.stages {
         println!(
             "  pass {}: {} triangles ({:.1}%), folds {}, non-manifold edges created {}",

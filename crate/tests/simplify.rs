@@ -388,18 +388,64 @@ fn classic_runs_passes_until_the_ratio() {
 }
 
 #[test]
-fn qem_is_deterministic_and_max_error_stops_in_order() {
+fn qem_is_deterministic_and_max_error_is_a_bound_on_the_measured_distance() {
     let m = noisy_torus(40, 24, 7);
     let a = run(&m, &qem(0.2));
     let b = run(&m, &qem(0.2));
     assert_eq!(a.mesh.triangles(), b.mesh.triangles());
     assert_eq!(a.mesh.positions(), b.mesh.positions());
-    // A max-error target at the error the ratio run reached stops no later than it.
-    let o = Options { target: Target { max_error: Some(a.max_error_estimate), ..Target::NONE }, ..Options::default() };
-    let e = run(&m, &o);
-    check_output(&m, &e, true);
-    assert!(e.max_error_estimate <= a.max_error_estimate);
-    assert!(e.triangles_out <= a.triangles_out + a.triangles_out / 10, "{} vs {}", e.triangles_out, a.triangles_out);
+    // Asked for the distance the ratio run reached, the result is measured within it (QEM's
+    // estimate of that run is well under it: a bound on the estimate would not be one).
+    let da = measured(&m, &a.mesh);
+    assert!(a.max_error_estimate < da.max, "{} vs {}", a.max_error_estimate, da.max);
+    let mut left = 0;
+    for bound in [da.max, da.max / 3.0] {
+        let o = Options { target: Target { max_error: Some(bound), ..Target::NONE }, ..Options::default() };
+        let e = run(&m, &o);
+        check_output(&m, &e, true);
+        let reported = e.measured_error.expect("a max-error target is measured");
+        assert_eq!(measured(&m, &e.mesh), reported, "the engine's figure is the report's measure");
+        assert!(reported.max <= bound, "{} over {bound}", reported.max);
+        // It simplifies as far as the bound lets it: about as far as the ratio run at that
+        // distance, further than at a third of it.
+        assert!(
+            e.triangles_out > left && e.triangles_out < m.triangles().len(),
+            "bound {bound}: {} left",
+            e.triangles_out
+        );
+        if left == 0 {
+            assert!(e.triangles_out < 2 * a.triangles_out, "{} vs {}", e.triangles_out, a.triangles_out);
+        }
+        left = e.triangles_out;
+    }
+}
+
+/// The report's measure for meshes under 20,000 triangles (`distance_samples`' floor).
+fn measured(a: &Mesh, b: &Mesh) -> meshscope::distance::Distance {
+    use meshscope::bvh::sah::Bvh;
+    meshscope::distance::surface_distance(a, &Bvh::build(a), b, &Bvh::build(b), 20_000)
+}
+
+#[test]
+fn max_error_holds_on_a_cad_part_and_a_scan() {
+    // Before measuring, 0.1% / 0.3% asked gave 0.29% / 0.96% on the 100k scan, up to 5.8× on
+    // fandisk. (armadillo-100k takes a second in debug builds per bound: fandisk here, both in
+    // the report.)
+    let Some(m) = load("fandisk.obj") else { return };
+    for bound in [0.001, 0.003] {
+        let o = Options { target: Target { max_error: Some(bound), ..Target::NONE }, ..Options::default() };
+        let r = run(&m, &o);
+        check_output(&m, &r, true);
+        assert_eq!(r.stop, stop::MAX_ERROR_REACHED);
+        let d = r.measured_error.unwrap();
+        assert!(d.max <= bound, "fandisk at {bound}: measured {}", d.max);
+        assert!(r.triangles_out < m.triangles().len() / 5, "fandisk at {bound}: {} left", r.triangles_out);
+        let abs = Options {
+            target: Target { max_error_absolute: Some(bound * m.bbox().diagonal()), ..Target::NONE },
+            ..Options::default()
+        };
+        assert_eq!(run(&m, &abs).mesh.triangles(), r.mesh.triangles(), "absolute = relative × diagonal");
+    }
 }
 
 #[test]

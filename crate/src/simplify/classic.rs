@@ -151,6 +151,7 @@ pub(crate) fn run_passes(
         collapses: stages.iter().map(|s| s.collapses).sum(),
         stop: reason,
         max_error_estimate: 0.0,
+        measured_error: None,
         stages,
     };
     Ok((simplified, ms))

@@ -11,13 +11,15 @@
 //! triangle kept, the same `parts()`), so the caller keeps the original.
 //!
 //! Targets (`Target`): `ratio` of the input triangles, an absolute `triangles` count, and
-//! `max_error` (QEM's own error estimate relative to the bbox diagonal) or `max_error_absolute`
-//! (the same in model units); when several are given, the first reached stops. Arguments that make no sense (a ratio outside [0, 1] or not finite,
+//! `max_error` (relative to the bbox diagonal) or `max_error_absolute` (model units): a bound on
+//! the two-sided sampled distance to the input, held by measurement (`bound.rs`); when several
+//! are given, the first reached stops. Arguments that make no sense (a ratio outside [0, 1] or not finite,
 //! a negative or non-finite `max_error`, no target at all) are `Error::InvalidArgument`. Targets
 //! that cannot be reached are not errors: a target of 0 triangles runs until the guards stop,
 //! a target at or above the input returns the input (compacted) unchanged; `stop` says which.
 
 mod batched;
+mod bound;
 pub(crate) mod classic;
 mod collapse;
 mod heap;
@@ -104,7 +106,8 @@ pub struct Target {
     pub ratio: Option<f64>,
     /// Triangle count to reach.
     pub triangles: Option<usize>,
-    /// Largest allowed QEM error estimate, relative to the bbox diagonal (qem only).
+    /// Largest allowed error, relative to the bbox diagonal (qem only): the result's
+    /// two-sided sampled distance to the input (the report's measure) stays at or under it.
     pub max_error: Option<f64>,
     /// The same in model units (qem only); with both, the smaller bound holds.
     pub max_error_absolute: Option<f64>,
@@ -194,6 +197,10 @@ pub struct Simplified {
     /// QEM's own estimate: sqrt(largest area-normalised quadric error of a collapse) / bbox
     /// diagonal. 0 for classic (measure with a surface distance instead).
     pub max_error_estimate: f64,
+    /// With a max-error target (qem): the two-sided sampled distance to the input, relative to
+    /// its bbox diagonal, as the engine measured it to hold the bound (`bound.rs`; the report's
+    /// own measure, so `max` ≤ the bound asked). `None` without one: then only the estimate.
+    pub measured_error: Option<crate::distance::Distance>,
     /// One per classic pass (empty for qem).
     pub stages: Vec<Stage>,
 }

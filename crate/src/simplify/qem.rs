@@ -7,7 +7,7 @@
 
 use super::collapse::{compact, has_repeat};
 use super::state::{Run, State};
-use super::{batched, heap, stop, Method, Options, Simplified, StopReason};
+use super::{batched, bound, heap, stop, Method, Options, Simplified, StopReason};
 use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::progress::Progress;
@@ -46,6 +46,7 @@ pub(super) fn simplify_with(
         collapses,
         stop: reason,
         max_error_estimate: max_err,
+        measured_error: None,
         stages: Vec::new(),
     };
     if count.is_some_and(|c| c >= live) && options.target.max_error.is_none() {
@@ -54,10 +55,16 @@ pub(super) fn simplify_with(
         return Ok(finish(out, stop::AT_OR_ABOVE_INPUT, 0, 0.0));
     }
     progress.report("quadrics", 0.0)?;
-    let mut st = State::new(mesh, &bbox, options.lock_border, &[], options.max_normal_change_deg);
+    let locked = options.locked_vertices.as_deref().unwrap_or(&[]);
+    let mut st = State::new(mesh, &bbox, options.lock_border, locked, options.max_normal_change_deg);
     // Errors inside are in the state's units: relative ones scale by its diagonal.
     let diag_in = st.frame.length_in(diag);
     let max_error = options.target.max_error.map(|e| e * diag_in);
+    // A max-error target is held by measurement (`bound.rs`): log the run, keep its start.
+    let fresh = max_error.map(|_| {
+        st.log = Some(Vec::new());
+        st.clone()
+    });
     let mut run = Run { collapses: 0, max_err: 0.0, skipped_for_error: false, live_in: live };
     if heap_below.is_finite() && count.is_none_or(|_| (target as f64 * heap_below) < live as f64) {
         // Batched passes down to `heap_below` × the count target (or until they stall), then
@@ -66,9 +73,17 @@ pub(super) fn simplify_with(
         batched::passes(&mut st, switch, target, max_error, progress, &mut run)?;
     }
     let reason = heap::run(&mut st, count.map(|_| target), max_error, progress, &mut run)?;
+    if let (Some(fresh), Some(limit)) = (fresh, options.target.max_error) {
+        let held = bound::hold(mesh, fresh, st, limit, diag_in, progress)?;
+        let reason = if held.collapses < run.collapses { stop::MAX_ERROR_REACHED } else { reason };
+        let max_err = if diag_in > 0.0 { held.max_err / diag_in } else { 0.0 };
+        let mut r = finish(held.mesh, reason, held.collapses, max_err);
+        r.measured_error = Some(held.distance);
+        return Ok(r);
+    }
     progress.report("compacting", 1.0)?;
     let max_err = if diag_in > 0.0 { run.max_err / diag_in } else { 0.0 };
-    Ok(finish(st.into_mesh(mesh), reason, run.collapses, max_err))
+    Ok(finish(st.to_mesh(mesh), reason, run.collapses, max_err))
 }
 
 #[cfg(test)]

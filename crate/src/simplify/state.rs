@@ -101,6 +101,17 @@ impl Frame {
     }
 }
 
+/// One collapse as applied, for a replay: `remove` into `keep`, which moved to `out` (model
+/// units), with its error estimate (the state's units).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Logged {
+    pub(super) keep: u32,
+    pub(super) remove: u32,
+    pub(super) out: Vec3,
+    pub(super) err: f32,
+}
+
+#[derive(Clone)]
 pub(super) struct State {
     /// Positions, normalised; each the image of `out`'s f32 position.
     pos: Vec<DVec3>,
@@ -130,6 +141,8 @@ pub(super) struct State {
     /// Scratch for [`State::try_collapse`]: the live triangles of keep and remove.
     keep_tris: Vec<Corner>,
     remove_tris: Vec<Corner>,
+    /// Every collapse applied, in order, when asked for (`bound.rs` replays prefixes of it).
+    pub(super) log: Option<Vec<Logged>>,
 }
 
 impl State {
@@ -181,6 +194,7 @@ impl State {
             order,
             keep_tris: Vec::with_capacity(32),
             remove_tris: Vec::with_capacity(32),
+            log: None,
         };
         st.classify(lock_border);
         for &v in locked {
@@ -477,10 +491,26 @@ impl State {
         let ok = self.allowed(&plan, &kt, &rt);
         if ok {
             self.apply(&plan, out, &kt, &rt);
+            if let Some(log) = &mut self.log {
+                log.push(Logged { keep: plan.keep, remove: plan.remove, out, err: plan.err() as f32 });
+            }
         }
         self.keep_tris = kt;
         self.remove_tris = rt;
         ok
+    }
+
+    /// Applies a collapse this state's log recorded (on a state where the same collapses led up
+    /// to it): the guards held then, on the same mesh, so they are not checked again.
+    pub(super) fn replay(&mut self, c: &Logged) {
+        let plan = Plan { keep: c.keep, remove: c.remove, pos: self.frame.inward(c.out), cost: 0.0, weight: 0.0 };
+        let mut kt = std::mem::take(&mut self.keep_tris);
+        let mut rt = std::mem::take(&mut self.remove_tris);
+        self.gather(plan.keep, &mut kt);
+        self.gather(plan.remove, &mut rt);
+        self.apply(&plan, c.out, &kt, &rt);
+        self.keep_tris = kt;
+        self.remove_tris = rt;
     }
 
     /// All the guards (see the module comment); `kt` and `rt` are the live triangles of keep
@@ -613,7 +643,7 @@ impl State {
 
     /// The simplified mesh: live triangles in the input's order, over the vertices they use (in
     /// the input's order).
-    pub(super) fn into_mesh(self, mesh: &Mesh) -> Mesh {
+    pub(super) fn to_mesh(&self, mesh: &Mesh) -> Mesh {
         let mut pos = mesh.positions().to_vec();
         for (new, &old) in self.order.vertex_old.iter().enumerate() {
             pos[old as usize] = self.out[new];
@@ -682,6 +712,7 @@ fn face_quadrics(pos: &[DVec3], tris: &[[u32; 3]], alive: &[bool]) -> Vec<Quadri
 /// each step of a walk over the surface missed the cache; in this order a vertex's neighbours,
 /// their quadrics and their triangles mostly sit a few cache lines away. Invisible outside:
 /// the output is in the input's order.
+#[derive(Clone)]
 struct Renumbering {
     /// Internal vertex id → the mesh's.
     vertex_old: Vec<u32>,
