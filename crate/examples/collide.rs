@@ -113,6 +113,33 @@ fn main() {
             trees = Some((ta, tb));
         }
         let (ta, tb) = trees.unwrap();
+        // Resident bytes per triangle: the mesh's arrays (positions, triangles, part and
+        // material ids), the SAH tree, a 12-level 2012 tree.
+        for (name, m, t) in [(fa, &a, &ta), (fb, &b, &tb)] {
+            let n = m.triangles().len() as f64;
+            let mesh = (m.positions().len() * 12 + m.triangles().len() * 12 + m.triangle_parts().len() * 4 + m.triangle_materials().len() * 4) as f64;
+            let levels = LevelTree::build(m, 12, Split::Varying, Fit::Shrunk).expect("at most 12 levels").heap_bytes() as f64;
+            println!(
+                "  {name}: bytes per triangle: mesh {:.1} (positions {:.1}), SAH tree {:.1} (nodes {:.1}, ids 4, corners 36), 12-level tree {:.1}",
+                mesh / n,
+                m.positions().len() as f64 * 12.0 / n,
+                t.heap_bytes() as f64 / n,
+                t.node_count() as f64 * 32.0 / n,
+                levels / n
+            );
+        }
+        // The 2012 level trees (12 levels, shrunk boxes), both models, best of three.
+        for split in [Split::Varying, Split::Fixed] {
+            let mut best = f64::INFINITY;
+            for _ in 0..3 {
+                let t = Timer::now();
+                let la = LevelTree::build(&a, 12, split, Fit::Shrunk).expect("at most 12 levels");
+                let lb = LevelTree::build(&b, 12, split, Fit::Shrunk).expect("at most 12 levels");
+                best = best.min(ms(t));
+                std::hint::black_box((la, lb));
+            }
+            println!("  level trees (12 levels, {split:?}, shrunk), both: {best:.1} ms");
+        }
         // Blocks of 10 queries timed together (CPU time is coarse per call); the best block.
         // The thread CPU clock advances in scheduler ticks, so the mean over all blocks is the
         // precise figure; the fastest block by wall time is printed beside it.
@@ -150,8 +177,8 @@ fn main() {
             for split in [Split::Fixed, Split::Varying] {
                 for levels in 0..=12u32 {
                     let t = Timer::now();
-                    let la = LevelTree::build(&a, levels, split, Fit::Shrunk);
-                    let lb = LevelTree::build(&b, levels, split, Fit::Shrunk);
+                    let la = LevelTree::build(&a, levels, split, Fit::Shrunk).expect("at most 12 levels");
+                    let lb = LevelTree::build(&b, levels, split, Fit::Shrunk).expect("at most 12 levels");
                     let build = ms(t);
                     let work = estimate(&a, &la, &b, &lb, pose_b);
                     if work > 4e8 {
@@ -163,7 +190,7 @@ fn main() {
                     let mut c = None;
                     for _ in 0..n {
                         let t = Timer::now();
-                        c = Some(classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b));
+                        c = Some(classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b, levels));
                         qt.push(ms(t));
                     }
                     let c = c.unwrap();

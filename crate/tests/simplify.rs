@@ -422,7 +422,7 @@ fn qem_is_deterministic_and_max_error_is_a_bound_on_the_measured_distance() {
 
 /// The report's measure for meshes under 20,000 triangles (`distance_samples`' floor).
 fn measured(a: &Mesh, b: &Mesh) -> meshscope::distance::Distance {
-    use meshscope::bvh::sah::Bvh;
+    use meshscope::bvh::Bvh;
     meshscope::distance::surface_distance(a, &Bvh::build(a), b, &Bvh::build(b), 20_000)
 }
 

@@ -68,8 +68,6 @@ pub struct Bvh {
     pub(super) tri_ids: Vec<u32>,
     /// Corners of each leaf-order slot (a copy of the mesh's, for locality).
     pub(super) corners: Vec<[Vec3; 3]>,
-    /// Box (min, max) of each leaf-order slot's triangle, for the per-triangle culls.
-    pub(super) tri_boxes: Vec<[Vec3; 2]>,
 }
 
 impl Bvh {
@@ -97,9 +95,12 @@ impl Bvh {
         &self.corners
     }
 
-    /// Box `[min, max]` of each leaf-order slot's triangle.
-    pub fn leaf_boxes(&self) -> &[[Vec3; 2]] {
-        &self.tri_boxes
+    /// Bytes the tree holds: nodes, leaf-order ids and corners (about 24 + 4 + 36 per triangle
+    /// with the default costs).
+    pub fn heap_bytes(&self) -> usize {
+        self.nodes.capacity() * std::mem::size_of::<Node>()
+            + self.tri_ids.capacity() * 4
+            + self.corners.capacity() * std::mem::size_of::<[Vec3; 3]>()
     }
 
     /// Depth of the deepest leaf (root = 0).

@@ -13,7 +13,7 @@ use super::builder::Builder;
 use super::{mirrors, placed_normal, placed_positions, text_lines, truncated};
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use glam::{DMat4, Vec3};
 use std::fmt::Write as _;
 
@@ -288,7 +288,7 @@ impl<'a> Reader<'a> {
 /// Counts one element instance, reporting every 65,536.
 fn tick(progress: &mut Progress, done: &mut usize, total: f64) -> Result<()> {
     if (*done).is_multiple_of(65536) {
-        progress.report("parsing", *done as f64 / total)?;
+        progress.report(ProgressStage::Parsing, *done as f64 / total)?;
     }
     *done += 1;
     Ok(())
@@ -504,7 +504,7 @@ pub fn read(bytes: &[u8], progress: &mut Progress) -> Result<(Mesh, Vec<String>)
             }
         }
     }
-    progress.report("parsing", 1.0)?;
+    progress.report(ProgressStage::Parsing, 1.0)?;
     if short_faces > 0 {
         warnings.push(format!("skipped faces with fewer than 3 vertices: {short_faces}"));
     }

@@ -18,11 +18,11 @@
 //! measurements in all.
 
 use super::state::{Logged, State};
-use crate::bvh::sah::Bvh;
+use crate::bvh::Bvh;
 use crate::distance::{surface_distance, Distance};
 use crate::error::Result;
 use crate::mesh::Mesh;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 use crate::workspace::simplify::distance_samples;
 
 /// Measurements at most (each one a replay, a BVH of the result and two sampled directions).
@@ -77,7 +77,7 @@ pub(super) fn hold(
         max_err: if n > 0 { estimate[n - 1] * diag_in } else { 0.0 },
     };
 
-    progress.report("measuring error", 0.0)?;
+    progress.report(ProgressStage::MeasuringError, 0.0)?;
     let (out, d) = measure(&done);
     if d.max <= limit {
         return Ok(held(out, log.len(), d));
@@ -92,7 +92,7 @@ pub(super) fn hold(
         if hi - lo <= 1 {
             break;
         }
-        progress.report("measuring error", probe as f64 / PROBES as f64)?;
+        progress.report(ProgressStage::MeasuringError, probe as f64 / PROBES as f64)?;
         let mid = lo + (hi - lo) / 2;
         let predicted = ratio.map(|r| estimate.partition_point(|&e| e * r <= limit * AIM));
         // A prediction that would repeat the last side's move is not trusted twice in a row.
@@ -118,7 +118,7 @@ pub(super) fn hold(
             last_side = Some(false);
         }
     }
-    progress.report("measuring error", 1.0)?;
+    progress.report(ProgressStage::MeasuringError, 1.0)?;
     Ok(match best {
         Some((out, d)) => held(out, lo, d),
         None => held(lo_state.to_mesh(mesh), 0, Distance { max: 0.0, mean: 0.0 }),

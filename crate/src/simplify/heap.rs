@@ -10,7 +10,7 @@
 use super::state::{Run, State};
 use super::{stop, StopReason};
 use crate::error::Result;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 
 /// A heap entry, 16 bytes (the heap is the hot, cache-missing structure): smallest cost
 /// first. `stamp` is the sum of both vertices' versions when pushed: versions only grow, so
@@ -127,7 +127,7 @@ pub(super) fn run(
         return Ok(stop::TARGET_REACHED);
     }
     st.compact_refs();
-    progress.report("edge heap", 0.0)?;
+    progress.report(ProgressStage::EdgeHeap, 0.0)?;
     let mut entries: Vec<Entry> = Vec::with_capacity(st.live * 3 / 2 + 8);
     let mut neighbours: Vec<u32> = Vec::with_capacity(64);
     for v in 0..st.vertices() {
@@ -175,7 +175,7 @@ pub(super) fn run(
             }
         }
         if local.is_multiple_of(4096) {
-            progress.report("collapsing", (run.live_in - st.live) as f64 / span)?;
+            progress.report(ProgressStage::Collapsing, (run.live_in - st.live) as f64 / span)?;
             st.maybe_compact_refs();
         }
         // Drop stale entries when they outnumber the live edges (about 1.5 per triangle):

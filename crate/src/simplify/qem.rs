@@ -10,7 +10,7 @@ use super::state::{Run, State};
 use super::{batched, bound, heap, stop, Method, Options, Simplified, StopReason};
 use crate::error::Result;
 use crate::mesh::Mesh;
-use crate::progress::Progress;
+use crate::progress::{Progress, ProgressStage};
 
 pub(crate) fn simplify(
     mesh: &Mesh,
@@ -54,7 +54,7 @@ pub(super) fn simplify_with(
         let out = compact(mesh, mesh.positions(), mesh.triangles(), &alive);
         return Ok(finish(out, stop::AT_OR_ABOVE_INPUT, 0, 0.0));
     }
-    progress.report("quadrics", 0.0)?;
+    progress.report(ProgressStage::Quadrics, 0.0)?;
     let locked = options.locked_vertices.as_deref().unwrap_or(&[]);
     let mut st = State::new(mesh, &bbox, options.lock_border, locked, options.max_normal_change_deg);
     // Errors inside are in the state's units: relative ones scale by its diagonal.
@@ -81,7 +81,7 @@ pub(super) fn simplify_with(
         r.measured_error = Some(held.distance);
         return Ok(r);
     }
-    progress.report("compacting", 1.0)?;
+    progress.report(ProgressStage::Compacting, 1.0)?;
     let max_err = if diag_in > 0.0 { run.max_err / diag_in } else { 0.0 };
     Ok(finish(st.to_mesh(mesh), reason, run.collapses, max_err))
 }
