@@ -420,31 +420,38 @@ fn qem_is_deterministic_and_max_error_is_a_bound_on_the_measured_distance() {
     }
 }
 
-/// The report's measure for meshes under 20,000 triangles (`distance_samples`' floor).
+/// The report's measure (`distance_samples`: the larger triangle count within the sampling
+/// limits), with fresh trees.
 fn measured(a: &Mesh, b: &Mesh) -> meshscope::distance::Distance {
     use meshscope::bvh::Bvh;
-    meshscope::distance::surface_distance(a, &Bvh::build(a), b, &Bvh::build(b), 20_000)
+    let s = meshscope::schema::DEFAULTS.sampling;
+    let samples = a.triangles().len().max(b.triangles().len()).clamp(s.distance_samples_min, s.distance_samples_max);
+    meshscope::distance::surface_distance(a, &Bvh::build(a), b, &Bvh::build(b), samples)
 }
 
 #[test]
 fn max_error_holds_on_a_cad_part_and_a_scan() {
     // Before measuring, 0.1% / 0.3% asked gave 0.29% / 0.96% on the 100k scan, up to 5.8× on
-    // fandisk. (armadillo-100k takes a second in debug builds per bound: fandisk here, both in
-    // the report.)
-    let Some(m) = load("fandisk.obj") else { return };
-    for bound in [0.001, 0.003] {
-        let o = Options { target: Target { max_error: Some(bound), ..Target::NONE }, ..Options::default() };
-        let r = run(&m, &o);
-        check_output(&m, &r, true);
-        assert_eq!(r.stop, stop::MAX_ERROR_REACHED);
-        let d = r.measured_error.unwrap();
-        assert!(d.max <= bound, "fandisk at {bound}: measured {}", d.max);
-        assert!(r.triangles_out < m.triangles().len() / 5, "fandisk at {bound}: {} left", r.triangles_out);
-        let abs = Options {
-            target: Target { max_error_absolute: Some(bound * m.bbox().diagonal()), ..Target::NONE },
-            ..Options::default()
-        };
-        assert_eq!(run(&m, &abs).mesh.triangles(), r.mesh.triangles(), "absolute = relative × diagonal");
+    // fandisk. The result must also simplify: well under half the triangles at either bound.
+    for name in ["fandisk.obj", "armadillo-100k.obj"] {
+        let Some(m) = load(name) else { return };
+        for bound in [0.001, 0.003] {
+            let o = Options { target: Target { max_error: Some(bound), ..Target::NONE }, ..Options::default() };
+            let r = run(&m, &o);
+            check_output(&m, &r, true);
+            assert_eq!(r.stop, stop::MAX_ERROR_REACHED);
+            let d = r.measured_error.unwrap();
+            assert!(d.max <= bound, "{name} at {bound}: measured {}", d.max);
+            assert_eq!(measured(&m, &r.mesh), d, "{name}: the report's measure");
+            assert!(r.triangles_out < m.triangles().len() / 2, "{name} at {bound}: {} left", r.triangles_out);
+            if name == "fandisk.obj" {
+                let abs = Options {
+                    target: Target { max_error_absolute: Some(bound * m.bbox().diagonal()), ..Target::NONE },
+                    ..Options::default()
+                };
+                assert_eq!(run(&m, &abs).mesh.triangles(), r.mesh.triangles(), "absolute = relative × diagonal");
+            }
+        }
     }
 }
 

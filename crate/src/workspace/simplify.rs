@@ -74,6 +74,14 @@ pub struct SimplifyReport {
     pub max_error_estimate: f64,
     /// Two-sided sampled distance to the original, relative to its bbox diagonal.
     pub error: Distance,
+    /// With a max-error target (qem): the bound asked, relative to the bbox diagonal of the
+    /// mesh simplified (the absolute one converted). `null` without one.
+    pub max_error_bound: Option<f64>,
+    /// Whether the bound only estimates `error`: true when the level was made from another
+    /// level (the engine held the bound against that level, and `error` is measured to the
+    /// original); false when the engine measured exactly what `error` measures, so
+    /// `error.max ≤ maxErrorBound`.
+    pub bound_is_estimate: bool,
     /// Milliseconds spent simplifying (not measuring).
     pub ms: f64,
     /// One per classic pass (empty for qem).
@@ -140,7 +148,12 @@ impl Workspace {
             progress.report(ProgressStage::MeasuringError, (k + 1) as f64 / last as f64)?;
         }
         let mesh = &result.mesh;
-        let error = surface_distance(ref_mesh, &ref_bvh, mesh, &Bvh::build(mesh), distance_samples(ref_mesh, mesh));
+        // A bound held against the original was measured exactly so (the same meshes, samples
+        // and seeds): that figure is the level's error.
+        let error = match result.measured_error {
+            Some(d) if original == id => d,
+            _ => surface_distance(ref_mesh, &ref_bvh, mesh, &Bvh::build(mesh), distance_samples(ref_mesh, mesh)),
+        };
         progress.report(ProgressStage::MeasuringError, 1.0)?;
         drop(ref_bvh);
 
@@ -157,6 +170,10 @@ impl Workspace {
                 non_manifold_created: s.non_manifold_created,
             })
             .collect();
+        let max_error_bound = match result.method {
+            Method::Qem => simplify::relative_max_error(source.mesh(), &options.target),
+            Method::Classic => None,
+        };
         let name = self.level_name(id, result.method, result.triangles_out)?;
         let report = SimplifyReport {
             id: 0,
@@ -172,6 +189,8 @@ impl Workspace {
             stop_note: result.stop.to_string(),
             max_error_estimate: result.max_error_estimate,
             error,
+            max_error_bound,
+            bound_is_estimate: max_error_bound.is_some() && original != id,
             ms,
             stages,
         };
@@ -265,6 +284,22 @@ mod tests {
         assert_eq!(ws.original_of(l2).unwrap(), a);
         let (_, r3) = ws.simplify(l2, &ratio(0.5), &mut Progress::none()).unwrap();
         assert_eq!((r3.original, r3.original_triangles), (a, r1.triangles_in));
+    }
+
+    #[test]
+    fn a_max_error_level_reports_its_bound_and_whether_it_is_held_or_estimated() {
+        let mut ws = Workspace::new();
+        let a = load(&mut ws, 48, 24);
+        let bound = |e: f64| Options { target: Target { max_error: Some(e), ..Target::NONE }, ..Options::default() };
+        let (l1, r1) = ws.simplify(a, &bound(0.004), &mut Progress::none()).unwrap();
+        assert_eq!((r1.max_error_bound, r1.bound_is_estimate), (Some(0.004), false));
+        assert!(r1.error.max <= 0.004 && r1.triangles_out < r1.triangles_in, "{r1:?}");
+        assert_eq!(ws.surface_distance(a, l1, None).unwrap(), r1.error, "the engine's figure is the report's measure");
+        // From a level, the bound is held against that level: to the original it is an estimate.
+        let (_, r2) = ws.simplify(l1, &bound(0.004), &mut Progress::none()).unwrap();
+        assert_eq!((r2.max_error_bound, r2.bound_is_estimate), (Some(0.004), true));
+        let (_, r3) = ws.simplify(a, &ratio(0.5), &mut Progress::none()).unwrap();
+        assert_eq!((r3.max_error_bound, r3.bound_is_estimate), (None, false));
     }
 
     #[test]

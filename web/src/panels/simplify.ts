@@ -322,6 +322,12 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
         report.id,
         `${count(report.trianglesOut)} triangles (${((100 * report.trianglesOut) / total).toFixed(1)}% of ${count(report.originalTriangles)}), ` +
           `error max ${pct(report.error.max)} / mean ${pct(report.error.mean)} of the diagonal, ${num(report.ms)} ms` +
+          // The bound is held by the core's own measure, unless the level came from another level.
+          (report.maxErrorBound == null
+            ? ''
+            : report.boundIsEstimate
+              ? ` — bound ${pct(report.maxErrorBound)} held against the source level only (an estimate here)`
+              : ` — within the bound ${pct(report.maxErrorBound)} (measured)`) +
           (report.stop === 'target-reached' || report.stop === 'passes-done' ? '' : ` — ${report.stopNote}`),
         'done',
         report.trianglesOut,
