@@ -521,3 +521,115 @@ fn scale_and_offset_change_nothing_but_the_units() {
         );
     }
 }
+
+/// A flat `n`×`n` quad grid in z = 0 as OBJ text, with `vn 0 0 1` on every corner and UVs in
+/// two charts split at x = n/2 (a seam): the left half maps (x, y) → (x, y) / n, the right half
+/// (x, y) → (x / n + 1, y / n), so every corner's UV is a known linear function of its position
+/// and chart.
+fn seamed_grid_obj(n: usize) -> String {
+    let mut s = String::from("vn 0 0 1\n");
+    for y in 0..=n {
+        for x in 0..=n {
+            s += &format!("v {x} {y} 0\n");
+        }
+    }
+    // vt per (x, y, chart): chart 0 for x ≤ n/2, chart 1 for x ≥ n/2.
+    let h = n / 2;
+    let vt = |x: usize, y: usize, c: usize| {
+        if c == 0 {
+            y * (h + 1) + x
+        } else {
+            (n + 1) * (h + 1) + y * (n - h + 1) + (x - h)
+        }
+    };
+    for y in 0..=n {
+        for x in 0..=h {
+            s += &format!("vt {} {}\n", x as f64 / n as f64, y as f64 / n as f64);
+        }
+    }
+    for y in 0..=n {
+        for x in h..=n {
+            s += &format!("vt {} {}\n", x as f64 / n as f64 + 1.0, y as f64 / n as f64);
+        }
+    }
+    let v = |x: usize, y: usize| y * (n + 1) + x + 1;
+    for y in 0..n {
+        for x in 0..n {
+            let c = usize::from(x >= h);
+            let corner = |x: usize, y: usize| format!("{}/{}/1", v(x, y), vt(x, y, c) + 1);
+            s += &format!("f {} {} {}\n", corner(x, y), corner(x + 1, y), corner(x + 1, y + 1));
+            s += &format!("f {} {} {}\n", corner(x, y), corner(x + 1, y + 1), corner(x, y + 1));
+        }
+    }
+    s
+}
+
+fn obj_mesh(text: &str) -> Mesh {
+    meshscope::obj::load(text.as_bytes(), &MaterialLibraries::default(), &mut Progress::none()).unwrap().mesh
+}
+
+#[test]
+fn uvs_and_normals_survive_simplify_interpolated_with_the_seam_kept() {
+    let n = 24;
+    let m = obj_mesh(&seamed_grid_obj(n));
+    assert!(m.uvs().is_some() && m.file_normals().is_some());
+    let h = (n / 2) as f32;
+    // Permissive collapses cross the seam (a triangle then spans both charts): it only has to
+    // simplify at least as far and still carry the attributes.
+    let loose = run(&m, &Options { permissive: true, ..qem(0.05) });
+    check_output(&m, &loose, true);
+    assert!(loose.mesh.uvs().is_some() && loose.mesh.file_normals().is_some());
+    assert!(loose.triangles_out <= run(&m, &qem(0.05)).triangles_out);
+    {
+        let r = run(&m, &qem(0.25));
+        check_output(&m, &r, true);
+        assert!(r.triangles_out < m.triangles().len() / 2, "{} left", r.triangles_out);
+        let uv = r.mesh.uvs().expect("UVs kept");
+        let nr = r.mesh.file_normals().expect("normals kept");
+        for t in 0..r.mesh.triangles().len() {
+            let p = r.mesh.corners(t);
+            let (u, w) = (uv.triangle(t), nr.triangle(t));
+            // The triangle's chart, from its centroid (a triangle never straddles the seam).
+            let right = (p[0].x + p[1].x + p[2].x) / 3.0 > h;
+            for k in 0..3 {
+                assert_eq!(w[k], [0.0, 0.0, 1.0], "normal of corner {k} of {t}");
+                let want = [p[k].x / n as f32 + if right { 1.0 } else { 0.0 }, p[k].y / n as f32];
+                let off = (u[k][0] - want[0]).abs().max((u[k][1] - want[1]).abs());
+                assert!(off < 1e-5, "corner {k} of {t} at {:?} has {:?}, want {want:?}", p[k], u[k]);
+            }
+        }
+        {
+            // The seam stays a line from end to end (its vertices slide along it only), and no
+            // triangle crosses it.
+            let on_seam: Vec<f32> = r.mesh.positions().iter().filter(|p| p.x == h).map(|p| p.y).collect();
+            assert!(on_seam.contains(&0.0) && on_seam.contains(&(n as f32)), "the seam's ends: {on_seam:?}");
+            assert!(on_seam.len() < n + 1, "the seam simplifies too: {on_seam:?}");
+            assert!(r.mesh.triangles().iter().all(|t| {
+                let xs = t.map(|v| r.mesh.positions()[v as usize].x);
+                xs.iter().all(|&x| x <= h) || xs.iter().all(|&x| x >= h)
+            }));
+        }
+    }
+    // The exported OBJ carries them, and reads back with them.
+    let r = run(&m, &qem(0.25));
+    let text = meshscope::export::to_obj(&r.mesh, "grid", None);
+    assert!(text.lines().any(|l| l.starts_with("vt ")) && text.lines().any(|l| l.starts_with("vn ")));
+    let back = obj_mesh(&text);
+    assert_eq!(back.triangles().len(), r.triangles_out);
+    assert_eq!(back.uvs().unwrap().triangle(0), r.mesh.uvs().unwrap().triangle(0));
+}
+
+#[test]
+fn spot_keeps_its_uvs_through_simplify() {
+    let Some(m) = load("spot.obj") else { return };
+    let r = run(&m, &qem(0.25));
+    check_output(&m, &r, true);
+    let uv = r.mesh.uvs().expect("spot's UVs kept");
+    assert_eq!(uv.index.len(), r.triangles_out);
+    // Interpolated values stay inside the file's own UV box.
+    let (lo, hi) = m.uvs().unwrap().values.iter().fold(([f32::MAX; 2], [f32::MIN; 2]), |(lo, hi), v| {
+        ([lo[0].min(v[0]), lo[1].min(v[1])], [hi[0].max(v[0]), hi[1].max(v[1])])
+    });
+    assert!(uv.values.iter().all(|v| (0..2).all(|i| v[i] >= lo[i] && v[i] <= hi[i])), "UVs leave {lo:?}..{hi:?}");
+    assert!(r.mesh.file_normals().is_some() == m.file_normals().is_some());
+}

@@ -96,14 +96,17 @@ pub(crate) fn compact(mesh: &Mesh, positions: &[Vec3], triangles: &[[u32; 3]], a
     }
     let mut out_tris = Vec::new();
     let mut out_parts = Vec::new();
+    let mut kept = Vec::new();
     for (t, tri) in triangles.iter().enumerate() {
         if alive[t] {
             out_tris.push(tri.map(|v| remap[v as usize]));
             out_parts.push(mesh.triangle_parts()[t]);
+            kept.push(t as u32);
         }
     }
-    Mesh::new(out_pos, out_tris, out_parts, mesh.parts().to_vec())
-        .expect("compaction keeps indices, part ids and finite positions valid")
+    let out = Mesh::new(out_pos, out_tris, out_parts, mesh.parts().to_vec())
+        .expect("compaction keeps indices, part ids and finite positions valid");
+    super::attributes::carry_all(mesh, out, &kept, &used, positions)
 }
 
 #[cfg(test)]

@@ -18,6 +18,7 @@
 //! that cannot be reached are not errors: a target of 0 triangles runs until the guards stop,
 //! a target at or above the input returns the input (compacted) unchanged; `stop` says which.
 
+mod attributes;
 mod batched;
 mod bound;
 pub(crate) mod classic;

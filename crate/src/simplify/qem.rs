@@ -7,7 +7,7 @@
 
 use super::collapse::{compact, has_repeat};
 use super::state::{Run, State};
-use super::{batched, bound, heap, stop, Method, Options, Simplified, StopReason};
+use super::{attributes, batched, bound, heap, stop, Method, Options, Simplified, StopReason};
 use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::progress::{Progress, ProgressStage};
@@ -56,7 +56,10 @@ pub(super) fn simplify_with(
     }
     progress.report(ProgressStage::Quadrics, 0.0)?;
     let locked = options.locked_vertices.as_deref().unwrap_or(&[]);
-    let mut st = State::new(mesh, &bbox, options.lock_border, locked, options.max_normal_change_deg);
+    // Seams, creases and material borders held like part borders unless `permissive`.
+    let regions = attributes::regions(mesh, options.permissive);
+    let mut st =
+        State::new(mesh, &bbox, options.lock_border, locked, regions.as_deref(), options.max_normal_change_deg);
     // Errors inside are in the state's units: relative ones scale by its diagonal.
     let diag_in = st.frame.length_in(diag);
     let max_error = options.target.max_error.map(|e| e * diag_in);

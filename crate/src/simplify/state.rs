@@ -153,6 +153,7 @@ impl State {
         bbox: &Aabb,
         lock_border: bool,
         locked: &[u32],
+        region: Option<&[u32]>,
         max_normal_change_deg: f64,
     ) -> State {
         let nv = mesh.positions().len();
@@ -163,7 +164,9 @@ impl State {
             .iter()
             .map(|&t| mesh.triangles()[t as usize].map(|v| order.vertex_new[v as usize]))
             .collect();
-        let part: Vec<u32> = order.tri_orig.iter().map(|&t| mesh.triangle_parts()[t as usize]).collect();
+        // Borders are kept between regions: the parts, or finer ones (`attributes::regions`).
+        let region = region.unwrap_or(mesh.triangle_parts());
+        let part: Vec<u32> = order.tri_orig.iter().map(|&t| region[t as usize]).collect();
         let alive: Vec<bool> = tris.iter().map(|t| !has_repeat(t)).collect();
         let live = alive.iter().filter(|&&a| a).count();
 
