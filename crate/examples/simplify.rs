@@ -2,14 +2,13 @@
 //!
 //! `cargo run --release --example simplify -- FILE RATIO [OUT.obj] [--classic[=PASSES]] [--lock-border] [--max-error=E] [--trace]`
 //! prints the triangle counts, the stop reason, QEM's error estimate and the simplify time alone
-//! (best of a few runs; no I/O), and writes OUT.obj (plain `v`/`f`) for ../shared/tools/hausdorff.py.
+//! (best of a few runs; no I/O), and writes OUT.obj (with the mesh's `vt`/`vn`) for ../shared/tools/hausdorff.py.
 //! `--max-error=E` replaces the ratio by a bound E (relative to the bbox diagonal) and prints
 //! the distance the engine measured to hold it. `--trace` first prints the CPU time spent in each progress stage of one run (one row per
 //! report: the batched passes report once each), the profile a change should be judged by.
 
 use meshscope::simplify::{self, Method, Options, Target};
 use meshscope::{MaterialLibraries, Progress};
-use std::io::Write;
 use std::time::Instant;
 
 fn main() {
@@ -96,13 +95,8 @@ fn main() {
         );
     }
     if let Some(path) = out {
-        let mut w = std::io::BufWriter::new(std::fs::File::create(path).expect("create"));
-        for p in r.mesh.positions() {
-            writeln!(w, "v {} {} {}", p.x, p.y, p.z).unwrap();
-        }
-        for t in r.mesh.triangles() {
-            writeln!(w, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1).unwrap();
-        }
+        // The app's own OBJ writer: `vt`/`vn` and `usemtl` come along where the input had them.
+        std::fs::write(path, meshscope::export::to_obj(&r.mesh, "simplified", None)).expect("write");
     }
 }
 
