@@ -1,10 +1,11 @@
-// Boot: build the viewer, panels and app, then load the default scene (the armadillo and the
-// car of the 2012 project) unless the URL asks for an empty one (`?scene=empty`) or carries a
-// shared scene in its hash.
+// Boot: build the viewer, panels and app, then bring back the scene saved in this browser, or
+// load the default scene (the armadillo and the car of the 2012 project) unless the URL asks
+// for an empty one (`?scene=empty`) or carries a shared scene in its hash. A saved scene wins
+// over the hash it wrote itself (a reload), not over another one (a shared link).
 
 import './style.css';
 import { App } from './app';
-import { copy, remove } from './commands/lifecycle';
+import { copy, remove, removeAll } from './commands/lifecycle';
 import { rename, setColor, toggleVisible } from './commands/update';
 import { download, fileName } from './panels/download';
 import { setupHelp } from './panels/help';
@@ -16,7 +17,11 @@ import { setupToolbar } from './panels/toolbar';
 import { setupTools } from './panels/tools';
 import { setupTransformPanel } from './panels/transform';
 import { boundsTool } from './panels/bounds';
+import { checkTool, showVolumeBlockers } from './panels/check';
 import { collideTool } from './panels/collide';
+import { compareTool } from './panels/compare';
+import { measureTool, takeCanvasClick } from './panels/measure';
+import { sectionTool } from './panels/section';
 import { simplifyTool } from './panels/simplify';
 import { onSettingChange, persist, readHash, writeHash, type ModelState } from './state/url';
 import { Viewer, type Shading } from './viewer/viewer';
@@ -58,6 +63,11 @@ panel.actions = {
       const m = app.scene.get(id);
       if (blob && m) download(placed ? fileName(m.fileName, 'placed') : m.fileName, blob);
     }),
+  inspect: (id) => {
+    tabs.select('check');
+    tabChanged();
+    showVolumeBlockers(id);
+  },
 };
 
 // The core's defaults and limits, once, before any panel is built from them.
@@ -70,7 +80,7 @@ const shared = readHash();
 const note = byId('selection-note');
 setupTransformPanel(byId('panel-transform'), app);
 // The tool tabs, in this order: a new tool is its panel file and one entry here.
-const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool], app, defaults);
+const tabs = setupTools(byId('tools'), [simplifyTool, boundsTool, collideTool, checkTool, sectionTool, measureTool, compareTool], app, defaults);
 
 const input = byId<HTMLInputElement>('file-input');
 setupOpen(input, byId('open'), byId('drop-overlay'), (list) => void app.openFiles(list));
@@ -83,11 +93,17 @@ const toolbar = setupToolbar(byId('toolbar'), {
     shadingChanged();
   },
   frame: () => viewer.frameAll(),
+  frameSelected: () => viewer.frameSelected(app.scene.selected?.id ?? null),
+  view: (v) => viewer.setView(v),
   open: () => input.click(),
 });
 const help = setupHelp(byId('help-button'));
 const theme = setupTheme(byId('theme'), (t) => viewer.setTheme(t));
-byId('renderer').textContent = viewer.rendererInfo();
+// The renderer string is long ("WebGL 2.0 (OpenGL ES 3.0 Chromium) · ANGLE (…SwiftShader…)"):
+// a tooltip, not the footer's width.
+const rendererInfo = viewer.rendererInfo();
+byId('renderer').title = `WebGL: ${rendererInfo}`;
+byId('renderer').setAttribute('aria-label', `WebGL: ${rendererInfo}`);
 
 const undoButton = byId<HTMLButtonElement>('undo');
 const redoButton = byId<HTMLButtonElement>('redo');
@@ -99,7 +115,7 @@ app.history.subscribe(() => {
   undoButton.title = app.history.nextUndo ? `Undo ${app.history.nextUndo} (Ctrl+Z)` : 'Nothing to undo';
   redoButton.title = app.history.nextRedo ? `Redo ${app.history.nextRedo} (Ctrl+Shift+Z)` : 'Nothing to redo';
 });
-byId('snapshot').addEventListener('click', () => void viewer.snapshot().then((b) => download('meshscope-view.png', b)));
+byId('snapshot').addEventListener('click', (e) => void viewer.snapshot(e.shiftKey).then((b) => download('meshscope-view.png', b)));
 
 const selectedId = () => app.scene.selected?.id;
 const onSelected = (f: (id: number) => void) => () => {
@@ -130,9 +146,10 @@ canvas.addEventListener('pointerup', (e) => {
   down = null;
   if (app.gizmo.consumeClick()) return;
   const r = canvas.getBoundingClientRect();
-  void app.pickAt(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1).then((id) => {
-    if (id !== null) app.scene.select(id);
-  });
+  const x = ((e.clientX - r.left) / r.width) * 2 - 1, y = -((e.clientY - r.top) / r.height) * 2 + 1;
+  if (takeCanvasClick(x, y)) return;
+  // Empty space deselects, as in the three.js editor and Blender.
+  void app.pickAt(x, y).then((id) => app.scene.select(id));
 });
 canvas.addEventListener('dblclick', (e) => {
   const r = canvas.getBoundingClientRect();
@@ -166,16 +183,17 @@ function scheduleHash(): void {
       models.push({ file, name: m.name, placement: m.placement, up: m.up, visible: m.visible, color: m.color });
     }
     writeHash(models, selected);
+    app.store.pageChanged(location.hash, Object.fromEntries(files));
   }, 150);
 }
 
 declare global {
   interface Window {
     /** Test hooks: not an API. */
-    meshscope?: { app: App; gizmo: App['gizmo']; tabs: ReturnType<typeof setupTools>; rendererInfo: () => string; inView: () => [number, boolean][] };
+    meshscope?: { app: App; store: App['store']; gizmo: App['gizmo']; tabs: ReturnType<typeof setupTools>; rendererInfo: () => string; inView: () => [number, boolean][] };
   }
 }
-window.meshscope = { app, gizmo: app.gizmo, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
+window.meshscope = { app, store: app.store, gizmo: app.gizmo, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
 
 async function fetchBytes(path: string): Promise<ArrayBuffer> {
   const res = await fetch(new URL(path, document.baseURI));
@@ -197,17 +215,50 @@ async function loadBuiltIn(file: string, state?: ModelState): Promise<number | n
 
 let booted = false;
 
+const savedNote = byId('saved-note');
+const emptyHint = byId('empty-hint');
+const showEmptyHint = () => (emptyHint.hidden = !booted || app.scene.models.length > 0);
+app.scene.subscribe(showEmptyHint);
+
+byId('clear-saved').addEventListener('click', () =>
+  void app.store.clear().then(() => {
+    savedNote.textContent = 'Saved scene cleared: a reload starts with the default scene (this page saves nothing more).';
+  }),
+);
+// One undoable step takes every model away, then the built-in models are loaded (loading is no step).
+byId('default-scene').addEventListener('click', () =>
+  void app
+    .run(() => removeAll(ed, app.scene.models.map((m) => m.id)))
+    .then(async () => {
+      await loadBuiltIn('armadillo.obj');
+      await loadBuiltIn('car.obj');
+      viewer.frameAll();
+    }),
+);
+
 async function boot(): Promise<void> {
-  if (shared) {
+  const query = new URLSearchParams(location.search).get('scene');
+  const saved = query === 'empty' ? null : await app.store.read();
+  if (saved && (!shared || saved.hash === location.hash)) {
+    for (const [id, file] of Object.entries(saved.builtIn)) files.set(Number(id), file);
+    await app.restore(saved);
+    const n = app.scene.models.length;
+    savedNote.textContent = `Restored the scene saved in this browser (${n} model${n === 1 ? '' : 's'}).`;
+    if (shared?.selected != null) {
+      const builtIn = app.scene.models.filter((m) => files.has(m.id));
+      app.scene.select(builtIn[shared.selected]?.id ?? null);
+    }
+  } else if (shared) {
     const ids: (number | null)[] = [];
     for (const m of shared.models) ids.push(BUILT_IN[m.file] ? await loadBuiltIn(m.file, m) : null);
     if (shared.selected !== null) app.scene.select(ids[shared.selected] ?? null);
-  } else if (new URLSearchParams(location.search).get('scene') !== 'empty') {
+  } else if (query !== 'empty') {
     await loadBuiltIn('armadillo.obj');
     await loadBuiltIn('car.obj');
   }
   viewer.frameAll();
   booted = true;
+  showEmptyHint();
   scheduleHash();
   document.body.dataset.ready = 'true';
 }

@@ -11,6 +11,7 @@
 mod bounds;
 mod check;
 mod collide;
+mod formats;
 mod scene;
 mod simplify;
 
