@@ -7,8 +7,10 @@
 //! - [`Method::Classic`]: the 2012 project's flatness-ordered midpoint pass, reproduced
 //!   faithfully, without guards; it only counts what it breaks. See `classic.rs`.
 //!
-//! Both return a new, compacted [`Mesh`] (unreferenced vertices dropped, the part of every
-//! triangle kept, the same `parts()`), so the caller keeps the original.
+//! Both return a new, compacted [`Mesh`] (unreferenced vertices dropped, the part and material
+//! of every triangle kept, the same `parts()`, UVs / normals / colours carried over and
+//! interpolated where vertices moved: `attributes.rs`), so the caller keeps the original. qem
+//! holds UV seams, normal creases and material borders like part borders unless `permissive`.
 //!
 //! Targets (`Target`): `ratio` of the input triangles, an absolute `triangles` count, and
 //! `max_error` (relative to the bbox diagonal) or `max_error_absolute` (model units): a bound on
