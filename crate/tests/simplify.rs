@@ -388,18 +388,71 @@ fn classic_runs_passes_until_the_ratio() {
 }
 
 #[test]
-fn qem_is_deterministic_and_max_error_stops_in_order() {
+fn qem_is_deterministic_and_max_error_is_a_bound_on_the_measured_distance() {
     let m = noisy_torus(40, 24, 7);
     let a = run(&m, &qem(0.2));
     let b = run(&m, &qem(0.2));
     assert_eq!(a.mesh.triangles(), b.mesh.triangles());
     assert_eq!(a.mesh.positions(), b.mesh.positions());
-    // A max-error target at the error the ratio run reached stops no later than it.
-    let o = Options { target: Target { max_error: Some(a.max_error_estimate), ..Target::NONE }, ..Options::default() };
-    let e = run(&m, &o);
-    check_output(&m, &e, true);
-    assert!(e.max_error_estimate <= a.max_error_estimate);
-    assert!(e.triangles_out <= a.triangles_out + a.triangles_out / 10, "{} vs {}", e.triangles_out, a.triangles_out);
+    // Asked for the distance the ratio run reached, the result is measured within it (QEM's
+    // estimate of that run is well under it: a bound on the estimate would not be one).
+    let da = measured(&m, &a.mesh);
+    assert!(a.max_error_estimate < da.max, "{} vs {}", a.max_error_estimate, da.max);
+    let mut left = 0;
+    for bound in [da.max, da.max / 3.0] {
+        let o = Options { target: Target { max_error: Some(bound), ..Target::NONE }, ..Options::default() };
+        let e = run(&m, &o);
+        check_output(&m, &e, true);
+        let reported = e.measured_error.expect("a max-error target is measured");
+        assert_eq!(measured(&m, &e.mesh), reported, "the engine's figure is the report's measure");
+        assert!(reported.max <= bound, "{} over {bound}", reported.max);
+        // It simplifies as far as the bound lets it: about as far as the ratio run at that
+        // distance, further than at a third of it.
+        assert!(
+            e.triangles_out > left && e.triangles_out < m.triangles().len(),
+            "bound {bound}: {} left",
+            e.triangles_out
+        );
+        if left == 0 {
+            assert!(e.triangles_out < 2 * a.triangles_out, "{} vs {}", e.triangles_out, a.triangles_out);
+        }
+        left = e.triangles_out;
+    }
+}
+
+/// The report's measure (`distance_samples`: the larger triangle count within the sampling
+/// limits), with fresh trees.
+fn measured(a: &Mesh, b: &Mesh) -> meshscope::distance::Distance {
+    use meshscope::bvh::Bvh;
+    let s = meshscope::schema::DEFAULTS.sampling;
+    let samples = a.triangles().len().max(b.triangles().len()).clamp(s.distance_samples_min, s.distance_samples_max);
+    meshscope::distance::surface_distance(a, &Bvh::build(a), b, &Bvh::build(b), samples)
+}
+
+#[test]
+fn max_error_holds_on_a_cad_part_and_a_scan() {
+    // Before measuring, 0.1% / 0.3% asked gave 0.29% / 0.96% on the 100k scan, up to 5.8× on
+    // fandisk. The result must also simplify: well under half the triangles at either bound.
+    for name in ["fandisk.obj", "armadillo-100k.obj"] {
+        let Some(m) = load(name) else { return };
+        for bound in [0.001, 0.003] {
+            let o = Options { target: Target { max_error: Some(bound), ..Target::NONE }, ..Options::default() };
+            let r = run(&m, &o);
+            check_output(&m, &r, true);
+            assert_eq!(r.stop, stop::MAX_ERROR_REACHED);
+            let d = r.measured_error.unwrap();
+            assert!(d.max <= bound, "{name} at {bound}: measured {}", d.max);
+            assert_eq!(measured(&m, &r.mesh), d, "{name}: the report's measure");
+            assert!(r.triangles_out < m.triangles().len() / 2, "{name} at {bound}: {} left", r.triangles_out);
+            if name == "fandisk.obj" {
+                let abs = Options {
+                    target: Target { max_error_absolute: Some(bound * m.bbox().diagonal()), ..Target::NONE },
+                    ..Options::default()
+                };
+                assert_eq!(run(&m, &abs).mesh.triangles(), r.mesh.triangles(), "absolute = relative × diagonal");
+            }
+        }
+    }
 }
 
 #[test]
@@ -434,4 +487,149 @@ fn armadillo_100k_meets_its_targets_deterministically() {
         assert_eq!(r.mesh.triangles(), again.mesh.triangles());
         assert_eq!(r.mesh.positions(), again.mesh.positions());
     }
+}
+
+#[test]
+fn scale_and_offset_change_nothing_but_the_units() {
+    // Costs used to be ordered as f32 in model units: at 1e9 scale they overflowed to infinity
+    // (and at 1e-9 underflowed to 0), so every edge tied. Normalised, a power-of-two scale
+    // leaves the result identical; 1e9, and an offset (which rounds the f32 input), give the
+    // same count and about the same error.
+    let m = noisy_torus(48, 24, 5);
+    let moved = |m: &Mesh, s: f32, d: f32| {
+        let p = m.positions().iter().map(|p| *p * s + Vec3::splat(d)).collect();
+        Mesh::new(p, m.triangles().to_vec(), m.triangle_parts().to_vec(), m.parts().to_vec()).unwrap()
+    };
+    let base = run(&m, &qem(0.1));
+    for (s, d) in [(2f32.powi(30), 0.0), (2f32.powi(-30), 0.0)] {
+        let r = run(&moved(&m, s, d), &qem(0.1));
+        assert_eq!(r.mesh.triangles(), base.mesh.triangles(), "scale {s} offset {d}");
+        assert_eq!(r.max_error_estimate, base.max_error_estimate);
+    }
+    for (s, d) in [(1e9f32, 0.0), (1e-9, 0.0), (1e9, 3e9), (2f32.powi(30), 2f32.powi(33))] {
+        let big = moved(&m, s, d);
+        let r = run(&big, &qem(0.1));
+        check_output(&big, &r, true);
+        assert_target(&r, 0.1);
+        assert!(r.mesh.positions().iter().all(|p| p.is_finite()));
+        let rel = r.max_error_estimate / base.max_error_estimate;
+        assert!(
+            (0.9..1.1).contains(&rel),
+            "scale {s}: error estimate {} vs {}",
+            r.max_error_estimate,
+            base.max_error_estimate
+        );
+    }
+}
+
+/// A flat `n`×`n` quad grid in z = 0 as OBJ text, with `vn 0 0 1` on every corner and UVs in
+/// two charts split at x = n/2 (a seam): the left half maps (x, y) → (x, y) / n, the right half
+/// (x, y) → (x / n + 1, y / n), so every corner's UV is a known linear function of its position
+/// and chart.
+fn seamed_grid_obj(n: usize) -> String {
+    let mut s = String::from("vn 0 0 1\n");
+    for y in 0..=n {
+        for x in 0..=n {
+            s += &format!("v {x} {y} 0\n");
+        }
+    }
+    // vt per (x, y, chart): chart 0 for x ≤ n/2, chart 1 for x ≥ n/2.
+    let h = n / 2;
+    let vt = |x: usize, y: usize, c: usize| {
+        if c == 0 {
+            y * (h + 1) + x
+        } else {
+            (n + 1) * (h + 1) + y * (n - h + 1) + (x - h)
+        }
+    };
+    for y in 0..=n {
+        for x in 0..=h {
+            s += &format!("vt {} {}\n", x as f64 / n as f64, y as f64 / n as f64);
+        }
+    }
+    for y in 0..=n {
+        for x in h..=n {
+            s += &format!("vt {} {}\n", x as f64 / n as f64 + 1.0, y as f64 / n as f64);
+        }
+    }
+    let v = |x: usize, y: usize| y * (n + 1) + x + 1;
+    for y in 0..n {
+        for x in 0..n {
+            let c = usize::from(x >= h);
+            let corner = |x: usize, y: usize| format!("{}/{}/1", v(x, y), vt(x, y, c) + 1);
+            s += &format!("f {} {} {}\n", corner(x, y), corner(x + 1, y), corner(x + 1, y + 1));
+            s += &format!("f {} {} {}\n", corner(x, y), corner(x + 1, y + 1), corner(x, y + 1));
+        }
+    }
+    s
+}
+
+fn obj_mesh(text: &str) -> Mesh {
+    meshscope::obj::load(text.as_bytes(), &MaterialLibraries::default(), &mut Progress::none()).unwrap().mesh
+}
+
+#[test]
+fn uvs_and_normals_survive_simplify_interpolated_with_the_seam_kept() {
+    let n = 24;
+    let m = obj_mesh(&seamed_grid_obj(n));
+    assert!(m.uvs().is_some() && m.file_normals().is_some());
+    let h = (n / 2) as f32;
+    // Permissive collapses cross the seam (a triangle then spans both charts): it only has to
+    // simplify at least as far and still carry the attributes.
+    let loose = run(&m, &Options { permissive: true, ..qem(0.05) });
+    check_output(&m, &loose, true);
+    assert!(loose.mesh.uvs().is_some() && loose.mesh.file_normals().is_some());
+    assert!(loose.triangles_out <= run(&m, &qem(0.05)).triangles_out);
+    {
+        let r = run(&m, &qem(0.25));
+        check_output(&m, &r, true);
+        assert!(r.triangles_out < m.triangles().len() / 2, "{} left", r.triangles_out);
+        let uv = r.mesh.uvs().expect("UVs kept");
+        let nr = r.mesh.file_normals().expect("normals kept");
+        for t in 0..r.mesh.triangles().len() {
+            let p = r.mesh.corners(t);
+            let (u, w) = (uv.triangle(t), nr.triangle(t));
+            // The triangle's chart, from its centroid (a triangle never straddles the seam).
+            let right = (p[0].x + p[1].x + p[2].x) / 3.0 > h;
+            for k in 0..3 {
+                assert_eq!(w[k], [0.0, 0.0, 1.0], "normal of corner {k} of {t}");
+                let want = [p[k].x / n as f32 + if right { 1.0 } else { 0.0 }, p[k].y / n as f32];
+                let off = (u[k][0] - want[0]).abs().max((u[k][1] - want[1]).abs());
+                assert!(off < 1e-5, "corner {k} of {t} at {:?} has {:?}, want {want:?}", p[k], u[k]);
+            }
+        }
+        {
+            // The seam stays a line from end to end (its vertices slide along it only), and no
+            // triangle crosses it.
+            let on_seam: Vec<f32> = r.mesh.positions().iter().filter(|p| p.x == h).map(|p| p.y).collect();
+            assert!(on_seam.contains(&0.0) && on_seam.contains(&(n as f32)), "the seam's ends: {on_seam:?}");
+            assert!(on_seam.len() < n + 1, "the seam simplifies too: {on_seam:?}");
+            assert!(r.mesh.triangles().iter().all(|t| {
+                let xs = t.map(|v| r.mesh.positions()[v as usize].x);
+                xs.iter().all(|&x| x <= h) || xs.iter().all(|&x| x >= h)
+            }));
+        }
+    }
+    // The exported OBJ carries them, and reads back with them.
+    let r = run(&m, &qem(0.25));
+    let text = meshscope::export::to_obj(&r.mesh, "grid", None);
+    assert!(text.lines().any(|l| l.starts_with("vt ")) && text.lines().any(|l| l.starts_with("vn ")));
+    let back = obj_mesh(&text);
+    assert_eq!(back.triangles().len(), r.triangles_out);
+    assert_eq!(back.uvs().unwrap().triangle(0), r.mesh.uvs().unwrap().triangle(0));
+}
+
+#[test]
+fn spot_keeps_its_uvs_through_simplify() {
+    let Some(m) = load("spot.obj") else { return };
+    let r = run(&m, &qem(0.25));
+    check_output(&m, &r, true);
+    let uv = r.mesh.uvs().expect("spot's UVs kept");
+    assert_eq!(uv.index.len(), r.triangles_out);
+    // Interpolated values stay inside the file's own UV box.
+    let (lo, hi) = m.uvs().unwrap().values.iter().fold(([f32::MAX; 2], [f32::MIN; 2]), |(lo, hi), v| {
+        ([lo[0].min(v[0]), lo[1].min(v[1])], [hi[0].max(v[0]), hi[1].max(v[1])])
+    });
+    assert!(uv.values.iter().all(|v| (0..2).all(|i| v[i] >= lo[i] && v[i] <= hi[i])), "UVs leave {lo:?}..{hi:?}");
+    assert!(r.mesh.file_normals().is_some() == m.file_normals().is_some());
 }

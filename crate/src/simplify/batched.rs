@@ -1,45 +1,85 @@
 //! Batched QEM passes, in meshoptimizer's manner, ahead of the exact heap.
 //!
-//! One pass: plan every live edge once (one linear sweep over the vertices, each edge from its
-//! higher endpoint) and keep its cost and placement; radix-sort the plans by cost; walk them in
-//! order and collapse each whose two endpoints no earlier collapse of this pass has touched,
-//! then lock both. A plan whose endpoints are untouched is exact (its cost and placement only
-//! depend on their quadrics and positions), and every guard is checked on the live mesh at the
-//! moment of the collapse, so a pass keeps all of them; what it gives up is only the order:
-//! an edge made cheaper by a collapse of this pass waits for the next pass. To keep that
-//! close to the exact order, a pass stops after a share of the remaining reduction and at an
-//! error threshold (a factor over the cost of the goal-th cheapest plan), so the cheapest edges
-//! go first. Passes run down to `HEAP_BELOW` × the count target, or until one stalls; the
-//! heap (`heap.rs`) does the rest exactly.
+//! One pass walks the plans of every live edge in cost order and collapses each whose two
+//! endpoints no earlier collapse of this pass has touched, then locks both. A plan whose
+//! endpoints are untouched is exact (its cost and placement only depend on their quadrics and
+//! positions), and every guard is checked on the live mesh at the moment of the collapse, so a
+//! pass keeps all of them; what it gives up is only the order: an edge made cheaper by a
+//! collapse of this pass waits for the next pass. To keep that close to the exact order, a pass
+//! stops after a share of the remaining reduction and at an error threshold (a factor over the
+//! cost of the goal-th cheapest plan), so the cheapest edges go first. Passes run down to
+//! `HEAP_BELOW` × the count target, or until one stalls; the heap (`heap.rs`) does the rest.
 //!
-//! Why it is faster: the plans are computed in memory order rather than one neighbourhood at a
-//! time as collapses scatter over the mesh, there is no heap to sift, and the walk touches the
-//! candidates in cost order but the mesh only where it collapses.
+//! The sorted plans persist from pass to pass: the first pass plans every edge (one linear
+//! sweep over the vertices, each edge from its higher end); each later one drops the plans its
+//! predecessor touched, plans the edges of the vertices it changed (about seven per collapse),
+//! radix-sorts those and merges them in. So a pass costs a linear filter and merge plus work
+//! in proportion to its collapses, and many small passes (each close to the exact order) cost
+//! little more than a few big ones.
+//!
+//! Why it is faster than the heap: the first plans are made in memory order rather than one
+//! neighbourhood at a time as collapses scatter over the mesh, there is no heap to sift, and
+//! the walk touches the candidates in cost order but the mesh only where it collapses.
 
 use super::collapse::radix_sort_high;
 use super::state::{Plan, Run, State};
 use crate::error::Result;
 use crate::progress::{Progress, ProgressStage};
-use glam::DVec3;
+use glam::Vec3;
 
-/// The batched passes hand over to the exact heap at this many times the count target.
-pub(super) const HEAP_BELOW: f64 = 2.0;
+/// The batched passes hand over to the exact heap at this many times the count target: 1, the
+/// passes run all the way and the heap only finishes what a stalled pass leaves. Measured with
+/// hausdorff.py at 10% on armadillo, armadillo-100k, bunny and fandisk, handing over at 2×
+/// changed no max or mean by more than 0.5% (and the heap alone no more either), while the
+/// heap's build and sifts cost about a tenth of the run.
+pub(super) const HEAP_BELOW: f64 = 1.0;
 /// A pass aims at this share of the triangles still to remove (down to the hand-over point).
 const PASS_SHARE: f64 = 0.5;
 /// A pass stops at this factor over the cost of its goal-th cheapest plan.
-const ERROR_FACTOR: f64 = 1.1;
+const ERROR_FACTOR: f32 = 1.1;
 /// A pass that removes less than this share of the live triangles ends the passes.
 const STALL_SHARE: f64 = 0.01;
 
-/// One planned collapse: `remove` into `keep` at `pos` (exact in f32: placements are rounded
-/// to f32, and kept positions came from f32 input or earlier placements).
+/// One planned collapse: `remove` into `keep` at `pos` (the state's coordinates, in f32: a
+/// placement is snapped to the output grid only when it is tried), or at keep's own position
+/// when `placed` is false (so an unmoved keep stays exactly in place).
 #[derive(Clone, Copy, Debug)]
 struct Candidate {
-    cost: f64,
-    err: f64,
+    cost: f32,
+    weight: f32,
     keep: u32,
+    /// Remove's id, with `PLACED` set when keep moves to `pos`.
     remove: u32,
     pos: [f32; 3],
+}
+
+const PLACED: u32 = 1 << 31;
+
+impl Candidate {
+    fn of(p: &Plan, placed: bool) -> Candidate {
+        Candidate {
+            cost: p.cost as f32,
+            weight: p.weight as f32,
+            keep: p.keep,
+            remove: p.remove | if placed { PLACED } else { 0 },
+            pos: p.pos.as_vec3().to_array(),
+        }
+    }
+
+    fn remove(&self) -> u32 {
+        self.remove & !PLACED
+    }
+
+    /// The sort key: the cost's f32 bits without the sign (costs are ≥ 0) and the 9 lowest
+    /// mantissa bits (costs within 1e-4 of each other tie), so two radix digits sort it.
+    fn key(&self) -> u32 {
+        self.cost.to_bits() >> 9
+    }
+
+    fn plan(&self, st: &State) -> Plan {
+        let pos = if self.remove & PLACED != 0 { Vec3::from(self.pos).as_dvec3() } else { st.position(self.keep) };
+        Plan { keep: self.keep, remove: self.remove(), pos, cost: f64::from(self.cost), weight: f64::from(self.weight) }
+    }
 }
 
 /// Runs passes until at most `stop_at` live triangles remain, a pass stalls, or no edge can be
@@ -54,11 +94,11 @@ pub(super) fn passes(
 ) -> Result<()> {
     let nv = st.vertices() as usize;
     let mut lock = vec![0u32; nv];
-    let mut cands: Vec<Candidate> = Vec::new();
-    let mut prev: Vec<Candidate> = Vec::new();
-    let mut cstart = vec![0u32; nv + 1];
-    let mut prev_start = vec![0u32; nv + 1];
-    let mut walk: Vec<Candidate> = Vec::new();
+    // Every live edge's plan, cheapest first (ties in the order they were made).
+    let mut sorted: Vec<Candidate> = Vec::new();
+    let mut merged: Vec<Candidate> = Vec::new();
+    let mut fresh: Vec<Candidate> = Vec::new();
+    let mut changed: Vec<u32> = (0..nv as u32).collect();
     let mut keys: Vec<u64> = Vec::new();
     let mut scratch: Vec<u64> = Vec::new();
     let mut lower: Vec<u32> = Vec::with_capacity(64);
@@ -67,98 +107,114 @@ pub(super) fn passes(
     while st.live > stop_at {
         pass += 1;
         progress.report(ProgressStage::Collapsing, (run.live_in - st.live) as f64 / span)?;
-        st.compact_refs();
+        st.maybe_compact_refs();
 
-        // Plan every edge once, from its lower endpoint. A plan of the previous pass whose two
-        // endpoints that pass left alone still holds: reuse it (found among the previous
-        // plans of the higher endpoint, which sit together).
-        cands.clear();
-        for v in 0..nv as u32 {
-            cstart[v as usize] = cands.len() as u32;
-            st.lower_neighbours(v, &mut lower);
-            let v_same = pass > 1 && lock[v as usize] != pass - 1;
-            let old = prev_start[v as usize] as usize..prev_start[v as usize + 1] as usize;
+        // The plans of the previous pass whose endpoints it left alone still hold (a plan only
+        // depends on its two vertices' quadrics and positions); the edges of the vertices it
+        // changed are planned anew (an edge of two changed vertices from its higher end).
+        fresh.clear();
+        // In vertex order, not the walk's: neighbouring vertices' quadrics share cache lines.
+        changed.sort_unstable();
+        for &v in &changed {
+            st.neighbours_where(v, &mut lower, |u| lock[u as usize] != pass - 1 || u < v);
             for &u in &lower {
-                if v_same && lock[u as usize] != pass - 1 {
-                    // Not found: it had no plan then (the classes and the edge's triangles are
-                    // the same), and has none now.
-                    if let Some(c) = prev[old.clone()].iter().find(|c| c.keep == u || c.remove == u) {
-                        cands.push(*c);
-                    }
-                } else if let Some(p) = st.plan(v, u) {
-                    cands.push(Candidate {
-                        cost: p.cost,
-                        err: p.err,
-                        keep: p.keep,
-                        remove: p.remove,
-                        pos: p.pos.as_vec3().to_array(),
-                    });
+                if let Some((p, placed)) = st.plan(v, u) {
+                    fresh.push(Candidate::of(&p, placed));
                 }
             }
         }
-        cstart[nv] = cands.len() as u32;
-        if cands.is_empty() {
+        // Cheapest first by `Candidate::key` (22 bits, on top); the index below makes the order
+        // total and deterministic.
+        keys.clear();
+        keys.extend(fresh.iter().enumerate().map(|(i, c)| (u64::from(c.key()) << 42) | i as u64));
+        radix_sort_high(&mut keys, &mut scratch, 42);
+        let stale = |c: &Candidate| lock[c.keep as usize] == pass - 1 || lock[c.remove() as usize] == pass - 1;
+        merge(&sorted, stale, keys.iter().map(|&k| fresh[k as u32 as usize]), &mut merged);
+        std::mem::swap(&mut sorted, &mut merged);
+        changed.clear();
+        if sorted.is_empty() {
             return Ok(());
         }
-
-        // Cheapest first: f32 bits of a non-negative cost order like the cost; the index in
-        // the low half makes the order total and deterministic.
-        keys.clear();
-        keys.extend(cands.iter().enumerate().map(|(i, c)| (u64::from((c.cost as f32).to_bits()) << 32) | i as u64));
-        radix_sort_high(&mut keys, &mut scratch);
 
         let live0 = st.live;
         let goal = (((live0 - target) as f64 * PASS_SHARE).ceil() as usize).clamp(1, live0 - stop_at);
         // Most collapses remove two triangles.
         let goal_edges = goal / 2;
-        let threshold = if goal_edges < keys.len() {
-            cands[keys[goal_edges] as u32 as usize].cost * ERROR_FACTOR
-        } else {
-            f64::INFINITY
-        };
-        // Gather the plans under the threshold in order first (independent loads overlap).
-        walk.clear();
-        for &key in &keys {
-            let c = cands[key as u32 as usize];
-            if c.cost > threshold {
+        let threshold = sorted.get(goal_edges).map_or(f32::INFINITY, |c| c.cost * ERROR_FACTOR);
+        for c in &sorted {
+            if c.cost > threshold || live0 - st.live >= goal || st.live <= stop_at {
                 break;
             }
-            walk.push(c);
-        }
-        for c in &walk {
-            if live0 - st.live >= goal || st.live <= stop_at {
-                break;
-            }
-            if lock[c.keep as usize] == pass || lock[c.remove as usize] == pass {
+            if lock[c.keep as usize] == pass || lock[c.remove() as usize] == pass {
                 continue;
             }
-            let plan = Plan {
-                keep: c.keep,
-                remove: c.remove,
-                pos: DVec3::from(c.pos.map(f64::from)),
-                cost: c.cost,
-                err: c.err,
-            };
-            let err = c.err;
+            let plan = c.plan(st);
+            let err = plan.err();
             if max_error.is_some_and(|limit| err > limit) {
                 run.skipped_for_error = true;
                 continue;
             }
-            if !st.allowed(&plan) {
+            if !st.try_collapse(&plan) {
                 continue;
             }
-            st.apply(&plan);
             lock[c.keep as usize] = pass;
-            lock[c.remove as usize] = pass;
+            lock[c.remove() as usize] = pass;
+            changed.push(c.keep);
             run.collapses += 1;
             run.max_err = run.max_err.max(err);
             run.curve.sample(st.live, run.max_err);
         }
-        std::mem::swap(&mut cands, &mut prev);
-        std::mem::swap(&mut cstart, &mut prev_start);
         if ((live0 - st.live) as f64) < STALL_SHARE * live0 as f64 {
             return Ok(());
         }
     }
     Ok(())
+}
+
+/// `out` = the key-ordered runs `a` (less what `drop` rejects) and `b` merged, `a`'s first on
+/// ties (stable, deterministic).
+fn merge(
+    a: &[Candidate],
+    drop: impl Fn(&Candidate) -> bool,
+    b: impl Iterator<Item = Candidate>,
+    out: &mut Vec<Candidate>,
+) {
+    out.clear();
+    out.reserve(a.len() + b.size_hint().0);
+    let mut i = 0;
+    for c in b {
+        let key = c.key();
+        while i < a.len() && a[i].key() <= key {
+            if !drop(&a[i]) {
+                out.push(a[i]);
+            }
+            i += 1;
+        }
+        out.push(c);
+    }
+    out.extend(a[i..].iter().filter(|c| !drop(c)));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cand(cost: f32, keep: u32) -> Candidate {
+        Candidate { cost, weight: 1.0, keep, remove: 0, pos: [0.0; 3] }
+    }
+
+    #[test]
+    fn merge_keeps_cost_order_and_the_first_run_first_on_ties() {
+        let a = [cand(1.0, 0), cand(2.0, 1), cand(2.0, 2), cand(3.0, 4), cand(5.0, 3)];
+        let b = [cand(0.5, 10), cand(2.0, 11), cand(6.0, 12)];
+        let mut out = Vec::new();
+        merge(&a, |c| c.keep == 4, b.iter().copied(), &mut out);
+        let keeps: Vec<u32> = out.iter().map(|c| c.keep).collect();
+        assert_eq!(keeps, vec![10, 0, 1, 2, 11, 3, 12]);
+        // Costs a few ulps apart share a key: they keep their run order.
+        let (x, y) = (cand(1.0, 0), cand(f32::from_bits(1.0f32.to_bits() + 3), 1));
+        assert_eq!(x.key(), y.key());
+        merge(&[y], |_| false, [x].into_iter(), &mut out);
+        assert_eq!(out.iter().map(|c| c.keep).collect::<Vec<_>>(), vec![1, 0]);
+    }
 }

@@ -152,6 +152,7 @@ pub(crate) fn run_passes(
         stop: reason,
         max_error_estimate: 0.0,
         curve: Vec::new(),
+        measured_error: None,
         stages,
     };
     Ok((simplified, ms))
