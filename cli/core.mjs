@@ -1,10 +1,11 @@
 // What every CLI command shares: the WASM core (the same `--target web` build as the browser
 // worker, instantiated with initSync), its defaults and limits (`core.defaults()`: no default is
-// written in the CLI), reading files, loading a model with the .mtl files beside it, placing
+// written in the CLI), reading files, loading a model of any format with the companion files
+// beside it (.mtl, .bin, the images they name), writing exports by extension, placing
 // the second model of a pair, repeated runs, and option parsing. Errors are one line on stderr
 // and exit code 1.
 
-import { readFileSync, readdirSync } from 'node:fs';
+import { readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { basename, dirname, extname, join } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 
@@ -80,15 +81,30 @@ export function repeated(n, once, msOf) {
   return { first, last, ms: best, firstMs: msOf(first) };
 }
 
-function siblingLibraries(file) {
+/** The companion files a model's loader may ask for by name. */
+const LIBRARY_EXTENSIONS = new Set(['.mtl', '.bin']);
+const IMAGE_EXTENSIONS = new Set(['.png', '.jpg', '.jpeg', '.webp']);
+
+/** The files beside FILE the core may ask for by name: every `.mtl` and glTF `.bin`, and the
+ * images that one of those (or FILE itself, a `.gltf`) names, so a folder of many textured
+ * models does not read every image for each one. */
+export function siblingLibraries(file, bytes) {
   const dir = dirname(file);
+  let names;
   try {
-    return readdirSync(dir)
-      .filter((n) => extname(n).toLowerCase() === '.mtl')
-      .map((n) => ({ name: n, bytes: readFileSync(join(dir, n)) }));
+    names = readdirSync(dir);
   } catch {
     return [];
   }
+  const libraries = names
+    .filter((n) => LIBRARY_EXTENSIONS.has(extname(n).toLowerCase()) && join(dir, n) !== file)
+    .map((n) => ({ name: n, bytes: readFileSync(join(dir, n)) }));
+  const texts = libraries.filter((l) => l.name.toLowerCase().endsWith('.mtl')).map((l) => l.bytes.toString('latin1'));
+  if (bytes && extname(file).toLowerCase() === '.gltf') texts.push(bytes.toString('latin1'));
+  const images = names
+    .filter((n) => IMAGE_EXTENSIONS.has(extname(n).toLowerCase()) && texts.some((t) => t.includes(n)))
+    .map((n) => ({ name: n, bytes: readFileSync(join(dir, n)) }));
+  return [...libraries, ...images];
 }
 
 /** Runs a core call, turning a trap into "internal error" and any other failure into a
@@ -104,13 +120,55 @@ export function guard(core, label, fn) {
   }
 }
 
-/** Loads FILE into `ws` in its own coordinates, prints its warnings to stderr, returns its id. */
-export function loadModel(core, ws, file) {
+/** Loads FILE (any format the core reads: OBJ, STL, PLY, glTF/GLB, 3MF) into `ws` in its own
+ * coordinates with its companions, hands its warnings to `warn` (default: stderr), returns its id. */
+export function loadModel(core, ws, file, warn = (w) => process.stderr.write(`meshscope: warning: ${basename(file)}: ${w}\n`)) {
   const bytes = readInput(file);
-  for (const lib of siblingLibraries(file)) ws.addMaterialLibrary(lib.name, lib.bytes);
+  for (const lib of siblingLibraries(file, bytes)) ws.addMaterialLibrary(lib.name, lib.bytes);
   const info = guard(core, basename(file), () => ws.loadObj(basename(file), bytes));
-  for (const w of info.warnings) process.stderr.write(`meshscope: warning: ${basename(file)}: ${w}\n`);
+  for (const w of info.warnings) warn(w);
   return info.id;
+}
+
+/** The formats `-o` may name, by extension. */
+export const EXPORT_FORMATS = ['obj', 'stl', 'ply', 'glb'];
+
+/** The export format OUT's extension asks for. */
+export function formatOf(output, command) {
+  const ext = extname(output).slice(1).toLowerCase();
+  if (!EXPORT_FORMATS.includes(ext)) throw new UsageError(`${command}: cannot write '.${ext}': -o must end in ${EXPORT_FORMATS.map((f) => `.${f}`).join(', ')}`);
+  return ext;
+}
+
+/** An export's files ([{ name, bytes }], the model file first) renamed after `stem`: the model
+ * file `stem.ext` and an OBJ's MTL `stem.mtl`, with the OBJ's `mtllib` line kept in step; images
+ * keep their names (the MTL names them so). */
+export function renamedExport(files, stem) {
+  const ext = extname(files[0].name);
+  const out = files.map((f, i) => ({ name: i === 0 ? `${stem}${ext}` : f.name, bytes: f.bytes }));
+  if (ext.toLowerCase() === '.obj' && out.length > 1 && out[1].name.toLowerCase().endsWith('.mtl')) {
+    out[1].name = `${stem}.mtl`;
+    out[0].bytes = Buffer.from(Buffer.from(files[0].bytes).toString('utf8').replace(/^mtllib .*$/m, `mtllib ${stem}.mtl`));
+  }
+  return out;
+}
+
+/** Writes an export as OUT and, beside it, the rest (an OBJ's MTL named after OUT, its images).
+ * Returns the paths written. */
+export function writeExport(output, files) {
+  const dir = dirname(output);
+  const paths = [];
+  for (const f of renamedExport(files, basename(output, extname(output)))) {
+    const path = paths.length === 0 ? output : join(dir, f.name);
+    try {
+      writeFileSync(path, f.bytes);
+    } catch (e) {
+      const why = { ENOENT: 'no such directory', EISDIR: 'is a directory', EACCES: 'permission denied' }[e.code] ?? e.message;
+      throw new UsageError(`cannot write '${path}': ${why}`);
+    }
+    paths.push(path);
+  }
+  return paths;
 }
 
 /**

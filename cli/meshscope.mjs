@@ -9,8 +9,10 @@ import * as collide from './commands/collide.mjs';
 import * as simplify from './commands/simplify.mjs';
 import * as experiments from './commands/experiments.mjs';
 import * as check from './commands/check.mjs';
+import * as convert from './commands/convert.mjs';
+import * as batch from './commands/batch.mjs';
 
-const COMMANDS = { stats, simplify, bounds, collide, experiments, check };
+const COMMANDS = { stats, simplify, bounds, collide, experiments, check, convert, batch };
 
 const HELP = `meshscope — the Meshscope geometry core from the command line
 
@@ -23,7 +25,8 @@ ${Object.values(COMMANDS)
 Options:
   --json   print exactly one JSON object on stdout (warnings still go to stderr)
 
-Material libraries (.mtl) beside FILE are offered to the loader; nothing else is read.
+FILE may be OBJ, STL (binary or ASCII), PLY, glTF/GLB or 3MF (by content, then extension). The
+companions beside FILE are offered to the loader: every .mtl and glTF .bin, and the images they name.
 Triangles are counted after fan triangulation, in file order; identical points are merged.
 `;
 

@@ -1,4 +1,4 @@
-// meshscope simplify IN -o OUT [--ratio R | --triangles N | --max-error E | --max-error-abs E]
+// meshscope simplify IN -o OUT.obj|.stl|.ply|.glb [--ratio R | --triangles N | --max-error E | --max-error-abs E]
 //                    [--method qem|classic] [--passes K] [--lock-border] [--json]
 //                    [--permissive] [--no-prune] [--uv-weight W] [--normal-weight W] [--repeat N]
 //
@@ -6,14 +6,13 @@
 // `--repeat N` the simplification runs N times in this process: `ms` is the fastest, `firstMs`
 // the first (the error and OUT are the last run's, the same mesh each time).
 
-import { writeFileSync } from 'node:fs';
 import { basename } from 'node:path';
-import { coreDefaults, fmt, guard, loadCore, loadModel, parseArgs, repeated, repeatOption, UsageError } from '../core.mjs';
+import { coreDefaults, fmt, formatOf, guard, loadCore, loadModel, parseArgs, repeated, repeatOption, UsageError, writeExport } from '../core.mjs';
 
 export const usage = [
   '  meshscope simplify IN -o OUT [--ratio R | --triangles N | --max-error E] [--method qem|classic] [--passes K] [--lock-border] [--json]',
   '            [--max-error-abs E] [--permissive] [--no-prune] [--uv-weight W] [--normal-weight W] [--repeat N]',
-  '                                  edge-collapse simplification to a new OBJ: qem (default) or the 2012 classic passes;',
+  '                                  edge-collapse simplification to OUT (.obj, .stl, .ply, .glb by extension): qem (default) or the 2012 classic passes;',
   '                                  --ratio of the input triangles (0..1), --max-error relative to the bbox diagonal (qem),',
   '                                  --max-error-abs in model units (qem); --permissive collapses across UV seams and',
   '                                  material borders, --no-prune keeps small disconnected parts, --uv-weight and',
@@ -24,7 +23,7 @@ export const usage = [
   '                                  the error printed is the two-sided surface distance to IN',
 ].join('\n');
 
-const SPEC = {
+export const SPEC = {
   o: 'string',
   ratio: 'number',
   triangles: 'int',
@@ -41,8 +40,8 @@ const SPEC = {
   json: 'flag',
 };
 
-/** Only what the flags say; the core fills in its defaults. */
-function optionsFrom(o, d) {
+/** Only what the flags say; the core fills in its defaults. (`batch simplify` takes the same.) */
+export function optionsFrom(o, d) {
   const method = o.method ?? d.simplify.method;
   const target = {};
   if (o.ratio !== undefined) {
@@ -113,6 +112,7 @@ export async function run(args) {
   if (o.o === undefined) throw new UsageError('simplify: -o OUT is required');
   const input = positional[0];
   const output = o.o;
+  const format = formatOf(output, 'simplify');
   const options = optionsFrom(o, await coreDefaults());
   const n = repeatOption(o.repeat, 'simplify');
   const core = await loadCore();
@@ -127,13 +127,8 @@ export async function run(args) {
     (run) => run.ms,
   );
   const r = { ...runs.last, ms: runs.ms, firstMs: runs.firstMs, runs: n };
-  const bytes = guard(core, 'export', () => ws.exportObj(r.id, false));
-  try {
-    writeFileSync(output, bytes);
-  } catch (e) {
-    const why = { ENOENT: 'no such directory', EISDIR: 'is a directory', EACCES: 'permission denied' }[e.code] ?? e.message;
-    throw new UsageError(`cannot write '${output}': ${why}`);
-  }
+  const files = guard(core, 'export', () => ws.exportFiles(r.id, { format, placed: false }));
+  writeExport(output, files);
   const done = r.stop === 'target-reached' || r.stop === 'passes-done' || r.stop === 'max-error-reached';
   if (!done) process.stderr.write(`meshscope: note: ${basename(input)}: stopped at ${fmt(r.trianglesOut)} triangles: ${r.stopNote}\n`);
   if (o.json) {

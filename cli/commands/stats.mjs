@@ -2,7 +2,7 @@
 
 import { fmt, loadCore, loadModel, parseArgs, UsageError } from '../core.mjs';
 
-export const usage = '  meshscope stats FILE [--json]   counts, bounding box, area, volume and topology of an OBJ';
+export const usage = '  meshscope stats FILE [--json]   counts, bounding box, area, volume and topology of a model file';
 
 /** The documented `--json` keys, in order; the values come straight from the core's stats. */
 const KEYS = ['vertices', 'triangles', 'parts', 'bbox', 'area', 'volume', 'closed', 'boundaryEdges', 'nonManifoldEdges', 'degenerateTriangles'];

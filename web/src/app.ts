@@ -4,7 +4,8 @@
 // run through `run`, and what a command changes reaches the screen through the mirror's events.
 
 import { CoreClient, CoreError } from './worker/client';
-import type { NamedBytes } from './worker/protocol';
+import type { ExportFormat, NamedBytes } from './worker/protocol';
+import { COMPANION_EXTENSIONS, MODEL_EXTENSIONS, sortFiles } from './panels/open';
 import { History, type Command } from './commands/history';
 import { SceneEditor } from './commands/editor';
 import { move } from './commands/update';
@@ -16,6 +17,7 @@ import type { Viewer } from './viewer/viewer';
 import type { ModelsPanel } from './panels/models';
 
 const extension = (name: string) => name.slice(name.lastIndexOf('.') + 1).toLowerCase();
+const EXPORT_MIME: Record<string, string> = { obj: 'model/obj', mtl: 'model/mtl', stl: 'model/stl', ply: 'application/octet-stream', glb: 'model/gltf-binary', png: 'image/png', jpg: 'image/jpeg', jpeg: 'image/jpeg', webp: 'image/webp' };
 
 export class App {
   readonly scene = new SceneState();
@@ -74,18 +76,14 @@ export class App {
 
   /** A batch from the picker or a drop: its .mtl files serve every .obj in it (and later ones). */
   async openFiles(files: File[]): Promise<void> {
+    const { models, companions, other } = sortFiles(files);
+    for (const f of other) this.panel.showError(f.name, `not a model (${MODEL_EXTENSIONS.map((e) => `.${e}`).join(' ')}) or a file one names (${COMPANION_EXTENSIONS.map((e) => `.${e}`).join(' ')})`);
     const materials: NamedBytes[] = [];
-    const objs: File[] = [];
-    for (const f of files) {
-      const ext = extension(f.name);
-      if (ext === 'mtl') materials.push({ name: f.name, bytes: await f.arrayBuffer() });
-      else if (ext === 'obj') objs.push(f);
-      else this.panel.showError(f.name, 'not an OBJ model (.obj) or material library (.mtl)');
+    for (const f of companions) materials.push({ name: f.name, bytes: await f.arrayBuffer() });
+    if (models.length === 0 && materials.length > 0) {
+      this.panel.showError(materials.map((m) => m.name).join(', '), 'a material library, buffer or image alone shows nothing: open it together with its model');
     }
-    if (objs.length === 0 && materials.length > 0) {
-      this.panel.showError(materials.map((m) => m.name).join(', '), 'a material library alone shows nothing: open it together with its .obj');
-    }
-    for (const [i, f] of objs.entries()) {
+    for (const [i, f] of models.entries()) {
       await this.load(f.name, () => f.arrayBuffer(), i === 0 ? materials : []);
     }
   }
@@ -121,6 +119,13 @@ export class App {
     if (!this.scene.get(id)) return null;
     const bytes = await this.core.call('exportObj', { id, placed });
     return new Blob([bytes as Uint8Array<ArrayBuffer>], { type: 'model/obj' });
+  }
+
+  /** The files of a model in `format` (the model file first; an OBJ's MTL and images after). */
+  async exportFiles(id: number, format: ExportFormat, placed: boolean): Promise<{ name: string; blob: Blob }[]> {
+    if (!this.scene.get(id)) return [];
+    const { files } = await this.core.call('exportFiles', { id, options: { format, placed } });
+    return files.map((f) => ({ name: f.name, blob: new Blob([f.bytes], { type: EXPORT_MIME[extension(f.name)] ?? 'application/octet-stream' }) }));
   }
 
   /** For the crash-recovery test: makes the core panic. */

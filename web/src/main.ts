@@ -53,10 +53,12 @@ panel.actions = {
   copy: copyModel,
   rename: (id, name) => void app.run(() => rename(ed, id, name), nameOf(id)),
   setColor: (id, c) => void app.run(() => setColor(ed, id, c), nameOf(id)),
-  download: (id, placed) =>
-    void app.exportObj(id, placed).then((blob) => {
+  download: (id, placed, format) =>
+    void app.exportFiles(id, format, placed).then((out) => {
       const m = app.scene.get(id);
-      if (blob && m) download(placed ? fileName(m.fileName, 'placed') : m.fileName, blob);
+      if (!m) return;
+      // The model file under the card's download name; an OBJ's MTL and images under the names it gives them.
+      out.forEach((f, i) => setTimeout(() => download(i === 0 ? fileName(m.fileName, placed ? 'placed' : '', format) : f.name, f.blob), i * 150));
     }),
 };
 

@@ -3,7 +3,9 @@
 
 import type { ModelEntry, SceneState } from '../state/scene';
 import { shownColor } from '../viewer/model-view';
+import type { ExportFormat } from '../worker/protocol';
 import { h } from './dom';
+import { exportMenu } from './export-menu';
 import { count, num, plural, precise, size } from './format';
 
 export interface PendingCard {
@@ -20,7 +22,7 @@ export interface ModelActions {
   copy(id: number): void;
   rename(id: number, name: string): void;
   setColor(id: number, color: number): void;
-  download(id: number, placed: boolean): void;
+  download(id: number, placed: boolean, format: ExportFormat): void;
 }
 
 /** What a card shows that can change; the rest (the measurements) never does. */
@@ -132,9 +134,8 @@ export class ModelsPanel {
       input.select();
     });
     const copyButton = button('copy', 'Copy', () => a?.copy(m.id));
-    const placed = button('download', 'OBJ', () => a?.download(m.id, true));
-    const inFile = button('download-file', 'OBJ (file)', () => a?.download(m.id, false));
-    const tools = h('div', { class: 'card-actions' }, copyButton, placed, inFile);
+    const exporter = exportMenu((format, placed) => a?.download(m.id, placed, format));
+    const tools = h('div', { class: 'card-actions' }, copyButton, exporter.element);
     const scale = h('p', { class: 'note', 'data-stat': 'scale' });
     const volume =
       s.volume !== null
@@ -204,10 +205,7 @@ export class ModelsPanel {
       remove.setAttribute('aria-label', `Remove ${m.name}`);
       copyButton.title = 'Copy (Ctrl+D)';
       copyButton.setAttribute('aria-label', `Copy ${m.name}`);
-      placed.title = 'Download OBJ, as placed in the scene';
-      placed.setAttribute('aria-label', `Download ${m.name} as OBJ`);
-      inFile.title = 'Download OBJ in its own file coordinates';
-      inFile.setAttribute('aria-label', `Download ${m.name} as OBJ in file coordinates`);
+      exporter.update(m.name);
       scale.textContent = `shown at ×${num(m.placement.scale)}`;
     };
     update(m);

@@ -1,10 +1,12 @@
 // A loaded mesh as a three.js object: one indexed geometry, a three.js material per OBJ material
 // (its .mtl colour when given), drawn through geometry groups over runs of triangles with the
 // same material. Colours follow `usemtl` runs, not `o`/`g` parts: one object often holds several
-// materials.
+// materials. The geometry is the core's split draw arrays (file normals, UVs, vertex colours);
+// a material's texture maps are the images the core has for it, decoded off the main path with
+// createImageBitmap (no object URL), and set when they arrive.
 
 import * as THREE from 'three';
-import type { MeshBuffers, MeshStats } from '../worker/protocol';
+import type { MeshBuffers, MeshStats, TextureBytes } from '../worker/protocol';
 import type { Placement } from '../state/placement';
 
 const PALETTE = [0xc9a66b, 0x7fb0d8, 0xa3c586, 0xd58b8b, 0xb79ad6, 0x8fd1c4, 0xd9c36a, 0x9aa4b1];
@@ -25,6 +27,8 @@ export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placeme
   geometry.setAttribute('position', new THREE.BufferAttribute(buffers.positions, 3));
   geometry.setAttribute('normal', new THREE.BufferAttribute(buffers.normals, 3));
   geometry.setIndex(new THREE.BufferAttribute(buffers.indices, 1));
+  if (buffers.uvs) geometry.setAttribute('uv', new THREE.BufferAttribute(buffers.uvs, 2));
+  if (buffers.colors) geometry.setAttribute('color', new THREE.BufferAttribute(buffers.colors, 3));
 
   const runs = buffers.triangleMaterials;
   let start = 0;
@@ -41,17 +45,29 @@ export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placeme
   // palette colours when it has several, so the user still sees where they change.
   const list = stats.materials.length > 0 ? stats.materials : [{ color: null }];
   const multi = list.length > 1;
+  // A textured or vertex-coloured material is white unless its library gives a colour: the
+  // map (or the colours) are what the file means to show.
+  const images = new Map((buffers.textures ?? []).map((t) => [t.name, t]));
   const materials = list.map((m, i) => {
+    const maps = ('maps' in m ? m.maps : []).filter((x) => images.has(x.file) && x.slot in TEXTURE_SLOTS);
+    const plain = maps.length > 0 || buffers.colors !== undefined;
     const color = m.color
       ? new THREE.Color().setRGB(m.color[0], m.color[1], m.color[2], THREE.SRGBColorSpace)
-      : new THREE.Color(multi ? paletteColor(i) : baseColor);
-    return new THREE.MeshStandardMaterial({
+      : new THREE.Color(plain ? 0xffffff : multi ? paletteColor(i) : baseColor);
+    const material = new THREE.MeshStandardMaterial({
       color,
       roughness: 0.65,
       metalness: 0.05,
+      vertexColors: buffers.colors !== undefined,
       // Open meshes (scans with holes, single sheets) must show their inside too.
       side: THREE.DoubleSide,
     });
+    if (maps.length > 0) material.userData.textured = true;
+    for (const { slot, file } of maps) {
+      const image = images.get(file);
+      if (image && buffers.uvs) void setMap(material, slot as TextureSlot, image);
+    }
+    return material;
   });
 
   const mesh = new THREE.Mesh(geometry, materials);
@@ -59,6 +75,40 @@ export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placeme
   group.add(mesh);
   applyPlacement(group, placement);
   return group;
+}
+
+/** The three.js material maps the core names (`TextureMaps::slots`) that MeshStandardMaterial
+ * has (not `specularMap`: a PBR material has no such map), with the colour space each holds:
+ * colour images are sRGB, the rest data. */
+const TEXTURE_SLOTS = {
+  map: THREE.SRGBColorSpace,
+  emissiveMap: THREE.SRGBColorSpace,
+  normalMap: THREE.NoColorSpace,
+  bumpMap: THREE.NoColorSpace,
+  alphaMap: THREE.NoColorSpace,
+  displacementMap: THREE.NoColorSpace,
+} as const;
+type TextureSlot = keyof typeof TEXTURE_SLOTS;
+
+/** Decodes `image` and sets it as `slot` of `material`. UVs follow OBJ (v up), so the bitmap is
+ * flipped as it is decoded (an ImageBitmap ignores `flipY`). An image the browser cannot decode
+ * leaves the material untextured (the card lists the maps it names). */
+async function setMap(material: THREE.MeshStandardMaterial, slot: TextureSlot, image: TextureBytes): Promise<void> {
+  let bitmap: ImageBitmap;
+  try {
+    bitmap = await createImageBitmap(new Blob([image.bytes], { type: image.mime }), { imageOrientation: 'flipY' });
+  } catch {
+    return;
+  }
+  const texture = new THREE.Texture(bitmap);
+  texture.colorSpace = TEXTURE_SLOTS[slot];
+  texture.wrapS = THREE.RepeatWrapping;
+  texture.wrapT = THREE.RepeatWrapping;
+  texture.flipY = false;
+  texture.needsUpdate = true;
+  if (slot === 'emissiveMap') material.emissive.set(0xffffff);
+  material[slot] = texture;
+  material.needsUpdate = true;
 }
 
 /** A second object over the same geometry (the GPU buffers are shared) with materials of its
@@ -78,7 +128,7 @@ export function setModelColor(object: THREE.Object3D, stats: MeshStats, color: n
     if (!(o instanceof THREE.Mesh)) return;
     const mats = [o.material].flat();
     mats.forEach((m, i) => {
-      if (m instanceof THREE.MeshStandardMaterial && !list[i]?.color && list.length <= 1) m.color.set(color);
+      if (m instanceof THREE.MeshStandardMaterial && !list[i]?.color && list.length <= 1 && !m.userData.textured && !m.vertexColors) m.color.set(color);
     });
   });
 }

@@ -21,15 +21,25 @@ export type Handler<M extends Method> = (args: Args<M>, ctx: Context) => [Result
 /** The handlers of a set of methods. */
 export type Handlers<M extends Method> = { [K in M]: Handler<K> };
 
+/** The split draw arrays of the core (`drawArrays`: file normals where it has them, UVs,
+ * colours) and the texture images the model's materials name. */
 export function buffersOf(ws: Workspace, id: number): MeshBuffers {
-  return {
-    positions: ws.positions(id),
-    indices: ws.indices(id),
-    normals: ws.normals(id),
+  const d = ws.drawArrays(id);
+  const b: MeshBuffers = {
+    positions: d.positions,
+    indices: d.indices,
+    normals: d.normals,
     triangleMaterials: ws.triangleMaterials(id),
   };
+  if (d.uvs) b.uvs = d.uvs;
+  if (d.colors) b.colors = d.colors;
+  if (d.vertexMap) b.vertexMap = d.vertexMap;
+  const textures = ws.textures(id);
+  if (textures.length > 0) b.textures = textures.map((t) => ({ name: t.name, mime: t.mime, bytes: t.bytes.slice().buffer }));
+  return b;
 }
 
 export function transferOf(b: MeshBuffers): Transferable[] {
-  return [b.positions.buffer, b.indices.buffer, b.normals.buffer, b.triangleMaterials.buffer];
+  const optional = [b.uvs, b.colors, b.vertexMap].flatMap((a) => (a ? [a.buffer] : []));
+  return [b.positions.buffer, b.indices.buffer, b.normals.buffer, b.triangleMaterials.buffer, ...optional, ...(b.textures ?? []).map((t) => t.bytes)];
 }

@@ -13,6 +13,7 @@ import type { Call, ErrorCode, Init, Method, NamedBytes, ProgressStage, Reply, S
 import { buffersOf, transferOf, type Context, type Env, type Handler, type Handlers } from './core';
 import { boundsHandlers } from './features/bounds';
 import { collideHandlers } from './features/collide';
+import { formatsHandlers } from './features/formats';
 import { simplifyHandlers } from './features/simplify';
 
 let ws: Workspace;
@@ -120,7 +121,7 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
 };
 
 const env: Env = { ws: () => ws };
-const handlers: Handlers<Method> = { ...sceneHandlers, ...simplifyHandlers(env), ...boundsHandlers(env), ...collideHandlers(env) };
+const handlers: Handlers<Method> = { ...sceneHandlers, ...simplifyHandlers(env), ...boundsHandlers(env), ...collideHandlers(env), ...formatsHandlers(env) };
 
 /** Keeps the core's recipe, and of the file bytes only those it names. */
 function remember(): void {

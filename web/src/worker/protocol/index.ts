@@ -9,11 +9,13 @@
 import type { ErrorCode as CoreErrorCode, ModelInfo, ProgressStage } from '../../wasm/meshscope';
 import type { BoundsMethods } from './bounds';
 import type { CollideMethods } from './collide';
+import type { FormatsMethods, TextureBytes } from './formats';
 import type { SceneMethods } from './scene';
 import type { SimplifyMethods } from './simplify';
 
 export type * from './bounds';
 export type * from './collide';
+export type * from './formats';
 export type * from './scene';
 export type * from './simplify';
 export type {
@@ -50,6 +52,15 @@ export interface MeshBuffers {
   normals: Float32Array;
   /** Material index per triangle (colours follow `usemtl` runs, not `o`/`g` parts). */
   triangleMaterials: Uint32Array;
+  /** uv per drawn vertex, when the model has UVs. Drawn vertices are split where corners
+   * differ in UV or file normal; triangle t is still core triangle t. */
+  uvs?: Float32Array;
+  /** rgb per drawn vertex, when the file has vertex colours. */
+  colors?: Float32Array;
+  /** The core vertex of each drawn vertex, when some were split (else drawn = core). */
+  vertexMap?: Uint32Array;
+  /** The texture images its materials name that the core has. */
+  textures?: TextureBytes[];
 }
 
 export interface NamedBytes {
@@ -58,7 +69,7 @@ export interface NamedBytes {
 }
 
 /** Every command the worker takes: its arguments and its result. */
-export interface Methods extends SceneMethods, SimplifyMethods, BoundsMethods, CollideMethods {}
+export interface Methods extends SceneMethods, SimplifyMethods, BoundsMethods, CollideMethods, FormatsMethods {}
 
 export type Method = keyof Methods;
 
