@@ -120,7 +120,7 @@ test('a bad file shows its error with the line, and every other model stays', as
   await page.locator('#file-input').setInputFiles({ name: 'empty.obj', mimeType: 'model/obj', buffer: Buffer.alloc(0) });
   await expect(page.locator('.card.error[data-error-for="empty.obj"]')).toContainText('no faces');
   await page.locator('#file-input').setInputFiles({ name: 'notes.txt', mimeType: 'text/plain', buffer: Buffer.from('hello') });
-  await expect(page.locator('.card.error[data-error-for="notes.txt"]')).toContainText('not an OBJ model');
+  await expect(page.locator('.card.error[data-error-for="notes.txt"]')).toContainText('not a model file');
 
   await expect(cards(page)).toHaveCount(1);
   await expectTriangles(page, 'tetra.obj', 4);

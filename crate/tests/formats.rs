@@ -196,12 +196,11 @@ fn round_trips_of_every_writer() {
             let want = if uvs { uv_class(&m) } else { "none" };
             assert_eq!(uv_class(&back.mesh), want, "{source} → {name}: UVs");
             if uvs && m.uvs().is_some() {
+                // glTF's v is 1 − v both ways: one rounding of f32 each way.
                 for t in 0..m.triangles().len() {
-                    assert_eq!(
-                        back.mesh.uvs().unwrap().triangle(t),
-                        m.uvs().unwrap().triangle(t),
-                        "{source} → {name}: UVs of {t}"
-                    );
+                    let (got, want) = (back.mesh.uvs().unwrap().triangle(t), m.uvs().unwrap().triangle(t));
+                    let close = got.iter().flatten().zip(want.iter().flatten()).all(|(a, b)| (a - b).abs() <= 1e-6);
+                    assert!(close, "{source} → {name}: UVs of {t}: {got:?} vs {want:?}");
                 }
             }
             if normals {

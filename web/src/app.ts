@@ -77,7 +77,7 @@ export class App {
   /** A batch from the picker or a drop: its .mtl files serve every .obj in it (and later ones). */
   async openFiles(files: File[]): Promise<void> {
     const { models, companions, other } = sortFiles(files);
-    for (const f of other) this.panel.showError(f.name, `not a model (${MODEL_EXTENSIONS.map((e) => `.${e}`).join(' ')}) or a file one names (${COMPANION_EXTENSIONS.map((e) => `.${e}`).join(' ')})`);
+    for (const f of other) this.panel.showError(f.name, `not a model file (${MODEL_EXTENSIONS.map((e) => `.${e}`).join(' ')}) or a file one names (${COMPANION_EXTENSIONS.map((e) => `.${e}`).join(' ')})`);
     const materials: NamedBytes[] = [];
     for (const f of companions) materials.push({ name: f.name, bytes: await f.arrayBuffer() });
     if (models.length === 0 && materials.length > 0) {

@@ -16,6 +16,7 @@ pub mod ply;
 pub mod split;
 pub mod stl;
 pub mod threemf;
+pub mod transfer;
 pub mod zip;
 
 use crate::error::{Error, Result};

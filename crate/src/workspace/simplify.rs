@@ -89,11 +89,19 @@ pub(super) fn simplify_mesh(
     keep_stages: bool,
     progress: &mut Progress,
 ) -> Result<(simplify::Simplified, Vec<Mesh>, f64)> {
+    // The simplifiers keep positions and parts; UVs, normals, colours and materials are
+    // carried over from `mesh` (formats::transfer), so a textured level stays textured.
+    let carried = |(mut r, stages, ms): (simplify::Simplified, Vec<Mesh>, f64)| {
+        if let Some(level) = crate::formats::transfer::carry(mesh, &r.mesh) {
+            r.mesh = level;
+        }
+        (r, stages, ms)
+    };
     match options.method {
         Method::Qem => {
             let t0 = now_ms();
             let r = simplify::simplify(mesh, options, progress)?;
-            Ok((r, Vec::new(), now_ms() - t0))
+            Ok(carried((r, Vec::new(), now_ms() - t0)))
         }
         Method::Classic => {
             let count = simplify::count_target(&options.target, mesh.triangles().len())?;
@@ -103,7 +111,7 @@ pub(super) fn simplify_mesh(
                     stages.push(m.clone());
                 }
             })?;
-            Ok((r, stages, ms))
+            Ok(carried((r, stages, ms)))
         }
     }
 }

@@ -21,8 +21,9 @@ export function shownColor(color: number | null, id: number): number {
   return color ?? paletteColor(id);
 }
 
-/** The viewer sets the shading when it adds the object. */
-export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placement: Placement, baseColor: number): THREE.Object3D {
+/** The viewer sets the shading when it adds the object. `onTexture` is called as each texture
+ * map arrives (they decode after the object is drawn, and the viewer renders on demand). */
+export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placement: Placement, baseColor: number, onTexture: () => void = () => {}): THREE.Object3D {
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(buffers.positions, 3));
   geometry.setAttribute('normal', new THREE.BufferAttribute(buffers.normals, 3));
@@ -65,7 +66,7 @@ export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placeme
     if (maps.length > 0) material.userData.textured = true;
     for (const { slot, file } of maps) {
       const image = images.get(file);
-      if (image && buffers.uvs) void setMap(material, slot as TextureSlot, image);
+      if (image && buffers.uvs) void setMap(material, slot as TextureSlot, image).then(onTexture);
     }
     return material;
   });

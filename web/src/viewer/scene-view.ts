@@ -58,7 +58,7 @@ export class SceneView {
 
   /** The object for a model about to be added from its buffers (a load, a simplified level). */
   prepare(id: number, buffers: MeshBuffers, stats: MeshStats, placement: Placement, color: number | null): void {
-    this.ready.set(id, buildModelObject(buffers, stats, placement, shownColor(color, id)));
+    this.ready.set(id, buildModelObject(buffers, stats, placement, shownColor(color, id), () => this.viewer.requestRender()));
   }
 
   /** The object for a copy of `source`: the GPU buffers are shared, the materials are not. */
