@@ -196,10 +196,12 @@ fn round_trips_of_every_writer() {
             let want = if uvs { uv_class(&m) } else { "none" };
             assert_eq!(uv_class(&back.mesh), want, "{source} → {name}: UVs");
             if uvs && m.uvs().is_some() {
-                // glTF's v is 1 − v both ways: one rounding of f32 each way.
+                // glTF's v runs the other way: 1 - (1 - v) in f32 is v within an ulp of 1, not
+                // always bit for bit; the other writers keep the bits.
+                let tol = if name.ends_with(".glb") { f32::EPSILON } else { 0.0 };
                 for t in 0..m.triangles().len() {
                     let (got, want) = (back.mesh.uvs().unwrap().triangle(t), m.uvs().unwrap().triangle(t));
-                    let close = got.iter().flatten().zip(want.iter().flatten()).all(|(a, b)| (a - b).abs() <= 1e-6);
+                    let close = got.iter().zip(&want).all(|(g, w)| (g[0] - w[0]).abs() <= tol && (g[1] - w[1]).abs() <= tol);
                     assert!(close, "{source} → {name}: UVs of {t}: {got:?} vs {want:?}");
                 }
             }
