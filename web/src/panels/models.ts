@@ -5,7 +5,9 @@
 
 import type { ModelEntry, SceneState } from '../state/scene';
 import { shownColor } from '../viewer/model-view';
+import type { ExportFormat } from '../worker/protocol';
 import { h } from './dom';
+import { exportMenu } from './export-menu';
 import { count, num, plural, precise, size } from './format';
 
 export interface PendingCard {
@@ -22,7 +24,7 @@ export interface ModelActions {
   copy(id: number): void;
   rename(id: number, name: string): void;
   setColor(id: number, color: number): void;
-  download(id: number, placed: boolean): void;
+  download(id: number, placed: boolean, format: ExportFormat): void;
   /** Opens the Check tab on what prevents the model's volume. */
   inspect?(id: number): void;
 }
@@ -199,9 +201,8 @@ export class ModelsPanel {
     levelsToggle.hidden = true;
     levelsToggle.title = 'Show or fold the simplified levels of this model';
     const copyButton = button('copy', 'Copy', () => a?.copy(m.id));
-    const placed = button('download', 'OBJ', () => a?.download(m.id, true));
-    const inFile = button('download-file', 'OBJ (file)', () => a?.download(m.id, false));
-    const tools = h('div', { class: 'card-actions' }, copyButton, placed, inFile, levelsToggle);
+    const exporter = exportMenu((format, placed) => a?.download(m.id, placed, format));
+    const tools = h('div', { class: 'card-actions' }, copyButton, exporter.element, levelsToggle);
     const scale = h('p', { class: 'note', 'data-stat': 'scale' });
     const volume =
       s.volume !== null
@@ -280,10 +281,7 @@ export class ModelsPanel {
       remove.setAttribute('aria-label', `Remove ${m.name}`);
       copyButton.title = 'Copy (Ctrl+D)';
       copyButton.setAttribute('aria-label', `Copy ${m.name}`);
-      placed.title = 'Download OBJ, as placed in the scene';
-      placed.setAttribute('aria-label', `Download ${m.name} as OBJ`);
-      inFile.title = 'Download OBJ in its own file coordinates';
-      inFile.setAttribute('aria-label', `Download ${m.name} as OBJ in file coordinates`);
+      exporter.update(m.name);
       scale.textContent = `shown at ×${num(m.placement.scale)}`;
     };
     update(m);

@@ -14,6 +14,7 @@ import { buffersOf, transferOf, type Context, type Env, type Handler, type Handl
 import { boundsHandlers } from './features/bounds';
 import { checkHandlers } from './features/check';
 import { collideHandlers } from './features/collide';
+import { formatsHandlers } from './features/formats';
 import { simplifyHandlers } from './features/simplify';
 
 let ws: Workspace;
@@ -137,7 +138,7 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
 };
 
 const env: Env = { ws: () => ws };
-const handlers: Handlers<Method> = { ...sceneHandlers, ...simplifyHandlers(env), ...boundsHandlers(env), ...collideHandlers(env), ...checkHandlers(env) };
+const handlers: Handlers<Method> = { ...sceneHandlers, ...simplifyHandlers(env), ...boundsHandlers(env), ...collideHandlers(env), ...checkHandlers(env), ...formatsHandlers(env) };
 
 /** Keeps the core's recipe, and of the file bytes only those it names. Returns the recipe
  * when the page has not seen it yet (or always, `force`). */
