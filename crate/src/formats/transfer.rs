@@ -22,8 +22,13 @@ const SAME: f32 = 1e-4;
 /// `None` when it has none of them (or `level` already has its own): keep `level` as it is.
 pub fn carry(source: &Mesh, level: &Mesh) -> Option<Mesh> {
     let materials = source.materials().iter().any(|m| m.name.is_some() || m.color.is_some() || !m.maps.is_empty());
-    let wanted = source.uvs().is_some() || source.file_normals().is_some() || source.vertex_colors().is_some() || materials;
-    if !wanted || level.triangles().is_empty() || level.uvs().is_some() || level.file_normals().is_some() {
+    // Only what the simplifier did not keep itself (qem and classic carry materials and
+    // attributes through their collapses; transfer is for a level made without them).
+    let missing = (source.uvs().is_some() && level.uvs().is_none())
+        || (source.file_normals().is_some() && level.file_normals().is_none())
+        || (source.vertex_colors().is_some() && level.vertex_colors().is_none())
+        || (materials && level.materials() != source.materials());
+    if !missing || level.triangles().is_empty() || level.uvs().is_some() || level.file_normals().is_some() {
         return None;
     }
     let bvh = Bvh::build(source);
