@@ -48,6 +48,8 @@ test.describe('with the shared models', () => {
     await openLevel(page, 'spot.obj', 'qem', 5);
     const simplify = page.locator('#panel-simplify');
     const before = await rampPixels(page);
+    const middle = async () => (await halves(page)).reduce((n, h) => n + h.ramp, 0);
+    const middleBefore = await middle();
     await page.locator('[role="tab"][data-tab="compare"]').click();
     await expect(panel(page).locator('[data-control="against"]')).toContainText('spot.obj (its original)');
     await panel(page).locator('[data-action="compare-ab"]').click();
@@ -69,9 +71,11 @@ test.describe('with the shared models', () => {
     await expect(panel(page).locator('[data-compare="legend"]')).toBeVisible();
     await expect(panel(page).locator('[data-compare="legend"] [data-tick="1"]')).toContainText('%');
     // The ramp is on screen: blue where the level lies on the original (the gizmo's own red
-    // and blue are there before and after).
+    // and blue are there before and after), and its cyan-to-green middle, which the textured
+    // spot never shows by itself.
     const after = await rampPixels(page);
-    expect(after[0]).toBeGreaterThan(before[0] + 50);
+    expect(after[0]).toBeGreaterThan(before[0]);
+    expect(await middle()).toBeGreaterThan(middleBefore + 500);
     await page.screenshot({ path: test.info().outputPath('compare.png') });
     // Split: A (coloured) alone on the left half, B (plain) alone on the right, one camera.
     await panel(page).locator('[data-control="split"]').check();

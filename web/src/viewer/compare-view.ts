@@ -23,7 +23,7 @@ export function rampGradient(): string {
 }
 
 export class CompareView {
-  private overlay: { id: number; mesh: THREE.Mesh; parent: THREE.Object3D } | null = null;
+  private overlay: { id: number; mesh: THREE.Mesh; parent: THREE.Object3D; vertices: number } | null = null;
   private ghost: { id: number; object: THREE.Mesh } | null = null;
   private split: { a: number; b: number } | null = null;
   private frames = 0;
@@ -36,10 +36,16 @@ export class CompareView {
   show(id: number, buffers: MeshBuffers, distances: Float32Array, max: number): boolean {
     this.clearOverlay();
     const object = this.viewer.object(id);
-    if (!object || distances.length * 3 !== buffers.positions.length) return false;
+    // Drawn vertices are split where UVs or normals differ: each one takes its core vertex's
+    // distance through `vertexMap` (identity when the buffers are not split).
+    const map = buffers.vertexMap;
+    const drawn = buffers.positions.length / 3;
+    if (!object || (map ? map.length !== drawn : distances.length !== drawn)) return false;
     const colors = new Float32Array(buffers.positions.length);
-    for (let i = 0; i < distances.length; i++) {
-      const c = rampColor(max > 0 ? distances[i]! / max : 0);
+    for (let i = 0; i < drawn; i++) {
+      const d = distances[map ? map[i]! : i];
+      if (d === undefined) return false;
+      const c = rampColor(max > 0 ? d / max : 0);
       colors.set([c.r, c.g, c.b], 3 * i);
     }
     const g = new THREE.BufferGeometry();
@@ -59,7 +65,7 @@ export class CompareView {
     mesh.quaternion.copy(base.quaternion);
     mesh.scale.copy(base.scale);
     parent.add(mesh);
-    this.overlay = { id, mesh, parent };
+    this.overlay = { id, mesh, parent, vertices: map ? new Set(map).size : drawn };
     this.viewer.requestRender();
     return true;
   }
@@ -122,8 +128,9 @@ export class CompareView {
   }
 
   /** Vertices coloured now (tests). */
+  /** Core vertices coloured on model `id` (a split vertex counts once). */
   colored(id: number): number {
-    return this.overlay?.id === id ? this.overlay.mesh.geometry.getAttribute('color').count : 0;
+    return this.overlay?.id === id ? this.overlay.vertices : 0;
   }
 
   clear(): void {
