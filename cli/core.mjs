@@ -130,6 +130,17 @@ export function loadModel(core, ws, file, warn = (w) => process.stderr.write(`me
   return info.id;
 }
 
+/** A fresh core with A in its own coordinates and B placed at `placement` (collide and
+ * experiments both compare two files this way). */
+export async function loadPlacedPair(fileA, fileB, placement) {
+  const core = await loadCore();
+  const ws = new core.Workspace();
+  const a = loadModel(core, ws, fileA);
+  const b = loadModel(core, ws, fileB);
+  guard(core, basename(fileB), () => ws.update(b, { placement }));
+  return { core, ws, a, b };
+}
+
 /** The formats `-o` may name, by extension. */
 export const EXPORT_FORMATS = ['obj', 'stl', 'ply', 'glb'];
 

@@ -7,7 +7,7 @@
 // query runs N times in this process: `ms` is the fastest, `firstMs` the first.
 
 import { basename } from 'node:path';
-import { coreDefaults, fmt, guard, levelsOption, loadCore, loadModel, parseArgs, placementOfB, POSE_SPEC, repeated, repeatOption, UsageError } from '../core.mjs';
+import { coreDefaults, fmt, guard, levelsOption, loadPlacedPair, parseArgs, placementOfB, POSE_SPEC, repeated, repeatOption, UsageError } from '../core.mjs';
 
 export const usage =
   '  meshscope collide A B [--translate-b x,y,z] [--rotate-b rx,ry,rz] [--scale-b s]\n' +
@@ -38,11 +38,7 @@ export async function run(args) {
   const n = repeatOption(options.repeat, 'collide');
 
   const [fileA, fileB] = positional;
-  const core = await loadCore();
-  const ws = new core.Workspace();
-  const a = loadModel(core, ws, fileA);
-  const b = loadModel(core, ws, fileB);
-  guard(core, basename(fileB), () => ws.update(b, { placement }));
+  const { core, ws, a, b } = await loadPlacedPair(fileA, fileB, placement);
   const runs = repeated(n, () => guard(core, 'collide', () => ws.collide(a, b, method)), (r) => r.ms);
   const r = runs.first;
 

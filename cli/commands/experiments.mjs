@@ -7,7 +7,7 @@
 // side by side (1, 5, 10). B is placed as `meshscope collide` places it.
 
 import { basename } from 'node:path';
-import { coreDefaults, fmt, guard, levelsOption, loadCore, loadModel, parseArgs, placementOfB, POSE_SPEC, UsageError } from '../core.mjs';
+import { coreDefaults, fmt, guard, levelsOption, loadPlacedPair, parseArgs, placementOfB, POSE_SPEC, UsageError } from '../core.mjs';
 import { methodOf } from './collide.mjs';
 
 export const usage =
@@ -30,11 +30,7 @@ export async function run(args) {
   const maxLevels = levelsOption(options['max-levels'], d.experiments.maxLevels, d.limits, 'experiments');
 
   const [fileA, fileB] = positional;
-  const core = await loadCore();
-  const ws = new core.Workspace();
-  const a = loadModel(core, ws, fileA);
-  const b = loadModel(core, ws, fileB);
-  guard(core, basename(fileB), () => ws.update(b, { placement }));
+  const { core, ws, a, b } = await loadPlacedPair(fileA, fileB, placement);
   const levels = guard(core, 'experiments', () => ws.collideLevels(a, b, { maxLevels }));
   const lod = guard(core, 'experiments', () => ws.experiments(a, b, { method }));
 
