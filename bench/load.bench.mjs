@@ -95,3 +95,44 @@ for (const c of cases) {
     `${(bytes.length / 1e6 / (ours / 1e3)).toFixed(0)} MB/s`.padStart(10),
   );
 }
+
+// End to end, as a CLI user waits: `meshscope stats` on the generated 1M torus in a fresh Node
+// process (start-up, file read, copy into WASM, parse, weld, topology, stats, JSON out), against
+// OBJLoader's in-process parse of the same text (what the issue's 0.33× goal compares with),
+// and a one-triangle `stats` for the start-up alone. Minimum of E2E_RUNS runs each.
+if (process.env.BENCH_TORI !== '0') {
+  const { spawnSync } = await import('node:child_process');
+  const { mkdtempSync, rmSync, writeFileSync } = await import('node:fs');
+  const { tmpdir } = await import('node:os');
+  const runs = Number(process.env.E2E_RUNS ?? 3);
+  const dir = mkdtempSync(join(tmpdir(), 'meshscope-load-'));
+  const big = join(dir, 'torus-1M.obj');
+  const tiny = join(dir, 'tiny.obj');
+  const text = torus(1_000_000);
+  writeFileSync(big, text);
+  writeFileSync(tiny, 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n');
+  const cli = join(root, 'cli', 'meshscope.mjs');
+  const wall = (file) => {
+    let best = Infinity;
+    for (let i = 0; i < runs; i++) {
+      const t0 = performance.now();
+      const r = spawnSync(process.execPath, [cli, 'stats', file], { stdio: ['ignore', 'ignore', 'inherit'] });
+      if (r.status !== 0) throw new Error(`meshscope stats ${file} failed`);
+      best = Math.min(best, performance.now() - t0);
+    }
+    return best;
+  };
+  const ours = wall(big);
+  const start = wall(tiny);
+  const loader = new OBJLoader();
+  loader.parse(text);
+  let peer = Infinity;
+  for (let i = 0; i < runs; i++) {
+    const t0 = performance.now();
+    loader.parse(text);
+    peer = Math.min(peer, performance.now() - t0);
+  }
+  rmSync(dir, { recursive: true, force: true });
+  console.log(`\nmeshscope stats end to end, torus 1M, min of ${runs} (ms): ${ours.toFixed(0)} (one-triangle file: ${start.toFixed(0)}, beyond start-up: ${(ours - start).toFixed(0)})`);
+  console.log(`OBJLoader parse of the same text, in process: ${peer.toFixed(0)} ms → ratio ${(ours / peer).toFixed(2)}× (${((ours - start) / peer).toFixed(2)}× beyond start-up)`);
+}
