@@ -74,7 +74,7 @@ impl<const N: usize> Stream<N> {
 /// The 0-based record a `vt`/`vn` slot names among the `defined` ones before the face
 /// (negative: counted back), or `None` when there is no such record.
 fn reference(slot: &str, defined: usize) -> Option<u32> {
-    let i = slot.parse::<i64>().ok()?;
+    let i = super::number::fast_index(slot).or_else(|| slot.parse::<i64>().ok())?;
     let d = defined as i64;
     let resolved = match i {
         i if i > 0 && i <= d => i - 1,

@@ -27,14 +27,40 @@ pub fn decode(bytes: &[u8]) -> Result<Cow<'_, str>> {
             .collect();
         Cow::Owned(String::from_utf16_lossy(&units))
     };
-    let text = match bytes {
+    let text: Cow<str> = match bytes {
         [0xff, 0xfe, ..] => utf16(false),
         [0xfe, 0xff, ..] => utf16(true),
-        [0xef, 0xbb, 0xbf, rest @ ..] => String::from_utf8_lossy(rest),
-        _ => String::from_utf8_lossy(bytes),
+        [0xef, 0xbb, 0xbf, rest @ ..] => return utf8(rest, 3),
+        _ => return utf8(bytes, 0),
     };
     if let Some(offset) = text.as_bytes().iter().position(|&b| b == 0) {
-        let offset = if matches!(text, Cow::Borrowed(_)) { offset + bytes.len() - text.len() } else { offset };
+        return Err(Error::NotText { offset });
+    }
+    Ok(text)
+}
+
+/// Eight bytes at a time: whether all are ASCII and none is zero.
+fn ascii_without_zero(word: u64) -> bool {
+    const LOW: u64 = 0x0101_0101_0101_0101;
+    const HIGH: u64 = 0x8080_8080_8080_8080;
+    // A byte is zero iff subtracting 1 borrows into its high bit while its own high bit was clear.
+    word & HIGH == 0 && word.wrapping_sub(LOW) & !word & HIGH == 0
+}
+
+/// UTF-8 text after a BOM of `skipped` bytes. Nearly every OBJ is ASCII: one word-at-a-time
+/// pass proves that (no byte over 0x7f, no zero) and borrows the bytes as they are; anything
+/// else is decoded lossily and scanned for a zero byte (offsets count from the file's start).
+fn utf8(bytes: &[u8], skipped: usize) -> Result<Cow<'_, str>> {
+    let mut words = bytes.chunks_exact(8);
+    let clean = words.by_ref().all(|w| ascii_without_zero(u64::from_le_bytes(w.try_into().unwrap_or_default())))
+        && words.remainder().iter().all(|&b| b != 0 && b < 0x80);
+    if clean {
+        // SAFETY: every byte was checked to be below 0x80, and ASCII is valid UTF-8.
+        return Ok(Cow::Borrowed(unsafe { std::str::from_utf8_unchecked(bytes) }));
+    }
+    let text = String::from_utf8_lossy(bytes);
+    if let Some(offset) = text.as_bytes().iter().position(|&b| b == 0) {
+        let offset = if matches!(text, Cow::Borrowed(_)) { offset + skipped } else { offset };
         return Err(Error::NotText { offset });
     }
     Ok(text)
@@ -146,5 +172,18 @@ mod tests {
         assert_eq!(decode(&be).unwrap(), "g é");
         assert_eq!(decode(b"v 1\0"), Err(Error::NotText { offset: 3 }));
         assert_eq!(decode(b"\xef\xbb\xbfv\0"), Err(Error::NotText { offset: 4 }));
+        // The word-at-a-time check, at every position of a word and in the tail.
+        for n in 1..20 {
+            for at in 0..n {
+                let mut b = vec![b'v'; n];
+                b[at] = 0;
+                assert_eq!(decode(&b), Err(Error::NotText { offset: at }), "{n} {at}");
+                b[at] = 0xe9;
+                assert_eq!(decode(&b).unwrap().chars().nth(at), Some('\u{fffd}'), "{n} {at}");
+            }
+        }
+        let long = "g caf\u{e9} \u{2014} ok\nv 1 2 3\n".repeat(3);
+        assert_eq!(decode(long.as_bytes()).unwrap(), long.as_str());
+        assert!(matches!(decode(b"v 1 2 3\nv 4 5 6\n").unwrap(), Cow::Borrowed(_)));
     }
 }

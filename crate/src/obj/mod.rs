@@ -3,6 +3,7 @@
 //!   CRLF and lone CR, comments that never continue);
 //! - [`prepass`]: the one pass that validates with line numbers and parses `v`/`f` straight
 //!   into arrays, welding identical positions as faces use them ([`crate::weld`]);
+//! - [`number`]: exact fast paths for decimals and indices (`str::parse` outside them);
 //! - [`mtl`]: the material libraries the user supplied (parsed by tobj), by file name only.
 //!
 //! The mesh keeps parts (`o`/`g` names) and, separately, a material per triangle: colours
@@ -11,6 +12,7 @@
 pub mod attributes;
 pub mod lines;
 pub mod mtl;
+pub mod number;
 pub mod prepass;
 
 use crate::error::Result;

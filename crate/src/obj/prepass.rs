@@ -13,6 +13,7 @@
 use super::attributes::{Colors, Stream};
 use super::lines::for_each_logical_line;
 use super::mtl::{file_key, MaterialLibraries};
+use super::number::{fast_f32, fast_index};
 use super::MAX_FACE_VERTICES;
 use crate::error::{Error, Result};
 use crate::mesh::{CornerAttribute, Material, Part};
@@ -194,7 +195,11 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
         let (line, keyword) = if keeps_hash(keyword) {
             (trimmed, keyword)
         } else {
-            let line = trimmed.split('#').next().unwrap_or("");
+            // A byte scan: `split('#')`'s searcher costs more than these short lines.
+            let line = match trimmed.bytes().position(|b| b == b'#') {
+                Some(at) => &trimmed[..at],
+                None => trimmed,
+            };
             (line, line.split(|c: char| c.is_whitespace()).next().unwrap_or(""))
         };
         let rest = &line[keyword.len()..];
@@ -221,14 +226,21 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
                     if count > MAX_FACE_VERTICES || bad.is_some() {
                         continue;
                     }
-                    let mut slots = corner.split('/');
-                    match position_index(slots.next().unwrap_or(""), corner, defined, line_no) {
+                    // `v`, `v/vt`, `v//vn`, `v/vt/vn`: the common `v` alone skips the splitter.
+                    let (v, vt, vn) = match corner.bytes().position(|b| b == b'/') {
+                        None => (corner, None, None),
+                        Some(at) => {
+                            let mut slots = corner[at + 1..].split('/');
+                            let vt = slots.next();
+                            (&corner[..at], vt, slots.next())
+                        }
+                    };
+                    match position_index(v, corner, defined, line_no) {
                         Ok(raw_index) => s.corners.push(raw_index),
                         Err(e) => bad = Some(e),
                     }
-                    let vt = slots.next();
                     missing_vt += s.uvs.corner(count - 1, vt) as usize;
-                    missing_vn += s.normals.corner(count - 1, vt.and_then(|_| slots.next())) as usize;
+                    missing_vn += s.normals.corner(count - 1, vn) as usize;
                 }
                 if count > MAX_FACE_VERTICES {
                     return Err(Error::at(
@@ -425,6 +437,9 @@ fn shorten(token: &str) -> String {
 }
 
 pub(crate) fn parse_number(token: &str, line: usize, what: &str) -> Result<f32> {
+    if let Some(value) = fast_f32(token) {
+        return Ok(value);
+    }
     let value: f32 =
         token.parse().map_err(|_| Error::at(line, format!("{what} '{}' is not a number", shorten(token))))?;
     if value.is_finite() {
@@ -489,9 +504,9 @@ fn parse_vertex(rest: &str, line: usize) -> Result<(Vec3, Option<[f32; 3]>)> {
     }
     let mut p = [0.0f32; 3];
     for (k, axis) in ["x", "y", "z"].iter().enumerate() {
-        p[k] = match tokens[k].parse::<f32>() {
-            Ok(v) if v.is_finite() => v,
-            _ => parse_number(tokens[k], line, &format!("vertex {axis} coordinate"))?,
+        p[k] = match fast_f32(tokens[k]) {
+            Some(v) => v,
+            None => parse_number(tokens[k], line, &format!("vertex {axis} coordinate"))?,
         };
     }
     let mut color = None;
@@ -530,9 +545,10 @@ fn parse_vertex(rest: &str, line: usize) -> Result<(Vec3, Option<[f32; 3]>)> {
 /// The 0-based raw position index of a face corner's `v` slot, checked against the `defined`
 /// vertices before this line.
 fn position_index(slot: &str, corner: &str, defined: usize, line: usize) -> Result<usize> {
-    let index: i64 = slot
-        .parse()
-        .map_err(|_| Error::at(line, format!("face corner '{}' has no valid vertex index", shorten(corner))))?;
+    let index: i64 = match fast_index(slot) {
+        Some(i) => i,
+        None => slot.parse().map_err(|_| Error::at(line, format!("face corner '{}' has no valid vertex index", shorten(corner))))?,
+    };
     if index == 0 {
         return Err(Error::at(line, "face refers to vertex 0; OBJ indices start at 1"));
     }
