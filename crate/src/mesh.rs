@@ -353,6 +353,21 @@ impl Mesh {
         counts
     }
 
+    /// Heap bytes the mesh holds (capacities, not lengths: what stays resident), names aside.
+    pub fn heap_bytes(&self) -> usize {
+        fn attribute<const N: usize>(a: &Option<CornerAttribute<N>>) -> usize {
+            a.as_ref().map_or(0, |a| a.values.capacity() * 4 * N + a.index.capacity() * 12)
+        }
+        self.positions.capacity() * 12
+            + self.triangles.capacity() * 12
+            + (self.triangle_parts.capacity() + self.triangle_materials.capacity()) * 4
+            + self.parts.capacity() * std::mem::size_of::<Part>()
+            + self.materials.capacity() * std::mem::size_of::<Material>()
+            + attribute(&self.uvs)
+            + attribute(&self.normals)
+            + self.colors.as_ref().map_or(0, |c| c.capacity() * 12)
+    }
+
     pub fn positions(&self) -> &[Vec3] {
         &self.positions
     }

@@ -139,6 +139,11 @@ impl EdgeTable {
         self.edges.is_empty()
     }
 
+    /// Heap bytes: row offsets (4 per vertex) and edges (12 each, about 1.5 per triangle).
+    pub fn heap_bytes(&self) -> usize {
+        self.offsets.capacity() * 4 + self.edges.capacity() * std::mem::size_of::<Edge>()
+    }
+
     /// Triangles with a repeated vertex index, which the table leaves out.
     pub fn collapsed_triangles(&self) -> usize {
         self.collapsed_triangles
@@ -297,5 +302,39 @@ mod tests {
     #[test]
     fn empty_mesh_is_not_closed() {
         assert!(!Topology::of(&mesh(vec![])).is_closed());
+    }
+
+    /// Goal 5 of issue 14: what stays resident per triangle for a loaded mesh, its edge table
+    /// and its BVH, per structure (`cargo test --lib resident -- --nocapture` prints them), on a
+    /// closed torus loaded through the OBJ path (so capacities are the loader's).
+    #[test]
+    fn resident_bytes_per_triangle() {
+        use std::fmt::Write as _;
+        let (nu, nv) = (250, 200);
+        let mut obj = String::new();
+        for i in 0..nu {
+            for j in 0..nv {
+                let (u, v) = (i as f32 / nu as f32 * std::f32::consts::TAU, j as f32 / nv as f32 * std::f32::consts::TAU);
+                let r = 2.0 + 0.6 * v.cos();
+                let _ = writeln!(obj, "v {:.6} {:.6} {:.6}", r * u.cos(), r * u.sin(), 0.6 * v.sin());
+            }
+        }
+        let id = |i: usize, j: usize| (i % nu) * nv + (j % nv) + 1;
+        for i in 0..nu {
+            for j in 0..nv {
+                let _ = writeln!(obj, "f {} {} {}\nf {} {} {}", id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1));
+            }
+        }
+        let mesh = crate::obj::load(obj.as_bytes(), &Default::default(), &mut crate::Progress::none()).unwrap().mesh;
+        let n = mesh.triangles().len() as f64;
+        assert_eq!(n, (2 * nu * nv) as f64);
+        let table = EdgeTable::of(&mesh);
+        let bvh = crate::bvh::Bvh::build(&mesh);
+        let per = |bytes: usize| bytes as f64 / n;
+        let (m, e, b) = (per(mesh.heap_bytes()), per(table.heap_bytes()), per(bvh.heap_bytes()));
+        println!("resident B/triangle: mesh {m:.1}, edge table {e:.1}, BVH {b:.1}, sum {:.1}", m + e + b);
+        // Positions (6) + triangles (12) + part and material ids (8).
+        assert!(m <= 26.5, "mesh {m:.1} B/triangle");
+        assert!(m + e + b <= 128.0, "mesh {m:.1} + edges {e:.1} + BVH {b:.1} B/triangle");
     }
 }
