@@ -82,12 +82,39 @@ export function repeated(n, once, msOf) {
 }
 
 /** The companion files a model's loader may ask for by name. */
-const LIBRARY_EXTENSIONS = new Set(['.mtl', '.bin']);
 const IMAGE_EXTENSIONS = new Set(['.png', '.jpg', '.jpeg', '.webp']);
 
-/** The files beside FILE the core may ask for by name: every `.mtl` and glTF `.bin`, and the
- * images that one of those (or FILE itself, a `.gltf`) names, so a folder of many textured
- * models does not read every image for each one. */
+/** A name as the core matches it (`file_key`): the last path component, lower case. */
+const fileKey = (name) => name.split(/[/\\]/).pop().toLowerCase();
+
+/** The keys of the libraries an OBJ's `mtllib` lines name: each line's whole rest (a name with
+ * spaces) and each of its words, as the core tries them. A native byte search finds the lines,
+ * so a 40 MB file is not decoded for this. */
+function mtllibKeys(bytes) {
+  const keys = new Set();
+  for (let at = bytes.indexOf('mtllib'); at >= 0; at = bytes.indexOf('mtllib', at + 6)) {
+    let end = at + 6;
+    while (end < bytes.length && bytes[end] !== 10 && bytes[end] !== 13) end++;
+    const rest = bytes.toString('utf8', at + 6, end).trim();
+    if (rest === '') continue;
+    keys.add(fileKey(rest));
+    for (const word of rest.split(/\s+/)) keys.add(fileKey(word));
+  }
+  return keys;
+}
+
+/** The glTF JSON of a `.gltf` or a `.glb` (its first chunk), as text to search for names. */
+function gltfText(file, bytes) {
+  const ext = extname(file).toLowerCase();
+  if (ext === '.gltf') return bytes.toString('latin1');
+  if (ext === '.glb' && bytes.length >= 20) return bytes.toString('latin1', 20, Math.min(bytes.length, 20 + bytes.readUInt32LE(12)));
+  return null;
+}
+
+/** The files beside FILE the core may ask for by name, and only those: the `.mtl` libraries an
+ * OBJ's `mtllib` lines name, the `.bin` buffers a glTF names, and the images those libraries
+ * or the glTF name. A big folder of models costs a directory listing, not a read of every
+ * library and image in it. */
 export function siblingLibraries(file, bytes) {
   const dir = dirname(file);
   let names;
@@ -96,14 +123,21 @@ export function siblingLibraries(file, bytes) {
   } catch {
     return [];
   }
-  const libraries = names
-    .filter((n) => LIBRARY_EXTENSIONS.has(extname(n).toLowerCase()) && join(dir, n) !== file)
-    .map((n) => ({ name: n, bytes: readFileSync(join(dir, n)) }));
-  const texts = libraries.filter((l) => l.name.toLowerCase().endsWith('.mtl')).map((l) => l.bytes.toString('latin1'));
-  if (bytes && extname(file).toLowerCase() === '.gltf') texts.push(bytes.toString('latin1'));
-  const images = names
-    .filter((n) => IMAGE_EXTENSIONS.has(extname(n).toLowerCase()) && texts.some((t) => t.includes(n)))
-    .map((n) => ({ name: n, bytes: readFileSync(join(dir, n)) }));
+  const read = (n) => ({ name: n, bytes: readFileSync(join(dir, n)) });
+  const others = names.filter((n) => join(dir, n) !== file);
+  const ext = extname(file).toLowerCase();
+  const texts = [];
+  const gltf = bytes ? gltfText(file, bytes) : null;
+  if (gltf !== null) texts.push(gltf);
+  let libraries = [];
+  if (ext === '.obj' && bytes) {
+    const keys = mtllibKeys(bytes);
+    libraries = others.filter((n) => extname(n).toLowerCase() === '.mtl' && keys.has(n.toLowerCase())).map(read);
+    texts.push(...libraries.map((l) => l.bytes.toString('latin1')));
+  } else if (gltf !== null) {
+    libraries = others.filter((n) => extname(n).toLowerCase() === '.bin' && (gltf.includes(n) || gltf.includes(encodeURIComponent(n)))).map(read);
+  }
+  const images = others.filter((n) => IMAGE_EXTENSIONS.has(extname(n).toLowerCase()) && texts.some((t) => t.includes(n))).map(read);
   return [...libraries, ...images];
 }
 

@@ -3,6 +3,7 @@
 // experiments run by the core.
 
 import { expect, test } from '@playwright/test';
+import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -80,4 +81,26 @@ test.describe('the 2012 experiments', () => {
     for (const [k, n] of [[25000, 'trianglesA'], [8294, 'trianglesB']] as const) expect(Math.abs(r.lod[1]![n] - 0.5 * k)).toBeLessThanOrEqual(0.01 * k);
     for (const l of r.lod) expect(l.cells[2]!.pairs).toBe(10 * l.cells[0]!.pairs);
   });
+});
+
+test('a model reads only the companions it names: its mtllib libraries and their images, a glTF its buffers', () => {
+  const d = dir();
+  const put = (name: string, text: string) => writeFileSync(join(d, name), text);
+  put('a.obj', 'mtllib A.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\n');
+  put('A.mtl', 'newmtl red\nKd 1 0 0\nmap_Kd wood.png\n');
+  put('other.mtl', 'newmtl blue\nKd 0 0 1\nmap_Kd other.png\n');
+  put('wood.png', 'w');
+  put('other.png', 'o');
+  put('stray.bin', 'b');
+  put('s.gltf', JSON.stringify({ asset: { version: '2.0' }, buffers: [{ uri: 'mesh.bin', byteLength: 1 }] }));
+  put('mesh.bin', 'm');
+  const script = `import { siblingLibraries } from ${JSON.stringify(join(process.cwd(), 'cli', 'core.mjs'))};
+import { readFileSync } from 'node:fs';
+const names = (f) => siblingLibraries(f, readFileSync(f)).map((l) => l.name).sort();
+console.log(JSON.stringify([names(${JSON.stringify(join(d, 'a.obj'))}), names(${JSON.stringify(join(d, 's.gltf'))})]));`;
+  const r = spawnSync(process.execPath, ['--input-type=module', '-e', script], { encoding: 'utf8' });
+  expect(r.stderr).toBe('');
+  expect(JSON.parse(r.stdout)).toEqual([['A.mtl', 'wood.png'], ['mesh.bin']]);
+  // And the colour still arrives through the CLI.
+  expect(cli('stats', join(d, 'a.obj')).stderr).not.toContain('was not given');
 });
