@@ -11,7 +11,7 @@ import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const PORT = 4179;
+const PORT = Number(process.env.MESHSCOPE_PW_PORT ?? 4179);
 const SIZES = (process.env.BENCH_TRIANGLES ?? '250000,1000000,4000000').split(',').map(Number);
 
 function torus(triangles) {
@@ -41,6 +41,7 @@ try {
   await new Promise((r) => setTimeout(r, 1500));
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'] });
   console.log('triangles     MB   ms pick → card   MB/s   ms → drawn   WASM bytes/triangle');
+  const breakdown = [];
   for (const n of SIZES) {
     // A fresh page per size: WASM memory only grows, so each figure is one model's.
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
@@ -60,11 +61,36 @@ try {
     const drawn = Date.now() - t0;
     const memory = await page.evaluate(() => window.meshscope.app.core.call('memory', {}).catch(() => null));
     const perTri = memory ? (memory.wasmBytes / triangles).toFixed(0) : 'n/a';
+    // Where the time goes: the same file again, step by step in the page (after the card's
+    // figures are taken, so they are one model's): reading the File, the worker's load call
+    // (bytes transferred in, parse + weld + topology + stats, draw arrays transferred back),
+    // and of that, the draw arrays alone (a second `buffers` call). The rest of pick → card is
+    // the page's: staging the bytes for autosave, the three.js geometry upload, the card.
+    const steps = await page.evaluate(async () => {
+      const input = document.querySelector('#file-input');
+      const core = window.meshscope.app.core;
+      let t = performance.now();
+      const bytes = await input.files[0].arrayBuffer();
+      const read = performance.now() - t;
+      t = performance.now();
+      const { info } = await core.call('load', { name: 'again.obj', bytes, materials: [] }, { transfer: [bytes] });
+      const worker = performance.now() - t;
+      t = performance.now();
+      await core.call('buffers', { id: info.id });
+      const buffers = performance.now() - t;
+      return { read, worker, buffers };
+    });
+    breakdown.push({ triangles, ms, ...steps });
     console.log(
       `${String(triangles).padStart(9)} ${(text.length / 1e6).toFixed(1).padStart(6)} ${String(ms).padStart(16)} ${((text.length / 1e6) / (ms / 1000)).toFixed(1).padStart(6)} ${String(drawn).padStart(12)} ${String(perTri).padStart(21)}`,
     );
     await page.close();
     rmSync(file);
+  }
+  console.log('\nbreakdown (ms): read File · worker load call (transfer in, parse, weld, topology, stats, buffers out) · of which draw buffers · page (autosave staging, three.js upload, card)');
+  for (const r of breakdown) {
+    const page = r.ms - r.read - r.worker;
+    console.log(`${String(r.triangles).padStart(9)} ${r.read.toFixed(0).padStart(6)} ${r.worker.toFixed(0).padStart(7)} ${r.buffers.toFixed(0).padStart(7)} ${page.toFixed(0).padStart(7)}`);
   }
   await browser.close();
 } finally {
