@@ -15,8 +15,8 @@
 //!   overlaps: the triangle itself is clipped against the half box (Sutherland–Hodgman in f64,
 //!   only against the planes its bbox crosses), not just its bbox, so a long diagonal sliver is
 //!   not dragged into a half it merely boxes. A triangle touching the cut plane goes into both.
-//!   If rounding ever loses a triangle from both halves, it is kept in the half holding its
-//!   centroid, so every triangle of a node is in at least one child.
+//!   If rounding ever loses a triangle from both halves, it is kept in the half holding the
+//!   centre of its part in the node, so every triangle of a node is in at least one child.
 //! - **Storage.** Triangle lists of all nodes are one index array plus one offset per node
 //!   (`items[offsets[i]..offsets[i + 1]]`), built level by level in node order.
 //!
@@ -266,7 +266,7 @@ impl LevelTree {
 /// Sends each entry of a node (triangle id, the box of its part in the node) to the halves
 /// its part meets, with its part's box there: unchanged when the part lies strictly on one
 /// side of the cut, clipped again from the triangle otherwise. A triangle that rounding loses
-/// from both halves is kept in the half holding its centroid.
+/// from both halves is kept in the half holding its part's centre.
 fn split_entries(
     mesh: &Mesh,
     items: &[u32],
@@ -295,11 +295,14 @@ fn split_entries(
             }
         }
         if !placed {
-            // Rounding lost a measure-zero contact: keep it by its centroid.
-            let c = (tri[0] + tri[1] + tri[2]) / 3.0;
-            let side = if c[axis] <= cut as f64 { 0 } else { 1 };
-            let (mn, mx) = (tri[0].min(tri[1]).min(tri[2]), tri[0].max(tri[1]).max(tri[2]));
-            sides[side].push((t, Aabb::new(round_down(mn), round_up(mx))));
+            // Rounding lost a measure-zero contact: keep it where its part in this node is (the
+            // side of the part box's centre), with that part's box clamped to the half. Not by
+            // the triangle's centroid, with its whole bbox: that can lie in the other half, far
+            // from any point the node holds, and every descendant would list a triangle its box
+            // does not meet (`tests/repro/level_tree_far_triangle.rs`).
+            let side = if (part.min[axis] as f64 + part.max[axis] as f64) * 0.5 <= cut as f64 { 0 } else { 1 };
+            let kept = part.intersection(&halves[side]);
+            sides[side].push((t, if kept.is_empty() { *part } else { kept }));
         }
     }
 }

@@ -81,7 +81,10 @@ pub fn classic_pass(mesh: &Mesh) -> (Mesh, Stage) {
             }
             touched[s] = true;
         }
-        pos[a as usize] = (pos[a as usize] + pos[b as usize]) * 0.5;
+        // Halved before the sum: `(a + b) * 0.5` overflows f32 near its limit (±3e38 → ∞).
+        // Halving is exact, so elsewhere this is the same f32 as before, and the 2012 stage
+        // counts are unchanged.
+        pos[a as usize] = pos[a as usize] * 0.5 + pos[b as usize] * 0.5;
     }
 
     let folds = (0..n)

@@ -5,13 +5,13 @@
 //! point, so the triangle "clips into neither half" and the fallback keeps it in the half
 //! holding its centroid (x = 1.0, the left one) with its whole bbox. From then on it is
 //! dragged into boxes it does not meet. Collision stays right (the lists are only
-//! conservative), but "every node's box holds its triangles" does not.
+//! conservative), but "every node's box holds its triangles" does not. Fixed: the fallback
+//! keeps the triangle on the side of its part in the node, with that part's box.
 use glam::{DVec3, Vec3};
 use meshscope::bvh::levels::{level_range, Fit, LevelTree, Split};
 use meshscope::testing::single_part;
 
 #[test]
-#[ignore = "bvh/ is being rewritten: the centroid fallback in LevelTree::build keeps triangles in boxes they miss"]
 fn every_node_box_meets_its_triangles() {
     let tris = [
         [[0.0, 2.0, 0.0], [3.0, 1.0, 4.0], [0.0, 3.0, 0.0]],

@@ -1,7 +1,8 @@
 //! Found by `cargo fuzz` (obj_simplify): a valid file with coordinates near the f32 limit makes
 //! classic simplify panic ("compaction keeps … finite positions valid: vertex 0 has a
 //! non-finite coordinate") instead of answering: its midpoint `(a + b) * 0.5` is computed in
-//! f32 and overflows. qem places vertices in f64 and passes.
+//! f32 and overflows. qem places vertices in f64 and passes. Fixed: the midpoint halves each
+//! end before the sum.
 use meshscope::obj::load;
 use meshscope::simplify::{simplify, Method, Options, Target};
 use meshscope::{MaterialLibraries, Progress};
@@ -25,7 +26,6 @@ fn qem_near_the_f32_limit_does_not_panic() {
 }
 
 #[test]
-#[ignore = "simplify/ is being rewritten (i13-simplify): the classic midpoint (a + b) * 0.5 overflows f32"]
 fn classic_near_the_f32_limit_does_not_panic() {
     simplified_positions_are_finite(Method::Classic);
 }
