@@ -240,6 +240,75 @@ test.describe('collision in the app', () => {
     expect(ticks.length).toBeGreaterThan(1);
     expect(ticks.every((t) => Number.isInteger(t))).toBe(true);
   });
+
+  test('a slow live classic query shows its progress and Cancel stops it: nothing is left in the worker, the next query answers', async ({ page }) => {
+    test.setTimeout(180_000);
+    await open(page);
+    await placeScene1(page);
+    await expect(status(page)).toHaveAttribute('data-pairs', '1220');
+    await page.getByRole('tab', { name: 'Collide' }).click();
+    const panel = page.locator('#panel-collide');
+    const row = panel.locator('[data-collide="live-progress"]');
+    const shownAfter = async (n: number) =>
+      expect.poll(() => page.evaluate((k) => window.meshscopeCollide!.shown() > k && window.meshscopeCollide!.idle(), n), { timeout: 60_000 }).toBe(true);
+    const core = () =>
+      page.evaluate(async () => {
+        const c = window.meshscope!.app.core;
+        const { cache } = await c.call('memory', {});
+        const { models } = await c.call('scene', {});
+        return { trees: cache.trees, bytes: cache.bytes, models: models.map((m) => [m.id, m.name]) };
+      });
+    // Classic at its default depth first: both level trees are built and cached, and it finds
+    // bvtt's 1,220 pairs. A level-0 query reads the same trees, so it builds nothing.
+    const shown = await page.evaluate(() => window.meshscopeCollide!.shown());
+    await panel.locator('[data-control="method"]').selectOption('classic');
+    await shownAfter(shown);
+    await expect(status(page)).toHaveAttribute('data-pairs', '1220');
+    await expect(row).toBeHidden();
+    const before = await core();
+    expect(before.trees).toBeGreaterThanOrEqual(2);
+
+    // Level 0 is one leaf pair: every car triangle against every armadillo triangle (~2e8
+    // exact tests). Cancel is clicked at its first progress from inside that loop, so the
+    // query is running when it is cancelled.
+    const clicked = page.evaluate(
+      () =>
+        new Promise<{ stage: string; fraction: number }>((resolve) => {
+          const el = document.querySelector<HTMLElement>('#panel-collide [data-collide="live-progress"]')!;
+          const bar = el.querySelector('progress')!;
+          const button = el.querySelector<HTMLButtonElement>('[data-action="cancel-collide"]')!;
+          new MutationObserver((_, obs) => {
+            if (!el.hidden && !button.hidden && el.textContent?.startsWith('colliding')) {
+              obs.disconnect();
+              const seen = { stage: el.querySelector('span')!.textContent ?? '', fraction: bar.value };
+              button.click();
+              resolve(seen);
+            }
+          }).observe(el, { attributes: true, childList: true, characterData: true, subtree: true });
+        }),
+    );
+    await panel.locator('[data-control="levels"]').fill('0');
+    await panel.locator('[data-control="levels"]').press('Tab');
+    const seen = await clicked;
+    expect(seen.stage).toBe('colliding…');
+    expect(seen.fraction).toBeGreaterThan(0);
+    expect(seen.fraction).toBeLessThan(1);
+    // The worker answered `cancelled` (the core stopped the loop): the panel says so, keeps no
+    // count, and hides the progress.
+    await expect(status(page)).toHaveAttribute('data-state', 'cancelled');
+    await expect(status(page)).not.toHaveAttribute('data-pairs', /./);
+    await expect(row).toBeHidden();
+    await expect.poll(() => page.evaluate(() => window.meshscopeCollide!.idle())).toBe(true);
+    // Nothing was left in the worker: the same models, the same cached trees.
+    expect(await core()).toEqual(before);
+    // The next query runs at once (no call still grinding ahead of it) and answers.
+    const next = await page.evaluate(() => window.meshscopeCollide!.shown());
+    await panel.locator('[data-control="levels"]').fill('6');
+    await panel.locator('[data-control="levels"]').press('Tab');
+    await shownAfter(next);
+    await expect(status(page)).toHaveAttribute('data-state', 'done');
+    await expect(status(page)).toHaveAttribute('data-pairs', '1220');
+  });
 });
 
 test('the colliding pairs download as CSV and JSON that parse, with the counted pairs', async ({ page }) => {

@@ -197,7 +197,8 @@ pub(super) fn query(
     let c = match (&ta, &tb, method) {
         (Trees::Bvh(x), Trees::Bvh(y), _) => collide::collide(&a.shared.mesh, x, a.pose, &b.shared.mesh, y, b.pose),
         (Trees::Levels(x), Trees::Levels(y), CollideMethod::Classic { levels, .. }) => {
-            classic::collide(&a.shared.mesh, x, a.pose, &b.shared.mesh, y, b.pose, levels)
+            let p = &mut progress.reborrow();
+            classic::collide_with_progress(&a.shared.mesh, x, a.pose, &b.shared.mesh, y, b.pose, levels, p)?
         }
         _ => return Err(Error::Internal("both trees come from the same method".into())),
     };

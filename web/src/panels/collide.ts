@@ -103,6 +103,12 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
   const showLines = h('input', { type: 'checkbox', checked: true, 'data-control': 'contact-lines', 'aria-label': 'Draw the intersection lines' });
   const seeThrough = h('input', { type: 'checkbox', 'data-control': 'see-through', 'aria-label': 'Intersection lines through the surfaces' });
   const modes = h('p', { class: 'note' }, 'Gizmo on the selected model: W move, E rotate, R scale (uniform). Or type the numbers under Placement.');
+  // A slow live query (classic at low levels is quadratic) shows its progress and can be
+  // cancelled; a fast one reports only its start and end, so the row never flashes.
+  const liveStage = h('span', { class: 'note' });
+  const liveBar = h('progress', { max: 1, value: 0 });
+  const liveCancel = h('button', { 'data-action': 'cancel-collide' }, 'Cancel');
+  const liveProgress = h('div', { class: 'row', 'data-collide': 'live-progress', hidden: true }, liveStage, liveBar, liveCancel);
   const list = h('ul', { 'data-collide': 'models', class: 'note' });
   const listHead = h('h3', { hidden: true }, 'Colliding model pairs');
 
@@ -164,6 +170,7 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
   root.append(
     h('h3', {}, 'Collision'),
     status,
+    liveProgress,
     h('div', { class: 'row' }, csvButton, jsonButton),
     legend,
     h('label', {}, live, 'Check live (selected model against the others)'),
@@ -200,6 +207,8 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
   let requestedAt = 0;
   let inFlight = 0;
   let latestSeq = 0;
+  /** The running live query once it has shown its progress: what Cancel aborts. */
+  let liveAbort: AbortController | null = null;
 
   const visibleModels = () => app.scene.models.filter((m) => m.visible);
   const focusId = (): number | null => {
@@ -266,13 +275,13 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
     }
   };
 
-  const clearAll = (why: string) => {
+  const clearAll = (why: string, state = 'idle') => {
     last = null;
     highlights.clearAll();
     contacts.clear();
     list.replaceChildren();
     listHead.hidden = true;
-    setStatus(why, null, null, 'idle');
+    setStatus(why, null, null, state);
   };
 
   const request = async () => {
@@ -291,10 +300,19 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
     requests++;
     requestedAt = performance.now();
     inFlight++;
+    const abort = new AbortController();
     try {
       const call = app.core.latest('collide', 'collideScene', { focus, ids, method: currentMethod(), list: ids.length > 2 }, {
-        onProgress: (stage) => {
+        signal: abort.signal,
+        onProgress: (stage, fraction) => {
           if (seq === latestSeq && stage === 'building trees') status.dataset.state = 'building';
+          if (fraction > 0 && fraction < 1) {
+            liveAbort = abort;
+            liveStage.textContent = `${stage}…`;
+            liveBar.value = fraction;
+            liveCancel.hidden = !app.core.canCancel;
+            liveProgress.hidden = false;
+          }
         },
       });
       // The move and its collision in one frame (a query is a few ms; a frame on a software
@@ -306,13 +324,22 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
       if (!app.scene.get(r.result.focus)) return;
       show(r.result);
     } catch (err) {
+      if (err instanceof CoreError && err.cancelled) {
+        clearAll('collision check cancelled: move a model or change a setting to check again', 'cancelled');
+        return;
+      }
       if (seq !== latestSeq) return;
       const message = err instanceof Error ? err.message : String(err);
       setStatus(`collision check failed: ${message}`, null, null, 'error');
     } finally {
       inFlight--;
+      if (liveAbort === abort) {
+        liveAbort = null;
+        liveProgress.hidden = true;
+      }
     }
   };
+  liveCancel.addEventListener('click', () => liveAbort?.abort());
 
   let pending = false;
   const schedule = () => {
