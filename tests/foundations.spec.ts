@@ -4,6 +4,7 @@
 import { type Page } from '@playwright/test';
 import { cards, expect, openApp as open, test } from './fixtures';
 import { PNG } from 'pngjs';
+import { cancelWhileRunning } from './cancel';
 import { torusObj } from './generate';
 
 const TETRA = 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n';
@@ -22,8 +23,13 @@ test('a running core call stops when cancelled, and the core takes new work', as
     const abort = new AbortController();
     const t0 = performance.now();
     let progressed = 0;
-    const busy = core.call('debugBusy', { ms: 30_000 }, { signal: abort.signal, onProgress: () => progressed++ });
-    setTimeout(() => abort.abort(), 300);
+    // Cancelled at its first progress: the call is running in the core when the flag is raised
+    // (a fixed delay could fire before the worker started it, or never on a slow machine).
+    const onProgress = () => {
+      progressed++;
+      abort.abort();
+    };
+    const busy = core.call('debugBusy', { ms: 30_000 }, { signal: abort.signal, onProgress });
     const err = await busy.then(
       () => null,
       (e: { code?: string; message?: string }) => e,
@@ -51,10 +57,11 @@ test('latest wins: a burst on one channel runs the first and the last, drops the
 
 test('cancelling a big upload leaves no model and no error; the page keeps taking input', async ({ page }) => {
   await open(page, '?scene=empty');
+  const card = '.card.pending[data-pending-for="torus.obj"]';
+  const cancelled = cancelWhileRunning(page, `${card} progress`, `${card} button.cancel`);
   await page.locator('#file-input').setInputFiles({ name: 'torus.obj', mimeType: 'model/obj', buffer: Buffer.from(torusObj(600, 400)) });
-  const pending = page.locator('.card.pending[data-pending-for="torus.obj"]');
-  await expect(pending).toBeVisible();
-  await pending.getByRole('button', { name: 'Cancel' }).click();
+  expect(await cancelled).toBeGreaterThan(0);
+  const pending = page.locator(card);
   await expect(pending).toHaveCount(0);
   await expect(cards(page)).toHaveCount(0);
   await expect(page.locator('.card.error')).toHaveCount(0);

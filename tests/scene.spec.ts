@@ -4,6 +4,7 @@
 import { type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { card, cards, expect, openApp as open, test } from './fixtures';
+import { cancelWhileRunning } from './cancel';
 import { torusObj } from './generate';
 
 /** Canvas-relative pixel where a model's box centre projects. */
@@ -217,8 +218,9 @@ test('a big upload shows progress, the page keeps taking input, cancel leaves no
   // The main thread is free while the worker parses: typing lands at once.
   await page.locator('#probe').pressSequentially('typing works');
   await expect(page.locator('#probe')).toHaveValue('typing works');
-  await expect(pending).toBeVisible();
-  await pending.getByRole('button', { name: 'Cancel' }).click();
+  // Cancelled from inside the page at its next progress: it is still parsing when clicked.
+  const card = '.card.pending[data-pending-for="big.obj"]';
+  expect(await cancelWhileRunning(page, `${card} progress`, `${card} button.cancel`)).toBeGreaterThan(0);
   await expect(pending).toHaveCount(0);
   await expect(cards(page)).toHaveCount(0);
   await expect(page.locator('.card.error')).toHaveCount(0);

@@ -5,6 +5,7 @@
 import { type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { cards, expect, openApp as open, test } from './fixtures';
+import { cancelWhileRunning } from './cancel';
 import { torusObj } from './generate';
 import { modelPath, skipWithoutModels, triangles } from './shared';
 
@@ -167,12 +168,24 @@ test('Cancel stops a running simplification and leaves the scene as it was', asy
   const before = await scene(page);
   expect(before.models[0]!.triangles).toBe(480_000);
   await setRatio(page, 1);
+  // While it runs: progress shown, Apply disabled; Cancel clicked at its first progress.
+  const busy = page.evaluate(
+    () =>
+      new Promise<boolean>((resolve) => {
+        const apply = [...document.querySelectorAll<HTMLButtonElement>('#panel-simplify button')].find((b) => b.textContent === 'Apply')!;
+        const obs = new MutationObserver(() => {
+          if (!apply.disabled) return;
+          obs.disconnect();
+          resolve(!document.querySelector<HTMLElement>('#panel-simplify [data-simplify="progress"]')!.hidden);
+        });
+        obs.observe(apply, { attributes: true });
+      }),
+  );
+  const cancelled = cancelWhileRunning(page, '#panel-simplify [data-simplify="progress"] progress', '#panel-simplify [data-action="cancel"]');
   await panel(page).getByRole('button', { name: 'Apply' }).click();
   const cancel = panel(page).getByRole('button', { name: 'Cancel' });
-  await expect(cancel).toBeVisible();
-  await expect(panel(page).locator('[data-simplify="progress"]')).toBeVisible();
-  await expect(panel(page).getByRole('button', { name: 'Apply' })).toBeDisabled();
-  await cancel.click();
+  expect(await cancelled).toBeGreaterThan(0);
+  expect(await busy, 'the progress is shown while Apply is disabled').toBe(true);
   await expect(status(page)).toHaveAttribute('data-state', 'cancelled');
   await expect(status(page)).toHaveText('Cancelled: nothing changed.');
   await expect(cancel).toBeHidden();

@@ -24,6 +24,14 @@ async function placedBox(page: Page, name: string): Promise<{ min: number[]; max
   }, name);
 }
 
+/** Whether the core holds a live model of that name. */
+async function inCore(page: Page, name: string): Promise<boolean> {
+  return page.evaluate(async (n) => {
+    const { models } = await window.meshscope!.app.core.call('scene', {});
+    return models.some((m) => m.name === n);
+  }, name);
+}
+
 /** The gizmo's handle point and whether it is on the selected model's object. (Before issue 12
  * the collide panel made the gizmo and held its test hook.) */
 async function gizmo(page: Page): Promise<{ onSelection: boolean; handle: { x: number; y: number } | null }> {
@@ -41,8 +49,9 @@ test('undo brings back a model deleted a second time (× on a card, Delete on an
   await open(page);
   const remove = () => card(page, 'armadillo.obj').getByRole('button', { name: 'Remove armadillo.obj' });
   for (let round = 1; round <= 2; round++) {
-    // Not within 0.6 s of the last ×: before issue 12 that alone swallowed a click (the last test).
-    await page.waitForTimeout(700);
+    // Clicked once the last undo has reached the core, not after a fixed pause (quick clicks,
+    // which before issue 12 swallowed one, are the last test's).
+    await expect.poll(() => inCore(page, 'armadillo.obj')).toBe(true);
     await remove().click();
     await expect(cards(page)).toHaveCount(1);
     await press(page, 'Control+z');
