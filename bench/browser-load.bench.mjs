@@ -52,6 +52,40 @@ try {
     // base64 and time that instead.
     const file = join(tmpdir(), `torus-${triangles}.obj`);
     writeFileSync(file, text);
+    // Timestamps of the real load, in the page: the pick (the input's change event), the
+    // worker call's start and end, the first progress message of each core stage (the worker
+    // posts one at every new stage), and the card's appearance. The worker's call is wrapped,
+    // not changed.
+    await page.evaluate((n) => {
+      const input = document.querySelector('#file-input');
+      const core = window.meshscope.app.core;
+      const marks = (window.benchMarks = { stages: {}, ends: {} });
+      input.addEventListener('change', () => (marks.pick = performance.now()), { capture: true });
+      const call = core.call.bind(core);
+      core.call = (method, args, options = {}) => {
+        if (method !== 'load') return call(method, args, options);
+        marks.callStart = performance.now();
+        const onProgress = options.onProgress;
+        const wrapped = {
+          ...options,
+          onProgress: (stage, fraction) => {
+            marks.stages[stage] ??= performance.now();
+            marks.ends[stage] = performance.now();
+            onProgress?.(stage, fraction);
+          },
+        };
+        return call(method, args, wrapped).then((r) => {
+          marks.callEnd = performance.now();
+          return r;
+        });
+      };
+      new MutationObserver((_, observer) => {
+        if (document.querySelector(`.card.model[data-triangles="${n}"]`)) {
+          marks.card = performance.now();
+          observer.disconnect();
+        }
+      }).observe(document.body, { childList: true, subtree: true, attributes: true });
+    }, triangles);
     const t0 = Date.now();
     await page.locator('#file-input').setInputFiles(file);
     await page.locator(`.card.model[data-triangles="${triangles}"]`).waitFor({ timeout: 120_000 });
@@ -61,24 +95,22 @@ try {
     const drawn = Date.now() - t0;
     const memory = await page.evaluate(() => window.meshscope.app.core.call('memory', {}).catch(() => null));
     const perTri = memory ? (memory.wasmBytes / triangles).toFixed(0) : 'n/a';
-    // Where the time goes: the same file again, step by step in the page (after the card's
-    // figures are taken, so they are one model's): reading the File, the worker's load call
-    // (bytes transferred in, parse + weld + topology + stats, draw arrays transferred back),
-    // and of that, the draw arrays alone (a second `buffers` call). The rest of pick → card is
-    // the page's: staging the bytes for autosave, the three.js geometry upload, the card.
-    const steps = await page.evaluate(async () => {
-      const input = document.querySelector('#file-input');
-      const core = window.meshscope.app.core;
-      let t = performance.now();
-      const bytes = await input.files[0].arrayBuffer();
-      const read = performance.now() - t;
-      t = performance.now();
-      const { info } = await core.call('load', { name: 'again.obj', bytes, materials: [] }, { transfer: [bytes] });
-      const worker = performance.now() - t;
-      t = performance.now();
-      await core.call('buffers', { id: info.id });
-      const buffers = performance.now() - t;
-      return { read, worker, buffers };
+    const steps = await page.evaluate(() => {
+      const m = window.benchMarks;
+      const s = m.stages;
+      const at = (stage, fallback) => s[stage] ?? fallback;
+      const indexing = at('indexing', m.callEnd);
+      const measuring = at('measuring', indexing);
+      // A stage ends with its `fraction 1` message (always posted); the draw buffers follow.
+      return {
+        read: m.callStart - m.pick,
+        toParse: at('parsing', m.callStart) - m.callStart,
+        parse: indexing - at('parsing', m.callStart),
+        index: measuring - indexing,
+        stats: (m.ends.measuring ?? measuring) - measuring,
+        out: m.callEnd - (m.ends.measuring ?? measuring),
+        page: m.card - m.callEnd,
+      };
     });
     breakdown.push({ triangles, ms, ...steps });
     console.log(
@@ -87,10 +119,13 @@ try {
     await page.close();
     rmSync(file);
   }
-  console.log('\nbreakdown (ms): read File · worker load call (transfer in, parse, weld, topology, stats, buffers out) · of which draw buffers · page (autosave staging, three.js upload, card)');
+  console.log('\nwhere the time goes (ms): read = File read and autosave staging; in = to the worker, into WASM memory, text check;');
+  console.log('parse = parse and weld (one pass); mesh = the Mesh built; stats = topology and stats; out = draw buffers (normals) and');
+  console.log('the transfer back; page = three.js geometry and the card');
+  console.log('triangles   read     in  parse   mesh  stats    out   page');
   for (const r of breakdown) {
-    const page = r.ms - r.read - r.worker;
-    console.log(`${String(r.triangles).padStart(9)} ${r.read.toFixed(0).padStart(6)} ${r.worker.toFixed(0).padStart(7)} ${r.buffers.toFixed(0).padStart(7)} ${page.toFixed(0).padStart(7)}`);
+    const cells = [r.read, r.toParse, r.parse, r.index, r.stats, r.out, r.page].map((x) => x.toFixed(0).padStart(6));
+    console.log(`${String(r.triangles).padStart(9)} ${cells.join(' ')}   (total ${r.ms} ms)`);
   }
   await browser.close();
 } finally {

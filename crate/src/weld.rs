@@ -44,6 +44,12 @@ impl Welder {
         Self::default()
     }
 
+    /// Room for `raw` positions up front: growing by doubling copies each array and touches
+    /// twice its memory, which a fresh WASM instance pays for in page faults.
+    pub fn with_capacity(raw: usize) -> Self {
+        Welder { raw: Vec::with_capacity(raw), remap: Vec::with_capacity(raw), positions: Vec::with_capacity(raw), ..Self::default() }
+    }
+
     /// Adds the next raw position (raw index = number of earlier pushes).
     pub fn push(&mut self, p: Vec3) {
         self.raw.push(p);

@@ -157,7 +157,9 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
     // 30 bytes in typical files), so the big arrays rarely reallocate.
     let guess = text.len() / 32;
     let mut s = State {
-        welder: Welder::new(),
+        // About half as many `v` lines as triangles, ~30 bytes each: text/64 covers the usual
+        // file, and one with more `v` lines grows past it as before.
+        welder: Welder::with_capacity(text.len() / 64),
         uvs: Stream::new(),
         normals: Stream::new(),
         colors: Colors::default(),
