@@ -47,8 +47,20 @@ pub struct EdgeTable {
 
 impl EdgeTable {
     pub fn of(mesh: &Mesh) -> EdgeTable {
+        // Items pack the higher vertex shifted left once with the low bit saying "walked
+        // lo → hi": in a u32 (half the scratch memory and a faster row sort) whenever the ids
+        // leave that bit free, which every mesh under LIMITS does.
+        if mesh.positions().len() < 1 << 31 {
+            Self::build::<u32>(mesh)
+        } else {
+            Self::build::<u64>(mesh)
+        }
+    }
+
+    fn build<T: Copy + Ord + Default + TryFrom<u64> + Into<u64>>(mesh: &Mesh) -> EdgeTable {
         let n = mesh.positions().len();
         let tris = mesh.triangles();
+        let pack = |hi: u32, forward: u64| T::try_from(u64::from(hi) << 1 | forward).unwrap_or_default();
         // Counting sort by the lower vertex, then a small sort per row: linear in the mesh
         // instead of one global sort of 3 keys per triangle.
         let mut counts = vec![0u32; n + 1];
@@ -67,8 +79,7 @@ impl EdgeTable {
         }
         let total = counts[n] as usize;
         let mut fill = counts.clone();
-        // Item: the higher vertex shifted left once, the low bit saying "walked lo → hi".
-        let mut items = vec![0u64; total];
+        let mut items = vec![T::default(); total];
         for &[a, b, c] in tris {
             if a == b || b == c || c == a {
                 continue;
@@ -76,7 +87,7 @@ impl EdgeTable {
             for (x, y) in [(a, b), (b, c), (c, a)] {
                 let (lo, hi, forward) = if x < y { (x, y, 1) } else { (y, x, 0) };
                 let slot = &mut fill[lo as usize];
-                items[*slot as usize] = (hi as u64) << 1 | forward;
+                items[*slot as usize] = pack(hi, forward);
                 *slot += 1;
             }
         }
@@ -89,10 +100,11 @@ impl EdgeTable {
             row.sort_unstable();
             let mut i = 0;
             while i < row.len() {
-                let hi = (row[i] >> 1) as u32;
+                let item = |i: usize| -> u64 { row[i].into() };
+                let hi = (item(i) >> 1) as u32;
                 let mut e = Edge { hi, forward: 0, backward: 0 };
-                while i < row.len() && (row[i] >> 1) as u32 == hi {
-                    if row[i] & 1 == 1 {
+                while i < row.len() && (item(i) >> 1) as u32 == hi {
+                    if item(i) & 1 == 1 {
                         e.forward += 1;
                     } else {
                         e.backward += 1;
