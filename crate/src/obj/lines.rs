@@ -74,8 +74,56 @@ pub fn for_each_logical_line(
     keeps_hash: impl Fn(&str) -> bool,
     mut f: impl FnMut(usize, usize, &str) -> Result<()>,
 ) -> Result<()> {
+    in_chunks(text, CHUNK, &keeps_hash, &mut f)
+}
+
+/// Bytes per call of [`lines_of`]. V8 moves a WASM function to optimised code only between
+/// calls (no on-stack replacement), so one call over a whole file ran it all in baseline code
+/// in a fresh instance; chunks let every later one run optimised.
+const CHUNK: usize = 1 << 16;
+
+/// Splits `text` after a `\n` past every `chunk` bytes whose line does not continue, so no
+/// logical line spans two chunks, and numbers lines and bytes from the file's start.
+fn in_chunks(
+    text: &str,
+    chunk: usize,
+    keeps_hash: &impl Fn(&str) -> bool,
+    f: &mut impl FnMut(usize, usize, &str) -> Result<()>,
+) -> Result<()> {
     let bytes = text.as_bytes();
-    let mut line_no = 1usize;
+    let (mut start, mut line_no) = (0usize, 1usize);
+    while start < bytes.len() {
+        let mut end = (start + chunk).min(bytes.len());
+        while end < bytes.len() {
+            match bytes[end..].iter().position(|&b| b == b'\n') {
+                None => end = bytes.len(),
+                Some(i) => {
+                    let newline = end + i;
+                    end = newline + 1;
+                    if !text[start..newline].trim_end().ends_with('\\') {
+                        break;
+                    }
+                }
+            }
+        }
+        line_no = lines_of(&text[start..end], start, line_no, keeps_hash, f)?;
+        start = end;
+    }
+    Ok(())
+}
+
+/// The logical lines of `text`, which starts at byte `base` of the file on line `first_line`;
+/// returns the number of the line after it.
+#[inline(never)]
+fn lines_of(
+    text: &str,
+    base: usize,
+    first_line: usize,
+    keeps_hash: &impl Fn(&str) -> bool,
+    f: &mut impl FnMut(usize, usize, &str) -> Result<()>,
+) -> Result<usize> {
+    let bytes = text.as_bytes();
+    let mut line_no = first_line;
     let mut start = 0usize;
     // A logical line being joined: (first line number, first byte, text so far, keyword keeps '#').
     let mut pending: Option<(usize, usize, String, bool)> = None;
@@ -105,7 +153,7 @@ pub fn for_each_logical_line(
                     let mut s = String::with_capacity(body.len() + 64);
                     s.push_str(body);
                     s.push(' ');
-                    pending = Some((line_no, start, s, keeps));
+                    pending = Some((line_no, base + start, s, keeps));
                 }
             }
         } else {
@@ -114,7 +162,7 @@ pub fn for_each_logical_line(
                     s.push_str(physical);
                     f(l, b, &s)?;
                 }
-                None => f(line_no, start, physical)?,
+                None => f(line_no, base + start, physical)?,
             }
         }
         line_no += 1;
@@ -123,7 +171,7 @@ pub fn for_each_logical_line(
     if let Some((l, b, s, _)) = pending {
         f(l, b, &s)?;
     }
-    Ok(())
+    Ok(line_no)
 }
 
 #[cfg(test)]
@@ -151,6 +199,26 @@ mod tests {
             vec![(1, "a".into()), (2, "b".into()), (3, "c".into()), (4, "d  e f".into())]
         );
         assert_eq!(lines("x \\"), vec![(1, "x  ".into())]);
+    }
+
+    /// Chunks change nothing: every chunk size gives the lines, numbers and offsets of one pass.
+    #[test]
+    fn chunks_are_invisible() {
+        let text = "v 1\r\nv 2 \\\r\n 3\n# c:\\\nf 1 2 3\rg a \\\n\\\nb\n\nv 4\n";
+        let all = |chunk: usize| {
+            let mut out = Vec::new();
+            in_chunks(text, chunk, &|k: &str| k == "g", &mut |n, b, l: &str| {
+                out.push((n, b, l.to_string()));
+                Ok(())
+            })
+            .unwrap();
+            out
+        };
+        let whole = all(usize::MAX / 2);
+        assert_eq!(whole.len(), 7);
+        for chunk in 1..text.len() + 2 {
+            assert_eq!(all(chunk), whole, "chunk {chunk}");
+        }
     }
 
     /// Regression (issue 5, defect 3): a comment ending in `\` swallowed the next line.
