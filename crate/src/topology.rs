@@ -60,60 +60,27 @@ impl EdgeTable {
     fn build<T: Copy + Ord + Default + TryFrom<u64> + Into<u64>>(mesh: &Mesh) -> EdgeTable {
         let n = mesh.positions().len();
         let tris = mesh.triangles();
-        let pack = |hi: u32, forward: u64| T::try_from(u64::from(hi) << 1 | forward).unwrap_or_default();
         // Counting sort by the lower vertex, then a small sort per row: linear in the mesh
-        // instead of one global sort of 3 keys per triangle.
+        // instead of one global sort of 3 keys per triangle. Each loop runs in chunks, one call
+        // each, so a fresh WASM instance runs all but the first in optimised code (V8 tiers a
+        // function up only between calls).
         let mut counts = vec![0u32; n + 1];
-        let mut collapsed = 0usize;
-        for &[a, b, c] in tris {
-            if a == b || b == c || c == a {
-                collapsed += 1;
-                continue;
-            }
-            counts[a.min(b) as usize + 1] += 1;
-            counts[b.min(c) as usize + 1] += 1;
-            counts[c.min(a) as usize + 1] += 1;
-        }
+        let collapsed: usize = tris.chunks(CHUNK).map(|c| count_rows(c, &mut counts)).sum();
         for i in 1..counts.len() {
             counts[i] += counts[i - 1];
         }
         let total = counts[n] as usize;
         let mut fill = counts.clone();
         let mut items = vec![T::default(); total];
-        for &[a, b, c] in tris {
-            if a == b || b == c || c == a {
-                continue;
-            }
-            for (x, y) in [(a, b), (b, c), (c, a)] {
-                let (lo, hi, forward) = if x < y { (x, y, 1) } else { (y, x, 0) };
-                let slot = &mut fill[lo as usize];
-                items[*slot as usize] = pack(hi, forward);
-                *slot += 1;
-            }
+        for c in tris.chunks(CHUNK) {
+            fill_rows(c, &mut fill, &mut items);
         }
         drop(fill);
         let mut offsets = Vec::with_capacity(n + 1);
         let mut edges = Vec::with_capacity(total / 2 + 1);
         offsets.push(0u32);
-        for r in 0..n {
-            let row = &mut items[counts[r] as usize..counts[r + 1] as usize];
-            row.sort_unstable();
-            let mut i = 0;
-            while i < row.len() {
-                let item = |i: usize| -> u64 { row[i].into() };
-                let hi = (item(i) >> 1) as u32;
-                let mut e = Edge { hi, forward: 0, backward: 0 };
-                while i < row.len() && (item(i) >> 1) as u32 == hi {
-                    if item(i) & 1 == 1 {
-                        e.forward += 1;
-                    } else {
-                        e.backward += 1;
-                    }
-                    i += 1;
-                }
-                edges.push(e);
-            }
-            offsets.push(edges.len() as u32);
+        for r0 in (0..n).step_by(CHUNK) {
+            merge_rows(&mut items, &counts, r0..(r0 + CHUNK).min(n), &mut edges, &mut offsets);
         }
         edges.shrink_to_fit();
         EdgeTable { offsets, edges, collapsed_triangles: collapsed }
@@ -159,6 +126,74 @@ impl EdgeTable {
     /// Triangles with a repeated vertex index, which the table leaves out.
     pub fn collapsed_triangles(&self) -> usize {
         self.collapsed_triangles
+    }
+}
+
+/// Triangles (or rows) per call of the loops below.
+const CHUNK: usize = 1 << 15;
+
+/// Adds each edge of `tris` to its lower vertex's row count (`counts[lo + 1]`); returns the
+/// collapsed triangles, which have none.
+#[inline(never)]
+fn count_rows(tris: &[[u32; 3]], counts: &mut [u32]) -> usize {
+    let mut collapsed = 0;
+    for &[a, b, c] in tris {
+        if a == b || b == c || c == a {
+            collapsed += 1;
+            continue;
+        }
+        counts[a.min(b) as usize + 1] += 1;
+        counts[b.min(c) as usize + 1] += 1;
+        counts[c.min(a) as usize + 1] += 1;
+    }
+    collapsed
+}
+
+/// Writes each edge of `tris` into its row's next free slot: the higher vertex shifted left
+/// once, the low bit saying "walked lo → hi".
+#[inline(never)]
+fn fill_rows<T: Copy + TryFrom<u64> + Default>(tris: &[[u32; 3]], fill: &mut [u32], items: &mut [T]) {
+    for &[a, b, c] in tris {
+        if a == b || b == c || c == a {
+            continue;
+        }
+        for (x, y) in [(a, b), (b, c), (c, a)] {
+            let (lo, hi, forward) = if x < y { (x, y, 1) } else { (y, x, 0) };
+            let slot = &mut fill[lo as usize];
+            items[*slot as usize] = T::try_from(u64::from(hi) << 1 | forward).unwrap_or_default();
+            *slot += 1;
+        }
+    }
+}
+
+/// Sorts rows `rows` and merges each into its edges with their use counts.
+#[inline(never)]
+fn merge_rows<T: Copy + Ord + Into<u64>>(
+    items: &mut [T],
+    counts: &[u32],
+    rows: std::ops::Range<usize>,
+    edges: &mut Vec<Edge>,
+    offsets: &mut Vec<u32>,
+) {
+    for r in rows {
+        let row = &mut items[counts[r] as usize..counts[r + 1] as usize];
+        row.sort_unstable();
+        let item = |i: usize| -> u64 { row[i].into() };
+        let mut i = 0;
+        while i < row.len() {
+            let hi = (item(i) >> 1) as u32;
+            let mut e = Edge { hi, forward: 0, backward: 0 };
+            while i < row.len() && (item(i) >> 1) as u32 == hi {
+                if item(i) & 1 == 1 {
+                    e.forward += 1;
+                } else {
+                    e.backward += 1;
+                }
+                i += 1;
+            }
+            edges.push(e);
+        }
+        offsets.push(edges.len() as u32);
     }
 }
 
