@@ -83,3 +83,30 @@ test('past a limit: code limit (or invalid-argument), never a trap, and the work
   expect(ws.scene().models.map((m) => m.id)).toEqual([id]);
   ws.free();
 });
+
+test('an OBJ over the triangle limit is refused before the parse: code limit, and WASM memory grows by the file copy only', async () => {
+  const { glue, memory } = await core();
+  const limits = glue.defaults().limits;
+  // maxTriangles + 1 faces of one real triangle: 64 MB, well inside the byte limit. Parsed, the
+  // faces alone would take 12 bytes each (a doubling Vec up to 192 MB), plus parts and weld.
+  const faces = limits.maxTriangles + 1;
+  const bytes = new TextEncoder().encode('v 0 0 0\nv 1 0 0\nv 0 1 0\n' + 'f 1 2 3\n'.repeat(faces));
+  expect(bytes.length).toBeLessThan(limits.maxFileBytes);
+  const ws = new glue.Workspace();
+  const before = memory.buffer.byteLength;
+  let error: { code?: string; message?: string } = {};
+  try {
+    ws.loadObj('many.obj', bytes, null, null);
+  } catch (e) {
+    error = e as typeof error;
+  }
+  const grown = memory.buffer.byteLength - before;
+  console.log(`over-limit OBJ (${(bytes.length / 2 ** 20).toFixed(0)} MiB, ${faces} faces): WASM memory +${(grown / 2 ** 20).toFixed(0)} MiB`);
+  expect(error.code).toBe('limit');
+  expect(error.message).toContain(`at least ${faces} triangles`);
+  // The bytes are copied into WASM memory once; nothing of a mesh is built.
+  expect(grown).toBeLessThan(1.5 * bytes.length);
+  // The workspace goes on.
+  expect(ws.loadObj('a.obj', new TextEncoder().encode('v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n'), null, null).stats.triangles).toBe(1);
+  ws.free();
+});

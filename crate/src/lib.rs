@@ -15,6 +15,7 @@ pub mod error;
 pub mod export;
 pub mod formats;
 pub mod geom;
+pub mod limits;
 pub mod measure;
 pub mod mesh;
 pub mod obj;

@@ -29,7 +29,6 @@ use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::obj::MaterialLibraries;
 use crate::progress::{Progress, ProgressStage};
-use crate::schema::LIMITS;
 use crate::simplify::SimplifyMethod;
 use crate::stats::MeshStats;
 use glam::{DMat4, DVec3};
@@ -237,23 +236,11 @@ impl Workspace {
     }
 }
 
-/// Bytes → mesh, stats and warnings, within [`LIMITS`].
+/// Bytes → mesh, stats and warnings, within the limits (`crate::limits`).
 fn load_shared(file: &str, bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress) -> Result<Shared> {
-    if bytes.len() > LIMITS.max_file_bytes {
-        return Err(Error::Limit(format!(
-            "the file has {} bytes; the limit is {} bytes",
-            bytes.len(),
-            LIMITS.max_file_bytes
-        )));
-    }
+    crate::limits::check_before_parse(file, bytes)?;
     let loaded = crate::formats::load(file, bytes, libraries, progress)?;
-    if loaded.mesh.triangles().len() > LIMITS.max_triangles {
-        return Err(Error::Limit(format!(
-            "the model has {} triangles; the limit is {}",
-            loaded.mesh.triangles().len(),
-            LIMITS.max_triangles
-        )));
-    }
+    crate::limits::check_mesh(loaded.mesh.triangles().len())?;
     progress.report(ProgressStage::Measuring, 0.0)?;
     let mut shared = Shared::new(loaded.mesh, loaded.warnings);
     shared.images = loaded.images;
@@ -344,7 +331,7 @@ mod tests {
     #[test]
     fn files_past_the_limits_are_refused_with_code_limit() {
         let mut ws = Workspace::new();
-        let big = vec![b' '; LIMITS.max_file_bytes + 1];
+        let big = vec![b' '; crate::schema::LIMITS.max_file_bytes + 1];
         let e = ws.load_obj("big.obj", &big, &mut none()).unwrap_err();
         assert_eq!(e.code(), crate::error::ErrorCode::Limit, "{e}");
         assert_eq!(ws.ids().count(), 0);
