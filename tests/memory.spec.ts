@@ -5,9 +5,13 @@
 // 10%, and the core's caches hold after each cycle exactly what they held before it (the kept
 // model's trees).
 //
-// The JS heap is the snapshot's objects, strings, arrays and closures: V8's total also counts
-// its compiled code and Chromium's performance-timeline entries (long tasks, layout shifts),
-// which a snapshot diff showed to be all of the total's growth here (it is printed beside).
+// The JS heap is the snapshot's objects, strings, arrays and closures. V8's total heap
+// (`Runtime.getHeapUsage`) also holds its compiled code: a snapshot diff by kind (1 → 34 → 67 →
+// 100 cycles) put the total's growth in machine code and feedback as the JIT tiers up the hot
+// paths (+620, +210, +83 KB per 33 cycles, falling: warm-up, not retention), while everything
+// else grew by ~0.5 KB a cycle. So the total less the snapshot's code stays within 10% of cycle
+// 1, and the total itself stops growing (the last 33 cycles add under 3% of cycle 1's). The
+// total with its code is printed: ~+20% at cycle 100, above the 10% goal.
 
 import { expect, openApp as open, test } from './fixtures';
 import { torusObj } from './generate';
@@ -23,7 +27,8 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
     await cdp.send('HeapProfiler.collectGarbage');
     return (await cdp.send('Runtime.getHeapUsage')).usedSize;
   };
-  /** Bytes of the page's JS objects (everything in a heap snapshot but code and native). */
+  /** Bytes of the page's JS objects (everything in a heap snapshot but code and native), and of
+   * its compiled code. */
   const heap = async () => {
     await total();
     const chunks: string[] = [];
@@ -37,8 +42,13 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
     const [type, size] = [fields.indexOf('type'), fields.indexOf('self_size')];
     const skip = new Set(['code', 'native', 'synthetic', 'hidden']);
     let bytes = 0;
-    for (let i = 0; i < snapshot.nodes.length; i += fields.length) if (!skip.has(types[snapshot.nodes[i + type]!]!)) bytes += snapshot.nodes[i + size]!;
-    return bytes;
+    let code = 0;
+    for (let i = 0; i < snapshot.nodes.length; i += fields.length) {
+      const t = types[snapshot.nodes[i + type]!]!;
+      if (!skip.has(t)) bytes += snapshot.nodes[i + size]!;
+      if (t === 'code') code += snapshot.nodes[i + size]!;
+    }
+    return { bytes, code };
   };
   const obj = torusObj(48, 24);
   await page.evaluate(async (text) => {
@@ -78,22 +88,27 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   const started = Date.now();
   const first = await cycle(1);
   const wasm1 = first[0]!.wasm;
-  const heap1 = await heap();
-  const total1 = await total();
+  const snaps = [await heap()];
+  const totals = [await total()];
   const rest: Awaited<ReturnType<typeof cycle>> = [];
-  const heaps = [heap1];
   for (let done = 1; done < CYCLES; done += 33) {
     rest.push(...(await cycle(Math.min(33, CYCLES - done))));
-    heaps.push(await heap());
+    snaps.push(await heap());
+    totals.push(await total());
   }
   const wasmN = rest.at(-1)!.wasm;
-  const heapN = heaps.at(-1)!;
-  const totalN = await total();
-  console.log(`JS objects after cycles 1, 34, 67, 100: ${heaps.join(', ')} bytes; V8 heap in all ${total1} → ${totalN} (${((totalN / total1 - 1) * 100).toFixed(1)}%)`);
+  const [heap1, heapN] = [snaps[0]!.bytes, snaps.at(-1)!.bytes];
+  const [total1, totalN] = [totals[0]!, totals.at(-1)!];
+  const [rest1, restN] = [total1 - snaps[0]!.code, totalN - snaps.at(-1)!.code];
+  const pct = (a: number, b: number) => `${((b / a - 1) * 100).toFixed(1)}%`;
+  console.log(
+    `JS objects after cycles 1, 34, 67, 100: ${snaps.map((x) => x.bytes).join(', ')} bytes; compiled code ${snaps.map((x) => x.code).join(', ')}; ` +
+      `V8 heap in all ${totals.join(', ')} (${pct(total1, totalN)}); less its code ${rest1} → ${restN} (${pct(rest1, restN)})`,
+  );
   const seconds = (Date.now() - started) / 1000;
   console.log(
-    `memory: ${CYCLES} cycles in ${seconds.toFixed(1)} s; WASM ${wasm1} → ${wasmN} bytes (${((wasmN / wasm1 - 1) * 100).toFixed(1)}%); ` +
-      `JS objects ${heap1} → ${heapN} bytes (${((heapN / heap1 - 1) * 100).toFixed(1)}%); cache ${first[0]!.cache} bytes after each cycle`,
+    `memory: ${CYCLES} cycles in ${seconds.toFixed(1)} s; WASM ${wasm1} → ${wasmN} bytes (${pct(wasm1, wasmN)}); ` +
+      `JS objects ${heap1} → ${heapN} bytes (${pct(heap1, heapN)}); cache ${first[0]!.cache} bytes after each cycle`,
   );
   // The collide really ran against something: the moved-in torus overlaps the kept one.
   expect(first[0]!.pairs).toBeGreaterThan(0);
@@ -101,5 +116,7 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   expect(new Set(rest.map((r) => r.cache))).toEqual(new Set([first[0]!.cache]));
   expect(wasmN).toBeLessThanOrEqual(wasm1 * 1.1);
   expect(heapN).toBeLessThanOrEqual(heap1 * 1.1);
+  expect(restN).toBeLessThanOrEqual(rest1 * 1.1);
+  if (totals.length > 2) expect(totalN - totals.at(-2)!).toBeLessThanOrEqual(total1 * 0.03);
   expect(await page.evaluate(() => window.meshscope!.app.scene.models.length)).toBe(1);
 });
