@@ -5,8 +5,11 @@
 //! point, so the triangle "clips into neither half" and the fallback keeps it in the half
 //! holding its centroid (x = 1.0, the left one) with its whole bbox. From then on it is
 //! dragged into boxes it does not meet. Collision stays right (the lists are only
-//! conservative), but "every node's box holds its triangles" does not. Fixed: the fallback
-//! keeps the triangle on the side of its part in the node, with that part's box.
+//! conservative), but "every node's box holds its triangles" does not. The rewritten build
+//! (each entry carries its part's box, clipped again only where it meets the cut) no longer
+//! reaches the fallback on this input: the test passed un-ignored before the fallback changed.
+//! The fallback itself now keeps a lost triangle on the side of its part in the node, with
+//! that part's box, never its centroid's side with its whole bbox.
 use glam::{DVec3, Vec3};
 use meshscope::bvh::levels::{level_range, Fit, LevelTree, Split};
 use meshscope::testing::single_part;
