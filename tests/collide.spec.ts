@@ -251,6 +251,10 @@ test.describe('collision in the app', () => {
     const row = panel.locator('[data-collide="live-progress"]');
     const shownAfter = async (n: number) =>
       expect.poll(() => page.evaluate((k) => window.meshscopeCollide!.shown() > k && window.meshscopeCollide!.idle(), n), { timeout: 60_000 }).toBe(true);
+    const setLevels = async (n: string) => {
+      await panel.locator('[data-control="levels"]').fill(n);
+      await panel.locator('[data-control="levels"]').press('Tab');
+    };
     const core = () =>
       page.evaluate(async () => {
         const c = window.meshscope!.app.core;
@@ -271,24 +275,8 @@ test.describe('collision in the app', () => {
     // Level 0 is one leaf pair: every car triangle against every armadillo triangle (~2e8
     // exact tests). Cancel is clicked at its first progress from inside that loop, so the
     // query is running when it is cancelled.
-    const clicked = page.evaluate(
-      () =>
-        new Promise<{ stage: string; fraction: number }>((resolve) => {
-          const el = document.querySelector<HTMLElement>('#panel-collide [data-collide="live-progress"]')!;
-          const bar = el.querySelector('progress')!;
-          const button = el.querySelector<HTMLButtonElement>('[data-action="cancel-collide"]')!;
-          new MutationObserver((_, obs) => {
-            if (!el.hidden && !button.hidden && el.textContent?.startsWith('colliding')) {
-              obs.disconnect();
-              const seen = { stage: el.querySelector('span')!.textContent ?? '', fraction: bar.value };
-              button.click();
-              resolve(seen);
-            }
-          }).observe(el, { attributes: true, childList: true, characterData: true, subtree: true });
-        }),
-    );
-    await panel.locator('[data-control="levels"]').fill('0');
-    await panel.locator('[data-control="levels"]').press('Tab');
+    const clicked = slowQuery(page, true);
+    await setLevels('0');
     const seen = await clicked;
     expect(seen.stage).toBe('colliding…');
     expect(seen.fraction).toBeGreaterThan(0);
@@ -303,13 +291,48 @@ test.describe('collision in the app', () => {
     expect(await core()).toEqual(before);
     // The next query runs at once (no call still grinding ahead of it) and answers.
     const next = await page.evaluate(() => window.meshscopeCollide!.shown());
-    await panel.locator('[data-control="levels"]').fill('6');
-    await panel.locator('[data-control="levels"]').press('Tab');
+    await setLevels('6');
     await shownAfter(next);
     await expect(status(page)).toHaveAttribute('data-state', 'done');
     await expect(status(page)).toHaveAttribute('data-pairs', '1220');
+
+    // A newer request stops a slow one still running: level 0 again, and while it reports
+    // progress, level 6. Only level 6's answer is shown (level 0's, had it run to its end,
+    // would have been shown first).
+    const running = slowQuery(page, false);
+    await setLevels('0');
+    await running;
+    const before6 = await page.evaluate(() => window.meshscopeCollide!.shown());
+    await setLevels('6');
+    await shownAfter(before6);
+    expect(await page.evaluate(() => window.meshscopeCollide!.shown())).toBe(before6 + 1);
+    await expect(status(page)).toHaveAttribute('data-state', 'done');
+    await expect(status(page)).toHaveAttribute('data-pairs', '1220');
+    expect(await core()).toEqual(before);
   });
 });
+
+/** Resolves once the live query reports progress from inside its loop (stage "colliding",
+ * between 0 and 1), clicking Cancel right then with `cancel`: what it saw. */
+function slowQuery(page: Page, cancel: boolean): Promise<{ stage: string; fraction: number }> {
+  return page.evaluate(
+    (click) =>
+      new Promise<{ stage: string; fraction: number }>((resolve) => {
+        const el = document.querySelector<HTMLElement>('#panel-collide [data-collide="live-progress"]')!;
+        const bar = el.querySelector('progress')!;
+        const button = el.querySelector<HTMLButtonElement>('[data-action="cancel-collide"]')!;
+        new MutationObserver((_, obs) => {
+          if (!el.hidden && !button.hidden && el.textContent?.startsWith('colliding')) {
+            obs.disconnect();
+            const seen = { stage: el.querySelector('span')!.textContent ?? '', fraction: bar.value };
+            if (click) button.click();
+            resolve(seen);
+          }
+        }).observe(el, { attributes: true, childList: true, characterData: true, subtree: true });
+      }),
+    cancel,
+  );
+}
 
 test('the colliding pairs download as CSV and JSON that parse, with the counted pairs', async ({ page }) => {
   test.skip(...skipWithoutModels());

@@ -286,6 +286,9 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
 
   const request = async () => {
     const seq = ++latestSeq;
+    // A slow query (one showing its progress) still running is for a scene or settings that
+    // are gone: stopped, so this request does not wait behind it.
+    liveAbort?.abort();
     if (!live.checked) {
       clearAll('live check off');
       return;
@@ -325,6 +328,7 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
       show(r.result);
     } catch (err) {
       if (err instanceof CoreError && err.cancelled) {
+        if (seq !== latestSeq) return;
         clearAll('collision check cancelled: move a model or change a setting to check again', 'cancelled');
         return;
       }
