@@ -32,7 +32,10 @@ pub fn check_before_parse(name: &str, bytes: &[u8]) -> Result<()> {
 /// `limit` when a parsed mesh is over the triangle limit.
 pub fn check_mesh(triangles: usize) -> Result<()> {
     if triangles > LIMITS.max_triangles {
-        return Err(Error::Limit(format!("the model has {triangles} triangles; the limit is {}", LIMITS.max_triangles)));
+        return Err(Error::Limit(format!(
+            "the model has {triangles} triangles; the limit is {}",
+            LIMITS.max_triangles
+        )));
     }
     Ok(())
 }
@@ -44,7 +47,9 @@ pub fn check_mesh(triangles: usize) -> Result<()> {
 /// after the parse.
 pub fn triangles_at_least(format: Format, bytes: &[u8]) -> usize {
     match format {
-        Format::StlBinary if stl::is_binary(bytes) => u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize,
+        Format::StlBinary if stl::is_binary(bytes) => {
+            u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize
+        }
         Format::Obj if !matches!(bytes, [0xff, 0xfe, ..] | [0xfe, 0xff, ..]) => obj_faces(bytes),
         _ => 0,
     }
@@ -128,6 +133,9 @@ mod tests {
         assert_eq!(ws.ids().count(), 0);
         // At the limit it goes to the parse (and fails there, on the missing vertex).
         let obj = "f 1 2 3\n".repeat(LIMITS.max_triangles);
-        assert_eq!(ws.load_obj("many.obj", obj.as_bytes(), &mut Progress::none()).unwrap_err().code(), ErrorCode::BadInput);
+        assert_eq!(
+            ws.load_obj("many.obj", obj.as_bytes(), &mut Progress::none()).unwrap_err().code(),
+            ErrorCode::BadInput
+        );
     }
 }

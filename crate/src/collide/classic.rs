@@ -164,7 +164,8 @@ mod tests {
                 seen.push(x);
                 true
             };
-            let got = collide_with_progress(&m, &tree, DMat4::IDENTITY, &m, &tree, pose, level, &mut Progress::new(&mut f));
+            let got =
+                collide_with_progress(&m, &tree, DMat4::IDENTITY, &m, &tree, pose, level, &mut Progress::new(&mut f));
             let want = collide(&m, &tree, DMat4::IDENTITY, &m, &tree, pose, level);
             assert!(!want.pairs.is_empty());
             assert_eq!(got.unwrap(), want);
