@@ -8,6 +8,7 @@
 
 import { spawnSync } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import * as THREE from 'three';
@@ -18,6 +19,7 @@ const here = fileURLToPath(import.meta.url);
 const root = join(dirname(here), '..');
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
 const RUNS = Number(process.env.BENCH_RUNS ?? 15);
+const BLOCK = 5;
 
 initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
 setPanicLogging(false);
@@ -80,7 +82,8 @@ if (!existsSync(models)) {
   process.exit(0);
 }
 
-console.log(`\nSelf-intersections (ms). First: one call in a fresh process; warm: ${RUNS} calls, tree cached (min / median).`);
+console.log(`\nSelf-intersections (ms). First: one call in a fresh process; warm: ${RUNS} calls, tree cached (min / median; cpu min: process CPU time per call, the best of ${RUNS} blocks of ${BLOCK}).`);
+console.log(`load average: ${loadavg().map((x) => x.toFixed(2)).join(' ')}`);
 console.log(
   'model'.padEnd(24),
   'triangles'.padStart(10),
@@ -89,6 +92,7 @@ console.log(
   'first'.padStart(8),
   'warm min'.padStart(9),
   'median'.padStart(8),
+  'cpu min'.padStart(8),
   '| three-mesh-bvh'.padStart(16),
   'pairs'.padStart(7),
   'ours/peer'.padStart(10),
@@ -105,6 +109,16 @@ for (const name of MODELS) {
   const warm = [];
   for (let i = 0; i < RUNS; i++) warm.push(ws.selfIntersections(id).ms);
   const ours = stats(warm);
+  // The same query in process CPU time (blocks of BLOCK calls): on a machine shared with other
+  // builds, wall time counts the waits for a core, CPU time does not.
+  const cpu = [];
+  for (let i = 0; i < RUNS; i++) {
+    const c0 = process.cpuUsage();
+    for (let k = 0; k < BLOCK; k++) ws.selfIntersections(id);
+    const c = process.cpuUsage(c0);
+    cpu.push((c.user + c.system) / 1000 / BLOCK);
+  }
+  const oursCpu = stats(cpu);
   // The peer on the same arrays.
   const positions = ws.positions(id);
   const index = ws.indices(id);
@@ -129,6 +143,7 @@ for (const name of MODELS) {
     fmt(first.ms).padStart(8),
     fmt(ours.min).padStart(9),
     fmt(ours.median).padStart(8),
+    fmt(oursCpu.min).padStart(8),
     `| ${fmt(peer.median)}`.padStart(16),
     String(peerCount).padStart(7),
     `${(ours.median / peer.median).toFixed(2)}×`.padStart(10),

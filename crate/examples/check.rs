@@ -3,13 +3,13 @@
 //! work counters.
 //!
 //! ```sh
-//! cargo run --release --example check [-- MODELS_DIR] [--reps N] [--brute]
+//! cargo run --release --example check [-- MODELS_DIR] [--reps N] [--brute] [--only NAME_PREFIX]
 //! ```
 //! MODELS_DIR defaults to `$MESHSCOPE_MODELS` or `../../shared/models`. `--brute` also runs
 //! the O(n²) reference on the models under 30k triangles and checks the pair sets agree.
 
 use meshscope::bvh::Bvh;
-use meshscope::collide::self_intersect::{brute_force_self, self_intersections};
+use meshscope::collide::self_intersect::{brute_force_self, self_intersections, self_intersections_prepared, SelfPrep};
 use meshscope::{MaterialLibraries, Mesh, Progress};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -76,13 +76,16 @@ fn main() {
     let reps = if args.iter().any(|a| a == "--all") { reps.min(2) } else { reps };
     let dir = args
         .iter()
-        .find(|a| !a.starts_with("--") && a.parse::<usize>().is_err())
+        .enumerate()
+        .find(|&(i, a)| !a.starts_with("--") && a.parse::<usize>().is_err() && (i == 0 || args[i - 1] != "--only"))
+        .map(|(_, a)| a)
         .map(PathBuf::from)
         .or_else(|| std::env::var_os("MESHSCOPE_MODELS").map(PathBuf::from))
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/models"));
+    let only = args.iter().position(|a| a == "--only").and_then(|i| args.get(i + 1)).cloned();
     let models: &[&str] = if args.iter().any(|a| a == "--all") { &ALL } else { &MODELS };
-    println!("model | triangles | pairs | build ms | first query ms | warm ms (best of {reps}) | stats");
-    for &name in models {
+    println!("model | triangles | pairs | build ms | first query ms | prep ms | warm ms (best of {reps}) | stats");
+    for &name in models.iter().filter(|m| only.as_ref().is_none_or(|o| m.starts_with(o.as_str()))) {
         let mesh = load(&dir, name);
         let t = clock_ms();
         let bvh = Bvh::build(&mesh);
@@ -92,17 +95,22 @@ fn main() {
         let first_ms = clock_ms() - t;
         // Blocks of queries lasting about 20 ms each; the best block's mean per query.
         let per_block = (20.0 / first_ms.max(0.05)).ceil() as usize;
+        // Warm: the tree and the walk's per-mesh arrays cached, as the workspace keeps them.
+        let mut prep_ms = f64::INFINITY;
         let mut best = f64::INFINITY;
         for _ in 0..reps {
             let t = clock_ms();
+            let prep = std::hint::black_box(SelfPrep::new(&mesh, &bvh));
+            prep_ms = prep_ms.min(clock_ms() - t);
+            let t = clock_ms();
             for _ in 0..per_block {
-                let r = std::hint::black_box(self_intersections(&mesh, &bvh));
+                let r = std::hint::black_box(self_intersections_prepared(&bvh, &prep));
                 assert_eq!(r.pairs.len(), first.pairs.len());
             }
             best = best.min((clock_ms() - t) / per_block as f64);
         }
         println!(
-            "{name} | {} | {} | {build:.2} | {first_ms:.2} | {best:.3} | {:?}",
+            "{name} | {} | {} | {build:.2} | {first_ms:.2} | {prep_ms:.2} | {best:.3} | {:?}",
             mesh.triangles().len(),
             first.pairs.len(),
             first.stats

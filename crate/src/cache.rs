@@ -12,6 +12,7 @@
 
 use crate::bvh::levels::{Fit, LevelTree, Split};
 use crate::bvh::Bvh;
+use crate::collide::self_intersect::SelfPrep;
 use crate::mesh::Mesh;
 use crate::progress::Progress;
 use crate::schema::LIMITS;
@@ -29,6 +30,8 @@ enum Key {
     Bvh,
     Levels(Split, Fit),
     Sphere(SphereFit),
+    /// The self-intersection walk's arrays (leaf order of the BVH, which rebuilds the same).
+    SelfPrep,
 }
 
 #[derive(Debug)]
@@ -136,6 +139,7 @@ struct Trees {
     levels: RefCell<HashMap<(Split, Fit), Rc<LevelTree>>>,
     /// The 2012 sphere hierarchies, the deepest per node fit.
     sphere_trees: RefCell<HashMap<SphereFit, Rc<SphereTree>>>,
+    self_prep: RefCell<Option<Rc<SelfPrep>>>,
 }
 
 impl Trees {
@@ -144,6 +148,7 @@ impl Trees {
             Key::Bvh => drop(self.bvh.borrow_mut().take()),
             Key::Levels(s, f) => drop(self.levels.borrow_mut().remove(&(s, f))),
             Key::Sphere(f) => drop(self.sphere_trees.borrow_mut().remove(&f)),
+            Key::SelfPrep => drop(self.self_prep.borrow_mut().take()),
         }
     }
 }
@@ -257,6 +262,19 @@ impl Cache {
         self.trees.sphere_trees.borrow_mut().insert(fit, tree.clone());
         touch(self.uid, key, Some(tree.heap_bytes()));
         Ok(tree)
+    }
+
+    /// What the self-intersection walk reads besides `bvh` (this mesh's tree), made on first use.
+    pub fn self_prep(&self, mesh: &Mesh, bvh: &Bvh) -> Rc<SelfPrep> {
+        let cached = self.trees.self_prep.borrow().clone();
+        if let Some(p) = cached {
+            touch(self.uid, Key::SelfPrep, None);
+            return p;
+        }
+        let p = Rc::new(SelfPrep::new(mesh, bvh));
+        *self.trees.self_prep.borrow_mut() = Some(p.clone());
+        touch(self.uid, Key::SelfPrep, Some(p.heap_bytes()));
+        p
     }
 
     /// How many sphere trees were built for this mesh.

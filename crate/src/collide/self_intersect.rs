@@ -101,6 +101,13 @@ fn meet(a: &[u32; 3], b: &[u32; 3]) -> bool {
     m(a[0]) | m(a[1]) | m(a[2])
 }
 
+/// Bit i: `meet(a, &b[i])`, for the first four of `b`, with no branch.
+#[inline(always)]
+fn meet4(a: &[u32; 3], b: &[[u32; 3]]) -> u32 {
+    let b = &b[..4];
+    (meet(a, &b[0]) as u32) | (meet(a, &b[1]) as u32) << 1 | (meet(a, &b[2]) as u32) << 2 | (meet(a, &b[3]) as u32) << 3
+}
+
 #[inline(always)]
 fn half_area(min: Vec3, max: Vec3) -> f32 {
     let s = max - min;
@@ -114,7 +121,7 @@ fn d3(t: &[Vec3; 3]) -> [DVec3; 3] {
 
 /// Every self-intersecting pair of `mesh` (the module's rule), through its tree.
 pub fn self_intersections(mesh: &Mesh, bvh: &Bvh) -> SelfIntersections {
-    self_intersections_walk(mesh, bvh, LEAF_MAX)
+    self_intersections_prepared(bvh, &SelfPrep::new(mesh, bvh))
 }
 
 /// Subtrees of at most this many triangles are walked as one leaf: the four-wide box test
@@ -124,7 +131,7 @@ const LEAF_MAX: usize = 16;
 
 /// A node of the walk: the tree's node with small subtrees collapsed into one leaf (`count`
 /// slots from `first`); inner nodes (`count == 0`) have their children at `first`, `first + 1`.
-#[derive(Clone, Copy)]
+#[derive(Debug, Clone, Copy)]
 struct WalkNode {
     min: Vec3,
     first: u32,
@@ -148,11 +155,9 @@ struct Slots<'a> {
     ids: &'a [u32],
     corners: &'a [[Vec3; 3]],
     boxes: &'a [[Vec3; 2]],
-    /// The boxes again as six coordinate rows (min x, y, z, max x, y, z), each padded by three
-    /// empty boxes, for the four-wide test.
-    rows: [Vec<f32>; 6],
-    idx: Vec<[u32; 3]>,
-    cert: Vec<[u32; 3]>,
+    rows: &'a [Vec<f32>; 6],
+    idx: &'a [[u32; 3]],
+    cert: &'a [[u32; 3]],
 }
 
 /// Local tallies (kept in registers by the hot loops, added to the stats once).
@@ -195,12 +200,15 @@ impl Slots<'_> {
                 m &= (1 << left) - 1;
             }
             tally.tri_box += left.min(4) as u32;
-            while m != 0 {
-                let u = t + m.trailing_zeros() as usize;
-                m &= m - 1;
-                if meet(&cs, &self.idx[u]) {
-                    tally.skips += 1;
-                } else {
+            if m != 0 {
+                // Neighbours through a certified vertex, four at once and without a branch
+                // each: almost every overlapping pair is one, so per-pair branches mispredict.
+                let skip = m & meet4(&cs, &self.idx[t..t + 4]);
+                tally.skips += skip.count_ones();
+                m &= !skip;
+                while m != 0 {
+                    let u = t + m.trailing_zeros() as usize;
+                    m &= m - 1;
                     self.decide_slots(s, u, out);
                 }
             }
@@ -218,34 +226,159 @@ impl Slots<'_> {
     }
 }
 
+/// One leaf's triangles that reach another leaf's box, gathered (at most [`LEAF_MAX`]): their
+/// slots, their boxes as six padded rows for the four-wide test, and their joint box.
+struct Near {
+    slot: [u32; LEAF_MAX],
+    idx: [[u32; 3]; LEAF_MAX + 3],
+    rows: [[f32; LEAF_MAX + 3]; 6],
+    n: usize,
+    min: Vec3,
+    max: Vec3,
+}
+
+impl Default for Near {
+    fn default() -> Near {
+        Near { slot: [0; LEAF_MAX], idx: [[0; 3]; LEAF_MAX + 3], rows: [[0.0; LEAF_MAX + 3]; 6], n: 0, min: Vec3::ZERO, max: Vec3::ZERO }
+    }
+}
+
+impl Near {
+    /// Gathers the slots `ts` (at most `LEAF_MAX`) whose boxes overlap [bmin, bmax]; false when
+    /// none does.
+    #[inline(always)]
+    fn gather(&mut self, slots: &Slots, ts: std::ops::Range<usize>, bmin: Vec4, bmax: Vec4, tally: &mut Tally) -> bool {
+        let mut n = 0;
+        let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+        let mut t = ts.start;
+        while t < ts.end {
+            let left = ts.end - t;
+            let mut m = slots.overlap4(t, bmin, bmax);
+            if left < 4 {
+                m &= (1 << left) - 1;
+            }
+            tally.tri_box += left.min(4) as u32;
+            while m != 0 {
+                let u = t + m.trailing_zeros() as usize;
+                m &= m - 1;
+                let [umin, umax] = slots.boxes[u];
+                self.slot[n] = u as u32;
+                self.idx[n] = slots.idx[u];
+                for k in 0..3 {
+                    self.rows[k][n] = umin[k];
+                    self.rows[3 + k][n] = umax[k];
+                }
+                lo = lo.min(umin);
+                hi = hi.max(umax);
+                n += 1;
+            }
+            t += 4;
+        }
+        // Pad to a whole group of four with empty boxes.
+        for i in n..n + 3 {
+            for k in 0..3 {
+                self.rows[k][i] = f32::INFINITY;
+                self.rows[3 + k][i] = f32::NEG_INFINITY;
+            }
+        }
+        self.n = n;
+        self.min = lo;
+        self.max = hi;
+        n != 0
+    }
+
+    /// Slot `s` against the gathered slots.
+    #[inline(always)]
+    fn one_against(&self, slots: &Slots, s: usize, tally: &mut Tally, out: &mut Found) {
+        let [amin, amax] = slots.boxes[s];
+        let cs = slots.cert[s];
+        let mut i = 0;
+        while i < self.n {
+            let r = |k: usize| Vec4::from_slice(&self.rows[k][i..i + 4]);
+            let x = r(0).cmple(Vec4::splat(amax.x)) & r(3).cmpge(Vec4::splat(amin.x));
+            let y = r(1).cmple(Vec4::splat(amax.y)) & r(4).cmpge(Vec4::splat(amin.y));
+            let z = r(2).cmple(Vec4::splat(amax.z)) & r(5).cmpge(Vec4::splat(amin.z));
+            let mut m = (x & y & z).bitmask();
+            tally.tri_box += (self.n - i).min(4) as u32;
+            if m != 0 {
+                let skip = m & meet4(&cs, &self.idx[i..i + 4]);
+                tally.skips += skip.count_ones();
+                m &= !skip;
+                while m != 0 {
+                    let u = self.slot[i + m.trailing_zeros() as usize] as usize;
+                    m &= m - 1;
+                    slots.decide_slots(s, u, out);
+                }
+            }
+            i += 4;
+        }
+    }
+}
+
 struct Found {
     pairs: Vec<[u32; 2]>,
     stats: SelfStats,
 }
 
-fn self_intersections_walk(mesh: &Mesh, bvh: &Bvh, leaf_max: usize) -> SelfIntersections {
-    debug_assert_eq!(mesh.triangles().len(), bvh.tri_ids().len());
+/// What the walk reads besides the tree, made once per mesh and tree (the workspace caches it
+/// beside the tree): a warm query allocates nothing but its answer.
+#[derive(Debug)]
+pub struct SelfPrep {
+    /// Vertex indices in leaf order, beside the tree's corners (and three entries of padding).
+    idx: Vec<[u32; 3]>,
+    /// The same with every vertex whose fan is not certified replaced by a value no index
+    /// has: a pair is skipped when any entry of one's `cert` is an index of the other.
+    cert: Vec<[u32; 3]>,
+    /// Triangle boxes in leaf order (the tree keeps corners only; the walk tests each box many
+    /// times).
+    boxes: Vec<[Vec3; 2]>,
+    /// The boxes again as six coordinate rows (min x, y, z, max x, y, z), each padded by three
+    /// empty boxes, for the four-wide test.
+    rows: [Vec<f32>; 6],
+    walk: Vec<WalkNode>,
+}
+
+impl SelfPrep {
+    pub fn new(mesh: &Mesh, bvh: &Bvh) -> SelfPrep {
+        debug_assert_eq!(mesh.triangles().len(), bvh.tri_ids().len());
+        let tris = mesh.triangles();
+        let embedded = embedded_fans(mesh);
+        // Padded by three entries for the four-wide loads (their boxes are never hit).
+        let idx: Vec<[u32; 3]> = bvh.tri_ids().iter().map(|&t| tris[t as usize]).chain([[0; 3]; 3]).collect();
+        let cert = idx[..tris.len()].iter().map(|t| t.map(|v| if embedded[v as usize] { v } else { u32::MAX })).collect();
+        let boxes: Vec<[Vec3; 2]> =
+            bvh.leaf_corners().iter().map(|&[a, b, c]| [a.min(b).min(c), a.max(b).max(c)]).collect();
+        let rows = Slots::rows_of(&boxes);
+        let walk = walk_nodes(bvh.nodes(), LEAF_MAX as u32);
+        SelfPrep { idx, cert, boxes, rows, walk }
+    }
+
+    /// Heap bytes (the cache's ledger).
+    pub fn heap_bytes(&self) -> usize {
+        (self.idx.len() + self.cert.len()) * 12
+            + self.boxes.len() * 24
+            + self.rows.iter().map(|r| r.len() * 4).sum::<usize>()
+            + self.walk.len() * std::mem::size_of::<WalkNode>()
+    }
+}
+
+/// [`self_intersections`] with the per-mesh part made already (`prep` from this mesh and tree).
+pub fn self_intersections_prepared(bvh: &Bvh, prep: &SelfPrep) -> SelfIntersections {
     let nodes = bvh.nodes();
     let mut out = Found { pairs: Vec::new(), stats: SelfStats::default() };
     if nodes.is_empty() {
         return SelfIntersections::default();
     }
-    let tris = mesh.triangles();
-    let embedded = embedded_fans(mesh);
-    // Vertex indices in leaf order, beside the corners, and the same with every vertex whose
-    // fan is not certified replaced by a value no index has: a pair is skipped when any entry
-    // of one's `cert` is an index of the other.
-    let idx: Vec<[u32; 3]> = bvh.tri_ids().iter().map(|&t| tris[t as usize]).collect();
-    let cert = idx.iter().map(|t| t.map(|v| if embedded[v as usize] { v } else { u32::MAX })).collect();
-    // The tree keeps corners only (its build has no box array for the whole mesh); the walk
-    // tests every triangle box many times, so they are made once here, in leaf order.
-    let boxes: Vec<[Vec3; 2]> = bvh
-        .leaf_corners()
-        .iter()
-        .map(|&[a, b, c]| [a.min(b).min(c), a.max(b).max(c)])
-        .collect();
-    let slots = Slots { ids: bvh.tri_ids(), corners: bvh.leaf_corners(), boxes: &boxes, rows: Slots::rows_of(&boxes), idx, cert };
-    let walk = walk_nodes(nodes, leaf_max.max(1) as u32);
+    let slots = Slots {
+        ids: bvh.tri_ids(),
+        corners: bvh.leaf_corners(),
+        boxes: &prep.boxes,
+        rows: &prep.rows,
+        idx: &prep.idx,
+        cert: &prep.cert,
+    };
+    let walk = &prep.walk;
+    let mut near = Near::default();
     let mut tally = Tally::default();
     let mut box_tests = 0u32;
     let mut stack: Vec<(u32, u32)> = Vec::with_capacity(256);
@@ -271,6 +404,22 @@ fn self_intersections_walk(mesh: &Mesh, bvh: &Bvh, leaf_max: usize) -> SelfInter
             continue;
         }
         match (x.count != 0, y.count != 0) {
+            (true, true) if y.count as usize <= LEAF_MAX => {
+                // Only y's triangles reaching x's box can meet any of x's: gathered once, they
+                // are what each of x's triangles is tested against, and their joint box is a
+                // tighter cull for x's than y's box.
+                let ys = y.first as usize..(y.first + y.count) as usize;
+                if !near.gather(&slots, ys, x.min.extend(0.0), x.max.extend(0.0), &mut tally) {
+                    continue;
+                }
+                for s in x.first as usize..(x.first + x.count) as usize {
+                    let [amin, amax] = slots.boxes[s];
+                    tally.tri_box += 1;
+                    if overlap_nb(amin, amax, near.min, near.max) {
+                        near.one_against(&slots, s, &mut tally, &mut out);
+                    }
+                }
+            }
             (true, true) => {
                 let ys = y.first as usize..(y.first + y.count) as usize;
                 for s in x.first as usize..(x.first + x.count) as usize {

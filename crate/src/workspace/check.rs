@@ -14,7 +14,7 @@
 use super::{MeshId, Workspace};
 use crate::check::{defects, DefectCounts, Defects};
 use crate::clock::now_ms;
-use crate::collide::self_intersect::{self_intersections, SelfStats};
+use crate::collide::self_intersect::{self_intersections_prepared, SelfStats};
 use crate::error::{Error, Result};
 use crate::measure::{clearance, flipped_faces, vertex_distances, Clearance};
 use crate::progress::Progress;
@@ -129,8 +129,10 @@ impl Workspace {
         progress.report(crate::progress::ProgressStage::BuildingTree, 0.0)?;
         let (bvh, build_ms) = self.tree(id)?;
         progress.report(crate::progress::ProgressStage::SelfIntersections, 0.0)?;
+        // The walk's arrays are cached beside the tree: made in the first query's time.
         let t0 = now_ms();
-        let r = self_intersections(self.get(id)?.mesh(), &bvh);
+        let e = self.get(id)?;
+        let r = self_intersections_prepared(&bvh, &e.cache().self_prep(e.mesh(), &bvh));
         let ms = now_ms() - t0;
         progress.report(crate::progress::ProgressStage::SelfIntersections, 1.0)?;
         Ok(SelfIntersectReport { count: r.pairs.len(), pairs: r.pairs, id, ms, build_ms, stats: r.stats })
