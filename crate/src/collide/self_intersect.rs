@@ -195,22 +195,17 @@ impl Slots<'_> {
         let mut t = ts.start;
         while t < ts.end {
             let left = ts.end - t;
-            let mut m = self.overlap4(t, amin, amax);
-            if left < 4 {
-                m &= (1 << left) - 1;
-            }
+            let mut m = self.overlap4(t, amin, amax) & (0xf >> (4 - left.min(4)));
             tally.tri_box += left.min(4) as u32;
-            if m != 0 {
-                // Neighbours through a certified vertex, four at once and without a branch
-                // each: almost every overlapping pair is one, so per-pair branches mispredict.
-                let skip = m & meet4(&cs, &self.idx[t..t + 4]);
-                tally.skips += skip.count_ones();
-                m &= !skip;
-                while m != 0 {
-                    let u = t + m.trailing_zeros() as usize;
-                    m &= m - 1;
-                    self.decide_slots(s, u, out);
-                }
+            // Neighbours through a certified vertex, four at once and with no branch: almost
+            // every overlapping pair is one, so a branch per pair (or per group) mispredicts.
+            let skip = m & meet4(&cs, &self.idx[t..t + 4]);
+            tally.skips += skip.count_ones();
+            m &= !skip;
+            while m != 0 {
+                let u = t + m.trailing_zeros() as usize;
+                m &= m - 1;
+                self.decide_slots(s, u, out);
             }
             t += 4;
         }
@@ -300,15 +295,13 @@ impl Near {
             let z = r(2).cmple(Vec4::splat(amax.z)) & r(5).cmpge(Vec4::splat(amin.z));
             let mut m = (x & y & z).bitmask();
             tally.tri_box += (self.n - i).min(4) as u32;
-            if m != 0 {
-                let skip = m & meet4(&cs, &self.idx[i..i + 4]);
-                tally.skips += skip.count_ones();
-                m &= !skip;
-                while m != 0 {
-                    let u = self.slot[i + m.trailing_zeros() as usize] as usize;
-                    m &= m - 1;
-                    slots.decide_slots(s, u, out);
-                }
+            let skip = m & meet4(&cs, &self.idx[i..i + 4]);
+            tally.skips += skip.count_ones();
+            m &= !skip;
+            while m != 0 {
+                let u = self.slot[i + m.trailing_zeros() as usize] as usize;
+                m &= m - 1;
+                slots.decide_slots(s, u, out);
             }
             i += 4;
         }
