@@ -22,17 +22,23 @@
 //! distance is scaled back to world units by B's scale.
 //!
 //! # Flipped faces
-//! A triangle of A (as placed) is flipped against B when its normal and the normal of B's
-//! triangle nearest to its centroid (B as placed) point apart (negative dot product): the
-//! faces a simplification turned over, whatever its method kept track of. Zero-area triangles
-//! of either side count as not flipped. Where B is thinner than A's triangles (a sheet folded
-//! within a triangle's reach) the nearest triangle can be the far side, so this is the count a
-//! user reads, not a proof.
+//! A triangle t of A (as placed) is flipped against B when its normal makes more than 90° with
+//! B's surface normal at the point q of B nearest to t's centroid c (B as placed; c rounded to
+//! f32, the tree's query point): `n_t · N(q) < 0`. N is the angle-weighted pseudo-normal
+//! (Bærentzen and Aanæs 2005) of the feature q lies on: the face's unit normal inside a face,
+//! the sum of the unit normals of every triangle on the edge for a point on an edge, the sum of
+//! the unit normals weighted by their angle at the vertex for a vertex. So the count does not
+//! depend on which of several triangles meeting at q the search returns (the nearest triangle
+//! alone would: at a crease its neighbours disagree), and [`flipped_faces_brute_force`], which
+//! takes the nearest triangle by a scan over all of them, gives the same number. Zero-area
+//! triangles of A, and points where N is zero, count as not flipped. Where B is thinner than
+//! A's triangles (a sheet folded within a triangle's reach) the nearest point can be on the far
+//! side: the count is of faces turned against the surface nearest them, not a proof of damage.
 
 use crate::bvh::{Bvh, Node};
 use crate::collide::predicates::{segment_triangle, triangles_intersect};
-use crate::geom::{closest_on_segment, closest_on_triangle};
-use crate::mesh::Mesh;
+use crate::geom::{closest_feature_on_triangle, closest_on_segment, closest_on_triangle, Feature};
+use crate::mesh::{Csr, Mesh};
 use glam::{DMat3, DMat4, DVec3};
 use serde::Serialize;
 use tsify_next::Tsify;
@@ -293,10 +299,12 @@ pub fn vertex_distances(a: &Mesh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose_b: 
 /// The triangles of A turned over against B (see the module comment), both as placed.
 pub fn flipped_faces(a: &Mesh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose_b: DMat4) -> usize {
     let to_b = pose_b.inverse() * pose_a;
+    let fans = b.vertex_triangles();
     (0..a.triangles().len())
         .filter(|&t| {
             let (n, c) = normal_and_centroid(a, t, to_b);
-            n != DVec3::ZERO && bvh_b.closest_point(b, c.as_vec3()).is_some_and(|(u, _, _)| flipped(n, b, u as usize))
+            let c = c.as_vec3();
+            n != DVec3::ZERO && bvh_b.closest_point(b, c).is_some_and(|(u, _, _)| flipped(n, b, &fans, u as usize, c.as_dvec3()))
         })
         .count()
 }
@@ -304,6 +312,7 @@ pub fn flipped_faces(a: &Mesh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose_b: DMa
 /// [`flipped_faces`] with the nearest triangle of B found over all of them: its reference.
 pub fn flipped_faces_brute_force(a: &Mesh, pose_a: DMat4, b: &Mesh, pose_b: DMat4) -> usize {
     let to_b = pose_b.inverse() * pose_a;
+    let fans = b.vertex_triangles();
     let tris: Vec<[DVec3; 3]> = (0..b.triangles().len()).map(|t| b.corners(t).map(|v| v.as_dvec3())).collect();
     (0..a.triangles().len())
         .filter(|&t| {
@@ -313,7 +322,7 @@ pub fn flipped_faces_brute_force(a: &Mesh, pose_a: DMat4, b: &Mesh, pose_b: DMat
                 let d = |k: usize| (closest_on_triangle(c, tris[k][0], tris[k][1], tris[k][2]) - c).length_squared();
                 d(i).total_cmp(&d(j))
             });
-            n != DVec3::ZERO && near.is_some_and(|u| flipped(n, b, u))
+            n != DVec3::ZERO && near.is_some_and(|u| flipped(n, b, &fans, u, c))
         })
         .count()
 }
@@ -324,9 +333,46 @@ fn normal_and_centroid(a: &Mesh, t: usize, to_b: DMat4) -> (DVec3, DVec3) {
     ((q - p).cross(r - p), (p + q + r) / 3.0)
 }
 
-fn flipped(n: DVec3, b: &Mesh, u: usize) -> bool {
+/// `n` against B's pseudo-normal at the point of its triangle `u` nearest to `c`.
+fn flipped(n: DVec3, b: &Mesh, fans: &Csr, u: usize, c: DVec3) -> bool {
     let [x, y, z] = b.corners(u).map(|v| v.as_dvec3());
-    n.dot((y - x).cross(z - x)) < 0.0
+    let (_, feature) = closest_feature_on_triangle(c, x, y, z);
+    n.dot(pseudo_normal(b, fans, u, feature)) < 0.0
+}
+
+fn unit_normal(b: &Mesh, t: usize) -> DVec3 {
+    let [x, y, z] = b.corners(t).map(|v| v.as_dvec3());
+    (y - x).cross(z - x).normalize_or_zero()
+}
+
+/// The angle-weighted pseudo-normal of B at `feature` of its triangle `u` (unnormalised).
+fn pseudo_normal(b: &Mesh, fans: &Csr, u: usize, feature: Feature) -> DVec3 {
+    let tri = b.triangles()[u];
+    match feature {
+        Feature::Face => unit_normal(b, u),
+        Feature::Edge(k) => {
+            let (i, j) = (tri[k as usize], tri[(k as usize + 1) % 3]);
+            fans.row(i as usize)
+                .iter()
+                .filter(|&&t| b.triangles()[t as usize].contains(&j))
+                .map(|&t| unit_normal(b, t as usize))
+                .sum()
+        }
+        Feature::Corner(k) => {
+            let v = tri[k as usize];
+            let pv = b.positions()[v as usize].as_dvec3();
+            fans.row(v as usize)
+                .iter()
+                .map(|&t| {
+                    let c = b.triangles()[t as usize];
+                    let at = c.iter().position(|&w| w == v).unwrap_or(0);
+                    let p = |o: usize| b.positions()[c[(at + o) % 3] as usize].as_dvec3() - pv;
+                    p(1).angle_between(p(2)) * unit_normal(b, t as usize)
+                })
+                .filter(|w| w.is_finite())
+                .sum()
+        }
+    }
 }
 
 /// [`vertex_distances`] over every triangle of B: its reference.
@@ -423,6 +469,40 @@ mod tests {
             c.triangles().iter().map(|&[x, y, z]| [x, z, y]).collect(),
         );
         assert_eq!(flipped_faces(&inside_out, DMat4::IDENTITY, &c, &bvh, DMat4::IDENTITY), 12);
+    }
+
+    #[test]
+    fn flipped_faces_at_a_crease_use_the_pseudo_normal() {
+        // Small triangles of A just outside the cube's edge x = y = max, so the nearest point is
+        // on that edge, where the two faces' normals (+x, +y) disagree about a normal like
+        // (1, -0.2, 0). The edge's pseudo-normal (+x +y) decides, whichever face the search
+        // returns: the cube's triangles in two orders give one count.
+        let c = cube(1.0, Vec3::ZERO);
+        let m = c.positions().iter().fold(Vec3::NEG_INFINITY, |m, &p| m.max(p));
+        let mid_z = c.positions().iter().map(|p| p.z).sum::<f32>() / c.positions().len() as f32;
+        let at = Vec3::new(m.x + 0.05, m.y + 0.05, mid_z);
+        // A triangle at `at` with normal `n` (its corners in the plane through `at`).
+        let tri = |n: Vec3| {
+            let u = n.any_orthonormal_vector() * 0.01;
+            let w = n.normalize().cross(u);
+            [at + u, at + w - u * 0.5, at - w - u * 0.5]
+        };
+        let normals = [Vec3::new(1.0, -0.2, 0.0), Vec3::new(-0.2, 1.0, 0.0), Vec3::new(0.3, -1.0, 0.0), Vec3::new(-1.0, 0.3, 0.0)];
+        let mut p = Vec::new();
+        let mut t = Vec::new();
+        for n in normals {
+            let k = p.len() as u32;
+            p.extend(tri(n));
+            t.push([k, k + 1, k + 2]);
+        }
+        let a = crate::testing::single_part(p, t);
+        let reversed = crate::testing::single_part(c.positions().to_vec(), c.triangles().iter().rev().copied().collect());
+        for b in [&c, &reversed] {
+            let bvh = Bvh::build(b);
+            // The last two point away from the edge's outward pseudo-normal.
+            assert_eq!(flipped_faces(&a, DMat4::IDENTITY, b, &bvh, DMat4::IDENTITY), 2);
+            assert_eq!(flipped_faces_brute_force(&a, DMat4::IDENTITY, b, DMat4::IDENTITY), 2);
+        }
     }
 
     #[test]

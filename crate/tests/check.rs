@@ -473,3 +473,33 @@ fn vertex_distances_agree_with_brute_force() {
         assert!(fast.iter().all(|d| d.is_finite() && *d >= 0.0));
     }
 }
+
+#[test]
+fn flipped_faces_agree_with_brute_force() {
+    use meshscope::measure::{flipped_faces, flipped_faces_brute_force};
+    let (Some(a), Some(b)) = (load_model("suzanne.obj"), load_model("spot.obj")) else { return };
+    let tb = Bvh::build(&b);
+    // Unrelated surfaces placed apart and over each other: nearest points on faces, edges and
+    // vertices of B, in every direction.
+    for (pa, pb) in [
+        (glam::DMat4::IDENTITY, glam::DMat4::IDENTITY),
+        (pose(0.5, [0.3, 0.0, 0.0], [0.2, 0.0, 0.0]), pose(2.0, [0.0, 1.0, 0.5], [0.0, -0.5, 0.3])),
+    ] {
+        let fast = flipped_faces(&a, pa, &b, &tb, pb);
+        assert_eq!(fast, flipped_faces_brute_force(&a, pa, &b, pb));
+        assert!(fast > 0 && fast < a.triangles().len());
+    }
+    // Every seventh triangle of B turned over, against B: exactly those (each centroid is on
+    // its own face).
+    let mut t = b.triangles().to_vec();
+    let mut turned = 0;
+    for (k, tri) in t.iter_mut().enumerate() {
+        if k % 7 == 0 {
+            *tri = [tri[0], tri[2], tri[1]];
+            turned += 1;
+        }
+    }
+    let bad = with_triangles(&single_part(b.positions().to_vec(), t), &[]);
+    assert_eq!(flipped_faces(&bad, glam::DMat4::IDENTITY, &b, &tb, glam::DMat4::IDENTITY), turned);
+    assert_eq!(flipped_faces(&b, glam::DMat4::IDENTITY, &b, &tb, glam::DMat4::IDENTITY), 0);
+}

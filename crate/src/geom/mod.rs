@@ -10,6 +10,6 @@ pub mod closest;
 pub mod predicates;
 pub mod ray;
 
-pub use closest::{box_dist2, closest_on_segment, closest_on_triangle};
+pub use closest::{box_dist2, closest_feature_on_triangle, closest_on_segment, closest_on_triangle, Feature};
 pub use predicates::{edge_sign, orient2d_drop, orient2d_sign, orient3d_sign};
 pub use ray::{line_meets_box, ray_box, ray_triangle};
