@@ -503,3 +503,44 @@ fn flipped_faces_agree_with_brute_force() {
     assert_eq!(flipped_faces(&bad, glam::DMat4::IDENTITY, &b, &tb, glam::DMat4::IDENTITY), turned);
     assert_eq!(flipped_faces(&b, glam::DMat4::IDENTITY, &b, &tb, glam::DMat4::IDENTITY), 0);
 }
+
+/// `PROVENANCE.md` says car-infiniti has 5 inconsistently oriented edges (and spider 5); the
+/// Check panel says 46 (and 10). Ours is the count its doc states: edges with two or more
+/// triangles not walked equally often each way. Counted here apart from `topology`, on the
+/// file's triangles as written (car-infiniti has no duplicated positions, so welding changes
+/// nothing): 8 edges with two triangles walked the same way plus 38 of its 54 non-manifold
+/// edges, whose uses do not split evenly. trimesh's `face_adjacency` (two-triangle edges)
+/// finds the same 8 same-direction pairs on car-infiniti and 10 on spider. None of the other
+/// counts tried gives 5: those edges grouped into connected chains (6), the faces a coherent
+/// re-orientation flips (6 on car-infiniti, 4 on spider); so the 5 is PROVENANCE's own count,
+/// not reproduced, and this test pins ours.
+#[test]
+fn inconsistent_edges_counted_apart() {
+    use meshscope::check::{defects, DefectKind};
+    use std::collections::HashMap;
+    for (name, two, more) in [("car-infiniti-q50.obj", 8, 38), ("spider.obj", 10, 0)] {
+        let Some(m) = load_model(name) else { return };
+        // Per undirected edge: (uses from low to high index, uses from high to low).
+        let mut e: HashMap<(u32, u32), (u32, u32)> = HashMap::new();
+        for t in m.triangles() {
+            if t[0] == t[1] || t[1] == t[2] || t[2] == t[0] {
+                continue;
+            }
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                let c = e.entry((a.min(b), a.max(b))).or_default();
+                if a < b {
+                    c.0 += 1
+                } else {
+                    c.1 += 1
+                }
+            }
+        }
+        let bad = |n: &dyn Fn(u32) -> bool| e.values().filter(|c| n(c.0 + c.1) && c.0 != c.1).count();
+        assert_eq!((bad(&|u| u == 2), bad(&|u| u > 2)), (two, more), "{name}");
+        let d = defects(&m, &[]);
+        let group = d.groups.iter().find(|g| g.kind == DefectKind::InconsistentEdge).unwrap();
+        let by_uses = |n: &dyn Fn(u32) -> bool| group.items.iter().filter(|i| n(i.detail)).count();
+        assert_eq!((by_uses(&|u| u == 2), by_uses(&|u| u > 2)), (two, more), "{name}");
+    }
+}
