@@ -84,6 +84,27 @@ test.describe('with the shared models', () => {
     expect(left.ramp).toBeGreaterThan(50);
     expect(right.ramp).toBe(0);
     expect(right.model).toBeGreaterThan(200);
+    // A click picks through the half it is on, with that half's camera: the level at the
+    // middle of the left half, the original at the middle of the right (through the whole
+    // canvas's camera that point is beside both models).
+    const pair = (await page.evaluate(() => window.meshscopeCompare!.view.splitPair))!;
+    const canvas = (await page.locator('#canvas').boundingBox())!;
+    const pickAt = (fx: number) => page.evaluate((x) => window.meshscope!.app.pickAt(x, 0), 2 * fx - 1);
+    expect(await pickAt(0.25)).toBe(pair.a);
+    expect(await pickAt(0.75)).toBe(pair.b);
+    // The same point through the whole canvas's camera (split picking off) hits neither.
+    const unsplit = await page.evaluate(async () => {
+      const { app } = window.meshscope!;
+      const pair = window.meshscopeCompare!.view.splitPair!;
+      app.viewer.setSplitPicking(null);
+      const id = await app.pickAt(0.5, 0);
+      app.viewer.setSplitPicking({ left: pair.a, right: pair.b });
+      return id;
+    });
+    expect(unsplit).toBeNull();
+    // A real click on the left half selects the level (as it was: the comparison stays).
+    await page.mouse.click(canvas.x + 0.25 * canvas.width, canvas.y + canvas.height / 2);
+    expect(await page.evaluate(() => window.meshscope!.app.scene.selected?.id)).toBe(pair.a);
     await panel(page).locator('[data-control="split"]').uncheck();
     // Moving A ends the comparison.
     await page.locator('#panel-transform [data-field="position-x"]').fill('3');

@@ -121,7 +121,8 @@ export class App {
   /** The model under a canvas point, by a ray through the core's BVHs (drawn models only). */
   async pickAt(ndcX: number, ndcY: number): Promise<number | null> {
     const ray = this.viewer.rayAt(ndcX, ndcY);
-    const ids = this.scene.models.filter((m) => this.views.drawn(m.id)).map((m) => m.id);
+    // In a split view, the model drawn on the pointer's side (drawn there even when hidden).
+    const ids = ray.only !== null ? (this.scene.get(ray.only) ? [ray.only] : []) : this.scene.models.filter((m) => this.views.drawn(m.id)).map((m) => m.id);
     if (ids.length === 0) return null;
     const hit = await this.core.call('pick', { ids, origin: ray.origin, dir: ray.direction });
     return hit?.id ?? null;

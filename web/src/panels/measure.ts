@@ -117,7 +117,8 @@ function setupMeasurePanel(root: HTMLElement, app: App): void {
 
   const pick = async (x: number, y: number, m: Mode) => {
     const ray = app.viewer.rayAt(x, y);
-    const ids = app.scene.models.filter((e) => app.views.drawn(e.id)).map((e) => e.id);
+    // In a split view, the model drawn on the pointer's side (drawn there even when hidden).
+    const ids = ray.only !== null ? (app.scene.get(ray.only) ? [ray.only] : []) : app.scene.models.filter((e) => app.views.drawn(e.id)).map((e) => e.id);
     if (ids.length === 0) return;
     const hit = await app.core.call('pick', { ids, origin: ray.origin, dir: ray.direction });
     if (!hit) return;

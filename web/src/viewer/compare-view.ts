@@ -93,6 +93,12 @@ export class CompareView {
     this.split = pair;
     if (this.ghost) this.ghost.object.visible = pair === null;
     this.viewer.setFrameDrawer(pair ? (r, scene, camera) => this.drawSplit(r, scene, camera) : null);
+    this.viewer.setSplitPicking(pair ? { left: pair.a, right: pair.b } : null);
+  }
+
+  /** The split pair (A left, B right), or null. */
+  get splitPair(): { a: number; b: number } | null {
+    return this.split;
   }
 
   /** Frames drawn split so far (tests). */

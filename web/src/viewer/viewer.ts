@@ -23,6 +23,7 @@ export class Viewer {
   private readonly scene = new THREE.Scene();
   private readonly camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
   private readonly controls: OrbitControls;
+  private splitPicking: { left: number; right: number } | null = null;
   private readonly models = new Map<number, THREE.Object3D>();
   private readonly grid: THREE.GridHelper;
   private frameRequested = false;
@@ -146,11 +147,29 @@ export class Viewer {
     if (object) this.selection.setFromObject(object);
   }
 
-  /** A world-space ray through a point of the canvas in normalised device coordinates. */
-  rayAt(ndcX: number, ndcY: number): { origin: [number, number, number]; direction: [number, number, number] } {
+  /** A world-space ray through a point of the canvas in normalised device coordinates. In a
+   * split view (`setSplitPicking`) the ray goes through the half the point is on, with that
+   * half's camera (the camera at half the aspect), and `only` names the one model drawn there;
+   * otherwise `only` is null. */
+  rayAt(ndcX: number, ndcY: number): { origin: [number, number, number]; direction: [number, number, number]; only: number | null } {
     const r = new THREE.Raycaster();
+    const split = this.splitPicking;
+    if (split) {
+      const right = ndcX >= 0;
+      const half = this.camera.clone();
+      half.aspect = this.camera.aspect / 2;
+      half.updateProjectionMatrix();
+      r.setFromCamera(new THREE.Vector2(right ? 2 * ndcX - 1 : 2 * ndcX + 1, ndcY), half);
+      return { origin: r.ray.origin.toArray() as [number, number, number], direction: r.ray.direction.toArray() as [number, number, number], only: right ? split.right : split.left };
+    }
     r.setFromCamera(new THREE.Vector2(ndcX, ndcY), this.camera);
-    return { origin: r.ray.origin.toArray() as [number, number, number], direction: r.ray.direction.toArray() as [number, number, number] };
+    return { origin: r.ray.origin.toArray() as [number, number, number], direction: r.ray.direction.toArray() as [number, number, number], only: null };
+  }
+
+  /** Picks for a split view drawn by a frame drawer: `left` alone on the left half, `right`
+   * alone on the right, one camera at half the width each (null: one view). */
+  setSplitPicking(pair: { left: number; right: number } | null): void {
+    this.splitPicking = pair;
   }
 
   /** Where a model's box centre lands on the canvas, in CSS pixels from its top left. */
