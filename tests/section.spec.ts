@@ -116,3 +116,49 @@ test.describe('with the shared models', () => {
     expect(ids).toEqual([true, true]);
   });
 });
+
+/** A square pyramid: base [0, 1]² at y = 0, apex (0.5, 1, 0.5), outward-facing. A y plane at
+ * height y cuts a square of side 1 − y: outline 4 (1 − y). */
+const PYRAMID = 'v 0 0 0\nv 1 0 0\nv 1 0 1\nv 0 0 1\nv 0.5 1 0.5\nf 1 2 3\nf 1 3 4\nf 1 5 2\nf 2 5 3\nf 3 5 4\nf 4 5 1\n';
+
+test('dragging the plane handle moves the cut live: the slider, the offset and the outline follow', async ({ page }) => {
+  await openApp(page, '?scene=empty');
+  await page.locator('#file-input').setInputFiles({ name: 'pyramid.obj', mimeType: 'model/obj', buffer: Buffer.from(PYRAMID) });
+  await expect(card(page, 'pyramid.obj')).toHaveClass(/selected/);
+  await openSection(page);
+  await panel(page).locator('[data-control="on"]').check();
+  await panel(page).locator('[data-control="axis"]').selectOption('y');
+  await panel(page).locator('[data-control="position"]').fill('0.25');
+  const item = panel(page).locator('[data-section="models"] li');
+  const placement = await page.evaluate(() => window.meshscope!.app.scene.models[0]!.placement);
+  /** The plane's height in the pyramid's file units. */
+  const height = async () => ((await page.evaluate(() => window.meshscopeSection!.plane()!.offset)) - placement.position[1]!) / placement.scale;
+  await expect.poll(async () => Number(await item.getAttribute('data-file-length'))).toBeCloseTo(3, 6);
+  const handle = (await page.evaluate(() => window.meshscopeSection!.view.handleScreen()))!;
+  expect(handle).not.toBeNull();
+  const canvas = (await page.locator('#canvas').boundingBox())!;
+  const cameraBefore = await page.evaluate(() => window.meshscope!.app.viewer.threeCamera.position.toArray());
+  // Drag the handle up in steps (the cut follows each), then let go.
+  await page.mouse.move(canvas.x + handle.x, canvas.y + handle.y);
+  await page.mouse.down();
+  await page.mouse.move(canvas.x + handle.x, canvas.y + handle.y - 30, { steps: 6 });
+  // Live: the plane has moved up before the button is let go.
+  await expect.poll(height).toBeGreaterThan(0.26);
+  const midway = await height();
+  await page.mouse.move(canvas.x + handle.x, canvas.y + handle.y - 60, { steps: 6 });
+  await page.mouse.up();
+  await expect(panel(page).locator('[data-section="summary"]')).toHaveAttribute('data-state', 'done');
+  const y = await height();
+  expect(y).toBeGreaterThan(midway + 0.01);
+  expect(y).toBeLessThan(1);
+  // The outline is the new square's: 4 (1 − y), from the core.
+  await expect.poll(async () => Number(await item.getAttribute('data-file-length'))).toBeCloseTo(4 * (1 - y), 5);
+  // The slider and the typed value follow; the camera did not orbit.
+  expect(Number(await panel(page).locator('[data-control="position"]').inputValue())).toBeCloseTo(y, 2);
+  const offset = Number(await panel(page).locator('[data-control="offset"]').inputValue());
+  expect(offset).toBeCloseTo(placement.position[1]! + y * placement.scale, 4);
+  expect(await page.evaluate(() => window.meshscope!.app.viewer.threeCamera.position.toArray())).toEqual(cameraBefore);
+  // The handle moved up on screen with the plane.
+  const after = (await page.evaluate(() => window.meshscopeSection!.view.handleScreen()))!;
+  expect(after.y).toBeLessThan(handle.y - 10);
+});

@@ -1,6 +1,6 @@
 // The Section tab: a plane through the selected model or every visible model — an axis plane
-// (x, y or z) or a free plane facing the camera — moved by a slider across what it cuts (or a
-// typed offset). The cut models lose what lies in front of the plane, the core's outline and
+// (x, y or z) or a free plane facing the camera — moved by a slider across what it cuts, a
+// typed offset, or by dragging the handle of the plane drawn in the view along its normal. The cut models lose what lies in front of the plane, the core's outline and
 // cap are drawn in the plane, and the panel gives the outline's length and enclosed area per
 // model and in total. The cut stays when another tab opens (the Collide tab's highlights are
 // clipped with it, so an interference shows in section) until "Cut" is unticked.
@@ -130,6 +130,8 @@ function setupSectionPanel(root: HTMLElement, app: App): void {
     for (const id of [...cuts.keys()]) if (!ms.some((m) => m.id === id)) cuts.delete(id);
     if (ms.length === 0) {
       plane = null;
+      dragTo = null;
+      view.setExtent([]);
       render();
       return;
     }
@@ -140,10 +142,15 @@ function setupSectionPanel(root: HTMLElement, app: App): void {
     // From the slider: rounded to a millionth of the span (the middle of a centred model is 0,
     // not 6e-17).
     const q = hi > lo ? 10 ** Math.floor(Math.log10((hi - lo) / 1e6)) : 1;
-    const d = keep && same && plane ? plane.offset : typed ? offset.valueAsNumber : Math.round((lo + Number(slider.value) * (hi - lo)) / q) * q;
+    const d =
+      dragTo !== null ? dragTo : keep && same && plane ? plane.offset : typed ? offset.valueAsNumber : Math.round((lo + Number(slider.value) * (hi - lo)) / q) * q;
+    // A drag of the handle moves the slider with it (pinned at its ends past what is cut).
+    if (dragTo !== null && hi > lo) slider.value = String((d - lo) / (hi - lo));
+    dragTo = null;
     if (document.activeElement !== offset) offset.value = String(Number(d.toPrecision(6)));
     plane = { normal: n, offset: d };
     view.setPlane(n, d);
+    view.setExtent(ms.map((m) => m.id));
     for (const m of ms) {
       void app.core.latest(`section-${m.id}`, 'section', { id: m.id, plane: { normal: n, offset: d } }).then(
         (r) => {
@@ -159,6 +166,14 @@ function setupSectionPanel(root: HTMLElement, app: App): void {
       );
     }
     render();
+  };
+
+  /** Where the handle was dragged to, for the next request. */
+  let dragTo: number | null = null;
+  view.onDrag = (d) => {
+    if (!plane) return;
+    dragTo = d;
+    schedule(true);
   };
 
   let pending: boolean | null = null;
