@@ -93,7 +93,15 @@ pub(super) fn passes(
     run: &mut Run,
 ) -> Result<()> {
     let nv = st.vertices() as usize;
-    let mut lock = vec![0u32; nv];
+    // The vertices this pass's collapses touched, and the previous pass's: bit sets, not a
+    // pass stamp per vertex, because the merge tests both endpoints of every plan and the walk
+    // of every candidate it passes, in cost order (random vertices): 6 KB per 50k vertices
+    // stays in L1 where a u32 per vertex (200 KB) missed it about once per test.
+    let mut touched = Bits::new(nv);
+    // Before the first pass every vertex counts as changed: its edges are planned from their
+    // higher end only.
+    let mut touched_before = Bits::new(nv);
+    touched_before.0.fill(u64::MAX);
     // Every live edge's plan, cheapest first (ties in the order they were made).
     let mut sorted: Vec<Candidate> = Vec::new();
     let mut merged: Vec<Candidate> = Vec::new();
@@ -103,9 +111,7 @@ pub(super) fn passes(
     let mut scratch: Vec<u64> = Vec::new();
     let mut lower: Vec<u32> = Vec::with_capacity(64);
     let span = run.live_in.saturating_sub(target).max(1) as f64;
-    let mut pass = 0u32;
     while st.live > stop_at {
-        pass += 1;
         progress.report(ProgressStage::Collapsing, (run.live_in - st.live) as f64 / span)?;
         st.maybe_compact_refs();
 
@@ -116,7 +122,7 @@ pub(super) fn passes(
         // In vertex order, not the walk's: neighbouring vertices' quadrics share cache lines.
         changed.sort_unstable();
         for &v in &changed {
-            st.neighbours_where(v, &mut lower, |u| lock[u as usize] != pass - 1 || u < v);
+            st.neighbours_where(v, &mut lower, |u| !touched_before.has(u) || u < v);
             for &u in &lower {
                 if let Some((p, placed)) = st.plan(v, u) {
                     fresh.push(Candidate::of(&p, placed));
@@ -128,7 +134,7 @@ pub(super) fn passes(
         keys.clear();
         keys.extend(fresh.iter().enumerate().map(|(i, c)| (u64::from(c.key()) << 42) | i as u64));
         radix_sort_high(&mut keys, &mut scratch, 42);
-        let stale = |c: &Candidate| lock[c.keep as usize] == pass - 1 || lock[c.remove() as usize] == pass - 1;
+        let stale = |c: &Candidate| touched_before.has(c.keep) || touched_before.has(c.remove());
         merge(&sorted, stale, keys.iter().map(|&k| fresh[k as u32 as usize]), &mut merged);
         std::mem::swap(&mut sorted, &mut merged);
         changed.clear();
@@ -145,7 +151,7 @@ pub(super) fn passes(
             if c.cost > threshold || live0 - st.live >= goal || st.live <= stop_at {
                 break;
             }
-            if lock[c.keep as usize] == pass || lock[c.remove() as usize] == pass {
+            if touched.has(c.keep) || touched.has(c.remove()) {
                 continue;
             }
             let plan = c.plan(st);
@@ -157,18 +163,43 @@ pub(super) fn passes(
             if !st.try_collapse(&plan) {
                 continue;
             }
-            lock[c.keep as usize] = pass;
-            lock[c.remove() as usize] = pass;
+            touched.set(c.keep);
+            touched.set(c.remove());
             changed.push(c.keep);
             run.collapses += 1;
             run.max_err = run.max_err.max(err);
             run.curve.sample(st.live, run.max_err);
         }
+        std::mem::swap(&mut touched, &mut touched_before);
+        touched.clear();
         if ((live0 - st.live) as f64) < STALL_SHARE * live0 as f64 {
             return Ok(());
         }
     }
     Ok(())
+}
+
+/// A set of vertex ids, one bit each.
+struct Bits(Vec<u64>);
+
+impl Bits {
+    fn new(n: usize) -> Bits {
+        Bits(vec![0; n.div_ceil(64)])
+    }
+
+    #[inline]
+    fn has(&self, v: u32) -> bool {
+        self.0[(v >> 6) as usize] & (1 << (v & 63)) != 0
+    }
+
+    #[inline]
+    fn set(&mut self, v: u32) {
+        self.0[(v >> 6) as usize] |= 1 << (v & 63);
+    }
+
+    fn clear(&mut self) {
+        self.0.fill(0);
+    }
 }
 
 /// `out` = the key-ordered runs `a` (less what `drop` rejects) and `b` merged, `a`'s first on
@@ -201,6 +232,17 @@ mod tests {
 
     fn cand(cost: f32, keep: u32) -> Candidate {
         Candidate { cost, weight: 1.0, keep, remove: 0, pos: [0.0; 3] }
+    }
+
+    #[test]
+    fn bits_hold_exactly_what_was_set() {
+        let mut b = Bits::new(130);
+        for v in [0, 63, 64, 129] {
+            b.set(v);
+        }
+        assert_eq!((0..130).filter(|&v| b.has(v)).collect::<Vec<_>>(), vec![0, 63, 64, 129]);
+        b.clear();
+        assert!((0..130).all(|v| !b.has(v)));
     }
 
     #[test]

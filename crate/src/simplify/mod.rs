@@ -257,8 +257,15 @@ fn check(mesh: &Mesh, options: &Options) -> Result<()> {
 /// The relative bound the engine stops at: `max_error`, or the absolute one over the bbox
 /// diagonal, whichever is smaller.
 pub(crate) fn relative_max_error(mesh: &Mesh, target: &Target) -> Option<f64> {
-    let diag = mesh.bbox().diagonal();
-    let absolute = target.max_error_absolute.map(|e| if diag > 0.0 { e / diag } else { 0.0 });
+    // The bbox only when asked for: it is a scan of every corner.
+    let absolute = target.max_error_absolute.map(|e| {
+        let diag = mesh.bbox().diagonal();
+        if diag > 0.0 {
+            e / diag
+        } else {
+            0.0
+        }
+    });
     match (target.max_error, absolute) {
         (Some(a), Some(b)) => Some(a.min(b)),
         (a, b) => a.or(b),

@@ -63,7 +63,13 @@ impl Quadric {
             + y * (y * q[4] + 2.0 * (z * q[5] + q[6]))
             + z * (z * q[7] + 2.0 * q[8])
             + q[9];
-        v.max(0.0)
+        // Not `f64::max`: in WASM that is a call to libm's `fmax` (NaN rules), in the hottest
+        // function of the simplifier. NaN still gives 0, as with `max`.
+        if v > 0.0 {
+            v
+        } else {
+            0.0
+        }
     }
 
     /// The minimiser of Q(x) + λ|x − midpoint|² (well posed on flat and crease regions, where

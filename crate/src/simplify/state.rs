@@ -453,7 +453,10 @@ impl State {
         let n_new = pa.cross(pb);
         let n_old = (a - o).cross(b - o);
         let nn = n_new.length_squared();
-        let longest = pa.length_squared().max(pb.length_squared()).max((b - a).length_squared());
+        // Comparisons, not `f64::max` (a libm call in WASM).
+        let (la, lb, lab) = (pa.length_squared(), pb.length_squared(), (b - a).length_squared());
+        let l = if la > lb { la } else { lb };
+        let longest = if l > lab { l } else { lab };
         // Zero (or f32-noise) area: |n| = |e1||e2| sin θ, demand sin θ above 1e-6.
         if nn.is_nan() || nn <= 1e-12 * longest * longest {
             return false;
