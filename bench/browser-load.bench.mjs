@@ -11,7 +11,7 @@ import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const PORT = 4179;
+const PORT = Number(process.env.MESHSCOPE_PW_PORT ?? 4179);
 const SIZES = (process.env.BENCH_TRIANGLES ?? '250000,1000000,4000000').split(',').map(Number);
 
 function torus(triangles) {
@@ -41,6 +41,7 @@ try {
   await new Promise((r) => setTimeout(r, 1500));
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'] });
   console.log('triangles     MB   ms pick → card   MB/s   ms → drawn   WASM bytes/triangle');
+  const breakdown = [];
   for (const n of SIZES) {
     // A fresh page per size: WASM memory only grows, so each figure is one model's.
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
@@ -51,6 +52,40 @@ try {
     // base64 and time that instead.
     const file = join(tmpdir(), `torus-${triangles}.obj`);
     writeFileSync(file, text);
+    // Timestamps of the real load, in the page: the pick (the input's change event), the
+    // worker call's start and end, the first progress message of each core stage (the worker
+    // posts one at every new stage), and the card's appearance. The worker's call is wrapped,
+    // not changed.
+    await page.evaluate((n) => {
+      const input = document.querySelector('#file-input');
+      const core = window.meshscope.app.core;
+      const marks = (window.benchMarks = { stages: {}, ends: {} });
+      input.addEventListener('change', () => (marks.pick = performance.now()), { capture: true });
+      const call = core.call.bind(core);
+      core.call = (method, args, options = {}) => {
+        if (method !== 'load') return call(method, args, options);
+        marks.callStart = performance.now();
+        const onProgress = options.onProgress;
+        const wrapped = {
+          ...options,
+          onProgress: (stage, fraction) => {
+            marks.stages[stage] ??= performance.now();
+            marks.ends[stage] = performance.now();
+            onProgress?.(stage, fraction);
+          },
+        };
+        return call(method, args, wrapped).then((r) => {
+          marks.callEnd = performance.now();
+          return r;
+        });
+      };
+      new MutationObserver((_, observer) => {
+        if (document.querySelector(`.card.model[data-triangles="${n}"]`)) {
+          marks.card = performance.now();
+          observer.disconnect();
+        }
+      }).observe(document.body, { childList: true, subtree: true, attributes: true });
+    }, triangles);
     const t0 = Date.now();
     await page.locator('#file-input').setInputFiles(file);
     await page.locator(`.card.model[data-triangles="${triangles}"]`).waitFor({ timeout: 120_000 });
@@ -60,11 +95,37 @@ try {
     const drawn = Date.now() - t0;
     const memory = await page.evaluate(() => window.meshscope.app.core.call('memory', {}).catch(() => null));
     const perTri = memory ? (memory.wasmBytes / triangles).toFixed(0) : 'n/a';
+    const steps = await page.evaluate(() => {
+      const m = window.benchMarks;
+      const s = m.stages;
+      const at = (stage, fallback) => s[stage] ?? fallback;
+      const indexing = at('indexing', m.callEnd);
+      const measuring = at('measuring', indexing);
+      // A stage ends with its `fraction 1` message (always posted); the draw buffers follow.
+      return {
+        read: m.callStart - m.pick,
+        toParse: at('parsing', m.callStart) - m.callStart,
+        parse: indexing - at('parsing', m.callStart),
+        index: measuring - indexing,
+        stats: (m.ends.measuring ?? measuring) - measuring,
+        out: m.callEnd - (m.ends.measuring ?? measuring),
+        page: m.card - m.callEnd,
+      };
+    });
+    breakdown.push({ triangles, ms, ...steps });
     console.log(
       `${String(triangles).padStart(9)} ${(text.length / 1e6).toFixed(1).padStart(6)} ${String(ms).padStart(16)} ${((text.length / 1e6) / (ms / 1000)).toFixed(1).padStart(6)} ${String(drawn).padStart(12)} ${String(perTri).padStart(21)}`,
     );
     await page.close();
     rmSync(file);
+  }
+  console.log('\nwhere the time goes (ms): read = File read and autosave staging; in = to the worker, into WASM memory, text check;');
+  console.log('parse = parse and weld (one pass); mesh = the Mesh built; stats = topology and stats; out = draw buffers (normals) and');
+  console.log('the transfer back; page = three.js geometry and the card');
+  console.log('triangles   read     in  parse   mesh  stats    out   page');
+  for (const r of breakdown) {
+    const cells = [r.read, r.toParse, r.parse, r.index, r.stats, r.out, r.page].map((x) => x.toFixed(0).padStart(6));
+    console.log(`${String(r.triangles).padStart(9)} ${cells.join(' ')}   (total ${r.ms} ms)`);
   }
   await browser.close();
 } finally {

@@ -47,8 +47,20 @@ pub struct EdgeTable {
 
 impl EdgeTable {
     pub fn of(mesh: &Mesh) -> EdgeTable {
+        // Items pack the higher vertex shifted left once with the low bit saying "walked
+        // lo → hi": in a u32 (half the scratch memory and a faster row sort) whenever the ids
+        // leave that bit free, which every mesh under LIMITS does.
+        if mesh.positions().len() < 1 << 31 {
+            Self::build::<u32>(mesh)
+        } else {
+            Self::build::<u64>(mesh)
+        }
+    }
+
+    fn build<T: Copy + Ord + Default + TryFrom<u64> + Into<u64>>(mesh: &Mesh) -> EdgeTable {
         let n = mesh.positions().len();
         let tris = mesh.triangles();
+        let pack = |hi: u32, forward: u64| T::try_from(u64::from(hi) << 1 | forward).unwrap_or_default();
         // Counting sort by the lower vertex, then a small sort per row: linear in the mesh
         // instead of one global sort of 3 keys per triangle.
         let mut counts = vec![0u32; n + 1];
@@ -67,8 +79,7 @@ impl EdgeTable {
         }
         let total = counts[n] as usize;
         let mut fill = counts.clone();
-        // Item: the higher vertex shifted left once, the low bit saying "walked lo → hi".
-        let mut items = vec![0u64; total];
+        let mut items = vec![T::default(); total];
         for &[a, b, c] in tris {
             if a == b || b == c || c == a {
                 continue;
@@ -76,7 +87,7 @@ impl EdgeTable {
             for (x, y) in [(a, b), (b, c), (c, a)] {
                 let (lo, hi, forward) = if x < y { (x, y, 1) } else { (y, x, 0) };
                 let slot = &mut fill[lo as usize];
-                items[*slot as usize] = (hi as u64) << 1 | forward;
+                items[*slot as usize] = pack(hi, forward);
                 *slot += 1;
             }
         }
@@ -89,10 +100,11 @@ impl EdgeTable {
             row.sort_unstable();
             let mut i = 0;
             while i < row.len() {
-                let hi = (row[i] >> 1) as u32;
+                let item = |i: usize| -> u64 { row[i].into() };
+                let hi = (item(i) >> 1) as u32;
                 let mut e = Edge { hi, forward: 0, backward: 0 };
-                while i < row.len() && (row[i] >> 1) as u32 == hi {
-                    if row[i] & 1 == 1 {
+                while i < row.len() && (item(i) >> 1) as u32 == hi {
+                    if item(i) & 1 == 1 {
                         e.forward += 1;
                     } else {
                         e.backward += 1;
@@ -137,6 +149,11 @@ impl EdgeTable {
 
     pub fn is_empty(&self) -> bool {
         self.edges.is_empty()
+    }
+
+    /// Heap bytes: row offsets (4 per vertex) and edges (12 each, about 1.5 per triangle).
+    pub fn heap_bytes(&self) -> usize {
+        self.offsets.capacity() * 4 + self.edges.capacity() * std::mem::size_of::<Edge>()
     }
 
     /// Triangles with a repeated vertex index, which the table leaves out.
@@ -297,5 +314,39 @@ mod tests {
     #[test]
     fn empty_mesh_is_not_closed() {
         assert!(!Topology::of(&mesh(vec![])).is_closed());
+    }
+
+    /// Goal 5 of issue 14: what stays resident per triangle for a loaded mesh, its edge table
+    /// and its BVH, per structure (`cargo test --lib resident -- --nocapture` prints them), on a
+    /// closed torus loaded through the OBJ path (so capacities are the loader's).
+    #[test]
+    fn resident_bytes_per_triangle() {
+        use std::fmt::Write as _;
+        let (nu, nv) = (250, 200);
+        let mut obj = String::new();
+        for i in 0..nu {
+            for j in 0..nv {
+                let (u, v) = (i as f32 / nu as f32 * std::f32::consts::TAU, j as f32 / nv as f32 * std::f32::consts::TAU);
+                let r = 2.0 + 0.6 * v.cos();
+                let _ = writeln!(obj, "v {:.6} {:.6} {:.6}", r * u.cos(), r * u.sin(), 0.6 * v.sin());
+            }
+        }
+        let id = |i: usize, j: usize| (i % nu) * nv + (j % nv) + 1;
+        for i in 0..nu {
+            for j in 0..nv {
+                let _ = writeln!(obj, "f {} {} {}\nf {} {} {}", id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1));
+            }
+        }
+        let mesh = crate::obj::load(obj.as_bytes(), &Default::default(), &mut crate::Progress::none()).unwrap().mesh;
+        let n = mesh.triangles().len() as f64;
+        assert_eq!(n, (2 * nu * nv) as f64);
+        let table = EdgeTable::of(&mesh);
+        let bvh = crate::bvh::Bvh::build(&mesh);
+        let per = |bytes: usize| bytes as f64 / n;
+        let (m, e, b) = (per(mesh.heap_bytes()), per(table.heap_bytes()), per(bvh.heap_bytes()));
+        println!("resident B/triangle: mesh {m:.1}, edge table {e:.1}, BVH {b:.1}, sum {:.1}", m + e + b);
+        // Positions (6) + triangles (12) + part and material ids (8).
+        assert!(m <= 26.5, "mesh {m:.1} B/triangle");
+        assert!(m + e + b <= 128.0, "mesh {m:.1} + edges {e:.1} + BVH {b:.1} B/triangle");
     }
 }
