@@ -29,6 +29,8 @@ pub mod classic;
 pub(crate) mod predicates;
 pub mod segments;
 pub mod self_intersect;
+mod self_fans;
+mod self_pair;
 pub mod warmup;
 
 use crate::bounds::Aabb;
