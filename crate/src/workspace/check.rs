@@ -234,6 +234,20 @@ mod tests {
     }
 
     #[test]
+    fn the_walks_arrays_are_cached_beside_the_tree() {
+        let (ws, a, _) = two_cubes();
+        let before = crate::cache::usage().trees;
+        let first = ws.self_intersections(a, &mut Progress::none()).unwrap();
+        // The tree and the walk's arrays, entered in the ledger once.
+        let cached = crate::cache::usage();
+        assert_eq!(cached.trees, before + 2);
+        let again = ws.self_intersections(a, &mut Progress::none()).unwrap();
+        assert_eq!((again.pairs, again.build_ms), (first.pairs, 0.0));
+        assert_eq!(crate::cache::usage().trees, cached.trees);
+        assert_eq!(crate::cache::usage().bytes, cached.bytes);
+    }
+
+    #[test]
     fn a_placed_section_is_in_scene_units() {
         let (ws, _, b) = two_cubes();
         // B is the unit cube scaled by 2, turned about z, standing at x = 4: cut at mid height.
