@@ -25,7 +25,6 @@ use super::collapse::radix_sort_high;
 use super::state::{Plan, Run, State};
 use crate::error::Result;
 use crate::progress::{Progress, ProgressStage};
-use glam::Vec3;
 
 /// The batched passes hand over to the exact heap at this many times the count target: 1, the
 /// passes run all the way and the heap only finishes what a stalled pass leaves. Measured with
@@ -40,30 +39,24 @@ const ERROR_FACTOR: f32 = 1.1;
 /// A pass that removes less than this share of the live triangles ends the passes.
 const STALL_SHARE: f64 = 0.01;
 
-/// One planned collapse: `remove` into `keep` at `pos` (the state's coordinates, in f32: a
-/// placement is snapped to the output grid only when it is tried), or at keep's own position
-/// when `placed` is false (so an unmoved keep stays exactly in place).
+/// One planned collapse: `remove` into `keep`, at the quadric's placement when `PLACED` is set,
+/// else at keep's own position (so an unmoved keep stays exactly in place). 12 bytes, not the
+/// 28 with the placement and the weight: every pass merges the whole sorted array and the walk
+/// reads it in cost order, while only the few plans tried need their placement, which is
+/// planned again then (exactly the same: neither endpoint changed since, or it is not tried).
 #[derive(Clone, Copy, Debug)]
 struct Candidate {
     cost: f32,
-    weight: f32,
     keep: u32,
-    /// Remove's id, with `PLACED` set when keep moves to `pos`.
+    /// Remove's id, with `PLACED` set when keep moves.
     remove: u32,
-    pos: [f32; 3],
 }
 
 const PLACED: u32 = 1 << 31;
 
 impl Candidate {
     fn of(p: &Plan, placed: bool) -> Candidate {
-        Candidate {
-            cost: p.cost as f32,
-            weight: p.weight as f32,
-            keep: p.keep,
-            remove: p.remove | if placed { PLACED } else { 0 },
-            pos: p.pos.as_vec3().to_array(),
-        }
+        Candidate { cost: p.cost as f32, keep: p.keep, remove: p.remove | if placed { PLACED } else { 0 } }
     }
 
     fn remove(&self) -> u32 {
@@ -76,9 +69,13 @@ impl Candidate {
         self.cost.to_bits() >> 9
     }
 
+    /// The plan again, with the placement in f32 (snapped to the output grid only when it is
+    /// tried) and the cost and weight in f32, as they were sorted.
     fn plan(&self, st: &State) -> Plan {
-        let pos = if self.remove & PLACED != 0 { Vec3::from(self.pos).as_dvec3() } else { st.position(self.keep) };
-        Plan { keep: self.keep, remove: self.remove(), pos, cost: f64::from(self.cost), weight: f64::from(self.weight) }
+        let placed = self.remove & PLACED != 0;
+        let p = st.plan_as(self.keep, self.remove(), placed);
+        let pos = if placed { p.pos.as_vec3().as_dvec3() } else { p.pos };
+        Plan { pos, cost: f64::from(self.cost), weight: f64::from(p.weight as f32), ..p }
     }
 }
 
@@ -231,7 +228,7 @@ mod tests {
     use super::*;
 
     fn cand(cost: f32, keep: u32) -> Candidate {
-        Candidate { cost, weight: 1.0, keep, remove: 0, pos: [0.0; 3] }
+        Candidate { cost, keep, remove: 0 }
     }
 
     #[test]

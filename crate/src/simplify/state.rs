@@ -388,13 +388,9 @@ impl State {
         self.plan_constrained(a, b, ca, cb)
     }
 
-    /// Where `v` is now (the state's coordinates).
-    pub(super) fn position(&self, v: u32) -> DVec3 {
-        self.pos[v as usize]
-    }
 
     #[inline]
-    fn plan_as(&self, keep: u32, remove: u32, placed: bool) -> Plan {
+    pub(super) fn plan_as(&self, keep: u32, remove: u32, placed: bool) -> Plan {
         let q = self.quad[keep as usize].sum(&self.quad[remove as usize]);
         let pos = if placed {
             q.minimize(self.pos[keep as usize], self.pos[remove as usize])
