@@ -25,7 +25,6 @@ use super::collapse::radix_sort_high;
 use super::state::{Plan, Run, State};
 use crate::error::Result;
 use crate::progress::{Progress, ProgressStage};
-use glam::Vec3;
 
 /// The batched passes hand over to the exact heap at this many times the count target: 1, the
 /// passes run all the way and the heap only finishes what a stalled pass leaves. Measured with
@@ -40,30 +39,24 @@ const ERROR_FACTOR: f32 = 1.1;
 /// A pass that removes less than this share of the live triangles ends the passes.
 const STALL_SHARE: f64 = 0.01;
 
-/// One planned collapse: `remove` into `keep` at `pos` (the state's coordinates, in f32: a
-/// placement is snapped to the output grid only when it is tried), or at keep's own position
-/// when `placed` is false (so an unmoved keep stays exactly in place).
+/// One planned collapse: `remove` into `keep`, at the quadric's placement when `PLACED` is set,
+/// else at keep's own position (so an unmoved keep stays exactly in place). 12 bytes, not the
+/// 28 with the placement and the weight: every pass merges the whole sorted array and the walk
+/// reads it in cost order, while only the few plans tried need their placement, which is
+/// planned again then (exactly the same: neither endpoint changed since, or it is not tried).
 #[derive(Clone, Copy, Debug)]
 struct Candidate {
     cost: f32,
-    weight: f32,
     keep: u32,
-    /// Remove's id, with `PLACED` set when keep moves to `pos`.
+    /// Remove's id, with `PLACED` set when keep moves.
     remove: u32,
-    pos: [f32; 3],
 }
 
 const PLACED: u32 = 1 << 31;
 
 impl Candidate {
     fn of(p: &Plan, placed: bool) -> Candidate {
-        Candidate {
-            cost: p.cost as f32,
-            weight: p.weight as f32,
-            keep: p.keep,
-            remove: p.remove | if placed { PLACED } else { 0 },
-            pos: p.pos.as_vec3().to_array(),
-        }
+        Candidate { cost: p.cost as f32, keep: p.keep, remove: p.remove | if placed { PLACED } else { 0 } }
     }
 
     fn remove(&self) -> u32 {
@@ -76,9 +69,13 @@ impl Candidate {
         self.cost.to_bits() >> 9
     }
 
+    /// The plan again, with the placement in f32 (snapped to the output grid only when it is
+    /// tried) and the cost and weight in f32, as they were sorted.
     fn plan(&self, st: &State) -> Plan {
-        let pos = if self.remove & PLACED != 0 { Vec3::from(self.pos).as_dvec3() } else { st.position(self.keep) };
-        Plan { keep: self.keep, remove: self.remove(), pos, cost: f64::from(self.cost), weight: f64::from(self.weight) }
+        let placed = self.remove & PLACED != 0;
+        let p = st.plan_as(self.keep, self.remove(), placed);
+        let pos = if placed { p.pos.as_vec3().as_dvec3() } else { p.pos };
+        Plan { pos, cost: f64::from(self.cost), weight: f64::from(p.weight as f32), ..p }
     }
 }
 
@@ -93,7 +90,15 @@ pub(super) fn passes(
     run: &mut Run,
 ) -> Result<()> {
     let nv = st.vertices() as usize;
-    let mut lock = vec![0u32; nv];
+    // The vertices this pass's collapses touched, and the previous pass's: bit sets, not a
+    // pass stamp per vertex, because the merge tests both endpoints of every plan and the walk
+    // of every candidate it passes, in cost order (random vertices): 6 KB per 50k vertices
+    // stays in L1 where a u32 per vertex (200 KB) missed it about once per test.
+    let mut touched = Bits::new(nv);
+    // Before the first pass every vertex counts as changed: its edges are planned from their
+    // higher end only.
+    let mut touched_before = Bits::new(nv);
+    touched_before.0.fill(u64::MAX);
     // Every live edge's plan, cheapest first (ties in the order they were made).
     let mut sorted: Vec<Candidate> = Vec::new();
     let mut merged: Vec<Candidate> = Vec::new();
@@ -103,9 +108,7 @@ pub(super) fn passes(
     let mut scratch: Vec<u64> = Vec::new();
     let mut lower: Vec<u32> = Vec::with_capacity(64);
     let span = run.live_in.saturating_sub(target).max(1) as f64;
-    let mut pass = 0u32;
     while st.live > stop_at {
-        pass += 1;
         progress.report(ProgressStage::Collapsing, (run.live_in - st.live) as f64 / span)?;
         st.maybe_compact_refs();
 
@@ -116,7 +119,7 @@ pub(super) fn passes(
         // In vertex order, not the walk's: neighbouring vertices' quadrics share cache lines.
         changed.sort_unstable();
         for &v in &changed {
-            st.neighbours_where(v, &mut lower, |u| lock[u as usize] != pass - 1 || u < v);
+            st.neighbours_where(v, &mut lower, |u| !touched_before.has(u) || u < v);
             for &u in &lower {
                 if let Some((p, placed)) = st.plan(v, u) {
                     fresh.push(Candidate::of(&p, placed));
@@ -128,7 +131,7 @@ pub(super) fn passes(
         keys.clear();
         keys.extend(fresh.iter().enumerate().map(|(i, c)| (u64::from(c.key()) << 42) | i as u64));
         radix_sort_high(&mut keys, &mut scratch, 42);
-        let stale = |c: &Candidate| lock[c.keep as usize] == pass - 1 || lock[c.remove() as usize] == pass - 1;
+        let stale = |c: &Candidate| touched_before.has(c.keep) || touched_before.has(c.remove());
         merge(&sorted, stale, keys.iter().map(|&k| fresh[k as u32 as usize]), &mut merged);
         std::mem::swap(&mut sorted, &mut merged);
         changed.clear();
@@ -145,7 +148,7 @@ pub(super) fn passes(
             if c.cost > threshold || live0 - st.live >= goal || st.live <= stop_at {
                 break;
             }
-            if lock[c.keep as usize] == pass || lock[c.remove() as usize] == pass {
+            if touched.has(c.keep) || touched.has(c.remove()) {
                 continue;
             }
             let plan = c.plan(st);
@@ -157,18 +160,43 @@ pub(super) fn passes(
             if !st.try_collapse(&plan) {
                 continue;
             }
-            lock[c.keep as usize] = pass;
-            lock[c.remove() as usize] = pass;
+            touched.set(c.keep);
+            touched.set(c.remove());
             changed.push(c.keep);
             run.collapses += 1;
             run.max_err = run.max_err.max(err);
             run.curve.sample(st.live, run.max_err);
         }
+        std::mem::swap(&mut touched, &mut touched_before);
+        touched.clear();
         if ((live0 - st.live) as f64) < STALL_SHARE * live0 as f64 {
             return Ok(());
         }
     }
     Ok(())
+}
+
+/// A set of vertex ids, one bit each.
+struct Bits(Vec<u64>);
+
+impl Bits {
+    fn new(n: usize) -> Bits {
+        Bits(vec![0; n.div_ceil(64)])
+    }
+
+    #[inline]
+    fn has(&self, v: u32) -> bool {
+        self.0[(v >> 6) as usize] & (1 << (v & 63)) != 0
+    }
+
+    #[inline]
+    fn set(&mut self, v: u32) {
+        self.0[(v >> 6) as usize] |= 1 << (v & 63);
+    }
+
+    fn clear(&mut self) {
+        self.0.fill(0);
+    }
 }
 
 /// `out` = the key-ordered runs `a` (less what `drop` rejects) and `b` merged, `a`'s first on
@@ -200,7 +228,18 @@ mod tests {
     use super::*;
 
     fn cand(cost: f32, keep: u32) -> Candidate {
-        Candidate { cost, weight: 1.0, keep, remove: 0, pos: [0.0; 3] }
+        Candidate { cost, keep, remove: 0 }
+    }
+
+    #[test]
+    fn bits_hold_exactly_what_was_set() {
+        let mut b = Bits::new(130);
+        for v in [0, 63, 64, 129] {
+            b.set(v);
+        }
+        assert_eq!((0..130).filter(|&v| b.has(v)).collect::<Vec<_>>(), vec![0, 63, 64, 129]);
+        b.clear();
+        assert!((0..130).all(|v| !b.has(v)));
     }
 
     #[test]

@@ -388,13 +388,9 @@ impl State {
         self.plan_constrained(a, b, ca, cb)
     }
 
-    /// Where `v` is now (the state's coordinates).
-    pub(super) fn position(&self, v: u32) -> DVec3 {
-        self.pos[v as usize]
-    }
 
     #[inline]
-    fn plan_as(&self, keep: u32, remove: u32, placed: bool) -> Plan {
+    pub(super) fn plan_as(&self, keep: u32, remove: u32, placed: bool) -> Plan {
         let q = self.quad[keep as usize].sum(&self.quad[remove as usize]);
         let pos = if placed {
             q.minimize(self.pos[keep as usize], self.pos[remove as usize])
@@ -453,7 +449,10 @@ impl State {
         let n_new = pa.cross(pb);
         let n_old = (a - o).cross(b - o);
         let nn = n_new.length_squared();
-        let longest = pa.length_squared().max(pb.length_squared()).max((b - a).length_squared());
+        // Comparisons, not `f64::max` (a libm call in WASM).
+        let (la, lb, lab) = (pa.length_squared(), pb.length_squared(), (b - a).length_squared());
+        let l = if la > lb { la } else { lb };
+        let longest = if l > lab { l } else { lab };
         // Zero (or f32-noise) area: |n| = |e1||e2| sin θ, demand sin θ above 1e-6.
         if nn.is_nan() || nn <= 1e-12 * longest * longest {
             return false;

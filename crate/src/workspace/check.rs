@@ -14,7 +14,7 @@
 use super::{MeshId, Workspace};
 use crate::check::{defects, DefectCounts, Defects};
 use crate::clock::now_ms;
-use crate::collide::self_intersect::{self_intersections, SelfStats};
+use crate::collide::self_intersect::{self_intersections_prepared, SelfStats};
 use crate::error::{Error, Result};
 use crate::measure::{clearance, flipped_faces, vertex_distances, Clearance};
 use crate::progress::Progress;
@@ -129,8 +129,10 @@ impl Workspace {
         progress.report(crate::progress::ProgressStage::BuildingTree, 0.0)?;
         let (bvh, build_ms) = self.tree(id)?;
         progress.report(crate::progress::ProgressStage::SelfIntersections, 0.0)?;
+        // The walk's arrays are cached beside the tree: made in the first query's time.
         let t0 = now_ms();
-        let r = self_intersections(self.get(id)?.mesh(), &bvh);
+        let e = self.get(id)?;
+        let r = self_intersections_prepared(&bvh, &e.cache().self_prep(e.mesh(), &bvh));
         let ms = now_ms() - t0;
         progress.report(crate::progress::ProgressStage::SelfIntersections, 1.0)?;
         Ok(SelfIntersectReport { count: r.pairs.len(), pairs: r.pairs, id, ms, build_ms, stats: r.stats })
@@ -229,6 +231,20 @@ mod tests {
         ws.place(a, Placement { position: [0.0; 3], rotation: [0.0; 3], scale: 1.0 }).unwrap();
         ws.place(b, Placement { position: [4.0, 0.0, 0.0], rotation: [0.0, 0.0, 0.3], scale: 2.0 }).unwrap();
         (ws, a, b)
+    }
+
+    #[test]
+    fn the_walks_arrays_are_cached_beside_the_tree() {
+        let (ws, a, _) = two_cubes();
+        let before = crate::cache::usage().trees;
+        let first = ws.self_intersections(a, &mut Progress::none()).unwrap();
+        // The tree and the walk's arrays, entered in the ledger once.
+        let cached = crate::cache::usage();
+        assert_eq!(cached.trees, before + 2);
+        let again = ws.self_intersections(a, &mut Progress::none()).unwrap();
+        assert_eq!((again.pairs, again.build_ms), (first.pairs, 0.0));
+        assert_eq!(crate::cache::usage().trees, cached.trees);
+        assert_eq!(crate::cache::usage().bytes, cached.bytes);
     }
 
     #[test]
