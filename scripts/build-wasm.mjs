@@ -1,22 +1,97 @@
 #!/usr/bin/env node
-// Builds the core for the browser worker and the Node CLI alike: one `--target web` glue, which
-// Node loads with initSync. `--experimental-reset-state-function` lets the worker start a fresh
-// instance after a panic instead of dying with it.
-import { existsSync, statSync } from 'node:fs';
+// Builds the core twice:
+// - plain (web/src/wasm): stable Rust, one thread; the CLI and any page without cross-origin
+//   isolation use it. One `--target web` glue, which Node loads with initSync.
+//   `--experimental-reset-state-function` lets the worker start a fresh instance after a panic
+//   instead of dying with it.
+// - threaded (web/src/wasm-threads): the `threads` feature on nightly with atomics and a
+//   std rebuilt for them (`-Z build-std`), in its own target dir so neither build invalidates
+//   the other. The worker picks it when the page is cross-origin isolated. Shared memory
+//   cannot be reset, so a panic there restarts the whole worker (client.ts); no reset flag.
+//   Without nightly (setup.mjs could not install it) a stub that re-exports the plain glue
+//   takes its place, and the worker sees `threadsBuilt === false`.
+// `--plain-only` skips the threaded build (MESHSCOPE_THREADS=0 does too).
+import { existsSync, mkdirSync, readdirSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { main, root, run, step } from './lib.mjs';
+import { main, probe, root, run, step } from './lib.mjs';
 
-const wasm = join(root, 'crate', 'target', 'wasm32-unknown-unknown', 'release', 'meshscope.wasm');
-const outDir = join(root, 'web', 'src', 'wasm');
+const TARGET = 'wasm32-unknown-unknown';
+const plainWasm = join(root, 'crate', 'target', TARGET, 'release', 'meshscope.wasm');
+const plainOut = join(root, 'web', 'src', 'wasm');
+const threadsTargetDir = join(root, 'crate', 'target', 'threads');
+const threadsWasm = join(threadsTargetDir, TARGET, 'release', 'meshscope.wasm');
+const threadsOut = join(root, 'web', 'src', 'wasm-threads');
+/** WASM memory ends at 4 GiB; a shared memory must declare its maximum (rustc's default is 1 GiB). */
+const MAX_MEMORY = 4 * 1024 * 1024 * 1024;
+const THREADS_RUSTFLAGS = '-C target-feature=+atomics,+bulk-memory,+mutable-globals,+simd128';
+// Since nightly-2025-10-03 (rust-lang/rust#147225) atomics no longer imply a shared memory:
+// the link asks for it, and exports the TLS symbols wasm-bindgen's thread transform needs.
+// Given to the final crate only (`cargo rustc -- …`), so std and the dependencies stay built.
+const THREADS_LINK = ['--shared-memory', '--import-memory', `--max-memory=${MAX_MEMORY}`, ...['__wasm_init_tls', '__tls_size', '__tls_align', '__tls_base'].map((s) => `--export=${s}`)].flatMap((a) => ['-C', `link-arg=${a}`]);
+
+const fresh = (out, wasm) => existsSync(out) && existsSync(wasm) && statSync(out).mtimeMs >= statSync(wasm).mtimeMs;
+
+function bindgen(wasm, outDir, extra) {
+  const glue = join(outDir, 'meshscope_bg.wasm');
+  if (fresh(glue, wasm) && existsSync(join(outDir, 'meshscope.js'))) return 'up to date';
+  rmSync(outDir, { recursive: true, force: true });
+  run('wasm-bindgen', ['--target', 'web', ...extra, '--out-dir', outDir, '--out-name', 'meshscope', wasm]);
+  return `${outDir.slice(root.length + 1)} (${(statSync(glue).size / 1024).toFixed(0)} KiB)`;
+}
+
+/** wasm-bindgen-rayon's worker helper imports the glue as `../../..` (the out dir): a
+ * package.json there names the module, as a bundler expects. The `threadsBuilt` marker tells
+ * the worker this glue is the real threaded one. */
+function markThreaded() {
+  writeFileSync(join(threadsOut, 'package.json'), `${JSON.stringify({ name: 'meshscope-threads', type: 'module', main: 'meshscope.js', module: 'meshscope.js', sideEffects: true }, null, 2)}\n`);
+  writeFileSync(join(threadsOut, 'built.js'), 'export const threadsBuilt = true;\n');
+  writeFileSync(join(threadsOut, 'built.d.ts'), 'export declare const threadsBuilt: boolean;\n');
+}
+
+/** The plain glue under the threaded name, so the worker and the bundle stay the same. */
+function writeStub(why) {
+  rmSync(threadsOut, { recursive: true, force: true });
+  mkdirSync(threadsOut, { recursive: true });
+  const note = `// Stub (${why}): the plain build under the threaded name; written by scripts/build-wasm.mjs.\n`;
+  writeFileSync(join(threadsOut, 'meshscope.js'), `${note}export * from '../wasm/meshscope.js';\nexport { default } from '../wasm/meshscope.js';\nexport function initThreadPool() { return Promise.reject(new Error('no threaded build')); }\n`);
+  writeFileSync(join(threadsOut, 'meshscope.d.ts'), `${note}export * from '../wasm/meshscope.js';\nexport { default } from '../wasm/meshscope.js';\nexport function initThreadPool(num_threads: number): Promise<any>;\n`);
+  writeFileSync(join(threadsOut, 'built.js'), 'export const threadsBuilt = false;\n');
+  writeFileSync(join(threadsOut, 'built.d.ts'), 'export declare const threadsBuilt: boolean;\n');
+}
+
+function nightlyReady() {
+  if (process.env.MESHSCOPE_THREADS === '0' || process.argv.includes('--plain-only')) return 'turned off (MESHSCOPE_THREADS=0 / --plain-only)';
+  if (!probe('rustc', ['+nightly', '--version'])) return 'no nightly toolchain (node scripts/setup.mjs installs it)';
+  const sysroot = probe('rustc', ['+nightly', '--print', 'sysroot']);
+  if (!sysroot || !existsSync(join(sysroot, 'lib', 'rustlib', 'src', 'rust', 'library'))) return 'nightly lacks rust-src (node scripts/setup.mjs adds it)';
+  return null;
+}
 
 main(() => {
   step('cargo build (wasm32, release)', () => {
-    run('cargo', ['build', '--manifest-path', 'crate/Cargo.toml', '--lib', '--release', '--target', 'wasm32-unknown-unknown']);
+    run('cargo', ['build', '--manifest-path', 'crate/Cargo.toml', '--lib', '--release', '--target', TARGET]);
   });
-  step('wasm-bindgen', () => {
-    const glue = join(outDir, 'meshscope_bg.wasm');
-    if (existsSync(glue) && statSync(glue).mtimeMs >= statSync(wasm).mtimeMs) return 'up to date';
-    run('wasm-bindgen', ['--target', 'web', '--experimental-reset-state-function', '--out-dir', outDir, '--out-name', 'meshscope', wasm]);
-    return `web/src/wasm (${(statSync(glue).size / 1024).toFixed(0)} KiB)`;
+  step('wasm-bindgen', () => bindgen(plainWasm, plainOut, ['--experimental-reset-state-function']));
+
+  const missing = nightlyReady();
+  if (missing) {
+    step('threaded build', () => {
+      writeStub(missing);
+      return `skipped: ${missing}; the app runs single-threaded`;
+    });
+    return;
+  }
+  step('cargo build (wasm32, threads, nightly)', () => {
+    const args = ['+nightly', 'rustc', '--manifest-path', 'crate/Cargo.toml', '--lib', '--release', '--target', TARGET, '--features', 'threads', '--target-dir', threadsTargetDir, '-Z', 'build-std=std,panic_abort', '--', ...THREADS_LINK];
+    // RUSTFLAGS replaces .cargo/config.toml's target rustflags (simd128 is in ours).
+    run('cargo', args, { env: { ...process.env, RUSTFLAGS: THREADS_RUSTFLAGS } });
+  });
+  step('wasm-bindgen (threads)', () => {
+    const stub = existsSync(join(threadsOut, 'built.js')) && !existsSync(join(threadsOut, 'snippets'));
+    if (stub) rmSync(threadsOut, { recursive: true, force: true });
+    const note = bindgen(threadsWasm, threadsOut, []);
+    if (!readdirSync(threadsOut).includes('snippets')) throw new Error('the threaded glue has no wasm-bindgen-rayon snippet');
+    markThreaded();
+    return note;
   });
 });

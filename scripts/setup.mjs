@@ -28,6 +28,34 @@ function rustTarget() {
   return `${WASM_TARGET} added`;
 }
 
+/** The threaded build (scripts/build-wasm.mjs): nightly with rust-src (for `-Z build-std`) and
+ * the wasm32 target. Never fatal: without them the build degrades to the plain core, and says so. */
+function nightly() {
+  if (process.env.MESHSCOPE_THREADS === '0') return 'skipped (MESHSCOPE_THREADS=0)';
+  const added = [];
+  try {
+    if (!probe('rustc', ['+nightly', '--version'])) {
+      console.log('[meshscope] installing the nightly toolchain for the threaded build (once)');
+      run('rustup', ['toolchain', 'install', 'nightly', '--profile', 'minimal', '--component', 'rust-src']);
+      added.push('nightly');
+    }
+    const components = probe('rustup', ['+nightly', 'component', 'list', '--installed']) ?? '';
+    if (!components.split('\n').some((c) => c.startsWith('rust-src'))) {
+      run('rustup', ['+nightly', 'component', 'add', 'rust-src']);
+      added.push('rust-src');
+    }
+    const targets = probe('rustup', ['+nightly', 'target', 'list', '--installed']) ?? '';
+    if (!targets.split('\n').includes(WASM_TARGET)) {
+      run('rustup', ['+nightly', 'target', 'add', WASM_TARGET]);
+      added.push(WASM_TARGET);
+    }
+  } catch (e) {
+    return `not available (${e instanceof Error ? e.message : e}): the app will run single-threaded`;
+  }
+  const version = probe('rustc', ['+nightly', '--version']) ?? 'nightly';
+  return added.length ? `${version}: added ${added.join(', ')}` : `${version} present`;
+}
+
 /** The CLI must match the crate's pinned wasm-bindgen exactly, or the glue will not load. */
 function wasmBindgen() {
   const toml = readFileSync(join(root, 'crate', 'Cargo.toml'), 'utf8');
@@ -55,5 +83,6 @@ main(() => {
   step('npm dependencies', npmDeps);
   step('rust target', rustTarget);
   step('wasm-bindgen', wasmBindgen);
+  step('nightly (threads)', nightly);
   if (process.argv.includes('--browser')) step('browser', chromium);
 });

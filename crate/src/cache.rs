@@ -201,11 +201,17 @@ impl Cache {
             touch(self.uid, Key::Bvh, None);
             return Ok(b);
         }
-        let b = Rc::new(Bvh::build_with_progress(mesh, progress)?);
+        Ok(self.put_bvh(Bvh::build_with_progress(mesh, progress)?))
+    }
+
+    /// Caches a tree of this cache's mesh built elsewhere (both trees of a pair built at once,
+    /// `workspace::collide`), counted as a build.
+    pub fn put_bvh(&self, bvh: Bvh) -> Rc<Bvh> {
+        let b = Rc::new(bvh);
         self.builds.set(self.builds.get() + 1);
         *self.trees.bvh.borrow_mut() = Some(b.clone());
         touch(self.uid, Key::Bvh, Some(b.heap_bytes()));
-        Ok(b)
+        b
     }
 
     pub fn has_bvh(&self) -> bool {

@@ -18,6 +18,7 @@ pub mod geom;
 pub mod measure;
 pub mod mesh;
 pub mod obj;
+pub mod par;
 pub mod progress;
 pub mod schema;
 pub mod section;

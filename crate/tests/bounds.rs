@@ -10,7 +10,7 @@ use meshscope::topology::Topology;
 use meshscope::volume::coverage;
 use meshscope::volume::sampled::{self, LineQuery};
 use meshscope::{Aabb, Mesh, Part, Progress};
-use std::cell::Cell;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 // ---------------------------------------------------------------------------------------------
 // Shapes
@@ -368,10 +368,11 @@ fn spheres_on_models() {
     }
 }
 
-struct Counting<'a>(&'a Bvh, Cell<u64>);
+// Atomic: the rows may run on several threads (`par`).
+struct Counting<'a>(&'a Bvh, AtomicU64);
 impl LineQuery for Counting<'_> {
     fn line_crossings(&self, mesh: &Mesh, origin: DVec3, dir: DVec3, out: &mut Vec<(f64, u32)>) {
-        self.1.set(self.1.get() + 1);
+        self.1.fetch_add(1, Ordering::Relaxed);
         self.0.line_crossings(mesh, origin, dir, out)
     }
 }
@@ -382,13 +383,13 @@ fn sampled_volume_converges_on_armadillo() {
     let exact = exact_volume(&m);
     assert!(rel(exact, 0.232378) < 1e-5, "{exact}");
     let bvh = Bvh::build(&m);
-    let counter = Counting(&bvh, Cell::new(0));
+    let counter = Counting(&bvh, AtomicU64::new(0));
     let side = m.bbox().size().max_element();
     let steps = [side / 32.0, side / 64.0, side / 128.0];
     let series = sampled::convergence(&m, &counter, &steps, &mut Progress::none()).unwrap();
     let rows: u64 = series.iter().map(|s| s.rows).sum();
     let points: u64 = series.iter().map(|s| s.points).sum();
-    assert_eq!(counter.1.get(), rows, "one line query per row");
+    assert_eq!(counter.1.load(Ordering::Relaxed), rows, "one line query per row");
     assert!(points > 100 * rows);
     for s in &series {
         assert!(s.parity_valid && s.warning.is_none());

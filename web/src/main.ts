@@ -224,7 +224,10 @@ async function showMemory(): Promise<void> {
   if (document.hidden) return;
   const m = await app.core.call('memory', {}).catch(() => null);
   if (!m) return;
-  memoryLine.textContent = `memory: WASM ${mb(m.wasmBytes)} · caches ${mb(m.cache.bytes)} / ${mb(m.cache.budget)}`;
+  // Which build runs (web/src/worker/start.ts): the threaded one only on an isolated page.
+  const threads = m.threads > 1 ? `threads: ${m.threads}` : 'single thread';
+  memoryLine.textContent = `memory: WASM ${mb(m.wasmBytes)} · caches ${mb(m.cache.bytes)} / ${mb(m.cache.budget)} · ${threads}`;
+  memoryLine.dataset.threads = String(m.threads);
   memoryLine.dataset.wasmBytes = String(m.wasmBytes);
   memoryLine.dataset.cacheBytes = String(m.cache.bytes);
 }

@@ -33,6 +33,11 @@ const TS: &'static str = r#"
 export type MeshId = number;
 "#;
 
+// The threaded build's `initThreadPool(n)`: starts n Web Workers on this instance's memory and
+// makes them rayon's pool (`par`); the worker awaits it before the first call.
+#[cfg(all(feature = "threads", target_arch = "wasm32"))]
+pub use wasm_bindgen_rayon::init_thread_pool;
+
 static LAST_PANIC: Mutex<Option<String>> = Mutex::new(None);
 static PANIC_LOGGING: AtomicBool = AtomicBool::new(true);
 

@@ -9,7 +9,9 @@
 //!   centroids: one LSD radix sort, then each range splits at its highest differing code bit
 //!   (a binary search, no pass over the triangles); the top's boxes are filled bottom-up at the
 //!   end. Ranges of at most `MORTON_ABOVE` triangles, or of one code, become subtree tasks that
-//!   share nothing but the slices they own (so they can run on separate threads).
+//!   share nothing but the slices they own: pieces of them run through `par::map` (on
+//!   separate threads in the threaded build) and are merged in task order, so the tree is
+//!   the same in every build.
 //! - **Subtrees of a Morton range** ([`sweep_subtree`]): the triangles stay in Morton order
 //!   and each node is cut where the order's prefix and suffix boxes give the cheapest SAH
 //!   (exact boxes, no bins, nothing moved). On the reference scenes this tests about 15% more
@@ -34,6 +36,7 @@
 use super::{Bvh, Node, MAX_DEPTH, MAX_LEAF, SAH_DEPTH};
 use crate::error::Result;
 use crate::mesh::Mesh;
+use crate::par;
 use crate::progress::{Progress, ProgressStage};
 use glam::{Vec3, Vec3A};
 
@@ -46,6 +49,10 @@ pub const C_TRAV: f32 = 2.0;
 /// Triangles per call of the linear passes (see the module's note on tiering), and between
 /// progress reports.
 const CHUNK: usize = 4096;
+/// Triangles per piece of subtree tasks (one `par::map` item), and pieces per wave (between
+/// progress reports): fixed, so the tree never depends on the thread count.
+const PIECE: usize = 8192;
+const WAVE: usize = 8;
 /// The progress stage of a build.
 pub const STAGE: ProgressStage = ProgressStage::BuildingTree;
 
@@ -170,33 +177,32 @@ impl Bvh {
             Some(codes) => top(&codes, &mut nodes, &mut tasks),
             None => tasks.push(Task { node: 0, start: 0, end: n as u32, depth: 0, bb, cb }),
         }
-        // The top's nodes come first; the subtrees append theirs. Each subtree reads its
-        // triangles' boxes into a scratch run and writes its corners right after (they are in
-        // cache): no array of boxes for the whole mesh.
+        // The top's nodes come first; the subtrees append theirs in task order. The tasks
+        // are cut into pieces of about `PIECE` triangles (a fixed rule, so the tree is the
+        // same whatever runs them), a wave of pieces at a time through `par::map`; each piece
+        // builds into its own nodes, merged in order here (so the tree is the one a single
+        // loop over the tasks builds), and writes its corners into its own part of `corners`.
         let top_nodes = nodes.len();
-        let mut corners: Vec<[Vec3; 3]> = Vec::with_capacity(n);
-        let mut run: Vec<Prim> = Vec::with_capacity(MORTON_ABOVE.min(n));
-        let mut stack: Vec<Task> = Vec::with_capacity(2 * MAX_DEPTH + 2);
-        let mut sweep = Sweep::new();
-        let mut since = 0;
-        for task in tasks {
-            let (s, e) = (task.start as usize, task.end as usize);
-            debug_assert_eq!(s, corners.len(), "tasks cover the order left to right");
-            run.clear();
-            make_prims(pos, tris, &ids[s..e], &mut run);
-            let (bb, cb) = BoxA::of(&run);
-            let task = Task { bb, cb, ..task };
-            if morton && e - s <= MORTON_ABOVE {
-                sweep_subtree(task, &run, &mut nodes, &mut sweep);
-            } else {
-                subtree(task, &mut run, &mut ids[s..e], &mut nodes, &mut stack);
+        let mut corners: Vec<[Vec3; 3]> = vec![[Vec3::ZERO; 3]; n];
+        let pieces = pieces(&tasks);
+        let (mut ids_rest, mut corners_rest) = (&mut ids[..], &mut corners[..]);
+        for wave in pieces.chunks(WAVE) {
+            let mut work = Vec::with_capacity(wave.len());
+            for range in wave {
+                let (first, last) = (&tasks[range.start], &tasks[range.end - 1]);
+                let len = (last.end - first.start) as usize;
+                let (ids_piece, rest) = std::mem::take(&mut ids_rest).split_at_mut(len);
+                let (corners_piece, crest) = std::mem::take(&mut corners_rest).split_at_mut(len);
+                (ids_rest, corners_rest) = (rest, crest);
+                work.push((&tasks[range.clone()], ids_piece, corners_piece));
             }
-            gather_corners(mesh, &ids[s..e], &mut corners);
-            since += e - s;
-            if since >= CHUNK {
-                report(progress, 6.0 * since as f64)?;
-                since = 0;
+            let built = par::map(work, |(tasks, ids, corners)| build_piece(mesh, morton, tasks, ids, corners));
+            let mut triangles = 0;
+            for piece in built {
+                piece.merge_into(&mut nodes);
+                triangles += piece.triangles;
             }
+            report(progress, 6.0 * triangles as f64)?;
         }
         if morton {
             // Children always follow their parent: one backward pass fills the top's boxes.
@@ -213,6 +219,80 @@ impl Bvh {
         progress.report(STAGE, 1.0)?;
         Ok(Bvh { nodes, tri_ids: ids, corners })
     }
+}
+
+/// Consecutive tasks of at least `PIECE` triangles (the last piece may hold fewer).
+fn pieces(tasks: &[Task]) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::new();
+    let (mut first, mut size) = (0, 0);
+    for (i, t) in tasks.iter().enumerate() {
+        size += (t.end - t.start) as usize;
+        if size >= PIECE {
+            out.push(first..i + 1);
+            (first, size) = (i + 1, 0);
+        }
+    }
+    if first < tasks.len() {
+        out.push(first..tasks.len());
+    }
+    out
+}
+
+/// One piece's subtrees: their nodes (each task's root first, then its descendants) and,
+/// per task, the top node it fills and where its nodes lie in `nodes`.
+struct Piece {
+    nodes: Vec<Node>,
+    roots: Vec<(u32, std::ops::Range<usize>)>,
+    triangles: usize,
+}
+
+impl Piece {
+    /// Appends the subtrees after `nodes` (the top, and the pieces before), task by task, as
+    /// one loop over the tasks would have: each root into its top node, its descendants after.
+    fn merge_into(&self, nodes: &mut Vec<Node>) {
+        for (top, range) in &self.roots {
+            let local_first = range.start + 1;
+            let global_first = nodes.len();
+            let place = |mut x: Node| {
+                if !x.is_leaf() {
+                    x.index = (x.index as usize - local_first + global_first) as u32;
+                }
+                x
+            };
+            nodes[*top as usize] = place(self.nodes[range.start]);
+            nodes.extend(self.nodes[local_first..range.end].iter().map(|&x| place(x)));
+        }
+    }
+}
+
+/// Builds the subtrees of some consecutive tasks (`ids` and `corners` are their triangles'
+/// part of the order): nothing shared with other pieces but the mesh.
+fn build_piece(mesh: &Mesh, morton: bool, tasks: &[Task], ids: &mut [u32], corners: &mut [[Vec3; 3]]) -> Piece {
+    let (pos, tris) = (mesh.positions(), mesh.triangles());
+    let offset = tasks[0].start as usize;
+    let triangles = ids.len();
+    let mut piece = Piece { nodes: Vec::with_capacity(triangles), roots: Vec::with_capacity(tasks.len()), triangles };
+    let mut run: Vec<Prim> = Vec::with_capacity(MORTON_ABOVE.min(triangles));
+    let mut stack: Vec<Task> = Vec::with_capacity(2 * MAX_DEPTH + 2);
+    let mut sweep = Sweep::new();
+    for task in tasks {
+        let (s, e) = (task.start as usize - offset, task.end as usize - offset);
+        run.clear();
+        make_prims(pos, tris, &ids[s..e], &mut run);
+        let (bb, cb) = BoxA::of(&run);
+        // The task's root is the piece's next node; the top node gets it at the merge.
+        let (top, root) = (task.node, piece.nodes.len());
+        piece.nodes.push(node(bb, 0, 0));
+        let task = Task { node: root as u32, bb, cb, ..*task };
+        if morton && e - s <= MORTON_ABOVE {
+            sweep_subtree(task, &run, &mut piece.nodes, &mut sweep);
+        } else {
+            subtree(task, &mut run, &mut ids[s..e], &mut piece.nodes, &mut stack);
+        }
+        piece.roots.push((top, root..piece.nodes.len()));
+        gather_corners(mesh, &ids[s..e], &mut corners[s..e]);
+    }
+    piece
 }
 
 #[inline(always)]
@@ -247,11 +327,11 @@ fn make_prims(pos: &[Vec3], tris: &[[u32; 3]], ids: &[u32], out: &mut Vec<Prim>)
 }
 
 #[inline(never)]
-fn gather_corners(mesh: &Mesh, ids: &[u32], out: &mut Vec<[Vec3; 3]>) {
+fn gather_corners(mesh: &Mesh, ids: &[u32], out: &mut [[Vec3; 3]]) {
     let (pos, tris) = (mesh.positions(), mesh.triangles());
-    for &t in ids {
+    for (o, &t) in out.iter_mut().zip(ids) {
         let [a, b, c] = tris[t as usize];
-        out.push([pos[a as usize], pos[b as usize], pos[c as usize]]);
+        *o = [pos[a as usize], pos[b as usize], pos[c as usize]];
     }
 }
 

@@ -8,12 +8,14 @@
 //! frame and culled against A's leaf box, then each (A triangle, B triangle) pair against each
 //! other's boxes, and only the survivors reach the exact test (in the world frame, see
 //! `collide`). The stack is a fixed array (tree depth is bounded by `bvh::MAX_DEPTH`), so a
-//! query allocates nothing but its output.
+//! descent allocates nothing but its output; the query cuts the tree into independent tasks
+//! first (see [`collide`]).
 
 use super::predicates::triangles_intersect;
 use super::{CollideStats, Collision, Frames};
 use crate::bvh::{Bvh, Node, MAX_DEPTH, MAX_LEAF};
 use crate::mesh::Mesh;
+use crate::par;
 use glam::{DMat4, DVec3, Vec3, Vec3A};
 
 const STACK: usize = 2 * MAX_DEPTH + 8;
@@ -52,108 +54,190 @@ fn tri_box(t: &[Vec3; 3]) -> (Vec3A, Vec3A) {
     (p0.min(p1).min(p2), p0.max(p1).max(p2))
 }
 
-/// All intersecting triangle pairs of A (posed by `pose_a`) and B (posed by `pose_b`).
-pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose_b: DMat4) -> Collision {
-    debug_assert_eq!(a.triangles().len(), bvh_a.tri_ids().len());
-    debug_assert_eq!(b.triangles().len(), bvh_b.tri_ids().len());
-    let mut stats = CollideStats::default();
-    let mut pairs = Vec::new();
-    let (na, nb) = (bvh_a.nodes(), bvh_b.nodes());
-    if na.is_empty() || nb.is_empty() {
-        return Collision::finish(pairs, stats);
-    }
-    let frames = Frames::new(pose_a, pose_b, &bvh_a.root_box(), &bvh_b.root_box());
-    let ca = bvh_a.leaf_corners();
-    let cb = bvh_b.leaf_corners();
-    let (ida, idb) = (bvh_a.tri_ids(), bvh_b.tri_ids());
-    // World corners of B's triangles, cached by leaf slot (direct-mapped): a B triangle meets
-    // many A leaves in a row, and its world corners cost three f64 affine maps.
-    let mut cache = [(u32::MAX, [DVec3::ZERO; 3]); CACHE];
+/// Pairs of the test tree expanded before the descent is shared out: enough tasks for 16
+/// threads several times over, few enough that expanding them costs nothing against a query.
+const FRONTIER: usize = 64;
 
-    let mut stack = [Item { bmin: Vec3A::ZERO, bmax: Vec3A::ZERO, a: 0, b: 0 }; STACK];
-    let (rmin, rmax) = node_box(&nb[0]);
-    let (root_min, root_max) = frames.map_box_simd(rmin, rmax);
-    stats.box_tests += 1;
-    let (amin, amax) = node_box(&na[0]);
-    if !overlap(amin, amax, root_min, root_max) {
-        return Collision::finish(pairs, stats);
+/// What every task of one query reads.
+struct Query<'a> {
+    na: &'a [Node],
+    nb: &'a [Node],
+    frames: Frames,
+    ca: &'a [[Vec3; 3]],
+    cb: &'a [[Vec3; 3]],
+    ida: &'a [u32],
+    idb: &'a [u32],
+}
+
+/// One task's scratch and output.
+struct Local {
+    /// World corners of B's triangles, cached by leaf slot (direct-mapped): a B triangle meets
+    /// many A leaves in a row, and its world corners cost three f64 affine maps.
+    cache: [(u32, [DVec3; 3]); CACHE],
+    /// A leaf's triangle boxes, computed once per leaf pair.
+    boxes_a: [(Vec3A, Vec3A); MAX_LEAF],
+    pairs: Vec<[u32; 2]>,
+    stats: CollideStats,
+}
+
+impl Local {
+    fn new() -> Local {
+        Local {
+            cache: [(u32::MAX, [DVec3::ZERO; 3]); CACHE],
+            boxes_a: [(Vec3A::ZERO, Vec3A::ZERO); MAX_LEAF],
+            pairs: Vec::new(),
+            stats: CollideStats::default(),
+        }
     }
-    stack[0] = Item { bmin: root_min, bmax: root_max, a: 0, b: 0 };
-    let mut sp = 1usize;
-    let mut box_tests = 1u64;
-    let mut tri_box_tests = 0u64;
-    let mut exact_tests = 0u64;
-    // A leaf's triangle boxes, computed once per leaf pair.
-    let mut boxes_a = [(Vec3A::ZERO, Vec3A::ZERO); MAX_LEAF];
-    while sp > 0 {
-        sp -= 1;
-        let it = stack[sp];
-        let x: &Node = &na[it.a as usize];
-        let y: &Node = &nb[it.b as usize];
+}
+
+impl Query<'_> {
+    /// The child pairs of an inner pair whose boxes overlap (B's mapped into A's frame),
+    /// second child first (so a stack pops the first).
+    #[inline(always)]
+    fn split(&self, it: Item, box_tests: &mut u64, mut push: impl FnMut(Item)) {
+        let x: &Node = &self.na[it.a as usize];
+        let y: &Node = &self.nb[it.b as usize];
         let (xmin, xmax) = node_box(x);
-        match (x.is_leaf(), y.is_leaf()) {
-            (true, true) => {
-                let ra = x.tri_range();
-                for (k, sa) in ra.clone().enumerate() {
-                    boxes_a[k] = tri_box(&ca[sa]);
-                }
-                for sb in y.tri_range() {
-                    let tb = &cb[sb];
-                    let (bmin, bmax) = frames.map_triangle_box(tb);
-                    tri_box_tests += 1;
-                    if !overlap(xmin, xmax, bmin, bmax) {
-                        continue;
-                    }
-                    let mut wb: Option<[DVec3; 3]> = None;
-                    for (k, sa) in ra.clone().enumerate() {
-                        let (amin, amax) = boxes_a[k];
-                        tri_box_tests += 1;
-                        if !overlap(amin, amax, bmin, bmax) {
-                            continue;
-                        }
-                        exact_tests += 1;
-                        let wb = *wb.get_or_insert_with(|| {
-                            let e = &mut cache[sb % CACHE];
-                            if e.0 != sb as u32 {
-                                *e = (sb as u32, frames.world_b(tb));
-                            }
-                            e.1
-                        });
-                        if triangles_intersect(&frames.world_a(&ca[sa]), &wb) {
-                            pairs.push([ida[sa], idb[sb]]);
-                        }
-                    }
+        let split_a = y.is_leaf() || (!x.is_leaf() && half_area(xmin, xmax) >= half_area(it.bmin, it.bmax));
+        if split_a {
+            let l = x.index as usize;
+            for c in [l + 1, l] {
+                let (cmin, cmax) = node_box(&self.na[c]);
+                *box_tests += 1;
+                if overlap(cmin, cmax, it.bmin, it.bmax) {
+                    push(Item { a: c as u32, ..it });
                 }
             }
-            (a_leaf, b_leaf) => {
-                let split_a = b_leaf || (!a_leaf && half_area(xmin, xmax) >= half_area(it.bmin, it.bmax));
-                if split_a {
-                    let l = x.index as usize;
-                    for c in [l + 1, l] {
-                        let (cmin, cmax) = node_box(&na[c]);
-                        box_tests += 1;
-                        if overlap(cmin, cmax, it.bmin, it.bmax) {
-                            stack[sp] = Item { a: c as u32, ..it };
-                            sp += 1;
-                        }
-                    }
-                } else {
-                    let l = y.index as usize;
-                    for c in [l + 1, l] {
-                        let (cmin, cmax) = node_box(&nb[c]);
-                        let (bmin, bmax) = frames.map_box_simd(cmin, cmax);
-                        box_tests += 1;
-                        if overlap(xmin, xmax, bmin, bmax) {
-                            stack[sp] = Item { bmin, bmax, a: it.a, b: c as u32 };
-                            sp += 1;
-                        }
-                    }
+        } else {
+            let l = y.index as usize;
+            for c in [l + 1, l] {
+                let (cmin, cmax) = node_box(&self.nb[c]);
+                let (bmin, bmax) = self.frames.map_box_simd(cmin, cmax);
+                *box_tests += 1;
+                if overlap(xmin, xmax, bmin, bmax) {
+                    push(Item { bmin, bmax, a: it.a, b: c as u32 });
                 }
             }
         }
     }
-    stats.box_tests = box_tests;
-    stats.triangle_box_tests = tri_box_tests;
-    stats.exact_tests = exact_tests;
+
+    #[inline(always)]
+    fn is_leaf_pair(&self, it: &Item) -> bool {
+        self.na[it.a as usize].is_leaf() && self.nb[it.b as usize].is_leaf()
+    }
+
+    /// Two leaves: B's triangles culled against A's leaf box, then each pair against each
+    /// other's boxes, the survivors to the exact test.
+    #[inline(always)]
+    fn leaves(&self, it: Item, l: &mut Local) {
+        let x: &Node = &self.na[it.a as usize];
+        let y: &Node = &self.nb[it.b as usize];
+        let (xmin, xmax) = node_box(x);
+        let ra = x.tri_range();
+        for (k, sa) in ra.clone().enumerate() {
+            l.boxes_a[k] = tri_box(&self.ca[sa]);
+        }
+        for sb in y.tri_range() {
+            let tb = &self.cb[sb];
+            let (bmin, bmax) = self.frames.map_triangle_box(tb);
+            l.stats.triangle_box_tests += 1;
+            if !overlap(xmin, xmax, bmin, bmax) {
+                continue;
+            }
+            let mut wb: Option<[DVec3; 3]> = None;
+            for (k, sa) in ra.clone().enumerate() {
+                let (amin, amax) = l.boxes_a[k];
+                l.stats.triangle_box_tests += 1;
+                if !overlap(amin, amax, bmin, bmax) {
+                    continue;
+                }
+                l.stats.exact_tests += 1;
+                let cache = &mut l.cache;
+                let wb = *wb.get_or_insert_with(|| {
+                    let e = &mut cache[sb % CACHE];
+                    if e.0 != sb as u32 {
+                        *e = (sb as u32, self.frames.world_b(tb));
+                    }
+                    e.1
+                });
+                if triangles_intersect(&self.frames.world_a(&self.ca[sa]), &wb) {
+                    l.pairs.push([self.ida[sa], self.idb[sb]]);
+                }
+            }
+        }
+    }
+
+    /// Depth first from `seed` (an overlapping pair) with a fixed stack.
+    fn descend(&self, seed: Item, l: &mut Local) {
+        let mut stack = [seed; STACK];
+        let mut sp = 1usize;
+        let mut box_tests = 0u64;
+        while sp > 0 {
+            sp -= 1;
+            let it = stack[sp];
+            if self.is_leaf_pair(&it) {
+                self.leaves(it, l);
+            } else {
+                self.split(it, &mut box_tests, |c| {
+                    stack[sp] = c;
+                    sp += 1;
+                });
+            }
+        }
+        l.stats.box_tests += box_tests;
+    }
+}
+
+/// All intersecting triangle pairs of A (posed by `pose_a`) and B (posed by `pose_b`).
+///
+/// The test tree is expanded breadth first to about [`FRONTIER`] pairs, and each is descended
+/// by its own task (`par::map`, in parallel with the `threads` feature). The tasks meet the same
+/// node pairs as one depth-first descent would, so the counters are the same, and the pairs
+/// are sorted at the end: the result does not depend on how the tasks ran.
+pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose_b: DMat4) -> Collision {
+    debug_assert_eq!(a.triangles().len(), bvh_a.tri_ids().len());
+    debug_assert_eq!(b.triangles().len(), bvh_b.tri_ids().len());
+    let mut stats = CollideStats::default();
+    let (na, nb) = (bvh_a.nodes(), bvh_b.nodes());
+    if na.is_empty() || nb.is_empty() {
+        return Collision::finish(Vec::new(), stats);
+    }
+    let frames = Frames::new(pose_a, pose_b, &bvh_a.root_box(), &bvh_b.root_box());
+    let (ca, cb, ida, idb) = (bvh_a.leaf_corners(), bvh_b.leaf_corners(), bvh_a.tri_ids(), bvh_b.tri_ids());
+    let q = Query { na, nb, frames, ca, cb, ida, idb };
+
+    let (rmin, rmax) = node_box(&nb[0]);
+    let (root_min, root_max) = q.frames.map_box_simd(rmin, rmax);
+    stats.box_tests += 1;
+    let (amin, amax) = node_box(&na[0]);
+    if !overlap(amin, amax, root_min, root_max) {
+        return Collision::finish(Vec::new(), stats);
+    }
+    let mut frontier = vec![Item { bmin: root_min, bmax: root_max, a: 0, b: 0 }];
+    let mut next = Vec::with_capacity(2 * FRONTIER);
+    while frontier.len() < FRONTIER && frontier.iter().any(|it| !q.is_leaf_pair(it)) {
+        next.clear();
+        for &it in &frontier {
+            if q.is_leaf_pair(&it) {
+                next.push(it);
+            } else {
+                q.split(it, &mut stats.box_tests, |c| next.push(c));
+            }
+        }
+        std::mem::swap(&mut frontier, &mut next);
+    }
+    let done = par::map(frontier, |seed| {
+        let mut l = Local::new();
+        q.descend(seed, &mut l);
+        l
+    });
+    let mut pairs = Vec::with_capacity(done.iter().map(|l| l.pairs.len()).sum());
+    for l in done {
+        pairs.extend_from_slice(&l.pairs);
+        stats.box_tests += l.stats.box_tests;
+        stats.triangle_box_tests += l.stats.triangle_box_tests;
+        stats.exact_tests += l.stats.exact_tests;
+    }
     Collision::finish(pairs, stats)
 }

@@ -36,9 +36,12 @@ use tsify_next::Tsify;
 
 /// More rows than this (2048²) is refused: a step that fine takes minutes.
 pub const MAX_ROWS: u64 = 1 << 22;
+/// Planes of rows per `par::map` item, and items per wave (between progress reports).
+const PLANES: usize = 4;
+const WAVE: usize = 16;
 
 /// Whatever answers "all crossings of this whole line": the BVH, or a counting wrapper in tests.
-pub trait LineQuery {
+pub trait LineQuery: Sync {
     /// Pushes (t, triangle) for every crossing of `origin + t·dir`, t over all reals, unsorted.
     fn line_crossings(&self, mesh: &Mesh, origin: DVec3, dir: DVec3, out: &mut Vec<(f64, u32)>);
 }
@@ -200,11 +203,7 @@ fn sample(
     let mut dir = DVec3::ZERO;
     dir[a] = 1.0;
     let na = n[a] as i64;
-    let mut crossings: Vec<(f64, u32)> = Vec::new();
-    let mut ts: Vec<(u32, f64)> = Vec::new();
-    let mut spans: Vec<(f64, f64)> = Vec::new();
     let parts = mesh.triangle_parts();
-    let (mut inside, mut union_inside, mut odd_rows, mut queries) = (0u64, 0u64, 0u64, 0u64);
     // Points i (at t = (i + 0.5) h) with lo < t ≤ hi.
     let count = |lo: f64, hi: f64| -> u64 {
         let a = ((lo / h - 0.5).floor() + 1.0).max(0.0);
@@ -215,60 +214,76 @@ fn sample(
             0
         }
     };
-    progress.report(ProgressStage::SampledVolume, 0.0)?;
-    for k in 0..n[c] {
-        for j in 0..n[b] {
-            let mut o = origin;
-            o[b] += (j as f64 + 0.5) * h;
-            o[c] += (k as f64 + 0.5) * h;
-            crossings.clear();
-            bvh.line_crossings(mesh, o, dir, &mut crossings);
-            queries += 1;
-            ts.clear();
-            ts.extend(crossings.iter().map(|&(t, tri)| (if per_part { parts[tri as usize] } else { 0 }, t)));
-            ts.sort_unstable_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
-            // Per group, a point is inside when an odd number of the group's crossings lie
-            // before it: t_2m < t ≤ t_2m+1.
-            spans.clear();
-            let mut odd = false;
-            let mut g = 0;
-            while g < ts.len() {
-                let mut e = g;
-                while e < ts.len() && ts[e].0 == ts[g].0 {
-                    e += 1;
+    // The rows of some planes k (all j): (inside, union inside, odd rows, queries). Counts
+    // are integers, so the planes' sums do not depend on the order they are added in.
+    let planes = |ks: std::ops::Range<usize>| -> [u64; 4] {
+        let mut crossings: Vec<(f64, u32)> = Vec::new();
+        let mut ts: Vec<(u32, f64)> = Vec::new();
+        let mut spans: Vec<(f64, f64)> = Vec::new();
+        let (mut inside, mut union_inside, mut odd_rows, mut queries) = (0u64, 0u64, 0u64, 0u64);
+        for k in ks {
+            for j in 0..n[b] {
+                let mut o = origin;
+                o[b] += (j as f64 + 0.5) * h;
+                o[c] += (k as f64 + 0.5) * h;
+                crossings.clear();
+                bvh.line_crossings(mesh, o, dir, &mut crossings);
+                queries += 1;
+                ts.clear();
+                ts.extend(crossings.iter().map(|&(t, tri)| (if per_part { parts[tri as usize] } else { 0 }, t)));
+                ts.sort_unstable_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)));
+                // Per group, a point is inside when an odd number of the group's crossings lie
+                // before it: t_2m < t ≤ t_2m+1.
+                spans.clear();
+                let mut odd = false;
+                let mut g = 0;
+                while g < ts.len() {
+                    let mut e = g;
+                    while e < ts.len() && ts[e].0 == ts[g].0 {
+                        e += 1;
+                    }
+                    let group = &ts[g..e];
+                    for pair in group.chunks(2) {
+                        let hi = if pair.len() == 2 { pair[1].1 } else { f64::INFINITY };
+                        odd |= pair.len() == 1;
+                        inside += count(pair[0].1, hi);
+                        spans.push((pair[0].1, hi));
+                    }
+                    g = e;
                 }
-                let group = &ts[g..e];
-                for pair in group.chunks(2) {
-                    let hi = if pair.len() == 2 { pair[1].1 } else { f64::INFINITY };
-                    odd |= pair.len() == 1;
-                    inside += count(pair[0].1, hi);
-                    spans.push((pair[0].1, hi));
-                }
-                g = e;
-            }
-            odd_rows += odd as u64;
-            if per_part {
-                spans.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
-                let mut cur: Option<(f64, f64)> = None;
-                for &(a, b) in &spans {
-                    match &mut cur {
-                        Some(c) if a <= c.1 => c.1 = c.1.max(b),
-                        _ => {
-                            if let Some(c) = cur {
-                                union_inside += count(c.0, c.1);
+                odd_rows += odd as u64;
+                if per_part {
+                    spans.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+                    let mut cur: Option<(f64, f64)> = None;
+                    for &(a, b) in &spans {
+                        match &mut cur {
+                            Some(c) if a <= c.1 => c.1 = c.1.max(b),
+                            _ => {
+                                if let Some(c) = cur {
+                                    union_inside += count(c.0, c.1);
+                                }
+                                cur = Some((a, b));
                             }
-                            cur = Some((a, b));
                         }
                     }
-                }
-                if let Some(c) = cur {
-                    union_inside += count(c.0, c.1);
+                    if let Some(c) = cur {
+                        union_inside += count(c.0, c.1);
+                    }
                 }
             }
         }
-        if k % 16 == 15 {
-            progress.report(ProgressStage::SampledVolume, (k + 1) as f64 / n[c] as f64)?;
+        [inside, union_inside, odd_rows, queries]
+    };
+    // Pieces of PLANES planes through `par::map`, a wave of them between progress reports.
+    let (mut inside, mut union_inside, mut odd_rows, mut queries) = (0u64, 0u64, 0u64, 0u64);
+    progress.report(ProgressStage::SampledVolume, 0.0)?;
+    let pieces = crate::par::ranges(n[c] as usize, PLANES);
+    for wave in pieces.chunks(WAVE) {
+        for [i, u, o, q] in crate::par::map(wave.to_vec(), planes) {
+            (inside, union_inside, odd_rows, queries) = (inside + i, union_inside + u, odd_rows + o, queries + q);
         }
+        let done = wave.last().map_or(0, |r| r.end);
+        progress.report(ProgressStage::SampledVolume, done as f64 / n[c] as f64)?;
     }
     progress.report(ProgressStage::SampledVolume, 1.0)?;
     if !per_part {
@@ -297,16 +312,16 @@ mod tests {
     use super::*;
     use crate::mesh::Part;
     use glam::Vec3;
-    use std::cell::Cell;
+    use std::sync::atomic::{AtomicU64, Ordering};
 
     fn cube(scale: f32) -> Mesh {
         crate::testing::cube(scale, Vec3::ZERO)
     }
 
-    struct Counting<'a>(&'a Bvh, Cell<u64>);
+    struct Counting<'a>(&'a Bvh, AtomicU64);
     impl LineQuery for Counting<'_> {
         fn line_crossings(&self, mesh: &Mesh, origin: DVec3, dir: DVec3, out: &mut Vec<(f64, u32)>) {
-            self.1.set(self.1.get() + 1);
+            self.1.fetch_add(1, Ordering::Relaxed);
             self.0.line_crossings(mesh, origin, dir, out)
         }
     }
@@ -318,7 +333,7 @@ mod tests {
         // count once per face thanks to the BVH's perturbed signs.
         let m = cube(8.0);
         let bvh = Bvh::build(&m);
-        let counter = Counting(&bvh, Cell::new(0));
+        let counter = Counting(&bvh, AtomicU64::new(0));
         let v = sampled_volume(&m, &counter, 1.0, &mut Progress::none()).unwrap();
         assert_eq!(v.grid, [8, 8, 8]);
         assert_eq!(v.points_inside, 512);
@@ -327,7 +342,7 @@ mod tests {
         assert!(v.parity_valid && v.warning.is_none());
         // One query per row, not per point.
         assert_eq!(v.rows, 64);
-        assert_eq!(counter.1.get(), 64);
+        assert_eq!(counter.1.load(Ordering::Relaxed), 64);
         assert_eq!(v.line_queries, 64);
         assert_eq!(v.points, 512);
     }

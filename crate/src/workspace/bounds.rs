@@ -217,25 +217,28 @@ impl Workspace {
         };
         let ratio = |v: f64| coverage(v, model_volume);
         let triangles = e.mesh().triangles().len().max(1) as f64;
-        let mut levels = Vec::with_capacity(options.levels as usize + 1);
         progress.report(ProgressStage::SphereCoverage, 0.0)?;
-        for level in 0..=options.levels {
-            let box_volume = boxes.level_volume(level);
-            let held: usize = level_range(level).map(|i| boxes.node_triangles(i).len()).sum();
-            let level_spheres: Vec<Sphere> = spheres.level_spheres(level).map(|(_, s)| s).collect();
+        // Levels are independent (the deepest cost most): one `par::map` item each, so the
+        // stage reports only its start and end.
+        let (box_tree, sphere_tree): (&LevelTree, &SphereTree) = (&boxes, &spheres);
+        let measured = crate::par::map((0..=options.levels).collect(), |level| -> Result<LevelBounds> {
+            let box_volume = box_tree.level_volume(level);
+            let held: usize = level_range(level).map(|i| box_tree.node_triangles(i).len()).sum();
+            let level_spheres: Vec<Sphere> = sphere_tree.level_spheres(level).map(|(_, s)| s).collect();
             let sphere_volume = union_volume(&level_spheres, grid)?.volume;
-            levels.push(LevelBounds {
+            Ok(LevelBounds {
                 level,
-                boxes: boxes.level_boxes(level).count(),
+                boxes: box_tree.level_boxes(level).count(),
                 box_volume,
                 coverage: ratio(box_volume),
                 duplication: held as f64 / triangles,
                 spheres: level_spheres.len(),
                 sphere_volume,
                 sphere_coverage: ratio(sphere_volume),
-            });
-            progress.report(ProgressStage::SphereCoverage, (level + 1) as f64 / (options.levels + 1) as f64)?;
-        }
+            })
+        });
+        let levels = measured.into_iter().collect::<Result<Vec<_>>>()?;
+        progress.report(ProgressStage::SphereCoverage, 1.0)?;
         Ok(BoundsReport {
             id,
             options: BoundsOptions { step: Some(step), sphere_grid: Some(grid), ..*options },

@@ -181,6 +181,23 @@ pub(super) fn trees_for(x: &Shared, method: CollideMethod, progress: &mut Progre
     Ok((trees, ms, built))
 }
 
+/// Both BVHs at once when a query needs two that are missing and there are threads to build
+/// them on: A's on this thread (it reports progress and can be cancelled), B's alongside (it
+/// cannot: it finishes, and is kept, even when A's build is cancelled). The same trees as two
+/// builds one after the other. (ms, trees built).
+fn build_both(a: &Shared, b: &Shared, method: CollideMethod, progress: &mut Progress) -> Result<(f64, u32)> {
+    let same = std::ptr::eq(&a.mesh, &b.mesh);
+    if method != CollideMethod::Bvtt || same || a.cache.has_bvh() || b.cache.has_bvh() || crate::par::threads() < 2 {
+        return Ok((0.0, 0));
+    }
+    let t0 = now_ms();
+    let mesh_b = &b.mesh;
+    let (ta, tb) = crate::par::join(|| Bvh::build_with_progress(&a.mesh, progress), || Bvh::build(mesh_b));
+    b.cache.put_bvh(tb);
+    a.cache.put_bvh(ta?);
+    Ok((now_ms() - t0, 2))
+}
+
 /// One query between two instances: the pairs, the query ms, the build ms and trees built.
 pub(super) fn query(
     a: Instance,
@@ -189,6 +206,7 @@ pub(super) fn query(
     progress: &mut Progress,
 ) -> Result<(collide::Collision, f64, f64, u32)> {
     progress.report(ProgressStage::BuildingTrees, 0.0)?;
+    let (ms_both, built_both) = build_both(a.shared, b.shared, method, &mut progress.reborrow())?;
     let (ta, ms_a, built_a) = trees_for(a.shared, method, &mut progress.reborrow())?;
     progress.report(ProgressStage::BuildingTrees, 0.5)?;
     let (tb, ms_b, built_b) = trees_for(b.shared, method, &mut progress.reborrow())?;
@@ -203,7 +221,7 @@ pub(super) fn query(
     };
     let ms = now_ms() - t0;
     progress.report(ProgressStage::Colliding, 1.0)?;
-    Ok((c, ms, ms_a + ms_b, built_a + built_b))
+    Ok((c, ms, ms_both + ms_a + ms_b, built_both + built_a + built_b))
 }
 
 /// Every colliding pair among `items` (id, instance), pairs whose placed boxes are apart not

@@ -164,7 +164,7 @@ export class CoreClient {
   /** Ends the worker (if it is still there) and starts a fresh one that replays the last
    * recipe before any other call runs; the calls in flight reject with code `crashed`.
    * Resolves to the ids that could not be rebuilt. */
-  restart(reason = 'the core worker was stopped'): Promise<number[]> {
+  restart(reason = 'the core worker was stopped', bytes?: ReplayBytes): Promise<number[]> {
     if (!this.spawn) {
       this.failAll(reason);
       return Promise.resolve([]);
@@ -185,9 +185,9 @@ export class CoreClient {
       if (!recipe || recipe.entries.length === 0) return [];
       const shown = recipe.entries.filter((e) => e.state !== 'retained').map((e) => e.id);
       try {
-        if (!this.recovery) return shown;
-        const bytes = await this.recovery(recipe);
-        return (await this.send('replay', { recipe, ...bytes })).lost;
+        const from = bytes ?? (this.recovery ? await this.recovery(recipe) : null);
+        if (!from) return shown;
+        return (await this.send('replay', { recipe, ...from })).lost;
       } catch {
         return shown;
       }
@@ -348,6 +348,11 @@ export class CoreClient {
         return;
       case 'error':
         this.settle(reply.seq);
+        if (reply.respawn) {
+          // The call fails once the fresh worker has the scene back, with what it lost.
+          void this.restart(reply.message, reply.respawn).then((lost) => p.reject(new CoreError(`${reply.message}; the core was restarted`, 'crashed', undefined, lost)));
+          return;
+        }
         p.reject(new CoreError(reply.message, reply.code, reply.line, reply.lost ?? []));
         return;
     }

@@ -8,7 +8,8 @@
 // core's `replay(recipe, sources)`, which rebuilds every entry under its id; what cannot be
 // rebuilt is reported `lost` with the error (code `crashed`).
 
-import init, { __wbg_reset_state, cacheUsage, debugPanic, defaults, ReplaySources, takePanicMessage, Workspace, type SceneRecipe } from '../wasm/meshscope.js';
+import type { SceneRecipe, Workspace } from '../wasm/meshscope.js';
+import { startCore, type Glue } from './start';
 import type { Call, ErrorCode, Init, Method, NamedBytes, ProgressStage, Reply, SceneMethods } from './protocol';
 import { buffersOf, transferOf, type Context, type Env, type Handler, type Handlers } from './core';
 import { boundsHandlers } from './features/bounds';
@@ -29,9 +30,12 @@ const libraries: NamedBytes[] = [];
 const flagPages: (Int32Array | null)[] = [];
 
 let memory: WebAssembly.Memory | null = null;
-const ready = init().then((instance) => {
-  memory = instance.memory;
-  ws = new Workspace();
+/** The glue in use (plain or threaded, see start.ts) and its pool's size (1: single thread). */
+let core: Glue;
+let threads = 1;
+const ready = startCore().then((started) => {
+  ({ glue: core, memory, threads } = started);
+  ws = new core.Workspace();
 });
 
 function post(reply: Reply, transfer: Transferable[] = []): void {
@@ -62,7 +66,7 @@ function progressFor(seq: number, slot: number | null): (stage: ProgressStage, f
 
 const sceneHandlers: Handlers<keyof SceneMethods> = {
   defaults() {
-    return [defaults(), []];
+    return [core.defaults(), []];
   },
   load({ name, bytes, materials, placement, color }, ctx) {
     for (const lib of materials) {
@@ -110,10 +114,10 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
     return [buffers, transferOf(buffers)];
   },
   memory() {
-    return [{ wasmBytes: memory?.buffer.byteLength ?? 0, cache: cacheUsage() }, []];
+    return [{ wasmBytes: memory?.buffer.byteLength ?? 0, cache: core.cacheUsage(), threads }, []];
   },
   replay({ recipe: saved, files: bytes, libraries: libs }) {
-    const sources = new ReplaySources();
+    const sources = new core.ReplaySources();
     try {
       for (const lib of libs) sources.addLibrary(lib.name, new Uint8Array(lib.bytes));
       for (const f of bytes) sources.addFile(f.id, new Uint8Array(f.bytes));
@@ -128,7 +132,7 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
     }
   },
   debugPanic({ message }) {
-    debugPanic(message);
+    core.debugPanic(message);
     return [null, []];
   },
   debugBusy({ ms, silentMs }, ctx) {
@@ -156,20 +160,20 @@ function remember(force = false): SceneRecipe | undefined {
 /** A fresh instance, then the core's replay of the last recipe. Returns the ids lost. */
 function restartCore(): number[] {
   const shown = (recipe?.entries ?? []).filter((e) => e.state !== 'retained').map((e) => e.id);
-  __wbg_reset_state();
-  ws = new Workspace();
+  core.__wbg_reset_state();
+  ws = new core.Workspace();
   if (!recipe) return [];
   // A library registered by the call that trapped is not in the recipe.
   libraries.length = Math.min(libraries.length, recipe.libraries.length);
-  const sources = new ReplaySources();
+  const sources = new core.ReplaySources();
   try {
     for (const lib of libraries) sources.addLibrary(lib.name, new Uint8Array(lib.bytes));
     for (const [id, bytes] of files) sources.addFile(id, new Uint8Array(bytes));
     return Array.from(ws.replay(recipe, sources).lost);
   } catch {
     // The replay itself failed (or trapped): an empty scene, everything lost.
-    __wbg_reset_state();
-    ws = new Workspace();
+    core.__wbg_reset_state();
+    ws = new core.Workspace();
     libraries.length = 0;
     files.clear();
     return shown;
@@ -198,9 +202,17 @@ function handle(call: Call): void {
     if (err instanceof WebAssembly.RuntimeError) {
       let panic: string | undefined;
       try {
-        panic = takePanicMessage() ?? undefined;
+        panic = core.takePanicMessage() ?? undefined;
       } catch {
         // The trapped instance may refuse even this; the trap's own message will do.
+      }
+      if (threads > 1) {
+        // Shared memory cannot be reset under the pool's threads: the page ends this worker
+        // and its pool and replays the recipe into a fresh one, from the bytes sent here.
+        const why = `internal error in the core (${panic ?? err.message})`;
+        const bytes = { files: [...files].map(([id, b]) => ({ id, bytes: b })), libraries: [...libraries] };
+        post({ type: 'error', seq: call.seq, code: 'crashed', message: why, respawn: bytes }, [...bytes.files.map((f) => f.bytes), ...bytes.libraries.map((l) => l.bytes)]);
+        return;
       }
       const lost = restartCore();
       fail(call.seq, 'crashed', `internal error in the core (${panic ?? err.message}); the core was restarted`, { lost }, remember(true));

@@ -101,5 +101,16 @@ export interface Init {
  * keeps it to rebuild the scene if the worker dies, and saves it for a reload. */
 export type Reply =
   | { type: 'result'; seq: number; result: Methods[Method]['result']; recipe?: SceneRecipe }
-  | { type: 'error'; seq: number; code: ErrorCode; message: string; line?: number; lost?: number[]; recipe?: SceneRecipe }
+  | {
+      type: 'error';
+      seq: number;
+      code: ErrorCode;
+      message: string;
+      line?: number;
+      lost?: number[];
+      recipe?: SceneRecipe;
+      /** The threaded core trapped (its shared memory cannot be reset): the page ends the
+       * worker and replays the last recipe into a fresh one from these bytes. */
+      respawn?: { files: { id: number; bytes: ArrayBuffer }[]; libraries: NamedBytes[] };
+    }
   | { type: 'progress'; seq: number; stage: ProgressStage; fraction: number };

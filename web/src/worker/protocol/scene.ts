@@ -37,8 +37,9 @@ export interface SceneMethods {
   /** The draw buffers of an entry (after a crash rebuilt it, or to draw it again). */
   buffers: { args: { id: number }; result: MeshBuffers };
   /** Size of the WASM instance's memory (it only grows) and what the core's tree caches hold
-   * of it (bounded by `limits.maxCacheBytes`, least recently used dropped first). */
-  memory: { args: Record<string, never>; result: { wasmBytes: number; cache: CacheUsage } };
+   * of it (bounded by `limits.maxCacheBytes`, least recently used dropped first), and the threads
+   * the core runs on (1: the plain build, see worker/start.ts). */
+  memory: { args: Record<string, never>; result: { wasmBytes: number; cache: CacheUsage; threads: number } };
   /** Rebuilds a saved scene in this (empty) core under its ids (after the worker died, or on a
    * reload): `files` are the loaded entries' bytes by id, `libraries` in the recipe's order.
    * `models` are the live entries afterwards; `lost` what could not be rebuilt. */

@@ -1,0 +1,88 @@
+//! The `threads` build gives the same results, bit for bit, as one thread: every call site of
+//! `par` on real models, run on one thread and on four (`cargo test --features threads --test
+//! threads`; without the feature there is nothing to compare and the file is empty).
+#![cfg(feature = "threads")]
+
+use glam::DVec3;
+use meshscope::bvh::Bvh;
+use meshscope::collide;
+use meshscope::par::with_threads;
+use meshscope::progress::Progress;
+use meshscope::testing::{load_model, models_dir};
+use meshscope::volume::sampled;
+use meshscope::schema::{BoundsOptions, CollideMethod};
+use meshscope::workspace::Placement;
+use meshscope::Workspace;
+
+/// A tree as plain data: every node field, the triangle order, the leaf corners.
+fn tree(b: &Bvh) -> (Vec<[u32; 8]>, Vec<u32>, Vec<[u32; 9]>) {
+    let nodes = b
+        .nodes()
+        .iter()
+        .map(|n| [n.min.x.to_bits(), n.min.y.to_bits(), n.min.z.to_bits(), n.index, n.max.x.to_bits(), n.max.y.to_bits(), n.max.z.to_bits(), n.count])
+        .collect();
+    let corners = b.leaf_corners().iter().map(|c| std::array::from_fn(|i| c[i / 3][i % 3].to_bits())).collect();
+    (nodes, b.tri_ids().to_vec(), corners)
+}
+
+#[test]
+fn trees_are_the_same_on_one_thread_and_on_four() {
+    let Some(_) = models_dir() else { return };
+    for file in ["armadillo.obj", "car.obj", "armadillo-100k.obj", "stanford-bunny.obj"] {
+        let Some(mesh) = load_model(file) else { continue };
+        let one = with_threads(1, || tree(&Bvh::build(&mesh)));
+        let four = with_threads(4, || tree(&Bvh::build(&mesh)));
+        assert!(one == four, "{file}: the tree differs");
+        assert_eq!(one.1.len(), mesh.triangles().len());
+    }
+}
+
+/// A scene's answers as plain numbers (floats by their bits).
+#[derive(PartialEq, Debug)]
+struct Answers {
+    pairs: Vec<[u32; 2]>,
+    counters: [u64; 3],
+    built: u32,
+    volume: Vec<u64>,
+    levels: Vec<u64>,
+}
+
+/// Collide (both trees built at once, the pairs), the sampled volume and the bounds levels of a
+/// scene.
+fn scene(fa: &str, fb: &str, scale: f64, shift: DVec3) -> Answers {
+    let dir = models_dir().unwrap();
+    let mut ws = Workspace::new();
+    let none = || Progress::none();
+    let a = ws.load_obj(fa, &std::fs::read(dir.join(fa)).unwrap(), &mut none()).unwrap();
+    let b = ws.load_obj(fb, &std::fs::read(dir.join(fb)).unwrap(), &mut none()).unwrap();
+    ws.place(b, Placement::from_matrix(&collide::pose(scale, DVec3::ZERO, shift))).unwrap();
+    let r = ws.collide(a, b, CollideMethod::Bvtt, &mut none()).unwrap();
+    let stats = [r.stats.box_tests, r.stats.triangle_box_tests, r.stats.exact_tests];
+    let mesh = ws.get(a).unwrap().mesh().clone();
+    let bvh = Bvh::build(&mesh);
+    let side = mesh.bbox().size().max_element();
+    let v = sampled::sampled_volume(&mesh, &bvh, side / 64.0, &mut none()).unwrap();
+    let volume = vec![v.points_inside, v.union_points_inside, v.odd_rows, v.line_queries, v.volume.to_bits()];
+    let report = ws.bounds_report(a, &BoundsOptions { levels: 8, ..Default::default() }, &mut none()).unwrap();
+    let levels = report
+        .levels
+        .iter()
+        .flat_map(|l| [l.box_volume.to_bits(), l.sphere_volume.to_bits(), l.boxes as u64, l.spheres as u64, l.duplication.to_bits()])
+        .collect();
+    Answers { pairs: r.pairs, counters: stats, built: r.built, volume, levels }
+}
+
+#[test]
+fn collide_volume_and_coverage_are_the_same_on_one_thread_and_on_four() {
+    let Some(_) = models_dir() else { return };
+    for (fa, fb, scale, shift, want) in [
+        ("armadillo.obj", "car.obj", 0.02, DVec3::new(0.0, -0.3, 0.0), 1220),
+        ("armadillo-100k.obj", "stanford-bunny.obj", 400.0, DVec3::new(0.0, 20.0, 0.0), 2548),
+    ] {
+        let one = with_threads(1, || scene(fa, fb, scale, shift));
+        let four = with_threads(4, || scene(fa, fb, scale, shift));
+        assert_eq!(one.pairs.len(), want, "{fa} x {fb}");
+        assert_eq!(one.built, 2, "both trees built by the query");
+        assert!(one == four, "{fa} x {fb}: a result differs between one thread and four");
+    }
+}
