@@ -53,8 +53,8 @@ function writeStub(why) {
   rmSync(threadsOut, { recursive: true, force: true });
   mkdirSync(threadsOut, { recursive: true });
   const note = `// Stub (${why}): the plain build under the threaded name; written by scripts/build-wasm.mjs.\n`;
-  writeFileSync(join(threadsOut, 'meshscope.js'), `${note}export * from '../wasm/meshscope.js';\nexport { default } from '../wasm/meshscope.js';\nexport function initThreadPool() { return Promise.reject(new Error('no threaded build')); }\n`);
-  writeFileSync(join(threadsOut, 'meshscope.d.ts'), `${note}export * from '../wasm/meshscope.js';\nexport { default } from '../wasm/meshscope.js';\nexport function initThreadPool(num_threads: number): Promise<any>;\n`);
+  writeFileSync(join(threadsOut, 'meshscope.js'), `${note}export * from '../wasm/meshscope.js';\nexport { default } from '../wasm/meshscope.js';\nexport function initThreadPool() { return Promise.reject(new Error('no threaded build')); }\nexport function threadPoolStarted() {}\n`);
+  writeFileSync(join(threadsOut, 'meshscope.d.ts'), `${note}export * from '../wasm/meshscope.js';\nexport { default } from '../wasm/meshscope.js';\nexport function initThreadPool(num_threads: number): Promise<any>;\nexport function threadPoolStarted(): void;\n`);
   writeFileSync(join(threadsOut, 'built.js'), 'export const threadsBuilt = false;\n');
   writeFileSync(join(threadsOut, 'built.d.ts'), 'export declare const threadsBuilt: boolean;\n');
 }

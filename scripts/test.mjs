@@ -9,8 +9,14 @@ main(() => {
   const t0 = performance.now();
   run(node, ['scripts/setup.mjs', '--browser']);
   step('cargo test', () => run('cargo', ['test', '--manifest-path', 'crate/Cargo.toml', '--quiet']));
+  // The threads feature natively (rayon): one thread and four give the same results, and its
+  // code passes clippy too.
+  step('cargo test (threads)', () => run('cargo', ['test', '--manifest-path', 'crate/Cargo.toml', '--quiet', '--features', 'threads', '--test', 'threads']));
   step('cargo clippy', () =>
     run('cargo', ['clippy', '--manifest-path', 'crate/Cargo.toml', '--all-targets', '--quiet', '--', '-D', 'warnings']),
+  );
+  step('cargo clippy (threads)', () =>
+    run('cargo', ['clippy', '--manifest-path', 'crate/Cargo.toml', '--all-targets', '--features', 'threads', '--quiet', '--', '-D', 'warnings']),
   );
   run(node, ['scripts/build-wasm.mjs']);
   step('tsc --noEmit', () => run(bin('tsc'), ['--noEmit', '-p', '.']));

@@ -16,16 +16,30 @@
 //! thread, so that one may report progress; [`map`]'s closure and [`join`]'s second run
 //! anywhere and get no progress.
 
-/// Threads the work may run on (1 without the feature).
+/// Whether the pool is there: natively rayon makes its own, in WASM only `initThreadPool` does
+/// (`pool_started`). Until then everything runs in order here (the instance's start-up warms the
+/// kernels before the pool exists, and touching rayon then would claim its global pool).
+#[cfg(feature = "threads")]
+static POOL: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(!cfg!(target_arch = "wasm32"));
+
+/// Called once `initThreadPool` has resolved: from now on the work goes to the pool.
+#[cfg(feature = "threads")]
+pub fn pool_started() {
+    POOL.store(true, std::sync::atomic::Ordering::Release);
+}
+
+#[cfg(feature = "threads")]
+fn pooled() -> bool {
+    POOL.load(std::sync::atomic::Ordering::Acquire)
+}
+
+/// Threads the work may run on (1 without the feature, or before the pool started).
 pub fn threads() -> usize {
     #[cfg(feature = "threads")]
-    {
-        rayon::current_num_threads()
+    if pooled() {
+        return rayon::current_num_threads();
     }
-    #[cfg(not(feature = "threads"))]
-    {
-        1
-    }
+    1
 }
 
 /// Runs `a` on the calling thread and `b` alongside it (after it, without the feature), and
@@ -37,7 +51,7 @@ where
     RB: Send,
 {
     #[cfg(feature = "threads")]
-    {
+    if pooled() {
         // `in_place_scope` keeps its body on this thread (rayon's `join` would move both
         // closures into the pool when called from outside it), and waits for `b` at its end.
         let mut rb = None;
@@ -46,13 +60,10 @@ where
             s.spawn(move |_| *slot = Some(b()));
             a()
         });
-        (ra, rb.expect("a scope waits for its spawned work"))
+        return (ra, rb.expect("a scope waits for its spawned work"));
     }
-    #[cfg(not(feature = "threads"))]
-    {
-        let ra = a();
-        (ra, b())
-    }
+    let ra = a();
+    (ra, b())
 }
 
 /// `f` over every item, the results in the items' order.
@@ -63,15 +74,12 @@ where
     F: Fn(T) -> R + Sync + Send,
 {
     #[cfg(feature = "threads")]
-    {
+    if pooled() {
         use rayon::prelude::*;
         // One task per item: callers already cut their work into pieces worth a task.
-        items.into_par_iter().with_max_len(1).map(f).collect()
+        return items.into_par_iter().with_max_len(1).map(f).collect();
     }
-    #[cfg(not(feature = "threads"))]
-    {
-        items.into_iter().map(f).collect()
-    }
+    items.into_iter().map(f).collect()
 }
 
 /// `0..len` cut into consecutive ranges of `piece` (the last may be shorter): the fixed rule

@@ -38,6 +38,13 @@ export type MeshId = number;
 #[cfg(all(feature = "threads", target_arch = "wasm32"))]
 pub use wasm_bindgen_rayon::init_thread_pool;
 
+/// After `initThreadPool` resolved: the core's parallel work may use the pool from now on.
+#[cfg(all(feature = "threads", target_arch = "wasm32"))]
+#[wasm_bindgen(js_name = threadPoolStarted)]
+pub fn thread_pool_started() {
+    crate::par::pool_started();
+}
+
 static LAST_PANIC: Mutex<Option<String>> = Mutex::new(None);
 static PANIC_LOGGING: AtomicBool = AtomicBool::new(true);
 

@@ -20,6 +20,8 @@
 //   a death it starts a fresh worker, asks `recovery` for the bytes the recipe names and has the
 //   core `replay` it under the same ids before any other call runs. The calls that were in
 //   flight reject with code `crashed`; `onRestart` listeners hear what could not be rebuilt.
+//   A threaded core that panicked cannot reset its shared memory: its error reply carries the
+//   file bytes (`respawn`), and the trapping call rejects once a fresh worker replayed them.
 
 import type { Call, Defaults, ErrorCode, Init, Method, Methods, NamedBytes, ProgressStage, Reply, SceneRecipe } from './protocol';
 

@@ -40,6 +40,7 @@ async function threaded(): Promise<Started | null> {
   let timer: ReturnType<typeof setTimeout> | undefined;
   const late = new Promise<never>((_, reject) => (timer = setTimeout(() => reject(new Error(`no thread pool after ${POOL_TIMEOUT_MS / 1000} s`)), POOL_TIMEOUT_MS)));
   await Promise.race([glue.initThreadPool(n), late]).finally(() => clearTimeout(timer));
+  glue.threadPoolStarted();
   // The two glues declare the same classes and functions; TypeScript keeps them apart only
   // because each file declares its own.
   return { glue: glue as unknown as Glue, memory: instance.memory, threads: n };
