@@ -1,8 +1,9 @@
 // The threaded core: the isolated page (the preview's COOP/COEP headers) runs the threaded
 // WASM build on a pool of navigator.hardwareConcurrency workers and says so in the footer; the
 // same page served without isolation runs the plain build on one thread. Both give the same
-// answers, bit for bit: the default scene's pair list (armadillo × car, 1,220 pairs, both trees
-// built by the query), its counters, the sampled volume and the bounds levels. A panic in the
+// answers, bit for bit: the pair list of the default scene's files placed to overlap (armadillo
+// × car, 1,220 pairs, both trees built by the query), its counters, the sampled volume and the
+// bounds levels. A panic in the
 // threaded core replaces the whole worker and its pool and the scene comes back.
 
 import { type Page } from '@playwright/test';
@@ -31,13 +32,19 @@ async function runtime(page: Page) {
   };
 }
 
-/** The default scene through the core: car × armadillo pairs and counters (the trees built by
- * this query), the armadillo's sampled volume at side / 64 and its bounds levels. */
+/** Fresh loads of the default scene's files, placed to overlap, through the core: car ×
+ * armadillo pairs and counters (the trees built by this query), the armadillo's sampled volume
+ * at the convergence steps and its bounds levels. */
 async function answers(page: Page) {
   return page.evaluate(async () => {
     const { app } = window.meshscope!;
-    const ids = Object.fromEntries(app.scene.models.map((m) => [m.name, m.id]));
-    const [car, armadillo] = [ids['car.obj']!, ids['armadillo.obj']!];
+    // The bench's pose (bench/collide.bench.mjs): the car at 0.02 in the armadillo's belly.
+    const load = async (name: string, placement: { position: [number, number, number]; rotation: [number, number, number]; scale: number }) => {
+      const bytes = await (await fetch(`models/${name}`)).arrayBuffer();
+      return (await app.core.call('load', { name, bytes, materials: [], placement })).info.id;
+    };
+    const armadillo = await load('armadillo.obj', { position: [0, 0, 0], rotation: [0, 0, 0], scale: 1 });
+    const car = await load('car.obj', { position: [0, -0.3, 0], rotation: [0, 0, 0], scale: 0.02 });
     const r = await app.core.call('collide', { a: car, b: armadillo, method: { kind: 'bvtt' } });
     const conv = await app.core.call('boundsConvergence', { id: armadillo, steps: null });
     const b = await app.core.call('bounds', { id: armadillo, options: { levels: 8 }, all: false });
