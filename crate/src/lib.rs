@@ -19,6 +19,7 @@ pub mod limits;
 pub mod measure;
 pub mod mesh;
 pub mod obj;
+pub mod par;
 pub mod progress;
 pub mod schema;
 pub mod section;

@@ -20,6 +20,8 @@
 //   a death it starts a fresh worker, asks `recovery` for the bytes the recipe names and has the
 //   core `replay` it under the same ids before any other call runs. The calls that were in
 //   flight reject with code `crashed`; `onRestart` listeners hear what could not be rebuilt.
+//   A threaded core that panicked cannot reset its shared memory: its error reply carries the
+//   file bytes (`respawn`), and the trapping call rejects once a fresh worker replayed them.
 
 import type { Call, Defaults, ErrorCode, Init, Method, Methods, NamedBytes, ProgressStage, Reply, SceneRecipe } from './protocol';
 
@@ -164,7 +166,7 @@ export class CoreClient {
   /** Ends the worker (if it is still there) and starts a fresh one that replays the last
    * recipe before any other call runs; the calls in flight reject with code `crashed`.
    * Resolves to the ids that could not be rebuilt. */
-  restart(reason = 'the core worker was stopped'): Promise<number[]> {
+  restart(reason = 'the core worker was stopped', bytes?: ReplayBytes): Promise<number[]> {
     if (!this.spawn) {
       this.failAll(reason);
       return Promise.resolve([]);
@@ -185,9 +187,9 @@ export class CoreClient {
       if (!recipe || recipe.entries.length === 0) return [];
       const shown = recipe.entries.filter((e) => e.state !== 'retained').map((e) => e.id);
       try {
-        if (!this.recovery) return shown;
-        const bytes = await this.recovery(recipe);
-        return (await this.send('replay', { recipe, ...bytes })).lost;
+        const from = bytes ?? (this.recovery ? await this.recovery(recipe) : null);
+        if (!from) return shown;
+        return (await this.send('replay', { recipe, ...from })).lost;
       } catch {
         return shown;
       }
@@ -348,6 +350,11 @@ export class CoreClient {
         return;
       case 'error':
         this.settle(reply.seq);
+        if (reply.respawn) {
+          // The call fails once the fresh worker has the scene back, with what it lost.
+          void this.restart(reply.message, reply.respawn).then((lost) => p.reject(new CoreError(`${reply.message}; the core was restarted`, 'crashed', undefined, lost)));
+          return;
+        }
         p.reject(new CoreError(reply.message, reply.code, reply.line, reply.lost ?? []));
         return;
     }
