@@ -165,8 +165,9 @@ export class CoreClient {
 
   /** Ends the worker (if it is still there) and starts a fresh one that replays the last
    * recipe before any other call runs; the calls in flight reject with code `crashed`.
-   * Resolves to the ids that could not be rebuilt. */
-  restart(reason = 'the core worker was stopped', bytes?: ReplayBytes): Promise<number[]> {
+   * Resolves to the ids that could not be rebuilt. `notify` false: the caller reports the
+   * restart itself (a threaded panic's own call), so the listeners do not report it twice. */
+  restart(reason = 'the core worker was stopped', bytes?: ReplayBytes, notify = true): Promise<number[]> {
     if (!this.spawn) {
       this.failAll(reason);
       return Promise.resolve([]);
@@ -197,7 +198,7 @@ export class CoreClient {
     this.restarting = replay;
     return replay.then((lost) => {
       if (this.restarting === replay) this.restarting = null;
-      for (const f of this.restartListeners) f(lost, message);
+      if (notify) for (const f of this.restartListeners) f(lost, message);
       return lost;
     });
   }
@@ -352,7 +353,7 @@ export class CoreClient {
         this.settle(reply.seq);
         if (reply.respawn) {
           // The call fails once the fresh worker has the scene back, with what it lost.
-          void this.restart(reply.message, reply.respawn).then((lost) => p.reject(new CoreError(`${reply.message}; the core was restarted`, 'crashed', undefined, lost)));
+          void this.restart(reply.message, reply.respawn, false).then((lost) => p.reject(new CoreError(`${reply.message}; the core was restarted`, 'crashed', undefined, lost)));
           return;
         }
         p.reject(new CoreError(reply.message, reply.code, reply.line, reply.lost ?? []));
