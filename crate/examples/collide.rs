@@ -190,7 +190,7 @@ fn main() {
                     let mut c = None;
                     for _ in 0..n {
                         let t = Timer::now();
-                        c = Some(classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b, levels));
+                        c = Some(classic::collide_with_progress(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b, levels, &mut Progress::none()).unwrap());
                         qt.push(ms(t));
                     }
                     let c = c.unwrap();

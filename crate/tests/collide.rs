@@ -49,7 +49,7 @@ fn check_scene(fa: &str, fb: &str, scale: f64, shift: DVec3, want: usize, classi
         for split in [Split::Fixed, Split::Varying] {
             let la = LevelTree::build(&a, levels, split, Fit::Shrunk).unwrap();
             let lb = LevelTree::build(&b, levels, split, Fit::Shrunk).unwrap();
-            let c = classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b, levels);
+            let c = classic::collide_with_progress(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b, levels, &mut Progress::none()).unwrap();
             assert_eq!(c.pairs, r.pairs, "classic {split:?} L{levels}");
         }
     }
@@ -92,7 +92,7 @@ fn posed_queries_equal_transformed_copies_on_models() {
     assert_eq!(r.pairs, want.pairs);
     let la = LevelTree::build(&a, 7, Split::Varying, Fit::Shrunk).unwrap();
     let lb = LevelTree::build(&b, 7, Split::Varying, Fit::Shrunk).unwrap();
-    assert_eq!(classic::collide(&a, &la, pose_a, &b, &lb, pose_b, 7).pairs, want.pairs);
+    assert_eq!(classic::collide_with_progress(&a, &la, pose_a, &b, &lb, pose_b, 7, &mut Progress::none()).unwrap().pairs, want.pairs);
 }
 
 fn coord() -> impl Strategy<Value = f32> {
@@ -134,10 +134,10 @@ proptest! {
         let split = if varying { Split::Varying } else { Split::Fixed };
         let la = LevelTree::build(&a, levels, split, Fit::Shrunk).unwrap();
         let lb = LevelTree::build(&b, levels, split, Fit::Shrunk).unwrap();
-        prop_assert_eq!(&classic::collide(&a, &la, pose_a, &b, &lb, pose_b, levels).pairs, &want.pairs);
+        prop_assert_eq!(&classic::collide_with_progress(&a, &la, pose_a, &b, &lb, pose_b, levels, &mut Progress::none()).unwrap().pairs, &want.pairs);
         let la = LevelTree::build(&a, levels, split, Fit::Half).unwrap();
         let lb = LevelTree::build(&b, levels, split, Fit::Half).unwrap();
-        prop_assert_eq!(&classic::collide(&a, &la, pose_a, &b, &lb, pose_b, levels).pairs, &want.pairs);
+        prop_assert_eq!(&classic::collide_with_progress(&a, &la, pose_a, &b, &lb, pose_b, levels, &mut Progress::none()).unwrap().pairs, &want.pairs);
         // Posed query == query on the world copies.
         let (a2, b2) = (transformed_copy(&a, &pose_a), transformed_copy(&b, &pose_b));
         let copies = bvtt::collide(&a2, &Bvh::build(&a2), DMat4::IDENTITY, &b2, &Bvh::build(&b2), DMat4::IDENTITY);
@@ -164,6 +164,6 @@ fn touching_meshes_are_reported_by_every_method() {
     for levels in 0..4 {
         let la = LevelTree::build(&a, levels, Split::Varying, Fit::Shrunk).unwrap();
         let lb = LevelTree::build(&b, levels, Split::Varying, Fit::Shrunk).unwrap();
-        assert_eq!(classic::collide(&a, &la, DMat4::IDENTITY, &b, &lb, DMat4::IDENTITY, levels).pairs, want);
+        assert_eq!(classic::collide_with_progress(&a, &la, DMat4::IDENTITY, &b, &lb, DMat4::IDENTITY, levels, &mut Progress::none()).unwrap().pairs, want);
     }
 }

@@ -182,7 +182,7 @@ proptest! {
         prop_assert_eq!(&got.pairs, &brute_force(&a2, DMat4::IDENTITY, &b2, DMat4::IDENTITY).pairs);
         let la = LevelTree::build(&a, 5, Split::Varying, Fit::Shrunk).unwrap();
         let lb = LevelTree::build(&b, 5, Split::Varying, Fit::Shrunk).unwrap();
-        prop_assert_eq!(&meshscope::collide::classic::collide(&a, &la, pose_a, &b, &lb, pose_b, 5).pairs, &got.pairs);
+        prop_assert_eq!(&meshscope::collide::classic::collide_with_progress(&a, &la, pose_a, &b, &lb, pose_b, 5, &mut Progress::none()).unwrap().pairs, &got.pairs);
     }
 
     #[test]

@@ -11,6 +11,7 @@ use libfuzzer_sys::fuzz_target;
 use meshscope::bvh::levels::{Fit, LevelTree, Split};
 use meshscope::bvh::Bvh;
 use meshscope::collide::{brute_force, bvtt, classic};
+use meshscope::Progress;
 use meshscope_fuzz::{mesh_of, oracle_pairs, pose, soup};
 
 fn run(u: &mut Unstructured) -> Result<()> {
@@ -33,7 +34,7 @@ fn run(u: &mut Unstructured) -> Result<()> {
         for fit in [Fit::Shrunk, Fit::Half] {
             let build = |m| LevelTree::build(m, levels, split, fit).expect("levels 0..=5 are valid");
             let (la, lb) = (build(&a), build(&b));
-            let c = classic::collide(&a, &la, pose_a, &b, &lb, pose_b, levels).pairs;
+            let c = classic::collide_with_progress(&a, &la, pose_a, &b, &lb, pose_b, levels, &mut Progress::none()).unwrap().pairs;
             assert_eq!(c, brute, "classic {split:?} {fit:?} L{levels} vs brute force");
         }
     }

@@ -37,7 +37,7 @@ fn setup(tree_a: &LevelTree, pose_a: DMat4, tree_b: &LevelTree, pose_b: DMat4, l
     (la, lb)
 }
 
-/// An upper bound on the exact tests of [`collide`] at `level`: the leaf-pair loop without its
+/// An upper bound on the exact tests of [`collide_with_progress`] at `level`: the leaf-pair loop without its
 /// triangle loops, Σ over overlapping leaf pairs of (A's triangles × B's), plus the leaf pairs.
 pub fn estimate(tree_a: &LevelTree, pose_a: DMat4, tree_b: &LevelTree, pose_b: DMat4, level: u32) -> f64 {
     let (la, lb) = setup(tree_a, pose_a, tree_b, pose_b, level);
@@ -57,23 +57,7 @@ pub fn estimate(tree_a: &LevelTree, pose_a: DMat4, tree_b: &LevelTree, pose_b: D
 const REPORT_EVERY: u64 = 1 << 16;
 
 /// All intersecting triangle pairs, by the 2012 leaf-box walk over the nodes of `level` (at
-/// most the shallower tree's depth).
-pub fn collide(
-    a: &Mesh,
-    tree_a: &LevelTree,
-    pose_a: DMat4,
-    b: &Mesh,
-    tree_b: &LevelTree,
-    pose_b: DMat4,
-    level: u32,
-) -> Collision {
-    match collide_with_progress(a, tree_a, pose_a, b, tree_b, pose_b, level, &mut Progress::none()) {
-        Ok(c) => c,
-        Err(_) => unreachable!("Progress::none never cancels"),
-    }
-}
-
-/// [`collide`], reporting [`ProgressStage::Colliding`] (the share of A's leaves done, and of the
+/// most the shallower tree's depth), reporting [`ProgressStage::Colliding`] (the share of A's leaves done, and of the
 /// current leaf's triangles) every [`REPORT_EVERY`] tests; `Err(Cancelled)` when the callback
 /// says stop.
 #[allow(clippy::too_many_arguments)]
@@ -166,7 +150,8 @@ mod tests {
             };
             let got =
                 collide_with_progress(&m, &tree, DMat4::IDENTITY, &m, &tree, pose, level, &mut Progress::new(&mut f));
-            let want = collide(&m, &tree, DMat4::IDENTITY, &m, &tree, pose, level);
+            let none = &mut Progress::none();
+            let want = collide_with_progress(&m, &tree, DMat4::IDENTITY, &m, &tree, pose, level, none).unwrap();
             assert!(!want.pairs.is_empty());
             assert_eq!(got.unwrap(), want);
             let work = want.stats.box_tests + want.stats.triangle_box_tests + want.stats.exact_tests;
