@@ -82,6 +82,56 @@ where
     items.into_iter().map(f).collect()
 }
 
+/// A flag for work running alongside the calling thread, which cannot hear the page's cancel
+/// (only the calling thread may call the JS progress callback): the calling thread raises it
+/// when its call is cancelled, the work polls it at its own progress points (`raised`) and
+/// says when it is over (`finish`), so a cancel never waits for work nobody will keep.
+#[derive(Default)]
+pub struct Halt {
+    raised: std::sync::atomic::AtomicBool,
+    finished: std::sync::atomic::AtomicBool,
+}
+
+impl Halt {
+    pub fn raise(&self) {
+        self.raised.store(true, std::sync::atomic::Ordering::Release);
+    }
+
+    pub fn raised(&self) -> bool {
+        self.raised.load(std::sync::atomic::Ordering::Acquire)
+    }
+
+    /// Called by the work when it is over (done or stopped).
+    pub fn finish(&self) {
+        self.finished.store(true, std::sync::atomic::Ordering::Release);
+    }
+
+    /// On the calling thread, until the work finished: asks `go_on` every millisecond (a
+    /// timed atomic wait in WASM, so the thread sleeps rather than spins) and raises the flag,
+    /// returning false, when it says stop. Only inside [`join`]'s first closure, with the work
+    /// in its second, on a pool of two threads or more (it must run elsewhere meanwhile).
+    pub fn watch(&self, mut go_on: impl FnMut() -> bool) -> bool {
+        while !self.finished.load(std::sync::atomic::Ordering::Acquire) {
+            if !go_on() {
+                self.raise();
+                return false;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        true
+    }
+}
+
+/// Whether this thread is one of the pool's workers (not the thread that called into the
+/// core): a panic here cannot reach the caller, which is blocked waiting for the work.
+pub fn in_pool() -> bool {
+    #[cfg(feature = "threads")]
+    if pooled() {
+        return rayon::current_thread_index().is_some();
+    }
+    false
+}
+
 /// `0..len` cut into consecutive ranges of `piece` (the last may be shorter): the fixed rule
 /// by which callers cut work for [`map`].
 pub fn ranges(len: usize, piece: usize) -> Vec<std::ops::Range<usize>> {
@@ -113,6 +163,38 @@ mod tests {
         let (a, b) = join(|| (std::thread::current().id(), 7), || (0..100u32).sum::<u32>());
         assert_eq!(a, (here, 7));
         assert_eq!(b, 4950);
+    }
+
+    #[test]
+    fn a_watch_that_is_told_to_stop_halts_the_work_alongside() {
+        let halt = Halt::default();
+        let mut asked = 0;
+        // The work runs until halted (after it, without the feature: then halted at once by
+        // the flag raised here, never by a watch that would wait for it forever).
+        let (watched, stopped) = join(
+            || {
+                if threads() < 2 {
+                    halt.raise();
+                    return false;
+                }
+                halt.watch(|| {
+                    asked += 1;
+                    asked < 3
+                })
+            },
+            || {
+                let mut spins = 0u64;
+                while !halt.raised() && spins < 1 << 40 {
+                    spins += 1;
+                    std::hint::spin_loop();
+                }
+                halt.finish();
+                halt.raised()
+            },
+        );
+        assert!(!watched, "the watch reports that it stopped the work");
+        assert!(stopped, "the work saw the flag");
+        assert!(threads() < 2 || asked == 3, "asked {asked} times");
     }
 
     #[test]

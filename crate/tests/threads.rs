@@ -7,7 +7,7 @@ use glam::DVec3;
 use meshscope::bvh::Bvh;
 use meshscope::collide;
 use meshscope::par::with_threads;
-use meshscope::progress::Progress;
+use meshscope::progress::{Progress, ProgressStage};
 use meshscope::testing::{load_model, models_dir};
 use meshscope::volume::sampled;
 use meshscope::schema::{BoundsOptions, CollideMethod};
@@ -84,5 +84,36 @@ fn collide_volume_and_coverage_are_the_same_on_one_thread_and_on_four() {
         assert_eq!(one.pairs.len(), want, "{fa} x {fb}");
         assert_eq!(one.built, 2, "both trees built by the query");
         assert!(one == four, "{fa} x {fb}: a result differs between one thread and four");
+    }
+}
+
+/// A cancel while both trees build at once stops both: A's (this thread) at its next report,
+/// B's (alongside, deaf to the page) at its next wave once A's side raised the halt. Cancelled
+/// at A's first report, and after A's tree is done while B's (the larger) still builds: neither
+/// tree is kept (B's finished and kept would make the next query build one), and the next
+/// query answers as usual.
+#[test]
+fn a_cancel_stops_both_trees_building_at_once() {
+    let Some(dir) = models_dir() else { return };
+    let read = |f: &str| std::fs::read(dir.join(f)).unwrap();
+    let none = || Progress::none();
+    for (fa, fb, after_a) in [("armadillo-100k.obj", "stanford-bunny.obj", false), ("suzanne.obj", "armadillo-100k.obj", true)] {
+        with_threads(2, || {
+            let mut ws = Workspace::new();
+            let a = ws.load_obj(fa, &read(fa), &mut none()).unwrap();
+            let b = ws.load_obj(fb, &read(fb), &mut none()).unwrap();
+            let mut a_done = false;
+            let mut stop = |stage: ProgressStage, x: f64| {
+                a_done |= stage == ProgressStage::BuildingTree && x >= 1.0;
+                match after_a {
+                    false => stage != ProgressStage::BuildingTree,
+                    true => !(a_done && stage == ProgressStage::BuildingTrees),
+                }
+            };
+            let r = ws.collide(a, b, CollideMethod::Bvtt, &mut Progress::new(&mut stop));
+            assert_eq!(r.err(), Some(meshscope::Error::Cancelled), "{fa} x {fb}");
+            let again = ws.collide(a, b, CollideMethod::Bvtt, &mut none()).unwrap();
+            assert_eq!(again.built, 2, "{fa} x {fb}: a tree of the cancelled query was kept");
+        });
     }
 }

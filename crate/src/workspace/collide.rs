@@ -183,8 +183,9 @@ pub(super) fn trees_for(x: &Shared, method: CollideMethod, progress: &mut Progre
 
 /// Both BVHs at once when a query needs two that are missing and there are threads to build
 /// them on: A's on this thread (it reports progress and can be cancelled), B's alongside (it
-/// cannot: it finishes, and is kept, even when A's build is cancelled). The same trees as two
-/// builds one after the other. (ms, trees built).
+/// cannot hear the page: it stops at its next wave when this thread raises the `Halt`, on a
+/// cancel of A's build or, once A's is done, while this thread watches for B's end). The same
+/// trees as two builds one after the other; a cancelled pair keeps neither. (ms, trees built).
 fn build_both(a: &Shared, b: &Shared, method: CollideMethod, progress: &mut Progress) -> Result<(f64, u32)> {
     let same = std::ptr::eq(&a.mesh, &b.mesh);
     if method != CollideMethod::Bvtt || same || a.cache.has_bvh() || b.cache.has_bvh() || crate::par::threads() < 2 {
@@ -192,9 +193,32 @@ fn build_both(a: &Shared, b: &Shared, method: CollideMethod, progress: &mut Prog
     }
     let t0 = now_ms();
     let mesh_b = &b.mesh;
-    let (ta, tb) = crate::par::join(|| Bvh::build_with_progress(&a.mesh, progress), || Bvh::build(mesh_b));
+    let halt = crate::par::Halt::default();
+    let (ta, tb) = crate::par::join(
+        || {
+            let ta = Bvh::build_with_progress(&a.mesh, progress).and_then(|t| {
+                let go_on = halt.watch(|| progress.report(ProgressStage::BuildingTrees, 0.25).is_ok());
+                if go_on {
+                    Ok(t)
+                } else {
+                    Err(Error::Cancelled)
+                }
+            });
+            if ta.is_err() {
+                halt.raise();
+            }
+            ta
+        },
+        || {
+            let mut go_on = |_: ProgressStage, _: f64| !halt.raised();
+            let tb = Bvh::build_with_progress(mesh_b, &mut Progress::new(&mut go_on));
+            halt.finish();
+            tb
+        },
+    );
+    let (ta, tb) = (ta?, tb?);
     b.cache.put_bvh(tb);
-    a.cache.put_bvh(ta?);
+    a.cache.put_bvh(ta);
     Ok((now_ms() - t0, 2))
 }
 
