@@ -39,7 +39,11 @@ export class App {
     panel.bind(this.scene);
     this.core.recovery = (recipe) => this.store.bytes(recipe);
     this.core.onRecipe((recipe) => this.store.recipeChanged(recipe));
-    this.core.onRestart((lost, message) => this.fail('core', new CoreError(message, 'crashed', undefined, lost)));
+    // The one report of a restart: the calls it failed (code `crashed`) are not shown again.
+    this.core.onRestart((lost, message) => {
+      this.panel.showError('core', message);
+      this.editor.lost(lost);
+    });
     this.gizmo = new Gizmo(viewer, {
       placement: (id) => this.scene.get(id)?.placement,
       bbox: (id) => this.scene.get(id)?.stats.bbox,
@@ -152,16 +156,21 @@ export class App {
     return files.map((f) => ({ name: f.name, blob: new Blob([f.bytes], { type: EXPORT_MIME[extension(f.name)] ?? 'application/octet-stream' }) }));
   }
 
-  /** For the crash-recovery test: makes the core panic. */
-  async debugPanic(message: string): Promise<void> {
+  /** For the crash-recovery tests: makes the core panic (`parallel`: on a pool worker). */
+  async debugPanic(message: string, parallel = false): Promise<void> {
     try {
-      await this.core.call('debugPanic', { message });
+      await this.core.call('debugPanic', { message, parallel });
     } catch (err) {
       this.fail('core', err);
     }
   }
 
   fail(name: string, err: unknown, card?: { element: HTMLElement }): void {
+    if (err instanceof CoreError && err.code === 'crashed') {
+      // The restart's own report (onRestart) says it, with what was lost.
+      card?.element.remove();
+      return;
+    }
     const message = err instanceof Error ? err.message : String(err);
     this.panel.showError(name, message, card);
     if (err instanceof CoreError) this.editor.lost(err.lost);

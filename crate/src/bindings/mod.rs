@@ -47,6 +47,30 @@ pub fn thread_pool_started() {
 
 static LAST_PANIC: Mutex<Option<String>> = Mutex::new(None);
 static PANIC_LOGGING: AtomicBool = AtomicBool::new(true);
+/// The page's `BroadcastChannel` for panics of pool workers (`setPanicChannel`).
+static PANIC_CHANNEL: Mutex<Option<String>> = Mutex::new(None);
+
+#[wasm_bindgen]
+extern "C" {
+    type BroadcastChannel;
+    #[wasm_bindgen(constructor, catch)]
+    fn new(name: &str) -> Result<BroadcastChannel, JsValue>;
+    #[wasm_bindgen(method, js_name = postMessage, catch)]
+    fn post_message(this: &BroadcastChannel, message: &JsValue) -> Result<(), JsValue>;
+    #[wasm_bindgen(method)]
+    fn close(this: &BroadcastChannel);
+}
+
+/// A panic in a pool worker traps that worker only, while the thread that called into the
+/// core waits in a join for work that never comes, so the worker never answers. Posted before
+/// the trap, the message reaches the page at once, and the page replaces the worker and its pool.
+fn tell_the_page(message: &str) {
+    let Some(name) = PANIC_CHANNEL.lock().ok().and_then(|c| c.clone()) else { return };
+    if let Ok(channel) = BroadcastChannel::new(&name) {
+        let _ = channel.post_message(&message.into());
+        channel.close();
+    }
+}
 
 #[wasm_bindgen(start)]
 pub fn start() {
@@ -54,8 +78,12 @@ pub fn start() {
         if PANIC_LOGGING.load(Ordering::Relaxed) {
             console_error_panic_hook::hook(info);
         }
+        let message = info.to_string().replace('\n', " ");
+        if crate::par::in_pool() {
+            tell_the_page(&message);
+        }
         if let Ok(mut last) = LAST_PANIC.lock() {
-            *last = Some(info.to_string().replace('\n', " "));
+            *last = Some(message);
         }
     }));
     // Gets the tree build and pair query compiled optimised before their first real use.
@@ -80,6 +108,25 @@ pub fn set_panic_logging(on: bool) {
 #[wasm_bindgen(js_name = debugPanic)]
 pub fn debug_panic(message: &str) {
     panic!("debugPanic: {message}");
+}
+
+/// Where a pool worker's panic is posted (a `BroadcastChannel` name the page listens on).
+#[wasm_bindgen(js_name = setPanicChannel)]
+pub fn set_panic_channel(name: &str) {
+    if let Ok(mut channel) = PANIC_CHANNEL.lock() {
+        *channel = Some(name.to_owned());
+    }
+}
+
+/// [`debug_panic`] inside a parallel section: on a pool worker in the threaded build (in
+/// order on this thread in the plain one), so the tests can prove that panic is reported too.
+#[wasm_bindgen(js_name = debugPanicParallel)]
+pub fn debug_panic_parallel(message: &str) {
+    crate::par::map(vec![false, true], |boom| {
+        if boom {
+            panic!("debugPanic: {message}");
+        }
+    });
 }
 
 /// Every default and limit of the core (`schema::DEFAULTS`).

@@ -22,6 +22,12 @@
 //   flight reject with code `crashed`; `onRestart` listeners hear what could not be rebuilt.
 //   A threaded core that panicked cannot reset its shared memory: its error reply carries the
 //   file bytes (`respawn`), and the trapping call rejects once a fresh worker replayed them.
+//   A panic on one of its pool workers never reaches the worker (it waits in a join for work
+//   that will not come): the panic hook posts it on a `BroadcastChannel` of this client's, and
+//   the client restarts at once, as if the worker had been ended.
+// - One report per restart: `onRestart` listeners hear every one (the worker reset its core
+//   after a panic, a fresh worker replayed the scene), exactly once; the calls it failed reject
+//   with code `crashed`, which their callers do not report again.
 
 import type { Call, Defaults, ErrorCode, Init, Method, Methods, NamedBytes, ProgressStage, Reply, SceneRecipe } from './protocol';
 
@@ -127,6 +133,8 @@ export class CoreClient {
   private readonly pages: Int32Array[] = [];
   private readonly freeSlots: number[] = [];
   private readonly channels = new Map<string, { running: boolean; waiting: Waiting | null }>();
+  /** Where the current worker's pool posts a panic (threaded cores only). */
+  private panics: BroadcastChannel | null = null;
   timeoutMs: number;
 
   constructor(options: ClientOptions = {}) {
@@ -139,6 +147,14 @@ export class CoreClient {
 
   /** Shares the cancel flags with the current worker and listens to it. */
   private attach(): void {
+    if (this.shared && this.spawn && typeof BroadcastChannel !== 'undefined') {
+      // Unique to this worker: a channel's name is shared by every tab of the origin.
+      const panics = new BroadcastChannel(`meshscope-panic-${Date.now()}-${Math.random().toString(36).slice(2)}`);
+      panics.onmessage = (event: MessageEvent<unknown>) => {
+        if (this.panics === panics) void this.restart(`internal error in the core (${String(event.data)})`);
+      };
+      this.panics = panics;
+    }
     if (this.shared) this.addPage();
     else this.worker.postMessage({ type: 'init', page: 0, cancelFlags: null } satisfies Init);
     this.worker.onmessage = (event: MessageEvent<Reply>) => this.receive(event.data);
@@ -164,10 +180,10 @@ export class CoreClient {
   }
 
   /** Ends the worker (if it is still there) and starts a fresh one that replays the last
-   * recipe before any other call runs; the calls in flight reject with code `crashed`.
-   * Resolves to the ids that could not be rebuilt. `notify` false: the caller reports the
-   * restart itself (a threaded panic's own call), so the listeners do not report it twice. */
-  restart(reason = 'the core worker was stopped', bytes?: ReplayBytes, notify = true): Promise<number[]> {
+   * recipe before any other call runs; the calls in flight reject with code `crashed`, and the
+   * listeners hear the restart once the replay is done. Resolves to the ids that could not be
+   * rebuilt. */
+  restart(reason = 'the core worker was stopped', bytes?: ReplayBytes): Promise<number[]> {
     if (!this.spawn) {
       this.failAll(reason);
       return Promise.resolve([]);
@@ -175,6 +191,8 @@ export class CoreClient {
     this.worker.onmessage = null;
     this.worker.onerror = null;
     this.worker.terminate?.();
+    this.panics?.close();
+    this.panics = null;
     const message = `${reason}; the core was restarted`;
     for (const seq of [...this.pending.keys()]) this.settle(seq)?.reject(new CoreError(message, 'crashed'));
     // The old worker took its slots with it: a fresh worker gets fresh pages.
@@ -198,9 +216,14 @@ export class CoreClient {
     this.restarting = replay;
     return replay.then((lost) => {
       if (this.restarting === replay) this.restarting = null;
-      if (notify) for (const f of this.restartListeners) f(lost, message);
+      this.restarted(lost, message);
       return lost;
     });
+  }
+
+  /** The one place a restart is reported. */
+  private restarted(lost: number[], message: string): void {
+    for (const f of this.restartListeners) f(lost, message);
   }
 
   private defaultsRead: Promise<Defaults> | null = null;
@@ -225,7 +248,8 @@ export class CoreClient {
     const flags = new Int32Array(new SharedArrayBuffer(PAGE * 4));
     this.pages.push(flags);
     for (let i = PAGE - 1; i >= 0; i--) this.freeSlots.push(page * PAGE + i);
-    this.worker.postMessage({ type: 'init', page, cancelFlags: flags } satisfies Init);
+    const panicChannel = page === 0 ? this.panics?.name : undefined;
+    this.worker.postMessage({ type: 'init', page, cancelFlags: flags, ...(panicChannel ? { panicChannel } : {}) } satisfies Init);
   }
 
   private flag(slot: number, value: 0 | 1): void {
@@ -353,9 +377,11 @@ export class CoreClient {
         this.settle(reply.seq);
         if (reply.respawn) {
           // The call fails once the fresh worker has the scene back, with what it lost.
-          void this.restart(reply.message, reply.respawn, false).then((lost) => p.reject(new CoreError(`${reply.message}; the core was restarted`, 'crashed', undefined, lost)));
+          void this.restart(reply.message, reply.respawn).then((lost) => p.reject(new CoreError(`${reply.message}; the core was restarted`, 'crashed', undefined, lost)));
           return;
         }
+        // The worker reset its core after a panic and replayed the scene itself.
+        if (reply.code === 'crashed') this.restarted(reply.lost ?? [], reply.message);
         p.reject(new CoreError(reply.message, reply.code, reply.line, reply.lost ?? []));
         return;
     }

@@ -6,7 +6,9 @@
 // JS, only what the core cannot rebuild by itself: the bytes of the loaded files (by id) and of
 // the material libraries. When a panic traps the instance it starts a fresh one and calls the
 // core's `replay(recipe, sources)`, which rebuilds every entry under its id; what cannot be
-// rebuilt is reported `lost` with the error (code `crashed`).
+// rebuilt is reported `lost` with the error (code `crashed`). A panic on a pool worker never
+// reaches this thread (it waits in a join): the core's panic hook posts it on the page's
+// `BroadcastChannel` (`panicChannel` in the first init), and the page replaces this worker.
 
 import type { SceneRecipe, Workspace } from '../wasm/meshscope.js';
 import { startCore, type Glue } from './start';
@@ -131,8 +133,9 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
       sources.free();
     }
   },
-  debugPanic({ message }) {
-    core.debugPanic(message);
+  debugPanic({ message, parallel }) {
+    if (parallel) core.debugPanicParallel(message);
+    else core.debugPanic(message);
     return [null, []];
   },
   debugBusy({ ms, silentMs }, ctx) {
@@ -229,6 +232,8 @@ self.onmessage = (event: MessageEvent<Call | Init>) => {
   const msg = event.data;
   if (msg.type === 'init') {
     flagPages[msg.page] = msg.cancelFlags;
+    const channel = msg.panicChannel;
+    if (channel) void ready.then(() => core.setPanicChannel(channel));
     return;
   }
   // Calls wait for the instance; once it is ready each runs to completion in arrival order.

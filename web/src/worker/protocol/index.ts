@@ -94,6 +94,8 @@ export interface Init {
   type: 'init';
   page: number;
   cancelFlags: Int32Array | null;
+  /** With the first page: the `BroadcastChannel` a pool worker's panic is posted on. */
+  panicChannel?: string;
 }
 
 /** Progress stages are the core's `ProgressStage`: each code is the label a bar shows. A reply

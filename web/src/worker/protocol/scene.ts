@@ -48,7 +48,8 @@ export interface SceneMethods {
     result: { lost: number[]; models: ModelInfo[] };
   };
   /** Panics inside the core on purpose (tests and the crash-recovery path). */
-  debugPanic: { args: { message: string }; result: null };
+  /** `parallel`: inside a parallel section (on a pool worker in the threaded core). */
+  debugPanic: { args: { message: string; parallel?: boolean }; result: null };
   /** Spins in the core until cancelled or `ms` pass, reporting progress after the first
    * `silentMs` (tests of cancel and of timeouts). */
   debugBusy: { args: { ms: number; silentMs?: number }; result: null };
