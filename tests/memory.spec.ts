@@ -12,6 +12,17 @@
 // else grew by ~0.5 KB a cycle. So the total less the snapshot's code stays within 10% of cycle
 // 1, and the total itself stops growing (the last 33 cycles add under 3% of cycle 1's). The
 // total with its code is printed: ~+20% at cycle 100, above the 10% goal.
+//
+// Whose code: new code objects between snapshots, each walked up its retainers to its function
+// (1 → 34 → 67 → 100: 714, 247, 86 KB), are machine code, deopt data and feedback
+// (InstructionStream, TrustedByteArray, ProtectedFixedArray, FeedbackVector) of the bundle's
+// functions: three.js's (updateMatrixWorld, computeBoundingSphere, applyMatrix4, render…) first,
+// then ours called once a cycle (recipeChanged, markSelected, uPlot's layout…) as they reach the
+// optimising tiers later; the function infos grow too, falling (+119, +83, +28: inner functions
+// compiled lazily). Nothing of ours makes code per cycle: the scripts (2) stay the same, so no
+// `new Function` or eval, and the closures stay at 7,730 ± 3, so no listener, chart or callback
+// kept per cycle. Checked below, so that stays true: the growth above the goal is V8 tiering up
+// the same functions, and the test keeps asserting the total less its code.
 
 import { expect, openApp as open, test } from './fixtures';
 import { torusObj } from './generate';
@@ -36,19 +47,24 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
     cdp.on('HeapProfiler.addHeapSnapshotChunk', on);
     await cdp.send('HeapProfiler.takeHeapSnapshot', { reportProgress: false });
     cdp.off('HeapProfiler.addHeapSnapshotChunk', on);
-    const snapshot = JSON.parse(chunks.join('')) as { snapshot: { meta: { node_fields: string[]; node_types: [string[]] } }; nodes: number[] };
+    const snapshot = JSON.parse(chunks.join('')) as { snapshot: { meta: { node_fields: string[]; node_types: [string[]] } }; nodes: number[]; strings: string[] };
     const fields = snapshot.snapshot.meta.node_fields;
     const types = snapshot.snapshot.meta.node_types[0];
     const [type, size] = [fields.indexOf('type'), fields.indexOf('self_size')];
+    const name = fields.indexOf('name');
     const skip = new Set(['code', 'native', 'synthetic', 'hidden']);
     let bytes = 0;
     let code = 0;
+    let closures = 0;
+    let scripts = 0;
     for (let i = 0; i < snapshot.nodes.length; i += fields.length) {
       const t = types[snapshot.nodes[i + type]!]!;
       if (!skip.has(t)) bytes += snapshot.nodes[i + size]!;
       if (t === 'code') code += snapshot.nodes[i + size]!;
+      if (t === 'closure') closures++;
+      if (snapshot.strings[snapshot.nodes[i + name]!] === 'system / Script') scripts++;
     }
-    return { bytes, code };
+    return { bytes, code, closures, scripts };
   };
   const obj = torusObj(48, 24);
   await page.evaluate(async (text) => {
@@ -103,6 +119,7 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   const pct = (a: number, b: number) => `${((b / a - 1) * 100).toFixed(1)}%`;
   console.log(
     `JS objects after cycles 1, 34, 67, 100: ${snaps.map((x) => x.bytes).join(', ')} bytes; compiled code ${snaps.map((x) => x.code).join(', ')}; ` +
+      `closures ${snaps.map((x) => x.closures).join(', ')}; scripts ${snaps.map((x) => x.scripts).join(', ')}; ` +
       `V8 heap in all ${totals.join(', ')} (${pct(total1, totalN)}); less its code ${rest1} → ${restN} (${pct(rest1, restN)})`,
   );
   const seconds = (Date.now() - started) / 1000;
@@ -118,5 +135,10 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   expect(heapN).toBeLessThanOrEqual(heap1 * 1.1);
   expect(restN).toBeLessThanOrEqual(rest1 * 1.1);
   if (totals.length > 2) expect(totalN - totals.at(-2)!).toBeLessThanOrEqual(total1 * 0.03);
+  // The code that grows is V8's for the same functions: no script made (new Function, eval),
+  // and fewer closures kept than one a cycle.
+  expect(snaps.at(-1)!.scripts, 'scripts').toBe(snaps[0]!.scripts);
+  expect(snaps[0]!.scripts, 'scripts found at all').toBeGreaterThan(0);
+  expect(snaps.at(-1)!.closures - snaps[0]!.closures, 'closures kept over the cycles').toBeLessThan(CYCLES - 1);
   expect(await page.evaluate(() => window.meshscope!.app.scene.models.length)).toBe(1);
 });
