@@ -20,6 +20,7 @@ const root = join(dirname(here), '..');
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
 const RUNS = Number(process.env.BENCH_RUNS ?? 15);
 const BLOCK = 5;
+const WARMUP_MS = Number(process.env.BENCH_WARMUP_MS ?? 1000);
 
 initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
 setPanicLogging(false);
@@ -82,7 +83,7 @@ if (!existsSync(models)) {
   process.exit(0);
 }
 
-console.log(`\nSelf-intersections (ms). First: one call in a fresh process; warm: ${RUNS} calls, tree cached (min / median; cpu min: process CPU time per call, the best of ${RUNS} blocks of ${BLOCK}).`);
+console.log(`\nSelf-intersections (ms). First: one call in a fresh process; warm: ${RUNS} calls after a warm-up of ${WARMUP_MS} ms, tree cached (min / median; cpu min: process CPU time per call, the best of ${RUNS} blocks of ${BLOCK}).`);
 console.log(`load average: ${loadavg().map((x) => x.toFixed(2)).join(' ')}`);
 console.log(
   'model'.padEnd(24),
@@ -105,7 +106,11 @@ for (const name of MODELS) {
   const child = spawnSync(process.execPath, [here, '--first', name], { encoding: 'utf8' });
   const first = JSON.parse(child.stdout);
   const { ws, id } = load(name);
-  const r0 = ws.selfIntersections(id); // tree build, and the code's tier-up
+  const r0 = ws.selfIntersections(id); // tree build
+  // V8 swaps a WASM function to its optimised code only between calls, and compiles it in the
+  // background: the first dozen or so calls can still run baseline code. Warm means both the tree
+  // cached and the code optimised, so call until WARMUP_MS have passed (and at least RUNS times).
+  for (let i = 0, t0 = performance.now(); i < RUNS || performance.now() - t0 < WARMUP_MS; i++) ws.selfIntersections(id);
   const warm = [];
   for (let i = 0; i < RUNS; i++) warm.push(ws.selfIntersections(id).ms);
   const ours = stats(warm);
