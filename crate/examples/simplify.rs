@@ -1,6 +1,7 @@
 //! Native timing/quality driver for the simplifier.
 //!
-//! `cargo run --release --example simplify -- FILE RATIO [OUT.obj] [--classic[=PASSES]] [--lock-border] [--max-error=E] [--trace]`
+//! `cargo run --release --example simplify -- FILE RATIO [OUT.obj] [--classic[=PASSES]] [--lock-border] [--max-error=E] [--fast] [--trace]`
+//! (`--fast`: the fast engine, `quality: "fast"`)
 //! prints the triangle counts, the stop reason, QEM's error estimate and the simplify time alone
 //! (best of a few runs; no I/O), and writes OUT.obj (with the mesh's `vt`/`vn`) for ../shared/tools/hausdorff.py.
 //! `--max-error=E` replaces the ratio by a bound E (relative to the bbox diagonal) and prints
@@ -25,6 +26,8 @@ fn main() {
         if let Some(rest) = f.strip_prefix("--classic") {
             options.method = Method::Classic;
             options.passes = rest.strip_prefix('=').map(|p| p.parse().expect("passes"));
+        } else if *f == "--fast" {
+            options.quality = simplify::SimplifyQuality::Fast;
         } else if *f == "--lock-border" {
             options.lock_border = true;
         } else if let Some(e) = f.strip_prefix("--max-error=") {

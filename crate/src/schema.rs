@@ -15,7 +15,7 @@ pub use crate::distance::Distance;
 pub use crate::error::ErrorCode;
 pub use crate::progress::ProgressStage;
 pub use crate::simplify::CurvePoint;
-pub use crate::simplify::{AttributeWeights, SimplifyMethod, SimplifyOptions, StopReason, Target};
+pub use crate::simplify::{AttributeWeights, SimplifyMethod, SimplifyOptions, SimplifyQuality, StopReason, Target};
 pub use crate::sphere::{BoundingSpheres, Sphere, SphereFit};
 pub use crate::stats::{BoxStats, MaterialStats, MeshStats, PartStats};
 pub use crate::volume::sampled::SampledVolume;
@@ -163,6 +163,7 @@ pub const LIMITS: Limits = Limits {
 pub const DEFAULTS: Defaults = Defaults {
     simplify: SimplifyOptions {
         method: SimplifyMethod::Qem,
+        quality: SimplifyQuality::Best,
         target: Target::ratio(0.1),
         lock_border: false,
         passes: None,

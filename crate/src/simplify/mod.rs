@@ -27,6 +27,7 @@ pub(crate) mod classic;
 mod collapse;
 mod curve;
 pub use curve::CurvePoint;
+mod fast;
 mod heap;
 mod qem;
 mod quadric;
@@ -100,6 +101,23 @@ pub enum SimplifyMethod {
 /// The engines' name for [`SimplifyMethod`].
 pub type Method = SimplifyMethod;
 
+/// Which qem engine runs: `Best` (the guarded heap/batched engine, `qem.rs`) or `Fast`
+/// (meshoptimizer's structure: f32 quadrics, sorted passes, one collapse per vertex per pass,
+/// `fast/`). A max-error target always runs `Best` (the bound is measured on its state).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Tsify)]
+#[tsify(missing_as_null)]
+#[serde(rename_all = "lowercase")]
+pub enum SimplifyQuality {
+    Fast,
+    Best,
+}
+
+impl Default for SimplifyQuality {
+    fn default() -> Self {
+        crate::schema::DEFAULTS.simplify.quality
+    }
+}
+
 /// When to stop. Every field is optional; the first one reached stops. `{}` (and
 /// `Target::default()`) is no target at all, which `simplify` refuses; the default *options*
 /// carry `schema::DEFAULTS.simplify.target`.
@@ -147,6 +165,8 @@ impl Default for AttributeWeights {
 #[tsify(missing_as_null)]
 pub struct SimplifyOptions {
     pub method: SimplifyMethod,
+    /// qem only: the engine (see [`SimplifyQuality`]).
+    pub quality: SimplifyQuality,
     pub target: Target,
     /// Freeze boundary and part-border vertices: they neither move nor go (qem).
     pub lock_border: bool,
@@ -288,6 +308,11 @@ pub fn simplify(mesh: &Mesh, options: &Options, progress: &mut Progress) -> Resu
                     "max normal change {}° is not in (0, 180]",
                     options.max_normal_change_deg
                 )));
+            }
+            if options.quality == SimplifyQuality::Fast && max_error.is_none() {
+                if let Some(count) = count {
+                    return fast::simplify(mesh, count, options, progress);
+                }
             }
             if max_error == options.target.max_error {
                 qem::simplify(mesh, count, options, progress)

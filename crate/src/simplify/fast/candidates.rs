@@ -1,0 +1,186 @@
+//! One pass's edge candidates: picked from the index buffer into a flat array, ranked by the
+//! merged quadric's error, and ordered by a counting sort on the error's top bits (no heap:
+//! the order only has to be about right, the pass's error goal does the rest).
+
+use super::adjacency::Adjacency;
+use super::kinds::{BORDER, LOCKED, MANIFOLD};
+use super::quadric::Quadric;
+use glam::Vec3;
+
+/// `from` goes into `to`; which of the two ways a picked edge goes is decided by [`rank`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Candidate {
+    pub(super) from: u32,
+    pub(super) to: u32,
+    pub(super) err: f32,
+    pub(super) way: Way,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Way {
+    /// `to` stays where it is (a half-edge collapse).
+    Onto,
+    /// Either end may stay: `rank` picks the cheaper (border edges).
+    Either,
+    /// `to` moves to the merged quadric's minimiser, or either end stays, whichever is
+    /// cheapest (two manifold vertices); `rank` leaves `Placed` or `Onto`.
+    Placed,
+}
+
+/// Whether `a`–`b` is a border edge (one triangle, or two of different regions) and, if so,
+/// how many triangles it has.
+fn border_edge(adj: &Adjacency, tris: &[[u32; 3]], region: &[u32], a: u32, b: u32) -> Option<u32> {
+    let (mut n, mut reg, mut mixed) = (0, u32::MAX, false);
+    for &t in adj.of(a) {
+        if tris[t as usize].contains(&b) {
+            let r = region[t as usize];
+            mixed |= n > 0 && r != reg;
+            reg = r;
+            n += 1;
+        }
+    }
+    (n == 1 || (n == 2 && mixed)).then_some(n)
+}
+
+/// Every edge the kinds let collapse, once: an interior edge (two triangles) from the
+/// direction with the lower vertex first; a border edge of one triangle as it comes.
+pub(super) fn pick(out: &mut Vec<Candidate>, tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency) {
+    out.clear();
+    for tri in tris {
+        for e in 0..3 {
+            let (a, b) = (tri[e], tri[(e + 1) % 3]);
+            let (ka, kb) = (kind[a as usize], kind[b as usize]);
+            if ka == LOCKED && kb == LOCKED {
+                continue;
+            }
+            if ka == MANIFOLD || kb == MANIFOLD {
+                // A manifold vertex's edges all have two triangles: each seen twice.
+                if a > b {
+                    continue;
+                }
+                let c = match (ka, kb) {
+                    (MANIFOLD, MANIFOLD) => Candidate { from: a, to: b, err: 0.0, way: Way::Placed },
+                    (MANIFOLD, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
+                    _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
+                };
+                out.push(c);
+                continue;
+            }
+            // Border or locked ends: only along a border edge.
+            match border_edge(adj, tris, region, a, b) {
+                Some(2) if a > b => continue,
+                Some(_) => {}
+                None => continue,
+            }
+            let c = match (ka, kb) {
+                (BORDER, BORDER) => Candidate { from: a, to: b, err: 0.0, way: Way::Either },
+                (BORDER, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
+                _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
+            };
+            out.push(c);
+        }
+    }
+}
+
+/// Where `c` puts `to` (its own position unless placed), and the error there.
+#[inline]
+pub(super) fn placement(c: &Candidate, pos: &[Vec3], quad: &[Quadric]) -> Vec3 {
+    match c.way {
+        Way::Placed => {
+            let q = quad[c.from as usize].sum(&quad[c.to as usize]);
+            let (pa, pb) = (pos[c.from as usize], pos[c.to as usize]);
+            q.minimize((pa + pb) * 0.5).unwrap_or(pb)
+        }
+        _ => pos[c.to as usize],
+    }
+}
+
+/// Each candidate's error and way: the cheaper end for `Either`; for `Placed` the minimiser
+/// when it beats both ends, else the cheaper end.
+pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric]) {
+    for c in cands.iter_mut() {
+        let q = quad[c.from as usize].sum(&quad[c.to as usize]);
+        let (pa, pb) = (pos[c.from as usize], pos[c.to as usize]);
+        let eb = q.error(pb);
+        if c.way == Way::Onto {
+            c.err = eb;
+            continue;
+        }
+        let ea = q.error(pa);
+        let (mut err, mut flip) = if ea < eb { (ea, true) } else { (eb, false) };
+        let mut placed = false;
+        if c.way == Way::Placed {
+            if let Some(p) = q.minimize((pa + pb) * 0.5) {
+                let ep = q.error(p);
+                if ep < err {
+                    (err, flip, placed) = (ep, false, true);
+                }
+            }
+        }
+        if flip {
+            std::mem::swap(&mut c.from, &mut c.to);
+        }
+        c.err = err;
+        c.way = if placed { Way::Placed } else { Way::Onto };
+    }
+}
+
+/// Bins of the counting sort: the error's top 12 bits after the sign (8 of exponent, 4 of
+/// mantissa), errors at or above 2^32 in the last bin.
+const BINS: usize = 2048 + 512;
+
+/// `order`: indices of `cands` by rising error (to 4 bits of mantissa; stable within a bin).
+pub(super) fn sort(order: &mut Vec<u32>, cands: &[Candidate]) {
+    let key = |c: &Candidate| ((c.err.to_bits() << 1) >> 20).min(BINS as u32 - 1) as usize;
+    let mut hist = [0u32; BINS];
+    for c in cands {
+        hist[key(c)] += 1;
+    }
+    let mut acc = 0;
+    for h in hist.iter_mut() {
+        let n = *h;
+        *h = acc;
+        acc += n;
+    }
+    order.clear();
+    order.resize(cands.len(), 0);
+    for (i, c) in cands.iter().enumerate() {
+        let k = key(c);
+        order[hist[k] as usize] = i as u32;
+        hist[k] += 1;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sort_orders_by_error_and_keeps_ties_in_order() {
+        let c = |err| Candidate { from: 0, to: 1, err, way: Way::Onto };
+        let cands = [c(3.0), c(0.0), c(1e-9), c(2.0), c(1e-9), c(f32::MAX), c(0.5)];
+        let mut order = Vec::new();
+        sort(&mut order, &cands);
+        assert_eq!(order, vec![1, 2, 4, 6, 3, 0, 5]);
+    }
+
+    #[test]
+    fn picks_each_edge_once_and_only_along_borders_between_border_vertices() {
+        // A square of two triangles plus its centre fan: 0..4 corners, 4 the centre.
+        let pos = vec![Vec3::new(0.0, 0.0, 0.0), Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y, Vec3::new(0.5, 0.5, 0.0)];
+        let tris = vec![[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]];
+        let region = vec![0; 4];
+        let mut adj = Adjacency::default();
+        adj.rebuild(5, &tris);
+        let kind = vec![BORDER, BORDER, BORDER, BORDER, MANIFOLD];
+        let mut out = Vec::new();
+        pick(&mut out, &tris, &region, &kind, &adj);
+        // Four boundary edges (either way) and four spokes (the centre goes onto a corner).
+        assert_eq!(out.len(), 8);
+        assert_eq!(out.iter().filter(|c| c.way == Way::Either).count(), 4);
+        assert!(out.iter().filter(|c| c.way == Way::Onto).all(|c| c.from == 4));
+        let quad = super::super::kinds::face_quadrics(&pos, &tris);
+        rank(&mut out, &pos, &quad);
+        assert!(out.iter().all(|c| c.way == Way::Onto && c.err == 0.0), "flat: every collapse is free");
+    }
+}

@@ -1,0 +1,214 @@
+//! One pass's collapses, cheapest first, each behind the guards. A collapse locks both its
+//! ends for the rest of the pass (one collapse per vertex per pass, as meshoptimizer), so a
+//! vertex's triangles now are its pass-start list through the pass's remap (`gather`): the
+//! guards are exact without rewriting any list, and the collapse itself is a remap entry, a
+//! position and a quadric.
+//!
+//! Guards: the link condition (the ends' common neighbours are exactly the edge's opposite
+//! vertices: no edge gets a third triangle), no triangle left with nothing around it, no
+//! duplicate triangle, and no moved triangle turning more than the normal limit or left with
+//! (near) zero area (meshoptimizer's flip check, with the best engine's limit).
+//!
+//! The pass stops at its triangle goal, or once the error passes 1.5× the error of the
+//! collapse the goal would need if none were locked (meshoptimizer's pass error bound: many
+//! cheap collapses are locked by their neighbours, later passes take them in order).
+
+use super::candidates::{placement, Candidate, Way};
+use super::work::Work;
+use crate::simplify::collapse::has_repeat;
+use crate::simplify::curve::ErrorCurve;
+use glam::Vec3;
+
+/// What a pass did.
+pub(super) struct PassDone {
+    pub(super) collapses: usize,
+    pub(super) removed: usize,
+}
+
+impl Work {
+    fn next_stamp(&mut self) -> u32 {
+        if self.stamp > u32::MAX - 4 {
+            self.mark.fill(0);
+            self.stamp = 0;
+        }
+        self.stamp += 2;
+        self.stamp - 1
+    }
+
+    /// Collapses in `order` until `goal` triangles are gone or the pass's error bound; every
+    /// collapse's error (a squared distance) raises `max_err` and samples `curve`.
+    pub(super) fn perform(
+        &mut self,
+        cands: &[Candidate],
+        order: &[u32],
+        goal: usize,
+        max_err: &mut f32,
+        curve: &mut ErrorCurve,
+    ) -> PassDone {
+        self.locked.fill(false);
+        let mut edge_goal = goal / 2;
+        let (mut removed, mut collapses) = (0, 0);
+        let live0 = self.live();
+        for &i in order {
+            if removed >= goal {
+                break;
+            }
+            let c = &cands[i as usize];
+            let error_goal = order.get(edge_goal).map_or(f32::MAX, |&j| 1.5 * cands[j as usize].err);
+            if c.err > error_goal && c.err > *max_err && removed > goal / 6 {
+                break;
+            }
+            if self.locked[c.from as usize] || self.locked[c.to as usize] {
+                continue;
+            }
+            let (p, out) = if c.way == Way::Placed {
+                // Snapped to the output's grid first, so the guards judge what is written.
+                let out = self.frame.outward(placement(c, &self.pos, &self.quad));
+                (self.frame.inward(out), out)
+            } else {
+                (self.pos[c.to as usize], self.out[c.to as usize])
+            };
+            match self.try_collapse(c.from, c.to, p, c.way == Way::Placed) {
+                Some(died) => {
+                    self.out[c.to as usize] = out;
+                    removed += died;
+                    collapses += 1;
+                    if c.err > *max_err {
+                        *max_err = c.err;
+                    }
+                    curve.sample(live0 - removed, f64::from(max_err.sqrt()));
+                }
+                // Not a collapse the goal can count on.
+                None => edge_goal += 1,
+            }
+        }
+        PassDone { collapses, removed }
+    }
+
+    /// The live triangles of `v` now: its pass-start list with this pass's remap applied (one
+    /// level: a vertex collapsed into is locked, so never collapses itself), dead ones left out.
+    /// Complete, because a vertex something collapsed into is locked: an unlocked one gained
+    /// no triangle.
+    fn gather(&self, v: u32, out: &mut Vec<[u32; 3]>) {
+        out.clear();
+        for &x in self.adj.of(v) {
+            let tri = self.tris[x as usize].map(|c| self.remap[c as usize]);
+            if !has_repeat(&tri) {
+                out.push(tri);
+            }
+        }
+    }
+
+    /// `f` into `t`, which moves to `p` if `moves`: the triangles that die, or `None` if a
+    /// guard refuses.
+    fn try_collapse(&mut self, f: u32, t: u32, p: Vec3, moves: bool) -> Option<usize> {
+        let mut ft = std::mem::take(&mut self.f_tris);
+        let mut tt = std::mem::take(&mut self.t_tris);
+        self.gather(f, &mut ft);
+        self.gather(t, &mut tt);
+        let died = self.allowed(f, t, p, moves, &ft, &tt);
+        if died.is_some() {
+            self.locked[f as usize] = true;
+            self.locked[t as usize] = true;
+            self.remap[f as usize] = t;
+            self.pos[t as usize] = p;
+            let qf = self.quad[f as usize];
+            self.quad[t as usize].add(&qf);
+        }
+        self.f_tris = ft;
+        self.t_tris = tt;
+        died
+    }
+
+    /// Every guard (see the module comment) on the live triangles `ft` of `f` and `tt` of `t`.
+    fn allowed(&mut self, f: u32, t: u32, p: Vec3, moves: bool, ft: &[[u32; 3]], tt: &[[u32; 3]]) -> Option<usize> {
+        let s = self.next_stamp();
+        let mark = &mut self.mark;
+        for tri in ft {
+            for &v in tri {
+                mark[v as usize] = s;
+            }
+        }
+        let (mut shared, mut common) = (0, 0);
+        let mut opp = [u32::MAX; 2];
+        let mut nopp = 0;
+        for tri in tt {
+            if tri.contains(&f) {
+                shared += 1;
+                let o = tri[0] ^ tri[1] ^ tri[2] ^ f ^ t;
+                if !opp[..nopp.min(2)].contains(&o) {
+                    if nopp < 2 {
+                        opp[nopp] = o;
+                    }
+                    nopp += 1;
+                }
+            }
+            for &v in tri {
+                if v != f && v != t && mark[v as usize] == s {
+                    mark[v as usize] = s + 1;
+                    common += 1;
+                }
+            }
+        }
+        if shared == 0 || common != nopp || ft.len() + tt.len() == 2 * shared {
+            return None;
+        }
+        // [f, o1, o2] and [t, o1, o2] would become the same triangle.
+        if nopp == 2 {
+            let pair =
+                |tri: &[u32; 3], other: u32| !tri.contains(&other) && tri.contains(&opp[0]) && tri.contains(&opp[1]);
+            if ft.iter().any(|x| pair(x, t)) && tt.iter().any(|x| pair(x, f)) {
+                return None;
+            }
+        }
+        for &tri in ft {
+            if !tri.contains(&t) && !self.move_ok(tri, f, p) {
+                return None;
+            }
+        }
+        if moves {
+            for &tri in tt {
+                if !tri.contains(&f) && !self.move_ok(tri, t, p) {
+                    return None;
+                }
+            }
+        }
+        Some(shared)
+    }
+
+    /// May triangle `tri` have its corner `v` moved to `p`?
+    #[inline]
+    fn move_ok(&self, tri: [u32; 3], v: u32, p: Vec3) -> bool {
+        // The other two corners in cyclic order: [v, a, b] keeps its normal's sign.
+        let (a, b) = if tri[0] == v {
+            (tri[1], tri[2])
+        } else if tri[1] == v {
+            (tri[2], tri[0])
+        } else {
+            (tri[0], tri[1])
+        };
+        let (a, b, o) = (self.pos[a as usize], self.pos[b as usize], self.pos[v as usize]);
+        let (pa, pb) = (a - p, b - p);
+        let n_new = pa.cross(pb);
+        let n_old = (a - o).cross(b - o);
+        let nn = n_new.length_squared();
+        let (la, lb, lab) = (pa.length_squared(), pb.length_squared(), (b - a).length_squared());
+        let l = if la > lb { la } else { lb };
+        let longest = if l > lab { l } else { lab };
+        // (Near) zero area: sin of the widest angle under 1e-5 (f32 noise is ~1e-7).
+        if nn.is_nan() || nn <= 1e-10 * longest * longest {
+            return false;
+        }
+        let no = n_old.length_squared();
+        if no == 0.0 {
+            return true;
+        }
+        let d = n_old.dot(n_new);
+        let c2 = self.cos_limit * self.cos_limit * no * nn;
+        if self.cos_limit >= 0.0 {
+            d >= 0.0 && d * d >= c2
+        } else {
+            d >= 0.0 || d * d <= c2
+        }
+    }
+}

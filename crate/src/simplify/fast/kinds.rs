@@ -1,0 +1,179 @@
+//! Vertex kinds, classified once before the first pass, and the quadrics they start with.
+//!
+//! - *Manifold*: inside one region (every edge has two triangles of the same region). It may
+//!   go into any neighbour.
+//! - *Border*: on exactly two border edges (a boundary edge: one triangle; or a region border:
+//!   two triangles of different regions, where regions are parts, or finer ones holding UV
+//!   seams, normal creases and material borders: `attributes::regions`) and nothing else. It
+//!   goes only along a border edge, into a border or locked vertex, so borders keep their line
+//!   and regions never merge (meshoptimizer's border and seam kinds in one: our positions are
+//!   welded, the seam is a region border).
+//! - *Locked*: border corners, non-manifold vertices, vertices where regions meet at a point,
+//!   every border vertex with `lock_border`, the vertices the caller locks. Never moves or goes.
+//!
+//! A collapse never changes a vertex's kind: what it could change (a border's line, a region's
+//! extent) the rules above keep.
+
+use super::adjacency::Adjacency;
+use super::quadric::Quadric;
+use glam::Vec3;
+
+pub(super) const MANIFOLD: u8 = 0;
+pub(super) const BORDER: u8 = 1;
+pub(super) const LOCKED: u8 = 2;
+
+/// Penalty-plane weight for border edges, times |edge|² (as the best engine's `state.rs`).
+const BORDER_WEIGHT: f32 = 10.0;
+
+/// Each vertex's quadric: the planes of its triangles, weighted by their areas.
+pub(super) fn face_quadrics(pos: &[Vec3], tris: &[[u32; 3]]) -> Vec<Quadric> {
+    let mut quad = vec![Quadric::default(); pos.len()];
+    for tri in tris {
+        let [a, b, c] = tri.map(|v| pos[v as usize]);
+        let n = (b - a).cross(c - a);
+        let len = n.length();
+        if len > 0.0 {
+            let u = n / len;
+            let q = Quadric::plane(u, -u.dot(a), len * 0.5);
+            for &v in tri {
+                quad[v as usize].add(&q);
+            }
+        }
+    }
+    quad
+}
+
+/// Kinds (see the module comment) of every vertex, and the border penalty planes added to
+/// `quad`: through each border edge, perpendicular to its triangle.
+pub(super) fn classify(
+    pos: &[Vec3],
+    tris: &[[u32; 3]],
+    region: &[u32],
+    adj: &Adjacency,
+    quad: &mut [Quadric],
+    lock_border: bool,
+) -> Vec<u8> {
+    let nv = pos.len();
+    let mut kind = vec![MANIFOLD; nv];
+    // Per neighbour of the vertex at hand (valid where `mark` is that vertex): triangles
+    // shared, the first and the second of them.
+    let mut tally = vec![0u32; nv];
+    let mut first = vec![0u32; nv];
+    let mut second = vec![0u32; nv];
+    let mut mark = vec![u32::MAX; nv];
+    let mut ring: Vec<u32> = Vec::with_capacity(32);
+    for a in 0..nv as u32 {
+        ring.clear();
+        let mut reg = u32::MAX;
+        let mut multi = false;
+        for &t in adj.of(a) {
+            let r = region[t as usize];
+            multi |= reg != u32::MAX && r != reg;
+            reg = r;
+            for v in tris[t as usize] {
+                if v == a {
+                    continue;
+                }
+                let u = v as usize;
+                if mark[u] != a {
+                    mark[u] = a;
+                    tally[u] = 1;
+                    first[u] = t;
+                    ring.push(v);
+                } else {
+                    tally[u] += 1;
+                    second[u] = t;
+                }
+            }
+        }
+        let mut complex = false;
+        let mut borders = 0;
+        for &b in &ring {
+            let u = b as usize;
+            let border = match tally[u] {
+                1 => true,
+                2 => region[first[u] as usize] != region[second[u] as usize],
+                _ => {
+                    complex = true;
+                    false
+                }
+            };
+            if border {
+                borders += 1;
+                // Each border edge's planes once, from its higher end.
+                if b < a {
+                    border_plane(pos, tris, quad, a, b, first[u]);
+                    if tally[u] == 2 {
+                        border_plane(pos, tris, quad, a, b, second[u]);
+                    }
+                }
+            }
+        }
+        kind[a as usize] = if complex || (borders == 0 && multi) {
+            LOCKED
+        } else if borders == 0 {
+            MANIFOLD
+        } else if borders == 2 && !lock_border {
+            BORDER
+        } else {
+            LOCKED
+        };
+    }
+    kind
+}
+
+fn border_plane(pos: &[Vec3], tris: &[[u32; 3]], quad: &mut [Quadric], a: u32, b: u32, t: u32) {
+    let [p, q, r] = tris[t as usize].map(|v| pos[v as usize]);
+    let n = (q - p).cross(r - p);
+    let (pa, pb) = (pos[a as usize], pos[b as usize]);
+    let dir = pb - pa;
+    let m = dir.cross(n).normalize_or_zero();
+    if m != Vec3::ZERO {
+        let plane = Quadric::plane(m, -m.dot(pa), BORDER_WEIGHT * dir.length_squared());
+        quad[a as usize].add(&plane);
+        quad[b as usize].add(&plane);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 3×3-vertex grid: two triangles per square.
+    fn grid3() -> (Vec<Vec3>, Vec<[u32; 3]>) {
+        let pos = (0..9).map(|i| Vec3::new((i % 3) as f32, (i / 3) as f32, 0.0)).collect();
+        let mut tris = Vec::new();
+        for y in 0..2 {
+            for x in 0..2 {
+                let v = y * 3 + x;
+                tris.push([v, v + 1, v + 4]);
+                tris.push([v, v + 4, v + 3]);
+            }
+        }
+        (pos, tris)
+    }
+
+    #[test]
+    fn the_centre_is_manifold_the_sides_border_the_corners_too_and_regions_hold() {
+        let (pos, tris) = grid3();
+        let mut adj = Adjacency::default();
+        adj.rebuild(pos.len(), &tris);
+        let mut quad = face_quadrics(&pos, &tris);
+        let one = vec![0; tris.len()];
+        let k = classify(&pos, &tris, &one, &adj, &mut quad, false);
+        // Every grid corner is on two boundary edges: a border vertex that slides.
+        assert_eq!(k, vec![BORDER, BORDER, BORDER, BORDER, MANIFOLD, BORDER, BORDER, BORDER, BORDER]);
+        assert!(quad[1].eval(Vec3::new(1.0, 0.5, 0.0)) > 0.0, "the penalty plane holds the boundary");
+        assert_eq!(quad[4].eval(Vec3::new(1.3, 0.7, 0.0)), 0.0, "inside: only the face planes");
+        let mut quad = face_quadrics(&pos, &tris);
+        let locked = classify(&pos, &tris, &one, &adj, &mut quad, true);
+        assert_eq!(locked.iter().filter(|&&k| k == LOCKED).count(), 8);
+        // The left column of squares another region: the middle column's vertices turn border,
+        // the centre included, and where the seam meets the boundary is a corner.
+        let halves: Vec<u32> = (0..tris.len()).map(|t| u32::from((t / 2) % 2 == 1)).collect();
+        let mut quad = face_quadrics(&pos, &tris);
+        let k = classify(&pos, &tris, &halves, &adj, &mut quad, false);
+        assert_eq!((k[1], k[4], k[7]), (LOCKED, BORDER, LOCKED));
+        assert_eq!((k[3], k[5]), (BORDER, BORDER));
+    }
+}

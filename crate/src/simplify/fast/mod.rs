@@ -1,0 +1,100 @@
+//! The fast engine (`quality: "fast"`): edge collapse structured the way meshoptimizer's
+//! simplifier is, our own code.
+//!
+//! Once: positions rescaled into [-1, 1]³, f32 area-weighted quadrics with border penalty
+//! planes, vertex kinds (`kinds.rs`). Then passes, each over flat arrays with nothing
+//! allocated once the first has sized them: the vertex → triangle CSR rebuilt from the index
+//! buffer (`adjacency.rs`), every collapsible edge picked into one array, ranked by its merged
+//! quadric and counting-sorted by error (`candidates.rs`), then collapsed greedily, one per
+//! vertex per pass, behind exact guards (`collapse.rs`); a remap folds the
+//! pass into the index buffer (`work.rs`). Compaction, attributes and materials at the end as
+//! in the best engine (`collapse::compact`, `attributes.rs`).
+//!
+//! What differs from meshoptimizer: two manifold ends are placed at the merged quadric's
+//! minimiser when it beats both ends (meshoptimizer keeps one end), the link condition and the
+//! duplicate guard (a closed mesh stays closed and manifold), and the normal limit is the
+//! caller's. A max-error target is not held here: `simplify` runs the best engine for it.
+
+mod adjacency;
+mod candidates;
+mod collapse;
+mod kinds;
+mod quadric;
+mod work;
+
+use super::attributes;
+use super::collapse::{compact, has_repeat};
+use super::curve::ErrorCurve;
+use super::{stop, Method, Options, Simplified, StopReason};
+use crate::error::Result;
+use crate::mesh::Mesh;
+use crate::progress::{Progress, ProgressStage};
+use candidates::Candidate;
+use work::Work;
+
+/// Simplifies `mesh` to `count` triangles (the count target; `simplify` sends max-error
+/// targets to the best engine).
+pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &mut Progress) -> Result<Simplified> {
+    let n_in = mesh.triangles().len();
+    let live_in = mesh.triangles().iter().filter(|t| !has_repeat(t)).count();
+    let finish = |out: Mesh, stop: StopReason, collapses: usize, max_err: f64, curve| Simplified {
+        method: Method::Qem,
+        triangles_in: n_in,
+        triangles_out: out.triangles().len(),
+        vertices_out: out.positions().len(),
+        mesh: out,
+        collapses,
+        stop,
+        max_error_estimate: max_err,
+        measured_error: None,
+        stages: Vec::new(),
+        curve,
+    };
+    if count >= live_in {
+        let alive: Vec<bool> = mesh.triangles().iter().map(|t| !has_repeat(t)).collect();
+        let out = compact(mesh, mesh.positions(), mesh.triangles(), &alive);
+        return Ok(finish(out, stop::AT_OR_ABOVE_INPUT, 0, 0.0, Vec::new()));
+    }
+    progress.report(ProgressStage::Quadrics, 0.0)?;
+    let regions = attributes::regions(mesh, options.permissive);
+    let region = regions.as_deref().unwrap_or(mesh.triangle_parts());
+    let locked = options.locked_vertices.as_deref().unwrap_or(&[]);
+    let mut w = Work::new(mesh, region, options.lock_border, locked, options.max_normal_change_deg);
+    let diag_in = mesh.bbox().diagonal() * w.frame.scale;
+    let nv = mesh.positions().len();
+    let mut curve = ErrorCurve::new(live_in);
+    let mut cands: Vec<Candidate> = Vec::new();
+    let mut order: Vec<u32> = Vec::new();
+    let (mut max_err, mut collapses) = (0f32, 0usize);
+    let span = (live_in - count) as f64;
+    let mut first = true;
+    let reason = loop {
+        let live = w.live();
+        if live <= count {
+            break stop::TARGET_REACHED;
+        }
+        progress.report(ProgressStage::Collapsing, (live_in - live) as f64 / span)?;
+        if !first {
+            w.adj.rebuild(nv, &w.tris);
+        }
+        first = false;
+        candidates::pick(&mut cands, &w.tris, &w.region, &w.kind, &w.adj);
+        if cands.is_empty() {
+            break stop::GUARDS;
+        }
+        candidates::rank(&mut cands, &w.pos, &w.quad);
+        candidates::sort(&mut order, &cands);
+        let done = w.perform(&cands, &order, live - count, &mut max_err, &mut curve);
+        if done.collapses == 0 {
+            break stop::GUARDS;
+        }
+        collapses += done.collapses;
+        w.compact();
+        debug_assert_eq!(w.live(), live - done.removed);
+    };
+    progress.report(ProgressStage::Compacting, 1.0)?;
+    let err = f64::from(max_err.sqrt());
+    let curve = curve.finish(w.live(), err, diag_in);
+    let estimate = if diag_in > 0.0 { err / diag_in } else { 0.0 };
+    Ok(finish(w.to_mesh(mesh), reason, collapses, estimate, curve))
+}

@@ -1,0 +1,163 @@
+//! What the fast engine works on: positions rescaled into [-1, 1]³ about the bbox centre (a
+//! power-of-two scale, so the output keeps every unmoved vertex bit for bit), f32 quadrics,
+//! kinds, and the index buffer of the live triangles, with each slot's original triangle and
+//! region. Passes read it through `candidates.rs`, change it through `collapse.rs`, and
+//! `compact` folds each pass's remap into the buffer.
+
+use super::adjacency::Adjacency;
+use super::kinds::{classify, face_quadrics};
+use super::quadric::Quadric;
+use crate::mesh::{Aabb, Mesh};
+use crate::simplify::collapse::{compact, has_repeat};
+use glam::{DVec3, Vec3};
+
+/// Model units ↔ the engine's: `(p − centre) · scale`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Frame {
+    centre: DVec3,
+    pub(super) scale: f64,
+}
+
+impl Frame {
+    pub(super) fn of(bbox: &Aabb) -> Frame {
+        if bbox.is_empty() {
+            return Frame { centre: DVec3::ZERO, scale: 1.0 };
+        }
+        let half = (bbox.max.as_dvec3() - bbox.min.as_dvec3()).max_element() * 0.5;
+        let scale = if half > 0.0 { (-half.log2().ceil()).exp2() } else { 1.0 };
+        Frame { centre: bbox.center(), scale }
+    }
+
+    pub(super) fn inward(&self, p: Vec3) -> Vec3 {
+        ((p.as_dvec3() - self.centre) * self.scale).as_vec3()
+    }
+
+    pub(super) fn outward(&self, x: Vec3) -> Vec3 {
+        (x.as_dvec3() / self.scale + self.centre).as_vec3()
+    }
+}
+
+pub(super) struct Work {
+    pub(super) frame: Frame,
+    pub(super) pos: Vec<Vec3>,
+    /// Positions in model units, as the output will have them.
+    pub(super) out: Vec<Vec3>,
+    pub(super) quad: Vec<Quadric>,
+    pub(super) kind: Vec<u8>,
+    /// The live triangles (slots), their original ids and regions.
+    pub(super) tris: Vec<[u32; 3]>,
+    pub(super) tri_id: Vec<u32>,
+    pub(super) region: Vec<u32>,
+    pub(super) adj: Adjacency,
+    /// Where a pass sent each vertex (itself if nowhere).
+    pub(super) remap: Vec<u32>,
+    /// Vertices a collapse of this pass moved, removed or collapsed into.
+    pub(super) locked: Vec<bool>,
+    /// Scratch for the guards: the live triangles of a collapse's two ends.
+    pub(super) f_tris: Vec<[u32; 3]>,
+    pub(super) t_tris: Vec<[u32; 3]>,
+    pub(super) mark: Vec<u32>,
+    pub(super) stamp: u32,
+    /// cos of the largest turn a triangle's normal may take in one collapse.
+    pub(super) cos_limit: f32,
+}
+
+impl Work {
+    /// `region` per triangle (parts, or finer: `attributes::regions`); `locked` vertex ids.
+    pub(super) fn new(
+        mesh: &Mesh,
+        region: &[u32],
+        lock_border: bool,
+        locked: &[u32],
+        max_normal_change_deg: f64,
+    ) -> Work {
+        let frame = Frame::of(&mesh.bbox());
+        let nv = mesh.positions().len();
+        let pos: Vec<Vec3> = mesh.positions().iter().map(|&p| frame.inward(p)).collect();
+        let (mut tris, mut tri_id, mut reg) = (Vec::new(), Vec::new(), Vec::new());
+        for (t, tri) in mesh.triangles().iter().enumerate() {
+            if !has_repeat(tri) {
+                tris.push(*tri);
+                tri_id.push(t as u32);
+                reg.push(region[t]);
+            }
+        }
+        let mut adj = Adjacency::default();
+        adj.rebuild(nv, &tris);
+        let mut quad = face_quadrics(&pos, &tris);
+        let mut kind = classify(&pos, &tris, &reg, &adj, &mut quad, lock_border);
+        for &v in locked {
+            kind[v as usize] = super::kinds::LOCKED;
+        }
+        Work {
+            frame,
+            pos,
+            out: mesh.positions().to_vec(),
+            quad,
+            kind,
+            tris,
+            tri_id,
+            region: reg,
+            adj,
+            remap: (0..nv as u32).collect(),
+            locked: vec![false; nv],
+            f_tris: Vec::with_capacity(32),
+            t_tris: Vec::with_capacity(32),
+            mark: vec![0; nv],
+            stamp: 0,
+            cos_limit: max_normal_change_deg.to_radians().cos().min(1.0 - 1e-6) as f32,
+        }
+    }
+
+    /// Live triangles.
+    pub(super) fn live(&self) -> usize {
+        self.tris.len()
+    }
+
+    /// Folds the pass's remap into the index buffer: triangles that lost a corner go, the
+    /// rest keep their order.
+    pub(super) fn compact(&mut self) {
+        let mut w = 0;
+        for i in 0..self.tris.len() {
+            let tri = self.tris[i].map(|v| self.remap[v as usize]);
+            if has_repeat(&tri) {
+                continue;
+            }
+            self.tris[w] = tri;
+            self.tri_id[w] = self.tri_id[i];
+            self.region[w] = self.region[i];
+            w += 1;
+        }
+        self.tris.truncate(w);
+        self.tri_id.truncate(w);
+        self.region.truncate(w);
+    }
+
+    /// The simplified mesh: live triangles in the input's order, compacted.
+    pub(super) fn to_mesh(&self, mesh: &Mesh) -> Mesh {
+        let mut tris = mesh.triangles().to_vec();
+        let mut alive = vec![false; tris.len()];
+        for (slot, &t) in self.tri_id.iter().enumerate() {
+            tris[t as usize] = self.tris[slot];
+            alive[t as usize] = true;
+        }
+        compact(mesh, &self.out, &tris, &alive)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_frame_is_a_power_of_two_about_the_centre_and_round_trips() {
+        let b = Aabb::new(Vec3::new(1e9, -3e9, 5.0), Vec3::new(3e9, 1e9, 7.0));
+        let f = Frame::of(&b);
+        assert_eq!(f.scale.log2().fract(), 0.0);
+        assert!(f.scale * 2e9 <= 1.0 && f.scale * 2e9 > 0.5, "{}", f.scale);
+        for p in [b.min, b.max] {
+            assert!(f.inward(p).abs().max_element() <= 1.0);
+            assert_eq!(f.outward(f.inward(p)), p);
+        }
+    }
+}
