@@ -34,7 +34,7 @@
 //!   subtrees one call each: after a few calls each kernel runs optimised.
 
 use super::{Bvh, Node, MAX_DEPTH, MAX_LEAF, SAH_DEPTH};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::par;
 use crate::progress::{Progress, ProgressStage};
@@ -137,8 +137,20 @@ impl Bvh {
     }
 
     /// [`Bvh::build`], reporting stage [`STAGE`] and honouring cancellation (a cancelled build
-    /// returns `Error::Cancelled` and keeps nothing).
+    /// returns `Error::Cancelled` and keeps nothing). The callback is asked between passes and
+    /// waves (a wave's pieces run on the pool, which cannot call it).
     pub fn build_with_progress(mesh: &Mesh, progress: &mut Progress) -> Result<Bvh> {
+        Self::build_stoppable(mesh, progress, None)
+    }
+
+    /// [`Bvh::build`] on a thread that cannot hear the page (alongside another build): stops
+    /// with `Error::Cancelled` once `halt` is raised, within a subtree task of every piece.
+    pub fn build_unless_halted(mesh: &Mesh, halt: &par::Halt) -> Result<Bvh> {
+        let mut go_on = |_: ProgressStage, _: f64| !halt.raised();
+        Self::build_stoppable(mesh, &mut Progress::new(&mut go_on), Some(halt))
+    }
+
+    fn build_stoppable(mesh: &Mesh, progress: &mut Progress, halt: Option<&par::Halt>) -> Result<Bvh> {
         let n = mesh.triangles().len();
         if n == 0 {
             return Ok(Bvh::default());
@@ -196,7 +208,11 @@ impl Bvh {
                 (ids_rest, corners_rest) = (rest, crest);
                 work.push((&tasks[range.clone()], ids_piece, corners_piece));
             }
-            let built = par::map(work, |(tasks, ids, corners)| build_piece(mesh, morton, tasks, ids, corners));
+            let built = par::map(work, |(tasks, ids, corners)| build_piece(mesh, morton, tasks, ids, corners, halt));
+            // A halted piece stopped part-way: never merged.
+            if halt.is_some_and(par::Halt::raised) {
+                return Err(Error::Cancelled);
+            }
             let mut triangles = 0;
             for piece in built {
                 piece.merge_into(&mut nodes);
@@ -266,8 +282,16 @@ impl Piece {
 }
 
 /// Builds the subtrees of some consecutive tasks (`ids` and `corners` are their triangles'
-/// part of the order): nothing shared with other pieces but the mesh.
-fn build_piece(mesh: &Mesh, morton: bool, tasks: &[Task], ids: &mut [u32], corners: &mut [[Vec3; 3]]) -> Piece {
+/// part of the order): nothing shared with other pieces but the mesh. Stops before its next
+/// task once `halt` is raised (the piece is then incomplete: the caller drops it).
+fn build_piece(
+    mesh: &Mesh,
+    morton: bool,
+    tasks: &[Task],
+    ids: &mut [u32],
+    corners: &mut [[Vec3; 3]],
+    halt: Option<&par::Halt>,
+) -> Piece {
     let (pos, tris) = (mesh.positions(), mesh.triangles());
     let offset = tasks[0].start as usize;
     let triangles = ids.len();
@@ -276,6 +300,9 @@ fn build_piece(mesh: &Mesh, morton: bool, tasks: &[Task], ids: &mut [u32], corne
     let mut stack: Vec<Task> = Vec::with_capacity(2 * MAX_DEPTH + 2);
     let mut sweep = Sweep::new();
     for task in tasks {
+        if halt.is_some_and(par::Halt::raised) {
+            break;
+        }
         let (s, e) = (task.start as usize - offset, task.end as usize - offset);
         run.clear();
         make_prims(pos, tris, &ids[s..e], &mut run);
@@ -869,5 +896,22 @@ mod tests {
         let r = Bvh::build_with_progress(&m, &mut Progress::new(&mut stop));
         assert!(matches!(r, Err(Error::Cancelled)));
         assert!(calls > 2);
+    }
+
+    #[test]
+    fn a_raised_halt_stops_a_build_and_its_pieces() {
+        let mut rng = Rng(12);
+        let m = random_soup(&mut rng, 20_000, 0.5);
+        let halt = par::Halt::default();
+        assert_eq!(Bvh::build_unless_halted(&m, &halt).unwrap().nodes(), Bvh::build(&m).nodes());
+        halt.raise();
+        assert!(matches!(Bvh::build_unless_halted(&m, &halt), Err(Error::Cancelled)));
+        // A piece stops before its next task: nothing built.
+        let tasks = [Task { node: 0, start: 0, end: 3, depth: 0, bb: BoxA::EMPTY, cb: BoxA::EMPTY }];
+        let (mut ids, mut corners) = ((0..3).collect::<Vec<u32>>(), vec![[Vec3::ZERO; 3]; 3]);
+        let piece = build_piece(&m, false, &tasks, &mut ids, &mut corners, Some(&halt));
+        assert!(piece.roots.is_empty() && piece.nodes.is_empty());
+        let piece = build_piece(&m, false, &tasks, &mut ids, &mut corners, None);
+        assert_eq!(piece.roots.len(), 1);
     }
 }

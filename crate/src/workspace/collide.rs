@@ -183,7 +183,7 @@ pub(super) fn trees_for(x: &Shared, method: CollideMethod, progress: &mut Progre
 
 /// Both BVHs at once when a query needs two that are missing and there are threads to build
 /// them on: A's on this thread (it reports progress and can be cancelled), B's alongside (it
-/// cannot hear the page: it stops at its next wave when this thread raises the `Halt`, on a
+/// cannot hear the page: it stops within a subtree task when this thread raises the `Halt`, on a
 /// cancel of A's build or, once A's is done, while this thread watches for B's end). The same
 /// trees as two builds one after the other; a cancelled pair keeps neither. (ms, trees built).
 fn build_both(a: &Shared, b: &Shared, method: CollideMethod, progress: &mut Progress) -> Result<(f64, u32)> {
@@ -210,8 +210,7 @@ fn build_both(a: &Shared, b: &Shared, method: CollideMethod, progress: &mut Prog
             ta
         },
         || {
-            let mut go_on = |_: ProgressStage, _: f64| !halt.raised();
-            let tb = Bvh::build_with_progress(mesh_b, &mut Progress::new(&mut go_on));
+            let tb = Bvh::build_unless_halted(mesh_b, &halt);
             halt.finish();
             tb
         },
