@@ -127,6 +127,8 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
     `memory: ${CYCLES} cycles in ${seconds.toFixed(1)} s; WASM ${wasm1} → ${wasmN} bytes (${pct(wasm1, wasmN)}); ` +
       `JS objects ${heap1} → ${heapN} bytes (${pct(heap1, heapN)}); cache ${first[0]!.cache} bytes after each cycle`,
   );
+  const grew = rest.flatMap((r, i) => (r.wasm > (rest[i - 1]?.wasm ?? wasm1) ? [`cycle ${i + 2}: ${r.wasm}`] : []));
+  console.log(`WASM memory grew after cycle 1 at: ${grew.join(', ') || 'never'}`);
   // The collide really ran against something: the moved-in torus overlaps the kept one.
   expect(first[0]!.pairs).toBeGreaterThan(0);
   // Removing a model frees what it held: the caches after every cycle as after the first.
