@@ -1,4 +1,4 @@
-// Simplification: our WASM core (qem, the default) against meshoptimizer 1.3's
+// Simplification: our WASM core's two qem engines (`quality: "best"` and `"fast"`) against meshoptimizer 1.3's
 // `MeshoptSimplifier.simplify` with its `Prune` flag (as its docs recommend), same process, same
 // input arrays (our welded positions and triangle indices), at 10% and 1% of the triangles.
 // Both warm (a first run of each is thrown away), then the minimum of BENCH_RUNS runs each,
@@ -46,23 +46,26 @@ function objText(positions, indices) {
 
 const pct = (x) => (x * 100).toFixed(3);
 
-console.log(`Simplify, minimum of ${RUNS} warm runs — meshscope qem vs meshoptimizer 1.3 simplify + Prune (same input arrays, same process)`);
-console.log('speed: their ms / ours (above 1: ours is faster); error: two-sided sampled surface distance to the input, % of its bbox diagonal (same code for both)');
+console.log(`Simplify, minimum of ${RUNS} warm runs — meshscope qem (best, fast) vs meshoptimizer 1.3 simplify + Prune (same input arrays, same process)`);
+console.log('speed: their ms / ours (above 1: ours is faster); error: two-sided sampled surface distance to the input, % of its bbox diagonal (same code for all)');
 console.log(
   [
     'file'.padEnd(20),
     'target'.padStart(6),
     'tris in'.padStart(8),
-    'ours'.padStart(7),
+    'best'.padStart(6),
+    'fast'.padStart(6),
+    'theirs'.padStart(6),
+    'ms best'.padStart(8),
+    'fast'.padStart(6),
     'theirs'.padStart(7),
-    'ms ours'.padStart(9),
-    'ms theirs'.padStart(10),
-    'speed'.padStart(7),
-    'Mtri/s ours'.padStart(12),
+    'speed best'.padStart(11),
+    'fast'.padStart(6),
+    'max best'.padStart(9),
+    'fast'.padStart(6),
     'theirs'.padStart(7),
-    'max ours'.padStart(9),
-    'theirs'.padStart(7),
-    'mean ours'.padStart(10),
+    'mean best'.padStart(10),
+    'fast'.padStart(6),
     'theirs'.padStart(7),
   ].join(' '),
 );
@@ -82,45 +85,52 @@ for (const file of FILES) {
     // Ours: a level per run, `ms` the simplification alone; theirs: the same arrays, the same
     // triangle count, no error limit. Run 0 of each warms up the JIT and the allocator.
     const targetIndices = Math.round(ratio * n) * 3;
-    const oursMs = [];
-    const theirsMs = [];
-    let ours = null;
+    const ms = { best: [], fast: [], theirs: [] };
+    const ours = { best: null, fast: null };
     let out = null;
     for (let i = 0; i <= RUNS; i++) {
-      const r = ws.simplify(id, { method: 'qem', target: { ratio } });
-      if (i > 0) oursMs.push(r.ms);
-      if (ours) ws.purge(ours.id);
-      ours = r;
+      // Interleaved, so a busy machine slows all three alike; run 0 of each warms up.
+      for (const quality of ['best', 'fast']) {
+        const r = ws.simplify(id, { method: 'qem', quality, target: { ratio } });
+        if (i > 0) ms[quality].push(r.ms);
+        if (ours[quality]) ws.purge(ours[quality].id);
+        ours[quality] = r;
+      }
       const t0 = performance.now();
       const [idx] = MeshoptSimplifier.simplify(indices, positions, 3, targetIndices, 1.0, ['Prune']);
       const dt = performance.now() - t0;
-      if (i > 0) theirsMs.push(dt);
+      if (i > 0) ms.theirs.push(dt);
       out = idx;
     }
     const theirsId = ws.loadObj(`${file} (meshoptimizer)`, Buffer.from(objText(positions, out))).id;
     const theirs = ws.surfaceDistance(id, theirsId);
     const theirsTris = out.length / 3;
     ws.purge(theirsId);
-    ws.purge(ours.id);
-    const [mo, mt] = [Math.min(...oursMs), Math.min(...theirsMs)];
+    const [mb, mf, mt] = [ms.best, ms.fast, ms.theirs].map((m) => Math.min(...m));
+    const { best, fast } = ours;
     console.log(
       [
         file.padEnd(20),
         `${ratio * 100}%`.padStart(6),
         String(n).padStart(8),
-        String(ours.trianglesOut).padStart(7),
-        String(theirsTris).padStart(7),
-        mo.toFixed(1).padStart(9),
-        mt.toFixed(1).padStart(10),
-        `${(mt / mo).toFixed(2)}×`.padStart(7),
-        (n / mo / 1e3).toFixed(2).padStart(12),
-        (n / mt / 1e3).toFixed(2).padStart(7),
-        pct(ours.error.max).padStart(9),
+        String(best.trianglesOut).padStart(6),
+        String(fast.trianglesOut).padStart(6),
+        String(theirsTris).padStart(6),
+        mb.toFixed(1).padStart(8),
+        mf.toFixed(1).padStart(6),
+        mt.toFixed(1).padStart(7),
+        `${(mt / mb).toFixed(2)}×`.padStart(11),
+        `${(mt / mf).toFixed(2)}×`.padStart(6),
+        pct(best.error.max).padStart(9),
+        pct(fast.error.max).padStart(6),
         pct(theirs.max).padStart(7),
-        pct(ours.error.mean).padStart(10),
+        pct(best.error.mean).padStart(10),
+        pct(fast.error.mean).padStart(6),
         pct(theirs.mean).padStart(7),
       ].join(' '),
     );
+    ws.purge(best.id);
+    ws.purge(fast.id);
   }
   ws.free();
 }

@@ -1,5 +1,5 @@
 // meshscope simplify IN -o OUT.obj|.stl|.ply|.glb [--ratio R | --triangles N | --max-error E | --max-error-abs E]
-//                    [--method qem|classic] [--passes K] [--lock-border] [--json]
+//                    [--method qem|classic] [--quality fast|best] [--passes K] [--lock-border] [--json]
 //                    [--permissive] [--no-prune] [--uv-weight W] [--normal-weight W] [--repeat N]
 //
 // Options the flags leave out are the core's defaults (`core.defaults().simplify`). With
@@ -12,13 +12,15 @@ import { coreDefaults, fmt, formatOf, guard, loadCore, loadModel, parseArgs, rep
 export const usage = [
   '  meshscope simplify IN -o OUT [--ratio R | --triangles N | --max-error E] [--method qem|classic] [--passes K] [--lock-border] [--json]',
   '            [--max-error-abs E] [--permissive] [--no-prune] [--uv-weight W] [--normal-weight W] [--repeat N]',
+  '            [--quality fast|best]',
   '                                  edge-collapse simplification to OUT (.obj, .stl, .ply, .glb by extension): qem (default) or the 2012 classic passes;',
   '                                  --ratio of the input triangles (0..1), --max-error relative to the bbox diagonal (qem),',
   '                                  --max-error-abs in model units (qem); --permissive collapses across UV seams and',
   '                                  material borders, --no-prune keeps small disconnected parts, --uv-weight and',
   '                                  --normal-weight weigh attribute error (qem); --repeat N: N runs in one process,',
   '                                  ms the fastest, firstMs the first; combined targets stop at the first reached;',
-  '                                  --passes K: exactly K classic passes',
+  '                                  --quality: the qem engine, best (the guarded heap) or fast (meshoptimizer-style',
+  '                                  passes; a max-error target runs best); --passes K: exactly K classic passes',
   '                                  (classic without it runs passes until the target); --lock-border freezes borders (qem);',
   '                                  the error printed is the two-sided surface distance to IN',
 ].join('\n');
@@ -35,6 +37,7 @@ export const SPEC = {
   'normal-weight': 'number',
   repeat: 'int',
   method: ['qem', 'classic'],
+  quality: ['fast', 'best'],
   passes: 'int',
   'lock-border': 'flag',
   json: 'flag',
@@ -59,7 +62,7 @@ export function optionsFrom(o, d) {
     if (!(o['max-error-abs'] >= 0)) throw new UsageError(`simplify: --max-error-abs must be ≥ 0, got '${o['max-error-abs']}'`);
     target.maxErrorAbsolute = o['max-error-abs'];
   }
-  const qemOnly = ['permissive', 'no-prune', 'uv-weight', 'normal-weight'].filter((k) => o[k] !== undefined);
+  const qemOnly = ['permissive', 'no-prune', 'uv-weight', 'normal-weight', 'quality'].filter((k) => o[k] !== undefined);
   if (method === 'classic' && qemOnly.length > 0) throw new UsageError(`simplify: --${qemOnly[0]} applies to --method qem only`);
   for (const k of ['uv-weight', 'normal-weight']) {
     if (o[k] !== undefined && !(o[k] >= 0)) throw new UsageError(`simplify: --${k} must be ≥ 0, got '${o[k]}'`);
@@ -75,6 +78,7 @@ export function optionsFrom(o, d) {
   const options = { method, target };
   if (o['lock-border']) options.lockBorder = true;
   if (o.passes !== undefined) options.passes = o.passes;
+  if (o.quality !== undefined) options.quality = o.quality;
   if (o.permissive) options.permissive = true;
   if (o['no-prune']) options.prune = false;
   const w = d.simplify.attributeWeights;

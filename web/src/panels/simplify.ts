@@ -61,6 +61,13 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
     h('option', { value: 'qem', selected: startMethod === 'qem' }, 'qem (quadrics, guarded)'),
     h('option', { value: 'classic', selected: startMethod === 'classic' }, 'classic (2012 passes)'),
   );
+  const startQuality = given(start.quality, 'simplify.quality');
+  const quality = h(
+    'select',
+    { 'data-field': 'quality', 'aria-label': 'Quality', title: 'The qem engine: best (guarded heap, lowest error) or fast (meshoptimizer-style passes); a max-error target runs best' },
+    h('option', { value: 'best', selected: startQuality === 'best' }, 'best'),
+    h('option', { value: 'fast', selected: startQuality === 'fast' }, 'fast'),
+  );
   const kind = h(
     'select',
     { 'data-field': 'target-kind', 'aria-label': 'Target' },
@@ -102,6 +109,7 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
     { 'data-simplify': 'body' },
     subject,
     field('Method', method),
+    field('Quality (qem)', quality),
     field('Target', kind),
     rowRatio,
     rowTris,
@@ -298,6 +306,7 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
     const m = method.value as 'qem' | 'classic';
     if (forPass) return { method: 'classic', passes: 1, target: {} };
     const o: SimplifyOptions = { method: m, lockBorder: lock.checked, target: {} };
+    if (m === 'qem') o.quality = quality.value as 'fast' | 'best';
     switch (kind.value as TargetKind) {
       case 'percent': {
         const r = Number(ratio.value) / 100;

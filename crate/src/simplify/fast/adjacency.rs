@@ -12,6 +12,7 @@ pub(super) struct Adjacency {
 
 impl Adjacency {
     /// The lists of `indices` over `nv` vertices; the arrays keep their capacity across passes.
+    #[inline(never)]
     pub(super) fn rebuild(&mut self, nv: usize, indices: &[[u32; 3]]) {
         self.offsets.clear();
         self.offsets.resize(nv + 1, 0);

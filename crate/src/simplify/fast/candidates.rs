@@ -22,8 +22,8 @@ pub(super) enum Way {
     Onto,
     /// Either end may stay: `rank` picks the cheaper (border edges).
     Either,
-    /// `to` moves to the merged quadric's minimiser, or either end stays, whichever is
-    /// cheapest (two manifold vertices); `rank` leaves `Placed` or `Onto`.
+    /// Two manifold ends: `rank` puts the cheaper end in `to`, and the collapse moves `to` to
+    /// the merged quadric's minimiser where that is cheaper still (`placement`).
     Placed,
 }
 
@@ -44,6 +44,7 @@ fn border_edge(adj: &Adjacency, tris: &[[u32; 3]], region: &[u32], a: u32, b: u3
 
 /// Every edge the kinds let collapse, once: an interior edge (two triangles) from the
 /// direction with the lower vertex first; a border edge of one triangle as it comes.
+#[inline(never)]
 pub(super) fn pick(out: &mut Vec<Candidate>, tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency) {
     out.clear();
     for tri in tris {
@@ -82,46 +83,49 @@ pub(super) fn pick(out: &mut Vec<Candidate>, tris: &[[u32; 3]], region: &[u32], 
     }
 }
 
-/// Where `c` puts `to` (its own position unless placed), and the error there.
+/// Where `c` puts `to`: for `Placed`, the merged quadric's minimiser when it is cheaper than
+/// `to`'s own position (and then `true`), else `to`'s position.
 #[inline]
-pub(super) fn placement(c: &Candidate, pos: &[Vec3], quad: &[Quadric]) -> Vec3 {
-    match c.way {
-        Way::Placed => {
-            let q = quad[c.from as usize].sum(&quad[c.to as usize]);
-            let (pa, pb) = (pos[c.from as usize], pos[c.to as usize]);
-            q.minimize((pa + pb) * 0.5).unwrap_or(pb)
-        }
-        _ => pos[c.to as usize],
-    }
-}
-
-/// Each candidate's error and way: the cheaper end for `Either`; for `Placed` the minimiser
-/// when it beats both ends, else the cheaper end.
-pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric]) {
-    for c in cands.iter_mut() {
+pub(super) fn placement(c: &Candidate, pos: &[Vec3], quad: &[Quadric]) -> (Vec3, bool) {
+    let pb = pos[c.to as usize];
+    if c.way == Way::Placed {
         let q = quad[c.from as usize].sum(&quad[c.to as usize]);
-        let (pa, pb) = (pos[c.from as usize], pos[c.to as usize]);
-        let eb = q.error(pb);
-        if c.way == Way::Onto {
-            c.err = eb;
-            continue;
-        }
-        let ea = q.error(pa);
-        let (mut err, mut flip) = if ea < eb { (ea, true) } else { (eb, false) };
-        let mut placed = false;
-        if c.way == Way::Placed {
-            if let Some(p) = q.minimize((pa + pb) * 0.5) {
-                let ep = q.error(p);
-                if ep < err {
-                    (err, flip, placed) = (ep, false, true);
-                }
+        if let Some(p) = q.minimize((pos[c.from as usize] + pb) * 0.5) {
+            if q.eval(p) < q.eval(pb) {
+                return (p, true);
             }
         }
-        if flip {
-            std::mem::swap(&mut c.from, &mut c.to);
+    }
+    (pb, false)
+}
+
+/// Each candidate's error with `to` kept where it is, and for `Either` and `Placed` the
+/// cheaper way round. (Placement is left to the collapse: far fewer are made than ranked, and
+/// the minimiser only lowers an error the order already accepted.) `own` is scratch: each
+/// vertex's quadric at its own position, so a way costs one evaluation.
+#[inline(never)]
+pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric], own: &mut Vec<f32>) {
+    own.clear();
+    own.extend(quad.iter().zip(pos).map(|(q, &p)| q.eval(p)));
+    for c in cands.iter_mut() {
+        let (f, t) = (c.from as usize, c.to as usize);
+        let w = quad[f].w + quad[t].w;
+        let inv = if w > 0.0 { 1.0 / w } else { 0.0 };
+        let onto = quad[f].eval(pos[t]) + own[t];
+        if c.way == Way::Onto {
+            c.err = onto * inv;
+            continue;
         }
-        c.err = err;
-        c.way = if placed { Way::Placed } else { Way::Onto };
+        let back = quad[t].eval(pos[f]) + own[f];
+        if back < onto {
+            std::mem::swap(&mut c.from, &mut c.to);
+            c.err = back * inv;
+        } else {
+            c.err = onto * inv;
+        }
+        if c.way == Way::Either {
+            c.way = Way::Onto;
+        }
     }
 }
 
@@ -130,6 +134,7 @@ pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric]) {
 const BINS: usize = 2048 + 512;
 
 /// `order`: indices of `cands` by rising error (to 4 bits of mantissa; stable within a bin).
+#[inline(never)]
 pub(super) fn sort(order: &mut Vec<u32>, cands: &[Candidate]) {
     let key = |c: &Candidate| ((c.err.to_bits() << 1) >> 20).min(BINS as u32 - 1) as usize;
     let mut hist = [0u32; BINS];
@@ -180,7 +185,7 @@ mod tests {
         assert_eq!(out.iter().filter(|c| c.way == Way::Either).count(), 4);
         assert!(out.iter().filter(|c| c.way == Way::Onto).all(|c| c.from == 4));
         let quad = super::super::kinds::face_quadrics(&pos, &tris);
-        rank(&mut out, &pos, &quad);
+        rank(&mut out, &pos, &quad, &mut Vec::new());
         assert!(out.iter().all(|c| c.way == Way::Onto && c.err == 0.0), "flat: every collapse is free");
     }
 }

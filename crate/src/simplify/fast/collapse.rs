@@ -13,7 +13,7 @@
 //! collapse the goal would need if none were locked (meshoptimizer's pass error bound: many
 //! cheap collapses are locked by their neighbours, later passes take them in order).
 
-use super::candidates::{placement, Candidate, Way};
+use super::candidates::{placement, Candidate};
 use super::work::Work;
 use crate::simplify::collapse::has_repeat;
 use crate::simplify::curve::ErrorCurve;
@@ -37,6 +37,7 @@ impl Work {
 
     /// Collapses in `order` until `goal` triangles are gone or the pass's error bound; every
     /// collapse's error (a squared distance) raises `max_err` and samples `curve`.
+    #[inline(never)]
     pub(super) fn perform(
         &mut self,
         cands: &[Candidate],
@@ -49,26 +50,27 @@ impl Work {
         let mut edge_goal = goal / 2;
         let (mut removed, mut collapses) = (0, 0);
         let live0 = self.live();
+        let goal_err = |edge_goal: usize| order.get(edge_goal).map_or(f32::MAX, |&j| 1.5 * cands[j as usize].err);
+        let mut error_goal = goal_err(edge_goal);
         for &i in order {
             if removed >= goal {
                 break;
             }
             let c = &cands[i as usize];
-            let error_goal = order.get(edge_goal).map_or(f32::MAX, |&j| 1.5 * cands[j as usize].err);
             if c.err > error_goal && c.err > *max_err && removed > goal / 6 {
                 break;
             }
             if self.locked[c.from as usize] || self.locked[c.to as usize] {
                 continue;
             }
-            let (p, out) = if c.way == Way::Placed {
+            let (mut p, moves) = placement(c, &self.pos, &self.quad);
+            let mut out = self.out[c.to as usize];
+            if moves {
                 // Snapped to the output's grid first, so the guards judge what is written.
-                let out = self.frame.outward(placement(c, &self.pos, &self.quad));
-                (self.frame.inward(out), out)
-            } else {
-                (self.pos[c.to as usize], self.out[c.to as usize])
-            };
-            match self.try_collapse(c.from, c.to, p, c.way == Way::Placed) {
+                out = self.frame.outward(p);
+                p = self.frame.inward(out);
+            }
+            match self.try_collapse(c.from, c.to, p, moves) {
                 Some(died) => {
                     self.out[c.to as usize] = out;
                     removed += died;
@@ -79,7 +81,10 @@ impl Work {
                     curve.sample(live0 - removed, f64::from(max_err.sqrt()));
                 }
                 // Not a collapse the goal can count on.
-                None => edge_goal += 1,
+                None => {
+                    edge_goal += 1;
+                    error_goal = goal_err(edge_goal);
+                }
             }
         }
         PassDone { collapses, removed }

@@ -26,6 +26,7 @@ pub(super) const LOCKED: u8 = 2;
 const BORDER_WEIGHT: f32 = 10.0;
 
 /// Each vertex's quadric: the planes of its triangles, weighted by their areas.
+#[inline(never)]
 pub(super) fn face_quadrics(pos: &[Vec3], tris: &[[u32; 3]]) -> Vec<Quadric> {
     let mut quad = vec![Quadric::default(); pos.len()];
     for tri in tris {
@@ -45,6 +46,7 @@ pub(super) fn face_quadrics(pos: &[Vec3], tris: &[[u32; 3]]) -> Vec<Quadric> {
 
 /// Kinds (see the module comment) of every vertex, and the border penalty planes added to
 /// `quad`: through each border edge, perpendicular to its triangle.
+#[inline(never)]
 pub(super) fn classify(
     pos: &[Vec3],
     tris: &[[u32; 3]],

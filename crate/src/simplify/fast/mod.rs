@@ -10,8 +10,9 @@
 //! pass into the index buffer (`work.rs`). Compaction, attributes and materials at the end as
 //! in the best engine (`collapse::compact`, `attributes.rs`).
 //!
-//! What differs from meshoptimizer: two manifold ends are placed at the merged quadric's
-//! minimiser when it beats both ends (meshoptimizer keeps one end), the link condition and the
+//! What differs from meshoptimizer: the rank is the merged quadric at the kept end (not the
+//! removed end's alone), a collapse of two manifold ends places the kept one at the merged
+//! quadric's minimiser when that is cheaper (meshoptimizer keeps the end), the link condition and the
 //! duplicate guard (a closed mesh stays closed and manifold), and the normal limit is the
 //! caller's. A max-error target is not held here: `simplify` runs the best engine for it.
 
@@ -60,11 +61,12 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
     let region = regions.as_deref().unwrap_or(mesh.triangle_parts());
     let locked = options.locked_vertices.as_deref().unwrap_or(&[]);
     let mut w = Work::new(mesh, region, options.lock_border, locked, options.max_normal_change_deg);
-    let diag_in = mesh.bbox().diagonal() * w.frame.scale;
+    let diag_in = w.diag_in;
     let nv = mesh.positions().len();
     let mut curve = ErrorCurve::new(live_in);
     let mut cands: Vec<Candidate> = Vec::new();
     let mut order: Vec<u32> = Vec::new();
+    let mut own: Vec<f32> = Vec::new();
     let (mut max_err, mut collapses) = (0f32, 0usize);
     let span = (live_in - count) as f64;
     let mut first = true;
@@ -82,7 +84,7 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
         if cands.is_empty() {
             break stop::GUARDS;
         }
-        candidates::rank(&mut cands, &w.pos, &w.quad);
+        candidates::rank(&mut cands, &w.pos, &w.quad, &mut own);
         candidates::sort(&mut order, &cands);
         let done = w.perform(&cands, &order, live - count, &mut max_err, &mut curve);
         if done.collapses == 0 {

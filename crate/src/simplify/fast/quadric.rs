@@ -72,6 +72,7 @@ impl Quadric {
 
     /// Q(p) over the weight: a weighted mean squared distance to the merged planes.
     #[inline]
+    #[cfg(test)]
     pub(super) fn error(&self, p: Vec3) -> f32 {
         if self.w > 0.0 {
             self.eval(p) / self.w

@@ -39,6 +39,8 @@ impl Frame {
 
 pub(super) struct Work {
     pub(super) frame: Frame,
+    /// The input's bbox diagonal, in the engine's units.
+    pub(super) diag_in: f64,
     pub(super) pos: Vec<Vec3>,
     /// Positions in model units, as the output will have them.
     pub(super) out: Vec<Vec3>,
@@ -64,6 +66,7 @@ pub(super) struct Work {
 
 impl Work {
     /// `region` per triangle (parts, or finer: `attributes::regions`); `locked` vertex ids.
+    #[inline(never)]
     pub(super) fn new(
         mesh: &Mesh,
         region: &[u32],
@@ -71,7 +74,8 @@ impl Work {
         locked: &[u32],
         max_normal_change_deg: f64,
     ) -> Work {
-        let frame = Frame::of(&mesh.bbox());
+        let bbox = mesh.bbox();
+        let frame = Frame::of(&bbox);
         let nv = mesh.positions().len();
         let pos: Vec<Vec3> = mesh.positions().iter().map(|&p| frame.inward(p)).collect();
         let (mut tris, mut tri_id, mut reg) = (Vec::new(), Vec::new(), Vec::new());
@@ -90,6 +94,7 @@ impl Work {
             kind[v as usize] = super::kinds::LOCKED;
         }
         Work {
+            diag_in: bbox.diagonal() * frame.scale,
             frame,
             pos,
             out: mesh.positions().to_vec(),
@@ -116,6 +121,7 @@ impl Work {
 
     /// Folds the pass's remap into the index buffer: triangles that lost a corner go, the
     /// rest keep their order.
+    #[inline(never)]
     pub(super) fn compact(&mut self) {
         let mut w = 0;
         for i in 0..self.tris.len() {
@@ -134,6 +140,7 @@ impl Work {
     }
 
     /// The simplified mesh: live triangles in the input's order, compacted.
+    #[inline(never)]
     pub(super) fn to_mesh(&self, mesh: &Mesh) -> Mesh {
         let mut tris = mesh.triangles().to_vec();
         let mut alive = vec![false; tris.len()];
