@@ -380,6 +380,52 @@ mod tests {
         assert!(!both(&p, &t([2., 0., -1.], [2., -1., 0.], [3., -1., -1.])));
     }
 
+    /// Coplanar pairs that meet only where edges cross: no corner of either lies in the other
+    /// (a hexagram), and two needles crossing away from all their corners. Only the proper
+    /// crossings of the 2D segment test find these.
+    #[test]
+    fn coplanar_pairs_meeting_only_where_edges_cross() {
+        let up = t([0., 0., 0.], [6., 0., 0.], [3., 6., 0.]);
+        let down = t([0., 4., 0.], [3., -2., 0.], [6., 4., 0.]);
+        assert!(both(&up, &down));
+        // The same hexagram in the tilted plane z = x + y (every projection a proper triangle).
+        let tilt = |x: &[DVec3; 3]| x.map(|p| DVec3::new(p.x, p.y, p.x + p.y));
+        assert!(both(&tilt(&up), &tilt(&down)));
+        // Moved apart within the plane: disjoint.
+        assert!(!both(&up, &scaled(&down, 1.0, DVec3::new(9., 0., 0.))));
+        let n1 = t([-1., 0., 0.], [1., 0., 0.], [0.5, 0., 0.]);
+        let n2 = t([0.25, -1., 0.], [0.25, 1., 0.], [0.25, 0.5, 0.]);
+        assert!(both(&n1, &n2));
+        assert!(!both(&n1, &scaled(&n2, 1.0, DVec3::new(0., 1.5, 0.))));
+    }
+
+    /// A segment against a zero-area triangle (a needle on the y axis from 0 to 2): the closed
+    /// sets meet when either one's end lies on the other, or they cross.
+    #[test]
+    fn segment_against_a_needle() {
+        let needle = t([0., 0., 0.], [0., 1., 0.], [0., 2., 0.]);
+        let v = DVec3::new;
+        let meets = |p: DVec3, q: DVec3| {
+            let r = segment_triangle(p, q, &needle);
+            assert_eq!(r, segment_triangle(q, p, &needle), "{p} {q}");
+            r
+        };
+        // The needle's end on the segment's interior, at either end of the needle.
+        assert!(meets(v(-1., 0., 0.), v(1., 0., 0.)));
+        assert!(meets(v(-1., 2., 0.), v(1., 2., 0.)));
+        // Crossing its interior, and passing beyond its end.
+        assert!(meets(v(-1., 1.5, 0.), v(1., 1.5, 0.)));
+        assert!(!meets(v(-1., 2.5, 0.), v(1., 2.5, 0.)));
+        // The segment's end on the needle's interior, and a hair short of it.
+        assert!(meets(v(0., 0.5, 0.), v(1., 0.5, 0.)));
+        assert!(!meets(v(1e-9, 0.5, 0.), v(1., 0.5, 0.)));
+        // Skew: the lines pass at distance 1.
+        assert!(!meets(v(-1., 1., 1.), v(1., 1., 1.)));
+        // Along the needle's line, overlapping it and beyond it.
+        assert!(meets(v(0., 1.5, 0.), v(0., 3., 0.)));
+        assert!(!meets(v(0., 2.5, 0.), v(0., 3., 0.)));
+    }
+
     #[test]
     fn zero_area_triangles() {
         let a = t([0., 0., 0.], [1., 0., 0.], [0., 1., 0.]);
@@ -449,6 +495,40 @@ mod tests {
             hits += want as usize;
         }
         assert!(hits > 10_000 && hits < 190_000, "{hits}");
+    }
+
+    /// The float filter of `plane_signs` never certifies a wrong sign: corners in the
+    /// triangle's plane up to rounding, far from the origin and at scales from 1e-20 to 1e20,
+    /// where the float determinant is mostly noise. The oracle is `robust` itself.
+    #[test]
+    fn plane_signs_equal_exact_signs_near_the_plane() {
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut u = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let c = |p: DVec3| robust::Coord3D { x: p.x, y: p.y, z: p.z };
+        let mut uncertain = 0;
+        for i in 0..60_000 {
+            let s = [1.0, 1e-20, 1e20, 3.0][i % 4];
+            let off = DVec3::splat([0.0, 1e3, -7e5][i % 3] * s);
+            let r: [f64; 16] = std::array::from_fn(|_| u());
+            let p = |k: usize| DVec3::new(r[k], r[k + 1], r[k + 2]) * s + off;
+            let t = [p(0), p(3), p(6)];
+            let q = |k: usize| t[0] + (t[1] - t[0]) * r[k] + (t[2] - t[0]) * r[k + 1];
+            let b = [q(9), q(11), p(13)];
+            let got = plane_signs(&t, &b);
+            for k in 0..3 {
+                let want = sgn(robust::orient3d(c(t[0]), c(t[1]), c(t[2]), c(b[k])));
+                assert_eq!(got[k], want, "{t:?} {:?}", b[k]);
+                let d = (b[k] - t[0]).dot((t[1] - t[0]).cross(t[2] - t[0]));
+                uncertain += (-sgn(d) != want) as usize;
+            }
+        }
+        // The float determinant alone gets many of these wrong: the filter had work to do.
+        assert!(uncertain > 1000, "{uncertain}");
     }
 
     #[test]
