@@ -12,6 +12,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { withoutIsolation } from '../tests/no-isolation.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
@@ -25,15 +26,7 @@ const SCENES = [
 
 async function page(browser, isolated) {
   const p = await browser.newPage();
-  if (!isolated) {
-    await p.route('**/*', async (route) => {
-      const response = await route.fetch();
-      const headers = { ...response.headers() };
-      delete headers['cross-origin-opener-policy'];
-      delete headers['cross-origin-embedder-policy'];
-      await route.fulfill({ response, headers });
-    });
-  }
+  if (!isolated) await withoutIsolation(p);
   await p.goto(`http://localhost:${PORT}/?scene=empty`);
   await p.waitForSelector('body[data-ready="true"]');
   const threads = await p.evaluate(() => window.meshscope.app.core.call('memory', {}).then((m) => m.threads));

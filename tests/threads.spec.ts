@@ -8,17 +8,7 @@
 
 import { type Page } from '@playwright/test';
 import { expect, openApp as open, test } from './fixtures';
-
-/** Serves every response of the page without the isolation headers (so no SharedArrayBuffer). */
-async function withoutIsolation(page: Page): Promise<void> {
-  await page.route('**/*', async (route) => {
-    const response = await route.fetch();
-    const headers = { ...response.headers() };
-    delete headers['cross-origin-opener-policy'];
-    delete headers['cross-origin-embedder-policy'];
-    await route.fulfill({ response, headers });
-  });
-}
+import { withoutIsolation } from './no-isolation.mjs';
 
 /** What the footer says about threads, and what the page itself has. */
 async function runtime(page: Page) {

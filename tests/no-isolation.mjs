@@ -1,0 +1,15 @@
+// The page without cross-origin isolation: every response served without its COOP/COEP headers,
+// so the page has no SharedArrayBuffer and the worker runs the plain core on one thread. One copy
+// for the threads spec and the benches (bench/threads.bench.mjs, bench/browser-load.bench.mjs),
+// plain JavaScript so Node runs it as it is; no-isolation.d.mts types it for the specs.
+
+/** Serves every response `page` gets without the isolation headers. Call before `goto`. */
+export async function withoutIsolation(page) {
+  await page.route('**/*', async (route) => {
+    const response = await route.fetch();
+    const headers = { ...response.headers() };
+    delete headers['cross-origin-opener-policy'];
+    delete headers['cross-origin-embedder-policy'];
+    await route.fulfill({ response, headers });
+  });
+}
