@@ -9,7 +9,7 @@
 use crate::bounds::Aabb;
 use crate::mesh::Mesh;
 use crate::topology::Topology;
-use crate::volume::enclosed_volume;
+use crate::volume::enclosed_volume_in;
 use glam::Vec3;
 use robust::{orient2d, Coord};
 use serde::Serialize;
@@ -146,13 +146,13 @@ impl MeshStats {
 
     /// When the caller already has the edge table's counts.
     pub fn with_topology(mesh: &Mesh, topology: Topology) -> MeshStats {
-        let aabb = mesh.bbox();
+        let aabb = corner_box(mesh);
         let bbox = if aabb.is_empty() {
             BoxStats { min: [0.0; 3], max: [0.0; 3] }
         } else {
             BoxStats { min: short3(aabb.min.to_array()), max: short3(aabb.max.to_array()) }
         };
-        let volume = enclosed_volume(mesh, &topology);
+        let volume = enclosed_volume_in(mesh, &topology, &aabb);
         let part_list = mesh
             .parts()
             .iter()
@@ -188,7 +188,7 @@ impl MeshStats {
             boundary_edges: topology.boundary_edges,
             non_manifold_edges: topology.non_manifold_edges,
             inconsistent_edges: topology.inconsistent_edges,
-            degenerate_triangles: (0..mesh.triangles().len()).filter(|&t| is_degenerate(mesh, t)).count(),
+            degenerate_triangles: degenerate_triangles(mesh),
             collapsed_triangles: topology.collapsed_triangles,
             part_list,
             materials,
@@ -211,15 +211,58 @@ impl MeshStats {
     }
 }
 
-pub fn area(mesh: &Mesh) -> f64 {
+/// Triangles per piece of the whole-mesh loops below: each piece is one call (V8 tiers a WASM
+/// function up only between calls, so one call over a fresh instance's first big mesh would
+/// run in baseline code), and the counts and the box take their pieces on the pool.
+const PIECE: usize = 1 << 15;
+
+/// The box of the triangles' corners ([`Mesh::bbox`]), in pieces: min and max do not depend on
+/// the order, so the box is the same bit for bit.
+fn corner_box(mesh: &Mesh) -> Aabb {
+    let boxes = crate::par::map(crate::par::ranges(mesh.triangles().len(), PIECE), |r| piece_box(mesh, r));
+    boxes.iter().fold(Aabb::EMPTY, |b, p| b.union(p))
+}
+
+#[inline(never)]
+fn piece_box(mesh: &Mesh, range: std::ops::Range<usize>) -> Aabb {
     let p = mesh.positions();
-    mesh.triangles()
-        .iter()
-        .map(|t| {
-            let [a, b, c] = t.map(|v| p[v as usize].as_dvec3());
-            (b - a).cross(c - a).length() * 0.5
-        })
-        .sum()
+    let mut b = Aabb::EMPTY;
+    for t in &mesh.triangles()[range] {
+        for &v in t {
+            b.grow(p[v as usize]);
+        }
+    }
+    b
+}
+
+fn degenerate_triangles(mesh: &Mesh) -> usize {
+    let counts = crate::par::map(crate::par::ranges(mesh.triangles().len(), PIECE), |r| {
+        degenerate_in(mesh, r)
+    });
+    counts.into_iter().sum()
+}
+
+#[inline(never)]
+fn degenerate_in(mesh: &Mesh, range: std::ops::Range<usize>) -> usize {
+    range.filter(|&t| is_degenerate(mesh, t)).count()
+}
+
+/// Σ of the triangles' areas in f64, added in triangle order (in pieces, one after the
+/// other, so the sum is the one a single loop gives).
+pub fn area(mesh: &Mesh) -> f64 {
+    // The empty sum as `Iterator::sum` gives it (its sign of zero is the library's).
+    let empty: f64 = std::iter::empty::<f64>().sum();
+    crate::par::ranges(mesh.triangles().len(), PIECE).into_iter().fold(empty, |sum, r| add_areas(mesh, r, sum))
+}
+
+#[inline(never)]
+fn add_areas(mesh: &Mesh, range: std::ops::Range<usize>, mut sum: f64) -> f64 {
+    let p = mesh.positions();
+    for t in &mesh.triangles()[range] {
+        let [a, b, c] = t.map(|v| p[v as usize].as_dvec3());
+        sum += (b - a).cross(c - a).length() * 0.5;
+    }
+    sum
 }
 
 /// Exactly zero area: a repeated index, or three collinear corners. Collinear in 3D means

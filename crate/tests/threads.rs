@@ -86,3 +86,33 @@ fn collide_volume_and_coverage_are_the_same_on_one_thread_and_on_four() {
         assert!(one == four, "{fa} x {fb}: a result differs between one thread and four");
     }
 }
+
+/// A load as plain data: the mesh (floats by their bits), its warnings, stats and edge table.
+fn loaded(bytes: &[u8]) -> String {
+    use meshscope::obj::MaterialLibraries;
+    let o = meshscope::obj::load(bytes, &MaterialLibraries::default(), &mut Progress::none()).unwrap();
+    let m = &o.mesh;
+    let positions: Vec<[u32; 3]> = m.positions().iter().map(|p| p.to_array().map(f32::to_bits)).collect();
+    let stats = meshscope::stats::MeshStats::of(m);
+    let edges = meshscope::topology::EdgeTable::of(m);
+    let edges: Vec<_> = edges.iter().map(|(lo, e)| (lo, e.hi, e.forward, e.backward)).collect();
+    // Debug prints every f64 in its shortest round-tripping form: equal text, equal bits.
+    format!("{positions:?} {:?} {:?} {stats:?} {edges:?}", m.triangles(), o.warnings)
+}
+
+/// The load path's pieces on the pool (the ASCII check, the limit's counts, the stats' box and
+/// degenerate count, the edge table's rows): the same mesh, warnings, stats and edge table on
+/// one thread and on four, for every shared OBJ.
+#[test]
+fn loads_are_the_same_on_one_thread_and_on_four() {
+    let Some(dir) = models_dir() else { return };
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "obj")).collect();
+    files.sort();
+    assert!(files.len() >= 10, "the shared models");
+    for path in files {
+        let bytes = std::fs::read(&path).unwrap();
+        let one = with_threads(1, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
+        let four = with_threads(4, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
+        assert!(one == four, "{}: the load differs", path.display());
+    }
+}

@@ -102,14 +102,17 @@ export class App {
     const card = this.panel.addPending(fileName, this.core.canCancel ? () => abort.abort() : null);
     try {
       const bytes = await read();
-      const token = this.store.stage(bytes, materials);
-      const id = await this.editor.load(fileName, bytes, materials, { onProgress: (s, f) => card.progress(s, f), signal: abort.signal }, placement).catch((err: unknown) => {
-        this.store.discard(token);
-        throw err;
-      });
-      this.store.commit(token, id);
+      this.store.stageLibraries(materials);
+      const id = await this.editor.load(fileName, bytes, materials, { onProgress: (s, f) => card.progress(s, f), signal: abort.signal }, placement);
       card.element.remove();
       this.viewer.frameAll();
+      // For autosave, read again once the card is drawn: off the pick's critical path. (A
+      // hidden page draws no frames: then after a moment.)
+      const drawn = new Promise<void>((resolve) => {
+        requestAnimationFrame(() => setTimeout(resolve, 0));
+        setTimeout(resolve, 250);
+      });
+      this.store.keepFile(id, drawn.then(read));
       return id;
     } catch (err) {
       if (err instanceof CoreError && err.cancelled) card.element.remove();

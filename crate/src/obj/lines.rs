@@ -47,13 +47,25 @@ fn ascii_without_zero(word: u64) -> bool {
     word & HIGH == 0 && word.wrapping_sub(LOW) & !word & HIGH == 0
 }
 
+/// Whether every byte is ASCII and none is zero, eight at a time.
+#[inline(never)]
+fn clean_ascii(bytes: &[u8]) -> bool {
+    let mut words = bytes.chunks_exact(8);
+    for w in words.by_ref() {
+        if !ascii_without_zero(u64::from_le_bytes(w.try_into().unwrap_or_default())) {
+            return false;
+        }
+    }
+    words.remainder().iter().all(|&b| b != 0 && b < 0x80)
+}
+
 /// UTF-8 text after a BOM of `skipped` bytes. Nearly every OBJ is ASCII: one word-at-a-time
 /// pass proves that (no byte over 0x7f, no zero) and borrows the bytes as they are; anything
 /// else is decoded lossily and scanned for a zero byte (offsets count from the file's start).
 fn utf8(bytes: &[u8], skipped: usize) -> Result<Cow<'_, str>> {
-    let mut words = bytes.chunks_exact(8);
-    let clean = words.by_ref().all(|w| ascii_without_zero(u64::from_le_bytes(w.try_into().unwrap_or_default())))
-        && words.remainder().iter().all(|&b| b != 0 && b < 0x80);
+    // In pieces: one call over a whole file would run in baseline code (see [`CHUNK`]), and
+    // the threaded core checks the pieces at once.
+    let clean = crate::par::map(crate::par::ranges(bytes.len(), CHUNK), |r| clean_ascii(&bytes[r])).into_iter().all(|c| c);
     if clean {
         // SAFETY: every byte was checked to be below 0x80, and ASCII is valid UTF-8.
         return Ok(Cow::Borrowed(unsafe { std::str::from_utf8_unchecked(bytes) }));
@@ -90,26 +102,44 @@ fn in_chunks(
     keeps_hash: &impl Fn(&str) -> bool,
     f: &mut impl FnMut(usize, usize, &str) -> Result<()>,
 ) -> Result<()> {
-    let bytes = text.as_bytes();
-    let (mut start, mut line_no) = (0usize, 1usize);
+    let mut line_no = 1usize;
+    // A cut is at a `\n`, a char boundary.
+    let continues = |r: std::ops::Range<usize>| text[r].trim_end().ends_with('\\');
+    for range in cut_after_lines(text.as_bytes(), chunk, continues) {
+        line_no = lines_of(&text[range.clone()], range.start, line_no, keeps_hash, f)?;
+    }
+    Ok(())
+}
+
+/// `bytes` cut into consecutive ranges, each ending after the first `\n` at or past `piece`
+/// bytes from its start whose text since the range's start (`continues(start..newline)`) does
+/// not continue; the last range ends at the end. Pieces of whole lines, for work done line by
+/// line in pieces (in order, or on the pool).
+pub(crate) fn cut_after_lines(
+    bytes: &[u8],
+    piece: usize,
+    continues: impl Fn(std::ops::Range<usize>) -> bool,
+) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::with_capacity(bytes.len() / piece.max(1) + 1);
+    let mut start = 0usize;
     while start < bytes.len() {
-        let mut end = (start + chunk).min(bytes.len());
+        let mut end = start.saturating_add(piece.max(1)).min(bytes.len());
         while end < bytes.len() {
             match bytes[end..].iter().position(|&b| b == b'\n') {
                 None => end = bytes.len(),
                 Some(i) => {
                     let newline = end + i;
                     end = newline + 1;
-                    if !text[start..newline].trim_end().ends_with('\\') {
+                    if !continues(start..newline) {
                         break;
                     }
                 }
             }
         }
-        line_no = lines_of(&text[start..end], start, line_no, keeps_hash, f)?;
+        out.push(start..end);
         start = end;
     }
-    Ok(())
+    out
 }
 
 /// The logical lines of `text`, which starts at byte `base` of the file on line `first_line`;

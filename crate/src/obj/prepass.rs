@@ -275,8 +275,14 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
                     prev = next;
                 }
                 let n = count - 2;
-                s.triangle_parts.extend(std::iter::repeat_n(part, n));
-                s.triangle_materials.extend(std::iter::repeat_n(material, n));
+                // Nearly every face is a triangle: a push, not an `extend`'s reserve and loop.
+                if n == 1 {
+                    s.triangle_parts.push(part);
+                    s.triangle_materials.push(material);
+                } else {
+                    s.triangle_parts.extend(std::iter::repeat_n(part, n));
+                    s.triangle_materials.extend(std::iter::repeat_n(material, n));
+                }
                 s.faces += 1;
             }
             "l" => skipped.polylines.add(line_no),

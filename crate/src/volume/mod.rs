@@ -23,6 +23,11 @@ pub fn coverage(covered: f64, model_volume: f64) -> Option<f64> {
 
 /// Signed enclosed volume (negative: the faces point inward), or why there is none.
 pub fn enclosed_volume(mesh: &Mesh, topology: &Topology) -> Result<f64, String> {
+    enclosed_volume_in(mesh, topology, &mesh.bbox())
+}
+
+/// [`enclosed_volume`] for a caller that has the mesh's box already (a scan of every corner).
+pub fn enclosed_volume_in(mesh: &Mesh, topology: &Topology, bbox: &crate::bounds::Aabb) -> Result<f64, String> {
     let count = |n: usize, noun: &str| if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") };
     if topology.edges == 0 {
         return Err(if mesh.triangles().is_empty() {
@@ -40,7 +45,7 @@ pub fn enclosed_volume(mesh: &Mesh, topology: &Topology) -> Result<f64, String> 
             count(topology.inconsistent_edges, "edge")
         ));
     }
-    let v = signed_volume(mesh, mesh.bbox().center());
+    let v = signed_volume(mesh, bbox.center());
     if v.is_finite() {
         Ok(v)
     } else {

@@ -77,31 +77,38 @@ export class SceneStore {
   private keys = 0;
   private timer: ReturnType<typeof setTimeout> | null = null;
   private writes: Promise<void> = Promise.resolve();
+  /** Files read again for `keepFile` and not yet kept. */
+  private reading: Promise<void> = Promise.resolve();
   /** After "Clear saved scene": nothing is written until the page is loaded again. */
   private paused = false;
   /** This page has had a model (or restored a saved scene): from then on every change is saved. */
   private held = false;
 
-  /** Keeps a file's bytes (and the material libraries sent with it) before they go to the
-   * worker; the token names them until the load answers (`commit` or `discard`). */
-  stage(bytes: ArrayBuffer, materials: NamedBytes[]): string {
-    const key = this.key('file');
-    this.put(key, bytes);
+  /** Keeps the material libraries sent with a file before they go to the worker (which
+   * registers them even when the load then fails). */
+  stageLibraries(materials: NamedBytes[]): void {
     for (const m of materials) {
       const k = this.key('mtl');
-      this.put(k, m.bytes);
+      this.put(k, m.bytes, true);
       this.libraries.push({ name: m.name, key: k });
     }
-    return key;
   }
 
-  commit(token: string, id: number): void {
-    this.files.set(id, token);
-    this.schedule();
-  }
-
-  discard(token: string): void {
-    this.remove([token]);
+  /** Keeps the bytes of loaded file `id` once `read` gives them: the app reads the file again
+   * after its card is shown (the bytes the load used went to the worker), so neither the copy
+   * nor the database write is on the pick's critical path. A replay waits for them. */
+  keepFile(id: number, read: Promise<ArrayBuffer>): void {
+    const kept = read.then(
+      (bytes) => {
+        const key = this.key('file');
+        this.put(key, bytes, false);
+        this.files.set(id, key);
+        this.schedule();
+      },
+      // Unreadable now (the file changed or went away): the model is not saved.
+      () => undefined,
+    );
+    this.reading = this.reading.then(() => kept);
   }
 
   /** The core's latest recipe: what the record saves, and what says which bytes are still needed. */
@@ -150,6 +157,7 @@ export class SceneStore {
   /** What a replay of `recipe` reads: the bytes of its loaded entries and libraries (a file
    * whose bytes are missing is left out, and the replay reports it lost). */
   async bytes(recipe: SceneRecipe): Promise<ReplayBytes> {
+    await this.reading;
     const files: ReplayBytes['files'] = [];
     for (const e of recipe.entries) {
       const key = e.origin.kind === 'loaded' ? this.files.get(e.id) : undefined;
@@ -178,6 +186,7 @@ export class SceneStore {
 
   /** Resolves once every write asked for so far is done (tests, and before a reload). */
   async idle(): Promise<void> {
+    await this.reading;
     if (this.timer) {
       clearTimeout(this.timer);
       this.timer = null;
@@ -221,13 +230,13 @@ export class SceneStore {
     });
   }
 
-  private put(key: string, bytes: ArrayBuffer): void {
-    // Copied now: the caller transfers `bytes` to the worker right after.
-    const copy = bytes.slice(0);
+  /** `copy`: the caller transfers `bytes` to the worker right after, so they are copied now. */
+  private put(key: string, bytes: ArrayBuffer, copy: boolean): void {
+    const kept = copy ? bytes.slice(0) : bytes;
     this.writes = this.writes.then(async () => {
       const db = await this.db;
-      if (!db) this.memory.set(key, copy);
-      else await request(db.transaction(BYTES, 'readwrite').objectStore(BYTES).put(copy, key)).catch(() => undefined);
+      if (!db) this.memory.set(key, kept);
+      else await request(db.transaction(BYTES, 'readwrite').objectStore(BYTES).put(kept, key)).catch(() => undefined);
     });
   }
 
