@@ -1,6 +1,6 @@
 // The page without cross-origin isolation: every response served without its COOP/COEP headers,
 // so the page has no SharedArrayBuffer and the worker runs the plain core on one thread. One copy
-// for the threads spec and the benches (bench/threads.bench.mjs, bench/browser-load.bench.mjs),
+// for the specs (through isolation.ts) and the benches (bench/threads.bench.mjs, bench/browser-load.bench.mjs),
 // plain JavaScript so Node runs it as it is; no-isolation.d.mts types it for the specs.
 
 /** Serves every response `page` gets without the isolation headers. Call before `goto`. */

@@ -8,7 +8,7 @@
 
 import { type Page } from '@playwright/test';
 import { expect, openApp as open, test } from './fixtures';
-import { withoutIsolation } from './no-isolation.mjs';
+import { withoutIsolation } from './isolation';
 
 /** What the footer says about threads, and what the page itself has. */
 async function runtime(page: Page) {
