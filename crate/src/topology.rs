@@ -57,7 +57,7 @@ impl EdgeTable {
         }
     }
 
-    fn build<T: Copy + Ord + Default + TryFrom<u64> + Into<u64> + Send>(mesh: &Mesh) -> EdgeTable {
+    fn build<T: Copy + Ord + Default + TryFrom<u64> + Into<u64>>(mesh: &Mesh) -> EdgeTable {
         let n = mesh.positions().len();
         let tris = mesh.triangles();
         // Counting sort by the lower vertex, then a small sort per row: linear in the mesh
@@ -79,31 +79,8 @@ impl EdgeTable {
         let mut offsets = Vec::with_capacity(n + 1);
         let mut edges = Vec::with_capacity(total / 2 + 1);
         offsets.push(0u32);
-        if crate::par::threads() > 1 {
-            // Rows own disjoint runs of the items: the pieces sort and merge theirs on the pool
-            // and are appended in row order, the same table as the loop below gives.
-            let mut pieces = Vec::new();
-            let mut rest = items.as_mut_slice();
-            for rows in crate::par::ranges(n, CHUNK) {
-                let (mine, after) = rest.split_at_mut((counts[rows.end] - counts[rows.start]) as usize);
-                rest = after;
-                pieces.push((rows, mine));
-            }
-            let merged = crate::par::map(pieces, |(rows, mine)| {
-                let base = counts[rows.start];
-                let (mut e, mut ends) = (Vec::new(), Vec::with_capacity(rows.len()));
-                merge_rows(mine, &counts[rows.start..=rows.end], base, 0..rows.len(), &mut e, &mut ends);
-                (e, ends)
-            });
-            for (e, ends) in merged {
-                let before = edges.len() as u32;
-                edges.extend_from_slice(&e);
-                offsets.extend(ends.into_iter().map(|end| before + end));
-            }
-        } else {
-            for r0 in (0..n).step_by(CHUNK) {
-                merge_rows(&mut items, &counts, 0, r0..(r0 + CHUNK).min(n), &mut edges, &mut offsets);
-            }
+        for r0 in (0..n).step_by(CHUNK) {
+            merge_rows(&mut items, &counts, r0..(r0 + CHUNK).min(n), &mut edges, &mut offsets);
         }
         edges.shrink_to_fit();
         EdgeTable { offsets, edges, collapsed_triangles: collapsed }
@@ -189,19 +166,17 @@ fn fill_rows<T: Copy + TryFrom<u64> + Default>(tris: &[[u32; 3]], fill: &mut [u3
     }
 }
 
-/// Sorts rows `rows` and merges each into its edges with their use counts, pushing each row's
-/// end in `edges` to `offsets`. Row `r` holds `items[counts[r] - base..counts[r + 1] - base]`.
+/// Sorts rows `rows` and merges each into its edges with their use counts.
 #[inline(never)]
 fn merge_rows<T: Copy + Ord + Into<u64>>(
     items: &mut [T],
     counts: &[u32],
-    base: u32,
     rows: std::ops::Range<usize>,
     edges: &mut Vec<Edge>,
     offsets: &mut Vec<u32>,
 ) {
     for r in rows {
-        let row = &mut items[(counts[r] - base) as usize..(counts[r + 1] - base) as usize];
+        let row = &mut items[counts[r] as usize..counts[r + 1] as usize];
         row.sort_unstable();
         let item = |i: usize| -> u64 { row[i].into() };
         let mut i = 0;

@@ -101,7 +101,7 @@ fn loaded(bytes: &[u8]) -> String {
 }
 
 /// The load path's pieces on the pool (the ASCII check, the limit's counts, the stats' box and
-/// degenerate count, the edge table's rows): the same mesh, warnings, stats and edge table on
+/// degenerate count): the same mesh, warnings, stats and edge table on
 /// one thread and on four, for every shared OBJ.
 #[test]
 fn loads_are_the_same_on_one_thread_and_on_four() {
