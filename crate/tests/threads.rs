@@ -114,6 +114,8 @@ fn loads_are_the_same_on_one_thread_and_on_four() {
         let one = with_threads(1, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
         let four = with_threads(4, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
         assert!(one == four, "{}: the load differs", path.display());
+    }
+}
 
 /// A cancel while both trees build at once stops both: A's (this thread) at its next report,
 /// B's (alongside, deaf to the page) at its next wave once A's side raised the halt. Cancelled
