@@ -1,5 +1,5 @@
 //! One pass's edge candidates: picked from the index buffer into a flat array, ranked by the
-//! merged quadric's error, and ordered by a counting sort on the error's top bits (no heap:
+//! quadric error of keeping one end (`rank`), and ordered by a counting sort on the error's top bits (no heap:
 //! the order only has to be about right, the pass's error goal does the rest).
 
 use super::adjacency::Adjacency;
@@ -99,33 +99,42 @@ pub(super) fn placement(c: &Candidate, pos: &[Vec3], quad: &[Quadric]) -> (Vec3,
     (pb, false)
 }
 
-/// Each candidate's error with `to` kept where it is, and for `Either` and `Placed` the
-/// cheaper way round. (Placement is left to the collapse: far fewer are made than ranked, and
+/// Each candidate's error with `to` kept where it is: `from`'s quadric there and `to`'s at its
+/// own position, each over its own weight (mean squared distances to each side's planes), and
+/// for `Either` and `Placed` the cheaper way round. (Placement is left to the collapse: far fewer are made than ranked, and
 /// the minimiser only lowers an error the order already accepted.) `own` is scratch: each
-/// vertex's quadric at its own position, so a way costs one evaluation.
+/// vertex's own error (over its weight), so a way costs one evaluation.
 #[inline(never)]
 pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric], own: &mut Vec<f32>) {
     own.clear();
-    own.extend(quad.iter().zip(pos).map(|(q, &p)| q.eval(p)));
+    own.extend(quad.iter().zip(pos).map(|(q, &p)| per_weight(q.eval(p), q.w)));
     for c in cands.iter_mut() {
         let (f, t) = (c.from as usize, c.to as usize);
-        let w = quad[f].w + quad[t].w;
-        let inv = if w > 0.0 { 1.0 / w } else { 0.0 };
-        let onto = quad[f].eval(pos[t]) + own[t];
+        let onto = per_weight(quad[f].eval(pos[t]), quad[f].w) + own[t];
         if c.way == Way::Onto {
-            c.err = onto * inv;
+            c.err = onto;
             continue;
         }
-        let back = quad[t].eval(pos[f]) + own[f];
+        let back = per_weight(quad[t].eval(pos[f]), quad[t].w) + own[f];
         if back < onto {
             std::mem::swap(&mut c.from, &mut c.to);
-            c.err = back * inv;
+            c.err = back;
         } else {
-            c.err = onto * inv;
+            c.err = onto;
         }
         if c.way == Way::Either {
             c.way = Way::Onto;
         }
+    }
+}
+
+/// A quadric's value over its weight (0 without weight).
+#[inline]
+fn per_weight(e: f32, w: f32) -> f32 {
+    if w > 0.0 {
+        e / w
+    } else {
+        0.0
     }
 }
 

@@ -10,8 +10,9 @@
 //! pass into the index buffer (`work.rs`). Compaction, attributes and materials at the end as
 //! in the best engine (`collapse::compact`, `attributes.rs`).
 //!
-//! What differs from meshoptimizer: the rank is the merged quadric at the kept end (not the
-//! removed end's alone), a collapse of two manifold ends places the kept one at the merged
+//! What differs from meshoptimizer: the rank adds the kept end's own error to the removed end's
+//! there (each over its own weight: over the merged weight, a big neighbour hid a small
+//! vertex's error, and armadillo's and the bunny's max rose by 11% and 39%), a collapse of two manifold ends places the kept one at the merged
 //! quadric's minimiser when that is cheaper (meshoptimizer keeps the end), the link condition and the
 //! duplicate guard (a closed mesh stays closed and manifold), and the normal limit is the
 //! caller's. A max-error target is not held here: `simplify` runs the best engine for it.
