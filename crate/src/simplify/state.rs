@@ -715,18 +715,18 @@ fn face_quadrics(pos: &[DVec3], tris: &[[u32; 3]], alive: &[bool]) -> Vec<Quadri
 /// their quadrics and their triangles mostly sit a few cache lines away. Invisible outside:
 /// the output is in the input's order.
 #[derive(Clone)]
-struct Renumbering {
+pub(super) struct Renumbering {
     /// Internal vertex id → the mesh's.
-    vertex_old: Vec<u32>,
+    pub(super) vertex_old: Vec<u32>,
     /// The mesh's vertex id → internal.
-    vertex_new: Vec<u32>,
+    pub(super) vertex_new: Vec<u32>,
     /// Internal triangle id → the mesh's.
-    tri_orig: Vec<u32>,
+    pub(super) tri_orig: Vec<u32>,
 }
 
 impl Renumbering {
     #[inline(never)]
-    fn spatial(mesh: &Mesh, bbox: &Aabb) -> Renumbering {
+    pub(super) fn spatial(mesh: &Mesh, bbox: &Aabb) -> Renumbering {
         let p = mesh.positions();
         let nv = p.len();
         let (lo, size) = (bbox.min.as_dvec3(), (bbox.max - bbox.min).as_dvec3());

@@ -8,7 +8,8 @@ use super::adjacency::Adjacency;
 use super::kinds::{classify, face_quadrics};
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
-use crate::simplify::collapse::{compact, has_repeat, radix_sort_high};
+use crate::simplify::collapse::{compact, has_repeat};
+use crate::simplify::state::Renumbering;
 use glam::{DVec3, Vec3};
 
 /// Model units ↔ the engine's: `(p − centre) · scale`.
@@ -44,7 +45,7 @@ pub(super) struct Work {
     pub(super) pos: Vec<Vec3>,
     /// Positions in model units, as the output will have them.
     pub(super) out: Vec<Vec3>,
-    /// The mesh's id of each vertex (the engine keeps them in Morton order: `morton_order`).
+    /// The mesh's id of each vertex (the engine keeps them in Morton order).
     old: Vec<u32>,
     pub(super) quad: Vec<Quadric>,
     pub(super) kind: Vec<u8>,
@@ -79,26 +80,20 @@ impl Work {
         let bbox = mesh.bbox();
         let frame = Frame::of(&bbox);
         let nv = mesh.positions().len();
-        let (old, new) = morton_order(mesh, &bbox);
+        // The best engine's order: vertices along a Morton curve, triangles by their lowest
+        // vertex (scans come in no useful order; in this one a pass's walks stay in cache).
+        let order = Renumbering::spatial(mesh, &bbox);
+        let (old, new) = (order.vertex_old, order.vertex_new);
         let out: Vec<Vec3> = old.iter().map(|&v| mesh.positions()[v as usize]).collect();
         let pos: Vec<Vec3> = out.iter().map(|&p| frame.inward(p)).collect();
-        // Triangles by their lowest vertex (a counting sort, stable), over the new ids.
-        let low = |tri: &[u32; 3]| tri.iter().map(|&v| new[v as usize]).min().unwrap_or(0) as usize;
-        let mut first = vec![0u32; nv + 1];
-        for tri in mesh.triangles().iter().filter(|t| !has_repeat(t)) {
-            first[low(tri) + 1] += 1;
-        }
-        for v in 0..nv {
-            first[v + 1] += first[v];
-        }
-        let n = first[nv] as usize;
-        let (mut tris, mut tri_id, mut reg) = (vec![[0u32; 3]; n], vec![0u32; n], vec![0u32; n]);
-        for (t, tri) in mesh.triangles().iter().enumerate().filter(|(_, t)| !has_repeat(t)) {
-            let slot = &mut first[low(tri)];
-            tris[*slot as usize] = tri.map(|v| new[v as usize]);
-            tri_id[*slot as usize] = t as u32;
-            reg[*slot as usize] = region[t];
-            *slot += 1;
+        let (mut tris, mut tri_id, mut reg) = (Vec::new(), Vec::new(), Vec::new());
+        for &t in &order.tri_orig {
+            let tri = mesh.triangles()[t as usize];
+            if !has_repeat(&tri) {
+                tris.push(tri.map(|v| new[v as usize]));
+                tri_id.push(t);
+                reg.push(region[t as usize]);
+            }
         }
         let mut adj = Adjacency::default();
         adj.rebuild(nv, &tris);
@@ -171,55 +166,9 @@ impl Work {
     }
 }
 
-/// Vertices along a Morton curve of their positions (`old`: new id → the mesh's, `new` the
-/// inverse). Scans come in no useful order; in this one a vertex's neighbours, their quadrics
-/// and triangles mostly sit a few cache lines away, which is what every pass walks.
-fn morton_order(mesh: &Mesh, bbox: &Aabb) -> (Vec<u32>, Vec<u32>) {
-    let p = mesh.positions();
-    let (lo, size) = (bbox.min.as_dvec3(), (bbox.max - bbox.min).as_dvec3());
-    let scale = DVec3::select(size.cmpgt(DVec3::ZERO), 1023.0 / size, DVec3::ZERO);
-    let mut keys: Vec<u64> = p
-        .iter()
-        .enumerate()
-        .map(|(v, q)| {
-            // Unreferenced vertices may lie outside the bbox: clamped.
-            let c = ((q.as_dvec3() - lo) * scale).clamp(DVec3::ZERO, DVec3::splat(1023.0));
-            let m = spread(c.x as u32) | spread(c.y as u32) << 1 | spread(c.z as u32) << 2;
-            u64::from(m) << 32 | v as u64
-        })
-        .collect();
-    radix_sort_high(&mut keys, &mut Vec::new(), 32);
-    let old: Vec<u32> = keys.iter().map(|&k| k as u32).collect();
-    let mut new = vec![0u32; p.len()];
-    for (n, &o) in old.iter().enumerate() {
-        new[o as usize] = n as u32;
-    }
-    (old, new)
-}
-
-/// The low 10 bits of `x` spread to every third bit (one axis of a Morton code).
-fn spread(x: u32) -> u32 {
-    let mut x = x & 0x3ff;
-    x = (x | x << 16) & 0x0300_00ff;
-    x = (x | x << 8) & 0x0300_f00f;
-    x = (x | x << 4) & 0x030c_30c3;
-    (x | x << 2) & 0x0924_9249
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn the_morton_order_is_a_permutation_starting_at_the_low_corner() {
-        let p: Vec<Vec3> =
-            (0..27).rev().map(|i| Vec3::new((i % 3) as f32, (i / 3 % 3) as f32, (i / 9) as f32)).collect();
-        let m = Mesh::new(p, vec![[0, 1, 2]], vec![0], vec![crate::mesh::Part { name: None, color: None }]).unwrap();
-        let (old, new) = morton_order(&m, &Aabb::new(Vec3::ZERO, Vec3::splat(2.0)));
-        assert!(old.iter().enumerate().all(|(n, &o)| new[o as usize] == n as u32));
-        assert_eq!(m.positions()[old[0] as usize], Vec3::ZERO);
-        assert_eq!(spread(1023), 0x0924_9249);
-    }
 
     #[test]
     fn the_frame_is_a_power_of_two_about_the_centre_and_round_trips() {
