@@ -9,6 +9,7 @@ use super::kinds::{classify, face_quadrics};
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
 use crate::simplify::collapse::{compact, has_repeat};
+use crate::simplify::state::Renumbering;
 use glam::{DVec3, Vec3};
 
 /// Model units ↔ the engine's: `(p − centre) · scale`.
@@ -44,6 +45,8 @@ pub(super) struct Work {
     pub(super) pos: Vec<Vec3>,
     /// Positions in model units, as the output will have them.
     pub(super) out: Vec<Vec3>,
+    /// The mesh's id of each vertex (the engine keeps them in Morton order).
+    old: Vec<u32>,
     pub(super) quad: Vec<Quadric>,
     pub(super) kind: Vec<u8>,
     /// The live triangles (slots), their original ids and regions.
@@ -77,13 +80,19 @@ impl Work {
         let bbox = mesh.bbox();
         let frame = Frame::of(&bbox);
         let nv = mesh.positions().len();
-        let pos: Vec<Vec3> = mesh.positions().iter().map(|&p| frame.inward(p)).collect();
+        // The best engine's order: vertices along a Morton curve, triangles by their lowest
+        // vertex (scans come in no useful order; in this one a pass's walks stay in cache).
+        let order = Renumbering::spatial(mesh, &bbox);
+        let (old, new) = (order.vertex_old, order.vertex_new);
+        let out: Vec<Vec3> = old.iter().map(|&v| mesh.positions()[v as usize]).collect();
+        let pos: Vec<Vec3> = out.iter().map(|&p| frame.inward(p)).collect();
         let (mut tris, mut tri_id, mut reg) = (Vec::new(), Vec::new(), Vec::new());
-        for (t, tri) in mesh.triangles().iter().enumerate() {
-            if !has_repeat(tri) {
-                tris.push(*tri);
-                tri_id.push(t as u32);
-                reg.push(region[t]);
+        for &t in &order.tri_orig {
+            let tri = mesh.triangles()[t as usize];
+            if !has_repeat(&tri) {
+                tris.push(tri.map(|v| new[v as usize]));
+                tri_id.push(t);
+                reg.push(region[t as usize]);
             }
         }
         let mut adj = Adjacency::default();
@@ -91,13 +100,14 @@ impl Work {
         let mut quad = face_quadrics(&pos, &tris);
         let mut kind = classify(&pos, &tris, &reg, &adj, &mut quad, lock_border);
         for &v in locked {
-            kind[v as usize] = super::kinds::LOCKED;
+            kind[new[v as usize] as usize] = super::kinds::LOCKED;
         }
         Work {
             diag_in: bbox.diagonal() * frame.scale,
             frame,
             pos,
-            out: mesh.positions().to_vec(),
+            out,
+            old,
             quad,
             kind,
             tris,
@@ -145,10 +155,14 @@ impl Work {
         let mut tris = mesh.triangles().to_vec();
         let mut alive = vec![false; tris.len()];
         for (slot, &t) in self.tri_id.iter().enumerate() {
-            tris[t as usize] = self.tris[slot];
+            tris[t as usize] = self.tris[slot].map(|v| self.old[v as usize]);
             alive[t as usize] = true;
         }
-        compact(mesh, &self.out, &tris, &alive)
+        let mut out = mesh.positions().to_vec();
+        for (v, &o) in self.old.iter().enumerate() {
+            out[o as usize] = self.out[v];
+        }
+        compact(mesh, &out, &tris, &alive)
     }
 }
 
