@@ -30,6 +30,7 @@ pub use curve::CurvePoint;
 mod heap;
 mod qem;
 mod quadric;
+mod relax;
 mod state;
 
 pub use classic::{classic_pass, flatness};

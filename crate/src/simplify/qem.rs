@@ -8,7 +8,7 @@
 use super::collapse::{compact, has_repeat};
 use super::curve::{CurvePoint, ErrorCurve};
 use super::state::{Run, State};
-use super::{attributes, batched, bound, heap, stop, Method, Options, Simplified, StopReason};
+use super::{attributes, batched, bound, heap, relax, stop, Method, Options, Simplified, StopReason};
 use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::progress::{Progress, ProgressStage};
@@ -19,19 +19,21 @@ pub(crate) fn simplify(
     options: &Options,
     progress: &mut Progress,
 ) -> Result<Simplified> {
-    simplify_with(mesh, count, options, progress, batched::HEAP_BELOW)
+    simplify_with(mesh, count, options, progress, batched::HEAP_BELOW, relax::ROUNDS)
 }
 
 /// `simplify`, with batched passes (`batched.rs`) down to `heap_below` × the count target,
 /// then the exact heap for the rest. `1.0`: passes all the way (the heap only finishes what a
 /// stalled pass leaves); `f64::INFINITY`: the heap alone. No passes run when the target is
-/// already that close; a max-error-only target runs the passes until they stall.
+/// already that close; a max-error-only target runs the passes until they stall. Then
+/// `fit_rounds` rounds of the fit to the input surface (`relax.rs`; not with a max-error target).
 pub(super) fn simplify_with(
     mesh: &Mesh,
     count: Option<usize>,
     options: &Options,
     progress: &mut Progress,
     heap_below: f64,
+    fit_rounds: u32,
 ) -> Result<Simplified> {
     let n_in = mesh.triangles().len();
     let bbox = mesh.bbox();
@@ -92,6 +94,8 @@ pub(super) fn simplify_with(
         r.measured_error = Some(held.distance);
         return Ok(r);
     }
+    // The fit to the input (`relax.rs`) only here: a max-error bound is held on the collapses.
+    relax::fit(&mut st, mesh, fit_rounds, run.max_err);
     progress.report(ProgressStage::Compacting, 1.0)?;
     let curve = std::mem::take(&mut run.curve).finish(st.live, run.max_err, diag_in);
     let max_err = if diag_in > 0.0 { run.max_err / diag_in } else { 0.0 };
@@ -133,7 +137,7 @@ mod tests {
         let o =
             Options { target: super::super::Target { ratio: Some(ratio), ..Default::default() }, ..Options::default() };
         let count = Some((ratio * m.triangles().len() as f64).round() as usize);
-        simplify_with(m, count, &o, &mut Progress::none(), heap_below).unwrap()
+        simplify_with(m, count, &o, &mut Progress::none(), heap_below, relax::ROUNDS).unwrap()
     }
 
     fn euler(m: &Mesh) -> i64 {
@@ -168,6 +172,34 @@ mod tests {
             let again = run_with(&m, ratio, 1.0);
             assert_eq!(r.mesh.triangles(), again.mesh.triangles());
             assert_eq!(r.mesh.positions(), again.mesh.positions());
+        }
+    }
+
+    #[test]
+    fn the_fit_to_the_input_lowers_the_mean_distance_and_keeps_the_torus() {
+        use crate::bvh::Bvh;
+        use crate::distance::surface_distance;
+        let m = bumpy_torus(120, 60);
+        let bvh = Bvh::build(&m);
+        let o = Options { target: super::super::Target::ratio(0.05), ..Options::default() };
+        let count = Some((0.05 * m.triangles().len() as f64).round() as usize);
+        let run = |rounds| simplify_with(&m, count, &o, &mut Progress::none(), 1.0, rounds).unwrap();
+        let (plain, fitted) = (run(0), run(relax::ROUNDS));
+        assert_eq!(plain.mesh.triangles(), fitted.mesh.triangles(), "the fit moves, never reconnects");
+        assert_ne!(plain.mesh.positions(), fitted.mesh.positions());
+        assert_eq!(euler(&fitted.mesh), 0);
+        let d = |r: &Simplified| surface_distance(&m, &bvh, &r.mesh, &Bvh::build(&r.mesh), 50_000);
+        let (a, b) = (d(&plain), d(&fitted));
+        assert!(b.mean < 0.97 * a.mean, "mean {} → {}", a.mean, b.mean);
+        assert!(b.max <= 1.05 * a.max, "max {} → {}", a.max, b.max);
+        // No triangle turned over.
+        for (s, t) in plain.mesh.triangles().iter().zip(fitted.mesh.triangles()) {
+            assert_eq!(s, t);
+            let n = |p: &Mesh| {
+                let [a, b, c] = t.map(|v| p.positions()[v as usize].as_dvec3());
+                (b - a).cross(c - a)
+            };
+            assert!(n(&plain.mesh).dot(n(&fitted.mesh)) > 0.0);
         }
     }
 

@@ -143,6 +143,9 @@ pub(super) struct State {
     remove_tris: Vec<Corner>,
     /// Every collapse applied, in order, when asked for (`bound.rs` replays prefixes of it).
     pub(super) log: Option<Vec<Logged>>,
+    /// The vertex each removed vertex went into (itself while live): with [`State::root`],
+    /// which output vertex an input vertex became (`relax.rs`).
+    parent: Vec<u32>,
 }
 
 impl State {
@@ -198,6 +201,7 @@ impl State {
             keep_tris: Vec::with_capacity(32),
             remove_tris: Vec::with_capacity(32),
             log: None,
+            parent: (0..nv as u32).collect(),
         };
         st.classify(lock_border);
         for &v in locked {
@@ -611,6 +615,7 @@ impl State {
         self.start[k as usize] = start;
         self.count[k as usize] = self.refs.len() as u32 - start;
         self.count[r as usize] = 0;
+        self.parent[r as usize] = k;
         self.pos[k as usize] = plan.pos;
         self.out[k as usize] = out;
         let qr = self.quad[r as usize];
@@ -641,6 +646,63 @@ impl State {
         }
         self.compacted_refs = fresh.len();
         self.refs = fresh;
+    }
+
+    /// The live vertex input vertex `v` went into (path-halving as it walks).
+    pub(super) fn root(&mut self, mut v: u32) -> u32 {
+        while self.parent[v as usize] != v {
+            let up = self.parent[self.parent[v as usize] as usize];
+            self.parent[v as usize] = up;
+            v = up;
+        }
+        v
+    }
+
+    /// The mesh's id of vertex `v`.
+    pub(super) fn input_id(&self, v: u32) -> u32 {
+        self.order.vertex_old[v as usize]
+    }
+
+    /// Input vertex `v`'s position (the state's coordinates; `v` in its numbering).
+    pub(super) fn input_position(&self, mesh: &Mesh, v: u32) -> DVec3 {
+        self.frame.inward(mesh.positions()[self.input_id(v) as usize])
+    }
+
+    pub(super) fn quadric(&self, v: u32) -> &Quadric {
+        &self.quad[v as usize]
+    }
+
+    pub(super) fn position(&self, v: u32) -> DVec3 {
+        self.pos[v as usize]
+    }
+
+    /// Whether `v` may move (neither border nor fixed).
+    pub(super) fn is_free(&self, v: u32) -> bool {
+        self.class[v as usize] == FREE
+    }
+
+    /// The live triangles around `v` (corners only).
+    pub(super) fn triangles_of(&self, v: u32, out: &mut Vec<[u32; 3]>) {
+        out.clear();
+        for &t in &self.refs[self.list(v)] {
+            if self.alive[t as usize] {
+                out.push(self.tris[t as usize]);
+            }
+        }
+    }
+
+    /// Moves free vertex `v` to `p` (snapped to the output grid) if no triangle around it
+    /// turns more than the normal limit or loses its area; whether it moved.
+    pub(super) fn try_move(&mut self, v: u32, p: DVec3, around: &[[u32; 3]]) -> bool {
+        let out = self.frame.outward(p);
+        let p = self.frame.inward(out);
+        if !p.is_finite() || !around.iter().all(|&tri| self.move_ok(tri, v, p)) {
+            return false;
+        }
+        self.pos[v as usize] = p;
+        self.out[v as usize] = out;
+        self.version[v as usize] = self.version[v as usize].wrapping_add(1);
+        true
     }
 
     /// The simplified mesh: live triangles in the input's order, over the vertices they use (in
