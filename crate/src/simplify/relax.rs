@@ -49,8 +49,25 @@ pub(super) fn fit(st: &mut State, mesh: &Mesh, rounds: u32, max_err: f64) -> usi
     if rounds == 0 {
         return 0;
     }
+    // Dead triangles out of the lists: every list is read once per round.
+    st.compact_refs();
     let nv = st.vertices();
+    // The input vertices each live vertex stands for, grouped by it (a counting sort), so the
+    // triangles around it are gathered once for all of them.
+    let mut first = vec![0u32; nv as usize + 1];
     let roots: Vec<u32> = (0..nv).map(|v| st.root(v)).collect();
+    for &r in &roots {
+        first[r as usize + 1] += 1;
+    }
+    for v in 0..nv as usize {
+        first[v + 1] += first[v];
+    }
+    let mut own = vec![0u32; nv as usize];
+    let mut fill = first.clone();
+    for (v, &r) in roots.iter().enumerate() {
+        own[fill[r as usize] as usize] = v as u32;
+        fill[r as usize] += 1;
+    }
     let input: Vec<DVec3> = (0..nv).map(|v| st.input_position(mesh, v)).collect();
     // Twice each input vertex's triangles' area (a common factor does not matter).
     let mut area = vec![0f64; mesh.positions().len()];
@@ -73,31 +90,33 @@ pub(super) fn fit(st: &mut State, mesh: &Mesh, rounds: u32, max_err: f64) -> usi
         // where they are).
         weight.fill(0.0);
         rhs.fill(DVec3::ZERO);
-        for v in 0..nv {
-            let r = roots[v as usize];
-            if !st.is_live(r) {
+        for r in 0..nv {
+            let samples = &own[first[r as usize] as usize..first[r as usize + 1] as usize];
+            if samples.is_empty() || !st.is_live(r) {
                 continue;
             }
             st.triangles_of(r, &mut tris);
-            let p = input[v as usize];
-            let mut best: Option<(f64, [u32; 3], DVec3)> = None;
-            for &tri in &tris {
-                let [a, b, c] = tri.map(|u| st.position(u));
-                let q = closest_on_triangle(p, a, b, c);
-                let d = (q - p).length_squared();
-                if best.is_none_or(|(bd, _, _)| d < bd) {
-                    best = Some((d, tri, q));
+            for &v in samples {
+                let p = input[v as usize];
+                let mut best: Option<(f64, [u32; 3], DVec3)> = None;
+                for &tri in &tris {
+                    let [a, b, c] = tri.map(|u| st.position(u));
+                    let q = closest_on_triangle(p, a, b, c);
+                    let d = (q - p).length_squared();
+                    if best.is_none_or(|(bd, _, _)| d < bd) {
+                        best = Some((d, tri, q));
+                    }
                 }
-            }
-            let Some((_, tri, q)) = best else { continue };
-            let x = tri.map(|u| st.position(u));
-            let bw = barycentric(q, x[0], x[1], x[2]);
-            let fitted = x[0] * bw[0] + x[1] * bw[1] + x[2] * bw[2];
-            let s = area[v as usize];
-            for k in 0..3 {
-                let (j, b) = (tri[k] as usize, bw[k]);
-                rhs[j] += s * b * (p - (fitted - b * x[k]));
-                weight[j] += s * b * b;
+                let Some((_, tri, q)) = best else { continue };
+                let x = tri.map(|u| st.position(u));
+                let bw = barycentric(q, x[0], x[1], x[2]);
+                let fitted = x[0] * bw[0] + x[1] * bw[1] + x[2] * bw[2];
+                let s = area[v as usize];
+                for k in 0..3 {
+                    let (j, b) = (tri[k] as usize, bw[k]);
+                    rhs[j] += s * b * (p - (fitted - b * x[k]));
+                    weight[j] += s * b * b;
+                }
             }
         }
         for i in 0..nv {
