@@ -31,6 +31,7 @@ mod fast;
 mod heap;
 mod qem;
 mod quadric;
+mod relax;
 mod state;
 
 pub use classic::{classic_pass, flatness};
