@@ -529,6 +529,34 @@ mod tests {
         }
         // The float determinant alone gets many of these wrong: the filter had work to do.
         assert!(uncertain > 1000, "{uncertain}");
+        // The worst case for one term of the bound: a plane that nearly contains an axis (the
+        // normal's component on it is a cancellation, off by ε of its terms) and points far
+        // along that axis, so that component's rounding dominates the determinant's error.
+        for i in 0..60_000 {
+            let k = i % 3;
+            let s = [1e20, 1e-20, 1e10][i / 3 % 3];
+            let r: [f64; 8] = std::array::from_fn(|_| u());
+            let ulp = |x: f64| (x * 8.0).round() * f64::EPSILON;
+            // An edge (a, m, m(1 + b)) in the axis order k, k + 1, k + 2: two such edges span
+            // a plane whose normal's k component is m·m′(b′ − b), a few ulps of its terms.
+            let e = |a: f64, m: f64, b: f64| {
+                let mut v = DVec3::ZERO;
+                v[k] = a;
+                v[(k + 1) % 3] = m;
+                v[(k + 2) % 3] = m * (1.0 + b);
+                v
+            };
+            let t0 = DVec3::new(r[0], r[1], r[2]) * s;
+            let t = [t0, t0 + e(r[3], 1.0, ulp(r[4] - 0.5)) * s, t0 + e(r[5], 1.0 + r[2], ulp(r[6] - 0.5)) * s];
+            let mut far = DVec3::ZERO;
+            far[k] = 1e3 * (1.0 + r[7]) * s;
+            let b = [t0 + far, t0 - far, t[1] + far];
+            let got = plane_signs(&t, &b);
+            for j in 0..3 {
+                let want = sgn(robust::orient3d(c(t[0]), c(t[1]), c(t[2]), c(b[j])));
+                assert_eq!(got[j], want, "{t:?} {:?}", b[j]);
+            }
+        }
     }
 
     #[test]
