@@ -69,3 +69,30 @@ pub fn signed_volume(mesh: &Mesh, origin: DVec3) -> f64 {
     }
     sum / 6.0
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::Part;
+    use glam::Vec3;
+
+    /// Collapsed triangles (a repeated index, in any position) add exactly nothing: a mesh of
+    /// nothing else has a signed volume of exactly 0, whatever the rounding of its corners.
+    #[test]
+    fn collapsed_triangles_add_exactly_nothing() {
+        let cube = crate::testing::cube(1.3, Vec3::new(0.1, 0.37, 0.71));
+        let p = cube.positions().to_vec();
+        let n = p.len() as u32;
+        let mut t = Vec::new();
+        for a in 0..n {
+            for b in 0..n {
+                if a != b {
+                    t.extend([[a, b, a], [a, a, b], [b, a, a]]);
+                }
+            }
+        }
+        let m = Mesh::new(p, t.clone(), vec![0; t.len()], vec![Part { name: None, color: None }]).unwrap();
+        assert_eq!(signed_volume(&m, m.bbox().center()), 0.0);
+        assert_eq!(signed_volume(&m, DVec3::new(-3.1, 2.9, 0.3)), 0.0);
+    }
+}
