@@ -664,4 +664,89 @@ mod tests {
         }
         assert_eq!(u.inside, inside);
     }
+
+    /// A grid of `n`×`n` quads in z = 0, its corner at `at` (away from the origin, so a centroid
+    /// computed at the wrong scale lands on the wrong side of every split).
+    fn offset_grid(n: u32, at: Vec3) -> Mesh {
+        let mut p = Vec::new();
+        for j in 0..=n {
+            for i in 0..=n {
+                p.push(at + Vec3::new(i as f32, j as f32, 0.3 * ((i * 7 + j * 3) % 5) as f32));
+            }
+        }
+        let id = |i: u32, j: u32| j * (n + 1) + i;
+        let mut t = Vec::new();
+        for j in 0..n {
+            for i in 0..n {
+                t.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+                t.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        crate::testing::single_part(p, t)
+    }
+
+    /// The split rule: a node's triangles go to its first child when their centroid lies below
+    /// the node sphere's centre on the level's axis (x, y, z in turn), else to the second; each
+    /// level holds every triangle once; each node's sphere contains its triangles.
+    #[test]
+    fn sphere_tree_children_split_at_the_parent_centre_by_centroid() {
+        let m = offset_grid(12, Vec3::new(40.0, -25.0, 7.0));
+        let levels = 5;
+        let tree = SphereTree::build(&m, levels, SphereFit::Ritter).unwrap();
+        let centroid = |t: u32| m.corners(t as usize).iter().map(|p| p.as_dvec3()).sum::<DVec3>() / 3.0;
+        let mut split_both_ways = 0;
+        for level in 0..=levels {
+            let mut seen = vec![0u32; m.triangles().len()];
+            for i in crate::bvh::levels::level_range(level) {
+                for &t in tree.node_triangles(i) {
+                    seen[t as usize] += 1;
+                }
+                if let Some(s) = tree.node_sphere(i) {
+                    for &t in tree.node_triangles(i) {
+                        for c in m.corners(t as usize) {
+                            assert!(c.as_dvec3().distance(s.center) <= s.radius * (1.0 + 1e-9) + 1e-9);
+                        }
+                    }
+                }
+                if level == levels {
+                    continue;
+                }
+                let Some(parent) = tree.node_sphere(i) else { continue };
+                let axis = (level % 3) as usize;
+                let (left, right) = (tree.node_triangles(2 * i + 1), tree.node_triangles(2 * i + 2));
+                assert!(left.iter().all(|&t| centroid(t)[axis] < parent.center[axis]), "node {i}");
+                assert!(right.iter().all(|&t| centroid(t)[axis] >= parent.center[axis]), "node {i}");
+                if !left.is_empty() && !right.is_empty() {
+                    split_both_ways += 1;
+                }
+            }
+            assert!(seen.iter().all(|&k| k == 1), "level {level}: every triangle exactly once");
+        }
+        assert!(split_both_ways >= 10, "the grid is cut, not passed whole to one side ({split_both_ways})");
+    }
+
+    /// The union grid's counts: one sphere of radius 1 at resolution r is an r × r × r grid of
+    /// cell centres (r² rows), and the inside count matches a direct test of every point.
+    #[test]
+    fn union_grid_counts_are_the_grid_it_samples() {
+        let s = Sphere { center: DVec3::new(3.0, -2.0, 5.0), radius: 1.0 };
+        for r in [1u32, 2, 7, 16] {
+            let u = union_volume(&[s], r).unwrap();
+            let r64 = r as u64;
+            assert_eq!((u.points, u.rows), (r64 * r64 * r64, r64 * r64), "resolution {r}");
+            assert!((u.step - 2.0 / r as f64).abs() < 1e-12);
+            let mut inside = 0;
+            for k in 0..r {
+                for j in 0..r {
+                    for i in 0..r {
+                        let p = s.center - 1.0 + (DVec3::new(i as f64, j as f64, k as f64) + 0.5) * u.step;
+                        if p.distance_squared(s.center) <= 1.0 {
+                            inside += 1;
+                        }
+                    }
+                }
+            }
+            assert_eq!(u.inside, inside, "resolution {r}");
+        }
+    }
 }
