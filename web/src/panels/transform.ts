@@ -108,16 +108,24 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
       const m = app.scene.selected;
       if (!m) return;
       const v = f.input.valueAsNumber;
-      const unchanged = f.input.value === fmt(f.get(m.placement));
-      if (unchanged || !Number.isFinite(v) || (f.input === scale.input && !(v > 0))) {
+      if (!Number.isFinite(v) || (f.input === scale.input && !(v > 0))) {
         f.input.value = fmt(f.get(m.placement));
         return;
       }
-      // Built when its turn comes: an edit of another field just before may still be on its way.
+      // Built when its turn comes: an edit of another field just before may still be on its way,
+      // and may move this one (a scale about the pivot moves the position), so "unchanged" is
+      // judged then too — judged now, a typed x equal to the old x was dropped, and the pending
+      // scale's x stayed (collide.spec found it under load).
       const id = m.id;
+      const text = f.input.value;
       void app.run(() => {
         const now = app.scene.get(id);
-        return now ? change(app.editor, 'move', id, { placement: f.set(now.placement, v) }) : null;
+        if (!now) return null;
+        if (text === fmt(f.get(now.placement))) {
+          if (!typed.has(f.input) && app.scene.selected?.id === id) f.input.value = text;
+          return null;
+        }
+        return change(app.editor, 'move', id, { placement: f.set(now.placement, v) });
       }, m.name);
     });
   }
