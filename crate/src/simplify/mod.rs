@@ -233,6 +233,32 @@ pub struct Simplified {
     pub curve: Vec<CurvePoint>,
 }
 
+impl Simplified {
+    /// A qem result (either engine) before any measured error: `out` from `triangles_in`.
+    pub(crate) fn qem(
+        out: Mesh,
+        triangles_in: usize,
+        stop: StopReason,
+        collapses: usize,
+        max_error_estimate: f64,
+        curve: Vec<CurvePoint>,
+    ) -> Simplified {
+        Simplified {
+            method: Method::Qem,
+            triangles_in,
+            triangles_out: out.triangles().len(),
+            vertices_out: out.positions().len(),
+            mesh: out,
+            collapses,
+            stop,
+            max_error_estimate,
+            measured_error: None,
+            stages: Vec::new(),
+            curve,
+        }
+    }
+}
+
 /// The triangle count `target` asks for on a mesh of `n` triangles (`None`: no count target):
 /// the larger of the ratio's and the count's, so the first reached stops.
 pub(crate) fn count_target(target: &Target, n: usize) -> Result<Option<usize>> {

@@ -8,7 +8,7 @@
 use super::collapse::{compact, has_repeat};
 use super::curve::{CurvePoint, ErrorCurve};
 use super::state::{Run, State};
-use super::{attributes, batched, bound, heap, relax, stop, Method, Options, Simplified, StopReason};
+use super::{attributes, batched, bound, heap, relax, stop, Options, Simplified, StopReason};
 use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::progress::{Progress, ProgressStage};
@@ -40,18 +40,8 @@ pub(super) fn simplify_with(
     let diag = bbox.diagonal();
     let target = count.unwrap_or(0);
     let live = mesh.triangles().iter().filter(|t| !has_repeat(t)).count();
-    let finish = |out: Mesh, reason: StopReason, collapses: usize, max_err: f64, curve: Vec<CurvePoint>| Simplified {
-        method: Method::Qem,
-        triangles_in: n_in,
-        triangles_out: out.triangles().len(),
-        vertices_out: out.positions().len(),
-        mesh: out,
-        collapses,
-        stop: reason,
-        max_error_estimate: max_err,
-        measured_error: None,
-        stages: Vec::new(),
-        curve,
+    let finish = |out: Mesh, reason: StopReason, collapses: usize, max_err: f64, curve: Vec<CurvePoint>| {
+        Simplified::qem(out, n_in, reason, collapses, max_err, curve)
     };
     if count.is_some_and(|c| c >= live) && options.target.max_error.is_none() {
         let alive: Vec<bool> = mesh.triangles().iter().map(|t| !has_repeat(t)).collect();

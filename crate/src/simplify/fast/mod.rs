@@ -27,7 +27,7 @@ mod work;
 use super::attributes;
 use super::collapse::{compact, has_repeat};
 use super::curve::ErrorCurve;
-use super::{stop, Method, Options, Simplified, StopReason};
+use super::{stop, Options, Simplified, StopReason};
 use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::progress::{Progress, ProgressStage};
@@ -39,18 +39,8 @@ use work::Work;
 pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &mut Progress) -> Result<Simplified> {
     let n_in = mesh.triangles().len();
     let live_in = mesh.triangles().iter().filter(|t| !has_repeat(t)).count();
-    let finish = |out: Mesh, stop: StopReason, collapses: usize, max_err: f64, curve| Simplified {
-        method: Method::Qem,
-        triangles_in: n_in,
-        triangles_out: out.triangles().len(),
-        vertices_out: out.positions().len(),
-        mesh: out,
-        collapses,
-        stop,
-        max_error_estimate: max_err,
-        measured_error: None,
-        stages: Vec::new(),
-        curve,
+    let finish = |out: Mesh, stop: StopReason, collapses: usize, max_err: f64, curve| {
+        Simplified::qem(out, n_in, stop, collapses, max_err, curve)
     };
     if count >= live_in {
         let alive: Vec<bool> = mesh.triangles().iter().map(|t| !has_repeat(t)).collect();
