@@ -157,6 +157,7 @@ pub(crate) fn run_passes(
         curve: Vec::new(),
         measured_error: None,
         stages,
+        pruned: Default::default(),
     };
     Ok((simplified, ms))
 }

@@ -20,6 +20,7 @@
 //! that cannot be reached are not errors: a target of 0 triangles runs until the guards stop,
 //! a target at or above the input returns the input (compacted) unchanged; `stop` says which.
 
+mod attribute_cost;
 mod attributes;
 mod batched;
 mod bound;
@@ -29,6 +30,8 @@ mod curve;
 pub use curve::CurvePoint;
 mod fast;
 mod heap;
+mod prune;
+pub use prune::Pruned;
 mod qem;
 mod quadric;
 mod relax;
@@ -231,6 +234,8 @@ pub struct Simplified {
     pub stages: Vec<Stage>,
     /// qem: the error-vs-triangles curve of the run (empty for classic).
     pub curve: Vec<CurvePoint>,
+    /// qem with `prune`: the small disconnected pieces removed (`prune.rs`).
+    pub pruned: Pruned,
 }
 
 impl Simplified {
@@ -255,6 +260,7 @@ impl Simplified {
             measured_error: None,
             stages: Vec::new(),
             curve,
+            pruned: Pruned::default(),
         }
     }
 }
@@ -336,17 +342,21 @@ pub fn simplify(mesh: &Mesh, options: &Options, progress: &mut Progress) -> Resu
                     options.max_normal_change_deg
                 )));
             }
-            if options.quality == SimplifyQuality::Fast && max_error.is_none() {
-                if let Some(count) = count {
-                    return fast::simplify(mesh, count, options, progress);
+            let mut engine = |m: &Mesh, o: &Options, p: &mut Progress| {
+                let count = count_target(&o.target, m.triangles().len())?;
+                if o.quality == SimplifyQuality::Fast && max_error.is_none() {
+                    if let Some(count) = count {
+                        return fast::simplify(m, count, o, p);
+                    }
                 }
-            }
-            if max_error == options.target.max_error {
-                qem::simplify(mesh, count, options, progress)
-            } else {
-                let target = Target { max_error, ..options.target };
-                qem::simplify(mesh, count, &Options { target, ..options.clone() }, progress)
-            }
+                if max_error == o.target.max_error {
+                    qem::simplify(m, count, o, p)
+                } else {
+                    let target = Target { max_error, ..o.target };
+                    qem::simplify(m, count, &Options { target, ..o.clone() }, p)
+                }
+            };
+            prune::run(mesh, count, options, progress, &mut engine)
         }
         Method::Classic => classic::simplify(mesh, count, options.passes, progress),
     }

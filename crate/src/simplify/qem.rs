@@ -54,6 +54,7 @@ pub(super) fn simplify_with(
     let regions = attributes::regions(mesh, options.permissive);
     let mut st =
         State::new(mesh, &bbox, options.lock_border, locked, regions.as_deref(), options.max_normal_change_deg);
+    st.weigh_attributes(mesh, &options.attribute_weights);
     // Errors inside are in the state's units: relative ones scale by its diagonal.
     let diag_in = st.frame.length_in(diag);
     let max_error = options.target.max_error.map(|e| e * diag_in);

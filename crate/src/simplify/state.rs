@@ -31,6 +31,7 @@
 //!   [`Renumbering`]); invisible outside.
 
 use super::collapse::{compact, cross, has_repeat, radix_sort_high};
+use super::attribute_cost::AttributeCost;
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
 use glam::{DVec3, Vec3};
@@ -52,14 +53,19 @@ pub(super) struct Plan {
     pub(super) cost: f64,
     /// The merged quadric's total weight (area and border penalties).
     pub(super) weight: f64,
+    /// The part of `cost` that is attribute error (`attribute_cost.rs`): it orders, it is
+    /// no distance.
+    pub(super) attr: f64,
 }
 
 impl Plan {
     /// QEM's error estimate in normalised units: sqrt(cost / weight), a weighted RMS distance
     /// to the merged planes. Computed on demand: far fewer plans are applied than made.
     pub(super) fn err(&self) -> f64 {
-        if self.weight > 0.0 {
-            (self.cost / self.weight).sqrt()
+        // (A batched plan's cost is rounded to f32: never below its attribute part.)
+        let geometric = self.cost - self.attr;
+        if self.weight > 0.0 && geometric > 0.0 {
+            (geometric / self.weight).sqrt()
         } else {
             0.0
         }
@@ -146,6 +152,8 @@ pub(super) struct State {
     /// The vertex each removed vertex went into (itself while live): with [`State::root`],
     /// which output vertex an input vertex became (`relax.rs`).
     parent: Vec<u32>,
+    /// Attribute error added to every plan's cost (`attribute_cost.rs`); `None`: positions only.
+    attr: Option<AttributeCost<f64>>,
 }
 
 impl State {
@@ -202,6 +210,7 @@ impl State {
             remove_tris: Vec::with_capacity(32),
             log: None,
             parent: (0..nv as u32).collect(),
+            attr: None,
         };
         st.classify(lock_border);
         for &v in locked {
@@ -401,7 +410,20 @@ impl State {
         } else {
             self.pos[keep as usize]
         };
-        Plan { keep, remove, pos, cost: q.eval(pos), weight: q.area }
+        let (mut cost, mut attr) = (q.eval(pos), 0.0);
+        if let Some(a) = &self.attr {
+            attr = a.merged_error(keep, remove, pos.to_array());
+            cost += attr;
+        }
+        Plan { keep, remove, pos, cost, weight: q.area, attr }
+    }
+
+    /// Weighs `mesh`'s UVs and normals into every later plan's cost (before any collapse).
+    pub(super) fn weigh_attributes(&mut self, mesh: &Mesh, weights: &super::AttributeWeights) {
+        let pos = &self.pos;
+        self.attr = AttributeCost::build(mesh, weights, pos.len(), &self.tris, &self.order.tri_orig, &self.part, |v| {
+            pos[v as usize]
+        });
     }
 
     /// [`State::plan`] when a border or fixed vertex is involved.
@@ -509,7 +531,7 @@ impl State {
     /// Applies a collapse this state's log recorded (on a state where the same collapses led up
     /// to it): the guards held then, on the same mesh, so they are not checked again.
     pub(super) fn replay(&mut self, c: &Logged) {
-        let plan = Plan { keep: c.keep, remove: c.remove, pos: self.frame.inward(c.out), cost: 0.0, weight: 0.0 };
+        let plan = Plan { keep: c.keep, remove: c.remove, pos: self.frame.inward(c.out), cost: 0.0, weight: 0.0, attr: 0.0 };
         let mut kt = std::mem::take(&mut self.keep_tris);
         let mut rt = std::mem::take(&mut self.remove_tris);
         self.gather(plan.keep, &mut kt);
@@ -620,6 +642,9 @@ impl State {
         self.out[k as usize] = out;
         let qr = self.quad[r as usize];
         self.quad[k as usize].add(&qr);
+        if let Some(a) = &mut self.attr {
+            a.merge(k, r);
+        }
         self.version[k as usize] = self.version[k as usize].wrapping_add(1);
         self.version[r as usize] = self.version[r as usize].wrapping_add(1);
     }

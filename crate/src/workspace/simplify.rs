@@ -89,6 +89,8 @@ pub struct SimplifyReport {
     /// qem: the run's error-vs-triangles curve (triangles left, QEM's own estimate relative to
     /// the source's bbox diagonal), thinned to a few dozen points; empty for classic.
     pub curve: Vec<CurvePoint>,
+    /// qem with prune (the default): the small disconnected pieces removed and their triangles.
+    pub pruned: simplify::Pruned,
 }
 
 /// Simplifies `mesh`; classic runs the engine's pass loop here so that, with `keep_stages`,
@@ -205,6 +207,7 @@ impl Workspace {
             ms,
             stages,
             curve: result.curve.clone(),
+            pruned: result.pruned,
         };
         let level = (result.method, result.stages.len() as u32);
         let new = self.add_level(id, name, options, result.mesh, level)?;

@@ -5,6 +5,7 @@
 use super::adjacency::Adjacency;
 use super::kinds::{BORDER, LOCKED, MANIFOLD};
 use super::quadric::Quadric;
+use crate::simplify::attribute_cost::AttributeCost;
 use glam::Vec3;
 
 /// `from` goes into `to`; which of the two ways a picked edge goes is decided by [`rank`].
@@ -105,17 +106,28 @@ pub(super) fn placement(c: &Candidate, pos: &[Vec3], quad: &[Quadric]) -> (Vec3,
 /// the minimiser only lowers an error the order already accepted.) `own` is scratch: each
 /// vertex's own error (over its weight), so a way costs one evaluation.
 #[inline(never)]
-pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric], own: &mut Vec<f32>) {
+pub(super) fn rank(
+    cands: &mut [Candidate],
+    pos: &[Vec3],
+    quad: &[Quadric],
+    attr: Option<&AttributeCost<f32>>,
+    own: &mut Vec<f32>,
+) {
+    // A vertex's quadric at a point, with its attribute error there when weighed.
+    let at = |v: usize, p: Vec3| match attr {
+        None => quad[v].eval(p),
+        Some(a) => quad[v].eval(p) + a.error(v as u32, p.to_array()),
+    };
     own.clear();
-    own.extend(quad.iter().zip(pos).map(|(q, &p)| per_weight(q.eval(p), q.w)));
+    own.extend(quad.iter().zip(pos).enumerate().map(|(v, (q, &p))| per_weight(at(v, p), q.w)));
     for c in cands.iter_mut() {
         let (f, t) = (c.from as usize, c.to as usize);
-        let onto = per_weight(quad[f].eval(pos[t]), quad[f].w) + own[t];
+        let onto = per_weight(at(f, pos[t]), quad[f].w) + own[t];
         if c.way == Way::Onto {
             c.err = onto;
             continue;
         }
-        let back = per_weight(quad[t].eval(pos[f]), quad[t].w) + own[f];
+        let back = per_weight(at(t, pos[f]), quad[t].w) + own[f];
         if back < onto {
             std::mem::swap(&mut c.from, &mut c.to);
             c.err = back;
@@ -194,7 +206,7 @@ mod tests {
         assert_eq!(out.iter().filter(|c| c.way == Way::Either).count(), 4);
         assert!(out.iter().filter(|c| c.way == Way::Onto).all(|c| c.from == 4));
         let quad = super::super::kinds::face_quadrics(&pos, &tris);
-        rank(&mut out, &pos, &quad, &mut Vec::new());
+        rank(&mut out, &pos, &quad, None, &mut Vec::new());
         assert!(out.iter().all(|c| c.way == Way::Onto && c.err == 0.0), "flat: every collapse is free");
     }
 }

@@ -70,6 +70,11 @@ impl Work {
                 out = self.frame.outward(p);
                 p = self.frame.inward(out);
             }
+            // With attributes weighed, `c.err` orders; the estimate is the positions' part.
+            let geometric = self.attr.as_ref().map(|_| {
+                let (qf, qt) = (&self.quad[c.from as usize], &self.quad[c.to as usize]);
+                (qf.eval(p) / qf.w.max(f32::MIN_POSITIVE)) + qt.eval(p) / qt.w.max(f32::MIN_POSITIVE)
+            });
             match self.try_collapse(c.from, c.to, p, moves) {
                 Some(died) => {
                     self.out[c.to as usize] = out;
@@ -78,7 +83,14 @@ impl Work {
                     if c.err > *max_err {
                         *max_err = c.err;
                     }
-                    curve.sample(live0 - removed, f64::from(max_err.sqrt()));
+                    let shown = match geometric {
+                        None => *max_err,
+                        Some(g) => {
+                            self.geo_max = self.geo_max.max(g);
+                            self.geo_max
+                        }
+                    };
+                    curve.sample(live0 - removed, f64::from(shown.sqrt()));
                 }
                 // Not a collapse the goal can count on.
                 None => {
@@ -119,6 +131,9 @@ impl Work {
             self.pos[t as usize] = p;
             let qf = self.quad[f as usize];
             self.quad[t as usize].add(&qf);
+            if let Some(a) = &mut self.attr {
+                a.merge(t, f);
+            }
         }
         self.f_tris = ft;
         self.t_tris = tt;

@@ -24,6 +24,7 @@ mod kinds;
 mod quadric;
 mod work;
 
+use super::attribute_cost::AttributeCost;
 use super::attributes;
 use super::collapse::{compact, has_repeat};
 use super::curve::ErrorCurve;
@@ -52,6 +53,10 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
     let region = regions.as_deref().unwrap_or(mesh.triangle_parts());
     let locked = options.locked_vertices.as_deref().unwrap_or(&[]);
     let mut w = Work::new(mesh, region, options.lock_border, locked, options.max_normal_change_deg);
+    let pos = &w.pos;
+    w.attr = AttributeCost::build(mesh, &options.attribute_weights, pos.len(), &w.tris, &w.tri_id, &w.region, |v| {
+        pos[v as usize].as_dvec3()
+    });
     let diag_in = w.diag_in;
     let nv = mesh.positions().len();
     let mut curve = ErrorCurve::new(live_in);
@@ -75,7 +80,7 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
         if cands.is_empty() {
             break stop::GUARDS;
         }
-        candidates::rank(&mut cands, &w.pos, &w.quad, &mut own);
+        candidates::rank(&mut cands, &w.pos, &w.quad, w.attr.as_ref(), &mut own);
         candidates::sort(&mut order, &cands);
         let done = w.perform(&cands, &order, live - count, &mut max_err, &mut curve);
         if done.collapses == 0 {
@@ -86,7 +91,7 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
         debug_assert_eq!(w.live(), live - done.removed);
     };
     progress.report(ProgressStage::Compacting, 1.0)?;
-    let err = f64::from(max_err.sqrt());
+    let err = f64::from(if w.attr.is_some() { w.geo_max } else { max_err }.sqrt());
     let curve = curve.finish(w.live(), err, diag_in);
     let estimate = if diag_in > 0.0 { err / diag_in } else { 0.0 };
     Ok(finish(w.to_mesh(mesh), reason, collapses, estimate, curve))

@@ -8,6 +8,7 @@ use super::adjacency::Adjacency;
 use super::kinds::{classify, face_quadrics};
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
+use crate::simplify::attribute_cost::AttributeCost;
 use crate::simplify::collapse::{compact, has_repeat};
 use crate::simplify::state::Renumbering;
 use glam::{DVec3, Vec3};
@@ -65,6 +66,10 @@ pub(super) struct Work {
     pub(super) stamp: u32,
     /// cos of the largest turn a triangle's normal may take in one collapse.
     pub(super) cos_limit: f32,
+    /// Attribute error added to each side's rank (`attribute_cost.rs`); `None`: positions only.
+    pub(super) attr: Option<AttributeCost<f32>>,
+    /// With `attr`: the largest positions-only error of a collapse made (the estimate).
+    pub(super) geo_max: f32,
 }
 
 impl Work {
@@ -121,6 +126,8 @@ impl Work {
             mark: vec![0; nv],
             stamp: 0,
             cos_limit: max_normal_change_deg.to_radians().cos().min(1.0 - 1e-6) as f32,
+            attr: None,
+            geo_max: 0.0,
         }
     }
 

@@ -1,0 +1,176 @@
+//! Prune: disconnected pieces too small to matter at the error a simplification reaches are
+//! removed, and their triangles count toward the target (meshoptimizer's `SimplifyPrune`, our
+//! own code and our own rule for "small").
+//!
+//! - A *piece* is a set of triangles connected through shared vertices (not the file's parts:
+//!   a part may hold many pieces, a speck of dust is a piece of its own).
+//! - Its *size* is the radius of its bounding sphere about the centroid of its vertices, over
+//!   the input's bbox diagonal: no point of the piece is farther than that from its centre.
+//! - With a count target (ratio or triangles), a piece is *small* when its size is at or under
+//!   the error estimate of the run on the whole mesh (`Simplified::max_error_estimate`, the
+//!   report's "QEM estimate"): simplified at that error, the piece would be a blob of its own
+//!   size at best. The largest piece is never small, so a mesh is never pruned to nothing.
+//!   When something is small, it is removed and the rest is simplified again to the same
+//!   count, so the triangles the pieces held go to the surface that stays (a second run, only
+//!   then; a mesh of one piece costs one union–find pass).
+//! - With a max-error target nothing is pruned: removing a piece moves its surface to the
+//!   rest, an error as large as its distance to the rest, which the bound would have to count
+//!   and a far-away speck would break.
+
+use super::{Options, Simplified, Target};
+use crate::error::Result;
+use crate::mesh::Mesh;
+use crate::progress::Progress;
+use glam::DVec3;
+
+/// What prune removed (the report's `pruned`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize, tsify_next::Tsify)]
+#[serde(rename_all = "camelCase")]
+#[tsify(missing_as_null)]
+pub struct Pruned {
+    /// Disconnected pieces removed.
+    pub parts: usize,
+    /// Input triangles they held.
+    pub triangles: usize,
+}
+
+/// The pieces of `mesh`: the piece of every triangle, and each piece's size (relative to the
+/// bbox diagonal) and triangle count.
+pub(super) struct Pieces {
+    pub(super) of_triangle: Vec<u32>,
+    pub(super) size: Vec<f64>,
+    pub(super) triangles: Vec<usize>,
+}
+
+fn root(parent: &mut [u32], mut x: u32) -> u32 {
+    while parent[x as usize] != x {
+        parent[x as usize] = parent[parent[x as usize] as usize];
+        x = parent[x as usize];
+    }
+    x
+}
+
+/// Union–find over the vertices of each triangle; then per piece the centroid of its vertices
+/// and the farthest vertex from it.
+pub(super) fn pieces(mesh: &Mesh) -> Pieces {
+    let nv = mesh.positions().len();
+    let mut parent: Vec<u32> = (0..nv as u32).collect();
+    for t in mesh.triangles() {
+        for k in 1..3 {
+            let (a, b) = (root(&mut parent, t[0]), root(&mut parent, t[k]));
+            parent[a.max(b) as usize] = a.min(b);
+        }
+    }
+    // Dense piece ids, over used vertices only.
+    const NONE: u32 = u32::MAX;
+    let mut used = vec![false; nv];
+    for t in mesh.triangles() {
+        t.iter().for_each(|&v| used[v as usize] = true);
+    }
+    let mut id = vec![NONE; nv];
+    let mut n = 0u32;
+    let mut piece_of = vec![NONE; nv];
+    for v in 0..nv as u32 {
+        if used[v as usize] {
+            let r = root(&mut parent, v) as usize;
+            if id[r] == NONE {
+                id[r] = n;
+                n += 1;
+            }
+            piece_of[v as usize] = id[r];
+        }
+    }
+    let n = n as usize;
+    let (mut sum, mut count) = (vec![DVec3::ZERO; n], vec![0usize; n]);
+    for (v, &c) in piece_of.iter().enumerate().filter(|(_, &c)| c != NONE) {
+        sum[c as usize] += mesh.positions()[v].as_dvec3();
+        count[c as usize] += 1;
+    }
+    let centre: Vec<DVec3> = sum.iter().zip(&count).map(|(&s, &k)| s / k as f64).collect();
+    let mut radius = vec![0f64; n];
+    for (v, &c) in piece_of.iter().enumerate().filter(|(_, &c)| c != NONE) {
+        let d = mesh.positions()[v].as_dvec3().distance(centre[c as usize]);
+        if d > radius[c as usize] {
+            radius[c as usize] = d;
+        }
+    }
+    let diag = mesh.bbox().diagonal();
+    let size = radius.iter().map(|&r| if diag > 0.0 { r / diag } else { 0.0 }).collect();
+    let of_triangle: Vec<u32> = mesh.triangles().iter().map(|t| piece_of[t[0] as usize]).collect();
+    let mut triangles = vec![0usize; n];
+    for &c in &of_triangle {
+        triangles[c as usize] += 1;
+    }
+    Pieces { of_triangle, size, triangles }
+}
+
+/// Which pieces are small at error `error` (relative): at or under it, the largest never.
+pub(super) fn small(p: &Pieces, error: f64) -> Vec<bool> {
+    let largest = (0..p.size.len()).max_by(|&a, &b| p.size[a].total_cmp(&p.size[b]));
+    (0..p.size.len()).map(|c| Some(c) != largest && p.size[c] <= error).collect()
+}
+
+/// `engine` on `mesh`, with prune as the module comment says when `options.prune`.
+pub(super) fn run(
+    mesh: &Mesh,
+    count: Option<usize>,
+    options: &Options,
+    progress: &mut Progress,
+    engine: &mut dyn FnMut(&Mesh, &Options, &mut Progress) -> Result<Simplified>,
+) -> Result<Simplified> {
+    let first = engine(mesh, options, progress)?;
+    let Some(count) = count.filter(|_| options.prune && options.target.max_error.is_none()) else {
+        return Ok(first);
+    };
+    if options.target.max_error_absolute.is_some() {
+        return Ok(first);
+    }
+    let p = pieces(mesh);
+    if p.size.len() < 2 {
+        return Ok(first);
+    }
+    let drop = small(&p, first.max_error_estimate);
+    let pruned = Pruned {
+        parts: drop.iter().filter(|&&d| d).count(),
+        triangles: (0..drop.len()).filter(|&c| drop[c]).map(|c| p.triangles[c]).sum(),
+    };
+    if pruned.parts == 0 {
+        return Ok(first);
+    }
+    let alive: Vec<bool> = p.of_triangle.iter().map(|&c| !drop[c as usize]).collect();
+    let rest = super::collapse::compact(mesh, mesh.positions(), mesh.triangles(), &alive);
+    let again = Options { target: Target { ratio: None, triangles: Some(count), ..options.target }, ..options.clone() };
+    let mut r = engine(&rest, &again, progress)?;
+    r.triangles_in = mesh.triangles().len();
+    if r.stop == super::StopReason::AtOrAboveInput {
+        r.stop = super::StopReason::TargetReached;
+    }
+    r.pruned = pruned;
+    Ok(r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simplify::collapse::tests::grid;
+
+    #[test]
+    fn pieces_are_vertex_connected_with_their_bounding_radius() {
+        // Two grids side by side, far apart: two pieces of 8 triangles.
+        let a = grid(3, 3);
+        let mut p = a.positions().to_vec();
+        p.extend(a.positions().iter().map(|q| *q + glam::Vec3::new(100.0, 0.0, 0.0)));
+        let mut t = a.triangles().to_vec();
+        t.extend(a.triangles().iter().map(|tri| tri.map(|v| v + 9)));
+        let n = t.len();
+        let m = Mesh::new(p, t, vec![0; n], a.parts().to_vec()).unwrap();
+        let s = pieces(&m);
+        assert_eq!(s.triangles, vec![8, 8]);
+        assert_eq!(&s.of_triangle[..8], &[0; 8]);
+        let diag = m.bbox().diagonal();
+        // Centre (1, 1): the corners are √2 away.
+        assert!((s.size[0] * diag - 2f64.sqrt()).abs() < 1e-9, "{}", s.size[0] * diag);
+        assert_eq!(small(&s, 1.0), vec![true, false], "of equal sizes the last stays");
+        assert_eq!(small(&s, 0.0), vec![false, false]);
+    }
+}
