@@ -134,3 +134,24 @@ for (const file of FILES) {
   }
   ws.free();
 }
+
+// Attribute-weighted costs (issue 13): spot.obj (v/vt) at 25%, weights 0 against the defaults,
+// same process, interleaved; the UV error of the outputs is scripts/uv-error.py's to measure.
+if (existsSync(join(models, 'spot.obj'))) {
+  const ws = new Workspace();
+  const id = ws.loadObj('spot.obj', readFileSync(join(models, 'spot.obj'))).id;
+  const cases = [['best', { uv: 0, normal: 0 }], ['best', undefined], ['fast', { uv: 0, normal: 0 }], ['fast', undefined]];
+  const ms = cases.map(() => []);
+  const last = cases.map(() => null);
+  for (let i = 0; i <= RUNS; i++) {
+    cases.forEach(([quality, attributeWeights], k) => {
+      if (last[k]) ws.purge(last[k].id);
+      last[k] = ws.simplify(id, { method: 'qem', quality, target: { ratio: 0.25 }, ...(attributeWeights ? { attributeWeights } : {}) });
+      if (i > 0) ms[k].push(last[k].ms);
+    });
+  }
+  cases.forEach(([quality, w], k) =>
+    console.log(`spot.obj 25% ${quality} ${w ? 'weights 0      ' : 'default weights'} ${Math.min(...ms[k]).toFixed(1).padStart(7)} ms  max ${pct(last[k].error.max)} mean ${pct(last[k].error.mean)}`),
+  );
+  ws.free();
+}

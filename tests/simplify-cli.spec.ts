@@ -166,3 +166,28 @@ for (const [label, args, pattern] of [
     expect(existsSync(out)).toBe(false);
   });
 }
+
+test('prune reaches the core: small far-away specks go by default and stay with --no-prune (issue 13)', () => {
+  // The torus and eight tetrahedra 0.01 across, 5–10 units away: far below the error of a 25% run.
+  let text = torusObj(40, 24);
+  const base = text.split('\n').filter((l) => l.startsWith('v ')).length;
+  for (let k = 0; k < 8; k++) {
+    const [x, y, z] = [6 + k, 5, (k % 3) * 2];
+    text += `\nv ${x} ${y} ${z}\nv ${x + 0.01} ${y} ${z}\nv ${x} ${y + 0.01} ${z}\nv ${x} ${y} ${z + 0.01}\n`;
+    const v = base + 4 * k;
+    text += `f ${v + 1} ${v + 3} ${v + 2}\nf ${v + 1} ${v + 2} ${v + 4}\nf ${v + 1} ${v + 4} ${v + 3}\nf ${v + 2} ${v + 3} ${v + 4}\n`;
+  }
+  const input = join(dir(), 'specks.obj');
+  writeFileSync(input, text);
+  const pruned = simplifyJson(input, '-o', join(dir(), 'a.obj'), '--ratio', '0.25') as Json & { pruned?: { parts: number; triangles: number } };
+  expect(pruned.pruned).toEqual({ parts: 8, triangles: 32 });
+  const kept = simplifyJson(input, '-o', join(dir(), 'b.obj'), '--ratio', '0.25', '--no-prune') as Json & { pruned?: unknown };
+  expect(kept.pruned).toBeUndefined();
+  expect(pruned.trianglesIn).toBe(1952);
+  // The specks' triangles went to the torus: the same count either way. The report's error is
+  // to the original, specks included: a removed speck is error as far as it is from the rest.
+  expect(Math.abs(pruned.trianglesOut - kept.trianglesOut)).toBeLessThanOrEqual(5);
+  expect(pruned.error.max).toBeGreaterThan(10 * kept.error.max);
+  const human = cli('simplify', input, '-o', join(dir(), 'c.obj'), '--ratio', '0.25');
+  expect(human.stdout).toContain('pruned      8 small disconnected parts (32 triangles)');
+});

@@ -99,6 +99,7 @@ function printHuman(input, output, r) {
     `  ${'time'.padEnd(12)}${r.ms.toFixed(1)} ms (simplification only${r.runs > 1 ? `; fastest of ${r.runs}, first ${r.firstMs.toFixed(1)} ms` : ''})`,
     `  ${'stopped'.padEnd(12)}${r.stopNote}`,
   ];
+  if (r.pruned?.parts > 0) lines.push(`  ${'pruned'.padEnd(12)}${fmt(r.pruned.parts)} small disconnected parts (${fmt(r.pruned.triangles)} triangles)`);
   if (r.method === 'classic' && r.stages.length > 0) {
     lines.push('  pass  triangles  % of input  error max / mean   folds  non-manifold edges made');
     for (const s of r.stages) {
@@ -137,6 +138,7 @@ export async function run(args) {
   if (!done) process.stderr.write(`meshscope: note: ${basename(input)}: stopped at ${fmt(r.trianglesOut)} triangles: ${r.stopNote}\n`);
   if (o.json) {
     const out = { trianglesIn: r.trianglesIn, trianglesOut: r.trianglesOut, error: { max: r.error.max, mean: r.error.mean }, ms: r.ms };
+    if (r.pruned?.parts > 0) out.pruned = r.pruned;
     if (o.repeat !== undefined) out.firstMs = runs.firstMs;
     if (r.method === 'classic') {
       out.stages = r.stages.map((s) => ({ pass: s.pass, triangles: s.triangles, error: { max: s.error.max, mean: s.error.mean }, folds: s.folds }));

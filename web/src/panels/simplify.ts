@@ -376,6 +376,9 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
             : report.boundIsEstimate
               ? ` — bound ${pct(report.maxErrorBound)} held against the source level only (an estimate here)`
               : ` — within the bound ${pct(report.maxErrorBound)} (measured)`) +
+          (report.pruned.parts > 0
+            ? ` — pruned ${count(report.pruned.parts)} small disconnected part${report.pruned.parts === 1 ? '' : 's'} (${count(report.pruned.triangles)} triangles)`
+            : '') +
           (report.stop === 'target-reached' || report.stop === 'passes-done' ? '' : ` — ${report.stopNote}`),
         'done',
         report.trianglesOut,
