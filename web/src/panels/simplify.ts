@@ -382,10 +382,8 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
       );
     } catch (err) {
       if (err instanceof CoreError && err.cancelled) tell(m.id, 'Cancelled: nothing changed.', 'cancelled');
-      else {
-        tell(m.id, err instanceof Error ? err.message : String(err), 'error');
-        if (err instanceof CoreError && err.code === 'crashed') app.fail(m.name, err);
-      }
+      // A crash is reported once, with what was lost, by the restart's reporter (app.onRestart).
+      else tell(m.id, err instanceof Error ? err.message : String(err), 'error');
     } finally {
       busy = null;
       progress.hidden = true;
