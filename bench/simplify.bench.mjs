@@ -19,6 +19,8 @@ const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'model
 const FILES = ['armadillo.obj', 'armadillo-100k.obj', 'stanford-bunny.obj', 'fandisk.obj'];
 const RATIOS = [0.1, 0.01];
 const RUNS = Number(process.env.BENCH_RUNS ?? 7);
+// BENCH_ENGINES=fast skips the best engine (its columns print '-') for a quicker fast-vs-theirs run.
+const ENGINES = (process.env.BENCH_ENGINES ?? 'best,fast').split(',');
 
 initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
 setPanicLogging(false);
@@ -44,7 +46,7 @@ function objText(positions, indices) {
   return lines.join('\n') + '\n';
 }
 
-const pct = (x) => (x * 100).toFixed(3);
+const pct = (x) => (Number.isFinite(x) ? (x * 100).toFixed(3) : '-');
 
 console.log(`Simplify, minimum of ${RUNS} warm runs — meshscope qem (best, fast) vs meshoptimizer 1.3 simplify + Prune (same input arrays, same process)`);
 console.log('speed: their ms / ours (above 1: ours is faster); error: two-sided sampled surface distance to the input, % of its bbox diagonal (same code for all)');
@@ -90,7 +92,7 @@ for (const file of FILES) {
     let out = null;
     for (let i = 0; i <= RUNS; i++) {
       // Interleaved, so a busy machine slows all three alike; run 0 of each warms up.
-      for (const quality of ['best', 'fast']) {
+      for (const quality of ENGINES) {
         const r = ws.simplify(id, { method: 'qem', quality, target: { ratio } });
         if (i > 0) ms[quality].push(r.ms);
         if (ours[quality]) ws.purge(ours[quality].id);
@@ -107,7 +109,10 @@ for (const file of FILES) {
     const theirsTris = out.length / 3;
     ws.purge(theirsId);
     const [mb, mf, mt] = [ms.best, ms.fast, ms.theirs].map((m) => Math.min(...m));
-    const { best, fast } = ours;
+    // An engine left out prints '-' in its columns.
+    const none = { trianglesOut: '-', error: { max: NaN, mean: NaN } };
+    const [best, fast] = [ours.best ?? none, ours.fast ?? none];
+    const fix = (x, d) => (Number.isFinite(x) ? x.toFixed(d) : '-');
     console.log(
       [
         file.padEnd(20),
@@ -116,11 +121,11 @@ for (const file of FILES) {
         String(best.trianglesOut).padStart(6),
         String(fast.trianglesOut).padStart(6),
         String(theirsTris).padStart(6),
-        mb.toFixed(1).padStart(8),
-        mf.toFixed(1).padStart(6),
+        fix(mb, 1).padStart(8),
+        fix(mf, 1).padStart(6),
         mt.toFixed(1).padStart(7),
-        `${(mt / mb).toFixed(2)}×`.padStart(11),
-        `${(mt / mf).toFixed(2)}×`.padStart(6),
+        `${Number.isFinite(mb) ? fix(mt / mb, 2) : '-'}×`.padStart(11),
+        `${Number.isFinite(mf) ? fix(mt / mf, 2) : '-'}×`.padStart(6),
         pct(best.error.max).padStart(9),
         pct(fast.error.max).padStart(6),
         pct(theirs.max).padStart(7),
@@ -129,8 +134,7 @@ for (const file of FILES) {
         pct(theirs.mean).padStart(7),
       ].join(' '),
     );
-    ws.purge(best.id);
-    ws.purge(fast.id);
+    for (const r of Object.values(ours)) if (r) ws.purge(r.id);
   }
   ws.free();
 }

@@ -2,18 +2,27 @@
 //! every pass. A pass collapses at most one edge per vertex (`collapse.rs`), so a vertex the
 //! pass may still touch has its pass-start list with the pass's remap applied: the guards read
 //! this table through the remap, nothing rewrites it.
+//!
+//! Each entry of `v`'s list is the other two corners of one of its triangles in cyclic order
+//! (`[v, a, b]` is the triangle): the guards walk a vertex's ring from this array alone, with no
+//! trip through the index buffer (meshoptimizer's edge adjacency). The triangle's slot sits in
+//! a parallel array, read only where its region matters and filled only when asked (a mesh of
+//! one region never needs it after classification: 7% of a pass's time was filling it).
 
-/// `tris[offsets[v]..offsets[v + 1]]`: the slots (in the pass's index buffer) of `v`'s triangles.
+/// `ring[offsets[v]..offsets[v + 1]]`: `v`'s triangles as `[a, b]` (the triangle `[v, a, b]`),
+/// `slot[..]` the same range's slots in the pass's index buffer.
 #[derive(Default)]
 pub(super) struct Adjacency {
     offsets: Vec<u32>,
-    tris: Vec<u32>,
+    ring: Vec<[u32; 2]>,
+    slot: Vec<u32>,
 }
 
 impl Adjacency {
-    /// The lists of `indices` over `nv` vertices; the arrays keep their capacity across passes.
+    /// The lists of `indices` over `nv` vertices, with the slots if `with_slots`; the arrays
+    /// keep their capacity across passes.
     #[inline(never)]
-    pub(super) fn rebuild(&mut self, nv: usize, indices: &[[u32; 3]]) {
+    pub(super) fn rebuild(&mut self, nv: usize, indices: &[[u32; 3]], with_slots: bool) {
         self.offsets.clear();
         self.offsets.resize(nv + 1, 0);
         for tri in indices {
@@ -24,25 +33,53 @@ impl Adjacency {
         for v in 0..nv {
             self.offsets[v + 1] += self.offsets[v];
         }
-        self.tris.clear();
-        self.tris.resize(indices.len() * 3, 0);
+        self.ring.clear();
+        self.ring.resize(indices.len() * 3, [0; 2]);
+        self.slot.clear();
         // Fill from the back so `offsets[v]` ends where it started (no copy of the offsets).
-        for (t, tri) in indices.iter().enumerate().rev() {
-            for &v in tri.iter().rev() {
-                let o = &mut self.offsets[v as usize + 1];
-                *o -= 1;
-                self.tris[*o as usize] = t as u32;
+        if with_slots {
+            self.slot.resize(indices.len() * 3, 0);
+            for (t, &[x, y, z]) in indices.iter().enumerate().rev() {
+                for (v, pair) in [(z, [x, y]), (y, [z, x]), (x, [y, z])] {
+                    let o = &mut self.offsets[v as usize + 1];
+                    *o -= 1;
+                    self.ring[*o as usize] = pair;
+                    self.slot[*o as usize] = t as u32;
+                }
+            }
+        } else {
+            for &[x, y, z] in indices.iter().rev() {
+                for (v, pair) in [(z, [x, y]), (y, [z, x]), (x, [y, z])] {
+                    let o = &mut self.offsets[v as usize + 1];
+                    *o -= 1;
+                    self.ring[*o as usize] = pair;
+                }
             }
         }
         // Now `offsets[v + 1]` is the start of `v`'s list: shift down by one.
         self.offsets.copy_within(1.., 0);
-        self.offsets[nv] = self.tris.len() as u32;
+        self.offsets[nv] = self.ring.len() as u32;
     }
 
     #[inline]
-    pub(super) fn of(&self, v: u32) -> &[u32] {
+    fn range(&self, v: u32) -> std::ops::Range<usize> {
         let v = v as usize;
-        &self.tris[self.offsets[v] as usize..self.offsets[v + 1] as usize]
+        self.offsets[v] as usize..self.offsets[v + 1] as usize
+    }
+
+    /// `v`'s triangles as the other two corners, in cyclic order.
+    #[inline]
+    pub(super) fn ring(&self, v: u32) -> &[[u32; 2]] {
+        &self.ring[self.range(v)]
+    }
+
+    /// `v`'s triangles as slots, in the order of [`Adjacency::ring`] (empty if built without).
+    #[inline]
+    pub(super) fn slots(&self, v: u32) -> &[u32] {
+        if self.slot.is_empty() {
+            return &[];
+        }
+        &self.slot[self.range(v)]
     }
 }
 
@@ -51,17 +88,23 @@ mod tests {
     use super::*;
 
     #[test]
-    fn lists_every_triangle_of_every_vertex_in_order() {
+    fn lists_every_triangle_of_every_vertex_in_order_with_its_other_corners() {
         let mut a = Adjacency::default();
         let tris = [[0, 1, 2], [2, 1, 3], [3, 4, 2]];
-        a.rebuild(6, &tris);
-        assert_eq!(a.of(0), &[0]);
-        assert_eq!(a.of(1), &[0, 1]);
-        assert_eq!(a.of(2), &[0, 1, 2]);
-        assert_eq!(a.of(3), &[1, 2]);
-        assert_eq!(a.of(4), &[2]);
-        assert!(a.of(5).is_empty(), "an unused vertex has no triangles");
-        a.rebuild(3, &tris[..1]);
-        assert_eq!((a.of(0), a.of(2)), (&[0u32][..], &[0u32][..]));
+        a.rebuild(6, &tris, true);
+        assert_eq!(a.slots(0), &[0]);
+        assert_eq!(a.slots(1), &[0, 1]);
+        assert_eq!(a.slots(2), &[0, 1, 2]);
+        assert_eq!(a.slots(3), &[1, 2]);
+        assert_eq!(a.slots(4), &[2]);
+        assert_eq!(a.ring(2), &[[0, 1], [1, 3], [3, 4]]);
+        assert_eq!(a.ring(1), &[[2, 0], [3, 2]]);
+        assert!(a.slots(5).is_empty() && a.ring(5).is_empty(), "an unused vertex has no triangles");
+        a.rebuild(3, &tris[..1], true);
+        assert_eq!((a.slots(0), a.slots(2)), (&[0u32][..], &[0u32][..]));
+        assert_eq!(a.ring(2), &[[0, 1]]);
+        a.rebuild(6, &tris, false);
+        assert_eq!(a.ring(2), &[[0, 1], [1, 3], [3, 4]]);
+        assert!(a.slots(2).is_empty(), "no slots unless asked");
     }
 }

@@ -28,12 +28,13 @@ pub(super) enum Way {
 }
 
 /// Whether `a`–`b` is a border edge (one triangle, or two of different regions) and, if so,
-/// how many triangles it has.
-fn border_edge(adj: &Adjacency, tris: &[[u32; 3]], region: &[u32], a: u32, b: u32) -> Option<u32> {
+/// how many triangles it has. Without slots in `adj`, the mesh is one region.
+fn border_edge(adj: &Adjacency, region: &[u32], a: u32, b: u32) -> Option<u32> {
     let (mut n, mut reg, mut mixed) = (0, u32::MAX, false);
-    for &t in adj.of(a) {
-        if tris[t as usize].contains(&b) {
-            let r = region[t as usize];
+    let slots = adj.slots(a);
+    for (k, pair) in adj.ring(a).iter().enumerate() {
+        if pair.contains(&b) {
+            let r = slots.get(k).map_or(0, |&t| region[t as usize]);
             mixed |= n > 0 && r != reg;
             reg = r;
             n += 1;
@@ -68,7 +69,7 @@ pub(super) fn pick(out: &mut Vec<Candidate>, tris: &[[u32; 3]], region: &[u32], 
                 continue;
             }
             // Border or locked ends: only along a border edge.
-            match border_edge(adj, tris, region, a, b) {
+            match border_edge(adj, region, a, b) {
                 Some(2) if a > b => continue,
                 Some(_) => {}
                 None => continue,
@@ -142,9 +143,10 @@ fn per_weight(e: f32, w: f32) -> f32 {
 /// mantissa), errors at or above 2^32 in the last bin.
 const BINS: usize = 2048 + 512;
 
-/// `order`: indices of `cands` by rising error (to 4 bits of mantissa; stable within a bin).
+/// `sorted`: `cands` by rising error (to 4 bits of mantissa; stable within a bin). A copy, not
+/// an index order: the pass then reads its candidates in sequence instead of one cache miss each.
 #[inline(never)]
-pub(super) fn sort(order: &mut Vec<u32>, cands: &[Candidate]) {
+pub(super) fn sort(sorted: &mut Vec<Candidate>, cands: &[Candidate]) {
     let key = |c: &Candidate| ((c.err.to_bits() << 1) >> 20).min(BINS as u32 - 1) as usize;
     let mut hist = [0u32; BINS];
     for c in cands {
@@ -156,11 +158,11 @@ pub(super) fn sort(order: &mut Vec<u32>, cands: &[Candidate]) {
         *h = acc;
         acc += n;
     }
-    order.clear();
-    order.resize(cands.len(), 0);
-    for (i, c) in cands.iter().enumerate() {
+    sorted.clear();
+    sorted.resize(cands.len(), Candidate { from: 0, to: 0, err: 0.0, way: Way::Onto });
+    for c in cands {
         let k = key(c);
-        order[hist[k] as usize] = i as u32;
+        sorted[hist[k] as usize] = *c;
         hist[k] += 1;
     }
 }
@@ -172,10 +174,12 @@ mod tests {
     #[test]
     fn the_sort_orders_by_error_and_keeps_ties_in_order() {
         let c = |err| Candidate { from: 0, to: 1, err, way: Way::Onto };
-        let cands = [c(3.0), c(0.0), c(1e-9), c(2.0), c(1e-9), c(f32::MAX), c(0.5)];
-        let mut order = Vec::new();
-        sort(&mut order, &cands);
-        assert_eq!(order, vec![1, 2, 4, 6, 3, 0, 5]);
+        let mut cands = vec![c(3.0), c(0.0), c(1e-9), c(2.0), c(1e-9), c(f32::MAX), c(0.5)];
+        cands[4].from = 7;
+        let mut sorted = Vec::new();
+        sort(&mut sorted, &cands);
+        let want: Vec<Candidate> = [1, 2, 4, 6, 3, 0, 5].iter().map(|&i| cands[i]).collect();
+        assert_eq!(sorted, want);
     }
 
     #[test]
@@ -185,7 +189,7 @@ mod tests {
         let tris = vec![[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]];
         let region = vec![0; 4];
         let mut adj = Adjacency::default();
-        adj.rebuild(5, &tris);
+        adj.rebuild(5, &tris, true);
         let kind = vec![BORDER, BORDER, BORDER, BORDER, MANIFOLD];
         let mut out = Vec::new();
         pick(&mut out, &tris, &region, &kind, &adj);

@@ -15,7 +15,6 @@
 
 use super::candidates::{placement, Candidate};
 use super::work::Work;
-use crate::simplify::collapse::has_repeat;
 use crate::simplify::curve::ErrorCurve;
 use glam::Vec3;
 
@@ -35,13 +34,12 @@ impl Work {
         self.stamp - 1
     }
 
-    /// Collapses in `order` until `goal` triangles are gone or the pass's error bound; every
+    /// Collapses in `sorted` (rising error) until `goal` triangles are gone or the pass's error bound; every
     /// collapse's error (a squared distance) raises `max_err` and samples `curve`.
     #[inline(never)]
     pub(super) fn perform(
         &mut self,
-        cands: &[Candidate],
-        order: &[u32],
+        sorted: &[Candidate],
         goal: usize,
         max_err: &mut f32,
         curve: &mut ErrorCurve,
@@ -50,13 +48,12 @@ impl Work {
         let mut edge_goal = goal / 2;
         let (mut removed, mut collapses) = (0, 0);
         let live0 = self.live();
-        let goal_err = |edge_goal: usize| order.get(edge_goal).map_or(f32::MAX, |&j| 1.5 * cands[j as usize].err);
+        let goal_err = |edge_goal: usize| sorted.get(edge_goal).map_or(f32::MAX, |c| 1.5 * c.err);
         let mut error_goal = goal_err(edge_goal);
-        for &i in order {
+        for c in sorted {
             if removed >= goal {
                 break;
             }
-            let c = &cands[i as usize];
             if c.err > error_goal && c.err > *max_err && removed > goal / 6 {
                 break;
             }
@@ -90,16 +87,16 @@ impl Work {
         PassDone { collapses, removed }
     }
 
-    /// The live triangles of `v` now: its pass-start list with this pass's remap applied (one
-    /// level: a vertex collapsed into is locked, so never collapses itself), dead ones left out.
-    /// Complete, because a vertex something collapsed into is locked: an unlocked one gained
-    /// no triangle.
-    fn gather(&self, v: u32, out: &mut Vec<[u32; 3]>) {
+    /// The live triangles of `v` now, each as its other two corners in cyclic order: its
+    /// pass-start ring with this pass's remap applied (one level: a vertex collapsed into is
+    /// locked, so never collapses itself), dead ones left out. Complete, because a vertex
+    /// something collapsed into is locked: an unlocked one gained no triangle.
+    fn gather(&self, v: u32, out: &mut Vec<[u32; 2]>) {
         out.clear();
-        for &x in self.adj.of(v) {
-            let tri = self.tris[x as usize].map(|c| self.remap[c as usize]);
-            if !has_repeat(&tri) {
-                out.push(tri);
+        for &[a, b] in self.adj.ring(v) {
+            let (a, b) = (self.remap[a as usize], self.remap[b as usize]);
+            if a != b && a != v && b != v {
+                out.push([a, b]);
             }
         }
     }
@@ -125,22 +122,22 @@ impl Work {
         died
     }
 
-    /// Every guard (see the module comment) on the live triangles `ft` of `f` and `tt` of `t`.
-    fn allowed(&mut self, f: u32, t: u32, p: Vec3, moves: bool, ft: &[[u32; 3]], tt: &[[u32; 3]]) -> Option<usize> {
+    /// Every guard (see the module comment) on the live rings `ft` of `f` and `tt` of `t`.
+    fn allowed(&mut self, f: u32, t: u32, p: Vec3, moves: bool, ft: &[[u32; 2]], tt: &[[u32; 2]]) -> Option<usize> {
         let s = self.next_stamp();
         let mark = &mut self.mark;
-        for tri in ft {
-            for &v in tri {
+        for pair in ft {
+            for &v in pair {
                 mark[v as usize] = s;
             }
         }
         let (mut shared, mut common) = (0, 0);
         let mut opp = [u32::MAX; 2];
         let mut nopp = 0;
-        for tri in tt {
-            if tri.contains(&f) {
+        for &[a, b] in tt {
+            if a == f || b == f {
                 shared += 1;
-                let o = tri[0] ^ tri[1] ^ tri[2] ^ f ^ t;
+                let o = a ^ b ^ f;
                 if !opp[..nopp.min(2)].contains(&o) {
                     if nopp < 2 {
                         opp[nopp] = o;
@@ -148,8 +145,8 @@ impl Work {
                     nopp += 1;
                 }
             }
-            for &v in tri {
-                if v != f && v != t && mark[v as usize] == s {
+            for v in [a, b] {
+                if v != f && mark[v as usize] == s {
                     mark[v as usize] = s + 1;
                     common += 1;
                 }
@@ -160,20 +157,19 @@ impl Work {
         }
         // [f, o1, o2] and [t, o1, o2] would become the same triangle.
         if nopp == 2 {
-            let pair =
-                |tri: &[u32; 3], other: u32| !tri.contains(&other) && tri.contains(&opp[0]) && tri.contains(&opp[1]);
-            if ft.iter().any(|x| pair(x, t)) && tt.iter().any(|x| pair(x, f)) {
+            let pair = |&[a, b]: &[u32; 2]| (a == opp[0] && b == opp[1]) || (a == opp[1] && b == opp[0]);
+            if ft.iter().any(pair) && tt.iter().any(pair) {
                 return None;
             }
         }
-        for &tri in ft {
-            if !tri.contains(&t) && !self.move_ok(tri, f, p) {
+        for &[a, b] in ft {
+            if a != t && b != t && !self.move_ok(a, b, f, p) {
                 return None;
             }
         }
         if moves {
-            for &tri in tt {
-                if !tri.contains(&f) && !self.move_ok(tri, t, p) {
+            for &[a, b] in tt {
+                if a != f && b != f && !self.move_ok(a, b, t, p) {
                     return None;
                 }
             }
@@ -181,17 +177,9 @@ impl Work {
         Some(shared)
     }
 
-    /// May triangle `tri` have its corner `v` moved to `p`?
+    /// May triangle `[v, a, b]` have its corner `v` moved to `p`?
     #[inline]
-    fn move_ok(&self, tri: [u32; 3], v: u32, p: Vec3) -> bool {
-        // The other two corners in cyclic order: [v, a, b] keeps its normal's sign.
-        let (a, b) = if tri[0] == v {
-            (tri[1], tri[2])
-        } else if tri[1] == v {
-            (tri[2], tri[0])
-        } else {
-            (tri[0], tri[1])
-        };
+    fn move_ok(&self, a: u32, b: u32, v: u32, p: Vec3) -> bool {
         let (a, b, o) = (self.pos[a as usize], self.pos[b as usize], self.pos[v as usize]);
         let (pa, pb) = (a - p, b - p);
         let n_new = pa.cross(pb);

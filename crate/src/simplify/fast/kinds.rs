@@ -68,14 +68,11 @@ pub(super) fn classify(
         ring.clear();
         let mut reg = u32::MAX;
         let mut multi = false;
-        for &t in adj.of(a) {
+        for (&pair, &t) in adj.ring(a).iter().zip(adj.slots(a)) {
             let r = region[t as usize];
             multi |= reg != u32::MAX && r != reg;
             reg = r;
-            for v in tris[t as usize] {
-                if v == a {
-                    continue;
-                }
+            for v in pair {
                 let u = v as usize;
                 if mark[u] != a {
                     mark[u] = a;
@@ -159,7 +156,7 @@ mod tests {
     fn the_centre_is_manifold_the_sides_border_the_corners_too_and_regions_hold() {
         let (pos, tris) = grid3();
         let mut adj = Adjacency::default();
-        adj.rebuild(pos.len(), &tris);
+        adj.rebuild(pos.len(), &tris, true);
         let mut quad = face_quadrics(&pos, &tris);
         let one = vec![0; tris.len()];
         let k = classify(&pos, &tris, &one, &adj, &mut quad, false);

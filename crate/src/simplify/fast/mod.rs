@@ -56,7 +56,7 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
     let nv = mesh.positions().len();
     let mut curve = ErrorCurve::new(live_in);
     let mut cands: Vec<Candidate> = Vec::new();
-    let mut order: Vec<u32> = Vec::new();
+    let mut sorted: Vec<Candidate> = Vec::new();
     let mut own: Vec<f32> = Vec::new();
     let (mut max_err, mut collapses) = (0f32, 0usize);
     let span = (live_in - count) as f64;
@@ -68,7 +68,7 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
         }
         progress.report(ProgressStage::Collapsing, (live_in - live) as f64 / span)?;
         if !first {
-            w.adj.rebuild(nv, &w.tris);
+            w.adj.rebuild(nv, &w.tris, w.regions);
         }
         first = false;
         candidates::pick(&mut cands, &w.tris, &w.region, &w.kind, &w.adj);
@@ -76,8 +76,8 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
             break stop::GUARDS;
         }
         candidates::rank(&mut cands, &w.pos, &w.quad, &mut own);
-        candidates::sort(&mut order, &cands);
-        let done = w.perform(&cands, &order, live - count, &mut max_err, &mut curve);
+        candidates::sort(&mut sorted, &cands);
+        let done = w.perform(&sorted, live - count, &mut max_err, &mut curve);
         if done.collapses == 0 {
             break stop::GUARDS;
         }

@@ -53,14 +53,16 @@ pub(super) struct Work {
     pub(super) tris: Vec<[u32; 3]>,
     pub(super) tri_id: Vec<u32>,
     pub(super) region: Vec<u32>,
+    /// More than one region: the passes' adjacency needs its slots.
+    pub(super) regions: bool,
     pub(super) adj: Adjacency,
     /// Where a pass sent each vertex (itself if nowhere).
     pub(super) remap: Vec<u32>,
     /// Vertices a collapse of this pass moved, removed or collapsed into.
     pub(super) locked: Vec<bool>,
     /// Scratch for the guards: the live triangles of a collapse's two ends.
-    pub(super) f_tris: Vec<[u32; 3]>,
-    pub(super) t_tris: Vec<[u32; 3]>,
+    pub(super) f_tris: Vec<[u32; 2]>,
+    pub(super) t_tris: Vec<[u32; 2]>,
     pub(super) mark: Vec<u32>,
     pub(super) stamp: u32,
     /// cos of the largest turn a triangle's normal may take in one collapse.
@@ -96,7 +98,7 @@ impl Work {
             }
         }
         let mut adj = Adjacency::default();
-        adj.rebuild(nv, &tris);
+        adj.rebuild(nv, &tris, true);
         let mut quad = face_quadrics(&pos, &tris);
         let mut kind = classify(&pos, &tris, &reg, &adj, &mut quad, lock_border);
         for &v in locked {
@@ -112,6 +114,7 @@ impl Work {
             kind,
             tris,
             tri_id,
+            regions: reg.windows(2).any(|w| w[0] != w[1]),
             region: reg,
             adj,
             remap: (0..nv as u32).collect(),
