@@ -22,10 +22,12 @@ pub(super) const MANIFOLD: u8 = 0;
 pub(super) const BORDER: u8 = 1;
 pub(super) const LOCKED: u8 = 2;
 
-/// Penalty-plane weight for border edges, times |edge|² (as the best engine's `state.rs`).
+/// Penalty-plane weight for border edges, times |edge| (linear, as the faces' √area).
 const BORDER_WEIGHT: f32 = 10.0;
 
-/// Each vertex's quadric: the planes of its triangles, weighted by their areas.
+/// Each vertex's quadric: the planes of its triangles, weighted by √area (meshoptimizer's
+/// choice: error grows linearly with size, so small features and silhouettes count more; with
+/// area weights armadillo-100k at 1% had max 1.610% of the diagonal, with √area 1.204%).
 #[inline(never)]
 pub(super) fn face_quadrics(pos: &[Vec3], tris: &[[u32; 3]]) -> Vec<Quadric> {
     let mut quad = vec![Quadric::default(); pos.len()];
@@ -35,7 +37,7 @@ pub(super) fn face_quadrics(pos: &[Vec3], tris: &[[u32; 3]]) -> Vec<Quadric> {
         let len = n.length();
         if len > 0.0 {
             let u = n / len;
-            let q = Quadric::plane(u, -u.dot(a), len * 0.5);
+            let q = Quadric::plane(u, -u.dot(a), (len * 0.5).sqrt());
             for &v in tri {
                 quad[v as usize].add(&q);
             }
@@ -128,7 +130,16 @@ fn border_plane(pos: &[Vec3], tris: &[[u32; 3]], quad: &mut [Quadric], a: u32, b
     let dir = pb - pa;
     let m = dir.cross(n).normalize_or_zero();
     if m != Vec3::ZERO {
-        let plane = Quadric::plane(m, -m.dot(pa), BORDER_WEIGHT * dir.length_squared());
+        let wt = BORDER_WEIGHT * dir.length();
+        let mut plane = Quadric::plane(m, -m.dot(pa), wt);
+        // The triangle's own plane at the same weight, adding error but no weight: the penalty
+        // weight alone divided a border vertex's face error down ~20×, and a bunny hole's rim
+        // left its surface by 0.37% of the diagonal at 10% (0.16% with this; meshoptimizer
+        // mixes the same way).
+        let u = n.normalize_or_zero();
+        let mut face = Quadric::plane(u, -u.dot(pa), wt);
+        face.w = 0.0;
+        plane.add(&face);
         quad[a as usize].add(&plane);
         quad[b as usize].add(&plane);
     }
