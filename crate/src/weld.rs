@@ -56,6 +56,12 @@ impl Welder {
         self.remap.push(NONE);
     }
 
+    /// Adds raw positions in order, as that many [`Welder::push`]es.
+    pub fn extend(&mut self, raw: &[Vec3]) {
+        self.raw.extend_from_slice(raw);
+        self.remap.resize(self.raw.len(), NONE);
+    }
+
     /// Raw positions pushed so far.
     pub fn raw_len(&self) -> usize {
         self.raw.len()

@@ -89,8 +89,16 @@ fn collide_volume_and_coverage_are_the_same_on_one_thread_and_on_four() {
 
 /// A load as plain data: the mesh (floats by their bits), its warnings, stats and edge table.
 fn loaded(bytes: &[u8]) -> String {
+    loaded_in_pieces(bytes, 1 << 20)
+}
+
+/// [`loaded`] with the parse's pieces of `piece` bytes on the pool (an error as its text).
+fn loaded_in_pieces(bytes: &[u8], piece: usize) -> String {
     use meshscope::obj::MaterialLibraries;
-    let o = meshscope::obj::load(bytes, &MaterialLibraries::default(), &mut Progress::none()).unwrap();
+    let o = match meshscope::obj::load_in_pieces(bytes, &MaterialLibraries::default(), &mut Progress::none(), piece) {
+        Ok(o) => o,
+        Err(e) => return format!("error {e} at {:?}", e.line()),
+    };
     let m = &o.mesh;
     let positions: Vec<[u32; 3]> = m.positions().iter().map(|p| p.to_array().map(f32::to_bits)).collect();
     let stats = meshscope::stats::MeshStats::of(m);
@@ -112,9 +120,55 @@ fn loads_are_the_same_on_one_thread_and_on_four() {
     for path in files {
         let bytes = std::fs::read(&path).unwrap();
         let one = with_threads(1, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
-        let four = with_threads(4, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
-        assert!(one == four, "{}: the load differs", path.display());
+        for n in [2, 4] {
+            let many = with_threads(n, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
+            assert!(one == many, "{}: the load differs on {n} threads", path.display());
+        }
+        // Pieces of 64 KiB: every shared model is cut, most many times.
+        let small = with_threads(2, || loaded_in_pieces(&bytes, 1 << 16));
+        assert!(one.1 == small, "{}: the load in 64 KiB pieces differs", path.display());
     }
+}
+
+/// The parse in pieces on the pool joins to the one pass's result with borders in awkward
+/// places: on a `\` continuation, inside CRLF files, between a `usemtl` or `g` and its faces,
+/// with negative position / vt / vn indices reaching back across borders, colours starting
+/// late, and errors (the one pass's error and line); at 1, 2 and 4 threads and piece sizes
+/// from one byte up.
+#[test]
+fn parses_in_pieces_are_the_one_pass_on_generated_files() {
+    use std::fmt::Write as _;
+    let mut big = String::from("mtllib none.mtl\n");
+    for i in 0..400 {
+        let x = i as f32 * 0.25;
+        let _ = write!(big, "v {x} {} 0\r\nv {x} \\\r\n 1 1\r\nvt {x} 0\nvn 0 0 1\n", x * x);
+        if i % 7 == 3 {
+            let _ = writeln!(big, "usemtl m{}", i % 3);
+        }
+        if i % 11 == 5 {
+            let _ = writeln!(big, "g part{}", i % 4);
+        }
+        if i > 0 {
+            let _ = write!(big, "f -1/-1/-1 -2/-2/-2 -3/-1 -4//-2\nf {} {} {}\nt crease\n", 2 * i, 2 * i + 1, 2 * i - 1);
+        }
+        if i == 200 {
+            big.push_str("v 1 2 3 0.5 0.5 0.5\nf 1 2 -1\nf 1 2\n");
+        }
+    }
+    let bad = format!("{big}f 1 2 {}\n", 10_000);
+    let files = [big.clone(), bad, big.replace("\r\n", "\n")];
+    for text in &files {
+        let bytes = text.as_bytes();
+        let one = with_threads(1, || loaded(bytes));
+        for n in [1, 2, 4] {
+            for piece in [1, 7, 100, 1000, 4096, 1 << 20] {
+                let many = with_threads(n, || loaded_in_pieces(bytes, piece));
+                assert!(one == many, "{n} threads, pieces of {piece}: the load differs");
+            }
+        }
+    }
+    assert!(with_threads(1, || loaded(files[1].as_bytes())).starts_with("error"), "the bad file is refused");
+    assert!(!with_threads(1, || loaded(files[0].as_bytes())).starts_with("error"), "the generated file loads");
 }
 
 /// A cancel while both trees build at once stops both: A's (this thread) at its next report,

@@ -31,7 +31,14 @@ impl<const N: usize> Stream<N> {
     /// usable record are not stored: a `v`-only face costs nothing here.
     pub fn corner(&mut self, k: usize, slot: Option<&str>) -> bool {
         let Some(s) = slot.filter(|s| !s.is_empty()) else { return false };
-        match reference(s, self.values.len()) {
+        let defined = self.values.len();
+        self.corner_at(k, slot_index(s), defined)
+    }
+
+    /// [`Stream::corner`] for a slot already read (`None`: not a number) against the `defined`
+    /// records before its line.
+    pub fn corner_at(&mut self, k: usize, index: Option<i64>, defined: usize) -> bool {
+        match index.and_then(|i| resolve(i, defined)) {
             Some(i) => {
                 self.face.resize(k, MISSING);
                 self.face.push(i);
@@ -73,8 +80,18 @@ impl<const N: usize> Stream<N> {
 
 /// The 0-based record a `vt`/`vn` slot names among the `defined` ones before the face
 /// (negative: counted back), or `None` when there is no such record.
+#[cfg(test)]
 fn reference(slot: &str, defined: usize) -> Option<u32> {
-    let i = super::number::fast_index(slot).or_else(|| slot.parse::<i64>().ok())?;
+    resolve(slot_index(slot)?, defined)
+}
+
+/// A non-empty `vt`/`vn` slot's number, if it is one.
+pub(crate) fn slot_index(slot: &str) -> Option<i64> {
+    super::number::fast_index(slot).or_else(|| slot.parse::<i64>().ok())
+}
+
+/// The 0-based record index `i` names among `defined` records, if there is one.
+fn resolve(i: i64, defined: usize) -> Option<u32> {
     let d = defined as i64;
     let resolved = match i {
         i if i > 0 && i <= d => i - 1,
@@ -106,6 +123,18 @@ impl Colors {
                     self.raw.push([f32::NAN; 3]);
                 }
             }
+        }
+    }
+
+    /// Appends a later piece's colours: `raw_before` raw vertices came before it, `raw_len`
+    /// are in it, its lines count from `line_base + 1`.
+    pub fn merge(&mut self, later: Colors, raw_before: usize, raw_len: usize, line_base: usize) {
+        self.colorless.merge(&later.colorless, line_base);
+        if !later.raw.is_empty() {
+            self.raw.resize(raw_before, [f32::NAN; 3]);
+            self.raw.extend(later.raw);
+        } else if !self.raw.is_empty() {
+            self.raw.resize(raw_before + raw_len, [f32::NAN; 3]);
         }
     }
 

@@ -86,6 +86,17 @@ pub fn for_each_logical_line(
     keeps_hash: impl Fn(&str) -> bool,
     mut f: impl FnMut(usize, usize, &str) -> Result<()>,
 ) -> Result<()> {
+    in_chunks(text, CHUNK, &keeps_hash, &mut f).map(|_| ())
+}
+
+/// [`for_each_logical_line`] over a piece of a file cut after a line end that does not
+/// continue ([`cut_after_lines`]), its lines numbered from 1 and its bytes from 0; returns
+/// how many physical lines it holds (what the lines after it are numbered past).
+pub(crate) fn for_each_line_of_piece(
+    text: &str,
+    keeps_hash: impl Fn(&str) -> bool,
+    mut f: impl FnMut(usize, usize, &str) -> Result<()>,
+) -> Result<usize> {
     in_chunks(text, CHUNK, &keeps_hash, &mut f)
 }
 
@@ -95,20 +106,25 @@ pub fn for_each_logical_line(
 const CHUNK: usize = 1 << 16;
 
 /// Splits `text` after a `\n` past every `chunk` bytes whose line does not continue, so no
-/// logical line spans two chunks, and numbers lines and bytes from the file's start.
+/// logical line spans two chunks, and numbers lines and bytes from the file's start; returns
+/// the number of physical lines.
 fn in_chunks(
     text: &str,
     chunk: usize,
     keeps_hash: &impl Fn(&str) -> bool,
     f: &mut impl FnMut(usize, usize, &str) -> Result<()>,
-) -> Result<()> {
+) -> Result<usize> {
     let mut line_no = 1usize;
-    // A cut is at a `\n`, a char boundary.
-    let continues = |r: std::ops::Range<usize>| text[r].trim_end().ends_with('\\');
-    for range in cut_after_lines(text.as_bytes(), chunk, continues) {
+    for range in cut_text(text, chunk) {
         line_no = lines_of(&text[range.clone()], range.start, line_no, keeps_hash, f)?;
     }
-    Ok(())
+    Ok(line_no - 1)
+}
+
+/// `text` cut by [`cut_after_lines`] into pieces of whole logical lines.
+pub(crate) fn cut_text(text: &str, piece: usize) -> Vec<std::ops::Range<usize>> {
+    // A cut is at a `\n`, a char boundary.
+    cut_after_lines(text.as_bytes(), piece, |r| text[r].trim_end().ends_with('\\'))
 }
 
 /// `bytes` cut into consecutive ranges, each ending after the first `\n` at or past `piece`

@@ -10,6 +10,7 @@
 //! follow `usemtl` runs, which may change inside one part.
 
 pub mod attributes;
+pub(crate) mod chunked;
 pub mod lines;
 pub mod mtl;
 pub mod number;
@@ -34,8 +35,14 @@ pub struct LoadedObj {
 }
 
 pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress) -> Result<LoadedObj> {
+    load_in_pieces(bytes, libraries, progress, chunked::PIECE)
+}
+
+/// [`load`] with the threaded core's pieces of `piece` bytes (tests put borders everywhere).
+#[doc(hidden)]
+pub fn load_in_pieces(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress, piece: usize) -> Result<LoadedObj> {
     let text = lines::decode(bytes)?;
-    let parsed = prepass::parse(&text, libraries, progress)?;
+    let parsed = prepass::parse(&text, libraries, progress, piece)?;
     drop(text);
     progress.report(ProgressStage::Indexing, 0.0)?;
     let mut warnings = parsed.warnings;

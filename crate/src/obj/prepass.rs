@@ -46,7 +46,7 @@ pub(crate) struct Parsed {
 }
 
 /// A kind of skipped line: how many, and where the first one was.
-#[derive(Default)]
+#[derive(Default, Clone)]
 pub(crate) struct Tally {
     count: usize,
     first_line: usize,
@@ -69,8 +69,8 @@ impl Tally {
 }
 
 #[derive(Default)]
-struct Skipped {
-    short_faces: Tally,
+pub(crate) struct Skipped {
+    pub(crate) short_faces: Tally,
     polylines: Tally,
     points: Tally,
     empty_usemtl: Tally,
@@ -82,7 +82,133 @@ struct Skipped {
     dangling_vn: Tally,
 }
 
+impl Skipped {
+    /// A directive that adds no geometry: counted (or ignored) by kind. Returns whether it
+    /// was an unknown keyword the warning will name.
+    pub(crate) fn other(&mut self, keyword: &str, line_no: usize) -> bool {
+        match keyword {
+            "l" => self.polylines.add(line_no),
+            "p" => self.points.add(line_no),
+            // File normals are not used (normals are recomputed from the welded surface);
+            // smoothing and merging groups and the display directives change no geometry.
+            "vp" | "s" | "mg" | "lod" | "usemap" | "maplib" | "bevel" | "c_interp" | "d_interp" | "shadow_obj"
+            | "trace_obj" | "ctech" | "stech" => {}
+            "cstype" | "deg" | "bmat" | "step" | "curv" | "curv2" | "surf" | "parm" | "trim" | "hole" | "scrv"
+            | "sp" | "end" | "con" => self.free_form.add(line_no),
+            other => {
+                self.unknown.add(line_no);
+                return self.note_unknown(other);
+            }
+        }
+        false
+    }
+
+    /// Keeps the first five unknown keywords (shortened), as the warning names them; returns
+    /// whether `name` was kept.
+    pub(crate) fn note_unknown(&mut self, name: &str) -> bool {
+        let kept = self.unknown_names.len() < 5 && !self.unknown_names.iter().any(|n| n == name);
+        if kept {
+            self.unknown_names.push(name.chars().take(24).collect());
+        }
+        kept
+    }
+
+    /// Adds a later piece's tallies (its lines count from `line_base + 1`); `unknown` are the
+    /// keywords that piece kept, in full.
+    pub(crate) fn merge(&mut self, later: Skipped, unknown: &[String], line_base: usize) {
+        for (mine, theirs) in [
+            (&mut self.short_faces, &later.short_faces),
+            (&mut self.polylines, &later.polylines),
+            (&mut self.points, &later.points),
+            (&mut self.empty_usemtl, &later.empty_usemtl),
+            (&mut self.free_form, &later.free_form),
+            (&mut self.unknown, &later.unknown),
+            (&mut self.dangling_vt, &later.dangling_vt),
+            (&mut self.dangling_vn, &later.dangling_vn),
+        ] {
+            mine.merge(theirs, line_base);
+        }
+        // The first five of the whole file are among the first five each piece kept.
+        for name in unknown {
+            self.note_unknown(name);
+        }
+        self.missing_libraries.extend(later.missing_libraries.into_iter().map(|(n, l)| (n, l + line_base)));
+    }
+
+    /// A `usemtl` line's name: empty ones are counted, others returned.
+    pub(crate) fn usemtl<'a>(&mut self, rest: &'a str, line_no: usize) -> Option<&'a str> {
+        let name = rest.trim();
+        if name.is_empty() {
+            self.empty_usemtl.add(line_no);
+            return None;
+        }
+        Some(name)
+    }
+
+    /// An `mtllib` line: each library named is found among the supplied ones (its key kept
+    /// once, in order) or recorded as missing.
+    pub(crate) fn mtllib(&mut self, rest: &str, line_no: usize, libraries: &MaterialLibraries, found: &mut Vec<String>) {
+        let rest = rest.trim();
+        // A name may hold spaces, and several names may share a line: try the whole
+        // rest first, then its words.
+        let names: Vec<&str> = if libraries.get(rest).is_some() { vec![rest] } else { rest.split_whitespace().collect() };
+        for name in names {
+            if libraries.get(name).is_some() {
+                let key = file_key(name);
+                if !found.contains(&key) {
+                    found.push(key);
+                }
+            } else {
+                self.missing_libraries.push((name.to_string(), line_no));
+            }
+        }
+    }
+}
+
+/// A logical line's keyword and the rest after it, or `None` for a blank or comment line. A
+/// trailing `# comment` ends a data line, but names keep their `#`.
+#[inline]
+pub(crate) fn directive(raw: &str) -> Option<(&str, &str)> {
+    let trimmed = raw.trim_start();
+    let keyword = trimmed.split(|c: char| c.is_whitespace()).next().unwrap_or("");
+    if keyword.is_empty() || keyword.starts_with('#') {
+        return None;
+    }
+    let (line, keyword) = if keeps_hash(keyword) {
+        (trimmed, keyword)
+    } else {
+        // A byte scan: `split('#')`'s searcher costs more than these short lines.
+        let line = match trimmed.bytes().position(|b| b == b'#') {
+            Some(at) => &trimmed[..at],
+            None => trimmed,
+        };
+        (line, line.split(|c: char| c.is_whitespace()).next().unwrap_or(""))
+    };
+    Some((keyword, &line[keyword.len()..]))
+}
+
+/// A face corner's slots: `v`, `v/vt`, `v//vn`, `v/vt/vn` (the common `v` alone skips the
+/// splitter).
+#[inline]
+pub(crate) fn split_corner(corner: &str) -> (&str, Option<&str>, Option<&str>) {
+    match corner.bytes().position(|b| b == b'/') {
+        None => (corner, None, None),
+        Some(at) => {
+            let mut slots = corner[at + 1..].split('/');
+            let vt = slots.next();
+            (&corner[..at], vt, slots.next())
+        }
+    }
+}
+
 impl Tally {
+    /// Adds a later piece's tally, whose lines count from `line_base + 1`.
+    pub(crate) fn merge(&mut self, later: &Tally, line_base: usize) {
+        if later.count > 0 {
+            self.add_many(later.first_line + line_base, later.count);
+        }
+    }
+
     /// `n` more on `line` (nothing when `n` is 0).
     fn add_many(&mut self, line: usize, n: usize) {
         if n > 0 {
@@ -99,11 +225,13 @@ pub(crate) fn keeps_hash(keyword: &str) -> bool {
     matches!(keyword, "o" | "g" | "usemtl" | "mtllib")
 }
 
-struct State {
-    welder: Welder,
-    uvs: Stream<2>,
-    normals: Stream<3>,
-    colors: Colors,
+/// What the parse builds, line after line (the one pass here, or the pieces joined in order,
+/// [`super::chunked`]).
+pub(crate) struct State {
+    pub welder: Welder,
+    pub uvs: Stream<2>,
+    pub normals: Stream<3>,
+    pub colors: Colors,
     triangles: Vec<[u32; 3]>,
     triangle_parts: Vec<u32>,
     triangle_materials: Vec<u32>,
@@ -117,12 +245,86 @@ struct State {
     material_name: Option<String>,
     material: Option<u32>,
     runs: Vec<(u32, u32)>,
+    last_run: (u32, u32),
     /// Raw position indices of the face being read.
-    corners: Vec<usize>,
+    pub corners: Vec<usize>,
     faces: usize,
 }
 
 impl State {
+    /// Empty, with room for about `triangles` triangles and `raw` raw positions.
+    pub fn new(triangles: usize, raw: usize) -> State {
+        State {
+            welder: Welder::with_capacity(raw),
+            uvs: Stream::new(),
+            normals: Stream::new(),
+            colors: Colors::default(),
+            triangles: Vec::with_capacity(triangles),
+            triangle_parts: Vec::with_capacity(triangles),
+            triangle_materials: Vec::with_capacity(triangles),
+            parts: Vec::new(),
+            part_ids: HashMap::new(),
+            materials: Vec::new(),
+            material_ids: HashMap::new(),
+            part_name: None,
+            part: None,
+            material_name: None,
+            material: None,
+            runs: Vec::new(),
+            last_run: (u32::MAX, u32::MAX),
+            corners: Vec::new(),
+            faces: 0,
+        }
+    }
+
+    /// An `o`/`g` line.
+    pub fn set_part(&mut self, name: Option<String>) {
+        self.part_name = name;
+        self.part = None;
+    }
+
+    /// A `usemtl` line with a name.
+    pub fn set_material(&mut self, name: &str) {
+        if self.material_name.as_deref() != Some(name) {
+            self.material_name = Some(name.to_string());
+            self.material = None;
+        }
+    }
+
+    /// Ends a face of `count` corners read on `line_no`, whose raw positions are in
+    /// `self.corners` and whose stream corners were given: its tallies, part and material, the
+    /// streams' index and the fan.
+    #[inline]
+    pub fn add_face(&mut self, line_no: usize, count: usize, missing: (usize, usize), skipped: &mut Skipped) {
+        skipped.dangling_vt.add_many(line_no, missing.0);
+        skipped.dangling_vn.add_many(line_no, missing.1);
+        let part = self.part();
+        let material = self.material();
+        if (part, material) != self.last_run {
+            self.runs.push((part, material));
+            self.last_run = (part, material);
+        }
+        self.uvs.end_face(line_no, self.triangles.len(), count);
+        self.normals.end_face(line_no, self.triangles.len(), count);
+        let first = self.welder.id(self.corners[0]);
+        let mut prev = self.welder.id(self.corners[1]);
+        for k in 2..self.corners.len() {
+            let next = self.welder.id(self.corners[k]);
+            self.triangles.push([first, prev, next]);
+            prev = next;
+        }
+        let n = count - 2;
+        // Nearly every face is a triangle: a push, not an `extend`'s reserve and loop.
+        if n == 1 {
+            self.triangle_parts.push(part);
+            self.triangle_materials.push(material);
+        } else {
+            self.triangle_parts.extend(std::iter::repeat_n(part, n));
+            self.triangle_materials.extend(std::iter::repeat_n(material, n));
+        }
+        self.faces += 1;
+    }
+
     fn part(&mut self) -> u32 {
         if let Some(p) = self.part {
             return p;
@@ -152,59 +354,33 @@ impl State {
     }
 }
 
-pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Progress) -> Result<Parsed> {
+pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Progress, piece: usize) -> Result<Parsed> {
+    // On the pool the text is read in pieces of `piece` bytes (same result, bit for bit).
+    if crate::par::threads() > 1 {
+        if let Some(parsed) = super::chunked::parse(text, libraries, progress, piece)? {
+            return Ok(parsed);
+        }
+    }
+    one_pass(text, libraries, progress)
+}
+
+/// The parse in one pass over the text, in order: the reference the pieces are joined to.
+pub(crate) fn one_pass(text: &str, libraries: &MaterialLibraries, progress: &mut Progress) -> Result<Parsed> {
     // Rough sizes from the text length (a triangle's `f` line and half a `v` line take about
-    // 30 bytes in typical files), so the big arrays rarely reallocate.
-    let guess = text.len() / 32;
-    let mut s = State {
-        // About half as many `v` lines as triangles, ~30 bytes each: text/64 covers the usual
-        // file, and one with more `v` lines grows past it as before.
-        welder: Welder::with_capacity(text.len() / 64),
-        uvs: Stream::new(),
-        normals: Stream::new(),
-        colors: Colors::default(),
-        triangles: Vec::with_capacity(guess),
-        triangle_parts: Vec::with_capacity(guess),
-        triangle_materials: Vec::with_capacity(guess),
-        parts: Vec::new(),
-        part_ids: HashMap::new(),
-        materials: Vec::new(),
-        material_ids: HashMap::new(),
-        part_name: None,
-        part: None,
-        material_name: None,
-        material: None,
-        runs: Vec::new(),
-        corners: Vec::new(),
-        faces: 0,
-    };
+    // 30 bytes in typical files), so the big arrays rarely reallocate; about half as many `v`
+    // lines as triangles, ~30 bytes each: text/64 covers the usual file, and one with more `v`
+    // lines grows past it as before.
+    let mut s = State::new(text.len() / 32, text.len() / 64);
     let mut skipped = Skipped::default();
     let mut found_libraries: Vec<String> = Vec::new();
     let mut next_report = 0usize;
-    let mut last_run = (u32::MAX, u32::MAX);
 
     for_each_logical_line(text, keeps_hash, |line_no, byte_pos, raw| {
         if byte_pos >= next_report {
             progress.report(ProgressStage::Parsing, byte_pos as f64 / text.len().max(1) as f64)?;
             next_report = byte_pos + (1 << 20);
         }
-        let trimmed = raw.trim_start();
-        let keyword = trimmed.split(|c: char| c.is_whitespace()).next().unwrap_or("");
-        if keyword.is_empty() || keyword.starts_with('#') {
-            return Ok(());
-        }
-        // A trailing `# comment` ends a data line, but names keep their `#`.
-        let (line, keyword) = if keeps_hash(keyword) {
-            (trimmed, keyword)
-        } else {
-            // A byte scan: `split('#')`'s searcher costs more than these short lines.
-            let line = match trimmed.bytes().position(|b| b == b'#') {
-                Some(at) => &trimmed[..at],
-                None => trimmed,
-            };
-            (line, line.split(|c: char| c.is_whitespace()).next().unwrap_or(""))
-        };
-        let rest = &line[keyword.len()..];
+        let Some((keyword, rest)) = directive(raw) else { return Ok(()) };
         match keyword {
             "v" => {
                 let (p, color) = parse_vertex(rest, line_no)?;
@@ -228,15 +404,7 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
                     if count > MAX_FACE_VERTICES || bad.is_some() {
                         continue;
                     }
-                    // `v`, `v/vt`, `v//vn`, `v/vt/vn`: the common `v` alone skips the splitter.
-                    let (v, vt, vn) = match corner.bytes().position(|b| b == b'/') {
-                        None => (corner, None, None),
-                        Some(at) => {
-                            let mut slots = corner[at + 1..].split('/');
-                            let vt = slots.next();
-                            (&corner[..at], vt, slots.next())
-                        }
-                    };
+                    let (v, vt, vn) = split_corner(corner);
                     match position_index(v, corner, defined, line_no) {
                         Ok(raw_index) => s.corners.push(raw_index),
                         Err(e) => bad = Some(e),
@@ -245,10 +413,7 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
                     missing_vn += s.normals.corner(count - 1, vn) as usize;
                 }
                 if count > MAX_FACE_VERTICES {
-                    return Err(Error::at(
-                        line_no,
-                        format!("face has {count} vertices; faces over {MAX_FACE_VERTICES} are refused"),
-                    ));
+                    return Err(too_many_corners(line_no, count));
                 }
                 if count < 3 {
                     skipped.short_faces.add(line_no);
@@ -257,84 +422,34 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
                 if let Some(e) = bad {
                     return Err(e);
                 }
-                skipped.dangling_vt.add_many(line_no, missing_vt);
-                skipped.dangling_vn.add_many(line_no, missing_vn);
-                let part = s.part();
-                let material = s.material();
-                if (part, material) != last_run {
-                    s.runs.push((part, material));
-                    last_run = (part, material);
-                }
-                s.uvs.end_face(line_no, s.triangles.len(), count);
-                s.normals.end_face(line_no, s.triangles.len(), count);
-                let first = s.welder.id(s.corners[0]);
-                let mut prev = s.welder.id(s.corners[1]);
-                for k in 2..s.corners.len() {
-                    let next = s.welder.id(s.corners[k]);
-                    s.triangles.push([first, prev, next]);
-                    prev = next;
-                }
-                let n = count - 2;
-                // Nearly every face is a triangle: a push, not an `extend`'s reserve and loop.
-                if n == 1 {
-                    s.triangle_parts.push(part);
-                    s.triangle_materials.push(material);
-                } else {
-                    s.triangle_parts.extend(std::iter::repeat_n(part, n));
-                    s.triangle_materials.extend(std::iter::repeat_n(material, n));
-                }
-                s.faces += 1;
+                s.add_face(line_no, count, (missing_vt, missing_vn), &mut skipped);
             }
-            "l" => skipped.polylines.add(line_no),
-            "p" => skipped.points.add(line_no),
             "o" | "g" => {
                 let name = rest.trim();
-                s.part_name = (!name.is_empty()).then(|| name.to_string());
-                s.part = None;
+                s.set_part((!name.is_empty()).then(|| name.to_string()));
             }
             "usemtl" => {
-                let name = rest.trim();
-                if name.is_empty() {
-                    skipped.empty_usemtl.add(line_no);
-                } else if s.material_name.as_deref() != Some(name) {
-                    s.material_name = Some(name.to_string());
-                    s.material = None;
+                if let Some(name) = skipped.usemtl(rest, line_no) {
+                    s.set_material(name);
                 }
             }
-            "mtllib" => {
-                let rest = rest.trim();
-                // A name may hold spaces, and several names may share a line: try the whole
-                // rest first, then its words.
-                let names: Vec<&str> =
-                    if libraries.get(rest).is_some() { vec![rest] } else { rest.split_whitespace().collect() };
-                for name in names {
-                    if libraries.get(name).is_some() {
-                        let key = file_key(name);
-                        if !found_libraries.contains(&key) {
-                            found_libraries.push(key);
-                        }
-                    } else {
-                        skipped.missing_libraries.push((name.to_string(), line_no));
-                    }
-                }
-            }
-            // File normals are not used (normals are recomputed from the welded surface);
-            // smoothing and merging groups and the display directives change no geometry.
-            "vp" | "s" | "mg" | "lod" | "usemap" | "maplib" | "bevel" | "c_interp" | "d_interp" | "shadow_obj"
-            | "trace_obj" | "ctech" | "stech" => {}
-            "cstype" | "deg" | "bmat" | "step" | "curv" | "curv2" | "surf" | "parm" | "trim" | "hole" | "scrv"
-            | "sp" | "end" | "con" => skipped.free_form.add(line_no),
+            "mtllib" => skipped.mtllib(rest, line_no, libraries, &mut found_libraries),
             other => {
-                skipped.unknown.add(line_no);
-                if skipped.unknown_names.len() < 5 && !skipped.unknown_names.iter().any(|n| n == other) {
-                    skipped.unknown_names.push(other.chars().take(24).collect());
-                }
+                skipped.other(other, line_no);
             }
         }
         Ok(())
     })?;
     progress.report(ProgressStage::Parsing, 1.0)?;
+    finish(s, skipped, found_libraries)
+}
 
+pub(crate) fn too_many_corners(line_no: usize, count: usize) -> Error {
+    Error::at(line_no, format!("face has {count} vertices; faces over {MAX_FACE_VERTICES} are refused"))
+}
+
+/// The parse's end: refuses a file without faces, else the arrays, streams and warnings.
+pub(crate) fn finish(mut s: State, skipped: Skipped, found_libraries: Vec<String>) -> Result<Parsed> {
     if s.faces == 0 {
         let mut detail = format!("{} vertices and no polygon of 3 or more vertices", s.welder.raw_len());
         let mut extra = Vec::new();
@@ -462,7 +577,7 @@ pub(crate) fn parse_number(token: &str, line: usize, what: &str) -> Result<f32> 
 }
 
 /// `vt u [v [w]]` (v defaults to 0; w is dropped).
-fn parse_texcoord(rest: &str, line: usize) -> Result<[f32; 2]> {
+pub(crate) fn parse_texcoord(rest: &str, line: usize) -> Result<[f32; 2]> {
     let mut uv = [0.0f32; 2];
     let mut n = 0;
     for (k, t) in rest.split_whitespace().enumerate() {
@@ -482,7 +597,7 @@ fn parse_texcoord(rest: &str, line: usize) -> Result<[f32; 2]> {
 }
 
 /// `vn x y z`, kept as written (not renormalised).
-fn parse_normal(rest: &str, line: usize) -> Result<[f32; 3]> {
+pub(crate) fn parse_normal(rest: &str, line: usize) -> Result<[f32; 3]> {
     let mut n = [0.0f32; 3];
     let mut count = 0;
     for (k, t) in rest.split_whitespace().enumerate() {
@@ -498,7 +613,7 @@ fn parse_normal(rest: &str, line: usize) -> Result<[f32; 3]> {
 }
 
 /// `v x y z [w]` or `v x y z r g b [a]` (the colour is kept, the alpha checked and dropped).
-fn parse_vertex(rest: &str, line: usize) -> Result<(Vec3, Option<[f32; 3]>)> {
+pub(crate) fn parse_vertex(rest: &str, line: usize) -> Result<(Vec3, Option<[f32; 3]>)> {
     let mut tokens = [""; 8];
     let mut n = 0;
     for t in rest.split_whitespace() {
@@ -560,12 +675,15 @@ fn position_index(slot: &str, corner: &str, defined: usize, line: usize) -> Resu
     if index == 0 {
         return Err(Error::at(line, "face refers to vertex 0; OBJ indices start at 1"));
     }
+    resolve_index(index, defined).ok_or_else(|| {
+        Error::at(line, format!("face refers to vertex {index}, but {defined} vertices are defined before this line"))
+    })
+}
+
+/// The 0-based raw position a nonzero index names among the `defined` before its line
+/// (negative: counted back from the last), if there is one.
+#[inline]
+pub(crate) fn resolve_index(index: i64, defined: usize) -> Option<usize> {
     let resolved = if index < 0 { defined as i64 + index + 1 } else { index };
-    if resolved < 1 || resolved > defined as i64 {
-        return Err(Error::at(
-            line,
-            format!("face refers to vertex {index}, but {defined} vertices are defined before this line"),
-        ));
-    }
-    Ok(resolved as usize - 1)
+    (resolved >= 1 && resolved <= defined as i64).then(|| resolved as usize - 1)
 }
