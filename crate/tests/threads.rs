@@ -201,3 +201,24 @@ fn a_cancel_stops_both_trees_building_at_once() {
         });
     }
 }
+
+/// The fuzz corpus through the parse in pieces: never a panic, and the one pass's result or
+/// error (with its line), at 1-byte to 64-byte pieces on two threads.
+#[test]
+fn the_fuzz_corpus_parses_in_pieces_as_in_one_pass() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus");
+    let mut seen = 0;
+    for target in ["obj_stats", "obj_simplify"] {
+        let Ok(entries) = std::fs::read_dir(dir.join(target)) else { continue };
+        for e in entries.filter_map(|e| e.ok()) {
+            let bytes = std::fs::read(e.path()).unwrap();
+            let one = with_threads(1, || loaded(&bytes));
+            for piece in [1, 13, 64] {
+                let many = with_threads(2, || loaded_in_pieces(&bytes, piece));
+                assert!(one == many, "{}: pieces of {piece} differ", e.path().display());
+            }
+            seen += 1;
+        }
+    }
+    assert!(seen >= 100, "the corpus is there: {seen} files");
+}
