@@ -57,7 +57,7 @@ impl EdgeTable {
         }
     }
 
-    fn build<T: Copy + Ord + Default + TryFrom<u64> + Into<u64> + Send>(mesh: &Mesh) -> EdgeTable {
+    fn build<T: Copy + Ord + Default + TryFrom<u64> + Into<u64>>(mesh: &Mesh) -> EdgeTable {
         let n = mesh.positions().len();
         let tris = mesh.triangles();
         // Counting sort by the lower vertex, then a small sort per row: linear in the mesh
@@ -76,30 +76,13 @@ impl EdgeTable {
             fill_rows(c, &mut fill, &mut items);
         }
         drop(fill);
-        // Rows in pieces of CHUNK, each sorted and merged on its own (on the pool with
-        // threads), then joined in row order: the same table whatever ran them.
-        let mut pieces = Vec::with_capacity(n.div_ceil(CHUNK));
-        let mut rest: &mut [T] = &mut items;
-        for rows in crate::par::ranges(n, CHUNK) {
-            let (mine, later) = rest.split_at_mut((counts[rows.end] - counts[rows.start]) as usize);
-            pieces.push((rows, mine));
-            rest = later;
-        }
-        let merged = crate::par::map(pieces, |(rows, items)| {
-            let mut edges = Vec::with_capacity(items.len() / 2 + 1);
-            let mut offsets = Vec::with_capacity(rows.len());
-            merge_rows(items, &counts, rows, &mut edges, &mut offsets);
-            (edges, offsets)
-        });
-        drop(items);
         let mut offsets = Vec::with_capacity(n + 1);
-        let mut edges = Vec::with_capacity(merged.iter().map(|m| m.0.len()).sum());
+        let mut edges = Vec::with_capacity(total / 2 + 1);
         offsets.push(0u32);
-        for (e, o) in merged {
-            let before = edges.len() as u32;
-            offsets.extend(o.into_iter().map(|x| x + before));
-            edges.extend_from_slice(&e);
+        for r0 in (0..n).step_by(CHUNK) {
+            merge_rows(&mut items, &counts, r0..(r0 + CHUNK).min(n), &mut edges, &mut offsets);
         }
+        edges.shrink_to_fit();
         EdgeTable { offsets, edges, collapsed_triangles: collapsed }
     }
 
@@ -183,8 +166,7 @@ fn fill_rows<T: Copy + TryFrom<u64> + Default>(tris: &[[u32; 3]], fill: &mut [u3
     }
 }
 
-/// Sorts rows `rows`, whose items are `items` (from row `rows.start`'s first on), and merges
-/// each into its edges with their use counts; pushes each row's end in `edges`.
+/// Sorts rows `rows` and merges each into its edges with their use counts.
 #[inline(never)]
 fn merge_rows<T: Copy + Ord + Into<u64>>(
     items: &mut [T],
@@ -193,9 +175,8 @@ fn merge_rows<T: Copy + Ord + Into<u64>>(
     edges: &mut Vec<Edge>,
     offsets: &mut Vec<u32>,
 ) {
-    let first = counts[rows.start];
     for r in rows {
-        let row = &mut items[(counts[r] - first) as usize..(counts[r + 1] - first) as usize];
+        let row = &mut items[counts[r] as usize..counts[r + 1] as usize];
         row.sort_unstable();
         let item = |i: usize| -> u64 { row[i].into() };
         let mut i = 0;
