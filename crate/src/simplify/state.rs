@@ -31,6 +31,7 @@
 //!   [`Renumbering`]); invisible outside.
 
 use super::collapse::{compact, cross, has_repeat, radix_sort_high};
+use super::lindstrom_turk::{Lt, Star};
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
 use glam::{DVec3, Vec3};
@@ -146,6 +147,9 @@ pub(super) struct State {
     /// The vertex each removed vertex went into (itself while live): with [`State::root`],
     /// which output vertex an input vertex became (`relax.rs`).
     parent: Vec<u32>,
+    /// Lindström–Turk's placement and/or cost for free–free edges (`lindstrom_turk.rs`); off
+    /// in the shipped engine (measured: it lowers the mean and raises some max).
+    pub(super) lt: Lt,
 }
 
 impl State {
@@ -202,6 +206,7 @@ impl State {
             remove_tris: Vec::with_capacity(32),
             log: None,
             parent: (0..nv as u32).collect(),
+            lt: Lt::OFF,
         };
         st.classify(lock_border);
         for &v in locked {
@@ -396,12 +401,42 @@ impl State {
     #[inline]
     pub(super) fn plan_as(&self, keep: u32, remove: u32, placed: bool) -> Plan {
         let q = self.quad[keep as usize].sum(&self.quad[remove as usize]);
+        if self.lt.is_on() && placed && self.class[keep as usize] == FREE && self.class[remove as usize] == FREE {
+            return self.plan_lt(keep, remove, &q);
+        }
         let pos = if placed {
             q.minimize(self.pos[keep as usize], self.pos[remove as usize])
         } else {
             self.pos[keep as usize]
         };
         Plan { keep, remove, pos, cost: q.eval(pos), weight: q.area }
+    }
+
+    /// The plan of a free–free edge with Lindström–Turk's placement and/or cost, from the
+    /// edge's star on the current mesh (each triangle once). The cost stays on the quadric's
+    /// scale and never below the quadric's own (see `Lt`), so the error estimate still divides
+    /// by the quadric's weight.
+    #[inline(never)]
+    fn plan_lt(&self, keep: u32, remove: u32, q: &Quadric) -> Plan {
+        let mut star = Star::default();
+        let (refs, tris, alive, pos) = (&self.refs[..], &self.tris[..], &self.alive[..], &self.pos[..]);
+        for (v, other) in [(keep, u32::MAX), (remove, keep)] {
+            for &t in &refs[self.list(v)] {
+                let tri = tris[t as usize];
+                if !alive[t as usize] || tri.contains(&other) {
+                    continue;
+                }
+                star.add(tri.map(|u| pos[u as usize]), tri.map(|u| u == keep || u == remove));
+            }
+        }
+        let (a, b) = (self.pos[keep as usize], self.pos[remove as usize]);
+        let p = if self.lt.placement { star.place() } else { None }.unwrap_or_else(|| q.minimize(a, b));
+        let mut cost = q.eval(p);
+        if self.lt.cost_factor > 0.0 {
+            let c = self.lt.cost_factor * star.cost(p);
+            cost = if c > cost { c } else { cost };
+        }
+        Plan { keep, remove, pos: p, cost, weight: q.area }
     }
 
     /// [`State::plan`] when a border or fixed vertex is involved.
