@@ -20,7 +20,8 @@
 //! Measured against the quadric engine (hausdorff.py, 10%): LT's placement lowers the mean
 //! 5–15% but raises the max up to 27× on fandisk's creases; the cost alone, or max(quadric,
 //! 3 × LT), lowers the mean and moves the max both ways; every variant costs about twice the
-//! run (a star gathered per plan). So the shipped engine runs with [`Lt::OFF`].
+//! run (a star gathered per plan). So it is compiled into test builds only (`State::lt`), as the
+//! measured reference for the next attempt; the shipped engine is the quadric's alone.
 
 use glam::DVec3;
 

@@ -29,6 +29,7 @@ mod curve;
 pub use curve::CurvePoint;
 mod fast;
 mod heap;
+#[cfg(test)]
 mod lindstrom_turk;
 mod qem;
 mod quadric;

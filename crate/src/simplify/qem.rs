@@ -7,7 +7,6 @@
 
 use super::collapse::{compact, has_repeat};
 use super::curve::{CurvePoint, ErrorCurve};
-use super::lindstrom_turk::Lt;
 use super::state::{Run, State};
 use super::{attributes, batched, bound, heap, relax, stop, Options, Simplified, StopReason};
 use crate::error::Result;
@@ -20,7 +19,7 @@ pub(crate) fn simplify(
     options: &Options,
     progress: &mut Progress,
 ) -> Result<Simplified> {
-    simplify_with(mesh, count, options, progress, batched::HEAP_BELOW, relax::ROUNDS, Lt::OFF)
+    simplify_with(mesh, count, options, progress, batched::HEAP_BELOW, relax::ROUNDS)
 }
 
 /// `simplify`, with batched passes (`batched.rs`) down to `heap_below` × the count target,
@@ -28,7 +27,6 @@ pub(crate) fn simplify(
 /// stalled pass leaves); `f64::INFINITY`: the heap alone. No passes run when the target is
 /// already that close; a max-error-only target runs the passes until they stall. Then
 /// `fit_rounds` rounds of the fit to the input surface (`relax.rs`; not with a max-error target).
-/// `lt`: which of Lindström–Turk's placement and cost the free–free edges use.
 pub(super) fn simplify_with(
     mesh: &Mesh,
     count: Option<usize>,
@@ -36,7 +34,20 @@ pub(super) fn simplify_with(
     progress: &mut Progress,
     heap_below: f64,
     fit_rounds: u32,
-    lt: Lt,
+) -> Result<Simplified> {
+    simplify_set(mesh, count, options, progress, heap_below, fit_rounds, |_| {})
+}
+
+/// `simplify_with`, with `setup` run on the state before the first collapse (the tests switch
+/// Lindström–Turk on there).
+fn simplify_set(
+    mesh: &Mesh,
+    count: Option<usize>,
+    options: &Options,
+    progress: &mut Progress,
+    heap_below: f64,
+    fit_rounds: u32,
+    setup: impl FnOnce(&mut State),
 ) -> Result<Simplified> {
     let n_in = mesh.triangles().len();
     let bbox = mesh.bbox();
@@ -57,7 +68,7 @@ pub(super) fn simplify_with(
     let regions = attributes::regions(mesh, options.permissive);
     let mut st =
         State::new(mesh, &bbox, options.lock_border, locked, regions.as_deref(), options.max_normal_change_deg);
-    st.lt = lt;
+    setup(&mut st);
     // Errors inside are in the state's units: relative ones scale by its diagonal.
     let diag_in = st.frame.length_in(diag);
     let max_error = options.target.max_error.map(|e| e * diag_in);
@@ -131,7 +142,7 @@ mod tests {
         let o =
             Options { target: super::super::Target { ratio: Some(ratio), ..Default::default() }, ..Options::default() };
         let count = Some((ratio * m.triangles().len() as f64).round() as usize);
-        simplify_with(m, count, &o, &mut Progress::none(), heap_below, relax::ROUNDS, Lt::OFF).unwrap()
+        simplify_with(m, count, &o, &mut Progress::none(), heap_below, relax::ROUNDS).unwrap()
     }
 
     fn euler(m: &Mesh) -> i64 {
@@ -177,7 +188,7 @@ mod tests {
         let bvh = Bvh::build(&m);
         let o = Options { target: super::super::Target::ratio(0.05), ..Options::default() };
         let count = Some((0.05 * m.triangles().len() as f64).round() as usize);
-        let run = |rounds| simplify_with(&m, count, &o, &mut Progress::none(), 1.0, rounds, Lt::OFF).unwrap();
+        let run = |rounds| simplify_with(&m, count, &o, &mut Progress::none(), 1.0, rounds).unwrap();
         let (plain, fitted) = (run(0), run(relax::ROUNDS));
         assert_eq!(plain.mesh.triangles(), fitted.mesh.triangles(), "the fit moves, never reconnects");
         assert_ne!(plain.mesh.positions(), fitted.mesh.positions());
@@ -219,12 +230,13 @@ mod tests {
 
     #[test]
     fn lindstrom_turk_placement_keeps_the_volume_closer_and_the_torus() {
+        use super::super::lindstrom_turk::Lt;
         use crate::volume::signed_volume;
         let m = bumpy_torus(120, 60);
         let o = Options { target: super::super::Target::ratio(0.05), ..Options::default() };
         let count = Some((0.05 * m.triangles().len() as f64).round() as usize);
         // No fit: the placements alone.
-        let run = |lt| simplify_with(&m, count, &o, &mut Progress::none(), 1.0, 0, lt).unwrap();
+        let run = |lt| simplify_set(&m, count, &o, &mut Progress::none(), 1.0, 0, |st| st.lt = lt).unwrap();
         let quadric = run(Lt::OFF);
         let placed = run(Lt { placement: true, cost_factor: 0.0 });
         let costed = run(Lt { placement: false, cost_factor: 3.0 });

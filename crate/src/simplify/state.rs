@@ -31,6 +31,7 @@
 //!   [`Renumbering`]); invisible outside.
 
 use super::collapse::{compact, cross, has_repeat, radix_sort_high};
+#[cfg(test)]
 use super::lindstrom_turk::{Lt, Star};
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
@@ -148,7 +149,9 @@ pub(super) struct State {
     /// which output vertex an input vertex became (`relax.rs`).
     parent: Vec<u32>,
     /// Lindström–Turk's placement and/or cost for free–free edges (`lindstrom_turk.rs`); off
-    /// in the shipped engine (measured: it lowers the mean and raises some max).
+    /// in the shipped engine (measured: it lowers the mean and raises some max), and only in
+    /// test builds: even an untaken test of it in the planning cost the default run 5–25%.
+    #[cfg(test)]
     pub(super) lt: Lt,
 }
 
@@ -206,6 +209,7 @@ impl State {
             remove_tris: Vec::with_capacity(32),
             log: None,
             parent: (0..nv as u32).collect(),
+            #[cfg(test)]
             lt: Lt::OFF,
         };
         st.classify(lock_border);
@@ -392,18 +396,29 @@ impl State {
     pub(super) fn plan(&self, a: u32, b: u32) -> Option<(Plan, bool)> {
         let (ca, cb) = (self.class[a as usize], self.class[b as usize]);
         if ca == FREE && cb == FREE {
+            #[cfg(test)]
+            if self.lt.is_on() {
+                return Some((self.plan_lt(a, b), true));
+            }
             return Some((self.plan_as(a, b, true), true));
         }
         self.plan_constrained(a, b, ca, cb)
     }
 
 
+    /// [`State::plan_as`], or LT's plan where [`State::plan`] would make it (a tried
+    /// candidate planned again exactly as it was sorted).
+    pub(super) fn replan(&self, keep: u32, remove: u32, placed: bool) -> Plan {
+        #[cfg(test)]
+        if self.lt.is_on() && placed && self.class[keep as usize] == FREE && self.class[remove as usize] == FREE {
+            return self.plan_lt(keep, remove);
+        }
+        self.plan_as(keep, remove, placed)
+    }
+
     #[inline]
     pub(super) fn plan_as(&self, keep: u32, remove: u32, placed: bool) -> Plan {
         let q = self.quad[keep as usize].sum(&self.quad[remove as usize]);
-        if self.lt.is_on() && placed && self.class[keep as usize] == FREE && self.class[remove as usize] == FREE {
-            return self.plan_lt(keep, remove, &q);
-        }
         let pos = if placed {
             q.minimize(self.pos[keep as usize], self.pos[remove as usize])
         } else {
@@ -416,8 +431,10 @@ impl State {
     /// edge's star on the current mesh (each triangle once). The cost stays on the quadric's
     /// scale and never below the quadric's own (see `Lt`), so the error estimate still divides
     /// by the quadric's weight.
+    #[cfg(test)]
     #[inline(never)]
-    fn plan_lt(&self, keep: u32, remove: u32, q: &Quadric) -> Plan {
+    fn plan_lt(&self, keep: u32, remove: u32) -> Plan {
+        let q = self.quad[keep as usize].sum(&self.quad[remove as usize]);
         let mut star = Star::default();
         let (refs, tris, alive, pos) = (&self.refs[..], &self.tris[..], &self.alive[..], &self.pos[..]);
         for (v, other) in [(keep, u32::MAX), (remove, keep)] {
