@@ -19,7 +19,7 @@ pub(crate) fn simplify(
     options: &Options,
     progress: &mut Progress,
 ) -> Result<Simplified> {
-    simplify_with(mesh, count, options, progress, batched::HEAP_BELOW, relax::ROUNDS)
+    simplify_with(mesh, count, options, progress, batched::HEAP_BELOW, relax::ROUNDS, |_| {})
 }
 
 /// `simplify`, with batched passes (`batched.rs`) down to `heap_below` × the count target,
@@ -27,20 +27,8 @@ pub(crate) fn simplify(
 /// stalled pass leaves); `f64::INFINITY`: the heap alone. No passes run when the target is
 /// already that close; a max-error-only target runs the passes until they stall. Then
 /// `fit_rounds` rounds of the fit to the input surface (`relax.rs`; not with a max-error target).
+/// `setup` runs on the state before the first collapse (the tests switch Lindström–Turk on there).
 pub(super) fn simplify_with(
-    mesh: &Mesh,
-    count: Option<usize>,
-    options: &Options,
-    progress: &mut Progress,
-    heap_below: f64,
-    fit_rounds: u32,
-) -> Result<Simplified> {
-    simplify_set(mesh, count, options, progress, heap_below, fit_rounds, |_| {})
-}
-
-/// `simplify_with`, with `setup` run on the state before the first collapse (the tests switch
-/// Lindström–Turk on there).
-fn simplify_set(
     mesh: &Mesh,
     count: Option<usize>,
     options: &Options,
@@ -142,7 +130,7 @@ mod tests {
         let o =
             Options { target: super::super::Target { ratio: Some(ratio), ..Default::default() }, ..Options::default() };
         let count = Some((ratio * m.triangles().len() as f64).round() as usize);
-        simplify_with(m, count, &o, &mut Progress::none(), heap_below, relax::ROUNDS).unwrap()
+        simplify_with(m, count, &o, &mut Progress::none(), heap_below, relax::ROUNDS, |_| {}).unwrap()
     }
 
     fn euler(m: &Mesh) -> i64 {
@@ -188,7 +176,7 @@ mod tests {
         let bvh = Bvh::build(&m);
         let o = Options { target: super::super::Target::ratio(0.05), ..Options::default() };
         let count = Some((0.05 * m.triangles().len() as f64).round() as usize);
-        let run = |rounds| simplify_with(&m, count, &o, &mut Progress::none(), 1.0, rounds).unwrap();
+        let run = |rounds| simplify_with(&m, count, &o, &mut Progress::none(), 1.0, rounds, |_| {}).unwrap();
         let (plain, fitted) = (run(0), run(relax::ROUNDS));
         assert_eq!(plain.mesh.triangles(), fitted.mesh.triangles(), "the fit moves, never reconnects");
         assert_ne!(plain.mesh.positions(), fitted.mesh.positions());
@@ -236,7 +224,7 @@ mod tests {
         let o = Options { target: super::super::Target::ratio(0.05), ..Options::default() };
         let count = Some((0.05 * m.triangles().len() as f64).round() as usize);
         // No fit: the placements alone.
-        let run = |lt| simplify_set(&m, count, &o, &mut Progress::none(), 1.0, 0, |st| st.lt = lt).unwrap();
+        let run = |lt| simplify_with(&m, count, &o, &mut Progress::none(), 1.0, 0, |st| st.lt = lt).unwrap();
         let quadric = run(Lt::OFF);
         let placed = run(Lt { placement: true, cost_factor: 0.0 });
         let costed = run(Lt { placement: false, cost_factor: 3.0 });
