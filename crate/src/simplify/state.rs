@@ -32,6 +32,8 @@
 
 use super::collapse::{compact, cross, has_repeat, radix_sort_high};
 use super::attribute_cost::AttributeCost;
+#[cfg(test)]
+use super::lindstrom_turk::{Lt, Star};
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
 use glam::{DVec3, Vec3};
@@ -154,6 +156,11 @@ pub(super) struct State {
     parent: Vec<u32>,
     /// Attribute error added to every plan's cost (`attribute_cost.rs`); `None`: positions only.
     attr: Option<AttributeCost<f64>>,
+    /// Lindström–Turk's placement and/or cost for free–free edges (`lindstrom_turk.rs`); off
+    /// in the shipped engine (measured: it lowers the mean and raises some max), and only in
+    /// test builds: even an untaken test of it in the planning cost the default run 5–25%.
+    #[cfg(test)]
+    pub(super) lt: Lt,
 }
 
 impl State {
@@ -211,6 +218,8 @@ impl State {
             log: None,
             parent: (0..nv as u32).collect(),
             attr: None,
+            #[cfg(test)]
+            lt: Lt::OFF,
         };
         st.classify(lock_border);
         for &v in locked {
@@ -396,11 +405,25 @@ impl State {
     pub(super) fn plan(&self, a: u32, b: u32) -> Option<(Plan, bool)> {
         let (ca, cb) = (self.class[a as usize], self.class[b as usize]);
         if ca == FREE && cb == FREE {
+            #[cfg(test)]
+            if self.lt.is_on() {
+                return Some((self.plan_lt(a, b), true));
+            }
             return Some((self.plan_as(a, b, true), true));
         }
         self.plan_constrained(a, b, ca, cb)
     }
 
+
+    /// [`State::plan_as`], or LT's plan where [`State::plan`] would make it (a tried
+    /// candidate planned again exactly as it was sorted).
+    pub(super) fn replan(&self, keep: u32, remove: u32, placed: bool) -> Plan {
+        #[cfg(test)]
+        if self.lt.is_on() && placed && self.class[keep as usize] == FREE && self.class[remove as usize] == FREE {
+            return self.plan_lt(keep, remove);
+        }
+        self.plan_as(keep, remove, placed)
+    }
 
     #[inline]
     pub(super) fn plan_as(&self, keep: u32, remove: u32, placed: bool) -> Plan {
@@ -424,6 +447,40 @@ impl State {
         self.attr = AttributeCost::build(mesh, weights, pos.len(), &self.tris, &self.order.tri_orig, &self.part, |v| {
             pos[v as usize]
         });
+    }
+
+    /// The plan of a free–free edge with Lindström–Turk's placement and/or cost, from the
+    /// edge's star on the current mesh (each triangle once). The cost stays on the quadric's
+    /// scale and never below the quadric's own (see `Lt`), so the error estimate still divides
+    /// by the quadric's weight.
+    #[cfg(test)]
+    #[inline(never)]
+    fn plan_lt(&self, keep: u32, remove: u32) -> Plan {
+        let q = self.quad[keep as usize].sum(&self.quad[remove as usize]);
+        let mut star = Star::default();
+        let (refs, tris, alive, pos) = (&self.refs[..], &self.tris[..], &self.alive[..], &self.pos[..]);
+        for (v, other) in [(keep, u32::MAX), (remove, keep)] {
+            for &t in &refs[self.list(v)] {
+                let tri = tris[t as usize];
+                if !alive[t as usize] || tri.contains(&other) {
+                    continue;
+                }
+                star.add(tri.map(|u| pos[u as usize]), tri.map(|u| u == keep || u == remove));
+            }
+        }
+        let (a, b) = (self.pos[keep as usize], self.pos[remove as usize]);
+        let p = if self.lt.placement { star.place() } else { None }.unwrap_or_else(|| q.minimize(a, b));
+        let mut cost = q.eval(p);
+        if self.lt.cost_factor > 0.0 {
+            let c = self.lt.cost_factor * star.cost(p);
+            cost = if c > cost { c } else { cost };
+        }
+        let mut attr = 0.0;
+        if let Some(a) = &self.attr {
+            attr = a.merged_error(keep, remove, p.to_array());
+            cost += attr;
+        }
+        Plan { keep, remove, pos: p, cost, weight: q.area, attr }
     }
 
     /// [`State::plan`] when a border or fixed vertex is involved.
