@@ -104,19 +104,24 @@ pub(super) fn placement(c: &Candidate, pos: &[Vec3], quad: &[Quadric]) -> (Vec3,
 /// own position, each over its own weight (mean squared distances to each side's planes), and
 /// for `Either` and `Placed` the cheaper way round. (Placement is left to the collapse: far fewer are made than ranked, and
 /// the minimiser only lowers an error the order already accepted.) `own` is scratch: each
-/// vertex's own error (over its weight), so a way costs one evaluation.
+/// vertex's own error and the inverse of its weight (0 without weight), side by side, so a way
+/// costs one evaluation and a product (a division per way was a tenth of the rank).
 #[inline(never)]
-pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric], own: &mut Vec<f32>) {
+pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric], own: &mut Vec<[f32; 2]>) {
     own.clear();
-    own.extend(quad.iter().zip(pos).map(|(q, &p)| per_weight(q.eval(p), q.w)));
+    own.extend(quad.iter().zip(pos).map(|(q, &p)| {
+        let inv = if q.w > 0.0 { 1.0 / q.w } else { 0.0 };
+        [q.eval(p) * inv, inv]
+    }));
     for c in cands.iter_mut() {
         let (f, t) = (c.from as usize, c.to as usize);
-        let onto = per_weight(quad[f].eval(pos[t]), quad[f].w) + own[t];
+        let (of, ot) = (own[f], own[t]);
+        let onto = quad[f].eval(pos[t]) * of[1] + ot[0];
         if c.way == Way::Onto {
             c.err = onto;
             continue;
         }
-        let back = per_weight(quad[t].eval(pos[f]), quad[t].w) + own[f];
+        let back = quad[t].eval(pos[f]) * ot[1] + of[0];
         if back < onto {
             std::mem::swap(&mut c.from, &mut c.to);
             c.err = back;
@@ -126,16 +131,6 @@ pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric], own:
         if c.way == Way::Either {
             c.way = Way::Onto;
         }
-    }
-}
-
-/// A quadric's value over its weight (0 without weight).
-#[inline]
-fn per_weight(e: f32, w: f32) -> f32 {
-    if w > 0.0 {
-        e / w
-    } else {
-        0.0
     }
 }
 

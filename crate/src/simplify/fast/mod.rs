@@ -57,7 +57,7 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
     let mut curve = ErrorCurve::new(live_in);
     let mut cands: Vec<Candidate> = Vec::new();
     let mut sorted: Vec<Candidate> = Vec::new();
-    let mut own: Vec<f32> = Vec::new();
+    let mut own: Vec<[f32; 2]> = Vec::new();
     let (mut max_err, mut collapses) = (0f32, 0usize);
     let span = (live_in - count) as f64;
     let mut first = true;
