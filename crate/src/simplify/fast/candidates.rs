@@ -5,6 +5,7 @@
 use super::adjacency::Adjacency;
 use super::kinds::{BORDER, LOCKED, MANIFOLD};
 use super::quadric::Quadric;
+use crate::simplify::attribute_cost::AttributeCost;
 use glam::Vec3;
 
 /// `from` goes into `to`; which of the two ways a picked edge goes is decided by [`rank`].
@@ -107,21 +108,32 @@ pub(super) fn placement(c: &Candidate, pos: &[Vec3], quad: &[Quadric]) -> (Vec3,
 /// vertex's own error and the inverse of its weight (0 without weight), side by side, so a way
 /// costs one evaluation and a product (a division per way was a tenth of the rank).
 #[inline(never)]
-pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric], own: &mut Vec<[f32; 2]>) {
+pub(super) fn rank(
+    cands: &mut [Candidate],
+    pos: &[Vec3],
+    quad: &[Quadric],
+    attr: Option<&AttributeCost<f32>>,
+    own: &mut Vec<[f32; 2]>,
+) {
+    // A vertex's quadric at a point, with its attribute error there when weighed.
+    let at = |v: usize, p: Vec3| match attr {
+        None => quad[v].eval(p),
+        Some(a) => quad[v].eval(p) + a.error(v as u32, p.to_array()),
+    };
     own.clear();
-    own.extend(quad.iter().zip(pos).map(|(q, &p)| {
+    own.extend(quad.iter().zip(pos).enumerate().map(|(v, (q, &p))| {
         let inv = if q.w > 0.0 { 1.0 / q.w } else { 0.0 };
-        [q.eval(p) * inv, inv]
+        [at(v, p) * inv, inv]
     }));
     for c in cands.iter_mut() {
         let (f, t) = (c.from as usize, c.to as usize);
         let (of, ot) = (own[f], own[t]);
-        let onto = quad[f].eval(pos[t]) * of[1] + ot[0];
+        let onto = at(f, pos[t]) * of[1] + ot[0];
         if c.way == Way::Onto {
             c.err = onto;
             continue;
         }
-        let back = quad[t].eval(pos[f]) * ot[1] + of[0];
+        let back = at(t, pos[f]) * ot[1] + of[0];
         if back < onto {
             std::mem::swap(&mut c.from, &mut c.to);
             c.err = back;
@@ -193,7 +205,7 @@ mod tests {
         assert_eq!(out.iter().filter(|c| c.way == Way::Either).count(), 4);
         assert!(out.iter().filter(|c| c.way == Way::Onto).all(|c| c.from == 4));
         let quad = super::super::kinds::face_quadrics(&pos, &tris);
-        rank(&mut out, &pos, &quad, &mut Vec::new());
+        rank(&mut out, &pos, &quad, None, &mut Vec::new());
         assert!(out.iter().all(|c| c.way == Way::Onto && c.err == 0.0), "flat: every collapse is free");
     }
 }
