@@ -115,11 +115,22 @@ pub(super) fn rank(
     attr: Option<&AttributeCost<f32>>,
     own: &mut Vec<[f32; 2]>,
 ) {
-    // A vertex's quadric at a point, with its attribute error there when weighed.
-    let at = |v: usize, p: Vec3| match attr {
-        None => quad[v].eval(p),
-        Some(a) => quad[v].eval(p) + a.error(v as u32, p.to_array()),
-    };
+    // A vertex's quadric at a point, with its attribute error there when weighed; one
+    // monomorphic loop each (one closure with the match inside was not inlined: +35% time).
+    match attr {
+        None => rank_with(cands, quad, pos, own, |v, p| quad[v].eval(p)),
+        Some(a) => rank_with(cands, quad, pos, own, |v, p| quad[v].eval(p) + a.error(v as u32, p.to_array())),
+    }
+}
+
+#[inline(always)]
+fn rank_with(
+    cands: &mut [Candidate],
+    quad: &[Quadric],
+    pos: &[Vec3],
+    own: &mut Vec<[f32; 2]>,
+    at: impl Fn(usize, Vec3) -> f32,
+) {
     own.clear();
     own.extend(quad.iter().zip(pos).enumerate().map(|(v, (q, &p))| {
         let inv = if q.w > 0.0 { 1.0 / q.w } else { 0.0 };
