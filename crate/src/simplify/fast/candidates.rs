@@ -105,30 +105,46 @@ pub(super) fn placement(c: &Candidate, pos: &[Vec3], quad: &[Quadric]) -> (Vec3,
 /// own position, each over its own weight (mean squared distances to each side's planes), and
 /// for `Either` and `Placed` the cheaper way round. (Placement is left to the collapse: far fewer are made than ranked, and
 /// the minimiser only lowers an error the order already accepted.) `own` is scratch: each
-/// vertex's own error (over its weight), so a way costs one evaluation.
+/// vertex's own error and the inverse of its weight (0 without weight), side by side, so a way
+/// costs one evaluation and a product (a division per way was a tenth of the rank).
 #[inline(never)]
 pub(super) fn rank(
     cands: &mut [Candidate],
     pos: &[Vec3],
     quad: &[Quadric],
     attr: Option<&AttributeCost<f32>>,
-    own: &mut Vec<f32>,
+    own: &mut Vec<[f32; 2]>,
 ) {
-    // A vertex's quadric at a point, with its attribute error there when weighed.
-    let at = |v: usize, p: Vec3| match attr {
-        None => quad[v].eval(p),
-        Some(a) => quad[v].eval(p) + a.error(v as u32, p.to_array()),
-    };
+    // A vertex's quadric at a point, with its attribute error there when weighed; one
+    // monomorphic loop each (one closure with the match inside was not inlined: +35% time).
+    match attr {
+        None => rank_with(cands, quad, pos, own, |v, p| quad[v].eval(p)),
+        Some(a) => rank_with(cands, quad, pos, own, |v, p| quad[v].eval(p) + a.error(v as u32, p.to_array())),
+    }
+}
+
+#[inline(always)]
+fn rank_with(
+    cands: &mut [Candidate],
+    quad: &[Quadric],
+    pos: &[Vec3],
+    own: &mut Vec<[f32; 2]>,
+    at: impl Fn(usize, Vec3) -> f32,
+) {
     own.clear();
-    own.extend(quad.iter().zip(pos).enumerate().map(|(v, (q, &p))| per_weight(at(v, p), q.w)));
+    own.extend(quad.iter().zip(pos).enumerate().map(|(v, (q, &p))| {
+        let inv = if q.w > 0.0 { 1.0 / q.w } else { 0.0 };
+        [at(v, p) * inv, inv]
+    }));
     for c in cands.iter_mut() {
         let (f, t) = (c.from as usize, c.to as usize);
-        let onto = per_weight(at(f, pos[t]), quad[f].w) + own[t];
+        let (of, ot) = (own[f], own[t]);
+        let onto = at(f, pos[t]) * of[1] + ot[0];
         if c.way == Way::Onto {
             c.err = onto;
             continue;
         }
-        let back = per_weight(at(t, pos[f]), quad[t].w) + own[f];
+        let back = at(t, pos[f]) * ot[1] + of[0];
         if back < onto {
             std::mem::swap(&mut c.from, &mut c.to);
             c.err = back;
@@ -138,16 +154,6 @@ pub(super) fn rank(
         if c.way == Way::Either {
             c.way = Way::Onto;
         }
-    }
-}
-
-/// A quadric's value over its weight (0 without weight).
-#[inline]
-fn per_weight(e: f32, w: f32) -> f32 {
-    if w > 0.0 {
-        e / w
-    } else {
-        0.0
     }
 }
 
