@@ -9,7 +9,8 @@
 //! value for the vertex is s = B(p)/W (what `attributes.rs` interpolates is close to it), and
 //! what is left, A(p) − B(p)²/W, is the attribute error at the placement: it is what the
 //! engines add to a collapse's cost, each attribute scaled by its weight (values times the
-//! weight, so the error by its square, as meshoptimizer's weights).
+//! weight, so the error by its square, as meshoptimizer's weights; UVs first over their
+//! extent, `uv_scale`).
 //!
 //! Per vertex: one 10-coefficient quadric for the A parts of all attributes together, and per
 //! attribute the gradient sum (G, D); the area W is shared. A collapse adds the removed end's
@@ -63,13 +64,35 @@ pub(super) struct AttributeCost<T: Real> {
     c: Vec<T>,
 }
 
-/// The attributes of triangle `t` of `mesh` (its corners' values, each times its weight).
-fn values(mesh: &Mesh, t: usize, w: &AttributeWeights, out: &mut Vec<[f64; 3]>) {
+/// What a UV unit weighs: the weight over the UVs' extent (the larger side of their box), so a
+/// weight means the same for a [0, 1] atlas and for tiled coordinates (`car.obj`'s span 0–76:
+/// in raw units the default weighed 76× heavier there, and its UV error at 25% was 3.5×
+/// MeshLab's; over the extent, 1.0×).
+fn uv_scale(mesh: &Mesh, w: &AttributeWeights) -> f64 {
+    let Some(uv) = mesh.uvs() else { return 0.0 };
+    let (mut lo, mut hi) = ([f32::MAX; 2], [f32::MIN; 2]);
+    for v in &uv.values {
+        for j in 0..2 {
+            lo[j] = lo[j].min(v[j]);
+            hi[j] = hi[j].max(v[j]);
+        }
+    }
+    let extent = f64::from((hi[0] - lo[0]).max(hi[1] - lo[1]));
+    if extent > 0.0 && extent.is_finite() {
+        w.uv / extent
+    } else {
+        w.uv
+    }
+}
+
+/// The attributes of triangle `t` of `mesh` (its corners' values, each times its weight; UVs
+/// times `uv`, [`uv_scale`]).
+fn values(mesh: &Mesh, t: usize, w: &AttributeWeights, uv_w: f64, out: &mut Vec<[f64; 3]>) {
     out.clear();
     if let Some(uv) = mesh.uvs().filter(|_| w.uv > 0.0) {
         let c = uv.triangle(t);
         for j in 0..2 {
-            out.push(c.map(|x| f64::from(x[j]) * w.uv));
+            out.push(c.map(|x| f64::from(x[j]) * uv_w));
         }
     }
     if let Some(nr) = mesh.file_normals().filter(|_| w.normal > 0.0) {
@@ -100,6 +123,7 @@ impl<T: Real> AttributeCost<T> {
         }
         let stride = A + 1 + 4 * k;
         let mut acc = vec![0f64; nv * stride];
+        let uv_w = uv_scale(mesh, weights);
         let mut lowest = vec![u32::MAX; nv];
         for (tri, &r) in tris.iter().zip(region) {
             tri.iter().for_each(|&v| lowest[v as usize] = lowest[v as usize].min(r));
@@ -114,7 +138,7 @@ impl<T: Real> AttributeCost<T> {
             if !(area > 0.0 && det > 0.0) {
                 continue;
             }
-            values(mesh, orig as usize, weights, &mut s);
+            values(mesh, orig as usize, weights, uv_w, &mut s);
             let mut row = [0f64; 64];
             row[A] = area;
             for (j, v) in s.iter().enumerate() {
@@ -251,10 +275,13 @@ mod tests {
         assert!(at(2.0) < 1e-12, "on the fold every triangle agrees: {}", at(2.0));
         let e = at(3.0);
         // Six triangles around (2, 2), three each side, each of area 1/2: u = ±1 at x = 3, best
-        // 0, error Σ area · 1 = 3.
-        assert!((e - 3.0).abs() < 1e-9, "{e}");
+        // 0, Σ area · 1 = 3; over the UVs' extent (u spans 0..2) squared: 3/4.
+        assert!((e - 0.75).abs() < 1e-9, "{e}");
         let heavy = cost(&m, AttributeWeights { uv: 10.0, normal: 0.0 }).unwrap();
-        assert!((heavy.error(v, [3.0, 2.0, 0.0]) - 300.0).abs() < 1e-6);
+        assert!((heavy.error(v, [3.0, 2.0, 0.0]) - 75.0).abs() < 1e-6);
+        // The same field in units ten times larger costs the same.
+        let big = with_uv(grid(5, 5), |p| [10.0 * (p.x - 2.0).abs(), 0.0]);
+        assert!((cost(&big, UV).unwrap().error(v, [3.0, 2.0, 0.0]) - 0.75).abs() < 1e-9);
         // Merged: the same as merging the coefficients first.
         let mut c2 = c.clone();
         c2.merge(v, v + 1);
@@ -265,7 +292,7 @@ mod tests {
             m.positions()[v as usize].as_dvec3()
         })
         .unwrap();
-        assert!((f.error(v, [3.0, 2.0, 0.0]) - 3.0).abs() < 1e-4);
+        assert!((f.error(v, [3.0, 2.0, 0.0]) - 0.75).abs() < 1e-4);
         // With the fold a region border (a seam), the vertex keeps its lower region's field
         // only: one linear field, matched exactly wherever the vertex slides.
         let right: Vec<u32> =
