@@ -100,4 +100,21 @@ mod tests {
         assert_eq!(signed_volume(&m, m.bbox().center()), 0.0);
         assert_eq!(signed_volume(&m, DVec3::new(-3.1, 2.9, 0.3)), 0.0);
     }
+
+    /// Corners are taken relative to the origin given (the box centre), so a model far from the
+    /// world origin keeps its digits: a cube 2e6 away (its f32 corners 1/8 apart there) has the
+    /// volume of the same cube moved next to the origin (an exact f32 shift). Taken about the
+    /// origin's mirror image instead (p + o, twice as far), the products pass 2^53 and the
+    /// volume is off by 3e-3.
+    #[test]
+    fn far_from_the_origin_loses_no_digits() {
+        let shift = Vec3::new(0.0, -2.7e6, 1.9e6);
+        let far = crate::testing::cube(0.7, Vec3::new(0.3, 0.0, 0.0) + shift);
+        let near = far.positions().iter().map(|&p| p - shift).collect();
+        let near = Mesh::new(near, far.triangles().to_vec(), vec![0; 12], far.parts().to_vec()).unwrap();
+        let (v_far, v_near) = (signed_volume(&far, far.bbox().center()), signed_volume(&near, near.bbox().center()));
+        assert!(v_near > 0.39 && v_near < 0.4, "{v_near}");
+        assert!((v_far - v_near).abs() <= 1e-12 * v_near, "{v_far} vs {v_near}");
+        assert_eq!(enclosed_volume(&far, &Topology::of(&far)), Ok(v_far));
+    }
 }
