@@ -376,16 +376,17 @@ function setupSimplifyPanel(root: HTMLElement, app: App, defaults: Defaults): vo
             : report.boundIsEstimate
               ? ` — bound ${pct(report.maxErrorBound)} held against the source level only (an estimate here)`
               : ` — within the bound ${pct(report.maxErrorBound)} (measured)`) +
+          (report.pruned.parts > 0
+            ? ` — pruned ${count(report.pruned.parts)} small disconnected part${report.pruned.parts === 1 ? '' : 's'} (${count(report.pruned.triangles)} triangles)`
+            : '') +
           (report.stop === 'target-reached' || report.stop === 'passes-done' ? '' : ` — ${report.stopNote}`),
         'done',
         report.trianglesOut,
       );
     } catch (err) {
       if (err instanceof CoreError && err.cancelled) tell(m.id, 'Cancelled: nothing changed.', 'cancelled');
-      else {
-        tell(m.id, err instanceof Error ? err.message : String(err), 'error');
-        if (err instanceof CoreError && err.code === 'crashed') app.fail(m.name, err);
-      }
+      // A crash is reported once, with what was lost, by the restart's reporter (app.onRestart).
+      else tell(m.id, err instanceof Error ? err.message : String(err), 'error');
     } finally {
       busy = null;
       progress.hidden = true;

@@ -8,6 +8,7 @@ use super::adjacency::Adjacency;
 use super::kinds::{classify, face_quadrics};
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
+use crate::simplify::attribute_cost::AttributeCost;
 use crate::simplify::collapse::{compact, has_repeat};
 use crate::simplify::state::Renumbering;
 use glam::{DVec3, Vec3};
@@ -53,18 +54,24 @@ pub(super) struct Work {
     pub(super) tris: Vec<[u32; 3]>,
     pub(super) tri_id: Vec<u32>,
     pub(super) region: Vec<u32>,
+    /// More than one region: the passes' adjacency needs its slots.
+    pub(super) regions: bool,
     pub(super) adj: Adjacency,
     /// Where a pass sent each vertex (itself if nowhere).
     pub(super) remap: Vec<u32>,
     /// Vertices a collapse of this pass moved, removed or collapsed into.
     pub(super) locked: Vec<bool>,
     /// Scratch for the guards: the live triangles of a collapse's two ends.
-    pub(super) f_tris: Vec<[u32; 3]>,
-    pub(super) t_tris: Vec<[u32; 3]>,
+    pub(super) f_tris: Vec<[u32; 2]>,
+    pub(super) t_tris: Vec<[u32; 2]>,
     pub(super) mark: Vec<u32>,
     pub(super) stamp: u32,
     /// cos of the largest turn a triangle's normal may take in one collapse.
     pub(super) cos_limit: f32,
+    /// Attribute error added to each side's rank (`attribute_cost.rs`); `None`: positions only.
+    pub(super) attr: Option<AttributeCost<f32>>,
+    /// With `attr`: the largest positions-only error of a collapse made (the estimate).
+    pub(super) geo_max: f32,
 }
 
 impl Work {
@@ -96,7 +103,7 @@ impl Work {
             }
         }
         let mut adj = Adjacency::default();
-        adj.rebuild(nv, &tris);
+        adj.rebuild(nv, &tris, true);
         let mut quad = face_quadrics(&pos, &tris);
         let mut kind = classify(&pos, &tris, &reg, &adj, &mut quad, lock_border);
         for &v in locked {
@@ -112,6 +119,7 @@ impl Work {
             kind,
             tris,
             tri_id,
+            regions: reg.windows(2).any(|w| w[0] != w[1]),
             region: reg,
             adj,
             remap: (0..nv as u32).collect(),
@@ -121,6 +129,8 @@ impl Work {
             mark: vec![0; nv],
             stamp: 0,
             cos_limit: max_normal_change_deg.to_radians().cos().min(1.0 - 1e-6) as f32,
+            attr: None,
+            geo_max: 0.0,
         }
     }
 
