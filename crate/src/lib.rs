@@ -29,6 +29,7 @@ pub mod stats;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;
 pub mod topology;
+pub mod union_find;
 pub mod volume;
 pub mod weld;
 pub mod workspace;

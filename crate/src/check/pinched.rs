@@ -9,6 +9,7 @@
 //! can still be one fan: that edge is reported as a non-manifold edge, not here.
 
 use crate::mesh::Mesh;
+use crate::union_find::UnionFind;
 
 /// A pinched vertex and its fans.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -33,7 +34,7 @@ pub fn pinched_vertices(mesh: &Mesh) -> Vec<Pinch> {
     let mut out = Vec::new();
     // Scratch: (link vertex, slot) pairs and a union-find over the slots of one vertex's fan.
     let mut links: Vec<(u32, u32)> = Vec::new();
-    let mut parent: Vec<u32> = Vec::new();
+    let mut sets = UnionFind::default();
     let mut fan: Vec<u32> = Vec::new();
     for v in 0..mesh.positions().len() as u32 {
         fan.clear();
@@ -53,19 +54,18 @@ pub fn pinched_vertices(mesh: &Mesh) -> Vec<Pinch> {
             }
         }
         links.sort_unstable();
-        parent.clear();
-        parent.extend(0..fan.len() as u32);
+        sets.reset(fan.len());
         for w in links.windows(2) {
             if w[0].0 == w[1].0 {
-                union(&mut parent, w[0].1, w[1].1);
+                sets.union(w[0].1, w[1].1);
             }
         }
-        let root0 = find(&mut parent, 0);
-        if (1..fan.len() as u32).all(|s| find(&mut parent, s) == root0) {
+        let root0 = sets.find(0);
+        if (1..fan.len() as u32).all(|s| sets.find(s) == root0) {
             continue;
         }
         // Group by fan; fans ordered by their first (lowest id) triangle, as `fan` is sorted.
-        let roots: Vec<u32> = (0..fan.len() as u32).map(|s| find(&mut parent, s)).collect();
+        let roots: Vec<u32> = (0..fan.len() as u32).map(|s| sets.find(s)).collect();
         let mut order: Vec<u32> = Vec::new();
         for &r in &roots {
             if !order.contains(&r) {
@@ -83,20 +83,6 @@ pub fn pinched_vertices(mesh: &Mesh) -> Vec<Pinch> {
     out
 }
 
-fn find(parent: &mut [u32], mut x: u32) -> u32 {
-    while parent[x as usize] != x {
-        parent[x as usize] = parent[parent[x as usize] as usize];
-        x = parent[x as usize];
-    }
-    x
-}
-
-fn union(parent: &mut [u32], a: u32, b: u32) {
-    let (ra, rb) = (find(parent, a), find(parent, b));
-    if ra != rb {
-        parent[ra.max(rb) as usize] = ra.min(rb);
-    }
-}
 
 #[cfg(test)]
 mod tests {

@@ -16,6 +16,7 @@
 use crate::bvh::Bvh;
 use crate::geom::closest::closest_on_triangle;
 use crate::mesh::{CornerAttribute, Mesh};
+use crate::union_find::UnionFind;
 use glam::{DVec3, Vec3};
 use std::collections::HashMap;
 
@@ -56,14 +57,7 @@ fn key<const N: usize>(a: &CornerAttribute<N>, i: u32) -> [u32; N] {
 /// Chart id per triangle: union–find over the edges whose two ends carry equal values in both
 /// triangles.
 fn charts<const N: usize>(a: &CornerAttribute<N>, tris: &[[u32; 3]]) -> Vec<u32> {
-    let mut parent: Vec<u32> = (0..tris.len() as u32).collect();
-    fn root(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            p[x as usize] = p[p[x as usize] as usize];
-            x = p[x as usize];
-        }
-        x
-    }
+    let mut sets = UnionFind::new(tris.len());
     // (low, high, triangle, corner of low, corner of high), sorted so an edge's sides meet.
     let mut edges: Vec<(u32, u32, u32, u8, u8)> = Vec::with_capacity(tris.len() * 3);
     for (t, tri) in tris.iter().enumerate() {
@@ -84,12 +78,11 @@ fn charts<const N: usize>(a: &CornerAttribute<N>, tris: &[[u32; 3]]) -> Vec<u32>
             let same = key(a, a.index[t0 as usize][l0 as usize]) == key(a, a.index[t as usize][l as usize])
                 && key(a, a.index[t0 as usize][h0 as usize]) == key(a, a.index[t as usize][h as usize]);
             if same {
-                let (r0, r) = (root(&mut parent, t0), root(&mut parent, t));
-                parent[r0.max(r) as usize] = r0.min(r);
+                sets.union(t0, t);
             }
         }
     }
-    (0..tris.len() as u32).map(|t| root(&mut parent, t)).collect()
+    (0..tris.len() as u32).map(|t| sets.find(t)).collect()
 }
 
 /// What the run left: see [`carry`].

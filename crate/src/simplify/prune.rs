@@ -20,6 +20,7 @@
 use super::{Options, Simplified, Target};
 use crate::error::Result;
 use crate::mesh::Mesh;
+use crate::union_find::UnionFind;
 use crate::progress::Progress;
 use glam::DVec3;
 
@@ -42,23 +43,14 @@ pub(super) struct Pieces {
     pub(super) triangles: Vec<usize>,
 }
 
-fn root(parent: &mut [u32], mut x: u32) -> u32 {
-    while parent[x as usize] != x {
-        parent[x as usize] = parent[parent[x as usize] as usize];
-        x = parent[x as usize];
-    }
-    x
-}
-
 /// Union–find over the vertices of each triangle; then per piece the centroid of its vertices
 /// and the farthest vertex from it.
 pub(super) fn pieces(mesh: &Mesh) -> Pieces {
     let nv = mesh.positions().len();
-    let mut parent: Vec<u32> = (0..nv as u32).collect();
+    let mut sets = UnionFind::new(nv);
     for t in mesh.triangles() {
         for k in 1..3 {
-            let (a, b) = (root(&mut parent, t[0]), root(&mut parent, t[k]));
-            parent[a.max(b) as usize] = a.min(b);
+            sets.union(t[0], t[k]);
         }
     }
     // Dense piece ids, over used vertices only.
@@ -72,7 +64,7 @@ pub(super) fn pieces(mesh: &Mesh) -> Pieces {
     let mut piece_of = vec![NONE; nv];
     for v in 0..nv as u32 {
         if used[v as usize] {
-            let r = root(&mut parent, v) as usize;
+            let r = sets.find(v) as usize;
             if id[r] == NONE {
                 id[r] = n;
                 n += 1;

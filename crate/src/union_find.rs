@@ -1,0 +1,101 @@
+//! Union–find (disjoint sets) over the ids `0..n`, for the passes that group triangles or
+//! vertices by what they share: prune's pieces, attribute charts, pinched-vertex fans.
+//!
+//! A set's root is always its lowest id (a union hangs the higher root under the lower): the
+//! callers number groups by their roots, so the numbering does not depend on the order the
+//! unions came in, and a group's id is where it first appears. Path halving in `find`.
+
+/// Disjoint sets over `0..len()`.
+#[derive(Clone, Debug, Default)]
+pub struct UnionFind {
+    parent: Vec<u32>,
+}
+
+impl UnionFind {
+    /// `n` singletons.
+    pub fn new(n: usize) -> UnionFind {
+        let mut u = UnionFind::default();
+        u.reset(n);
+        u
+    }
+
+    /// Back to `n` singletons, keeping the allocation (scratch reused per vertex).
+    pub fn reset(&mut self, n: usize) {
+        self.parent.clear();
+        self.parent.extend(0..n as u32);
+    }
+
+    pub fn len(&self) -> usize {
+        self.parent.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.parent.is_empty()
+    }
+
+    /// The root of `x`'s set: its lowest id.
+    pub fn find(&mut self, mut x: u32) -> u32 {
+        let p = &mut self.parent;
+        while p[x as usize] != x {
+            p[x as usize] = p[p[x as usize] as usize];
+            x = p[x as usize];
+        }
+        x
+    }
+
+    /// Joins the sets of `a` and `b`; the joined set's root.
+    pub fn union(&mut self, a: u32, b: u32) -> u32 {
+        let (ra, rb) = (self.find(a), self.find(b));
+        let (lo, hi) = if ra < rb { (ra, rb) } else { (rb, ra) };
+        self.parent[hi as usize] = lo;
+        lo
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn singletons_are_their_own_roots() {
+        let mut u = UnionFind::new(4);
+        assert_eq!(u.len(), 4);
+        assert!((0..4).all(|x| u.find(x) == x));
+        assert!(UnionFind::new(0).is_empty());
+    }
+
+    #[test]
+    fn a_set_is_rooted_at_its_lowest_id_whatever_the_order_of_unions() {
+        let mut u = UnionFind::new(8);
+        assert_eq!(u.union(6, 3), 3);
+        assert_eq!(u.union(7, 6), 3);
+        assert_eq!(u.union(5, 1), 1);
+        assert_eq!(u.union(7, 5), 1);
+        assert_eq!((0..8).map(|x| u.find(x)).collect::<Vec<_>>(), [0, 1, 2, 1, 4, 1, 1, 1]);
+        // Joining within a set changes nothing.
+        assert_eq!(u.union(3, 5), 1);
+        assert_eq!(u.find(6), 1);
+    }
+
+    #[test]
+    fn a_long_chain_is_found_and_halved() {
+        let n = 1000u32;
+        let mut u = UnionFind::new(n as usize);
+        // Each new id under the previous: a chain n deep before any find.
+        for x in 1..n {
+            u.parent[x as usize] = x - 1;
+        }
+        assert_eq!(u.find(n - 1), 0);
+        // Halving: the walk left every other node on it pointing two up.
+        assert_eq!(u.parent[n as usize - 1], n - 3);
+        assert!((0..n).all(|x| u.find(x) == 0));
+    }
+
+    #[test]
+    fn reset_makes_singletons_again() {
+        let mut u = UnionFind::new(3);
+        u.union(0, 2);
+        u.reset(5);
+        assert!((0..5).all(|x| u.find(x) == x));
+    }
+}
