@@ -33,10 +33,12 @@ use glam::DVec3;
 pub(super) struct Lt {
     pub(super) placement: bool,
     pub(super) cost_factor: f64,
+    /// LT plans only while more than this many triangles are live (0: throughout).
+    pub(super) above: usize,
 }
 
 impl Lt {
-    pub(super) const OFF: Lt = Lt { placement: false, cost_factor: 0.0 };
+    pub(super) const OFF: Lt = Lt { placement: false, cost_factor: 0.0, above: 0 };
 
     pub(super) fn is_on(&self) -> bool {
         self.placement || self.cost_factor > 0.0
@@ -95,6 +97,37 @@ impl Star {
         }
     }
 
+    /// `self += s · o`, every term (the ring's too).
+    fn add_scaled(&mut self, o: &Star, s: f64) {
+        self.sum_n += o.sum_n * s;
+        self.sum_d += o.sum_d * s;
+        for (h, oh) in self.h.iter_mut().zip(&o.h) {
+            *h += oh * s;
+        }
+        self.c += o.c * s;
+        self.dd += o.dd * s;
+        self.nn += o.nn * s;
+        self.area += o.area * s;
+        self.ring += o.ring * s;
+        self.ring_n += o.ring_n * s;
+    }
+
+    /// The edge's star from its two ends' running sums: `keep`'s and `remove`'s, less the edge's
+    /// own triangles (`shared`), which each sum holds once and whose ring corners must be the
+    /// opposite vertex only (each end's sum counts the other end and it: k + r + 2·o → o).
+    pub(super) fn of_edge(keep: &Star, remove: &Star, shared: impl Iterator<Item = [DVec3; 3]>) -> Star {
+        let mut s = *keep;
+        s.add_scaled(remove, 1.0);
+        for p in shared {
+            let mut t = Star::default();
+            t.add(p, [true; 3]);
+            s.add_scaled(&t, -1.0);
+            s.ring -= p[0] + p[1] + p[2];
+            s.ring_n -= 3.0;
+        }
+        s
+    }
+
     fn h_times(&self, v: DVec3) -> DVec3 {
         let h = &self.h;
         DVec3::new(
@@ -139,6 +172,43 @@ impl Star {
             k.add_quadratic(&[DVec3::X * s, DVec3::Y * s, DVec3::Z * s], self.ring, s);
         }
         k.solve()
+    }
+}
+
+/// Every vertex's star (its live triangles, its ring the other corners of each), kept as
+/// running sums: a collapse or a move takes the triangles it changes out of their corners'
+/// sums and puts them back as they are after it. An edge's star is then two sums and its two
+/// triangles ([`Star::of_edge`]) instead of a walk over both ends' triangles per plan.
+#[derive(Clone, Debug, Default)]
+pub(super) struct RunningStars {
+    of: Vec<Star>,
+}
+
+impl RunningStars {
+    /// The sums of the live triangles `tris` over positions `pos`.
+    pub(super) fn new(pos: &[DVec3], tris: &[[u32; 3]], alive: &[bool]) -> RunningStars {
+        let mut r = RunningStars { of: vec![Star::default(); pos.len()] };
+        for (tri, _) in tris.iter().zip(alive).filter(|(_, &a)| a) {
+            r.change(tri, pos, 1.0);
+        }
+        r
+    }
+
+    pub(super) fn of(&self, v: u32) -> &Star {
+        &self.of[v as usize]
+    }
+
+    /// Adds (`sign` 1) or takes out (−1) triangle `tri` at positions `pos` from its corners' sums.
+    pub(super) fn change(&mut self, tri: &[u32; 3], pos: &[DVec3], sign: f64) {
+        let p = tri.map(|v| pos[v as usize]);
+        let mut t = Star::default();
+        t.add(p, [true; 3]);
+        for k in 0..3 {
+            let s = &mut self.of[tri[k] as usize];
+            s.add_scaled(&t, sign);
+            s.ring += (p[(k + 1) % 3] + p[(k + 2) % 3]) * sign;
+            s.ring_n += 2.0 * sign;
+        }
     }
 }
 
@@ -265,6 +335,60 @@ mod tests {
         assert!(s.cost(x) < 1e-18);
         // Elsewhere costs more.
         assert!(s.cost(DVec3::new(0.0, 0.0, 0.4)) > 1e-4);
+    }
+
+    #[test]
+    fn an_edge_star_from_running_sums_is_the_star_walked_afresh() {
+        // A hexagon fan around 0 with vertex 1 its neighbour on the ring, lifted off the plane.
+        let mut pos = vec![DVec3::new(0.0, 0.0, 0.3)];
+        for i in 0..6 {
+            let a = i as f64 / 6.0 * std::f64::consts::TAU;
+            pos.push(DVec3::new(a.cos(), a.sin(), 0.1 * i as f64));
+        }
+        pos.push(DVec3::new(1.5, -0.8, 0.2));
+        let mut tris: Vec<[u32; 3]> = (0..6).map(|i| [0, 1 + i, 1 + (i + 1) % 6]).collect();
+        tris.push([1, 7, 2]);
+        tris.push([1, 6, 7]);
+        let alive = vec![true; tris.len()];
+        let mut sums = RunningStars::new(&pos, &tris, &alive);
+        let (k, r) = (0u32, 1u32);
+        let edge = |sums: &RunningStars, pos: &[DVec3]| {
+            let shared = tris.iter().filter(|t| t.contains(&k) && t.contains(&r)).map(|t| t.map(|v| pos[v as usize]));
+            Star::of_edge(sums.of(k), sums.of(r), shared)
+        };
+        let fresh = |pos: &[DVec3]| {
+            let mut s = Star::default();
+            for t in tris.iter().filter(|t| t.contains(&k) || t.contains(&r)) {
+                s.add(t.map(|v| pos[v as usize]), t.map(|v| v == k || v == r));
+            }
+            s
+        };
+        let close = |a: &Star, b: &Star| {
+            let x = DVec3::new(0.2, -0.1, 0.25);
+            (a.cost(x) - b.cost(x)).abs() < 1e-12
+                && (a.ring - b.ring).length() < 1e-12
+                && a.ring_n == b.ring_n
+                && (a.area - b.area).abs() < 1e-12
+                && match (a.place(), b.place()) {
+                    (Some(p), Some(q)) => (p - q).length() < 1e-9,
+                    (p, q) => p == q,
+                }
+        };
+        assert!(close(&edge(&sums, &pos), &fresh(&pos)));
+        // A move of the ring vertex 2, kept as a change of its triangles.
+        for t in tris.iter().filter(|t| t.contains(&2)) {
+            sums.change(t, &pos, -1.0);
+        }
+        pos[2] += DVec3::new(0.05, 0.1, -0.2);
+        for t in tris.iter().filter(|t| t.contains(&2)) {
+            sums.change(t, &pos, 1.0);
+        }
+        assert!(close(&edge(&sums, &pos), &fresh(&pos)));
+        assert!(!close(&edge(&sums, &pos), &{
+            let mut p = pos.clone();
+            p[2] = DVec3::ZERO;
+            fresh(&p)
+        }));
     }
 
     #[test]

@@ -227,8 +227,8 @@ mod tests {
         // No fit: the placements alone.
         let run = |lt| simplify_with(&m, count, &o, &mut Progress::none(), 1.0, 0, |st| st.lt = lt).unwrap();
         let quadric = run(Lt::OFF);
-        let placed = run(Lt { placement: true, cost_factor: 0.0 });
-        let costed = run(Lt { placement: false, cost_factor: 3.0 });
+        let placed = run(Lt { placement: true, cost_factor: 0.0, ..Lt::OFF });
+        let costed = run(Lt { placement: false, cost_factor: 3.0, ..Lt::OFF });
         let v0 = signed_volume(&m, DVec3::ZERO);
         let drift = |r: &Simplified| (signed_volume(&r.mesh, DVec3::ZERO) - v0).abs();
         assert!(drift(&placed) < 0.01 * drift(&quadric), "{} vs the quadric's {}", drift(&placed), drift(&quadric));
@@ -238,5 +238,85 @@ mod tests {
         }
         // The cost changes the order, not only the estimate.
         assert_ne!(costed.mesh.triangles(), quadric.mesh.triangles());
+        // The running stars plan what the walked ones plan (to rounding: the same counts, the
+        // same volume kept), from two sums per plan.
+        let running = |lt| {
+            simplify_with(&m, count, &o, &mut Progress::none(), 1.0, 0, |st| {
+                st.lt = lt;
+                st.keep_running_stars();
+            })
+            .unwrap()
+        };
+        let placed_running = running(Lt { placement: true, cost_factor: 0.0, ..Lt::OFF });
+        let costed_running = running(Lt { placement: false, cost_factor: 3.0, ..Lt::OFF });
+        for (a, b) in [(&placed_running, &placed), (&costed_running, &costed)] {
+            assert_eq!(a.triangles_out, b.triangles_out);
+            assert_eq!(euler(&a.mesh), 0);
+            assert!((drift(a) - drift(b)).abs() <= 0.5 * drift(b).max(1e-3 * v0.abs()), "{} vs {}", drift(a), drift(b));
+        }
+    }
+
+    /// LT's variants on the shared models, for `hausdorff.py`: writes
+    /// `$MESHSCOPE_LT_OUT/<model>-<ratio>-<variant>.obj` and prints each run's time (min of
+    /// `$MESHSCOPE_LT_RUNS`, default 3). A measurement, not a check:
+    /// `MESHSCOPE_LT_OUT=/tmp/lt cargo test --release --lib measure_lindstrom_turk -- --ignored --nocapture`.
+    #[test]
+    #[ignore]
+    fn measure_lindstrom_turk() {
+        use super::super::lindstrom_turk::Lt;
+        let Ok(dir) = std::env::var("MESHSCOPE_LT_OUT") else { return };
+        let runs: usize = std::env::var("MESHSCOPE_LT_RUNS").ok().and_then(|r| r.parse().ok()).unwrap_or(3);
+        let models = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/models");
+        let names = std::env::var("MESHSCOPE_LT_MODELS")
+            .unwrap_or_else(|_| "armadillo,armadillo-100k,stanford-bunny,fandisk,spot".into());
+        let variants = std::env::var("MESHSCOPE_LT_VARIANTS").unwrap_or_else(|_| "q,c3".into());
+        for name in names.split(',') {
+            let bytes = std::fs::read(format!("{models}/{name}.obj")).unwrap();
+            let m = crate::obj::load(&bytes, &Default::default(), &mut Progress::none()).unwrap().mesh;
+            for ratio in [0.1, 0.01] {
+                let o = Options { target: super::super::Target::ratio(ratio), ..Options::default() };
+                let count = Some((ratio * m.triangles().len() as f64).round() as usize);
+                for v in variants.split(',') {
+                    // q: the quadric's alone; cN: max(quadric, N·LT), quadric placement; pN: LT's
+                    // placement too; then uF: only while above F × the input's triangles; a
+                    // trailing w: the stars walked afresh per plan.
+                    let (walk, v0) = (v.ends_with('w'), v.trim_end_matches('w'));
+                    let (v0, above) = v0.split_once('u').map_or((v0, 0.0), |(a, f)| (a, f.parse().unwrap()));
+                    let above = (above * m.triangles().len() as f64) as usize;
+                    let lt = match v0.split_at(1) {
+                        ("q", _) => Lt::OFF,
+                        ("c", f) => Lt { placement: false, cost_factor: f.parse().unwrap(), above },
+                        ("p", f) => Lt { placement: true, cost_factor: f.parse().unwrap_or(0.0), above },
+                        _ => panic!("variant {v}"),
+                    };
+                    let mut best = f64::INFINITY;
+                    let mut out = None;
+                    for _ in 0..runs {
+                        let t = std::time::Instant::now();
+                        let r = simplify_with(
+                            &m,
+                            count,
+                            &o,
+                            &mut Progress::none(),
+                            batched::HEAP_BELOW,
+                            relax::ROUNDS,
+                            |st| {
+                                st.lt = lt;
+                                if lt.is_on() && !walk {
+                                    st.keep_running_stars();
+                                }
+                            },
+                        )
+                        .unwrap();
+                        best = best.min(t.elapsed().as_secs_f64() * 1e3);
+                        out = Some(r);
+                    }
+                    let r = out.unwrap();
+                    let path = format!("{dir}/{name}-{ratio}-{v}.obj");
+                    std::fs::write(&path, crate::export::to_obj(&r.mesh, name, None)).unwrap();
+                    println!("LT {name} {ratio} {v} {best:.1} ms {} triangles", r.triangles_out);
+                }
+            }
+        }
     }
 }

@@ -44,7 +44,7 @@ mod step;
 use super::attribute_cost::AttributeCost;
 use super::collapse::{compact, has_repeat};
 #[cfg(test)]
-use super::lindstrom_turk::Lt;
+use super::lindstrom_turk::{Lt, RunningStars};
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
 use adjacency::vertex_lists;
@@ -104,6 +104,10 @@ pub(super) struct State {
     /// test builds: even an untaken test of it in the planning cost the default run 5–25%.
     #[cfg(test)]
     pub(super) lt: Lt,
+    /// LT's stars as running sums (`RunningStars`), when switched on; `None`: each plan walks
+    /// its edge's star afresh.
+    #[cfg(test)]
+    stars: Option<RunningStars>,
 }
 
 impl State {
@@ -163,6 +167,8 @@ impl State {
             attr: None,
             #[cfg(test)]
             lt: Lt::OFF,
+            #[cfg(test)]
+            stars: None,
         };
         st.classify(lock_border);
         for &v in locked {
@@ -171,6 +177,12 @@ impl State {
             }
         }
         st
+    }
+
+    /// Keeps LT's stars as running sums from now on (before the first collapse).
+    #[cfg(test)]
+    pub(super) fn keep_running_stars(&mut self) {
+        self.stars = Some(RunningStars::new(&self.pos, &self.tris, &self.alive));
     }
 
     /// Vertices of the vertex array (live or gone).

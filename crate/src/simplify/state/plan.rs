@@ -6,6 +6,7 @@ use super::super::collapse::cross;
 #[cfg(test)]
 use super::super::lindstrom_turk::Star;
 use super::super::quadric::Quadric;
+use super::super::AttributeWeights;
 use super::{State, BORDER, FIXED, FREE};
 use crate::mesh::Mesh;
 use glam::{DVec3, Vec3};
@@ -38,6 +39,19 @@ impl Plan {
         }
     }
 }
+
+/// The share of the UV weight this engine applies. Its planes weigh by area, fast's by √area
+/// (tens of times more at spot's triangle size in the unit frame), while both weigh attributes by
+/// area: at one weight this engine held UVs far harder against positions. Measured at the
+/// default 10 with normal weight 1 (hausdorff.py at 10%; UV p90 at 25%, `scripts/uv-error.py`):
+/// shares 1, 0.5, 0.3, 0.2, 0.1 gave spot's max 1.845, 1.331, 1.169, 1.136, 1.096% (best peer
+/// 1.36), spot UV 0.00166, 0.00178, 0.00182, 0.00194, 0.00227 (MeshLab 0.00226), car UV 0.142,
+/// 0.114, 0.113, 0.125, 0.178 (MeshLab 0.143). 0.5 is the largest share that holds all three;
+/// 0.3 held them with more room but broke a seam test's count by one (the permissive run
+/// stopped one triangle above the strict one, both at the target). Fast keeps the weight
+/// whole: at 3 its UVs got worse (spot 0.00308 → 0.00395, car 0.0996 → 0.144).
+const UV_SHARE: f64 = 0.5;
+
 impl State {
     /// The collapse of edge `a`–`b` the classes allow, with its placement and cost, and whether
     /// keep moves (is placed) in it; `None` if they allow none.
@@ -46,7 +60,7 @@ impl State {
         let (ca, cb) = (self.class[a as usize], self.class[b as usize]);
         if ca == FREE && cb == FREE {
             #[cfg(test)]
-            if self.lt.is_on() {
+            if self.lt.is_on() && self.live > self.lt.above {
                 return Some((self.plan_lt(a, b), true));
             }
             return Some((self.plan_as(a, b, true), true));
@@ -58,7 +72,12 @@ impl State {
     /// candidate planned again exactly as it was sorted).
     pub(in crate::simplify) fn replan(&self, keep: u32, remove: u32, placed: bool) -> Plan {
         #[cfg(test)]
-        if self.lt.is_on() && placed && self.class[keep as usize] == FREE && self.class[remove as usize] == FREE {
+        if self.lt.is_on()
+            && self.live > self.lt.above
+            && placed
+            && self.class[keep as usize] == FREE
+            && self.class[remove as usize] == FREE
+        {
             return self.plan_lt(keep, remove);
         }
         self.plan_as(keep, remove, placed)
@@ -80,12 +99,15 @@ impl State {
         Plan { keep, remove, pos, cost, weight: q.area, attr }
     }
 
-    /// Weighs `mesh`'s UVs and normals into every later plan's cost (before any collapse).
-    pub(in crate::simplify) fn weigh_attributes(&mut self, mesh: &Mesh, weights: &super::super::AttributeWeights) {
+    /// Weighs `mesh`'s UVs and normals into every later plan's cost (before any collapse), the
+    /// UVs at [`UV_SHARE`] of the weight asked for.
+    pub(in crate::simplify) fn weigh_attributes(&mut self, mesh: &Mesh, weights: &AttributeWeights) {
         let pos = &self.pos;
-        self.attr = AttributeCost::build(mesh, weights, pos.len(), &self.tris, &self.order.tri_orig, &self.part, |v| {
-            pos[v as usize]
-        });
+        let weights = AttributeWeights { uv: weights.uv * UV_SHARE, ..*weights };
+        self.attr =
+            AttributeCost::build(mesh, &weights, pos.len(), &self.tris, &self.order.tri_orig, &self.part, |v| {
+                pos[v as usize]
+            });
     }
 
     /// The plan of a free–free edge with Lindström–Turk's placement and/or cost, from the
@@ -96,17 +118,26 @@ impl State {
     #[inline(never)]
     fn plan_lt(&self, keep: u32, remove: u32) -> Plan {
         let q = self.quad[keep as usize].sum(&self.quad[remove as usize]);
-        let mut star = Star::default();
         let (refs, tris, alive, pos) = (&self.refs[..], &self.tris[..], &self.alive[..], &self.pos[..]);
-        for (v, other) in [(keep, u32::MAX), (remove, keep)] {
-            for &t in &refs[self.list(v)] {
-                let tri = tris[t as usize];
-                if !alive[t as usize] || tri.contains(&other) {
-                    continue;
+        let star = if let Some(sums) = &self.stars {
+            let shared = refs[self.list(keep)]
+                .iter()
+                .filter(|&&t| alive[t as usize] && tris[t as usize].contains(&remove))
+                .map(|&t| tris[t as usize].map(|u| pos[u as usize]));
+            Star::of_edge(sums.of(keep), sums.of(remove), shared)
+        } else {
+            let mut star = Star::default();
+            for (v, other) in [(keep, u32::MAX), (remove, keep)] {
+                for &t in &refs[self.list(v)] {
+                    let tri = tris[t as usize];
+                    if !alive[t as usize] || tri.contains(&other) {
+                        continue;
+                    }
+                    star.add(tri.map(|u| pos[u as usize]), tri.map(|u| u == keep || u == remove));
                 }
-                star.add(tri.map(|u| pos[u as usize]), tri.map(|u| u == keep || u == remove));
             }
-        }
+            star
+        };
         let (a, b) = (self.pos[keep as usize], self.pos[remove as usize]);
         let p = if self.lt.placement { star.place() } else { None }.unwrap_or_else(|| q.minimize(a, b));
         let mut cost = q.eval(p);
