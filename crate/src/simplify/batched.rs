@@ -73,7 +73,7 @@ impl Candidate {
     /// tried) and the cost and weight in f32, as they were sorted.
     fn plan(&self, st: &State) -> Plan {
         let placed = self.remove & PLACED != 0;
-        let p = st.replan(self.keep, self.remove(), placed);
+        let p = st.plan_as(self.keep, self.remove(), placed);
         let pos = if placed { p.pos.as_vec3().as_dvec3() } else { p.pos };
         Plan { pos, cost: f64::from(self.cost), weight: f64::from(p.weight as f32), ..p }
     }

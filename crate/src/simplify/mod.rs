@@ -32,8 +32,6 @@ mod fast;
 mod heap;
 mod prune;
 pub use prune::Pruned;
-#[cfg(test)]
-mod lindstrom_turk;
 mod qem;
 mod quadric;
 mod relax;

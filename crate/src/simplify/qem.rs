@@ -19,7 +19,7 @@ pub(crate) fn simplify(
     options: &Options,
     progress: &mut Progress,
 ) -> Result<Simplified> {
-    simplify_with(mesh, count, options, progress, batched::HEAP_BELOW, relax::ROUNDS, |_| {})
+    simplify_with(mesh, count, options, progress, batched::HEAP_BELOW, relax::ROUNDS)
 }
 
 /// `simplify`, with batched passes (`batched.rs`) down to `heap_below` × the count target,
@@ -27,7 +27,6 @@ pub(crate) fn simplify(
 /// stalled pass leaves); `f64::INFINITY`: the heap alone. No passes run when the target is
 /// already that close; a max-error-only target runs the passes until they stall. Then
 /// `fit_rounds` rounds of the fit to the input surface (`relax.rs`; not with a max-error target).
-/// `setup` runs on the state before the first collapse (the tests switch Lindström–Turk on there).
 pub(super) fn simplify_with(
     mesh: &Mesh,
     count: Option<usize>,
@@ -35,7 +34,6 @@ pub(super) fn simplify_with(
     progress: &mut Progress,
     heap_below: f64,
     fit_rounds: u32,
-    setup: impl FnOnce(&mut State),
 ) -> Result<Simplified> {
     let n_in = mesh.triangles().len();
     let bbox = mesh.bbox();
@@ -57,7 +55,6 @@ pub(super) fn simplify_with(
     let mut st =
         State::new(mesh, &bbox, options.lock_border, locked, regions.as_deref(), options.max_normal_change_deg);
     st.weigh_attributes(mesh, &options.attribute_weights);
-    setup(&mut st);
     // Errors inside are in the state's units: relative ones scale by its diagonal.
     let diag_in = st.frame.length_in(diag);
     let max_error = options.target.max_error.map(|e| e * diag_in);
@@ -99,7 +96,7 @@ pub(super) fn simplify_with(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::{DVec3, Vec3};
+    use glam::Vec3;
 
     /// A closed torus of `nu`×`nv` quads with deterministic radial noise.
     fn bumpy_torus(nu: u32, nv: u32) -> Mesh {
@@ -131,7 +128,7 @@ mod tests {
         let o =
             Options { target: super::super::Target { ratio: Some(ratio), ..Default::default() }, ..Options::default() };
         let count = Some((ratio * m.triangles().len() as f64).round() as usize);
-        simplify_with(m, count, &o, &mut Progress::none(), heap_below, relax::ROUNDS, |_| {}).unwrap()
+        simplify_with(m, count, &o, &mut Progress::none(), heap_below, relax::ROUNDS).unwrap()
     }
 
     fn euler(m: &Mesh) -> i64 {
@@ -177,7 +174,7 @@ mod tests {
         let bvh = Bvh::build(&m);
         let o = Options { target: super::super::Target::ratio(0.05), ..Options::default() };
         let count = Some((0.05 * m.triangles().len() as f64).round() as usize);
-        let run = |rounds| simplify_with(&m, count, &o, &mut Progress::none(), 1.0, rounds, |_| {}).unwrap();
+        let run = |rounds| simplify_with(&m, count, &o, &mut Progress::none(), 1.0, rounds).unwrap();
         let (plain, fitted) = (run(0), run(relax::ROUNDS));
         assert_eq!(plain.mesh.triangles(), fitted.mesh.triangles(), "the fit moves, never reconnects");
         assert_ne!(plain.mesh.positions(), fitted.mesh.positions());
@@ -213,109 +210,6 @@ mod tests {
                     r.max_error_estimate,
                     heap.max_error_estimate
                 );
-            }
-        }
-    }
-
-    #[test]
-    fn lindstrom_turk_placement_keeps_the_volume_closer_and_the_torus() {
-        use super::super::lindstrom_turk::Lt;
-        use crate::volume::signed_volume;
-        let m = bumpy_torus(120, 60);
-        let o = Options { target: super::super::Target::ratio(0.05), ..Options::default() };
-        let count = Some((0.05 * m.triangles().len() as f64).round() as usize);
-        // No fit: the placements alone.
-        let run = |lt| simplify_with(&m, count, &o, &mut Progress::none(), 1.0, 0, |st| st.lt = lt).unwrap();
-        let quadric = run(Lt::OFF);
-        let placed = run(Lt { placement: true, cost_factor: 0.0, ..Lt::OFF });
-        let costed = run(Lt { placement: false, cost_factor: 3.0, ..Lt::OFF });
-        let v0 = signed_volume(&m, DVec3::ZERO);
-        let drift = |r: &Simplified| (signed_volume(&r.mesh, DVec3::ZERO) - v0).abs();
-        assert!(drift(&placed) < 0.01 * drift(&quadric), "{} vs the quadric's {}", drift(&placed), drift(&quadric));
-        for r in [&placed, &costed] {
-            assert_eq!(r.triangles_out, quadric.triangles_out);
-            assert_eq!(euler(&r.mesh), 0);
-        }
-        // The cost changes the order, not only the estimate.
-        assert_ne!(costed.mesh.triangles(), quadric.mesh.triangles());
-        // The running stars plan what the walked ones plan (to rounding: the same counts, the
-        // same volume kept), from two sums per plan.
-        let running = |lt| {
-            simplify_with(&m, count, &o, &mut Progress::none(), 1.0, 0, |st| {
-                st.lt = lt;
-                st.keep_running_stars();
-            })
-            .unwrap()
-        };
-        let placed_running = running(Lt { placement: true, cost_factor: 0.0, ..Lt::OFF });
-        let costed_running = running(Lt { placement: false, cost_factor: 3.0, ..Lt::OFF });
-        for (a, b) in [(&placed_running, &placed), (&costed_running, &costed)] {
-            assert_eq!(a.triangles_out, b.triangles_out);
-            assert_eq!(euler(&a.mesh), 0);
-            assert!((drift(a) - drift(b)).abs() <= 0.5 * drift(b).max(1e-3 * v0.abs()), "{} vs {}", drift(a), drift(b));
-        }
-    }
-
-    /// LT's variants on the shared models, for `hausdorff.py`: writes
-    /// `$MESHSCOPE_LT_OUT/<model>-<ratio>-<variant>.obj` and prints each run's time (min of
-    /// `$MESHSCOPE_LT_RUNS`, default 3). A measurement, not a check:
-    /// `MESHSCOPE_LT_OUT=/tmp/lt cargo test --release --lib measure_lindstrom_turk -- --ignored --nocapture`.
-    #[test]
-    #[ignore]
-    fn measure_lindstrom_turk() {
-        use super::super::lindstrom_turk::Lt;
-        let Ok(dir) = std::env::var("MESHSCOPE_LT_OUT") else { return };
-        let runs: usize = std::env::var("MESHSCOPE_LT_RUNS").ok().and_then(|r| r.parse().ok()).unwrap_or(3);
-        let models = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/models");
-        let names = std::env::var("MESHSCOPE_LT_MODELS")
-            .unwrap_or_else(|_| "armadillo,armadillo-100k,stanford-bunny,fandisk,spot".into());
-        let variants = std::env::var("MESHSCOPE_LT_VARIANTS").unwrap_or_else(|_| "q,c3".into());
-        for name in names.split(',') {
-            let bytes = std::fs::read(format!("{models}/{name}.obj")).unwrap();
-            let m = crate::obj::load(&bytes, &Default::default(), &mut Progress::none()).unwrap().mesh;
-            for ratio in [0.1, 0.01] {
-                let o = Options { target: super::super::Target::ratio(ratio), ..Options::default() };
-                let count = Some((ratio * m.triangles().len() as f64).round() as usize);
-                for v in variants.split(',') {
-                    // q: the quadric's alone; cN: max(quadric, N·LT), quadric placement; pN: LT's
-                    // placement too; then uF: only while above F × the input's triangles; a
-                    // trailing w: the stars walked afresh per plan.
-                    let (walk, v0) = (v.ends_with('w'), v.trim_end_matches('w'));
-                    let (v0, above) = v0.split_once('u').map_or((v0, 0.0), |(a, f)| (a, f.parse().unwrap()));
-                    let above = (above * m.triangles().len() as f64) as usize;
-                    let lt = match v0.split_at(1) {
-                        ("q", _) => Lt::OFF,
-                        ("c", f) => Lt { placement: false, cost_factor: f.parse().unwrap(), above },
-                        ("p", f) => Lt { placement: true, cost_factor: f.parse().unwrap_or(0.0), above },
-                        _ => panic!("variant {v}"),
-                    };
-                    let mut best = f64::INFINITY;
-                    let mut out = None;
-                    for _ in 0..runs {
-                        let t = std::time::Instant::now();
-                        let r = simplify_with(
-                            &m,
-                            count,
-                            &o,
-                            &mut Progress::none(),
-                            batched::HEAP_BELOW,
-                            relax::ROUNDS,
-                            |st| {
-                                st.lt = lt;
-                                if lt.is_on() && !walk {
-                                    st.keep_running_stars();
-                                }
-                            },
-                        )
-                        .unwrap();
-                        best = best.min(t.elapsed().as_secs_f64() * 1e3);
-                        out = Some(r);
-                    }
-                    let r = out.unwrap();
-                    let path = format!("{dir}/{name}-{ratio}-{v}.obj");
-                    std::fs::write(&path, crate::export::to_obj(&r.mesh, name, None)).unwrap();
-                    println!("LT {name} {ratio} {v} {best:.1} ms {} triangles", r.triangles_out);
-                }
             }
         }
     }

@@ -43,8 +43,6 @@ mod step;
 
 use super::attribute_cost::AttributeCost;
 use super::collapse::{compact, has_repeat};
-#[cfg(test)]
-use super::lindstrom_turk::{Lt, RunningStars};
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
 use adjacency::vertex_lists;
@@ -99,15 +97,6 @@ pub(super) struct State {
     parent: Vec<u32>,
     /// Attribute error added to every plan's cost (`attribute_cost.rs`); `None`: positions only.
     attr: Option<AttributeCost<f64>>,
-    /// Lindström–Turk's placement and/or cost for free–free edges (`lindstrom_turk.rs`); off
-    /// in the shipped engine (measured: it lowers the mean and raises some max), and only in
-    /// test builds: even an untaken test of it in the planning cost the default run 5–25%.
-    #[cfg(test)]
-    pub(super) lt: Lt,
-    /// LT's stars as running sums (`RunningStars`), when switched on; `None`: each plan walks
-    /// its edge's star afresh.
-    #[cfg(test)]
-    stars: Option<RunningStars>,
 }
 
 impl State {
@@ -165,10 +154,6 @@ impl State {
             log: None,
             parent: (0..nv as u32).collect(),
             attr: None,
-            #[cfg(test)]
-            lt: Lt::OFF,
-            #[cfg(test)]
-            stars: None,
         };
         st.classify(lock_border);
         for &v in locked {
@@ -177,12 +162,6 @@ impl State {
             }
         }
         st
-    }
-
-    /// Keeps LT's stars as running sums from now on (before the first collapse).
-    #[cfg(test)]
-    pub(super) fn keep_running_stars(&mut self) {
-        self.stars = Some(RunningStars::new(&self.pos, &self.tris, &self.alive));
     }
 
     /// Vertices of the vertex array (live or gone).

@@ -3,8 +3,6 @@
 
 use super::super::attribute_cost::AttributeCost;
 use super::super::collapse::cross;
-#[cfg(test)]
-use super::super::lindstrom_turk::Star;
 use super::super::quadric::Quadric;
 use super::super::AttributeWeights;
 use super::{State, BORDER, FIXED, FREE};
@@ -59,28 +57,9 @@ impl State {
     pub(in crate::simplify) fn plan(&self, a: u32, b: u32) -> Option<(Plan, bool)> {
         let (ca, cb) = (self.class[a as usize], self.class[b as usize]);
         if ca == FREE && cb == FREE {
-            #[cfg(test)]
-            if self.lt.is_on() && self.live > self.lt.above {
-                return Some((self.plan_lt(a, b), true));
-            }
             return Some((self.plan_as(a, b, true), true));
         }
         self.plan_constrained(a, b, ca, cb)
-    }
-
-    /// [`State::plan_as`], or LT's plan where [`State::plan`] would make it (a tried
-    /// candidate planned again exactly as it was sorted).
-    pub(in crate::simplify) fn replan(&self, keep: u32, remove: u32, placed: bool) -> Plan {
-        #[cfg(test)]
-        if self.lt.is_on()
-            && self.live > self.lt.above
-            && placed
-            && self.class[keep as usize] == FREE
-            && self.class[remove as usize] == FREE
-        {
-            return self.plan_lt(keep, remove);
-        }
-        self.plan_as(keep, remove, placed)
     }
 
     #[inline]
@@ -108,49 +87,6 @@ impl State {
             AttributeCost::build(mesh, &weights, pos.len(), &self.tris, &self.order.tri_orig, &self.part, |v| {
                 pos[v as usize]
             });
-    }
-
-    /// The plan of a free–free edge with Lindström–Turk's placement and/or cost, from the
-    /// edge's star on the current mesh (each triangle once). The cost stays on the quadric's
-    /// scale and never below the quadric's own (see `Lt`), so the error estimate still divides
-    /// by the quadric's weight.
-    #[cfg(test)]
-    #[inline(never)]
-    fn plan_lt(&self, keep: u32, remove: u32) -> Plan {
-        let q = self.quad[keep as usize].sum(&self.quad[remove as usize]);
-        let (refs, tris, alive, pos) = (&self.refs[..], &self.tris[..], &self.alive[..], &self.pos[..]);
-        let star = if let Some(sums) = &self.stars {
-            let shared = refs[self.list(keep)]
-                .iter()
-                .filter(|&&t| alive[t as usize] && tris[t as usize].contains(&remove))
-                .map(|&t| tris[t as usize].map(|u| pos[u as usize]));
-            Star::of_edge(sums.of(keep), sums.of(remove), shared)
-        } else {
-            let mut star = Star::default();
-            for (v, other) in [(keep, u32::MAX), (remove, keep)] {
-                for &t in &refs[self.list(v)] {
-                    let tri = tris[t as usize];
-                    if !alive[t as usize] || tri.contains(&other) {
-                        continue;
-                    }
-                    star.add(tri.map(|u| pos[u as usize]), tri.map(|u| u == keep || u == remove));
-                }
-            }
-            star
-        };
-        let (a, b) = (self.pos[keep as usize], self.pos[remove as usize]);
-        let p = if self.lt.placement { star.place() } else { None }.unwrap_or_else(|| q.minimize(a, b));
-        let mut cost = q.eval(p);
-        if self.lt.cost_factor > 0.0 {
-            let c = self.lt.cost_factor * star.cost(p);
-            cost = if c > cost { c } else { cost };
-        }
-        let mut attr = 0.0;
-        if let Some(a) = &self.attr {
-            attr = a.merged_error(keep, remove, p.to_array());
-            cost += attr;
-        }
-        Plan { keep, remove, pos: p, cost, weight: q.area, attr }
     }
 
     /// [`State::plan`] when a border or fixed vertex is involved.

@@ -14,6 +14,7 @@ pub(in crate::simplify) struct Logged {
     pub(in crate::simplify) out: Vec3,
     pub(in crate::simplify) err: f32,
 }
+
 impl State {
     /// May triangle `tri` have its vertex `v` moved to `p`?
     #[inline]
@@ -161,13 +162,6 @@ impl State {
     /// The collapse itself: the edge's triangles die, remove's others are rewired to keep, and
     /// keep's merged list is appended to `refs`.
     fn apply(&mut self, plan: &Plan, out: Vec3, kt: &[Corner], rt: &[Corner]) {
-        #[cfg(test)]
-        if let Some(sums) = &mut self.stars {
-            // Out go every triangle the collapse changes (the edge's die, the others move).
-            for (_, tri) in kt.iter().chain(rt.iter().filter(|(_, tri)| !tri.contains(&plan.keep))) {
-                sums.change(tri, &self.pos, -1.0);
-            }
-        }
         let (k, r) = (plan.keep, plan.remove);
         let start = self.refs.len() as u32;
         let (refs, tris, alive) = (&mut self.refs, &mut self.tris[..], &mut self.alive[..]);
@@ -200,8 +194,6 @@ impl State {
         }
         self.version[k as usize] = self.version[k as usize].wrapping_add(1);
         self.version[r as usize] = self.version[r as usize].wrapping_add(1);
-        #[cfg(test)]
-        self.put_back_stars(k);
     }
 
     /// The live vertex input vertex `v` went into (path-halving as it walks).
@@ -222,28 +214,9 @@ impl State {
         if !p.is_finite() || !around.iter().all(|&tri| self.move_ok(tri, v, p)) {
             return false;
         }
-        #[cfg(test)]
-        if let Some(sums) = &mut self.stars {
-            around.iter().for_each(|tri| sums.change(tri, &self.pos, -1.0));
-        }
         self.pos[v as usize] = p;
         self.out[v as usize] = out;
         self.version[v as usize] = self.version[v as usize].wrapping_add(1);
-        #[cfg(test)]
-        self.put_back_stars(v);
         true
-    }
-
-    /// Puts `v`'s live triangles back into their corners' running stars, as they are now.
-    #[cfg(test)]
-    fn put_back_stars(&mut self, v: u32) {
-        let list = self.list(v);
-        if let Some(sums) = &mut self.stars {
-            for &t in &self.refs[list] {
-                if self.alive[t as usize] {
-                    sums.change(&self.tris[t as usize], &self.pos, 1.0);
-                }
-            }
-        }
     }
 }
