@@ -33,8 +33,15 @@ export default defineConfig({
   publicDir: '../public',
   base: './',
   plugins: [cspMeta()],
-  // three.js alone is ~550 kB minified; the warning would fire on every build.
-  build: { outDir: '../dist', emptyOutDir: true, target: 'es2022', chunkSizeWarningLimit: 800 },
+  // three.js alone is ~550 kB minified: it and uPlot go in chunks of their own, which change
+  // less often than the app's code and keep each chunk under the limit.
+  build: {
+    outDir: '../dist',
+    emptyOutDir: true,
+    target: 'es2022',
+    chunkSizeWarningLimit: 800,
+    rollupOptions: { output: { manualChunks: (id) => /node_modules\/(three|uplot)\//.exec(id)?.[1] } },
+  },
   worker: { format: 'es' },
   // Cross-origin isolation gives the worker a SharedArrayBuffer: the page sets a cancel flag in
   // it that the core's progress callback reads while the worker is busy (a postMessage would
