@@ -2,33 +2,9 @@
 //! `4000000` for 4M) and times bytes → mesh and mesh → stats, with MB/s, the mesh's bytes per
 //! triangle and the peak RSS. `cargo run --release --example load -- 4000000`.
 
-use meshscope::obj::{load, MaterialLibraries};
+use meshscope::obj::{load, torus_text as torus, MaterialLibraries};
 use meshscope::{MeshStats, Progress};
-use std::fmt::Write as _;
 use std::time::Instant;
-
-/// A closed torus, `nu × nv` quads each split into two triangles, as an exporter writes it.
-fn torus(triangles: usize) -> String {
-    let nv = ((triangles as f64 / 4.0).sqrt().round() as usize).max(3);
-    let nu = (triangles / (2 * nv)).max(3);
-    let mut s = String::with_capacity(nu * nv * 80);
-    for i in 0..nu {
-        let u = i as f64 / nu as f64 * std::f64::consts::TAU;
-        for j in 0..nv {
-            let v = j as f64 / nv as f64 * std::f64::consts::TAU;
-            let (x, y, z) = ((2.0 + 0.6 * v.cos()) * u.cos(), (2.0 + 0.6 * v.cos()) * u.sin(), 0.6 * v.sin());
-            let _ = writeln!(s, "v {x:.6} {y:.6} {z:.6}");
-        }
-    }
-    let id = |i: usize, j: usize| (i % nu) * nv + (j % nv) + 1;
-    for i in 0..nu {
-        for j in 0..nv {
-            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            let _ = writeln!(s, "f {a} {b} {c}\nf {a} {c} {d}");
-        }
-    }
-    s
-}
 
 fn peak_rss_mb() -> f64 {
     let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();

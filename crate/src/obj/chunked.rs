@@ -299,6 +299,30 @@ pub(crate) fn parse(
     finish(joined.s, joined.skipped, joined.libraries).map(Some)
 }
 
+/// The parse's phases on this pool, in ms (native profiles only): every piece read, then the
+/// join.
+#[cfg(not(target_arch = "wasm32"))]
+#[doc(hidden)]
+pub fn phases(text: &str, libraries: &MaterialLibraries) -> Vec<(&'static str, f64)> {
+    let t0 = std::time::Instant::now();
+    let pieces = cut_text(text, PIECE);
+    let read = crate::par::map(pieces, |r| read_piece(&text[r], libraries));
+    let t1 = std::time::Instant::now();
+    let mut joined = Joined {
+        s: State::new(text.len() / 32, text.len() / 64),
+        skipped: Skipped::default(),
+        libraries: Vec::new(),
+        lines: 0,
+    };
+    assert!(read.into_iter().all(|p| joined.add(p)));
+    let t2 = std::time::Instant::now();
+    let parsed = finish(joined.s, joined.skipped, joined.libraries).unwrap();
+    let t3 = std::time::Instant::now();
+    assert!(!parsed.triangles.is_empty());
+    let ms = |a: std::time::Instant, b: std::time::Instant| (b - a).as_secs_f64() * 1e3;
+    vec![("read", ms(t0, t1)), ("join", ms(t1, t2)), ("finish", ms(t2, t3)), ("total", ms(t0, t3))]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

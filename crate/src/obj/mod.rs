@@ -22,6 +22,35 @@ use ahash::AHashMap as HashMap;
 
 pub use crate::progress::{Progress, ProgressStage};
 pub use mtl::MaterialLibraries;
+#[cfg(not(target_arch = "wasm32"))]
+#[doc(hidden)]
+pub use chunked::phases as chunked_phases;
+
+/// A closed torus of about `triangles` triangles, `nu × nv` quads each split into two
+/// triangles, as an exporter writes it: the native load profiles' file.
+#[doc(hidden)]
+pub fn torus_text(triangles: usize) -> String {
+    use std::fmt::Write as _;
+    let nv = ((triangles as f64 / 4.0).sqrt().round() as usize).max(3);
+    let nu = (triangles / (2 * nv)).max(3);
+    let mut s = String::with_capacity(nu * nv * 80);
+    for i in 0..nu {
+        let u = i as f64 / nu as f64 * std::f64::consts::TAU;
+        for j in 0..nv {
+            let v = j as f64 / nv as f64 * std::f64::consts::TAU;
+            let (x, y, z) = ((2.0 + 0.6 * v.cos()) * u.cos(), (2.0 + 0.6 * v.cos()) * u.sin(), 0.6 * v.sin());
+            let _ = writeln!(s, "v {x:.6} {y:.6} {z:.6}");
+        }
+    }
+    let id = |i: usize, j: usize| (i % nu) * nv + (j % nv) + 1;
+    for i in 0..nu {
+        for j in 0..nv {
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            let _ = writeln!(s, "f {a} {b} {c}\nf {a} {c} {d}");
+        }
+    }
+    s
+}
 
 /// Larger polygons are refused: a fan over a million-vertex outline is a million slivers, and
 /// no mesh format in use writes such faces.
