@@ -62,6 +62,11 @@ impl Welder {
         self.remap.resize(self.raw.len(), NONE);
     }
 
+    /// The raw positions pushed so far.
+    pub fn raw(&self) -> &[Vec3] {
+        &self.raw
+    }
+
     /// Raw positions pushed so far.
     pub fn raw_len(&self) -> usize {
         self.raw.len()
@@ -115,6 +120,17 @@ impl Welder {
         }
     }
 
+    /// Welds `indices` (raw positions, none welded yet through [`Welder::id`]) all at once on
+    /// the pool ([`weld_indices`]), with the remap only when asked; false when they are too many.
+    pub fn weld_all(&mut self, indices: &mut [u32], remap: bool) -> bool {
+        let Some((positions, r)) = weld_indices(&self.raw, indices, remap) else { return false };
+        self.positions = positions;
+        if let Some(r) = r {
+            self.remap = r;
+        }
+        true
+    }
+
     /// Per raw position, its welded id, or [`NONE`] if no face used it.
     pub fn remap(&self) -> &[u32] {
         &self.remap
@@ -142,6 +158,104 @@ pub fn weld(points: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
     }
     let ids = (0..points.len()).map(|i| w.id(i)).collect();
     (w.into_positions(), ids)
+}
+
+/// Corners (or raw positions) per task of [`weld_indices`]: a fixed rule, so the pieces never
+/// depend on the thread count.
+const SPAN: usize = 1 << 16;
+
+/// Set in a first-use slot once it holds the welded id rather than the corner.
+const ASSIGNED: u32 = 1 << 31;
+
+/// The weld of a whole index list at once, on the pool: `indices` (raw positions, below
+/// `raw.len()`) become welded ids numbered in order of first use, exactly as [`Welder::id`]
+/// called on each in order would number them, and the welded positions are returned; with
+/// `remap`, also each raw position's id ([`NONE`]: unused), as [`Welder::remap`].
+///
+/// Each step is one parallel sweep, which works because the order of first use is a minimum:
+/// the raw positions go into one shared table (compare-and-swap on its slots), whose winner
+/// per value names its class, whichever thread won; each class keeps the least corner that
+/// uses it (an atomic minimum); a corner is its class's first use when it is that minimum,
+/// so counting them per span in order gives every new id; the spans then rewrite their corners.
+/// `None` when the corners or raw positions do not fit the 31 bits the marks leave.
+pub fn weld_indices(raw: &[Vec3], indices: &mut [u32], remap: bool) -> Option<(Vec<Vec3>, Option<Vec<u32>>)> {
+    use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
+    if indices.len() >= ASSIGNED as usize || raw.len() >= ASSIGNED as usize {
+        return None;
+    }
+    // The class of each raw position: the raw index that claimed its value's slot.
+    let len = (2 * raw.len()).next_power_of_two().max(16);
+    let shift = 64 - len.trailing_zeros();
+    let mask = len - 1;
+    let table: Vec<AtomicU32> = (0..len).map(|_| AtomicU32::new(NONE)).collect();
+    let class: Vec<u32> = crate::par::map(crate::par::ranges(raw.len(), SPAN), |r| {
+        r.map(|i| {
+            let k = key(raw[i]);
+            let mut slot = (hash(k) >> shift) as usize;
+            loop {
+                let there = match table[slot].compare_exchange(NONE, i as u32, Relaxed, Relaxed) {
+                    Ok(_) => break i as u32,
+                    Err(there) => there,
+                };
+                if key(raw[there as usize]) == k {
+                    break there;
+                }
+                slot = (slot + 1) & mask;
+            }
+        })
+        .collect::<Vec<u32>>()
+    })
+    .concat();
+    drop(table);
+    // Per class, its first corner, then (marked) its id.
+    let first: Vec<AtomicU32> = (0..raw.len()).map(|_| AtomicU32::new(NONE)).collect();
+    let spans = crate::par::ranges(indices.len(), SPAN);
+    let corners: &[u32] = indices;
+    crate::par::map(spans.clone(), |r| {
+        for j in r {
+            let slot = &first[class[corners[j] as usize] as usize];
+            if slot.load(Relaxed) > j as u32 {
+                slot.fetch_min(j as u32, Relaxed);
+            }
+        }
+    });
+    let news: Vec<Vec<u32>> = crate::par::map(spans, |r| {
+        let start = r.start;
+        corners[r]
+            .iter()
+            .enumerate()
+            .filter(|&(k, &c)| first[class[c as usize] as usize].load(Relaxed) == (start + k) as u32)
+            .map(|(_, &c)| c)
+            .collect()
+    });
+    let mut base = 0u32;
+    let offsets: Vec<(u32, &[u32])> = news
+        .iter()
+        .map(|n| {
+            let at = base;
+            base += n.len() as u32;
+            (at, n.as_slice())
+        })
+        .collect();
+    let positions: Vec<Vec3> = crate::par::map(offsets, |(at, n)| {
+        for (k, &c) in n.iter().enumerate() {
+            first[class[c as usize] as usize].store(ASSIGNED | (at + k as u32), Relaxed);
+        }
+        n.iter().map(|&c| raw[c as usize]).collect::<Vec<Vec3>>()
+    })
+    .concat();
+    drop(news);
+    let remap = remap.then(|| (0..raw.len()).map(|_| AtomicU32::new(NONE)).collect::<Vec<_>>());
+    crate::par::map(indices.chunks_mut(SPAN).collect(), |span: &mut [u32]| {
+        for c in span {
+            let id = first[class[*c as usize] as usize].load(Relaxed) & !ASSIGNED;
+            if let Some(remap) = &remap {
+                remap[*c as usize].store(id, Relaxed);
+            }
+            *c = id;
+        }
+    });
+    Some((positions, remap.map(|r| r.into_iter().map(AtomicU32::into_inner).collect())))
 }
 
 #[cfg(test)]
@@ -186,5 +300,28 @@ mod tests {
             assert_eq!(w.id(i), expected[i]);
         }
         assert_eq!(w.positions().len(), reference.len());
+    }
+
+    /// The parallel weld numbers as the lazy one does: repeats inside and across spans, a
+    /// value first used late but pushed early, -0.0, unused raw positions.
+    #[test]
+    fn weld_indices_is_the_lazy_weld() {
+        let n = 3 * SPAN + 17;
+        let raw: Vec<Vec3> = (0..n)
+            .map(|i| {
+                let v = (i * 7919 % 1013) as f32;
+                Vec3::new(if i % 3 == 0 { -0.0 } else { 0.0 }, v, (i % 5) as f32)
+            })
+            .collect();
+        let corners: Vec<u32> = (0..4 * SPAN).map(|j| ((j * 104_729 + j / 3) % (n - 5)) as u32).rev().collect();
+        let mut w = Welder::new();
+        w.extend(&raw);
+        let want: Vec<u32> = corners.iter().map(|&c| w.id(c as usize)).collect();
+        let mut got = corners.clone();
+        let (positions, remap) = weld_indices(&raw, &mut got, true).unwrap();
+        assert_eq!(got, want);
+        assert_eq!(positions.iter().map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>(), w.positions().iter().map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>());
+        assert_eq!(remap.unwrap(), w.remap());
+        assert!(w.remap()[n - 1] == NONE && w.positions().len() <= 1013 * 5);
     }
 }

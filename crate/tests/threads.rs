@@ -171,6 +171,51 @@ fn parses_in_pieces_are_the_one_pass_on_generated_files() {
     assert!(!with_threads(1, || loaded(files[0].as_bytes())).starts_with("error"), "the generated file loads");
 }
 
+/// The weld on the pool numbers points as the one pass does when the same point is written
+/// many times: a point first used in a late piece through its late copy while an early piece
+/// defined it too (and uses it only afterwards), copies differing only in the sign of zero
+/// (the first used copy's bits are kept), points repeated in every piece, unused copies,
+/// and colours (the remap picks each point's first used copy), at pieces of 1 byte to 1 MiB.
+#[test]
+fn points_repeated_across_pieces_weld_as_in_one_pass() {
+    use std::fmt::Write as _;
+    let mut text = String::new();
+    // Early copies of points 0..40, none used before the end.
+    for i in 0..40 {
+        let _ = writeln!(text, "v {i} 0 {}", if i % 2 == 0 { "0" } else { "-0" });
+    }
+    let mut v = 40;
+    for round in 0..120 {
+        // Fresh copies of a few early points (the other sign of zero for some), used at once.
+        for k in 0..3 {
+            let i = (round * 7 + k * 13) % 40;
+            let z = if (round + k) % 3 == 0 { "-0" } else { "0" };
+            let _ = writeln!(text, "v {i} 0 {z}");
+        }
+        // A point repeated in every round, and a new one of this round.
+        let _ = writeln!(text, "v 0.5 0.5 0.5\nv {round} 1 0");
+        v += 5;
+        let _ = writeln!(text, "f {} {} {}", v - 4, v - 3, v - 2);
+        let _ = writeln!(text, "f -1 -2 -5 -4");
+        if round % 10 == 9 {
+            // The early copies, used late.
+            let _ = writeln!(text, "f {} {} {}", round % 40 + 1, (round + 11) % 40 + 1, (round + 23) % 40 + 1);
+        }
+    }
+    let colored = text.replace("v 0.5 0.5 0.5", "v 0.5 0.5 0.5 1 0 0");
+    for file in [&text, &colored] {
+        let bytes = file.as_bytes();
+        let one = with_threads(1, || loaded(bytes));
+        assert!(!one.starts_with("error"), "{one}");
+        for n in [2, 4] {
+            for piece in [1, 5, 64, 300, 4096, 1 << 20] {
+                let many = with_threads(n, || loaded_in_pieces(bytes, piece));
+                assert!(one == many, "{n} threads, pieces of {piece}: the load differs");
+            }
+        }
+    }
+}
+
 /// A cancel while both trees build at once stops both: A's (this thread) at its next report,
 /// B's (alongside, deaf to the page) at its next wave once A's side raised the halt. Cancelled
 /// at A's first report, and after A's tree is done while B's (the larger) still builds: neither

@@ -126,6 +126,11 @@ impl Colors {
         }
     }
 
+    /// Whether any vertex had a colour.
+    pub fn any(&self) -> bool {
+        !self.raw.is_empty()
+    }
+
     /// Appends a later piece's colours: `raw_before` raw vertices came before it, `raw_len`
     /// are in it, its lines count from `line_base + 1`.
     pub fn merge(&mut self, later: Colors, raw_before: usize, raw_len: usize, line_base: usize) {

@@ -202,6 +202,12 @@ struct Joined {
 }
 
 impl Joined {
+    fn new(text: &str) -> Joined {
+        let mut s = State::new(text.len() / 32, text.len() / 64);
+        s.deferred = true;
+        Joined { s, skipped: Skipped::default(), libraries: Vec::new(), lines: 0 }
+    }
+
     /// Appends the next piece; false when a face refers to a record not defined before it.
     fn add(&mut self, p: Piece) -> bool {
         if p.failed {
@@ -268,12 +274,7 @@ pub(crate) fn parse(
     piece: usize,
 ) -> Result<Option<Parsed>> {
     let pieces = cut_text(text, piece);
-    let mut joined = Joined {
-        s: State::new(text.len() / 32, text.len() / 64),
-        skipped: Skipped::default(),
-        libraries: Vec::new(),
-        lines: 0,
-    };
+    let mut joined = Joined::new(text);
     let mut read: Vec<Piece> = Vec::new();
     let mut batches = pieces.chunks(BATCH);
     loop {
@@ -295,12 +296,15 @@ pub(crate) fn parse(
         }
         read = next;
     }
+    if !joined.s.weld_deferred() {
+        return Ok(None);
+    }
     progress.report(ProgressStage::Parsing, 1.0)?;
     finish(joined.s, joined.skipped, joined.libraries).map(Some)
 }
 
-/// The parse's phases on this pool, in ms (native profiles only): every piece read, then the
-/// join.
+/// The parse's phases on this pool, in ms (native profiles only): every piece read, the
+/// join, the weld.
 #[cfg(not(target_arch = "wasm32"))]
 #[doc(hidden)]
 pub fn phases(text: &str, libraries: &MaterialLibraries) -> Vec<(&'static str, f64)> {
@@ -308,19 +312,24 @@ pub fn phases(text: &str, libraries: &MaterialLibraries) -> Vec<(&'static str, f
     let pieces = cut_text(text, PIECE);
     let read = crate::par::map(pieces, |r| read_piece(&text[r], libraries));
     let t1 = std::time::Instant::now();
-    let mut joined = Joined {
-        s: State::new(text.len() / 32, text.len() / 64),
-        skipped: Skipped::default(),
-        libraries: Vec::new(),
-        lines: 0,
-    };
+    let mut joined = Joined::new(text);
     assert!(read.into_iter().all(|p| joined.add(p)));
+    // The peer in the same run: the lazy weld of the one pass over the same corners.
+    let (raw, corners) = joined.s.deferred_corners();
+    let t = std::time::Instant::now();
+    let mut w = crate::weld::Welder::with_capacity(raw.len());
+    w.extend(raw);
+    let lazy: u32 = corners.iter().map(|&c| w.id(c as usize)).fold(0, u32::wrapping_add);
+    let lazy_ms = t.elapsed().as_secs_f64() * 1e3;
+    assert!(lazy != 1);
     let t2 = std::time::Instant::now();
-    let parsed = finish(joined.s, joined.skipped, joined.libraries).unwrap();
+    assert!(joined.s.weld_deferred());
     let t3 = std::time::Instant::now();
+    let parsed = finish(joined.s, joined.skipped, joined.libraries).unwrap();
+    let t4 = std::time::Instant::now();
     assert!(!parsed.triangles.is_empty());
     let ms = |a: std::time::Instant, b: std::time::Instant| (b - a).as_secs_f64() * 1e3;
-    vec![("read", ms(t0, t1)), ("join", ms(t1, t2)), ("finish", ms(t2, t3)), ("total", ms(t0, t3))]
+    vec![("read", ms(t0, t1)), ("join", ms(t1, t2)), ("weld", ms(t2, t3)), ("lazy weld (peer)", lazy_ms), ("finish", ms(t3, t4)), ("total", ms(t0, t4))]
 }
 
 #[cfg(test)]

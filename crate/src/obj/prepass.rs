@@ -249,6 +249,9 @@ pub(crate) struct State {
     /// Raw position indices of the face being read.
     pub corners: Vec<usize>,
     faces: usize,
+    /// Triangles keep raw position indices, welded all at once at the end
+    /// ([`State::weld_deferred`]): the pieces' join, whose weld runs on the pool.
+    pub deferred: bool,
 }
 
 impl State {
@@ -274,6 +277,7 @@ impl State {
             last_run: (u32::MAX, u32::MAX),
             corners: Vec::new(),
             faces: 0,
+            deferred: false,
         }
     }
 
@@ -306,10 +310,12 @@ impl State {
         }
         self.uvs.end_face(line_no, self.triangles.len(), count);
         self.normals.end_face(line_no, self.triangles.len(), count);
-        let first = self.welder.id(self.corners[0]);
-        let mut prev = self.welder.id(self.corners[1]);
+        let (deferred, welder) = (self.deferred, &mut self.welder);
+        let mut id = |raw: usize| if deferred { raw as u32 } else { welder.id(raw) };
+        let first = id(self.corners[0]);
+        let mut prev = id(self.corners[1]);
         for k in 2..self.corners.len() {
-            let next = self.welder.id(self.corners[k]);
+            let next = id(self.corners[k]);
             self.triangles.push([first, prev, next]);
             prev = next;
         }
@@ -323,6 +329,19 @@ impl State {
             self.triangle_materials.extend(std::iter::repeat_n(material, n));
         }
         self.faces += 1;
+    }
+
+    /// Welds a deferred state's triangles on the pool, numbering as the one pass does; false
+    /// when they are too many for it.
+    pub fn weld_deferred(&mut self) -> bool {
+        let remap = self.colors.any();
+        self.welder.weld_all(self.triangles.as_flattened_mut(), remap)
+    }
+
+    /// A deferred state's raw positions and corners (the native profile's peer weld).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn deferred_corners(&self) -> (&[Vec3], &[u32]) {
+        (self.welder.raw(), self.triangles.as_flattened())
     }
 
     fn part(&mut self) -> u32 {
