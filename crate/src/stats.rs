@@ -9,7 +9,7 @@
 use crate::bounds::Aabb;
 use crate::mesh::Mesh;
 use crate::topology::Topology;
-use crate::volume::enclosed_volume_in;
+use crate::volume::{enclosed_volume_with, signed_volume};
 use glam::Vec3;
 use robust::{orient2d, Coord};
 use serde::Serialize;
@@ -140,19 +140,26 @@ fn short3(v: [f32; 3]) -> [f64; 3] {
 }
 
 impl MeshStats {
+    /// The edge table is the longest part and needs nothing else: it runs here while the
+    /// per-triangle sums (box, area, degenerates) run beside it on the pool.
     pub fn of(mesh: &Mesh) -> MeshStats {
-        MeshStats::with_topology(mesh, Topology::of(mesh))
+        let (topology, sums) = crate::par::join(|| Topology::of(mesh), || Sums::of(mesh));
+        MeshStats::assemble(mesh, topology, sums)
     }
 
     /// When the caller already has the edge table's counts.
     pub fn with_topology(mesh: &Mesh, topology: Topology) -> MeshStats {
-        let aabb = corner_box(mesh);
+        MeshStats::assemble(mesh, topology, Sums::of(mesh))
+    }
+
+    fn assemble(mesh: &Mesh, topology: Topology, sums: Sums) -> MeshStats {
+        let Sums { aabb, area, degenerate, signed_volume } = sums;
         let bbox = if aabb.is_empty() {
             BoxStats { min: [0.0; 3], max: [0.0; 3] }
         } else {
             BoxStats { min: short3(aabb.min.to_array()), max: short3(aabb.max.to_array()) }
         };
-        let volume = enclosed_volume_in(mesh, &topology, &aabb);
+        let volume = enclosed_volume_with(mesh, &topology, || signed_volume);
         let part_list = mesh
             .parts()
             .iter()
@@ -174,7 +181,6 @@ impl MeshStats {
                     .collect(),
             })
             .collect();
-        let area = area(mesh);
         MeshStats {
             vertices: mesh.positions().len(),
             triangles: mesh.triangles().len(),
@@ -188,7 +194,7 @@ impl MeshStats {
             boundary_edges: topology.boundary_edges,
             non_manifold_edges: topology.non_manifold_edges,
             inconsistent_edges: topology.inconsistent_edges,
-            degenerate_triangles: degenerate_triangles(mesh),
+            degenerate_triangles: degenerate,
             collapsed_triangles: topology.collapsed_triangles,
             part_list,
             materials,
@@ -208,6 +214,24 @@ impl MeshStats {
             (Some(v), _) => Ok(v),
             (None, reason) => Err(reason.as_deref().unwrap_or("no volume")),
         }
+    }
+}
+
+/// The per-triangle sums of the stats, which do not need the edge table.
+struct Sums {
+    aabb: Aabb,
+    area: f64,
+    degenerate: usize,
+    /// About the box centre, as `enclosed_volume_in` takes it; wasted on an open mesh, but
+    /// summed while the edge table builds instead of after it.
+    signed_volume: f64,
+}
+
+impl Sums {
+    fn of(mesh: &Mesh) -> Sums {
+        let aabb = corner_box(mesh);
+        let signed_volume = signed_volume(mesh, aabb.center());
+        Sums { aabb, area: area(mesh), degenerate: degenerate_triangles(mesh), signed_volume }
     }
 }
 

@@ -222,3 +222,35 @@ fn the_fuzz_corpus_parses_in_pieces_as_in_one_pass() {
     }
     assert!(seen >= 100, "the corpus is there: {seen} files");
 }
+
+/// The viewer's load (`Workspace::load_drawn`: stats with the edge table beside the per-triangle
+/// sums, the draw arrays beside the stats) is the plain load and `DrawArrays::of` after it, bit
+/// for bit, on one thread and on four, for every shared OBJ.
+#[test]
+fn the_viewers_load_is_the_plain_load_on_one_thread_and_on_four() {
+    use meshscope::formats::split::DrawArrays;
+    use meshscope::workspace::LoadOptions;
+    let Some(dir) = models_dir() else { return };
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "obj")).collect();
+    files.sort();
+    assert!(files.len() >= 10, "the shared models");
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let drawn = |d: &DrawArrays| (bits(&d.positions), bits(&d.normals), d.indices.clone(), d.vertex_map.clone(), d.uvs.as_deref().map(bits), d.colors.as_deref().map(bits));
+    for path in files {
+        let bytes = std::fs::read(&path).unwrap();
+        let plain = with_threads(1, || {
+            let mut ws = Workspace::new();
+            let id = ws.load("m.obj", &bytes, &LoadOptions::default(), &mut Progress::none()).unwrap();
+            let e = ws.get(id).unwrap();
+            (format!("{:?}", e.stats()), drawn(&DrawArrays::of(e.mesh())))
+        });
+        for n in [1, 4] {
+            let viewer = with_threads(n, || {
+                let mut ws = Workspace::new();
+                let (id, d) = ws.load_drawn("m.obj", bytes.clone(), &LoadOptions::default(), &mut Progress::none()).unwrap();
+                (format!("{:?}", ws.get(id).unwrap().stats()), drawn(&d))
+            });
+            assert!(plain == viewer, "{}: the viewer's load differs on {n} threads", path.display());
+        }
+    }
+}

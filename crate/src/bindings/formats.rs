@@ -33,7 +33,7 @@ export interface DrawArrays {
 }
 "#;
 
-fn set(target: &Object, key: &str, value: &JsValue) -> crate::Result<()> {
+pub(super) fn set(target: &Object, key: &str, value: &JsValue) -> crate::Result<()> {
     Reflect::set(target, &key.into(), value).map(|_| ()).map_err(|_| crate::Error::Internal(format!("could not set '{key}'")))
 }
 
@@ -72,20 +72,24 @@ impl Workspace {
     /// The arrays entry `id` is drawn from (see `DrawArrays`).
     #[wasm_bindgen(js_name = drawArrays, unchecked_return_type = "DrawArrays")]
     pub fn draw_arrays(&self, id: u32) -> JsResult<JsValue> {
-        let d = DrawArrays::of(self.inner.get(id)?.mesh());
-        let o = Object::new();
-        set(&o, "positions", &Float32Array::from(d.positions.as_slice()))?;
-        set(&o, "normals", &Float32Array::from(d.normals.as_slice()))?;
-        if let Some(uvs) = &d.uvs {
-            set(&o, "uvs", &Float32Array::from(uvs.as_slice()))?;
-        }
-        if let Some(colors) = &d.colors {
-            set(&o, "colors", &Float32Array::from(colors.as_slice()))?;
-        }
-        set(&o, "indices", &Uint32Array::from(d.indices.as_slice()))?;
-        if let Some(map) = &d.vertex_map {
-            set(&o, "vertexMap", &Uint32Array::from(map.as_slice()))?;
-        }
-        Ok(o.into())
+        Ok(draw_object(&DrawArrays::of(self.inner.get(id)?.mesh()))?.into())
     }
+}
+
+/// A `DrawArrays` object of typed arrays copied out of WASM memory.
+pub(super) fn draw_object(d: &DrawArrays) -> crate::Result<Object> {
+    let o = Object::new();
+    set(&o, "positions", &Float32Array::from(d.positions.as_slice()))?;
+    set(&o, "normals", &Float32Array::from(d.normals.as_slice()))?;
+    if let Some(uvs) = &d.uvs {
+        set(&o, "uvs", &Float32Array::from(uvs.as_slice()))?;
+    }
+    if let Some(colors) = &d.colors {
+        set(&o, "colors", &Float32Array::from(colors.as_slice()))?;
+    }
+    set(&o, "indices", &Uint32Array::from(d.indices.as_slice()))?;
+    if let Some(map) = &d.vertex_map {
+        set(&o, "vertexMap", &Uint32Array::from(map.as_slice()))?;
+    }
+    Ok(o)
 }

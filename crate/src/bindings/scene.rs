@@ -1,7 +1,7 @@
 //! JS binding for the scene the Workspace owns: loading, copies, attributes, tombstones, the
 //! recipe and its replay, the arrays a mesh is drawn from, picking and export.
 
-use super::{or_default, with_progress, Arg, JsResult, Workspace};
+use super::{or_default, to_js, with_progress, Arg, JsResult, Workspace};
 use crate::schema::{
     BoxStats, CopyOptions, LoadOptions, ModelInfo, Pick, Placement, ReplayReport, SceneInfo, ScenePatch, SceneRecipe,
 };
@@ -57,6 +57,25 @@ impl Workspace {
         let options = or_default(options)?;
         let id = with_progress(progress, |p| self.inner.load(file, bytes, &options, p))?;
         Ok(self.inner.info(id)?)
+    }
+
+    /// `loadObj` for the viewer: `{ info, draw }`, the entry and the arrays it is drawn from
+    /// (made on the pool while the stats are measured). Takes the bytes: they are freed as
+    /// soon as they are parsed.
+    #[wasm_bindgen(js_name = loadDrawn, unchecked_return_type = "{ info: ModelInfo; draw: DrawArrays }")]
+    pub fn load_drawn(
+        &mut self,
+        file: &str,
+        bytes: Vec<u8>,
+        options: Option<Arg<LoadOptions>>,
+        progress: Option<Function>,
+    ) -> JsResult<JsValue> {
+        let options = or_default(options)?;
+        let (id, draw) = with_progress(progress, |p| self.inner.load_drawn(file, bytes, &options, p))?;
+        let out = js_sys::Object::new();
+        super::formats::set(&out, "info", &to_js(&self.inner.info(id)?)?)?;
+        super::formats::set(&out, "draw", &super::formats::draw_object(&draw)?.into())?;
+        Ok(out.into())
     }
 
     /// A new entry over the same (immutable) mesh: beside its source, in its colour, unless

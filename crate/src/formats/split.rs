@@ -38,7 +38,7 @@ impl Split {
                 vertex: (0..mesh.positions().len() as u32).collect(),
                 uv: None,
                 normal: None,
-                corners: triangles.iter().flatten().copied().collect(),
+                corners: triangles.as_flattened().to_vec(),
             };
         }
         // A list per core vertex of its drawn vertices (head, then `next`): nearly every vertex
@@ -112,12 +112,12 @@ impl DrawArrays {
     pub fn of(mesh: &Mesh) -> DrawArrays {
         let split = Split::of(mesh);
         let p = mesh.positions();
-        let positions = split.vertex.iter().flat_map(|&v| p[v as usize].to_array()).collect();
+        let positions = flat(split.vertex.iter().map(|&v| p[v as usize].to_array()), split.vertex.len());
         let normals = match (mesh.file_normals(), &split.normal) {
-            (Some(a), Some(index)) => index.iter().flat_map(|&i| unit(a.values[i as usize])).collect(),
+            (Some(a), Some(index)) => flat(index.iter().map(|&i| unit(a.values[i as usize])), index.len()),
             _ => {
                 let computed = mesh.vertex_normals();
-                split.vertex.iter().flat_map(|&v| computed[v as usize].to_array()).collect()
+                flat(split.vertex.iter().map(|&v| computed[v as usize].to_array()), split.vertex.len())
             }
         };
         let uvs = mesh.uvs().zip(split.uv.as_ref()).map(|(a, index)| index.iter().flat_map(|&i| a.values[i as usize]).collect());
@@ -125,6 +125,16 @@ impl DrawArrays {
         let vertex_map = (!split.is_identity()).then_some(split.vertex);
         DrawArrays { positions, normals, uvs, colors, indices: split.corners, vertex_map }
     }
+}
+
+/// `n` triples into one array: sized once (a `flat_map` collect cannot know its length and
+/// grows its vector several times over a big mesh).
+fn flat(items: impl Iterator<Item = [f32; 3]>, n: usize) -> Vec<f32> {
+    let mut out = Vec::with_capacity(3 * n);
+    for x in items {
+        out.extend_from_slice(&x);
+    }
+    out
 }
 
 /// A file normal as the shader wants it: unit length (files store unnormalised ones too); a

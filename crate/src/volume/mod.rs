@@ -28,6 +28,12 @@ pub fn enclosed_volume(mesh: &Mesh, topology: &Topology) -> Result<f64, String> 
 
 /// [`enclosed_volume`] for a caller that has the mesh's box already (a scan of every corner).
 pub fn enclosed_volume_in(mesh: &Mesh, topology: &Topology, bbox: &crate::bounds::Aabb) -> Result<f64, String> {
+    enclosed_volume_with(mesh, topology, || signed_volume(mesh, bbox.center()))
+}
+
+/// [`enclosed_volume_in`] for a caller that may have summed `signed_volume` already (the load's
+/// stats sum it beside the edge table, before knowing whether it counts).
+pub fn enclosed_volume_with(mesh: &Mesh, topology: &Topology, signed: impl FnOnce() -> f64) -> Result<f64, String> {
     let count = |n: usize, noun: &str| if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") };
     if topology.edges == 0 {
         return Err(if mesh.triangles().is_empty() {
@@ -45,7 +51,7 @@ pub fn enclosed_volume_in(mesh: &Mesh, topology: &Topology, bbox: &crate::bounds
             count(topology.inconsistent_edges, "edge")
         ));
     }
-    let v = signed_volume(mesh, bbox.center());
+    let v = signed();
     if v.is_finite() {
         Ok(v)
     } else {

@@ -26,6 +26,8 @@ pub use export::{ExportFormat, ExportOptions, ExportedFile};
 pub use scene::{CopyOptions, EntryState, LoadOptions, ModelInfo, Origin, Pick, Placement, ScenePatch, Up};
 
 use crate::error::{Error, Result};
+use crate::formats::split::DrawArrays;
+use crate::formats::Loaded;
 use crate::mesh::Mesh;
 use crate::obj::MaterialLibraries;
 use crate::progress::{Progress, ProgressStage};
@@ -55,6 +57,11 @@ impl Shared {
     pub fn new(mesh: Mesh, warnings: Vec<String>) -> Shared {
         let stats = MeshStats::of(&mesh);
         Shared { mesh, stats, warnings, cache: Default::default(), images: Vec::new() }
+    }
+
+    /// A loaded file with the stats of its mesh.
+    fn measured(loaded: Loaded, stats: MeshStats) -> Shared {
+        Shared { mesh: loaded.mesh, stats, warnings: loaded.warnings, cache: Default::default(), images: loaded.images }
     }
 }
 
@@ -178,6 +185,31 @@ impl Workspace {
             p.check()?;
         }
         let shared = load_shared(file, bytes, &self.libraries, progress)?;
+        Ok(self.add_loaded(file, shared, options))
+    }
+
+    /// [`Workspace::load`] for a viewer: the file's bytes are freed once parsed, and the arrays
+    /// it draws the mesh from are made while the stats are measured (on the pool, beside them).
+    pub fn load_drawn(
+        &mut self,
+        file: &str,
+        bytes: Vec<u8>,
+        options: &LoadOptions,
+        progress: &mut Progress,
+    ) -> Result<(MeshId, DrawArrays)> {
+        if let Some(p) = &options.placement {
+            p.check()?;
+        }
+        let loaded = read_file(file, &bytes, &self.libraries, progress)?;
+        drop(bytes);
+        progress.report(ProgressStage::Measuring, 0.0)?;
+        let (stats, draw) = crate::par::join(|| MeshStats::of(&loaded.mesh), || DrawArrays::of(&loaded.mesh));
+        let shared = Shared::measured(loaded, stats);
+        progress.report(ProgressStage::Measuring, 1.0)?;
+        Ok((self.add_loaded(file, shared, options), draw))
+    }
+
+    fn add_loaded(&mut self, file: &str, shared: Shared, options: &LoadOptions) -> MeshId {
         let placement = match options.placement {
             Some(p) => p,
             None if options.arrange => self.arranged(&shared.stats),
@@ -188,7 +220,7 @@ impl Workspace {
         entry.color = options.color;
         entry.up = options.up.unwrap_or_default();
         entry.libraries = self.library_names.len();
-        Ok(self.insert(entry))
+        self.insert(entry)
     }
 
     fn insert(&mut self, entry: Entry) -> MeshId {
@@ -238,14 +270,20 @@ impl Workspace {
 
 /// Bytes → mesh, stats and warnings, within the limits (`crate::limits`).
 fn load_shared(file: &str, bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress) -> Result<Shared> {
+    let loaded = read_file(file, bytes, libraries, progress)?;
+    progress.report(ProgressStage::Measuring, 0.0)?;
+    let stats = MeshStats::of(&loaded.mesh);
+    let shared = Shared::measured(loaded, stats);
+    progress.report(ProgressStage::Measuring, 1.0)?;
+    Ok(shared)
+}
+
+/// Bytes → mesh and warnings, within the limits.
+fn read_file(file: &str, bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress) -> Result<Loaded> {
     crate::limits::check_before_parse(file, bytes)?;
     let loaded = crate::formats::load(file, bytes, libraries, progress)?;
     crate::limits::check_mesh(loaded.mesh.triangles().len())?;
-    progress.report(ProgressStage::Measuring, 0.0)?;
-    let mut shared = Shared::new(loaded.mesh, loaded.warnings);
-    shared.images = loaded.images;
-    progress.report(ProgressStage::Measuring, 1.0)?;
-    Ok(shared)
+    Ok(loaded)
 }
 
 impl Workspace {

@@ -39,8 +39,7 @@ export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placeme
       start = t;
     }
   }
-  geometry.computeBoundingBox();
-  geometry.computeBoundingSphere();
+  setBounds(geometry, buffers.positions);
 
   // Uncoloured materials: the model's palette colour when it has one material, distinct
   // palette colours when it has several, so the user still sees where they change.
@@ -76,6 +75,32 @@ export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placeme
   group.add(mesh);
   applyPlacement(group, placement);
   return group;
+}
+
+/** What `computeBoundingBox` and `computeBoundingSphere` give (the same arithmetic, so the
+ * same numbers), read straight from the array: three.js's generic per-vertex accessors took
+ * some 60 ms of a 1M-triangle load's page time. */
+export function setBounds(geometry: THREE.BufferGeometry, p: Float32Array): void {
+  let [x0, y0, z0, x1, y1, z1] = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity];
+  for (let i = 0; i + 2 < p.length; i += 3) {
+    x0 = Math.min(x0, p[i]!);
+    y0 = Math.min(y0, p[i + 1]!);
+    z0 = Math.min(z0, p[i + 2]!);
+    x1 = Math.max(x1, p[i]!);
+    y1 = Math.max(y1, p[i + 1]!);
+    z1 = Math.max(z1, p[i + 2]!);
+  }
+  const box = new THREE.Box3(new THREE.Vector3(x0, y0, z0), new THREE.Vector3(x1, y1, z1));
+  const c = box.getCenter(new THREE.Vector3());
+  let r2 = 0;
+  for (let i = 0; i + 2 < p.length; i += 3) {
+    const dx = c.x - p[i]!;
+    const dy = c.y - p[i + 1]!;
+    const dz = c.z - p[i + 2]!;
+    r2 = Math.max(r2, dx * dx + dy * dy + dz * dz);
+  }
+  geometry.boundingBox = box;
+  geometry.boundingSphere = new THREE.Sphere(c, Math.sqrt(r2));
 }
 
 /** The three.js material maps the core names (`TextureMaps::slots`) that MeshStandardMaterial

@@ -1,7 +1,7 @@
 // What the worker's handlers share: the call context, the live instance, and the typed arrays a
 // mesh is drawn from.
 
-import type { Workspace } from '../wasm/meshscope.js';
+import type { DrawArrays, Workspace } from '../wasm/meshscope.js';
 import type { Args, MeshBuffers, Method, ProgressStage, Result } from './protocol';
 
 export interface Context {
@@ -21,10 +21,9 @@ export type Handler<M extends Method> = (args: Args<M>, ctx: Context) => [Result
 /** The handlers of a set of methods. */
 export type Handlers<M extends Method> = { [K in M]: Handler<K> };
 
-/** The split draw arrays of the core (`drawArrays`: file normals where it has them, UVs,
- * colours) and the texture images the model's materials name. */
-export function buffersOf(ws: Workspace, id: number): MeshBuffers {
-  const d = ws.drawArrays(id);
+/** The split draw arrays of the core (`drawArrays`, or the ones `loadDrawn` made: file normals
+ * where it has them, UVs, colours) and the texture images the model's materials name. */
+export function buffersOf(ws: Workspace, id: number, d: DrawArrays = ws.drawArrays(id)): MeshBuffers {
   const b: MeshBuffers = {
     positions: d.positions,
     indices: d.indices,

@@ -75,9 +75,11 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
       ws.addMaterialLibrary(lib.name, new Uint8Array(lib.bytes));
       libraries.push(lib);
     }
-    const info = ws.loadObj(name, new Uint8Array(bytes), { placement: placement ?? null, color: color ?? null, arrange: placement === undefined }, ctx.progress);
+    // The core makes the draw arrays beside the stats (on the pool) and frees its copy of the
+    // bytes once parsed; these stay here for a replay.
+    const { info, draw } = ws.loadDrawn(name, new Uint8Array(bytes), { placement: placement ?? null, color: color ?? null, arrange: placement === undefined }, ctx.progress);
     files.set(info.id, bytes);
-    const buffers = buffersOf(ws, info.id);
+    const buffers = buffersOf(ws, info.id, draw);
     return [{ info, buffers }, transferOf(buffers)];
   },
   copy({ id, placement, color }) {
