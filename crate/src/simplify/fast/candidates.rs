@@ -104,38 +104,32 @@ pub(super) fn placement(c: &Candidate, pos: &[Vec3], quad: &[Quadric]) -> (Vec3,
 /// Each candidate's error with `to` kept where it is: `from`'s quadric there and `to`'s at its
 /// own position, each over its own weight (mean squared distances to each side's planes), and
 /// for `Either` and `Placed` the cheaper way round. (Placement is left to the collapse: far fewer are made than ranked, and
-/// the minimiser only lowers an error the order already accepted.) `own` is scratch: each
-/// vertex's own error and the inverse of its weight (0 without weight), side by side, so a way
-/// costs one evaluation and a product (a division per way was a tenth of the rank).
+/// the minimiser only lowers an error the order already accepted.) `own` is each vertex's
+/// [`own`] entry, kept by the collapses: a vertex's own error changes only when something
+/// collapses into it (recomputing all of them every pass was a fifth of the rank on fandisk).
 #[inline(never)]
-pub(super) fn rank(
-    cands: &mut [Candidate],
-    pos: &[Vec3],
-    quad: &[Quadric],
-    attr: Option<&AttributeCost<f32>>,
-    own: &mut Vec<[f32; 2]>,
-) {
+pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric], attr: Option<&AttributeCost<f32>>, own: &[[f32; 2]]) {
     // A vertex's quadric at a point, with its attribute error there when weighed; one
     // monomorphic loop each (one closure with the match inside was not inlined: +35% time).
     match attr {
-        None => rank_with(cands, quad, pos, own, |v, p| quad[v].eval(p)),
-        Some(a) => rank_with(cands, quad, pos, own, |v, p| quad[v].eval(p) + a.error(v as u32, p.to_array())),
+        None => rank_with(cands, pos, own, |v, p| quad[v].eval(p)),
+        Some(a) => rank_with(cands, pos, own, |v, p| quad[v].eval(p) + a.error(v as u32, p.to_array())),
     }
 }
 
+/// `v`'s own error at its position over its weight, and the inverse of its weight (0 without
+/// weight), side by side, so a way costs one evaluation and a product (a division per way was
+/// a tenth of the rank).
+#[inline]
+pub(super) fn own(v: usize, pos: &[Vec3], quad: &[Quadric], attr: Option<&AttributeCost<f32>>) -> [f32; 2] {
+    let q = &quad[v];
+    let inv = if q.w > 0.0 { 1.0 / q.w } else { 0.0 };
+    let at = q.eval(pos[v]) + attr.map_or(0.0, |a| a.error(v as u32, pos[v].to_array()));
+    [at * inv, inv]
+}
+
 #[inline(always)]
-fn rank_with(
-    cands: &mut [Candidate],
-    quad: &[Quadric],
-    pos: &[Vec3],
-    own: &mut Vec<[f32; 2]>,
-    at: impl Fn(usize, Vec3) -> f32,
-) {
-    own.clear();
-    own.extend(quad.iter().zip(pos).enumerate().map(|(v, (q, &p))| {
-        let inv = if q.w > 0.0 { 1.0 / q.w } else { 0.0 };
-        [at(v, p) * inv, inv]
-    }));
+fn rank_with(cands: &mut [Candidate], pos: &[Vec3], own: &[[f32; 2]], at: impl Fn(usize, Vec3) -> f32) {
     for c in cands.iter_mut() {
         let (f, t) = (c.from as usize, c.to as usize);
         let (of, ot) = (own[f], own[t]);
@@ -216,7 +210,8 @@ mod tests {
         assert_eq!(out.iter().filter(|c| c.way == Way::Either).count(), 4);
         assert!(out.iter().filter(|c| c.way == Way::Onto).all(|c| c.from == 4));
         let quad = super::super::kinds::face_quadrics(&pos, &tris);
-        rank(&mut out, &pos, &quad, None, &mut Vec::new());
+        let own: Vec<[f32; 2]> = (0..pos.len()).map(|v| own(v, &pos, &quad, None)).collect();
+        rank(&mut out, &pos, &quad, None, &own);
         assert!(out.iter().all(|c| c.way == Way::Onto && c.err == 0.0), "flat: every collapse is free");
     }
 }

@@ -131,6 +131,7 @@ impl Work {
             if let Some(a) = &mut self.attr {
                 a.merge(t, f);
             }
+            self.own[t as usize] = super::candidates::own(t as usize, &self.pos, &self.quad, self.attr.as_ref());
         }
         self.f_tris = ft;
         self.t_tris = tt;

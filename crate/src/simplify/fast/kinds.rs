@@ -60,11 +60,16 @@ pub(super) fn classify(
     let nv = pos.len();
     let mut kind = vec![MANIFOLD; nv];
     // Per neighbour of the vertex at hand (valid where `mark` is that vertex): triangles
-    // shared, the first and the second of them.
-    let mut tally = vec![0u32; nv];
-    let mut first = vec![0u32; nv];
-    let mut second = vec![0u32; nv];
-    let mut mark = vec![u32::MAX; nv];
+    // shared, the first and the second of them; one record each, so a neighbour costs one
+    // cache line (four arrays were four misses).
+    #[derive(Clone, Copy)]
+    struct Seen {
+        mark: u32,
+        tally: u32,
+        first: u32,
+        second: u32,
+    }
+    let mut seen = vec![Seen { mark: u32::MAX, tally: 0, first: 0, second: 0 }; nv];
     let mut ring: Vec<u32> = Vec::with_capacity(32);
     for a in 0..nv as u32 {
         ring.clear();
@@ -75,25 +80,23 @@ pub(super) fn classify(
             multi |= reg != u32::MAX && r != reg;
             reg = r;
             for v in pair {
-                let u = v as usize;
-                if mark[u] != a {
-                    mark[u] = a;
-                    tally[u] = 1;
-                    first[u] = t;
+                let s = &mut seen[v as usize];
+                if s.mark != a {
+                    *s = Seen { mark: a, tally: 1, first: t, second: 0 };
                     ring.push(v);
                 } else {
-                    tally[u] += 1;
-                    second[u] = t;
+                    s.tally += 1;
+                    s.second = t;
                 }
             }
         }
         let mut complex = false;
         let mut borders = 0;
         for &b in &ring {
-            let u = b as usize;
-            let border = match tally[u] {
+            let Seen { tally, first, second, .. } = seen[b as usize];
+            let border = match tally {
                 1 => true,
-                2 => region[first[u] as usize] != region[second[u] as usize],
+                2 => region[first as usize] != region[second as usize],
                 _ => {
                     complex = true;
                     false
@@ -103,9 +106,9 @@ pub(super) fn classify(
                 borders += 1;
                 // Each border edge's planes once, from its higher end.
                 if b < a {
-                    border_plane(pos, tris, quad, a, b, first[u]);
-                    if tally[u] == 2 {
-                        border_plane(pos, tris, quad, a, b, second[u]);
+                    border_plane(pos, tris, quad, a, b, first);
+                    if tally == 2 {
+                        border_plane(pos, tris, quad, a, b, second);
                     }
                 }
             }

@@ -57,12 +57,12 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
     w.attr = AttributeCost::build(mesh, &options.attribute_weights, pos.len(), &w.tris, &w.tri_id, &w.region, |v| {
         pos[v as usize].as_dvec3()
     });
+    w.own = (0..w.pos.len()).map(|v| candidates::own(v, &w.pos, &w.quad, w.attr.as_ref())).collect();
     let diag_in = w.diag_in;
     let nv = mesh.positions().len();
     let mut curve = ErrorCurve::new(live_in);
     let mut cands: Vec<Candidate> = Vec::new();
     let mut sorted: Vec<Candidate> = Vec::new();
-    let mut own: Vec<[f32; 2]> = Vec::new();
     let (mut max_err, mut collapses) = (0f32, 0usize);
     let span = (live_in - count) as f64;
     let mut first = true;
@@ -80,7 +80,7 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
         if cands.is_empty() {
             break stop::GUARDS;
         }
-        candidates::rank(&mut cands, &w.pos, &w.quad, w.attr.as_ref(), &mut own);
+        candidates::rank(&mut cands, &w.pos, &w.quad, w.attr.as_ref(), &w.own);
         candidates::sort(&mut sorted, &cands);
         let done = w.perform(&sorted, live - count, &mut max_err, &mut curve);
         if done.collapses == 0 {

@@ -49,6 +49,8 @@ pub(super) struct Work {
     /// The mesh's id of each vertex (the engine keeps them in Morton order).
     old: Vec<u32>,
     pub(super) quad: Vec<Quadric>,
+    /// Each vertex's `candidates::own`, kept as collapses change it.
+    pub(super) own: Vec<[f32; 2]>,
     pub(super) kind: Vec<u8>,
     /// The live triangles (slots), their original ids and regions.
     pub(super) tris: Vec<[u32; 3]>,
@@ -84,7 +86,7 @@ impl Work {
         locked: &[u32],
         max_normal_change_deg: f64,
     ) -> Work {
-        let bbox = mesh.bbox();
+        let bbox = used_bbox(mesh);
         let frame = Frame::of(&bbox);
         let nv = mesh.positions().len();
         // The best engine's order: vertices along a Morton curve, triangles by their lowest
@@ -116,6 +118,7 @@ impl Work {
             out,
             old,
             quad,
+            own: Vec::new(),
             kind,
             tris,
             tri_id,
@@ -176,9 +179,42 @@ impl Work {
     }
 }
 
+/// `mesh.bbox()` (the vertices its triangles use) by comparisons: `f32::min` is a libm call
+/// in WASM, and the corner-by-corner scan was 3% of a fandisk run there.
+fn used_bbox(mesh: &Mesh) -> Aabb {
+    let mut used = vec![false; mesh.positions().len()];
+    for t in mesh.triangles() {
+        for &v in t {
+            used[v as usize] = true;
+        }
+    }
+    let (mut lo, mut hi) = (Aabb::EMPTY.min.to_array(), Aabb::EMPTY.max.to_array());
+    for (p, _) in mesh.positions().iter().zip(&used).filter(|(_, &u)| u) {
+        for (k, x) in p.to_array().into_iter().enumerate() {
+            if x < lo[k] {
+                lo[k] = x;
+            }
+            if x > hi[k] {
+                hi[k] = x;
+            }
+        }
+    }
+    Aabb { min: Vec3::from(lo), max: Vec3::from(hi) }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_bbox_is_the_meshs() {
+        let m = crate::simplify::collapse::tests::grid(4, 3);
+        let b = used_bbox(&m);
+        assert_eq!((b.min, b.max), (m.bbox().min, m.bbox().max));
+        let part = crate::mesh::Part { name: None, color: None };
+        let lone = Mesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::splat(9.0)], vec![[0, 1, 2]], vec![0], vec![part]).unwrap();
+        assert_eq!(used_bbox(&lone).max, Vec3::new(1.0, 1.0, 0.0), "an unused vertex is not in it");
+    }
 
     #[test]
     fn the_frame_is_a_power_of_two_about_the_centre_and_round_trips() {
