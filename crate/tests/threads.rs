@@ -175,6 +175,7 @@ fn parses_in_pieces_are_the_one_pass_on_generated_files() {
 /// many times: a point first used in a late piece through its late copy while an early piece
 /// defined it too (and uses it only afterwards), copies differing only in the sign of zero
 /// (the first used copy's bits are kept), points repeated in every piece, unused copies,
+/// quads through the join's bulk path and negative indices through its face-by-face one,
 /// and colours (the remap picks each point's first used copy), at pieces of 1 byte to 1 MiB.
 #[test]
 fn points_repeated_across_pieces_weld_as_in_one_pass() {
@@ -197,6 +198,7 @@ fn points_repeated_across_pieces_weld_as_in_one_pass() {
         v += 5;
         let _ = writeln!(text, "f {} {} {}", v - 4, v - 3, v - 2);
         let _ = writeln!(text, "f -1 -2 -5 -4");
+        let _ = writeln!(text, "f {} {} {} {v}", v - 4, v - 3, v - 1);
         if round % 10 == 9 {
             // The early copies, used late.
             let _ = writeln!(text, "f {} {} {}", round % 40 + 1, (round + 11) % 40 + 1, (round + 23) % 40 + 1);

@@ -67,6 +67,15 @@ impl<const N: usize> Stream<N> {
         }
     }
 
+    /// `faces` faces of `triangles` triangles in all, none naming a record of this stream:
+    /// [`Stream::end_face`] after an empty face, for each.
+    pub fn skip_faces(&mut self, first_line: usize, faces: usize, triangles: usize) {
+        self.faces_without.add_many(first_line, faces);
+        if !self.index.is_empty() {
+            self.index.extend(std::iter::repeat_n([MISSING; 3], triangles));
+        }
+    }
+
     /// The attribute, with [`MISSING`] corners, if any face used the stream.
     pub fn finish(self, triangles: usize) -> Option<CornerAttribute<N>> {
         if self.index.is_empty() {

@@ -230,6 +230,17 @@ impl Joined {
                 Op::Part(name) => s.set_part(name),
                 Op::Material(name) => s.set_material(&name),
                 Op::Run(Kind::Face, n) => {
+                    let ends = &p.face_ends[face..face + n as usize];
+                    let corners = &p.corners[start..*ends.last().expect("a run has a face") as usize];
+                    // Nearly every run: plain positive indices of points already defined, no
+                    // vt/vn; then no corner needs more than its fan.
+                    let (lo, hi) = corners.iter().fold((i32::MAX, 0), |(lo, hi), &c| (lo.min(c), hi.max(c)));
+                    if p.vt.is_empty() && p.vn.is_empty() && lo > 0 && hi as usize <= v {
+                        s.add_run(p.face_lines[face] as usize + base, corners, ends, start);
+                        start += corners.len();
+                        face += n as usize;
+                        continue;
+                    }
                     for _ in 0..n {
                         let end = p.face_ends[face] as usize;
                         let line = p.face_lines[face] as usize + base;

@@ -210,7 +210,7 @@ impl Tally {
     }
 
     /// `n` more on `line` (nothing when `n` is 0).
-    fn add_many(&mut self, line: usize, n: usize) {
+    pub(crate) fn add_many(&mut self, line: usize, n: usize) {
         if n > 0 {
             if self.count == 0 {
                 self.first_line = line;
@@ -329,6 +329,42 @@ impl State {
             self.triangle_materials.extend(std::iter::repeat_n(material, n));
         }
         self.faces += 1;
+    }
+
+    /// A run of faces from one piece, the first on `line_no`, whose corners (ending at `ends`,
+    /// counted from `base`) are all positive indices of raw positions defined before them and
+    /// which name no `vt`/`vn`: [`State::add_face`] for each, in bulk (a deferred state only:
+    /// the triangles keep raw indices).
+    pub fn add_run(&mut self, line_no: usize, corners: &[i32], ends: &[u32], base: usize) {
+        debug_assert!(self.deferred);
+        let faces = ends.len();
+        let part = self.part();
+        let material = self.material();
+        if (part, material) != self.last_run {
+            self.runs.push((part, material));
+            self.last_run = (part, material);
+        }
+        let first_triangle = self.triangles.len();
+        let raw = |c: i32| c as u32 - 1;
+        if corners.len() == 3 * faces {
+            self.triangles.extend(corners.chunks_exact(3).map(|c| [raw(c[0]), raw(c[1]), raw(c[2])]));
+        } else {
+            let mut start = 0usize;
+            for &end in ends {
+                let end = end as usize - base;
+                let f = &corners[start..end];
+                for k in 2..f.len() {
+                    self.triangles.push([raw(f[0]), raw(f[k - 1]), raw(f[k])]);
+                }
+                start = end;
+            }
+        }
+        let n = self.triangles.len() - first_triangle;
+        self.uvs.skip_faces(line_no, faces, n);
+        self.normals.skip_faces(line_no, faces, n);
+        self.triangle_parts.extend(std::iter::repeat_n(part, n));
+        self.triangle_materials.extend(std::iter::repeat_n(material, n));
+        self.faces += faces;
     }
 
     /// Welds a deferred state's triangles on the pool, numbering as the one pass does; false
