@@ -1,36 +1,43 @@
-// The bounds the page sets on a loaded model's geometry (`setBounds`, a plain loop over the
-// positions) are the ones three.js computes, bit for bit: frustum culling, framing and picking
-// boxes see the same numbers. Node, no browser.
+// A loaded model's geometry carries the core's bounding box and sphere (`DrawArrays.bounds`,
+// computed on the pool instead of by three.js's per-vertex accessors on the page's thread) and
+// its material groups (`DrawArrays.groups`): the very numbers three.js computes from the same
+// positions, so culling, framing and the selection box are unchanged. On the isolated page
+// (threaded core) and the plain one.
 
-import { expect, test } from '@playwright/test';
-import * as THREE from 'three';
-import { setBounds } from '../web/src/viewer/model-view';
+import { type Page } from '@playwright/test';
+import { expect, openApp, test } from './fixtures';
+import { withoutIsolation } from './isolation';
 
-/** A deterministic spread of f32 positions (a far offset, negatives, zeros, a subnormal). */
-function positions(n: number, seed: number): Float32Array {
-  const p = new Float32Array(3 * n);
-  let s = seed;
-  for (let i = 0; i < p.length; i++) {
-    s = (s * 1103515245 + 12345) % 2 ** 31;
-    p[i] = (s / 2 ** 31 - 0.5) * 10 ** ((s % 7) - 2) + (i % 3 === 0 ? 1e4 : 0);
-  }
-  if (n > 2) p.set([0, -0, 1e-40], 3);
-  return p;
+/** Per drawn model: the bounds as loaded and as three.js recomputes them. */
+function bounds(page: Page) {
+  return page.evaluate(() => {
+    const { app } = window.meshscope!;
+    return app.scene.models.map((m) => {
+      const mesh = app.viewer.object(m.id)!.children[0] as unknown as import('three').Mesh;
+      const g = mesh.geometry;
+      const read = () => [...g.boundingBox!.min.toArray(), ...g.boundingBox!.max.toArray(), ...g.boundingSphere!.center.toArray(), g.boundingSphere!.radius];
+      const loaded = read();
+      g.computeBoundingBox();
+      g.computeBoundingSphere();
+      const three = read();
+      const indices = g.getIndex()!.count;
+      const covered = g.groups.reduce((n, x) => n + x.count, 0);
+      return { name: m.name, loaded, three, groups: g.groups.length, covered, indices, materials: m.stats.materials.length };
+    });
+  });
 }
 
-test('setBounds gives computeBoundingBox and computeBoundingSphere exactly', () => {
-  for (const [n, seed] of [[0, 1], [1, 2], [3, 3], [1000, 4], [100_001, 5]] as const) {
-    const p = positions(n, seed);
-    const ours = new THREE.BufferGeometry();
-    ours.setAttribute('position', new THREE.BufferAttribute(p, 3));
-    setBounds(ours, p);
-    const three = new THREE.BufferGeometry();
-    three.setAttribute('position', new THREE.BufferAttribute(p, 3));
-    three.computeBoundingBox();
-    three.computeBoundingSphere();
-    const box = (g: THREE.BufferGeometry) => [...g.boundingBox!.min.toArray(), ...g.boundingBox!.max.toArray()];
-    const sphere = (g: THREE.BufferGeometry) => [...g.boundingSphere!.center.toArray(), g.boundingSphere!.radius];
-    expect(box(ours), `box of ${n}`).toEqual(box(three));
-    expect(sphere(ours), `sphere of ${n}`).toEqual(sphere(three));
-  }
-});
+for (const isolated of [true, false]) {
+  test(`${isolated ? 'isolated' : 'plain'} page: the core's bounds and groups are three.js's`, async ({ page }) => {
+    if (!isolated) await withoutIsolation(page);
+    await openApp(page);
+    await expect(page.locator('#models .card.model')).toHaveCount(2);
+    const models = await bounds(page);
+    expect(models.length).toBe(2);
+    for (const m of models) {
+      expect(m.loaded, m.name).toEqual(m.three);
+      expect(m.covered, `${m.name}: the groups cover every triangle`).toBe(m.indices);
+      expect(m.groups, m.name).toBeGreaterThanOrEqual(Math.min(1, m.materials));
+    }
+  });
+}

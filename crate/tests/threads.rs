@@ -108,15 +108,21 @@ fn loaded_in_pieces(bytes: &[u8], piece: usize) -> String {
     format!("{positions:?} {:?} {:?} {stats:?} {edges:?}", m.triangles(), o.warnings)
 }
 
+/// Every shared OBJ, in name order (`None` without the shared models).
+fn shared_objs() -> Option<Vec<std::path::PathBuf>> {
+    let dir = models_dir()?;
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "obj")).collect();
+    files.sort();
+    assert!(files.len() >= 10, "the shared models");
+    Some(files)
+}
+
 /// The load path's pieces on the pool (the ASCII check, the limit's counts, the stats' box and
 /// degenerate count): the same mesh, warnings, stats and edge table on
 /// one thread and on four, for every shared OBJ.
 #[test]
 fn loads_are_the_same_on_one_thread_and_on_four() {
-    let Some(dir) = models_dir() else { return };
-    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "obj")).collect();
-    files.sort();
-    assert!(files.len() >= 10, "the shared models");
+    let Some(files) = shared_objs() else { return };
     for path in files {
         let bytes = std::fs::read(&path).unwrap();
         let one = with_threads(1, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
@@ -230,12 +236,9 @@ fn the_fuzz_corpus_parses_in_pieces_as_in_one_pass() {
 fn the_viewers_load_is_the_plain_load_on_one_thread_and_on_four() {
     use meshscope::formats::split::DrawArrays;
     use meshscope::workspace::LoadOptions;
-    let Some(dir) = models_dir() else { return };
-    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "obj")).collect();
-    files.sort();
-    assert!(files.len() >= 10, "the shared models");
+    let Some(files) = shared_objs() else { return };
     let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    let drawn = |d: &DrawArrays| (bits(&d.positions), bits(&d.normals), d.indices.clone(), d.vertex_map.clone(), d.uvs.as_deref().map(bits), d.colors.as_deref().map(bits));
+    let drawn = |d: &DrawArrays| (bits(&d.positions), bits(&d.normals), d.indices.clone(), d.vertex_map.clone(), d.uvs.as_deref().map(bits), d.colors.as_deref().map(bits), d.groups.clone(), d.bounds.to_array().map(f64::to_bits));
     for path in files {
         let bytes = std::fs::read(&path).unwrap();
         let plain = with_threads(1, || {

@@ -4,7 +4,7 @@
 use super::{Arg, JsResult, Workspace};
 use crate::formats::split::DrawArrays;
 use crate::schema::ExportOptions;
-use js_sys::{Array, Float32Array, Object, Reflect, Uint32Array, Uint8Array};
+use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen(typescript_custom_section)]
@@ -30,6 +30,11 @@ export interface DrawArrays {
     colors?: Float32Array;
     indices: Uint32Array;
     vertexMap?: Uint32Array;
+    /** (first index, index count, material) per run of triangles of one material. */
+    groups: Uint32Array;
+    /** min xyz, max xyz, centre xyz, radius: what three.js's computeBoundingBox and
+     * computeBoundingSphere give over `positions`, bit for bit. */
+    bounds: Float64Array;
 }
 "#;
 
@@ -91,5 +96,7 @@ pub(super) fn draw_object(d: &DrawArrays) -> crate::Result<Object> {
     if let Some(map) = &d.vertex_map {
         set(&o, "vertexMap", &Uint32Array::from(map.as_slice()))?;
     }
+    set(&o, "groups", &Uint32Array::from(d.groups.as_slice()))?;
+    set(&o, "bounds", &Float64Array::from(d.bounds.to_array().as_slice()))?;
     Ok(o)
 }

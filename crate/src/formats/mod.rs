@@ -17,6 +17,7 @@ pub mod split;
 pub mod stl;
 pub mod threemf;
 pub mod transfer;
+pub mod view_bounds;
 pub mod zip;
 
 use crate::error::{Error, Result};

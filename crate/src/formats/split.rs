@@ -9,6 +9,7 @@
 //! else the computed area-weighted ones, so a UV seam does not show as a shading seam), UVs,
 //! vertex colours and indices over the split vertices.
 
+use super::view_bounds::ViewBounds;
 use crate::mesh::{CornerAttribute, Mesh};
 
 const NONE: u32 = u32::MAX;
@@ -106,6 +107,11 @@ pub struct DrawArrays {
     pub indices: Vec<u32>,
     /// The core vertex of each drawn vertex; `None` when nothing was split (the identity).
     pub vertex_map: Option<Vec<u32>>,
+    /// The geometry groups: (first index, index count, material) per run of triangles with
+    /// the same material, in triangle order.
+    pub groups: Vec<u32>,
+    /// The box and sphere three.js would compute over `positions`.
+    pub bounds: ViewBounds,
 }
 
 impl DrawArrays {
@@ -123,8 +129,23 @@ impl DrawArrays {
         let uvs = mesh.uvs().zip(split.uv.as_ref()).map(|(a, index)| index.iter().flat_map(|&i| a.values[i as usize]).collect());
         let colors = mesh.vertex_colors().map(|c| split.vertex.iter().flat_map(|&v| c[v as usize]).collect());
         let vertex_map = (!split.is_identity()).then_some(split.vertex);
-        DrawArrays { positions, normals, uvs, colors, indices: split.corners, vertex_map }
+        let bounds = ViewBounds::of(&positions);
+        DrawArrays { positions, normals, uvs, colors, indices: split.corners, vertex_map, groups: groups(mesh.triangle_materials()), bounds }
     }
+}
+
+/// Runs of equal material ids as (first index, index count, material), three indices per
+/// triangle.
+fn groups(materials: &[u32]) -> Vec<u32> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for t in 1..=materials.len() {
+        if t == materials.len() || materials[t] != materials[start] {
+            out.extend_from_slice(&[3 * start as u32, 3 * (t - start) as u32, materials[start]]);
+            start = t;
+        }
+    }
+    out
 }
 
 /// `n` triples into one array: sized once (a `flat_map` collect cannot know its length and
@@ -202,5 +223,12 @@ mod tests {
         for (i, &v) in s.vertex.iter().enumerate() {
             assert_eq!(d.normals[3 * i..3 * i + 3], computed[v as usize].to_array(), "computed normals where the file has none");
         }
+    }
+
+    #[test]
+    fn groups_are_the_material_runs() {
+        assert_eq!(groups(&[]), Vec::<u32>::new());
+        assert_eq!(groups(&[4]), [0, 3, 4]);
+        assert_eq!(groups(&[0, 0, 1, 1, 1, 0]), [0, 6, 0, 6, 9, 1, 15, 3, 0]);
     }
 }

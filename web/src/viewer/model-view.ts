@@ -31,15 +31,12 @@ export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placeme
   if (buffers.uvs) geometry.setAttribute('uv', new THREE.BufferAttribute(buffers.uvs, 2));
   if (buffers.colors) geometry.setAttribute('color', new THREE.BufferAttribute(buffers.colors, 3));
 
-  const runs = buffers.triangleMaterials;
-  let start = 0;
-  for (let t = 1; t <= runs.length; t++) {
-    if (t === runs.length || runs[t] !== runs[start]) {
-      geometry.addGroup(start * 3, (t - start) * 3, runs[start] ?? 0);
-      start = t;
-    }
-  }
-  setBounds(geometry, buffers.positions);
+  const g = buffers.groups;
+  for (let i = 0; i + 2 < g.length; i += 3) geometry.addGroup(g[i]!, g[i + 1]!, g[i + 2]!);
+  // The core's numbers are the ones computeBoundingBox / computeBoundingSphere would give.
+  const b = buffers.bounds;
+  geometry.boundingBox = new THREE.Box3(new THREE.Vector3(b[0], b[1], b[2]), new THREE.Vector3(b[3], b[4], b[5]));
+  geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(b[6], b[7], b[8]), b[9]);
 
   // Uncoloured materials: the model's palette colour when it has one material, distinct
   // palette colours when it has several, so the user still sees where they change.
@@ -75,32 +72,6 @@ export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placeme
   group.add(mesh);
   applyPlacement(group, placement);
   return group;
-}
-
-/** What `computeBoundingBox` and `computeBoundingSphere` give (the same arithmetic, so the
- * same numbers), read straight from the array: three.js's generic per-vertex accessors took
- * some 60 ms of a 1M-triangle load's page time. */
-export function setBounds(geometry: THREE.BufferGeometry, p: Float32Array): void {
-  let [x0, y0, z0, x1, y1, z1] = [Infinity, Infinity, Infinity, -Infinity, -Infinity, -Infinity];
-  for (let i = 0; i + 2 < p.length; i += 3) {
-    x0 = Math.min(x0, p[i]!);
-    y0 = Math.min(y0, p[i + 1]!);
-    z0 = Math.min(z0, p[i + 2]!);
-    x1 = Math.max(x1, p[i]!);
-    y1 = Math.max(y1, p[i + 1]!);
-    z1 = Math.max(z1, p[i + 2]!);
-  }
-  const box = new THREE.Box3(new THREE.Vector3(x0, y0, z0), new THREE.Vector3(x1, y1, z1));
-  const c = box.getCenter(new THREE.Vector3());
-  let r2 = 0;
-  for (let i = 0; i + 2 < p.length; i += 3) {
-    const dx = c.x - p[i]!;
-    const dy = c.y - p[i + 1]!;
-    const dz = c.z - p[i + 2]!;
-    r2 = Math.max(r2, dx * dx + dy * dy + dz * dz);
-  }
-  geometry.boundingBox = box;
-  geometry.boundingSphere = new THREE.Sphere(c, Math.sqrt(r2));
 }
 
 /** The three.js material maps the core names (`TextureMaps::slots`) that MeshStandardMaterial

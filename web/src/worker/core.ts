@@ -28,7 +28,8 @@ export function buffersOf(ws: Workspace, id: number, d: DrawArrays = ws.drawArra
     positions: d.positions,
     indices: d.indices,
     normals: d.normals,
-    triangleMaterials: ws.triangleMaterials(id),
+    groups: d.groups,
+    bounds: d.bounds,
   };
   if (d.uvs) b.uvs = d.uvs;
   if (d.colors) b.colors = d.colors;
@@ -40,5 +41,5 @@ export function buffersOf(ws: Workspace, id: number, d: DrawArrays = ws.drawArra
 
 export function transferOf(b: MeshBuffers): Transferable[] {
   const optional = [b.uvs, b.colors, b.vertexMap].flatMap((a) => (a ? [a.buffer] : []));
-  return [b.positions.buffer, b.indices.buffer, b.normals.buffer, b.triangleMaterials.buffer, ...optional, ...(b.textures ?? []).map((t) => t.bytes)];
+  return [b.positions.buffer, b.indices.buffer, b.normals.buffer, b.groups.buffer, b.bounds.buffer, ...optional, ...(b.textures ?? []).map((t) => t.bytes)];
 }

@@ -52,8 +52,12 @@ export interface MeshBuffers {
   positions: Float32Array;
   indices: Uint32Array;
   normals: Float32Array;
-  /** Material index per triangle (colours follow `usemtl` runs, not `o`/`g` parts). */
-  triangleMaterials: Uint32Array;
+  /** (first index, index count, material) per run of triangles of one material: the
+   * geometry's groups (colours follow `usemtl` runs, not `o`/`g` parts). */
+  groups: Uint32Array;
+  /** min xyz, max xyz, centre xyz, radius: three.js's bounding box and sphere of `positions`,
+   * computed in the core (on the pool) instead of on the page's thread. */
+  bounds: Float64Array;
   /** uv per drawn vertex, when the model has UVs. Drawn vertices are split where corners
    * differ in UV or file normal; triangle t is still core triangle t. */
   uvs?: Float32Array;
