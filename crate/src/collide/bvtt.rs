@@ -227,17 +227,22 @@ pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose
         }
         std::mem::swap(&mut frontier, &mut next);
     }
+    // A task hands back only its output: its scratch (~20 KB, the cache) stays on its stack.
+    // Returning the whole `Local` made the results one 1.3 MB block (64 tasks) per query
+    // whatever the meshes, and a block that large, made and freed again at every collide,
+    // sometimes found the heap's free space cut by smaller blocks and grew the WASM memory by
+    // 21 pages long after the first query (issue 16, tests/memory.spec.ts).
     let done = par::map(frontier, |seed| {
         let mut l = Local::new();
         q.descend(seed, &mut l);
-        l
+        (l.pairs, l.stats)
     });
-    let mut pairs = Vec::with_capacity(done.iter().map(|l| l.pairs.len()).sum());
-    for l in done {
-        pairs.extend_from_slice(&l.pairs);
-        stats.box_tests += l.stats.box_tests;
-        stats.triangle_box_tests += l.stats.triangle_box_tests;
-        stats.exact_tests += l.stats.exact_tests;
+    let mut pairs = Vec::with_capacity(done.iter().map(|(p, _)| p.len()).sum());
+    for (p, s) in done {
+        pairs.extend_from_slice(&p);
+        stats.box_tests += s.box_tests;
+        stats.triangle_box_tests += s.triangle_box_tests;
+        stats.exact_tests += s.exact_tests;
     }
     Collision::finish(pairs, stats)
 }
