@@ -17,6 +17,8 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const PORT = Number(process.env.MESHSCOPE_PW_PORT ?? 4179);
 const SIZES = (process.env.BENCH_TRIANGLES ?? '250000,1000000,4000000').split(',').map(Number);
 const ROUNDS = Number(process.env.BENCH_ROUNDS ?? 3);
+// Another build to time (a peer's `dist`, e.g. main's copied aside): `BENCH_DIST=/path/to/dist`.
+const DIST = process.env.BENCH_DIST ? ['--outDir', process.env.BENCH_DIST] : [];
 
 function torus(triangles) {
   const nv = Math.max(3, Math.round(Math.sqrt(triangles / 4)));
@@ -133,7 +135,7 @@ async function loadOnce(browser, isolated, file, triangles) {
   }
 }
 
-const server = spawn(process.execPath, [join(root, 'node_modules', 'vite', 'bin', 'vite.js'), 'preview', '--port', String(PORT), '--strictPort', '--bypass-lock'], { cwd: root, stdio: 'ignore' });
+const server = spawn(process.execPath, [join(root, 'node_modules', 'vite', 'bin', 'vite.js'), 'preview', '--port', String(PORT), '--strictPort', '--bypass-lock', ...DIST], { cwd: root, stdio: 'ignore' });
 try {
   await new Promise((r) => setTimeout(r, 1500));
   const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'] });
