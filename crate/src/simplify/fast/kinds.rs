@@ -22,12 +22,16 @@ pub(super) const MANIFOLD: u8 = 0;
 pub(super) const BORDER: u8 = 1;
 pub(super) const LOCKED: u8 = 2;
 
-/// Penalty-plane weight for border edges, times |edge| (linear, as the faces' √area).
+/// Penalty-plane weight for border edges, times |edge|² (an area, as the faces' weights).
 const BORDER_WEIGHT: f32 = 10.0;
 
-/// Each vertex's quadric: the planes of its triangles, weighted by √area (meshoptimizer's
-/// choice: error grows linearly with size, so small features and silhouettes count more; with
-/// area weights armadillo-100k at 1% had max 1.610% of the diagonal, with √area 1.204%).
+/// Each vertex's quadric: the planes of its triangles, weighted by area (Garland–Heckbert's
+/// choice, not meshoptimizer's √area). One run's max swings with the last bit of the weights
+/// (a 1e-6 relative change took fandisk 1% from 2.19% to 7.75% of the diagonal), so the two
+/// were compared over fifteen such perturbations (±1e-6 … 7e-6) of the eight bench rows: with
+/// √area 90 of the 120 maxima were at or under meshoptimizer's and the bunny's median at 1%
+/// above it (1.74 vs 1.32); with area, and the border weight an area too, 104 of 120 and no
+/// row's median above. Means the same either way.
 #[inline(never)]
 pub(super) fn face_quadrics(pos: &[Vec3], tris: &[[u32; 3]]) -> Vec<Quadric> {
     let mut quad = vec![Quadric::default(); pos.len()];
@@ -37,7 +41,7 @@ pub(super) fn face_quadrics(pos: &[Vec3], tris: &[[u32; 3]]) -> Vec<Quadric> {
         let len = n.length();
         if len > 0.0 {
             let u = n / len;
-            let q = Quadric::plane(u, -u.dot(a), (len * 0.5).sqrt());
+            let q = Quadric::plane(u, -u.dot(a), len * 0.5);
             for &v in tri {
                 quad[v as usize].add(&q);
             }
@@ -133,7 +137,7 @@ fn border_plane(pos: &[Vec3], tris: &[[u32; 3]], quad: &mut [Quadric], a: u32, b
     let dir = pb - pa;
     let m = dir.cross(n).normalize_or_zero();
     if m != Vec3::ZERO {
-        let wt = BORDER_WEIGHT * dir.length();
+        let wt = BORDER_WEIGHT * dir.length_squared();
         let mut plane = Quadric::plane(m, -m.dot(pa), wt);
         // The triangle's own plane at the same weight, adding error but no weight: the penalty
         // weight alone divided a border vertex's face error down ~20×, and a bunny hole's rim
