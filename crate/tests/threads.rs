@@ -108,15 +108,21 @@ fn loaded_in_pieces(bytes: &[u8], piece: usize) -> String {
     format!("{positions:?} {:?} {:?} {stats:?} {edges:?}", m.triangles(), o.warnings)
 }
 
+/// Every shared OBJ, in name order (`None` without the shared models).
+fn shared_objs() -> Option<Vec<std::path::PathBuf>> {
+    let dir = models_dir()?;
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "obj")).collect();
+    files.sort();
+    assert!(files.len() >= 10, "the shared models");
+    Some(files)
+}
+
 /// The load path's pieces on the pool (the ASCII check, the limit's counts, the stats' box and
 /// degenerate count): the same mesh, warnings, stats and edge table on
 /// one thread and on four, for every shared OBJ.
 #[test]
 fn loads_are_the_same_on_one_thread_and_on_four() {
-    let Some(dir) = models_dir() else { return };
-    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "obj")).collect();
-    files.sort();
-    assert!(files.len() >= 10, "the shared models");
+    let Some(files) = shared_objs() else { return };
     for path in files {
         let bytes = std::fs::read(&path).unwrap();
         let one = with_threads(1, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
@@ -171,6 +177,53 @@ fn parses_in_pieces_are_the_one_pass_on_generated_files() {
     assert!(!with_threads(1, || loaded(files[0].as_bytes())).starts_with("error"), "the generated file loads");
 }
 
+/// The weld on the pool numbers points as the one pass does when the same point is written
+/// many times: a point first used in a late piece through its late copy while an early piece
+/// defined it too (and uses it only afterwards), copies differing only in the sign of zero
+/// (the first used copy's bits are kept), points repeated in every piece, unused copies,
+/// quads through the join's bulk path and negative indices through its face-by-face one,
+/// and colours (the remap picks each point's first used copy), at pieces of 1 byte to 1 MiB.
+#[test]
+fn points_repeated_across_pieces_weld_as_in_one_pass() {
+    use std::fmt::Write as _;
+    let mut text = String::new();
+    // Early copies of points 0..40, none used before the end.
+    for i in 0..40 {
+        let _ = writeln!(text, "v {i} 0 {}", if i % 2 == 0 { "0" } else { "-0" });
+    }
+    let mut v = 40;
+    for round in 0..120 {
+        // Fresh copies of a few early points (the other sign of zero for some), used at once.
+        for k in 0..3 {
+            let i = (round * 7 + k * 13) % 40;
+            let z = if (round + k) % 3 == 0 { "-0" } else { "0" };
+            let _ = writeln!(text, "v {i} 0 {z}");
+        }
+        // A point repeated in every round, and a new one of this round.
+        let _ = writeln!(text, "v 0.5 0.5 0.5\nv {round} 1 0");
+        v += 5;
+        let _ = writeln!(text, "f {} {} {}", v - 4, v - 3, v - 2);
+        let _ = writeln!(text, "f -1 -2 -5 -4");
+        let _ = writeln!(text, "f {} {} {} {v}", v - 4, v - 3, v - 1);
+        if round % 10 == 9 {
+            // The early copies, used late.
+            let _ = writeln!(text, "f {} {} {}", round % 40 + 1, (round + 11) % 40 + 1, (round + 23) % 40 + 1);
+        }
+    }
+    let colored = text.replace("v 0.5 0.5 0.5", "v 0.5 0.5 0.5 1 0 0");
+    for file in [&text, &colored] {
+        let bytes = file.as_bytes();
+        let one = with_threads(1, || loaded(bytes));
+        assert!(!one.starts_with("error"), "{one}");
+        for n in [2, 4] {
+            for piece in [1, 5, 64, 300, 4096, 1 << 20] {
+                let many = with_threads(n, || loaded_in_pieces(bytes, piece));
+                assert!(one == many, "{n} threads, pieces of {piece}: the load differs");
+            }
+        }
+    }
+}
+
 /// A cancel while both trees build at once stops both: A's (this thread) at its next report,
 /// B's (alongside, deaf to the page) at its next wave once A's side raised the halt. Cancelled
 /// at A's first report, and after A's tree is done while B's (the larger) still builds: neither
@@ -221,4 +274,33 @@ fn the_fuzz_corpus_parses_in_pieces_as_in_one_pass() {
         }
     }
     assert!(seen >= 100, "the corpus is there: {seen} files");
+}
+
+/// The viewer's load (`Workspace::load_drawn`: stats with the edge table beside the per-triangle
+/// sums, the draw arrays beside the stats) is the plain load and `DrawArrays::of` after it, bit
+/// for bit, on one thread and on four, for every shared OBJ.
+#[test]
+fn the_viewers_load_is_the_plain_load_on_one_thread_and_on_four() {
+    use meshscope::formats::split::DrawArrays;
+    use meshscope::workspace::LoadOptions;
+    let Some(files) = shared_objs() else { return };
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let drawn = |d: &DrawArrays| (bits(&d.positions), bits(&d.normals), d.indices.clone(), d.vertex_map.clone(), d.uvs.as_deref().map(bits), d.colors.as_deref().map(bits), d.groups.clone(), d.bounds.to_array().map(f64::to_bits));
+    for path in files {
+        let bytes = std::fs::read(&path).unwrap();
+        let plain = with_threads(1, || {
+            let mut ws = Workspace::new();
+            let id = ws.load("m.obj", &bytes, &LoadOptions::default(), &mut Progress::none()).unwrap();
+            let e = ws.get(id).unwrap();
+            (format!("{:?}", e.stats()), drawn(&DrawArrays::of(e.mesh())))
+        });
+        for n in [1, 4] {
+            let viewer = with_threads(n, || {
+                let mut ws = Workspace::new();
+                let (id, d) = ws.load_drawn("m.obj", bytes.clone(), &LoadOptions::default(), &mut Progress::none()).unwrap();
+                (format!("{:?}", ws.get(id).unwrap().stats()), drawn(&d))
+            });
+            assert!(plain == viewer, "{}: the viewer's load differs on {n} threads", path.display());
+        }
+    }
 }
