@@ -3,6 +3,8 @@
 //! sees, with the one table of defaults and limits.
 
 pub mod align;
+#[cfg(all(feature = "alloc-trace", target_arch = "wasm32"))]
+mod alloc_trace;
 pub mod bindings;
 pub mod bounds;
 pub mod bvh;
