@@ -31,16 +31,12 @@ export function buildModelObject(buffers: MeshBuffers, stats: MeshStats, placeme
   if (buffers.uvs) geometry.setAttribute('uv', new THREE.BufferAttribute(buffers.uvs, 2));
   if (buffers.colors) geometry.setAttribute('color', new THREE.BufferAttribute(buffers.colors, 3));
 
-  const runs = buffers.triangleMaterials;
-  let start = 0;
-  for (let t = 1; t <= runs.length; t++) {
-    if (t === runs.length || runs[t] !== runs[start]) {
-      geometry.addGroup(start * 3, (t - start) * 3, runs[start] ?? 0);
-      start = t;
-    }
-  }
-  geometry.computeBoundingBox();
-  geometry.computeBoundingSphere();
+  const g = buffers.groups;
+  for (let i = 0; i + 2 < g.length; i += 3) geometry.addGroup(g[i]!, g[i + 1]!, g[i + 2]!);
+  // The core's numbers are the ones computeBoundingBox / computeBoundingSphere would give.
+  const b = buffers.bounds;
+  geometry.boundingBox = new THREE.Box3(new THREE.Vector3(b[0], b[1], b[2]), new THREE.Vector3(b[3], b[4], b[5]));
+  geometry.boundingSphere = new THREE.Sphere(new THREE.Vector3(b[6], b[7], b[8]), b[9]);
 
   // Uncoloured materials: the model's palette colour when it has one material, distinct
   // palette colours when it has several, so the user still sees where they change.
