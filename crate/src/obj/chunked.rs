@@ -202,6 +202,12 @@ struct Joined {
 }
 
 impl Joined {
+    fn new(text: &str) -> Joined {
+        let mut s = State::new(text.len() / 32, text.len() / 64);
+        s.deferred = true;
+        Joined { s, skipped: Skipped::default(), libraries: Vec::new(), lines: 0 }
+    }
+
     /// Appends the next piece; false when a face refers to a record not defined before it.
     fn add(&mut self, p: Piece) -> bool {
         if p.failed {
@@ -224,6 +230,17 @@ impl Joined {
                 Op::Part(name) => s.set_part(name),
                 Op::Material(name) => s.set_material(&name),
                 Op::Run(Kind::Face, n) => {
+                    let ends = &p.face_ends[face..face + n as usize];
+                    let corners = &p.corners[start..*ends.last().expect("a run has a face") as usize];
+                    // Nearly every run: plain positive indices of points already defined, no
+                    // vt/vn; then no corner needs more than its fan.
+                    let (lo, hi) = corners.iter().fold((i32::MAX, 0), |(lo, hi), &c| (lo.min(c), hi.max(c)));
+                    if p.vt.is_empty() && p.vn.is_empty() && lo > 0 && hi as usize <= v {
+                        s.add_run(p.face_lines[face] as usize + base, corners, ends, start);
+                        start += corners.len();
+                        face += n as usize;
+                        continue;
+                    }
                     for _ in 0..n {
                         let end = p.face_ends[face] as usize;
                         let line = p.face_lines[face] as usize + base;
@@ -268,12 +285,7 @@ pub(crate) fn parse(
     piece: usize,
 ) -> Result<Option<Parsed>> {
     let pieces = cut_text(text, piece);
-    let mut joined = Joined {
-        s: State::new(text.len() / 32, text.len() / 64),
-        skipped: Skipped::default(),
-        libraries: Vec::new(),
-        lines: 0,
-    };
+    let mut joined = Joined::new(text);
     let mut read: Vec<Piece> = Vec::new();
     let mut batches = pieces.chunks(BATCH);
     loop {
@@ -295,8 +307,40 @@ pub(crate) fn parse(
         }
         read = next;
     }
+    if !joined.s.weld_deferred() {
+        return Ok(None);
+    }
     progress.report(ProgressStage::Parsing, 1.0)?;
     finish(joined.s, joined.skipped, joined.libraries).map(Some)
+}
+
+/// The parse's phases on this pool, in ms (native profiles only): every piece read, the
+/// join, the weld.
+#[cfg(not(target_arch = "wasm32"))]
+#[doc(hidden)]
+pub fn phases(text: &str, libraries: &MaterialLibraries) -> Vec<(&'static str, f64)> {
+    let t0 = std::time::Instant::now();
+    let pieces = cut_text(text, PIECE);
+    let read = crate::par::map(pieces, |r| read_piece(&text[r], libraries));
+    let t1 = std::time::Instant::now();
+    let mut joined = Joined::new(text);
+    assert!(read.into_iter().all(|p| joined.add(p)));
+    // The peer in the same run: the lazy weld of the one pass over the same corners.
+    let (raw, corners) = joined.s.deferred_corners();
+    let t = std::time::Instant::now();
+    let mut w = crate::weld::Welder::with_capacity(raw.len());
+    w.extend(raw);
+    let lazy: u32 = corners.iter().map(|&c| w.id(c as usize)).fold(0, u32::wrapping_add);
+    let lazy_ms = t.elapsed().as_secs_f64() * 1e3;
+    assert!(lazy != 1);
+    let t2 = std::time::Instant::now();
+    assert!(joined.s.weld_deferred());
+    let t3 = std::time::Instant::now();
+    let parsed = finish(joined.s, joined.skipped, joined.libraries).unwrap();
+    let t4 = std::time::Instant::now();
+    assert!(!parsed.triangles.is_empty());
+    let ms = |a: std::time::Instant, b: std::time::Instant| (b - a).as_secs_f64() * 1e3;
+    vec![("read", ms(t0, t1)), ("join", ms(t1, t2)), ("weld", ms(t2, t3)), ("lazy weld (peer)", lazy_ms), ("finish", ms(t3, t4)), ("total", ms(t0, t4))]
 }
 
 #[cfg(test)]

@@ -210,7 +210,7 @@ impl Tally {
     }
 
     /// `n` more on `line` (nothing when `n` is 0).
-    fn add_many(&mut self, line: usize, n: usize) {
+    pub(crate) fn add_many(&mut self, line: usize, n: usize) {
         if n > 0 {
             if self.count == 0 {
                 self.first_line = line;
@@ -249,6 +249,9 @@ pub(crate) struct State {
     /// Raw position indices of the face being read.
     pub corners: Vec<usize>,
     faces: usize,
+    /// Triangles keep raw position indices, welded all at once at the end
+    /// ([`State::weld_deferred`]): the pieces' join, whose weld runs on the pool.
+    pub deferred: bool,
 }
 
 impl State {
@@ -274,6 +277,7 @@ impl State {
             last_run: (u32::MAX, u32::MAX),
             corners: Vec::new(),
             faces: 0,
+            deferred: false,
         }
     }
 
@@ -306,10 +310,12 @@ impl State {
         }
         self.uvs.end_face(line_no, self.triangles.len(), count);
         self.normals.end_face(line_no, self.triangles.len(), count);
-        let first = self.welder.id(self.corners[0]);
-        let mut prev = self.welder.id(self.corners[1]);
+        let (deferred, welder) = (self.deferred, &mut self.welder);
+        let mut id = |raw: usize| if deferred { raw as u32 } else { welder.id(raw) };
+        let first = id(self.corners[0]);
+        let mut prev = id(self.corners[1]);
         for k in 2..self.corners.len() {
-            let next = self.welder.id(self.corners[k]);
+            let next = id(self.corners[k]);
             self.triangles.push([first, prev, next]);
             prev = next;
         }
@@ -323,6 +329,55 @@ impl State {
             self.triangle_materials.extend(std::iter::repeat_n(material, n));
         }
         self.faces += 1;
+    }
+
+    /// A run of faces from one piece, the first on `line_no`, whose corners (ending at `ends`,
+    /// counted from `base`) are all positive indices of raw positions defined before them and
+    /// which name no `vt`/`vn`: [`State::add_face`] for each, in bulk (a deferred state only:
+    /// the triangles keep raw indices).
+    pub fn add_run(&mut self, line_no: usize, corners: &[i32], ends: &[u32], base: usize) {
+        debug_assert!(self.deferred);
+        let faces = ends.len();
+        let part = self.part();
+        let material = self.material();
+        if (part, material) != self.last_run {
+            self.runs.push((part, material));
+            self.last_run = (part, material);
+        }
+        let first_triangle = self.triangles.len();
+        let raw = |c: i32| c as u32 - 1;
+        if corners.len() == 3 * faces {
+            self.triangles.extend(corners.chunks_exact(3).map(|c| [raw(c[0]), raw(c[1]), raw(c[2])]));
+        } else {
+            let mut start = 0usize;
+            for &end in ends {
+                let end = end as usize - base;
+                let f = &corners[start..end];
+                for k in 2..f.len() {
+                    self.triangles.push([raw(f[0]), raw(f[k - 1]), raw(f[k])]);
+                }
+                start = end;
+            }
+        }
+        let n = self.triangles.len() - first_triangle;
+        self.uvs.skip_faces(line_no, faces, n);
+        self.normals.skip_faces(line_no, faces, n);
+        self.triangle_parts.extend(std::iter::repeat_n(part, n));
+        self.triangle_materials.extend(std::iter::repeat_n(material, n));
+        self.faces += faces;
+    }
+
+    /// Welds a deferred state's triangles on the pool, numbering as the one pass does; false
+    /// when they are too many for it.
+    pub fn weld_deferred(&mut self) -> bool {
+        let remap = self.colors.any();
+        self.welder.weld_all(self.triangles.as_flattened_mut(), remap)
+    }
+
+    /// A deferred state's raw positions and corners (the native profile's peer weld).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn deferred_corners(&self) -> (&[Vec3], &[u32]) {
+        (self.welder.raw(), self.triangles.as_flattened())
     }
 
     fn part(&mut self) -> u32 {
