@@ -38,9 +38,9 @@ impl Plan {
     }
 }
 
-/// The share of the UV weight this engine applies. Its planes weigh by area, fast's by √area
-/// (tens of times more at spot's triangle size in the unit frame), while both weigh attributes by
-/// area: at one weight this engine held UVs far harder against positions. Measured at the
+/// The share of the UV weight this engine applies: at the shared default it held UVs far
+/// harder against positions than spot's max allows (a choice by measurement; fast, then on
+/// √area plane weights, measured best with the whole weight). Measured at the
 /// default 10 with normal weight 1 (hausdorff.py at 10%; UV p90 at 25%, `scripts/uv-error.py`):
 /// shares 1, 0.5, 0.3, 0.2, 0.1 gave spot's max 1.845, 1.331, 1.169, 1.136, 1.096% (best peer
 /// 1.36), spot UV 0.00166, 0.00178, 0.00182, 0.00194, 0.00227 (MeshLab 0.00226), car UV 0.142,
