@@ -170,7 +170,7 @@ pub const DEFAULTS: Defaults = Defaults {
         max_normal_change_deg: 75.0,
         prune: true,
         permissive: false,
-        attribute_weights: AttributeWeights { uv: 10.0, normal: 1.0 },
+        attribute_weights: AttributeWeights { uv: 5.0, normal: 1.0 },
         locked_vertices: None,
     },
     bounds: BoundsOptions {

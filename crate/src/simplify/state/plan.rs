@@ -38,17 +38,6 @@ impl Plan {
     }
 }
 
-/// The share of the UV weight this engine applies: at the shared default it held UVs far
-/// harder against positions than spot's max allows (a choice by measurement; fast, then on
-/// √area plane weights, measured best with the whole weight). Measured at the
-/// default 10 with normal weight 1 (hausdorff.py at 10%; UV p90 at 25%, `scripts/uv-error.py`):
-/// shares 1, 0.5, 0.3, 0.2, 0.1 gave spot's max 1.845, 1.331, 1.169, 1.136, 1.096% (best peer
-/// 1.36), spot UV 0.00166, 0.00178, 0.00182, 0.00194, 0.00227 (MeshLab 0.00226), car UV 0.142,
-/// 0.114, 0.113, 0.125, 0.178 (MeshLab 0.143). 0.5 is the largest share that holds all three;
-/// 0.3 held them with more room but broke a seam test's count by one (the permissive run
-/// stopped one triangle above the strict one, both at the target). Fast keeps the weight
-/// whole: at 3 its UVs got worse (spot 0.00308 → 0.00395, car 0.0996 → 0.144).
-const UV_SHARE: f64 = 0.5;
 
 impl State {
     /// The collapse of edge `a`–`b` the classes allow, with its placement and cost, and whether
@@ -78,13 +67,11 @@ impl State {
         Plan { keep, remove, pos, cost, weight: q.area, attr }
     }
 
-    /// Weighs `mesh`'s UVs and normals into every later plan's cost (before any collapse), the
-    /// UVs at [`UV_SHARE`] of the weight asked for.
+    /// Weighs `mesh`'s UVs and normals into every later plan's cost (before any collapse).
     pub(in crate::simplify) fn weigh_attributes(&mut self, mesh: &Mesh, weights: &AttributeWeights) {
         let pos = &self.pos;
-        let weights = AttributeWeights { uv: weights.uv * UV_SHARE, ..*weights };
         self.attr =
-            AttributeCost::build(mesh, &weights, pos.len(), &self.tris, &self.order.tri_orig, &self.part, |v| {
+            AttributeCost::build(mesh, weights, pos.len(), &self.tris, &self.order.tri_orig, &self.part, |v| {
                 pos[v as usize]
             });
     }
