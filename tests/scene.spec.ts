@@ -2,7 +2,7 @@
 // exports that parse, a shareable URL, help, theme.
 
 import { type Page } from '@playwright/test';
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { card, cards, expect, openApp as open, test } from './fixtures';
 import { cancelWhileRunning } from './cancel';
 import { torusObj } from './generate';
@@ -210,8 +210,12 @@ test('the URL hash restores transforms, selection and the tab after a reload', a
 test('a big upload shows progress, the page keeps taking input, cancel leaves nothing', async ({ page }) => {
   await open(page, '?scene=empty');
   await page.evaluate(() => document.body.append(Object.assign(document.createElement('input'), { id: 'probe', type: 'text' })));
-  // A million triangles: long enough on two cores to type and cancel while the worker parses.
-  await page.locator('#file-input').setInputFiles({ name: 'big.obj', mimeType: 'model/obj', buffer: Buffer.from(torusObj(1000, 500)) });
+  // Two million triangles: long enough on two cores to type and cancel while the worker parses
+  // (the threaded parse reports each batch of pieces it joins, about 8 MiB of text, so a million
+  // triangles' parse gave four progress steps and could end before typing did).
+  const big = test.info().outputPath('big.obj');
+  writeFileSync(big, torusObj(2000, 500));
+  await page.locator('#file-input').setInputFiles(big);
   const pending = page.locator('.card.pending[data-pending-for="big.obj"]');
   await expect(pending).toBeVisible();
   await expect.poll(() => pending.locator('progress').evaluate((p: HTMLProgressElement) => p.value), { timeout: 10_000 }).toBeGreaterThan(0);
