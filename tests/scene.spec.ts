@@ -173,7 +173,13 @@ test('downloads parse: OBJ re-opens with the same counts, PNG has its signature'
   await expect(card(page, 'car-back.obj')).toHaveAttribute('data-triangles', '8294');
   await expect(card(page, 'car-back.obj')).toHaveAttribute('data-vertices', '4163');
   await expect(card(page, 'car-back.obj').locator('[data-stat="parts"]')).toHaveText('8');
-  const [png] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: 'PNG' }).click()]);
+  // The OBJ's .mtl follows it 150 ms later as a second download; with a fast reload it can land
+  // after the PNG click, so the PNG is the download named as one.
+  const [png] = await Promise.all([
+    page.waitForEvent('download', (d) => d.suggestedFilename().endsWith('.png')),
+    page.getByRole('button', { name: 'PNG' }).click(),
+  ]);
+  expect(png.suggestedFilename()).toBe('meshscope-view.png');
   const bytes = readFileSync(await png.path());
   expect([...bytes.subarray(0, 8)]).toEqual([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]);
   expect(bytes.length).toBeGreaterThan(10_000);
