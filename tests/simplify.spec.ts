@@ -159,7 +159,9 @@ test('before/after flips what is drawn between the level and the original (the s
 });
 
 test('Cancel stops a running simplification and leaves the scene as it was', async ({ page }) => {
-  test.setTimeout(120_000);
+  // Two 480k-triangle runs (the cancelled one and the full one after it): at load 20 on 2 cores the
+  // pair took over 120 s in a fresh-clone CI, with every check passing up to the timeout.
+  test.setTimeout(240_000);
   await open(page, '?scene=empty');
   expect(await page.evaluate(() => window.meshscope!.app.core.canCancel)).toBe(true);
   // A generated closed torus of 480k triangles: long enough to cancel on any machine.
