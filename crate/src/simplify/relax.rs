@@ -11,10 +11,16 @@
 //!
 //! Guards, each measured: a vertex moves only where its ring is smooth (every triangle within
 //! `SMOOTH_DEG` of the ring's normal: on creases the samples across the crease pull it off the
-//! crease, fandisk's max went 0.038 → 0.8%); only where its quadric error stays within the
-//! run's largest collapse error or does not grow (the few samples a vertex has may be the
-//! wrong ones); and under the collapse's own normal and area guards (`State::try_move`).
-//! More rounds or a full step: lower mean on the scans but fandisk's mean rose.
+//! crease, fandisk's max went 0.038 → 0.8% without the guard, 0.035 → 0.087% at 65° and 75°); only
+//! where its quadric error stays within the run's largest collapse error or does not grow (the
+//! few samples a vertex has may be the wrong ones); and under the collapse's own normal and
+//! area guards (`State::try_move`).
+//! More rounds or a full step: lower mean on the scans but fandisk's mean rose (at 30°, three
+//! rounds left armadillo's mean alike and raised bunny's, fandisk's and spot's). Not kept either,
+//! measured at 10%: the other direction (points of the output's faces onto the input through its
+//! BVH) lowered means by 0.1–2.3% at 30° for a BVH build of the input, and broke fandisk's max
+//! at 60°; the search widened to the ring's neighbours' triangles changed no mean by 0.1%
+//! (three rounds, 30°).
 
 use super::state::State;
 use crate::geom::closest::closest_on_triangle;
@@ -26,8 +32,11 @@ use glam::DVec3;
 pub(super) const ROUNDS: u32 = 1;
 /// The share of each step taken.
 const DAMPING: f64 = 0.5;
-/// A vertex moves only if every triangle around it is within this of the ring's normal.
-const SMOOTH_DEG: f64 = 30.0;
+/// A vertex moves only if every triangle around it is within this of the ring's normal. From
+/// 30° (a guess at why it helps: rings of a coarse level span more) to 60° took
+/// hausdorff.py's means at 10% / 1% from 0.0802 / 0.472 to 0.0774 / 0.442 on armadillo and left
+/// fandisk's max alike (0.0352); 65° lets fandisk's crease vertices go (max 0.087).
+const SMOOTH_DEG: f64 = 60.0;
 
 /// Barycentric coordinates of `q` (a point of triangle abc) in it, clamped to the triangle.
 fn barycentric(q: DVec3, a: DVec3, b: DVec3, c: DVec3) -> [f64; 3] {
