@@ -20,8 +20,8 @@
 use super::{Options, Simplified, Target};
 use crate::error::Result;
 use crate::mesh::Mesh;
-use crate::union_find::UnionFind;
 use crate::progress::Progress;
+use crate::union_find::UnionFind;
 use glam::DVec3;
 
 /// What prune removed (the report's `pruned`).
@@ -44,8 +44,9 @@ pub(super) struct Pieces {
 }
 
 /// Union–find over the vertices of each triangle; then per piece the centroid of its vertices
-/// and the farthest vertex from it.
-pub(super) fn pieces(mesh: &Mesh) -> Pieces {
+/// and the farthest vertex from it. `None` for fewer than two pieces (nothing to prune): the
+/// sizes, the bbox and a square root per vertex are then skipped.
+pub(super) fn pieces(mesh: &Mesh) -> Option<Pieces> {
     let nv = mesh.positions().len();
     let mut sets = UnionFind::new(nv);
     for t in mesh.triangles() {
@@ -73,6 +74,9 @@ pub(super) fn pieces(mesh: &Mesh) -> Pieces {
         }
     }
     let n = n as usize;
+    if n < 2 {
+        return None;
+    }
     let (mut sum, mut count) = (vec![DVec3::ZERO; n], vec![0usize; n]);
     for (v, &c) in piece_of.iter().enumerate().filter(|(_, &c)| c != NONE) {
         sum[c as usize] += mesh.positions()[v].as_dvec3();
@@ -93,7 +97,7 @@ pub(super) fn pieces(mesh: &Mesh) -> Pieces {
     for &c in &of_triangle {
         triangles[c as usize] += 1;
     }
-    Pieces { of_triangle, size, triangles }
+    Some(Pieces { of_triangle, size, triangles })
 }
 
 /// Which pieces are small at error `error` (relative): at or under it, the largest never.
@@ -117,10 +121,9 @@ pub(super) fn run(
     if options.target.max_error_absolute.is_some() {
         return Ok(first);
     }
-    let p = pieces(mesh);
-    if p.size.len() < 2 {
+    let Some(p) = pieces(mesh) else {
         return Ok(first);
-    }
+    };
     let drop = small(&p, first.max_error_estimate);
     let pruned = Pruned {
         parts: drop.iter().filter(|&&d| d).count(),
@@ -156,7 +159,8 @@ mod tests {
         t.extend(a.triangles().iter().map(|tri| tri.map(|v| v + 9)));
         let n = t.len();
         let m = Mesh::new(p, t, vec![0; n], a.parts().to_vec()).unwrap();
-        let s = pieces(&m);
+        assert!(pieces(&a).is_none(), "one piece: nothing to prune, nothing measured");
+        let s = pieces(&m).unwrap();
         assert_eq!(s.triangles, vec![8, 8]);
         assert_eq!(&s.of_triangle[..8], &[0; 8]);
         let diag = m.bbox().diagonal();

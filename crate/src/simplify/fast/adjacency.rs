@@ -9,6 +9,8 @@
 //! a parallel array, read only where its region matters and filled only when asked (a mesh of
 //! one region never needs it after classification: 7% of a pass's time was filling it).
 
+use super::candidates::sized;
+
 /// `ring[offsets[v]..offsets[v + 1]]`: `v`'s triangles as `[a, b]` (the triangle `[v, a, b]`),
 /// `slot[..]` the same range's slots in the pass's index buffer.
 #[derive(Default)]
@@ -33,12 +35,11 @@ impl Adjacency {
         for v in 0..nv {
             self.offsets[v + 1] += self.offsets[v];
         }
-        self.ring.clear();
-        self.ring.resize(indices.len() * 3, [0; 2]);
-        self.slot.clear();
+        // Every entry is written below.
+        sized(&mut self.ring, indices.len() * 3, [0; 2]);
         // Fill from the back so `offsets[v]` ends where it started (no copy of the offsets).
         if with_slots {
-            self.slot.resize(indices.len() * 3, 0);
+            sized(&mut self.slot, indices.len() * 3, 0);
             for (t, &[x, y, z]) in indices.iter().enumerate().rev() {
                 for (v, pair) in [(z, [x, y]), (y, [z, x]), (x, [y, z])] {
                     let o = &mut self.offsets[v as usize + 1];
@@ -48,6 +49,7 @@ impl Adjacency {
                 }
             }
         } else {
+            self.slot.clear();
             for &[x, y, z] in indices.iter().rev() {
                 for (v, pair) in [(z, [x, y]), (y, [z, x]), (x, [y, z])] {
                     let o = &mut self.offsets[v as usize + 1];

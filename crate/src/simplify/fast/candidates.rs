@@ -46,13 +46,23 @@ fn border_edge(adj: &Adjacency, region: &[u32], a: u32, b: u32) -> Option<u32> {
 
 /// Every edge the kinds let collapse, once: an interior edge (two triangles) from the
 /// direction with the lower vertex first; a border edge of one triangle as it comes.
-#[inline(never)]
-pub(super) fn pick(out: &mut Vec<Candidate>, tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency) {
-    out.clear();
+#[inline(always)]
+fn pick(tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency, mut emit: impl FnMut(Candidate)) {
     for tri in tris {
+        let k = tri.map(|v| kind[v as usize]);
+        if k == [MANIFOLD; 3] {
+            // Most triangles: three interior edges, each taken from its lower end.
+            for e in 0..3 {
+                let (a, b) = (tri[e], tri[(e + 1) % 3]);
+                if a < b {
+                    emit(Candidate { from: a, to: b, err: 0.0, way: Way::Placed });
+                }
+            }
+            continue;
+        }
         for e in 0..3 {
             let (a, b) = (tri[e], tri[(e + 1) % 3]);
-            let (ka, kb) = (kind[a as usize], kind[b as usize]);
+            let (ka, kb) = (k[e], k[(e + 1) % 3]);
             if ka == LOCKED && kb == LOCKED {
                 continue;
             }
@@ -66,7 +76,7 @@ pub(super) fn pick(out: &mut Vec<Candidate>, tris: &[[u32; 3]], region: &[u32], 
                     (MANIFOLD, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
                     _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
                 };
-                out.push(c);
+                emit(c);
                 continue;
             }
             // Border or locked ends: only along a border edge.
@@ -80,7 +90,7 @@ pub(super) fn pick(out: &mut Vec<Candidate>, tris: &[[u32; 3]], region: &[u32], 
                 (BORDER, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
                 _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
             };
-            out.push(c);
+            emit(c);
         }
     }
 }
@@ -101,20 +111,48 @@ pub(super) fn placement(c: &Candidate, pos: &[Vec3], quad: &[Quadric]) -> (Vec3,
     (pb, false)
 }
 
-/// Each candidate's error with `to` kept where it is: `from`'s quadric there and `to`'s at its
-/// own position, each over its own weight (mean squared distances to each side's planes), and
-/// for `Either` and `Placed` the cheaper way round. (Placement is left to the collapse: far fewer are made than ranked, and
-/// the minimiser only lowers an error the order already accepted.) `own` is each vertex's
-/// [`own`] entry, kept by the collapses: a vertex's own error changes only when something
-/// collapses into it (recomputing all of them every pass was a fifth of the rank on fandisk).
+/// One pass's candidates (`pick`) into `out`, each with its error as it is picked (`ranked`),
+/// and `hist` the count of each bin of `sort`: one walk of the index buffer where picking,
+/// ranking and counting were three walks (two of them over the candidates).
+#[allow(clippy::too_many_arguments)]
 #[inline(never)]
-pub(super) fn rank(cands: &mut [Candidate], pos: &[Vec3], quad: &[Quadric], attr: Option<&AttributeCost<f32>>, own: &[[f32; 2]]) {
+pub(super) fn pick_ranked(
+    out: &mut Vec<Candidate>,
+    hist: &mut [u32; BINS],
+    tris: &[[u32; 3]],
+    region: &[u32],
+    kind: &[u8],
+    adj: &Adjacency,
+    pos: &[Vec3],
+    quad: &[Quadric],
+    attr: Option<&AttributeCost<f32>>,
+    own: &[[f32; 2]],
+) {
+    out.clear();
+    hist.fill(0);
+    let cx = (tris, region, kind, adj, pos, own);
     // A vertex's quadric at a point, with its attribute error there when weighed; one
     // monomorphic loop each (one closure with the match inside was not inlined: +35% time).
     match attr {
-        None => rank_with(cands, pos, own, |v, p| quad[v].eval(p)),
-        Some(a) => rank_with(cands, pos, own, |v, p| quad[v].eval(p) + a.error(v as u32, p.to_array())),
+        None => pick_ranked_with(out, hist, cx, |v, p| quad[v].eval(p)),
+        Some(a) => pick_ranked_with(out, hist, cx, |v, p| quad[v].eval(p) + a.error(v as u32, p.to_array())),
     }
+}
+
+type PickInput<'a> = (&'a [[u32; 3]], &'a [u32], &'a [u8], &'a Adjacency, &'a [Vec3], &'a [[f32; 2]]);
+
+#[inline(always)]
+fn pick_ranked_with(
+    out: &mut Vec<Candidate>,
+    hist: &mut [u32; BINS],
+    (tris, region, kind, adj, pos, own): PickInput,
+    at: impl Fn(usize, Vec3) -> f32,
+) {
+    pick(tris, region, kind, adj, |c| {
+        let c = ranked(c, pos, own, &at);
+        hist[key(&c)] += 1;
+        out.push(c);
+    });
 }
 
 /// `v`'s own error at its position over its weight, and the inverse of its weight (0 without
@@ -128,54 +166,72 @@ pub(super) fn own(v: usize, pos: &[Vec3], quad: &[Quadric], attr: Option<&Attrib
     [at * inv, inv]
 }
 
+/// `c` with its error with `to` kept where it is: `from`'s quadric there and `to`'s at its
+/// own position, each over its own weight (mean squared distances to each side's planes), and
+/// for `Either` and `Placed` the cheaper way round. (Placement is left to the collapse: far
+/// fewer are made than ranked, and the minimiser only lowers an error the order already
+/// accepted.) `own` is each vertex's [`own`] entry, kept by the collapses: a vertex's own error
+/// changes only when something collapses into it (recomputing all of them every pass was a
+/// fifth of the rank on fandisk).
 #[inline(always)]
-fn rank_with(cands: &mut [Candidate], pos: &[Vec3], own: &[[f32; 2]], at: impl Fn(usize, Vec3) -> f32) {
-    for c in cands.iter_mut() {
-        let (f, t) = (c.from as usize, c.to as usize);
-        let (of, ot) = (own[f], own[t]);
-        let onto = at(f, pos[t]) * of[1] + ot[0];
-        if c.way == Way::Onto {
-            c.err = onto;
-            continue;
-        }
-        let back = at(t, pos[f]) * ot[1] + of[0];
-        if back < onto {
-            std::mem::swap(&mut c.from, &mut c.to);
-            c.err = back;
-        } else {
-            c.err = onto;
-        }
-        if c.way == Way::Either {
-            c.way = Way::Onto;
-        }
+fn ranked(mut c: Candidate, pos: &[Vec3], own: &[[f32; 2]], at: &impl Fn(usize, Vec3) -> f32) -> Candidate {
+    let (f, t) = (c.from as usize, c.to as usize);
+    let (of, ot) = (own[f], own[t]);
+    let onto = at(f, pos[t]) * of[1] + ot[0];
+    if c.way == Way::Onto {
+        c.err = onto;
+        return c;
     }
+    let back = at(t, pos[f]) * ot[1] + of[0];
+    if back < onto {
+        std::mem::swap(&mut c.from, &mut c.to);
+        c.err = back;
+    } else {
+        c.err = onto;
+    }
+    if c.way == Way::Either {
+        c.way = Way::Onto;
+    }
+    c
 }
 
 /// Bins of the counting sort: the error's top 12 bits after the sign (8 of exponent, 4 of
 /// mantissa), errors at or above 2^32 in the last bin.
-const BINS: usize = 2048 + 512;
+pub(super) const BINS: usize = 2048 + 512;
 
-/// `sorted`: `cands` by rising error (to 4 bits of mantissa; stable within a bin). A copy, not
-/// an index order: the pass then reads its candidates in sequence instead of one cache miss each.
+#[inline(always)]
+fn key(c: &Candidate) -> usize {
+    ((c.err.to_bits() << 1) >> 20).min(BINS as u32 - 1) as usize
+}
+
+/// `sorted`: `cands` by rising error (to 4 bits of mantissa; stable within a bin), `hist` the
+/// count of each bin (`pick_ranked`'s; left as the bins' ends). A copy, not an index order:
+/// the pass then reads its candidates in sequence instead of one cache miss each.
 #[inline(never)]
-pub(super) fn sort(sorted: &mut Vec<Candidate>, cands: &[Candidate]) {
-    let key = |c: &Candidate| ((c.err.to_bits() << 1) >> 20).min(BINS as u32 - 1) as usize;
-    let mut hist = [0u32; BINS];
-    for c in cands {
-        hist[key(c)] += 1;
-    }
+pub(super) fn sort(sorted: &mut Vec<Candidate>, cands: &[Candidate], hist: &mut [u32; BINS]) {
     let mut acc = 0;
     for h in hist.iter_mut() {
         let n = *h;
         *h = acc;
         acc += n;
     }
-    sorted.clear();
-    sorted.resize(cands.len(), Candidate { from: 0, to: 0, err: 0.0, way: Way::Onto });
+    // Every slot is written below: only grown, never refilled (a pass has fewer than the last).
+    sized(sorted, cands.len(), Candidate { from: 0, to: 0, err: 0.0, way: Way::Onto });
     for c in cands {
         let k = key(c);
         sorted[hist[k] as usize] = *c;
         hist[k] += 1;
+    }
+}
+
+/// `v` at length `n`, growing with `fill`, else truncated: for arrays a pass overwrites whole
+/// (clearing and refilling them was a memset per pass).
+#[inline]
+pub(super) fn sized<T: Copy>(v: &mut Vec<T>, n: usize, fill: T) {
+    if v.len() < n {
+        v.resize(n, fill);
+    } else {
+        v.truncate(n);
     }
 }
 
@@ -189,7 +245,9 @@ mod tests {
         let mut cands = vec![c(3.0), c(0.0), c(1e-9), c(2.0), c(1e-9), c(f32::MAX), c(0.5)];
         cands[4].from = 7;
         let mut sorted = Vec::new();
-        sort(&mut sorted, &cands);
+        let mut hist = [0; BINS];
+        cands.iter().for_each(|c| hist[key(c)] += 1);
+        sort(&mut sorted, &cands, &mut hist);
         let want: Vec<Candidate> = [1, 2, 4, 6, 3, 0, 5].iter().map(|&i| cands[i]).collect();
         assert_eq!(sorted, want);
     }
@@ -204,14 +262,18 @@ mod tests {
         adj.rebuild(5, &tris, true);
         let kind = vec![BORDER, BORDER, BORDER, BORDER, MANIFOLD];
         let mut out = Vec::new();
-        pick(&mut out, &tris, &region, &kind, &adj);
+        pick(&tris, &region, &kind, &adj, |c| out.push(c));
         // Four boundary edges (either way) and four spokes (the centre goes onto a corner).
         assert_eq!(out.len(), 8);
         assert_eq!(out.iter().filter(|c| c.way == Way::Either).count(), 4);
         assert!(out.iter().filter(|c| c.way == Way::Onto).all(|c| c.from == 4));
         let quad = super::super::kinds::face_quadrics(&pos, &tris);
         let own: Vec<[f32; 2]> = (0..pos.len()).map(|v| own(v, &pos, &quad, None)).collect();
-        rank(&mut out, &pos, &quad, None, &own);
-        assert!(out.iter().all(|c| c.way == Way::Onto && c.err == 0.0), "flat: every collapse is free");
+        let mut hist = [0; BINS];
+        let mut ranked = Vec::new();
+        pick_ranked(&mut ranked, &mut hist, &tris, &region, &kind, &adj, &pos, &quad, None, &own);
+        assert_eq!(ranked.len(), 8);
+        assert!(ranked.iter().all(|c| c.way == Way::Onto && c.err == 0.0), "flat: every collapse is free");
+        assert_eq!(hist[0], 8, "every one counted in the lowest bin");
     }
 }

@@ -103,12 +103,18 @@ impl Work {
     /// pass-start ring with this pass's remap applied (one level: a vertex collapsed into is
     /// locked, so never collapses itself), dead ones left out. Complete, because a vertex
     /// something collapsed into is locked: an unlocked one gained no triangle.
-    fn gather(&self, v: u32, out: &mut Vec<[u32; 2]>) {
+    /// With `stamp`, the corners gathered are marked with it (the link condition's first half).
+    #[inline]
+    fn gather(&mut self, v: u32, out: &mut Vec<[u32; 2]>, stamp: Option<u32>) {
         out.clear();
         for &[a, b] in self.adj.ring(v) {
             let (a, b) = (self.remap[a as usize], self.remap[b as usize]);
             if a != b && a != v && b != v {
                 out.push([a, b]);
+                if let Some(s) = stamp {
+                    self.mark[a as usize] = s;
+                    self.mark[b as usize] = s;
+                }
             }
         }
     }
@@ -118,9 +124,10 @@ impl Work {
     fn try_collapse(&mut self, f: u32, t: u32, p: Vec3, moves: bool) -> Option<usize> {
         let mut ft = std::mem::take(&mut self.f_tris);
         let mut tt = std::mem::take(&mut self.t_tris);
-        self.gather(f, &mut ft);
-        self.gather(t, &mut tt);
-        let died = self.allowed(f, t, p, moves, &ft, &tt);
+        let s = self.next_stamp();
+        self.gather(f, &mut ft, Some(s));
+        self.gather(t, &mut tt, None);
+        let died = self.allowed(f, t, p, moves, &ft, &tt, s);
         if died.is_some() {
             self.locked[f as usize] = true;
             self.locked[t as usize] = true;
@@ -138,15 +145,20 @@ impl Work {
         died
     }
 
-    /// Every guard (see the module comment) on the live rings `ft` of `f` and `tt` of `t`.
-    fn allowed(&mut self, f: u32, t: u32, p: Vec3, moves: bool, ft: &[[u32; 2]], tt: &[[u32; 2]]) -> Option<usize> {
-        let s = self.next_stamp();
+    /// Every guard (see the module comment) on the live rings `ft` of `f` and `tt` of `t`,
+    /// `f`'s corners marked with `s`.
+    #[allow(clippy::too_many_arguments)]
+    fn allowed(
+        &mut self,
+        f: u32,
+        t: u32,
+        p: Vec3,
+        moves: bool,
+        ft: &[[u32; 2]],
+        tt: &[[u32; 2]],
+        s: u32,
+    ) -> Option<usize> {
         let mark = &mut self.mark;
-        for pair in ft {
-            for &v in pair {
-                mark[v as usize] = s;
-            }
-        }
         let (mut shared, mut common) = (0, 0);
         let mut opp = [u32::MAX; 2];
         let mut nopp = 0;
@@ -171,17 +183,21 @@ impl Work {
         if shared == 0 || common != nopp || ft.len() + tt.len() == 2 * shared {
             return None;
         }
-        // [f, o1, o2] and [t, o1, o2] would become the same triangle.
-        if nopp == 2 {
-            let pair = |&[a, b]: &[u32; 2]| (a == opp[0] && b == opp[1]) || (a == opp[1] && b == opp[0]);
-            if ft.iter().any(pair) && tt.iter().any(pair) {
-                return None;
+        // [f, o1, o2] and [t, o1, o2] would become the same triangle: looked for in `f`'s ring
+        // on the walk the flip check makes anyway (any refusal is a refusal: the order of the
+        // guards changes nothing but the time).
+        let pair = |a: u32, b: u32| nopp == 2 && ((a == opp[0] && b == opp[1]) || (a == opp[1] && b == opp[0]));
+        let mut in_f = false;
+        for &[a, b] in ft {
+            if a != t && b != t {
+                if !self.move_ok(a, b, f, p) {
+                    return None;
+                }
+                in_f |= pair(a, b);
             }
         }
-        for &[a, b] in ft {
-            if a != t && b != t && !self.move_ok(a, b, f, p) {
-                return None;
-            }
+        if in_f && tt.iter().any(|&[a, b]| pair(a, b)) {
+            return None;
         }
         if moves {
             for &[a, b] in tt {
@@ -201,12 +217,18 @@ impl Work {
         let n_new = pa.cross(pb);
         let n_old = (a - o).cross(b - o);
         let nn = n_new.length_squared();
-        let (la, lb, lab) = (pa.length_squared(), pb.length_squared(), (b - a).length_squared());
-        let l = if la > lb { la } else { lb };
-        let longest = if l > lab { l } else { lab };
-        // (Near) zero area: sin of the widest angle under 1e-5 (f32 noise is ~1e-7).
-        if nn.is_nan() || nn <= 1e-10 * longest * longest {
-            return false;
+        let (la, lb) = (pa.length_squared(), pb.length_squared());
+        // (Near) zero area: sin of the widest angle under 1e-5 (f32 noise is ~1e-7). |b − a|²
+        // ≤ 2(la + lb), so above that bound (padded past rounding) the longest edge is not
+        // needed: almost every triangle is decided without it.
+        let bound = 2.001 * (la + lb);
+        if !(nn > 1e-10 * bound * bound) {
+            let lab = (b - a).length_squared();
+            let l = if la > lb { la } else { lb };
+            let longest = if l > lab { l } else { lab };
+            if nn.is_nan() || nn <= 1e-10 * longest * longest {
+                return false;
+            }
         }
         let no = n_old.length_squared();
         if no == 0.0 {

@@ -51,9 +51,25 @@ pub(super) fn face_quadrics(pos: &[Vec3], tris: &[[u32; 3]]) -> Vec<Quadric> {
 }
 
 /// Kinds (see the module comment) of every vertex, and the border penalty planes added to
-/// `quad`: through each border edge, perpendicular to its triangle.
+/// `quad`: through each border edge, perpendicular to its triangle. `region` per slot, `None`
+/// for a mesh of one region (then no region is read).
 #[inline(never)]
 pub(super) fn classify(
+    pos: &[Vec3],
+    tris: &[[u32; 3]],
+    region: Option<&[u32]>,
+    adj: &Adjacency,
+    quad: &mut [Quadric],
+    lock_border: bool,
+) -> Vec<u8> {
+    match region {
+        Some(r) => classify_with::<true>(pos, tris, r, adj, quad, lock_border),
+        None => classify_with::<false>(pos, tris, &[], adj, quad, lock_border),
+    }
+}
+
+#[inline(always)]
+fn classify_with<const REGIONS: bool>(
     pos: &[Vec3],
     tris: &[[u32; 3]],
     region: &[u32],
@@ -64,8 +80,8 @@ pub(super) fn classify(
     let nv = pos.len();
     let mut kind = vec![MANIFOLD; nv];
     // Per neighbour of the vertex at hand (valid where `mark` is that vertex): triangles
-    // shared, the first and the second of them; one record each, so a neighbour costs one
-    // cache line (four arrays were four misses).
+    // shared, the first and the second of them as indices into the vertex's ring; one record
+    // each, so a neighbour costs one cache line (four arrays were four misses).
     #[derive(Clone, Copy)]
     struct Seen {
         mark: u32,
@@ -77,20 +93,25 @@ pub(super) fn classify(
     let mut ring: Vec<u32> = Vec::with_capacity(32);
     for a in 0..nv as u32 {
         ring.clear();
+        let slots = adj.slots(a);
+        let region_of = |k: u32| if REGIONS { region[slots[k as usize] as usize] } else { 0 };
         let mut reg = u32::MAX;
         let mut multi = false;
-        for (&pair, &t) in adj.ring(a).iter().zip(adj.slots(a)) {
-            let r = region[t as usize];
-            multi |= reg != u32::MAX && r != reg;
-            reg = r;
+        for (k, &pair) in adj.ring(a).iter().enumerate() {
+            let k = k as u32;
+            if REGIONS {
+                let r = region_of(k);
+                multi |= reg != u32::MAX && r != reg;
+                reg = r;
+            }
             for v in pair {
                 let s = &mut seen[v as usize];
                 if s.mark != a {
-                    *s = Seen { mark: a, tally: 1, first: t, second: 0 };
+                    *s = Seen { mark: a, tally: 1, first: k, second: 0 };
                     ring.push(v);
                 } else {
                     s.tally += 1;
-                    s.second = t;
+                    s.second = k;
                 }
             }
         }
@@ -100,7 +121,7 @@ pub(super) fn classify(
             let Seen { tally, first, second, .. } = seen[b as usize];
             let border = match tally {
                 1 => true,
-                2 => region[first as usize] != region[second as usize],
+                2 => REGIONS && region_of(first) != region_of(second),
                 _ => {
                     complex = true;
                     false
@@ -110,9 +131,9 @@ pub(super) fn classify(
                 borders += 1;
                 // Each border edge's planes once, from its higher end.
                 if b < a {
-                    border_plane(pos, tris, quad, a, b, first);
+                    border_plane(pos, tris, quad, a, b, slots[first as usize]);
                     if tally == 2 {
-                        border_plane(pos, tris, quad, a, b, second);
+                        border_plane(pos, tris, quad, a, b, slots[second as usize]);
                     }
                 }
             }
@@ -177,19 +198,19 @@ mod tests {
         adj.rebuild(pos.len(), &tris, true);
         let mut quad = face_quadrics(&pos, &tris);
         let one = vec![0; tris.len()];
-        let k = classify(&pos, &tris, &one, &adj, &mut quad, false);
+        let k = classify(&pos, &tris, None, &adj, &mut quad, false);
         // Every grid corner is on two boundary edges: a border vertex that slides.
         assert_eq!(k, vec![BORDER, BORDER, BORDER, BORDER, MANIFOLD, BORDER, BORDER, BORDER, BORDER]);
         assert!(quad[1].eval(Vec3::new(1.0, 0.5, 0.0)) > 0.0, "the penalty plane holds the boundary");
         assert_eq!(quad[4].eval(Vec3::new(1.3, 0.7, 0.0)), 0.0, "inside: only the face planes");
         let mut quad = face_quadrics(&pos, &tris);
-        let locked = classify(&pos, &tris, &one, &adj, &mut quad, true);
+        let locked = classify(&pos, &tris, Some(&one), &adj, &mut quad, true);
         assert_eq!(locked.iter().filter(|&&k| k == LOCKED).count(), 8);
         // The left column of squares another region: the middle column's vertices turn border,
         // the centre included, and where the seam meets the boundary is a corner.
         let halves: Vec<u32> = (0..tris.len()).map(|t| u32::from((t / 2) % 2 == 1)).collect();
         let mut quad = face_quadrics(&pos, &tris);
-        let k = classify(&pos, &tris, &halves, &adj, &mut quad, false);
+        let k = classify(&pos, &tris, Some(&halves), &adj, &mut quad, false);
         assert_eq!((k[1], k[4], k[7]), (LOCKED, BORDER, LOCKED));
         assert_eq!((k[3], k[5]), (BORDER, BORDER));
     }

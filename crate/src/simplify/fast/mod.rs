@@ -63,6 +63,7 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
     let mut curve = ErrorCurve::new(live_in);
     let mut cands: Vec<Candidate> = Vec::new();
     let mut sorted: Vec<Candidate> = Vec::new();
+    let mut hist = Box::new([0u32; candidates::BINS]);
     let (mut max_err, mut collapses) = (0f32, 0usize);
     let span = (live_in - count) as f64;
     let mut first = true;
@@ -76,12 +77,22 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
             w.adj.rebuild(nv, &w.tris, w.regions);
         }
         first = false;
-        candidates::pick(&mut cands, &w.tris, &w.region, &w.kind, &w.adj);
+        candidates::pick_ranked(
+            &mut cands,
+            &mut hist,
+            &w.tris,
+            &w.region,
+            &w.kind,
+            &w.adj,
+            &w.pos,
+            &w.quad,
+            w.attr.as_ref(),
+            &w.own,
+        );
         if cands.is_empty() {
             break stop::GUARDS;
         }
-        candidates::rank(&mut cands, &w.pos, &w.quad, w.attr.as_ref(), &w.own);
-        candidates::sort(&mut sorted, &cands);
+        candidates::sort(&mut sorted, &cands, &mut hist);
         let done = w.perform(&sorted, live - count, &mut max_err, &mut curve);
         if done.collapses == 0 {
             break stop::GUARDS;

@@ -104,10 +104,12 @@ impl Work {
                 reg.push(region[t as usize]);
             }
         }
+        let regions = reg.windows(2).any(|w| w[0] != w[1]);
         let mut adj = Adjacency::default();
+        // With slots: a border edge's plane is its triangle's, as the index buffer has it.
         adj.rebuild(nv, &tris, true);
         let mut quad = face_quadrics(&pos, &tris);
-        let mut kind = classify(&pos, &tris, &reg, &adj, &mut quad, lock_border);
+        let mut kind = classify(&pos, &tris, regions.then_some(&reg[..]), &adj, &mut quad, lock_border);
         for &v in locked {
             kind[new[v as usize] as usize] = super::kinds::LOCKED;
         }
@@ -122,7 +124,7 @@ impl Work {
             kind,
             tris,
             tri_id,
-            regions: reg.windows(2).any(|w| w[0] != w[1]),
+            regions,
             region: reg,
             adj,
             remap: (0..nv as u32).collect(),
@@ -154,12 +156,18 @@ impl Work {
             }
             self.tris[w] = tri;
             self.tri_id[w] = self.tri_id[i];
-            self.region[w] = self.region[i];
+            if self.regions {
+                self.region[w] = self.region[i];
+            }
             w += 1;
         }
         self.tris.truncate(w);
         self.tri_id.truncate(w);
-        self.region.truncate(w);
+        // One region: nothing reads `region` after the first pass (only through slots, which
+        // the later passes' adjacency does not have), so it is left as it was.
+        if self.regions {
+            self.region.truncate(w);
+        }
     }
 
     /// The simplified mesh: live triangles in the input's order, compacted.
@@ -212,7 +220,9 @@ mod tests {
         let b = used_bbox(&m);
         assert_eq!((b.min, b.max), (m.bbox().min, m.bbox().max));
         let part = crate::mesh::Part { name: None, color: None };
-        let lone = Mesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::splat(9.0)], vec![[0, 1, 2]], vec![0], vec![part]).unwrap();
+        let lone =
+            Mesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::splat(9.0)], vec![[0, 1, 2]], vec![0], vec![part])
+                .unwrap();
         assert_eq!(used_bbox(&lone).max, Vec3::new(1.0, 1.0, 0.0), "an unused vertex is not in it");
     }
 
