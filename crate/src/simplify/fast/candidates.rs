@@ -44,10 +44,23 @@ fn border_edge(adj: &Adjacency, region: &[u32], a: u32, b: u32) -> Option<u32> {
     (n == 1 || (n == 2 && mixed)).then_some(n)
 }
 
+/// Where `pick` puts a candidate. A trait, not a closure: its method is inlined at each of
+/// `pick`'s five sites (a closure was not, and cost a call per candidate).
+trait Sink {
+    fn take(&mut self, c: Candidate);
+}
+
+impl Sink for Vec<Candidate> {
+    #[inline(always)]
+    fn take(&mut self, c: Candidate) {
+        self.push(c);
+    }
+}
+
 /// Every edge the kinds let collapse, once: an interior edge (two triangles) from the
 /// direction with the lower vertex first; a border edge of one triangle as it comes.
 #[inline(always)]
-fn pick(tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency, mut emit: impl FnMut(Candidate)) {
+fn pick(tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency, sink: &mut impl Sink) {
     for tri in tris {
         let k = tri.map(|v| kind[v as usize]);
         if k == [MANIFOLD; 3] {
@@ -55,7 +68,7 @@ fn pick(tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency, mut emi
             for e in 0..3 {
                 let (a, b) = (tri[e], tri[(e + 1) % 3]);
                 if a < b {
-                    emit(Candidate { from: a, to: b, err: 0.0, way: Way::Placed });
+                    sink.take(Candidate { from: a, to: b, err: 0.0, way: Way::Placed });
                 }
             }
             continue;
@@ -76,7 +89,7 @@ fn pick(tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency, mut emi
                     (MANIFOLD, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
                     _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
                 };
-                emit(c);
+                sink.take(c);
                 continue;
             }
             // Border or locked ends: only along a border edge.
@@ -90,7 +103,7 @@ fn pick(tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency, mut emi
                 (BORDER, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
                 _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
             };
-            emit(c);
+            sink.take(c);
         }
     }
 }
@@ -141,6 +154,24 @@ pub(super) fn pick_ranked(
 
 type PickInput<'a> = (&'a [[u32; 3]], &'a [u32], &'a [u8], &'a Adjacency, &'a [Vec3], &'a [[f32; 2]]);
 
+/// `pick`'s candidates ranked, counted into `hist` and kept in `out`.
+struct Ranker<'a, F> {
+    out: &'a mut Vec<Candidate>,
+    hist: &'a mut [u32; BINS],
+    pos: &'a [Vec3],
+    own: &'a [[f32; 2]],
+    at: F,
+}
+
+impl<F: Fn(usize, Vec3) -> f32> Sink for Ranker<'_, F> {
+    #[inline(always)]
+    fn take(&mut self, c: Candidate) {
+        let c = ranked(c, self.pos, self.own, &self.at);
+        self.hist[key(&c)] += 1;
+        self.out.push(c);
+    }
+}
+
 #[inline(always)]
 fn pick_ranked_with(
     out: &mut Vec<Candidate>,
@@ -148,11 +179,7 @@ fn pick_ranked_with(
     (tris, region, kind, adj, pos, own): PickInput,
     at: impl Fn(usize, Vec3) -> f32,
 ) {
-    pick(tris, region, kind, adj, |c| {
-        let c = ranked(c, pos, own, &at);
-        hist[key(&c)] += 1;
-        out.push(c);
-    });
+    pick(tris, region, kind, adj, &mut Ranker { out, hist, pos, own, at });
 }
 
 /// `v`'s own error at its position over its weight, and the inverse of its weight (0 without
@@ -262,7 +289,7 @@ mod tests {
         adj.rebuild(5, &tris, true);
         let kind = vec![BORDER, BORDER, BORDER, BORDER, MANIFOLD];
         let mut out = Vec::new();
-        pick(&tris, &region, &kind, &adj, |c| out.push(c));
+        pick(&tris, &region, &kind, &adj, &mut out);
         // Four boundary edges (either way) and four spokes (the centre goes onto a corner).
         assert_eq!(out.len(), 8);
         assert_eq!(out.iter().filter(|c| c.way == Way::Either).count(), 4);

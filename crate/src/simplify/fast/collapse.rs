@@ -188,9 +188,11 @@ impl Work {
         // guards changes nothing but the time).
         let pair = |a: u32, b: u32| nopp == 2 && ((a == opp[0] && b == opp[1]) || (a == opp[1] && b == opp[0]));
         let mut in_f = false;
+        let (pos, cos) = (&self.pos[..], self.cos_limit);
+        let of = pos[f as usize];
         for &[a, b] in ft {
             if a != t && b != t {
-                if !self.move_ok(a, b, f, p) {
+                if !move_ok(pos[a as usize], pos[b as usize], of, p, cos) {
                     return None;
                 }
                 in_f |= pair(a, b);
@@ -200,46 +202,49 @@ impl Work {
             return None;
         }
         if moves {
+            let ot = pos[t as usize];
             for &[a, b] in tt {
-                if a != f && b != f && !self.move_ok(a, b, t, p) {
+                if a != f && b != f && !move_ok(pos[a as usize], pos[b as usize], ot, p, cos) {
                     return None;
                 }
             }
         }
         Some(shared)
     }
+}
 
-    /// May triangle `[v, a, b]` have its corner `v` moved to `p`?
-    #[inline]
-    fn move_ok(&self, a: u32, b: u32, v: u32, p: Vec3) -> bool {
-        let (a, b, o) = (self.pos[a as usize], self.pos[b as usize], self.pos[v as usize]);
-        let (pa, pb) = (a - p, b - p);
-        let n_new = pa.cross(pb);
-        let n_old = (a - o).cross(b - o);
-        let nn = n_new.length_squared();
-        let (la, lb) = (pa.length_squared(), pb.length_squared());
-        // (Near) zero area: sin of the widest angle under 1e-5 (f32 noise is ~1e-7). |b − a|²
-        // ≤ 2(la + lb), so above that bound (padded past rounding) the longest edge is not
-        // needed: almost every triangle is decided without it.
-        let bound = 2.001 * (la + lb);
-        if !(nn > 1e-10 * bound * bound) {
-            let lab = (b - a).length_squared();
-            let l = if la > lb { la } else { lb };
-            let longest = if l > lab { l } else { lab };
-            if nn.is_nan() || nn <= 1e-10 * longest * longest {
-                return false;
-            }
+/// May triangle `[o, a, b]` have its corner at `o` moved to `p`, `cos_limit` the cos of the
+/// largest turn its normal may take? (Inlined into the ring walks, the moving corner loaded
+/// once per walk: as a method it was a call of 117 instructions, 311k of them on
+/// armadillo-100k → 10%.)
+#[inline(always)]
+fn move_ok(a: Vec3, b: Vec3, o: Vec3, p: Vec3, cos_limit: f32) -> bool {
+    let (pa, pb) = (a - p, b - p);
+    let n_new = pa.cross(pb);
+    let n_old = (a - o).cross(b - o);
+    let nn = n_new.length_squared();
+    let (la, lb) = (pa.length_squared(), pb.length_squared());
+    // (Near) zero area: sin of the widest angle under 1e-5 (f32 noise is ~1e-7). |b − a|²
+    // ≤ 2(la + lb), so above that bound (padded past rounding) the longest edge is not
+    // needed: almost every triangle is decided without it.
+    let bound = 2.001 * (la + lb);
+    if !(nn > 1e-10 * bound * bound) {
+        let lab = (b - a).length_squared();
+        let l = if la > lb { la } else { lb };
+        let longest = if l > lab { l } else { lab };
+        if nn.is_nan() || nn <= 1e-10 * longest * longest {
+            return false;
         }
-        let no = n_old.length_squared();
-        if no == 0.0 {
-            return true;
-        }
-        let d = n_old.dot(n_new);
-        let c2 = self.cos_limit * self.cos_limit * no * nn;
-        if self.cos_limit >= 0.0 {
-            d >= 0.0 && d * d >= c2
-        } else {
-            d >= 0.0 || d * d <= c2
-        }
+    }
+    let no = n_old.length_squared();
+    if no == 0.0 {
+        return true;
+    }
+    let d = n_old.dot(n_new);
+    let c2 = cos_limit * cos_limit * no * nn;
+    if cos_limit >= 0.0 {
+        d >= 0.0 && d * d >= c2
+    } else {
+        d >= 0.0 || d * d <= c2
     }
 }
