@@ -72,16 +72,33 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
   ];
   /** Fields the user has typed in since they last showed the model's value. */
   const typed = new Set<HTMLInputElement>();
+  /** Focused fields a refresh did not rewrite: they show the model's value when left, unless
+   * typed in meanwhile. */
+  const stale = new Set<HTMLInputElement>();
 
   let refreshSeq = 0;
-  const refresh = async () => {
+  /** `all`: every field not typed in shows the model's value, the focused one too (another
+   * model selected, an undo or redo). */
+  const refresh = async (all = false) => {
     const m = app.scene.selected;
     root.hidden = !m;
     if (!m) return;
     heading.textContent = `Placement — ${m.name}`;
     heading.title = `The placement of ${m.name} in the scene`;
-    // A field the user is typing in keeps what they typed.
-    for (const f of fields) if (!typed.has(f.input)) f.input.value = fmt(f.get(m.placement));
+    // A field the user is typing in keeps what they typed. So does the focused one: writing its
+    // value drops the selection the user (or a test's fill) made to type over, and the next
+    // key lands after the old value — "1.67796" and a typed "0" gave 1.677960, and the car
+    // stayed at x 1.67796 (collide.spec, when an earlier field's edit landed between the
+    // select and the typing).
+    for (const f of fields) {
+      if (typed.has(f.input)) continue;
+      if (!all && document.activeElement === f.input) {
+        stale.add(f.input);
+        continue;
+      }
+      stale.delete(f.input);
+      f.input.value = fmt(f.get(m.placement));
+    }
     upY.checked = m.up === 'y';
     upZ.checked = m.up === 'z';
     const seq = ++refreshSeq;
@@ -102,7 +119,14 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
   // Only the field that changed moves the model: the others keep the exact values, not the six
   // digits they show.
   for (const f of fields) {
-    f.input.addEventListener('input', () => typed.add(f.input));
+    f.input.addEventListener('input', () => {
+      typed.add(f.input);
+      stale.delete(f.input);
+    });
+    f.input.addEventListener('blur', () => {
+      const m = app.scene.selected;
+      if (stale.delete(f.input) && m && !typed.has(f.input)) f.input.value = fmt(f.get(m.placement));
+    });
     f.input.addEventListener('change', () => {
       typed.delete(f.input);
       const m = app.scene.selected;
@@ -133,7 +157,7 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
   app.history.subscribe((step) => {
     if (step !== 'undo' && step !== 'redo') return;
     typed.clear();
-    void refresh();
+    void refresh(true);
   });
   apply.addEventListener('click', () => {
     const m = app.scene.selected;
@@ -159,7 +183,7 @@ export function setupTransformPanel(root: HTMLElement, app: App): void {
   }
   app.scene.subscribe((e) => {
     if (e.kind === 'selected') typed.clear();
-    if (e.kind === 'selected' || e.kind === 'removed' || (e.kind === 'changed' && e.id === app.scene.selected?.id)) void refresh();
+    if (e.kind === 'selected' || e.kind === 'removed' || (e.kind === 'changed' && e.id === app.scene.selected?.id)) void refresh(e.kind === 'selected');
   });
   void refresh();
 }
