@@ -17,8 +17,13 @@
 //!   not dragged into a half it merely boxes. A triangle touching the cut plane goes into both.
 //!   If rounding ever loses a triangle from both halves, it is kept in the half holding the
 //!   centre of its part in the node, so every triangle of a node is in at least one child.
-//! - **Storage.** Triangle lists of all nodes are one index array plus one offset per node
-//!   (`items[offsets[i]..offsets[i + 1]]`), built level by level in node order.
+//! - **Storage.** The triangle lists of a level's nodes are one index array of exactly that
+//!   level's length, plus one offset per node counted over all levels (node `i` of level `l`
+//!   holds `items[l][offsets[i] - offsets[first of l]..offsets[i + 1] - …]`), built level by
+//!   level in node order. One array for all levels, grown as the levels came, was reallocated
+//!   to twice its size when the guess was short: on the threaded core that request sometimes
+//!   found no free run and grew the WASM memory by 2 pages after cycle 1 (issue 16,
+//!   `tests/memory.spec.ts`).
 //!
 //! **Default for the app: [`Fit::Shrunk`] with [`Split::Varying`].** The shrunk boxes are what
 //! a bounding-volume hierarchy is for: they hug the surface, so the coverage falls level by level
@@ -75,7 +80,8 @@ pub struct LevelTree {
     /// Per internal node: the cut axis (0, 1, 2) and plane; axis 3 for an empty node.
     cuts: Vec<(u8, f32)>,
     offsets: Vec<u32>,
-    items: Vec<u32>,
+    /// Per level, its nodes' triangles.
+    items: Vec<Box<[u32]>>,
 }
 
 /// Number of nodes of a tree with `levels` levels below the root.
@@ -117,52 +123,58 @@ impl LevelTree {
         let mut boxes = vec![Aabb::EMPTY; n];
         let mut cuts = vec![(3u8, 0f32); n - (1usize << levels)];
         let mut offsets = Vec::with_capacity(n + 1);
-        let mut items: Vec<u32> = Vec::with_capacity(nt * (levels as usize + 1) * 5 / 4);
+        let mut items: Vec<Box<[u32]>> = Vec::with_capacity(levels as usize + 1);
         boxes[0] = if nt == 0 { Aabb::EMPTY } else { mesh.bbox() };
         offsets.push(0u32);
-        // The parts of the current level's entries, in entry order, and the next level's.
-        let mut parts: Vec<Aabb> = Vec::new();
+        // The current level's entries (triangle, box of its part in the node) in node order,
+        // and the next level's.
+        let mut entries: Vec<(u32, Aabb)> = Vec::new();
         if !boxes[0].is_empty() {
-            items.extend(0..nt as u32);
-            parts.extend((0..nt).map(|t| Aabb::of_points(mesh.corners(t))));
+            entries.extend((0..nt).map(|t| (t as u32, Aabb::of_points(mesh.corners(t)))));
         }
-        offsets.push(items.len() as u32);
-        let mut next_parts: Vec<Aabb> = Vec::with_capacity(parts.len() * 5 / 4);
+        items.push(entries.iter().map(|e| e.0).collect());
+        let mut held = entries.len();
+        offsets.push(held as u32);
+        let mut next: Vec<(u32, Aabb)> = Vec::new();
         let total = (nt.max(1) * levels.max(1) as usize) as f64;
         let mut done = 0usize;
         let mut next_report = 0usize;
         progress.report(ProgressStage::BoxLevels, 0.0)?;
         let mut sides: [Vec<(u32, Aabb)>; 2] = [Vec::new(), Vec::new()];
         for level in 0..levels {
-            next_parts.clear();
             let first = offsets[level_range(level).start] as usize;
+            let node = |i: usize| offsets[i] as usize - first..offsets[i + 1] as usize - first;
+            // The cuts first: an entry whose part touches its node's cut may go to both halves,
+            // every other one goes to one, so the next level's entries are sized from them.
+            let mut touching = 0;
+            for i in level_range(level) {
+                let (parent, r) = (boxes[i], node(i));
+                if parent.is_empty() || r.is_empty() {
+                    continue;
+                }
+                let axis = match split {
+                    Split::Varying => parent.longest_axis(),
+                    Split::Fixed => (level % 3) as usize,
+                };
+                let (lo, hi) = (parent.min[axis], parent.max[axis]);
+                let cut = ((((lo as f64) + (hi as f64)) * 0.5) as f32).clamp(lo, hi);
+                cuts[i] = (axis as u8, cut);
+                touching += entries[r].iter().filter(|(_, p)| p.min[axis] <= cut && p.max[axis] >= cut).count();
+            }
+            next.clear();
+            next.reserve_exact(entries.len() + touching);
             for i in level_range(level) {
                 let parent = boxes[i];
-                let (start, end) = (offsets[i] as usize, offsets[i + 1] as usize);
+                let (start, end) = (offsets[i] as usize - first, offsets[i + 1] as usize - first);
                 sides[0].clear();
                 sides[1].clear();
                 let mut halves = [Aabb::EMPTY; 2];
-                if !parent.is_empty() && start < end {
-                    let axis = match split {
-                        Split::Varying => parent.longest_axis(),
-                        Split::Fixed => (level % 3) as usize,
-                    };
-                    let (lo, hi) = (parent.min[axis], parent.max[axis]);
-                    let cut = ((((lo as f64) + (hi as f64)) * 0.5) as f32).clamp(lo, hi);
-                    cuts[i] = (axis as u8, cut);
+                if let Some((axis, cut)) = cuts.get(i).filter(|c| c.0 < 3).map(|&(a, c)| (a as usize, c)) {
                     let (mut a, mut b) = (parent, parent);
                     a.max[axis] = cut;
                     b.min[axis] = cut;
                     halves = [a, b];
-                    split_entries(
-                        mesh,
-                        &items[start..end],
-                        &parts[start - first..end - first],
-                        axis,
-                        cut,
-                        &halves,
-                        &mut sides,
-                    );
+                    split_entries(mesh, &entries[start..end], axis, cut, &halves, &mut sides);
                     done += end - start;
                     if done >= next_report {
                         progress.report(ProgressStage::BoxLevels, done as f64 / total)?;
@@ -185,15 +197,15 @@ impl LevelTree {
                             }
                         }
                     };
-                    items.extend(list.iter().map(|e| e.0));
-                    next_parts.extend(list.iter().map(|e| e.1));
-                    offsets.push(items.len() as u32);
+                    next.extend_from_slice(list);
+                    offsets.push((held + next.len()) as u32);
                 }
             }
-            std::mem::swap(&mut parts, &mut next_parts);
+            items.push(next.iter().map(|e| e.0).collect());
+            held += next.len();
+            std::mem::swap(&mut entries, &mut next);
         }
         progress.report(ProgressStage::BoxLevels, 1.0)?;
-        items.shrink_to_fit();
         Ok(LevelTree { levels, split, fit, boxes, cuts, offsets, items })
     }
 
@@ -205,7 +217,8 @@ impl LevelTree {
     pub fn heap_bytes(&self) -> usize {
         self.boxes.capacity() * std::mem::size_of::<Aabb>()
             + self.cuts.capacity() * std::mem::size_of::<(u8, f32)>()
-            + (self.offsets.capacity() + self.items.capacity()) * 4
+            + self.items.capacity() * std::mem::size_of::<Box<[u32]>>()
+            + (self.offsets.capacity() + self.items.iter().map(|l| l.len()).sum::<usize>()) * 4
     }
 
     pub fn split(&self) -> Split {
@@ -228,7 +241,9 @@ impl LevelTree {
 
     /// The triangles node `i` holds (a triangle straddling a cut is in both children).
     pub fn node_triangles(&self, i: usize) -> &[u32] {
-        &self.items[self.offsets[i] as usize..self.offsets[i + 1] as usize]
+        let level = (i + 1).ilog2();
+        let first = self.offsets[level_range(level).start] as usize;
+        &self.items[level as usize][self.offsets[i] as usize - first..self.offsets[i + 1] as usize - first]
     }
 
     /// The plane node `i` was cut by: (axis 0/1/2, coordinate); `None` for a leaf or an empty node.
@@ -269,15 +284,15 @@ impl LevelTree {
 /// from both halves is kept in the half holding its part's centre.
 fn split_entries(
     mesh: &Mesh,
-    items: &[u32],
-    parts: &[Aabb],
+    entries: &[(u32, Aabb)],
     axis: usize,
     cut: f32,
     halves: &[Aabb; 2],
     sides: &mut [Vec<(u32, Aabb)>; 2],
 ) {
     let regions = halves.map(to_d);
-    for (&t, part) in items.iter().zip(parts) {
+    for (t, part) in entries {
+        let t = *t;
         if part.max[axis] < cut {
             sides[0].push((t, *part));
             continue;
@@ -470,6 +485,27 @@ mod tests {
             assert!(t.level_boxes(12).all(|(_, b)| b.min.is_finite() && b.max.is_finite()));
             assert!(t.level_boxes(12).count() > 0);
         }
+    }
+
+    #[test]
+    fn each_node_lists_its_parents_triangles_that_reach_it_and_levels_are_stored_exactly() {
+        let t = LevelTree::build(&cube(), 5, Split::Varying, Fit::Shrunk).unwrap();
+        assert_eq!(t.node_triangles(0), (0..12).collect::<Vec<u32>>());
+        let mut listed = 12;
+        for i in 1..t.node_count() {
+            let (own, parent) = (t.node_triangles(i), t.node_triangles((i - 1) / 2));
+            assert!(own.iter().all(|x| parent.contains(x)), "{i}");
+            assert!(own.windows(2).all(|w| w[0] < w[1]), "{i}");
+            listed += own.len();
+        }
+        for i in 0..t.node_count() - t.leaves().len() {
+            let kids = [t.node_triangles(2 * i + 1), t.node_triangles(2 * i + 2)].concat();
+            assert!(t.node_triangles(i).iter().all(|x| kids.contains(x)), "{i}");
+        }
+        // The lists and nothing more: no level's array is larger than its entries.
+        let n = t.node_count();
+        let fixed = n * std::mem::size_of::<Aabb>() + (n - t.leaves().len()) * 8 + 6 * std::mem::size_of::<Box<[u32]>>();
+        assert_eq!(t.heap_bytes(), fixed + (n + 1 + listed) * 4);
     }
 
     #[test]

@@ -410,6 +410,140 @@ mod tests {
         }
     }
 
+    /// The box [0, size] as one closed part (a cube scaled per axis).
+    fn boxed(size: Vec3) -> Mesh {
+        let c = cube(1.0);
+        crate::testing::single_part(c.positions().iter().map(|p| *p * size).collect(), c.triangles().to_vec())
+    }
+
+    /// `a` as part 0 and `b` as part 1 of one mesh.
+    fn two_parts(a: &Mesh, b: &Mesh) -> Mesh {
+        let mut p = a.positions().to_vec();
+        p.extend_from_slice(b.positions());
+        let n = a.positions().len() as u32;
+        let mut t = a.triangles().to_vec();
+        t.extend(b.triangles().iter().map(|f| f.map(|v| v + n)));
+        let parts = [vec![0; a.triangles().len()], vec![1; b.triangles().len()]].concat();
+        Mesh::new(p, t, parts, vec![Part { name: None, color: None }; 2]).unwrap()
+    }
+
+    /// Lines that cross nothing: the grid's bookkeeping without the queries' cost.
+    struct NoCrossings;
+    impl LineQuery for NoCrossings {
+        fn line_crossings(&self, _: &Mesh, _: DVec3, _: DVec3, _: &mut Vec<(f64, u32)>) {}
+    }
+
+    fn error_text(r: Result<SampledVolume>) -> String {
+        match r {
+            Err(Error::InvalidArgument(s)) => s,
+            other => panic!("expected an invalid argument, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn rows_run_along_the_longest_side_whichever_axis_it_is() {
+        // Boxes with x, y, z longest: the rows run along it, one per cell of the other two.
+        for (size, axis) in [(Vec3::new(8.0, 2.0, 4.0), 0), (Vec3::new(2.0, 8.0, 4.0), 1), (Vec3::new(2.0, 4.0, 8.0), 2)] {
+            let m = boxed(size);
+            let bvh = Bvh::build(&m);
+            let counter = Counting(&bvh, AtomicU64::new(0));
+            let v = sampled_volume(&m, &counter, 1.0, &mut Progress::none()).unwrap();
+            assert_eq!(v.grid, [size.x as u32, size.y as u32, size.z as u32], "{size}");
+            assert_eq!(v.row_axis, axis, "{size}");
+            assert_eq!((v.rows, v.points, v.points_inside), (8, 64, 64), "{size}");
+            assert_eq!(counter.1.load(Ordering::Relaxed), 8, "{size}");
+            assert_eq!((v.volume, v.union_volume, v.odd_rows), (64.0, 64.0, 0), "{size}");
+        }
+    }
+
+    #[test]
+    fn rows_up_to_the_limit_are_sampled_and_one_more_is_refused() {
+        // 2048 × 2048 rows is the limit itself; 2049 × 2049 is refused with the step that fits.
+        let m = cube(2048.0);
+        let v = sampled_volume(&m, &NoCrossings, 1.0, &mut Progress::none()).unwrap();
+        assert_eq!((v.rows, v.line_queries, v.points_inside), (MAX_ROWS, MAX_ROWS, 0));
+        let e = error_text(sampled_volume(&m, &NoCrossings, 2048.0 / 2048.5, &mut Progress::none()));
+        assert!(e.contains("gives 4198401 rows") && e.contains("use a step of at least 1.000e0"), "{e}");
+    }
+
+    #[test]
+    fn the_errors_say_what_is_wrong_with_the_step() {
+        let m = cube(1.0);
+        let bvh = Bvh::build(&m);
+        for h in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let e = error_text(sampled_volume(&m, &bvh, h, &mut Progress::none()));
+            assert!(e.contains("expected a positive number"), "{h}: {e}");
+        }
+        // Over 1e9 cells along an axis: refused before any row is counted.
+        let e = error_text(sampled_volume(&m, &NoCrossings, 1e-10, &mut Progress::none()));
+        assert!(e.contains("too fine for a model of size 1.000e0"), "{e}");
+    }
+
+    #[test]
+    fn no_triangles_sample_nothing_and_say_why() {
+        let m = Mesh::new(vec![], vec![], vec![], vec![]).unwrap();
+        let v = sampled_volume(&m, &Bvh::build(&m), 1.0, &mut Progress::none()).unwrap();
+        assert_eq!((v.grid, v.rows, v.points, v.volume), ([0; 3], 0, 0, 0.0));
+        assert!(!v.parity_valid);
+        assert!(v.warning.unwrap().contains("no triangles"));
+    }
+
+    #[test]
+    fn progress_rises_from_0_to_1_wave_by_wave() {
+        // 100 planes in pieces of 4, 16 pieces a wave: two waves, at 64 and 100 planes.
+        let m = cube(1.0);
+        let bvh = Bvh::build(&m);
+        let mut seen = Vec::new();
+        {
+            let mut f = |stage: ProgressStage, x: f64| {
+                seen.push((stage, x));
+                true
+            };
+            sampled_volume(&m, &bvh, 0.01, &mut Progress::new(&mut f)).unwrap();
+        }
+        assert!(seen.iter().all(|&(s, _)| s == ProgressStage::SampledVolume));
+        let xs: Vec<f64> = seen.iter().map(|&(_, x)| x).collect();
+        assert_eq!(xs, [0.0, 0.64, 1.0, 1.0]);
+    }
+
+    #[test]
+    fn overlapping_parts_at_a_fine_step() {
+        // Cubes of side 4 at x 0 and x 2, step 0.5: Σ parts 2 × 64, union 6 × 4 × 4.
+        let m = two_parts(&cube(4.0), &crate::testing::cube(4.0, Vec3::new(2.0, 0.0, 0.0)));
+        let v = sampled_volume(&m, &Bvh::build(&m), 0.5, &mut Progress::none()).unwrap();
+        assert!(v.per_part);
+        assert_eq!((v.points_inside, v.union_points_inside), (1024, 768));
+        assert_eq!((v.volume, v.union_volume), (128.0, 96.0));
+    }
+
+    #[test]
+    fn an_open_part_makes_parity_whole_surface() {
+        // Two parts, the second with a face missing: per-part parity would count its open
+        // rows, so parity is over the whole surface.
+        let b = crate::testing::cube(1.0, Vec3::new(3.0, 0.0, 0.0));
+        let open = crate::testing::single_part(b.positions().to_vec(), b.triangles()[..10].to_vec());
+        let m = two_parts(&cube(1.0), &open);
+        assert!(!parts_are_closed(&m));
+        assert!(!sampled_volume(&m, &Bvh::build(&m), 0.5, &mut Progress::none()).unwrap().per_part);
+    }
+
+    #[test]
+    fn an_open_row_counts_to_the_end_of_the_row() {
+        // The unit cube without its x = 1 face: every row along x crosses only x = 0, so each
+        // of its 10 points counts as inside, none past the grid's end.
+        let c = cube(1.0);
+        let m = crate::testing::single_part(c.positions().to_vec(), c.triangles()[..10].to_vec());
+        let v = sampled_volume(&m, &Bvh::build(&m), 0.1, &mut Progress::none()).unwrap();
+        assert_eq!((v.rows, v.odd_rows, v.points, v.points_inside), (100, 100, 1000, 1000));
+    }
+
+    #[test]
+    fn default_steps_divide_the_longest_side() {
+        assert_eq!(default_steps(&boxed(Vec3::new(2.0, 8.0, 4.0))), [0.5, 0.25, 0.125, 0.0625, 0.03125]);
+        let series = convergence(&cube(1.0), &Bvh::build(&cube(1.0)), &[0.4, 0.3], &mut Progress::none()).unwrap();
+        assert_eq!(series.iter().map(|s| s.points_inside).collect::<Vec<_>>(), [27, 64]);
+    }
+
     #[test]
     fn cancel_stops() {
         let m = cube(1.0);
