@@ -19,8 +19,8 @@ fn printed(got: f64, want: f64, unit: f64) -> bool {
     (got - want).abs() <= 0.5 * unit + 1e-12
 }
 
-/// "armadillo | 10% | … | max 0.570 | mean 0.077" (0.082 before the fit to the input,
-/// `simplify/relax.rs`; two-sided distance, % of the diagonal, with
+/// "armadillo | 10% | … | max 0.570 | mean 0.072" (0.082 before the fit to the input,
+/// `simplify/relax.rs`, 0.077 with its 30° smooth-ring limit; two-sided distance, % of the diagonal, with
 /// the 25,000 samples the simplify report uses for this model). Within 5%: the sampling is
 /// seeded, so only a change to the simplifier moves these.
 #[test]
@@ -33,7 +33,7 @@ fn qem_error_on_the_armadillo_at_10_percent_is_the_readme_figure() {
     let (max, mean) = (100.0 * d.max, 100.0 * d.mean);
     eprintln!("armadillo qem 10%: max {max:.4}% mean {mean:.4}%");
     assert!((max / 0.570 - 1.0).abs() < 0.05, "max {max:.4}% of the diagonal, README 0.570%");
-    assert!((mean / 0.077 - 1.0).abs() < 0.05, "mean {mean:.4}% of the diagonal, README 0.077%");
+    assert!((mean / 0.072 - 1.0).abs() < 0.05, "mean {mean:.4}% of the diagonal, README 0.072%");
 }
 
 /// "armadillo exact sphere r 0.903002, Ritter 0.914394 (+1.26%); car 36.1973 vs 36.2018".
