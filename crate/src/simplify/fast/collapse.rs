@@ -228,7 +228,10 @@ fn move_ok(a: Vec3, b: Vec3, o: Vec3, p: Vec3, cos_limit: f32) -> bool {
     // ≤ 2(la + lb), so above that bound (padded past rounding) the longest edge is not
     // needed: almost every triangle is decided without it.
     let bound = 2.001 * (la + lb);
-    if !(nn > 1e-10 * bound * bound) {
+    // Negated on purpose: a NaN (either side) must take the slow path, which refuses it.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    let undecided = !(nn > 1e-10 * bound * bound);
+    if undecided {
         let lab = (b - a).length_squared();
         let l = if la > lb { la } else { lb };
         let longest = if l > lab { l } else { lab };
