@@ -84,16 +84,14 @@ function steps() {
   const m = window.benchMarks;
   const s = m.stages;
   const at = (stage, fallback) => s[stage] ?? fallback;
-  // A picked file is read in the worker, which says when it has the bytes (`reading`).
-  const read = m.ends.reading ?? m.callStart;
-  const parsing = at('parsing', read);
+  const parsing = at('parsing', m.callStart);
   const indexing = at('indexing', m.callEnd);
   const measuring = at('measuring', indexing);
   const measured = m.ends.measuring ?? measuring;
   // A stage ends with its `fraction 1` message (always posted); the draw buffers follow.
   return {
-    read: read - m.pick,
-    in: parsing - read,
+    read: m.callStart - m.pick,
+    in: parsing - m.callStart,
     parse: indexing - parsing,
     mesh: measuring - indexing,
     stats: measured - measuring,
@@ -164,7 +162,7 @@ try {
     for (const core of ['plain', 'threads']) rows.push({ triangles, mb: text.length / 1e6, core: `${core} (${threadCount[core]})`, ...best[core] });
   }
   console.log('\nwhere the time goes (ms, each step the best of its rounds, so the steps need not add up to the best sum):');
-  console.log('read = the picked file read, in the worker (autosave keeps the worker\'s copy after the card); in = into WASM memory, text check and face count;');
+  console.log('read = File read (autosave reads it again after the card); in = to the worker, into WASM memory, text check and face count;');
   console.log('parse = parse and weld (one pass); mesh = the Mesh built; stats = topology and stats; out = draw buffers and the transfer back;');
   console.log('page = three.js geometry and the card; sum = pick → card in the page; before / after = the driver (file chooser, its poll)');
   console.log('triangles     MB  core            read     in  parse   mesh  stats    out   page    sum | before  after driver  drawn  B/tri');

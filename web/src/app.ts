@@ -95,33 +95,28 @@ export class App {
       this.panel.showError(materials.map((m) => m.name).join(', '), 'a material library, buffer or image alone shows nothing: open it together with its model');
     }
     for (const [i, f] of models.entries()) {
-      await this.load(f.name, f, i === 0 ? materials : []);
+      await this.load(f.name, () => f.arrayBuffer(), i === 0 ? materials : []);
     }
   }
 
-  /** Loads one model from `source` (a picked file, which the worker reads, or a function
-   * reading its bytes); a failure leaves an error card and every other model as it was; a
+  /** Loads one OBJ; a failure leaves an error card and every other model as it was; a
    * cancelled load leaves nothing at all. Loading is not an undo step. */
-  async load(fileName: string, source: Blob | (() => Promise<ArrayBuffer>), materials: NamedBytes[] = [], placement?: Placement): Promise<number | null> {
+  async load(fileName: string, read: () => Promise<ArrayBuffer>, materials: NamedBytes[] = [], placement?: Placement): Promise<number | null> {
     const abort = new AbortController();
     const card = this.panel.addPending(fileName, this.core.canCancel ? () => abort.abort() : null);
-    const read = source instanceof Blob ? () => source.arrayBuffer() : source;
     try {
-      const bytes = source instanceof Blob ? source : await read();
+      const bytes = await read();
       this.store.stageLibraries(materials);
       const id = await this.editor.load(fileName, bytes, materials, { onProgress: (s, f) => card.progress(s, f), signal: abort.signal }, placement);
       card.element.remove();
       this.viewer.frameAll();
-      // For autosave, the worker's copy of the bytes it loaded (the file is read once), kept
-      // once the card is drawn: off the pick's critical path. (A hidden page draws no frames:
-      // then after a moment.) The file is read again only when the worker no longer has them
-      // (it died, or the model went first).
-      const copy = this.core.call('fileBytes', { id }).then((b) => b ?? read(), read);
+      // For autosave, read again once the card is drawn: off the pick's critical path. (A
+      // hidden page draws no frames: then after a moment.)
       const drawn = new Promise<void>((resolve) => {
         requestAnimationFrame(() => setTimeout(resolve, 0));
         setTimeout(resolve, 250);
       });
-      this.store.keepFile(id, drawn.then(() => copy));
+      this.store.keepFile(id, drawn.then(read));
       return id;
     } catch (err) {
       if (err instanceof CoreError && err.cancelled) card.element.remove();

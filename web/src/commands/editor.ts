@@ -34,13 +34,13 @@ export class SceneEditor {
   }
 
   /** Opens one file as a new model: the core names it and, without `placement`, stands it
-   * right of the others. `bytes` may be the file itself (the worker reads it). */
-  async load(name: string, bytes: ArrayBuffer | Blob, materials: NamedBytes[], options: CallOptions, placement?: Placement): Promise<number> {
+   * right of the others. */
+  async load(name: string, bytes: ArrayBuffer, materials: NamedBytes[], options: CallOptions, placement?: Placement): Promise<number> {
     const color = paletteColor(this.colours++);
     const { info, buffers } = await this.core.call(
       'load',
       { name, bytes, materials, color, ...(placement ? { placement } : {}) },
-      { ...options, transfer: [...(bytes instanceof ArrayBuffer ? [bytes] : []), ...materials.map((m) => m.bytes)] },
+      { ...options, transfer: [bytes, ...materials.map((m) => m.bytes)] },
     );
     this.objects.prepare(info.id, buffers, info.stats, info.placement, info.color);
     this.scene.apply(info);

@@ -3,9 +3,9 @@
 // IndexedDB. Nothing here is ever sent anywhere; it stays in this origin's storage until
 // "Clear saved scene".
 //
-// A loaded file's bytes come back from the worker once its card is drawn (the file is read
-// once, by the load) and are written under a key of their own, tied to the load's id; material
-// libraries are copied before they go to the worker. The recipe comes from the core with every reply that changed it; the record
+// Bytes are copied when a file is opened, before they are transferred to the worker, and
+// written under a key of their own; a load that succeeds ties its id to that
+// key (`commit`). The recipe comes from the core with every reply that changed it; the record
 // (`meta`) is rewritten a moment after the last change, so a drag writes once. Bytes no record
 // names are deleted at the next boot, not at once: a worker that dies after "Clear saved scene"
 // still finds them.
@@ -77,7 +77,7 @@ export class SceneStore {
   private keys = 0;
   private timer: ReturnType<typeof setTimeout> | null = null;
   private writes: Promise<void> = Promise.resolve();
-  /** Bytes asked for by `keepFile` and not yet kept. */
+  /** Files read again for `keepFile` and not yet kept. */
   private reading: Promise<void> = Promise.resolve();
   /** After "Clear saved scene": nothing is written until the page is loaded again. */
   private paused = false;
@@ -94,9 +94,9 @@ export class SceneStore {
     }
   }
 
-  /** Keeps the bytes of loaded file `id` once `read` gives them: the app asks the worker for
-   * its copy after the card is shown (the bytes the load used went to the worker), so neither
-   * the copy nor the database write is on the pick's critical path. A replay waits for them. */
+  /** Keeps the bytes of loaded file `id` once `read` gives them: the app reads the file again
+   * after its card is shown (the bytes the load used went to the worker), so neither the copy
+   * nor the database write is on the pick's critical path. A replay waits for them. */
   keepFile(id: number, read: Promise<ArrayBuffer>): void {
     const kept = read.then(
       (bytes) => {

@@ -20,9 +20,6 @@ import { collideHandlers } from './features/collide';
 import { formatsHandlers } from './features/formats';
 import { simplifyHandlers } from './features/simplify';
 
-/** A dedicated worker's synchronous file read (not in TypeScript's DOM library). */
-declare const FileReaderSync: { new (): { readAsArrayBuffer(blob: Blob): ArrayBuffer } };
-
 let ws: Workspace;
 /** The core's recipe after the last call, and as last sent to the page (JSON). */
 let recipe: SceneRecipe | null = null;
@@ -73,10 +70,7 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
   defaults() {
     return [core.defaults(), []];
   },
-  load({ name, bytes: given, materials, placement, color }, ctx) {
-    // A picked file is read here: the page's thread is drawing its card meanwhile.
-    const bytes = given instanceof Blob ? new FileReaderSync().readAsArrayBuffer(given) : given;
-    if (given instanceof Blob) ctx.progress('reading', 1);
+  load({ name, bytes, materials, placement, color }, ctx) {
     for (const lib of materials) {
       ws.addMaterialLibrary(lib.name, new Uint8Array(lib.bytes));
       libraries.push(lib);
@@ -118,10 +112,6 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
   exportObj({ id, placed }) {
     const bytes = ws.exportObj(id, placed);
     return [bytes, [bytes.buffer]];
-  },
-  fileBytes({ id }) {
-    const copy = files.get(id)?.slice(0) ?? null;
-    return [copy, copy ? [copy] : []];
   },
   buffers({ id }) {
     const buffers = buffersOf(ws, id);

@@ -6,7 +6,7 @@
 // One file per feature (scene, simplify, bounds, collide) declares its methods; `Methods` is
 // their union. The handlers in worker/features/ implement them.
 
-import type { ErrorCode as CoreErrorCode, ModelInfo, ProgressStage as CoreStage, SceneRecipe } from '../../wasm/meshscope';
+import type { ErrorCode as CoreErrorCode, ModelInfo, ProgressStage, SceneRecipe } from '../../wasm/meshscope';
 import type { BoundsMethods } from './bounds';
 import type { CheckMethods } from './check';
 import type { CollideMethods } from './collide';
@@ -32,6 +32,7 @@ export type {
   Origin,
   Pick,
   Placement,
+  ProgressStage,
   SceneRecipe,
   ScenePatch,
   Up,
@@ -101,13 +102,9 @@ export interface Init {
   panicChannel?: string;
 }
 
-/** The core's progress stages (each code is the label a bar shows), and the worker's own
- * `reading`: a picked file read before the core has its bytes. */
-export type ProgressStage = CoreStage | 'reading';
-
-/** A reply after which the core's scene recipe is not the one last sent carries it
- * (`recipe`): the page keeps it to rebuild the scene if the worker dies, and saves it for a
- * reload. */
+/** Progress stages are the core's `ProgressStage`: each code is the label a bar shows. A reply
+ * after which the core's scene recipe is not the one last sent carries it (`recipe`): the page
+ * keeps it to rebuild the scene if the worker dies, and saves it for a reload. */
 export type Reply =
   | { type: 'result'; seq: number; result: Methods[Method]['result']; recipe?: SceneRecipe }
   | {

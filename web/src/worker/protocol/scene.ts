@@ -9,11 +9,9 @@ export interface SceneMethods {
   defaults: { args: Record<string, never>; result: Defaults };
   /** Loads an OBJ named after its file (numbered when taken: "spot.obj (2)"). `materials`:
    * .mtl files given with it, kept for later loads too. Without `placement` it is arranged:
-   * right of the live models, one scene unit long, on the ground. `bytes`: the file's bytes, or
-   * the picked file itself (a `Blob` is a handle: the worker reads it, so the page's thread
-   * never waits for the read and nothing is copied to send it). */
+   * right of the live models, one scene unit long, on the ground. */
   load: {
-    args: { name: string; bytes: ArrayBuffer | Blob; materials: NamedBytes[]; placement?: Placement; color?: number };
+    args: { name: string; bytes: ArrayBuffer; materials: NamedBytes[]; placement?: Placement; color?: number };
     result: { info: ModelInfo; buffers: MeshBuffers };
   };
   /** A second entry over the same mesh (nothing mutable is shared): named by the core, beside
@@ -36,9 +34,6 @@ export interface SceneMethods {
   pick: { args: { ids: number[]; origin: Vec3Tuple; dir: Vec3Tuple }; result: Pick | null };
   /** OBJ text (UTF-8), in file coordinates or (`placed`) as the model stands. */
   exportObj: { args: { id: number; placed: boolean }; result: Uint8Array };
-  /** A copy of the bytes loaded entry `id` was read from (what the page saves for a reload: the
-   * file is read once, by the load); null when the worker does not hold them. */
-  fileBytes: { args: { id: number }; result: ArrayBuffer | null };
   /** The draw buffers of an entry (after a crash rebuilt it, or to draw it again). */
   buffers: { args: { id: number }; result: MeshBuffers };
   /** Size of the WASM instance's memory (it only grows) and what the core's tree caches hold
