@@ -50,7 +50,7 @@ function instrument(n) {
   const input = document.querySelector('#file-input');
   const { app } = window.meshscope;
   const core = app.core;
-  const marks = (window.benchMarks = { stages: {}, ends: {} });
+  const marks = (window.benchMarks = /** @type {any} */ ({ stages: {}, ends: {} }));
   input.addEventListener('change', () => (marks.pick = performance.now()), { capture: true });
   const call = core.call.bind(core);
   core.call = (method, args, options = {}) => {

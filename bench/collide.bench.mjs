@@ -30,7 +30,8 @@ setPanicLogging(false);
 const memoryBytes = () => wasm.memory.buffer.byteLength;
 
 /** B scaled about its origin, then moved (the issue's scenes); MeshLib quoted from issue 14
- * (native, TBB, this machine kind): both trees, first query, warm query, ms. */
+ * (native, TBB, this machine kind): both trees, first query, warm query, ms.
+ * @type {{ a: string, b: string, scale: number, move: [number, number, number], want: number, meshlib: { build: number, first: number, warm: number } }[]} */
 const SCENES = [
   { a: 'armadillo.obj', b: 'car.obj', scale: 0.02, move: [0, -0.3, 0], want: 1220, meshlib: { build: 8.8, first: 2.2, warm: 1.7 } },
   { a: 'armadillo-100k.obj', b: 'stanford-bunny.obj', scale: 400, move: [0, 20, 0], want: 2548, meshlib: { build: 42, first: 6.7, warm: 5.2 } },
@@ -184,8 +185,8 @@ for (const [index, s] of SCENES.entries()) {
   const positionsB = ws.positions(b);
   const indicesA = ws.indices(a);
   const indicesB = ws.indices(b);
-  let bvhA = null;
-  let bvhB = null;
+  /** @type {MeshBVH} */ let bvhA;
+  /** @type {MeshBVH} */ let bvhB;
   const peerBuild = timeRuns(() => {
     bvhA = new MeshBVH(geometry(positionsA, indicesA));
     bvhB = new MeshBVH(geometry(positionsB, indicesB));
@@ -229,7 +230,7 @@ for (const [index, s] of SCENES.entries()) {
   // The 2012 table: classic at levels 0–12 beside bvtt; a level whose exact-test estimate
   // would take over ~2 s is skipped.
   const t0 = performance.now();
-  const levels = ws.collideLevels(a, b, 12, null);
+  const levels = ws.collideLevels(a, b, { maxLevels: 12 }, null);
   const byKey = new Map(levels.rows.filter((r) => r.levels !== null).map((r) => [`${r.split}${r.levels}`, r]));
   console.log(`  classic level tree (shrunk boxes), best query ms per level; bvtt ${fmt(levels.rows[0].ms)} ms; skipped (—) when the estimate passes ${levels.limit.toExponential(1)} exact tests`);
   console.log('  levels  '.padEnd(10) + [...Array(13).keys()].map((l) => String(l).padStart(7)).join(''));

@@ -112,7 +112,7 @@ try {
         const gl = app.viewer.renderer.getContext();
         const info = app.viewer.renderer.info.render;
         const id = app.scene.models[1].id;
-        const live = document.querySelector('#panel-collide [data-control="live"]');
+        const live = /** @type {HTMLInputElement} */ (document.querySelector('#panel-collide [data-control="live"]'));
         const pause = () => new Promise((r) => setTimeout(r, 0));
         // The end of the next frame: rAF callbacks run in order, the viewer's render first.
         const frame = () => new Promise((r) => requestAnimationFrame(() => (gl.finish(), r())));

@@ -69,7 +69,7 @@ const cases = FILES.map((file) => ({ file, path: join(models, file) }))
   .filter((c) => existsSync(c.path))
   .map((c) => ({ file: c.file, bytes: () => readFileSync(c.path) }));
 if (process.env.BENCH_TORI !== '0') {
-  for (const [label, n] of [['torus-1M (generated)', 1_000_000], ['torus-4M (generated)', 4_000_000]]) {
+  for (const [label, n] of /** @type {[string, number][]} */ ([['torus-1M (generated)', 1_000_000], ['torus-4M (generated)', 4_000_000]])) {
     cases.push({ file: label, bytes: () => Buffer.from(torus(n)) });
   }
 }

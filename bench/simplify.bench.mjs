@@ -20,7 +20,7 @@ const FILES = ['armadillo.obj', 'armadillo-100k.obj', 'stanford-bunny.obj', 'fan
 const RATIOS = [0.1, 0.01];
 const RUNS = Number(process.env.BENCH_RUNS ?? 7);
 // BENCH_ENGINES=fast skips the best engine (its columns print '-') for a quicker fast-vs-theirs run.
-const ENGINES = (process.env.BENCH_ENGINES ?? 'best,fast').split(',');
+const ENGINES = /** @type {import('../web/src/wasm/meshscope.js').SimplifyQuality[]} */ ((process.env.BENCH_ENGINES ?? 'best,fast').split(','));
 
 initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
 setPanicLogging(false);
@@ -144,6 +144,7 @@ for (const file of FILES) {
 if (existsSync(join(models, 'spot.obj'))) {
   const ws = new Workspace();
   const id = ws.loadObj('spot.obj', readFileSync(join(models, 'spot.obj'))).id;
+  /** @type {[import('../web/src/wasm/meshscope.js').SimplifyQuality, { uv: number, normal: number } | undefined][]} */
   const cases = [['best', { uv: 0, normal: 0 }], ['best', undefined], ['fast', { uv: 0, normal: 0 }], ['fast', undefined]];
   const ms = cases.map(() => []);
   const last = cases.map(() => null);

@@ -82,7 +82,9 @@ try {
   for (const scene of SCENES) {
     const best = { plain: {}, threaded: {} };
     for (let r = 0; r < ROUNDS; r++) {
-      for (const [name, { p }] of r % 2 ? [['plain', plain], ['threaded', threaded]] : [['threaded', threaded], ['plain', plain]]) {
+      /** @type {[string, { p: import('playwright').Page }][]} */
+      const order = r % 2 ? [['plain', plain], ['threaded', threaded]] : [['threaded', threaded], ['plain', plain]];
+      for (const [name, { p }] of order) {
         const x = await round(p, scene);
         if (x.pairs !== scene.pairs || x.built !== 2) throw new Error(`${name}: ${x.pairs} pairs, ${x.built} trees built (want ${scene.pairs}, 2)`);
         for (const op of OPS) best[name][op] = Math.min(best[name][op] ?? Infinity, x[op]);

@@ -155,7 +155,8 @@ export function guard(core, label, fn) {
 }
 
 /** Loads FILE (any format the core reads: OBJ, STL, PLY, glTF/GLB, 3MF) into `ws` in its own
- * coordinates with its companions, hands its warnings to `warn` (default: stderr), returns its id. */
+ * coordinates with its companions, hands its warnings to `warn` (default: stderr), returns its id.
+ * @param {(warning: string) => unknown} [warn] */
 export function loadModel(core, ws, file, warn = (w) => process.stderr.write(`meshscope: warning: ${basename(file)}: ${w}\n`)) {
   const bytes = readInput(file);
   for (const lib of siblingLibraries(file, bytes)) ws.addMaterialLibrary(lib.name, lib.bytes);

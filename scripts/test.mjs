@@ -20,6 +20,7 @@ main(() => {
   );
   run(node, ['scripts/build-wasm.mjs']);
   step('tsc --noEmit', () => run(bin('tsc'), ['--noEmit', '-p', '.']));
+  step('tsc (benches, CLI, scripts)', () => run(bin('tsc'), ['--noEmit', '-p', 'tsconfig.scripts.json']));
   step('vite build', () => run(bin('vite'), ['build', '--logLevel', 'warn']));
   step('playwright', () => run(bin('playwright'), ['test']));
   console.log(`[meshscope] all checks passed in ${((performance.now() - t0) / 1000).toFixed(0)} s`);
