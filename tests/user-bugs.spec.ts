@@ -235,3 +235,31 @@ test('two quick × on two cards remove both; undo brings both back', async ({ pa
   await press(page, 'Control+z');
   await expect(cards(page)).toHaveCount(3);
 });
+
+test('a × held down while the removal before it lands still removes its model (the card is not moved under the press)', async ({ page }) => {
+  // What the quick-× test meets on a busy machine (5 of 10 failed under two busy loops, a.obj
+  // left every time), made certain: the second × is pressed, the first removal's answer
+  // redraws the list, then the button is released. Two causes, each failing this alone: the
+  // shorter list pulled the scrolled side panel back, moving a.obj's × 100 px down under the
+  // pointer; and the redraw re-inserted every card (even where it stood), and Chromium drops a
+  // click whose pressed element left the document in between.
+  await open(page, '?scene=empty');
+  await page.locator('#file-input').setInputFiles([file('a.obj'), file('b.obj'), file('c.obj')]);
+  await expect(cards(page)).toHaveCount(3);
+  await card(page, 'a.obj').scrollIntoViewIfNeeded();
+  const button = card(page, 'a.obj').getByRole('button', { name: 'Remove a.obj' });
+  const before = (await button.boundingBox())!;
+  await page.mouse.move(before.x + before.width / 2, before.y + before.height / 2);
+  await page.mouse.down();
+  // The first removal (Delete on the selected last card) is answered while the × is held.
+  await expect(card(page, 'c.obj')).toHaveClass(/selected/);
+  await press(page, 'Delete');
+  await expect(card(page, 'c.obj')).toHaveCount(0);
+  // Nothing moved under the pointer: the release is on the button it pressed.
+  expect(await button.boundingBox()).toEqual(before);
+  await page.mouse.up();
+  await expect(cards(page).locator('h3')).toHaveText(['b.obj']);
+  await press(page, 'Control+z');
+  await press(page, 'Control+z');
+  await expect(cards(page).locator('h3')).toHaveText(['a.obj', 'b.obj', 'c.obj']);
+});

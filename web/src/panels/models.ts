@@ -46,7 +46,17 @@ export class ModelsPanel {
     private readonly list: HTMLElement,
     /** Errors stand above the list, newest first, so a long list cannot hide them. */
     private readonly messages: HTMLElement,
-  ) {}
+  ) {
+    list.addEventListener('pointerleave', () => (list.style.minHeight = ''));
+  }
+
+  /** While the pointer is over the list, the list does not get shorter. A card leaving the end
+   * of a scrolled side panel would pull its scroll back and move every card above it down
+   * under the pointer: a second quick × on one of them then hit the space above it (issue 16's
+   * flaky "two quick ×"). The height is let go when the pointer leaves the list. */
+  private holdHeight(): void {
+    if (this.list.matches(':hover')) this.list.style.minHeight = `${this.list.getBoundingClientRect().height}px`;
+  }
 
   /** Cards follow the scene: one per live model. */
   bind(scene: SceneState): void {
@@ -117,12 +127,19 @@ export class ModelsPanel {
       const g = this.groupOf(id);
       if (g !== null) levels.set(g, [...(levels.get(g) ?? []), id]);
     }
-    const pending = this.list.querySelector(':scope > .card.pending');
+    // A card already in its place stays put: insertBefore takes a card out of the document
+    // even to put it back where it was, and Chromium drops a click whose press was on it (a
+    // removal answered between a quick second ×'s press and release lost that click).
+    let next = this.list.firstElementChild;
+    const place = (el: HTMLElement) => {
+      if (el === next) next = el.nextElementSibling;
+      else this.list.insertBefore(el, next);
+    };
     for (const id of ids) {
       if (this.groupOf(id) !== null) continue;
       const root = this.cards.get(id);
       if (!root) continue;
-      this.list.insertBefore(root.element, pending);
+      place(root.element);
       const mine = levels.get(id) ?? [];
       const toggle = root.element.querySelector<HTMLButtonElement>('button.levels-toggle');
       if (toggle) {
@@ -137,7 +154,7 @@ export class ModelsPanel {
         el.classList.add('level');
         el.dataset.levelOf = String(id);
         el.hidden = this.folded.has(id);
-        this.list.insertBefore(el, pending);
+        place(el);
       }
     }
     for (const id of ids) {
@@ -152,6 +169,7 @@ export class ModelsPanel {
   }
 
   private toggleLevels(id: number): void {
+    this.holdHeight();
     if (this.folded.has(id)) this.folded.delete(id);
     else this.folded.add(id);
     this.layout();
@@ -336,6 +354,7 @@ export class ModelsPanel {
 
   removeModel(id: number): void {
     const had = this.cards.has(id);
+    if (had) this.holdHeight();
     this.cards.get(id)?.element.remove();
     this.cards.delete(id);
     this.entries.delete(id);
