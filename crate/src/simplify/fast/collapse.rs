@@ -1,6 +1,6 @@
 //! One pass's collapses, cheapest first, each behind the guards. A collapse locks both its
 //! ends for the rest of the pass (one collapse per vertex per pass, as meshoptimizer), so a
-//! vertex's triangles now are its pass-start list through the pass's remap (`gather`): the
+//! vertex's triangles now are its pass-start list through the pass's remap (`allowed`, `live_ring`): the
 //! guards are exact without rewriting any list, and the collapse itself is a remap entry, a
 //! position and a quadric.
 //!
@@ -99,35 +99,24 @@ impl Work {
         PassDone { collapses, removed }
     }
 
-    /// The live triangles of `v` now, each as its other two corners in cyclic order: its
+    /// `v`'s live triangles now, each as its other two corners in cyclic order: its
     /// pass-start ring with this pass's remap applied (one level: a vertex collapsed into is
     /// locked, so never collapses itself), dead ones left out. Complete, because a vertex
     /// something collapsed into is locked: an unlocked one gained no triangle.
-    /// With `stamp`, the corners gathered are marked with it (the link condition's first half).
-    #[inline]
-    fn gather(&mut self, v: u32, out: &mut Vec<[u32; 2]>, stamp: Option<u32>) {
-        out.clear();
-        for &[a, b] in self.adj.ring(v) {
-            let (a, b) = (self.remap[a as usize], self.remap[b as usize]);
-            if a != b && a != v && b != v {
-                out.push([a, b]);
-                if let Some(s) = stamp {
-                    self.mark[a as usize] = s;
-                    self.mark[b as usize] = s;
-                }
-            }
-        }
+    #[inline(always)]
+    fn live_ring(&self, v: u32) -> impl Iterator<Item = [u32; 2]> + '_ {
+        let remap = &self.remap[..];
+        self.adj.ring(v).iter().filter_map(move |&[a, b]| {
+            let (a, b) = (remap[a as usize], remap[b as usize]);
+            (a != b && a != v && b != v).then_some([a, b])
+        })
     }
 
     /// `f` into `t`, which moves to `p` if `moves`: the triangles that die, or `None` if a
     /// guard refuses.
     fn try_collapse(&mut self, f: u32, t: u32, p: Vec3, moves: bool) -> Option<usize> {
-        let mut ft = std::mem::take(&mut self.f_tris);
-        let mut tt = std::mem::take(&mut self.t_tris);
         let s = self.next_stamp();
-        self.gather(f, &mut ft, Some(s));
-        self.gather(t, &mut tt, None);
-        let died = self.allowed(f, t, p, moves, &ft, &tt, s);
+        let died = self.allowed(f, t, p, moves, s);
         if died.is_some() {
             self.locked[f as usize] = true;
             self.locked[t as usize] = true;
@@ -140,29 +129,31 @@ impl Work {
             }
             self.own[t as usize] = super::candidates::own(t as usize, &self.pos, &self.quad, self.attr.as_ref());
         }
-        self.f_tris = ft;
-        self.t_tris = tt;
         died
     }
 
-    /// Every guard (see the module comment) on the live rings `ft` of `f` and `tt` of `t`,
-    /// `f`'s corners marked with `s`.
-    #[allow(clippy::too_many_arguments)]
-    fn allowed(
-        &mut self,
-        f: u32,
-        t: u32,
-        p: Vec3,
-        moves: bool,
-        ft: &[[u32; 2]],
-        tt: &[[u32; 2]],
-        s: u32,
-    ) -> Option<usize> {
+    /// Every guard (see the module comment), in one walk of each end's live ring: `t`'s marks
+    /// its neighbours with `s`, finds the edge's triangles and, if `t` moves, flip-checks the
+    /// others; `f`'s counts the neighbours both have and flip-checks the triangles that move.
+    /// Any refusal is a refusal, so the guards may refuse in any order: the first one met ends
+    /// the walk (the rings were gathered into lists and walked again per guard: a tenth of
+    /// the collapses' instructions on armadillo-100k).
+    fn allowed(&mut self, f: u32, t: u32, p: Vec3, moves: bool, s: u32) -> Option<usize> {
+        let (pos, cos) = (&self.pos[..], self.cos_limit);
+        let remap = &self.remap[..];
         let mark = &mut self.mark;
-        let (mut shared, mut common) = (0, 0);
+        let (mut shared, mut live_t) = (0, 0);
         let mut opp = [u32::MAX; 2];
         let mut nopp = 0;
-        for &[a, b] in tt {
+        let ot = pos[t as usize];
+        for &[a, b] in self.adj.ring(t) {
+            let (a, b) = (remap[a as usize], remap[b as usize]);
+            if a == b || a == t || b == t {
+                continue;
+            }
+            live_t += 1;
+            mark[a as usize] = s;
+            mark[b as usize] = s;
             if a == f || b == f {
                 shared += 1;
                 let o = a ^ b ^ f;
@@ -172,25 +163,32 @@ impl Work {
                     }
                     nopp += 1;
                 }
+            } else if moves && !move_ok(pos[a as usize], pos[b as usize], ot, p, cos) {
+                return None;
             }
+        }
+        if shared == 0 {
+            return None;
+        }
+        // The link condition: the ends' common neighbours are exactly the edge's opposite
+        // vertices (`f` is not its own neighbour, so `t`'s mark on it is never counted).
+        // [f, o1, o2] and [t, o1, o2] would become the same triangle: looked for in `f`'s ring
+        // on this walk, in `t`'s after it only when found (rare).
+        let pair = |a: u32, b: u32| nopp == 2 && ((a == opp[0] && b == opp[1]) || (a == opp[1] && b == opp[0]));
+        let (mut common, mut live_f, mut in_f) = (0, 0, false);
+        let of = pos[f as usize];
+        for &[a, b] in self.adj.ring(f) {
+            let (a, b) = (remap[a as usize], remap[b as usize]);
+            if a == b || a == f || b == f {
+                continue;
+            }
+            live_f += 1;
             for v in [a, b] {
-                if v != f && mark[v as usize] == s {
+                if mark[v as usize] == s {
                     mark[v as usize] = s + 1;
                     common += 1;
                 }
             }
-        }
-        if shared == 0 || common != nopp || ft.len() + tt.len() == 2 * shared {
-            return None;
-        }
-        // [f, o1, o2] and [t, o1, o2] would become the same triangle: looked for in `f`'s ring
-        // on the walk the flip check makes anyway (any refusal is a refusal: the order of the
-        // guards changes nothing but the time).
-        let pair = |a: u32, b: u32| nopp == 2 && ((a == opp[0] && b == opp[1]) || (a == opp[1] && b == opp[0]));
-        let mut in_f = false;
-        let (pos, cos) = (&self.pos[..], self.cos_limit);
-        let of = pos[f as usize];
-        for &[a, b] in ft {
             if a != t && b != t {
                 if !move_ok(pos[a as usize], pos[b as usize], of, p, cos) {
                     return None;
@@ -198,16 +196,11 @@ impl Work {
                 in_f |= pair(a, b);
             }
         }
-        if in_f && tt.iter().any(|&[a, b]| pair(a, b)) {
+        if common != nopp || live_f + live_t == 2 * shared {
             return None;
         }
-        if moves {
-            let ot = pos[t as usize];
-            for &[a, b] in tt {
-                if a != f && b != f && !move_ok(pos[a as usize], pos[b as usize], ot, p, cos) {
-                    return None;
-                }
-            }
+        if in_f && self.live_ring(t).any(|[a, b]| pair(a, b)) {
+            return None;
         }
         Some(shared)
     }

@@ -63,9 +63,6 @@ pub(super) struct Work {
     pub(super) remap: Vec<u32>,
     /// Vertices a collapse of this pass moved, removed or collapsed into.
     pub(super) locked: Vec<bool>,
-    /// Scratch for the guards: the live triangles of a collapse's two ends.
-    pub(super) f_tris: Vec<[u32; 2]>,
-    pub(super) t_tris: Vec<[u32; 2]>,
     pub(super) mark: Vec<u32>,
     pub(super) stamp: u32,
     /// cos of the largest turn a triangle's normal may take in one collapse.
@@ -95,7 +92,8 @@ impl Work {
         let (old, new) = (order.vertex_old, order.vertex_new);
         let out: Vec<Vec3> = old.iter().map(|&v| mesh.positions()[v as usize]).collect();
         let pos: Vec<Vec3> = out.iter().map(|&p| frame.inward(p)).collect();
-        let (mut tris, mut tri_id, mut reg) = (Vec::new(), Vec::new(), Vec::new());
+        let nt = order.tri_orig.len();
+        let (mut tris, mut tri_id, mut reg) = (Vec::with_capacity(nt), Vec::with_capacity(nt), Vec::with_capacity(nt));
         for &t in &order.tri_orig {
             let tri = mesh.triangles()[t as usize];
             if !has_repeat(&tri) {
@@ -129,8 +127,6 @@ impl Work {
             adj,
             remap: (0..nv as u32).collect(),
             locked: vec![false; nv],
-            f_tris: Vec::with_capacity(32),
-            t_tris: Vec::with_capacity(32),
             mark: vec![0; nv],
             stamp: 0,
             cos_limit: max_normal_change_deg.to_radians().cos().min(1.0 - 1e-6) as f32,
