@@ -11,16 +11,18 @@
 //! descent allocates nothing but its output; the query cuts the tree into independent tasks
 //! first (see [`collide`]).
 
-use super::predicates::triangles_intersect;
-use super::{CollideStats, Collision, Frames};
+use super::predicates::{apart_f32, triangles_intersect};
+use super::{widen, CollideStats, Collision, Frames};
 use crate::bvh::{Bvh, Node, MAX_DEPTH, MAX_LEAF};
 use crate::mesh::Mesh;
 use crate::par;
-use glam::{DMat4, DVec3, Vec3, Vec3A};
+use glam::{DMat4, Vec3, Vec3A};
+use std::mem::MaybeUninit;
 
 const STACK: usize = 2 * MAX_DEPTH + 8;
 /// Entries of the per-query cache of B's world triangles.
 const CACHE: usize = 256;
+const _: () = assert!((1u64 << 32).is_multiple_of(CACHE as u64));
 
 #[derive(Clone, Copy)]
 struct Item {
@@ -72,8 +74,14 @@ struct Query<'a> {
 /// One task's scratch and output.
 struct Local {
     /// World corners of B's triangles, cached by leaf slot (direct-mapped): a B triangle meets
-    /// many A leaves in a row, and its world corners cost three f64 affine maps.
-    cache: [(u32, [DVec3; 3]); CACHE],
+    /// many A leaves in a row, and its world corners cost three f64 affine maps (rounded to
+    /// f32, as the exact test sees them: see `collide::world_point`). Keys are kept apart from
+    /// the corners, and corners stay unwritten until first use: each of the 64 tasks makes its
+    /// own cache, and filling 256 (key, corners) pairs one by one was 256 `memory.copy` calls
+    /// per task in WASM (16k per query), plus a 20 KB move.
+    keys: [u32; CACHE],
+    /// Written whenever its key is set ([`Local::world_b`]).
+    corners: [MaybeUninit<[Vec3A; 3]>; CACHE],
     /// A leaf's triangle boxes, computed once per leaf pair.
     boxes_a: [(Vec3A, Vec3A); MAX_LEAF],
     pairs: Vec<[u32; 2]>,
@@ -83,11 +91,29 @@ struct Local {
 impl Local {
     fn new() -> Local {
         Local {
-            cache: [(u32::MAX, [DVec3::ZERO; 3]); CACHE],
+            // A key no slot of its entry can have: slot sb lives at sb % CACHE, and CACHE
+            // divides 2^32, so `sb as u32` keeps that residue and never equals k + 1.
+            keys: std::array::from_fn(|k| k as u32 + 1),
+            corners: [MaybeUninit::uninit(); CACHE],
             boxes_a: [(Vec3A::ZERO, Vec3A::ZERO); MAX_LEAF],
             pairs: Vec::new(),
             stats: CollideStats::default(),
         }
+    }
+}
+
+impl Local {
+    /// B's triangle at leaf slot `sb` in the world frame, from the cache or mapped now.
+    #[inline(always)]
+    fn world_b(&mut self, frames: &Frames, sb: usize, tb: &[Vec3; 3]) -> [Vec3A; 3] {
+        let k = sb % CACHE;
+        if self.keys[k] != sb as u32 {
+            self.corners[k] = MaybeUninit::new(frames.world_b(tb));
+            self.keys[k] = sb as u32;
+        }
+        // SAFETY: a key starts as no slot's (`Local::new`) and is set only after its corners
+        // are written.
+        unsafe { self.corners[k].assume_init() }
     }
 }
 
@@ -145,7 +171,7 @@ impl Query<'_> {
             if !overlap(xmin, xmax, bmin, bmax) {
                 continue;
             }
-            let mut wb: Option<[DVec3; 3]> = None;
+            let mut wb: Option<[Vec3A; 3]> = None;
             for (k, sa) in ra.clone().enumerate() {
                 let (amin, amax) = l.boxes_a[k];
                 l.stats.triangle_box_tests += 1;
@@ -153,15 +179,14 @@ impl Query<'_> {
                     continue;
                 }
                 l.stats.exact_tests += 1;
-                let cache = &mut l.cache;
-                let wb = *wb.get_or_insert_with(|| {
-                    let e = &mut cache[sb % CACHE];
-                    if e.0 != sb as u32 {
-                        *e = (sb as u32, self.frames.world_b(tb));
-                    }
-                    e.1
-                });
-                if triangles_intersect(&self.frames.world_a(&self.ca[sa]), &wb) {
+                let wb = match wb {
+                    Some(w) => w,
+                    None => *wb.insert(l.world_b(&self.frames, sb, tb)),
+                };
+                let wa = self.frames.world_a(&self.ca[sa]);
+                // Most pairs here lie apart by a plane, which four SIMD lanes of f32 certify;
+                // the f64 test decides the rest (and every pair the filter is unsure of).
+                if !apart_f32(&wa, &wb) && triangles_intersect(&widen(&wa), &widen(&wb)) {
                     l.pairs.push([self.ida[sa], self.idb[sb]]);
                 }
             }

@@ -81,7 +81,14 @@ pub fn collide(a: &Mesh, bvh_a: &Bvh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose
 /// Identity poses return `v` itself.
 #[inline]
 pub fn world_point(pose: &DMat4, v: Vec3) -> DVec3 {
-    pose.transform_point3(v.as_dvec3()).as_vec3().as_dvec3()
+    world_point_f32(pose, v).as_dvec3()
+}
+
+/// [`world_point`] before it is widened: every world corner is an f32 value, which is what lets
+/// the exact test's f32 filter (`predicates::apart_f32`) see the very coordinates it decides on.
+#[inline(always)]
+fn world_point_f32(pose: &DMat4, v: Vec3) -> Vec3 {
+    pose.transform_point3(v.as_dvec3()).as_vec3()
 }
 
 /// A copy of `mesh` with every vertex at [`world_point`]: what "transform the vertices, then
@@ -192,24 +199,31 @@ impl Frames {
     }
 
     #[inline]
-    pub(crate) fn world_a(&self, t: &[Vec3; 3]) -> [DVec3; 3] {
+    pub(crate) fn world_a(&self, t: &[Vec3; 3]) -> [Vec3A; 3] {
         world_triangle(&self.pose_a, self.a_identity, t)
     }
 
     #[inline]
-    pub(crate) fn world_b(&self, t: &[Vec3; 3]) -> [DVec3; 3] {
+    pub(crate) fn world_b(&self, t: &[Vec3; 3]) -> [Vec3A; 3] {
         world_triangle(&self.pose_b, self.b_identity, t)
     }
 }
 
-/// [`world_point`] of a triangle's corners (written out: no `array::map` in the hot loop).
+/// [`world_point`] of a triangle's corners, still in f32 (written out: no `array::map` in the
+/// hot loop).
 #[inline(always)]
-fn world_triangle(pose: &DMat4, identity: bool, t: &[Vec3; 3]) -> [DVec3; 3] {
+fn world_triangle(pose: &DMat4, identity: bool, t: &[Vec3; 3]) -> [Vec3A; 3] {
     if identity {
-        [t[0].as_dvec3(), t[1].as_dvec3(), t[2].as_dvec3()]
+        [t[0].into(), t[1].into(), t[2].into()]
     } else {
-        [world_point(pose, t[0]), world_point(pose, t[1]), world_point(pose, t[2])]
+        [world_point_f32(pose, t[0]).into(), world_point_f32(pose, t[1]).into(), world_point_f32(pose, t[2]).into()]
     }
+}
+
+/// f32 corners widened for the exact test (exactly: every f32 is an f64).
+#[inline(always)]
+pub(crate) fn widen(t: &[Vec3A; 3]) -> [DVec3; 3] {
+    [t[0].as_dvec3(), t[1].as_dvec3(), t[2].as_dvec3()]
 }
 
 #[inline]
