@@ -11,7 +11,7 @@
 //! descent allocates nothing but its output; the query cuts the tree into independent tasks
 //! first (see [`collide`]).
 
-use super::predicates::{apart_f32, triangles_intersect};
+use super::predicates::triangles_intersect;
 use super::{widen, CollideStats, Collision, Frames};
 use crate::bvh::{Bvh, Node, MAX_DEPTH, MAX_LEAF};
 use crate::mesh::Mesh;
@@ -184,9 +184,7 @@ impl Query<'_> {
                     None => *wb.insert(l.world_b(&self.frames, sb, tb)),
                 };
                 let wa = self.frames.world_a(&self.ca[sa]);
-                // Most pairs here lie apart by a plane, which four SIMD lanes of f32 certify;
-                // the f64 test decides the rest (and every pair the filter is unsure of).
-                if !apart_f32(&wa, &wb) && triangles_intersect(&widen(&wa), &widen(&wb)) {
+                if triangles_intersect(&widen(&wa), &widen(&wb)) {
                     l.pairs.push([self.ida[sa], self.idb[sb]]);
                 }
             }

@@ -84,8 +84,7 @@ pub fn world_point(pose: &DMat4, v: Vec3) -> DVec3 {
     world_point_f32(pose, v).as_dvec3()
 }
 
-/// [`world_point`] before it is widened: every world corner is an f32 value, which is what lets
-/// the exact test's f32 filter (`predicates::apart_f32`) see the very coordinates it decides on.
+/// [`world_point`] before it is widened (bvtt caches the f32 corners: 36 bytes, not 72).
 #[inline(always)]
 fn world_point_f32(pose: &DMat4, v: Vec3) -> Vec3 {
     pose.transform_point3(v.as_dvec3()).as_vec3()

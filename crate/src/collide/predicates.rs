@@ -40,7 +40,7 @@
 #[cfg(test)]
 use crate::bounds::Aabb;
 use crate::geom::predicates::{o3d_certain, orient2d_sign as o2, orient3d_sign, proj, sgn};
-use glam::{DVec3, Mat3A, Vec3A};
+use glam::DVec3;
 
 /// 2D point (one coordinate projection).
 type P2 = [f64; 2];
@@ -145,46 +145,6 @@ fn plane_signs(t: &[DVec3; 3], p: &[DVec3; 3]) -> [i8; 3] {
         }
     };
     [one(p[0]), one(p[1]), one(p[2])]
-}
-
-/// Shewchuk's orient3d bound `(7 + 56ε)ε` for f32 (ε = 2⁻²⁴), rounded up to 8ε: the margin
-/// also covers rounding the sum with the underflow term.
-const O3D_BOUND_F32: f32 = 8.0 * (f32::EPSILON / 2.0);
-/// 2⁻¹⁴⁰ (a subnormal): see [`one_side_f32`].
-const UNDERFLOW_F32: f32 = f32::from_bits(1 << 9);
-
-/// Whether one triangle lies strictly on one side of the other's plane, certified in f32 for
-/// corners that are f32 values: a fast "no" for [`triangles_intersect`], never a wrong one
-/// (false when unsure). The world corners of a query are f32 values (`collide::world_point`).
-#[inline(always)]
-pub(crate) fn apart_f32(a: &[Vec3A; 3], b: &[Vec3A; 3]) -> bool {
-    one_side_f32(a, b) || one_side_f32(b, a)
-}
-
-/// All of `p` strictly on one side of `t`'s plane, certified: the determinant of
-/// [`plane_signs`] in f32 lanes (one lane per point), its sign certain when it clears
-/// Shewchuk's static bound on the permanent plus an absolute term for underflow. A product
-/// that underflows is off by at most 2⁻¹⁵⁰ and is then scaled by at most the largest |v|
-/// (the normal's terms) or not at all, so 2⁻¹⁴⁰·(max|v| + 1) covers the nine products of
-/// each lane with room to spare; a permanent past 1e36 (or NaN, or ∞) is never certain.
-#[inline(always)]
-fn one_side_f32(t: &[Vec3A; 3], p: &[Vec3A; 3]) -> bool {
-    let e1 = t[1] - t[0];
-    let e2 = t[2] - t[0];
-    // n = e1 × e2 as the difference of its two product terms, lane by lane.
-    let pn = Vec3A::new(e1.y, e1.z, e1.x) * Vec3A::new(e2.z, e2.x, e2.y);
-    let qn = Vec3A::new(e1.z, e1.x, e1.y) * Vec3A::new(e2.y, e2.z, e2.x);
-    let n = pn - qn;
-    let na = pn.abs() + qn.abs();
-    // Lanes are points from here: v's x, y and z components of the three points.
-    let v = Mat3A::from_cols(p[0] - t[0], p[1] - t[0], p[2] - t[0]).transpose();
-    let (vx, vy, vz) = (v.x_axis, v.y_axis, v.z_axis);
-    let d = vx * n.x + vy * n.y + vz * n.z;
-    let perm = vx.abs() * na.x + vy.abs() * na.y + vz.abs() * na.z;
-    let big = vx.abs().max(vy.abs()).max(vz.abs());
-    let bound = perm * O3D_BOUND_F32 + (big + 1.0) * UNDERFLOW_F32;
-    let sure = perm.cmplt(Vec3A::splat(1e36));
-    (sure & d.cmpgt(bound)).all() || (sure & (-d).cmpgt(bound)).all()
 }
 
 #[inline]
@@ -339,7 +299,6 @@ pub fn triangle_box_overlap(t: &[DVec3; 3], b: &Aabb) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collide::widen;
     use glam::Vec3;
 
     fn t(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [DVec3; 3] {
@@ -596,63 +555,6 @@ mod tests {
             for j in 0..3 {
                 let want = sgn(robust::orient3d(c(t[0]), c(t[1]), c(t[2]), c(b[j])));
                 assert_eq!(got[j], want, "{t:?} {:?}", b[j]);
-            }
-        }
-    }
-
-    /// The f32 filter never calls apart a pair that meets, nor certifies a side the exact signs
-    /// deny: f32 corners nearly coplanar, at scales from 1e-30 (products underflow) to 1e17
-    /// (permanents past the limit), and on the degenerate soup; it must also decide most
-    /// clearly separated pairs, or it is no filter.
-    #[test]
-    fn apart_f32_is_never_wrong() {
-        let mut x: u64 = 0x5851_f42d_4c95_7f2d;
-        let mut u = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let f = |p: DVec3| Vec3A::from(p.as_vec3());
-        let (mut certified, mut apart) = (0, 0);
-        for i in 0..120_000 {
-            let s = [1.0, 1e-30, 1e17, 3.0, 1e-19, 1e12][i % 6];
-            let off = DVec3::splat([0.0, 1e3, -7e5][i % 3] * s);
-            let r: [f64; 18] = std::array::from_fn(|_| u());
-            let p = |k: usize| DVec3::new(r[k], r[k + 1], r[k + 2]) * s + off;
-            let t = [p(0), p(3), p(6)].map(f);
-            let wt = widen(&t);
-            // Points on the plane up to rounding, or lifted off it by a little or a lot.
-            let lift = [0.0, 1e-7, 1e-3, 1.0][i / 6 % 4] * s;
-            let q = |k: usize, side: f64| {
-                let n = (wt[1] - wt[0]).cross(wt[2] - wt[0]).normalize_or_zero();
-                f(wt[0] + (wt[1] - wt[0]) * r[k] + (wt[2] - wt[0]) * r[k + 1] + n * lift * side * (0.5 + r[17]))
-            };
-            let sides = [[1.0, 1.0, 1.0], [1.0, 1.0, -1.0], [-1.0, -1.0, -1.0]][i % 3];
-            let b = [q(9, sides[0]), q(11, sides[1]), q(13, sides[2])];
-            let want = plane_signs(&wt, &widen(&b));
-            if one_side_f32(&t, &b) {
-                certified += 1;
-                assert!(one_side(&want), "{t:?} {b:?} {want:?}");
-            }
-            if apart_f32(&t, &b) {
-                apart += 1;
-                assert!(!triangles_intersect(&wt, &widen(&b)), "{t:?} {b:?}");
-            }
-        }
-        assert!(certified > 5_000 && apart > 5_000, "{certified} {apart}");
-        let mut y: u64 = 0x2545f4914f6cdd1d;
-        let mut small = || {
-            y ^= y << 13;
-            y ^= y >> 7;
-            y ^= y << 17;
-            (y % 4) as f32
-        };
-        for _ in 0..100_000 {
-            let mut p = || Vec3A::new(small(), small(), small());
-            let (a, b) = ([p(), p(), p()], [p(), p(), p()]);
-            if apart_f32(&a, &b) {
-                assert!(!triangles_intersect(&widen(&a), &widen(&b)), "{a:?} {b:?}");
             }
         }
     }
