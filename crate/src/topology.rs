@@ -59,29 +59,10 @@ impl EdgeTable {
 
     fn build<T: Copy + Ord + Default + TryFrom<u64> + Into<u64>>(mesh: &Mesh) -> EdgeTable {
         let n = mesh.positions().len();
-        let tris = mesh.triangles();
-        // Counting sort by the lower vertex, then a small sort per row: linear in the mesh
-        // instead of one global sort of 3 keys per triangle. Each loop runs in chunks, one call
-        // each, so a fresh WASM instance runs all but the first in optimised code (V8 tiers a
-        // function up only between calls).
-        let mut counts = vec![0u32; n + 1];
-        let collapsed: usize = tris.chunks(CHUNK).map(|c| count_rows(c, &mut counts)).sum();
-        for i in 1..counts.len() {
-            counts[i] += counts[i - 1];
-        }
-        let total = counts[n] as usize;
-        let mut fill = counts.clone();
-        let mut items = vec![T::default(); total];
-        for c in tris.chunks(CHUNK) {
-            fill_rows(c, &mut fill, &mut items);
-        }
-        drop(fill);
-        let mut offsets = Vec::with_capacity(n + 1);
-        let mut edges = Vec::with_capacity(total / 2 + 1);
-        offsets.push(0u32);
-        for r0 in (0..n).step_by(CHUNK) {
-            merge_rows(&mut items, &counts, r0..(r0 + CHUNK).min(n), &mut edges, &mut offsets);
-        }
+        let mut table = Rows { offsets: Vec::with_capacity(n + 1), edges: Vec::new() };
+        table.offsets.push(0u32);
+        let collapsed = walk_edges::<T>(mesh, &mut table);
+        let Rows { offsets, mut edges } = table;
         edges.shrink_to_fit();
         EdgeTable { offsets, edges, collapsed_triangles: collapsed }
     }
@@ -132,6 +113,84 @@ impl EdgeTable {
 /// Triangles (or rows) per call of the loops below.
 const CHUNK: usize = 1 << 15;
 
+/// What the rows' edges go to, row after row: the table's arrays, or only the counts.
+trait EdgeSink {
+    /// Room for about `edges` edges.
+    fn reserve(&mut self, edges: usize);
+    fn edge(&mut self, e: Edge);
+    fn row_end(&mut self);
+}
+
+/// The table's CSR arrays.
+struct Rows {
+    offsets: Vec<u32>,
+    edges: Vec<Edge>,
+}
+
+impl EdgeSink for Rows {
+    fn reserve(&mut self, edges: usize) {
+        self.edges.reserve_exact(edges);
+    }
+
+    #[inline]
+    fn edge(&mut self, e: Edge) {
+        self.edges.push(e);
+    }
+
+    #[inline]
+    fn row_end(&mut self) {
+        self.offsets.push(self.edges.len() as u32);
+    }
+}
+
+impl EdgeSink for Topology {
+    fn reserve(&mut self, _: usize) {}
+
+    #[inline]
+    fn edge(&mut self, e: Edge) {
+        self.edges += 1;
+        match e.uses() {
+            1 => self.boundary_edges += 1,
+            2 => {}
+            _ => self.non_manifold_edges += 1,
+        }
+        if e.uses() >= 2 && e.forward != e.backward {
+            self.inconsistent_edges += 1;
+        }
+    }
+
+    #[inline]
+    fn row_end(&mut self) {}
+}
+
+/// Every undirected edge of `mesh` once, by increasing `lo` then `hi`, into `sink`; returns
+/// the collapsed triangles, which have none.
+fn walk_edges<T: Copy + Ord + Default + TryFrom<u64> + Into<u64>>(mesh: &Mesh, sink: &mut impl EdgeSink) -> usize {
+    let n = mesh.positions().len();
+    let tris = mesh.triangles();
+    // Counting sort by the lower vertex, then a small sort per row: linear in the mesh
+    // instead of one global sort of 3 keys per triangle. Each loop runs in chunks, one call
+    // each, so a fresh WASM instance runs all but the first in optimised code (V8 tiers a
+    // function up only between calls).
+    let mut counts = vec![0u32; n + 1];
+    let collapsed: usize = tris.chunks(CHUNK).map(|c| count_rows(c, &mut counts)).sum();
+    for i in 1..counts.len() {
+        counts[i] += counts[i - 1];
+    }
+    let total = counts[n] as usize;
+    let mut fill = counts.clone();
+    let mut items = vec![T::default(); total];
+    for c in tris.chunks(CHUNK) {
+        fill_rows(c, &mut fill, &mut items);
+    }
+    drop(fill);
+    sink.reserve(total / 2 + 1);
+    for r0 in (0..n).step_by(CHUNK) {
+        merge_rows(&mut items, &counts, r0..(r0 + CHUNK).min(n), sink);
+    }
+    collapsed
+}
+
 /// Adds each edge of `tris` to its lower vertex's row count (`counts[lo + 1]`); returns the
 /// collapsed triangles, which have none.
 #[inline(never)]
@@ -168,13 +227,7 @@ fn fill_rows<T: Copy + TryFrom<u64> + Default>(tris: &[[u32; 3]], fill: &mut [u3
 
 /// Sorts rows `rows` and merges each into its edges with their use counts.
 #[inline(never)]
-fn merge_rows<T: Copy + Ord + Into<u64>>(
-    items: &mut [T],
-    counts: &[u32],
-    rows: std::ops::Range<usize>,
-    edges: &mut Vec<Edge>,
-    offsets: &mut Vec<u32>,
-) {
+fn merge_rows<T: Copy + Ord + Into<u64>>(items: &mut [T], counts: &[u32], rows: std::ops::Range<usize>, sink: &mut impl EdgeSink) {
     for r in rows {
         let row = &mut items[counts[r] as usize..counts[r + 1] as usize];
         row.sort_unstable();
@@ -191,9 +244,9 @@ fn merge_rows<T: Copy + Ord + Into<u64>>(
                 }
                 i += 1;
             }
-            edges.push(e);
+            sink.edge(e);
         }
-        offsets.push(edges.len() as u32);
+        sink.row_end();
     }
 }
 
@@ -214,22 +267,22 @@ pub struct Topology {
 }
 
 impl Topology {
+    /// The counts as the edge table's rows are merged, without keeping the table (its edges
+    /// are 18 bytes a triangle the stats would build only to count).
     pub fn of(mesh: &Mesh) -> Topology {
-        Topology::from_edges(&EdgeTable::of(mesh))
+        let mut topo = Topology::default();
+        let collapsed = if mesh.positions().len() < 1 << 31 {
+            walk_edges::<u32>(mesh, &mut topo)
+        } else {
+            walk_edges::<u64>(mesh, &mut topo)
+        };
+        Topology { collapsed_triangles: collapsed, ..topo }
     }
 
     pub fn from_edges(table: &EdgeTable) -> Topology {
         let mut topo = Topology { collapsed_triangles: table.collapsed_triangles(), ..Topology::default() };
-        for e in &table.edges {
-            topo.edges += 1;
-            match e.uses() {
-                1 => topo.boundary_edges += 1,
-                2 => {}
-                _ => topo.non_manifold_edges += 1,
-            }
-            if e.uses() >= 2 && e.forward != e.backward {
-                topo.inconsistent_edges += 1;
-            }
+        for &e in &table.edges {
+            topo.edge(e);
         }
         topo
     }
@@ -344,6 +397,22 @@ mod tests {
         assert_eq!((e.forward, e.backward), (1, 1));
         assert!(table.find(0, 0).is_none());
         assert_eq!(table.iter().count(), 6);
+    }
+
+    /// Counting while the rows merge is counting the table's edges: the shared models, and
+    /// meshes with collapsed, flipped and non-manifold triangles.
+    #[test]
+    fn counts_without_the_table_are_the_table_counts() {
+        let mut meshes: Vec<Mesh> = ["spider.obj", "car-infiniti-q50.obj", "wallhole.obj", "regr01.obj", "armadillo.obj"]
+            .iter()
+            .filter_map(|f| crate::testing::load_model(f))
+            .collect();
+        meshes.push(mesh(vec![[0, 1, 2], [1, 0, 3], [0, 1, 4], [0, 0, 1], [2, 1, 0], [4, 4, 4]]));
+        meshes.push(mesh((0..3 * CHUNK as u32).map(|i| [i % 97, (i * 7 + 1) % 97, (i * 13 + 5) % 97]).collect()));
+        meshes.push(mesh(vec![]));
+        for m in &meshes {
+            assert_eq!(Topology::of(m), Topology::from_edges(&EdgeTable::of(m)));
+        }
     }
 
     #[test]

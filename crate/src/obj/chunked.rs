@@ -10,7 +10,7 @@
 //! Each batch of pieces is joined while the pool reads the next one.
 
 use super::attributes::{slot_index, Colors};
-use super::lines::{cut_text, for_each_line_of_piece};
+use super::lines::{cut_text, read_lines_of_piece, LineReader};
 use super::mtl::MaterialLibraries;
 use super::number::fast_index;
 use super::prepass::{
@@ -140,11 +140,52 @@ fn slot_value(code: i32) -> Option<i64> {
     (code != BAD_SLOT).then_some(i64::from(code))
 }
 
-fn read_piece(text: &str, libraries: &MaterialLibraries) -> Piece {
-    let mut p = Piece::default();
-    // Never shown: the one pass words the error.
-    let refused = |line: usize| Error::at(line, "refused");
-    let lines = for_each_line_of_piece(text, keeps_hash, |line_no, _, raw| {
+/// A piece's lines read into it.
+struct PieceReader<'a> {
+    p: Piece,
+    libraries: &'a MaterialLibraries,
+}
+
+impl LineReader for PieceReader<'_> {
+    #[inline]
+    fn quick(&mut self, line_no: usize, _: usize, rest: &[u8]) -> Result<Option<usize>> {
+        let p = &mut self.p;
+        match rest.first() {
+            Some(b'v') => {
+                let Some((position, len)) = super::quick::vertex(rest) else { return Ok(None) };
+                p.colors.push(p.positions.len(), None, line_no);
+                p.positions.push(position);
+                p.run(Kind::Vertex);
+                Ok(Some(len))
+            }
+            // Once a corner in the piece had a slot, every corner stores its codes: the
+            // general path keeps them.
+            Some(b'f') if p.vt.is_empty() && p.vn.is_empty() => {
+                let start = p.corners.len();
+                let corners = &mut p.corners;
+                let Some((_, len)) = super::quick::face(rest, |i| match i32::try_from(i) {
+                    Ok(i) => {
+                        corners.push(i);
+                        true
+                    }
+                    Err(_) => false,
+                }) else {
+                    p.corners.truncate(start);
+                    return Ok(None);
+                };
+                p.face_lines.push(line_no as u32);
+                p.face_ends.push(p.corners.len() as u32);
+                p.run(Kind::Face);
+                Ok(Some(len))
+            }
+            _ => Ok(None),
+        }
+    }
+
+    fn line(&mut self, line_no: usize, _: usize, raw: &str) -> Result<()> {
+        let p = &mut self.p;
+        // Never shown: the one pass words the error.
+        let refused = |line: usize| Error::at(line, "refused");
         let Some((keyword, rest)) = directive(raw) else { return Ok(()) };
         match keyword {
             "v" => {
@@ -171,7 +212,7 @@ fn read_piece(text: &str, libraries: &MaterialLibraries) -> Piece {
                     p.ops.push(Op::Material(name.to_string()));
                 }
             }
-            "mtllib" => p.skipped.mtllib(rest, line_no, libraries, &mut p.libraries),
+            "mtllib" => p.skipped.mtllib(rest, line_no, self.libraries, &mut p.libraries),
             other => {
                 if p.skipped.other(other, line_no) {
                     p.unknown.push(other.to_string());
@@ -179,7 +220,13 @@ fn read_piece(text: &str, libraries: &MaterialLibraries) -> Piece {
             }
         }
         Ok(())
-    });
+    }
+}
+
+fn read_piece(text: &str, libraries: &MaterialLibraries) -> Piece {
+    let mut reader = PieceReader { p: Piece::default(), libraries };
+    let lines = read_lines_of_piece(text, keeps_hash, &mut reader);
+    let mut p = reader.p;
     match lines {
         Ok(n) => p.lines = n,
         Err(_) => p.failed = true,
@@ -346,7 +393,7 @@ pub fn phases(text: &str, libraries: &MaterialLibraries) -> Vec<(&'static str, f
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::obj::prepass::one_pass;
+    use crate::obj::prepass::{one_pass, one_pass_with};
 
     /// Everything a parse gives, as text (floats by their bits through Debug's round trip).
     fn summary(r: Result<Parsed>) -> String {
@@ -381,12 +428,55 @@ mod tests {
     /// Every piece size, from one byte (a border after every line) to the whole file, gives
     /// the one pass's result.
     fn same_at_every_piece_size(text: &str) {
-        let whole = summary(one_pass(text, &MaterialLibraries::default(), &mut Progress::none()));
+        let whole = general(text);
+        assert_eq!(summary(one_pass(text, &MaterialLibraries::default(), &mut Progress::none())), whole, "{text:?}");
         for piece in 1..text.len() + 2 {
             assert_eq!(summary(pieces(text, piece)), whole, "piece {piece} of {text:?}");
             // Only a file with an error goes back to the one pass.
             let joined = parse(text, &MaterialLibraries::default(), &mut Progress::none(), piece);
             assert_eq!(matches!(joined, Ok(Some(_))), !whole.starts_with("error"), "piece {piece}");
+        }
+    }
+
+    /// The one pass with every line through the general path: the reference for the quick lines.
+    fn general(text: &str) -> String {
+        summary(one_pass_with(text, &MaterialLibraries::default(), &mut Progress::none(), false))
+    }
+
+    /// Plain `v`/`f` lines read from their bytes give what the general path gives: every shared
+    /// model, in one pass and in pieces.
+    #[test]
+    fn quick_lines_are_the_general_path_on_the_shared_models() {
+        let Some(dir) = crate::testing::models_dir() else { return };
+        let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+        files.retain(|f| f.extension().is_some_and(|e| e == "obj"));
+        files.sort();
+        assert!(files.len() >= 15, "{files:?}");
+        for f in files {
+            let bytes = std::fs::read(&f).unwrap();
+            let text = crate::obj::lines::decode(&bytes).unwrap();
+            let want = general(&text);
+            assert_eq!(summary(one_pass(&text, &MaterialLibraries::default(), &mut Progress::none())), want, "{f:?}");
+            assert_eq!(summary(pieces(&text, 1 << 12)), want, "{f:?} in pieces");
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+
+        /// Lines near the quick forms (and just outside them), in any order: the quick reader
+        /// declines exactly what it cannot read, and the rest is the general path's.
+        #[test]
+        fn quick_lines_are_the_general_path(lines in proptest::collection::vec(proptest::sample::select(vec![
+            "v 1.5 -2.25 0.000000", "v -0.0 0 1", "v\t0.1\t0.2\t0.3 ", "v 1 2 3 4", "v 1 2 3 1 0 0", "v 1e3 2 3",
+            "v 1 2", "v 1 2 3 # c", "v 123456789012345678901 0 0", "v 0.1 0.2 0.3\r", "f 1 2 3", "f 1 2 3 4 5",
+            "f -1 -2 -3", "f 1 2", "f 1/1 2/1 3/1", "f 3 2 1 \\", "f 1 2 99", "f 0 1 2", "f 1 2 3 # q", "vt 0 0",
+            "vn 0 0 1", "g a", "usemtl m", "# c", "", "  f 1 2 3", "f 1 2 3\r", "fo 1 2 3",
+        ]), 0..24)) {
+            let text = lines.join("\n");
+            let want = general(&text);
+            proptest::prop_assert_eq!(summary(one_pass(&text, &MaterialLibraries::default(), &mut Progress::none())), want.clone(), "{:?}", text);
+            proptest::prop_assert_eq!(summary(pieces(&text, 7)), want, "{:?} in pieces", text);
         }
     }
 

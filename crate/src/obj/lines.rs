@@ -78,26 +78,58 @@ fn utf8(bytes: &[u8], skipped: usize) -> Result<Cow<'_, str>> {
     Ok(text)
 }
 
+/// What reads a file's lines: first a chance to take a physical line straight from its bytes
+/// (the big files' `v` and `f` lines, [`super::quick`]), else the logical line.
+pub(crate) trait LineReader {
+    /// A physical line that does not continue an earlier one, at byte `byte_pos` on line
+    /// `line_no`; `rest` is the text from its start to its piece's end. `Some(n)` when read
+    /// here, `n` the bytes through its line end (it is then a line that neither continues nor
+    /// has a comment, so the logical line would have been these bytes); `None`: read it as a
+    /// logical line.
+    fn quick(&mut self, line_no: usize, byte_pos: usize, rest: &[u8]) -> Result<Option<usize>>;
+
+    /// A logical line (see the module comment).
+    fn line(&mut self, line_no: usize, byte_pos: usize, text: &str) -> Result<()>;
+}
+
+/// A reader of logical lines only.
+struct Logical<F>(F);
+
+impl<F: FnMut(usize, usize, &str) -> Result<()>> LineReader for Logical<F> {
+    fn quick(&mut self, _: usize, _: usize, _: &[u8]) -> Result<Option<usize>> {
+        Ok(None)
+    }
+
+    fn line(&mut self, line_no: usize, byte_pos: usize, text: &str) -> Result<()> {
+        (self.0)(line_no, byte_pos, text)
+    }
+}
+
 /// Calls `f(line number, byte offset, text)` for each logical line (see the module comment).
 /// `keeps_hash(keyword)` says whether a keyword's line keeps its `#` (a name) rather than
 /// ending at it (a comment).
 pub fn for_each_logical_line(
     text: &str,
     keeps_hash: impl Fn(&str) -> bool,
-    mut f: impl FnMut(usize, usize, &str) -> Result<()>,
+    f: impl FnMut(usize, usize, &str) -> Result<()>,
 ) -> Result<()> {
-    in_chunks(text, CHUNK, &keeps_hash, &mut f).map(|_| ())
+    in_chunks(text, CHUNK, &keeps_hash, &mut Logical(f)).map(|_| ())
 }
 
-/// [`for_each_logical_line`] over a piece of a file cut after a line end that does not
-/// continue ([`cut_after_lines`]), its lines numbered from 1 and its bytes from 0; returns
-/// how many physical lines it holds (what the lines after it are numbered past).
-pub(crate) fn for_each_line_of_piece(
+/// [`for_each_logical_line`] with a [`LineReader`].
+pub(crate) fn read_lines(text: &str, keeps_hash: impl Fn(&str) -> bool, reader: &mut impl LineReader) -> Result<()> {
+    in_chunks(text, CHUNK, &keeps_hash, reader).map(|_| ())
+}
+
+/// [`read_lines`] over a piece of a file cut after a line end that does not continue
+/// ([`cut_after_lines`]), its lines numbered from 1 and its bytes from 0; returns how many
+/// physical lines it holds (what the lines after it are numbered past).
+pub(crate) fn read_lines_of_piece(
     text: &str,
     keeps_hash: impl Fn(&str) -> bool,
-    mut f: impl FnMut(usize, usize, &str) -> Result<()>,
+    reader: &mut impl LineReader,
 ) -> Result<usize> {
-    in_chunks(text, CHUNK, &keeps_hash, &mut f)
+    in_chunks(text, CHUNK, &keeps_hash, reader)
 }
 
 /// Bytes per call of [`lines_of`]. V8 moves a WASM function to optimised code only between
@@ -112,11 +144,11 @@ fn in_chunks(
     text: &str,
     chunk: usize,
     keeps_hash: &impl Fn(&str) -> bool,
-    f: &mut impl FnMut(usize, usize, &str) -> Result<()>,
+    reader: &mut impl LineReader,
 ) -> Result<usize> {
     let mut line_no = 1usize;
     for range in cut_text(text, chunk) {
-        line_no = lines_of(&text[range.clone()], range.start, line_no, keeps_hash, f)?;
+        line_no = lines_of(&text[range.clone()], range.start, line_no, keeps_hash, reader)?;
     }
     Ok(line_no - 1)
 }
@@ -166,7 +198,7 @@ fn lines_of(
     base: usize,
     first_line: usize,
     keeps_hash: &impl Fn(&str) -> bool,
-    f: &mut impl FnMut(usize, usize, &str) -> Result<()>,
+    reader: &mut impl LineReader,
 ) -> Result<usize> {
     let bytes = text.as_bytes();
     let mut line_no = first_line;
@@ -174,6 +206,13 @@ fn lines_of(
     // A logical line being joined: (first line number, first byte, text so far, keyword keeps '#').
     let mut pending: Option<(usize, usize, String, bool)> = None;
     while start < bytes.len() {
+        if pending.is_none() {
+            if let Some(n) = reader.quick(line_no, base + start, &bytes[start..])? {
+                line_no += 1;
+                start += n;
+                continue;
+            }
+        }
         let end = bytes[start..].iter().position(|&b| b == b'\n' || b == b'\r').map_or(bytes.len(), |i| start + i);
         let physical = &text[start..end];
         let next = if bytes.get(end) == Some(&b'\r') && bytes.get(end + 1) == Some(&b'\n') { end + 2 } else { end + 1 };
@@ -206,16 +245,16 @@ fn lines_of(
             match pending.take() {
                 Some((l, b, mut s, _)) => {
                     s.push_str(physical);
-                    f(l, b, &s)?;
+                    reader.line(l, b, &s)?;
                 }
-                None => f(line_no, base + start, physical)?,
+                None => reader.line(line_no, base + start, physical)?,
             }
         }
         line_no += 1;
         start = next;
     }
     if let Some((l, b, s, _)) = pending {
-        f(l, b, &s)?;
+        reader.line(l, b, &s)?;
     }
     Ok(line_no)
 }
@@ -253,10 +292,15 @@ mod tests {
         let text = "v 1\r\nv 2 \\\r\n 3\n# c:\\\nf 1 2 3\rg a \\\n\\\nb\n\nv 4\n";
         let all = |chunk: usize| {
             let mut out = Vec::new();
-            in_chunks(text, chunk, &|k: &str| k == "g", &mut |n, b, l: &str| {
-                out.push((n, b, l.to_string()));
-                Ok(())
-            })
+            in_chunks(
+                text,
+                chunk,
+                &|k: &str| k == "g",
+                &mut Logical(|n, b, l: &str| {
+                    out.push((n, b, l.to_string()));
+                    Ok(())
+                }),
+            )
             .unwrap();
             out
         };
@@ -265,6 +309,31 @@ mod tests {
         for chunk in 1..text.len() + 2 {
             assert_eq!(all(chunk), whole, "chunk {chunk}");
         }
+    }
+
+    /// Lines a quick reader takes leave the other lines' numbers and offsets as they were, and
+    /// a line continuing an earlier one is never offered to it.
+    #[test]
+    fn quick_lines_keep_the_numbering() {
+        struct Q(Vec<(usize, usize, String)>);
+        impl LineReader for Q {
+            fn quick(&mut self, n: usize, b: usize, rest: &[u8]) -> Result<Option<usize>> {
+                if rest.first() != Some(&b'q') {
+                    return Ok(None);
+                }
+                let len = rest.iter().position(|&c| c == b'\n').map_or(rest.len(), |i| i + 1);
+                self.0.push((n, b, format!("quick {}", String::from_utf8_lossy(&rest[..len]).trim_end())));
+                Ok(Some(len))
+            }
+            fn line(&mut self, n: usize, b: usize, t: &str) -> Result<()> {
+                self.0.push((n, b, t.to_string()));
+                Ok(())
+            }
+        }
+        let mut q = Q(Vec::new());
+        read_lines("a \\\nq 1\nq 2\nb\r\nq 3", |_| false, &mut q).unwrap();
+        let want = [(1, 0, "a  q 1"), (3, 8, "quick q 2"), (4, 12, "b"), (5, 15, "quick q 3")];
+        assert_eq!(q.0, want.map(|(n, b, t)| (n, b, t.to_string())));
     }
 
     /// Regression (issue 5, defect 3): a comment ending in `\` swallowed the next line.

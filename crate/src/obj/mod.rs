@@ -15,6 +15,7 @@ pub mod lines;
 pub mod mtl;
 pub mod number;
 pub mod prepass;
+pub(crate) mod quick;
 
 use crate::error::Result;
 use crate::mesh::Mesh;

@@ -1,5 +1,5 @@
 //! Fast paths for OBJ's numbers: decimals as exporters write them (`-1.234567`, `0.5e-3`) and
-//! vertex indices. Each returns `None` outside its fast path, and the caller falls back to
+//! vertex indices ([`scan_f32`]: the plain decimal read straight from a line's bytes). Each returns `None` outside its fast path, and the caller falls back to
 //! `str::parse` (which also words the errors), so the result is always `str::parse`'s, bit for bit.
 //!
 //! Decimals (Clinger's fast path, widened to f32 through f64): with the significant digits `m`
@@ -82,6 +82,12 @@ pub fn fast_f32(token: &str) -> Option<f32> {
         }
         exponent += if negative_exponent { -e } else { e };
     }
+    exact_f32(negative, m, exponent)
+}
+
+/// `±m · 10^exponent` rounded once to f32, when the fast path above is exact.
+#[inline]
+fn exact_f32(negative: bool, m: u64, exponent: i32) -> Option<f32> {
     let magnitude = if m == 0 {
         0.0
     } else {
@@ -97,6 +103,48 @@ pub fn fast_f32(token: &str) -> Option<f32> {
         v as f32
     };
     Some(if negative { -magnitude } else { magnitude })
+}
+
+/// The decimal `-?d+(.d+)?` (as exporters write coordinates: `-1.234567`) starting at
+/// `b[*at]`, read up to the first byte not of that form (`*at` moves there): `str::parse`'s
+/// f32 for those bytes, when exact as above. `None` for any other start, more than 19 digits
+/// or an inexact case, and the caller reads the token through [`fast_f32`] / `str::parse`.
+/// One loop per digit run and no per-digit bookkeeping: the form the quick line reader takes.
+#[inline]
+pub fn scan_f32(b: &[u8], at: &mut usize) -> Option<f32> {
+    let mut i = *at;
+    let negative = b.get(i) == Some(&b'-');
+    i += usize::from(negative);
+    let int_start = i;
+    let mut m: u64 = 0;
+    while let Some(d) = b.get(i).map(|c| c.wrapping_sub(b'0')).filter(|&d| d < 10) {
+        m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+        i += 1;
+    }
+    let mut digits = i - int_start;
+    if digits == 0 {
+        return None;
+    }
+    let mut fraction = 0usize;
+    if b.get(i) == Some(&b'.') {
+        let frac_start = i + 1;
+        i = frac_start;
+        while let Some(d) = b.get(i).map(|c| c.wrapping_sub(b'0')).filter(|&d| d < 10) {
+            m = m.wrapping_mul(10).wrapping_add(u64::from(d));
+            i += 1;
+        }
+        fraction = i - frac_start;
+        if fraction == 0 {
+            return None;
+        }
+        digits += fraction;
+    }
+    // 19 digits always fit a u64 (leading zeros included), so `m` did not wrap.
+    if digits > 19 || fraction > 22 {
+        return None;
+    }
+    *at = i;
+    exact_f32(negative, m, -(fraction as i32))
 }
 
 /// `token.parse::<i64>()` for `[-]digits` of at most 18 digits (cannot overflow).
@@ -141,6 +189,15 @@ mod tests {
         assert_eq!(fast_f32("-0.0").unwrap().to_bits(), (-0.0f32).to_bits());
         for t in ["", "-", ".", "e5", "1e", "1e+", "1.2.3", "nan", "inf", "1x", "1e99999", "1e40", "12345678901234567890"] {
             assert!(fast_f32(t).is_none(), "{t}");
+        }
+        for (t, end) in [("-2.123456 ", 9), ("0.600000\n", 8), ("1", 1), ("7 8", 1), ("-0.000000", 9), ("12.5/", 4)] {
+            let mut at = 0;
+            let v = scan_f32(t.as_bytes(), &mut at).unwrap_or_else(|| panic!("{t}"));
+            assert_eq!((at, v.to_bits()), (end, t[..end].parse::<f32>().unwrap().to_bits()), "{t}");
+        }
+        for t in ["", "-", ".5", "+1", "5.", "5.x", "-.5", "12345678901234567890", "1.0000000000000000000001"] {
+            let mut at = 0;
+            assert!(scan_f32(t.as_bytes(), &mut at).is_none() && at == 0, "{t}");
         }
         assert_eq!(fast_index("-12"), Some(-12));
         assert_eq!(fast_index("7"), Some(7));
@@ -193,6 +250,44 @@ mod tests {
             for t in [format!("{x}"), format!("{x:.decimals$}"), format!("{x:e}"), format!("{:.6}", f64::from(x))] {
                 if let Some(v) = fast_f32(&t) {
                     prop_assert_eq!(v.to_bits(), t.parse::<f32>().unwrap().to_bits(), "{}", t);
+                }
+            }
+        }
+
+        /// The quick scan reads `str::parse`'s bits, or declines; and stops where its form ends.
+        #[test]
+        fn scan_f32_is_parse(
+            sign in prop::sample::select(vec!["", "-", "+"]),
+            int in "[0-9]{0,12}",
+            frac in prop::option::of("[0-9]{0,12}"),
+            tail in prop::sample::select(vec!["", " ", "\t1", "e5", "x", "\n", "/"]),
+        ) {
+            let mut t = format!("{sign}{int}");
+            if let Some(f) = &frac {
+                t.push('.');
+                t.push_str(f);
+            }
+            let token_len = t.len();
+            t.push_str(tail);
+            let mut at = 0;
+            if let Some(v) = scan_f32(t.as_bytes(), &mut at) {
+                prop_assert_eq!(at, token_len, "{}", t);
+                prop_assert_eq!(Some(v.to_bits()), t[..at].parse::<f32>().ok().map(f32::to_bits), "{}", t);
+            } else {
+                prop_assert_eq!(at, 0);
+            }
+        }
+
+        /// Every f32 as exporters print it (6–9 decimals, shortest) scans to `parse`'s bits.
+        #[test]
+        fn printed_f32_scans_as_parse(bits in any::<u32>(), decimals in 1usize..10) {
+            let x = f32::from_bits(bits);
+            prop_assume!(x.is_finite() && x.abs() < 1e12);
+            for t in [format!("{x}"), format!("{x:.decimals$}"), format!("{:.6}", f64::from(x))] {
+                let mut at = 0;
+                if let Some(v) = scan_f32(t.as_bytes(), &mut at) {
+                    prop_assert_eq!(v.to_bits(), t.parse::<f32>().unwrap().to_bits(), "{}", t);
+                    prop_assert_eq!(at, t.len());
                 }
             }
         }

@@ -11,7 +11,7 @@
 //! kept ([`super::attributes`]); a malformed one is an error with its line, like a `v`.
 
 use super::attributes::{Colors, Stream};
-use super::lines::for_each_logical_line;
+use super::lines::{read_lines, LineReader};
 use super::mtl::{file_key, MaterialLibraries};
 use super::number::{fast_f32, fast_index};
 use super::MAX_FACE_VERTICES;
@@ -421,21 +421,93 @@ pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Pr
 
 /// The parse in one pass over the text, in order: the reference the pieces are joined to.
 pub(crate) fn one_pass(text: &str, libraries: &MaterialLibraries, progress: &mut Progress) -> Result<Parsed> {
+    one_pass_with(text, libraries, progress, true)
+}
+
+/// [`one_pass`], with plain `v`/`f` lines read from their bytes ([`super::quick`]) or, with
+/// `quick` false, every line through the general path (what the tests compare it to).
+pub(crate) fn one_pass_with(text: &str, libraries: &MaterialLibraries, progress: &mut Progress, quick: bool) -> Result<Parsed> {
     // Rough sizes from the text length (a triangle's `f` line and half a `v` line take about
     // 30 bytes in typical files), so the big arrays rarely reallocate; about half as many `v`
     // lines as triangles, ~30 bytes each: text/64 covers the usual file, and one with more `v`
     // lines grows past it as before.
-    let mut s = State::new(text.len() / 32, text.len() / 64);
-    let mut skipped = Skipped::default();
-    let mut found_libraries: Vec<String> = Vec::new();
-    let mut next_report = 0usize;
+    let mut pass = OnePass {
+        s: State::new(text.len() / 32, text.len() / 64),
+        skipped: Skipped::default(),
+        found_libraries: Vec::new(),
+        next_report: 0,
+        text_len: text.len(),
+        libraries,
+        progress,
+        quick,
+    };
+    read_lines(text, keeps_hash, &mut pass)?;
+    pass.progress.report(ProgressStage::Parsing, 1.0)?;
+    finish(pass.s, pass.skipped, pass.found_libraries)
+}
 
-    for_each_logical_line(text, keeps_hash, |line_no, byte_pos, raw| {
-        if byte_pos >= next_report {
-            progress.report(ProgressStage::Parsing, byte_pos as f64 / text.len().max(1) as f64)?;
-            next_report = byte_pos + (1 << 20);
+/// The one pass's state while it reads the lines.
+struct OnePass<'a, 'p> {
+    s: State,
+    skipped: Skipped,
+    found_libraries: Vec<String>,
+    next_report: usize,
+    text_len: usize,
+    libraries: &'a MaterialLibraries,
+    progress: &'a mut Progress<'p>,
+    quick: bool,
+}
+
+impl OnePass<'_, '_> {
+    #[inline]
+    fn report(&mut self, byte_pos: usize) -> Result<()> {
+        if byte_pos >= self.next_report {
+            self.progress.report(ProgressStage::Parsing, byte_pos as f64 / self.text_len.max(1) as f64)?;
+            self.next_report = byte_pos + (1 << 20);
         }
+        Ok(())
+    }
+}
+
+impl LineReader for OnePass<'_, '_> {
+    #[inline]
+    fn quick(&mut self, line_no: usize, byte_pos: usize, rest: &[u8]) -> Result<Option<usize>> {
+        if !self.quick {
+            return Ok(None);
+        }
+        self.report(byte_pos)?;
+        let s = &mut self.s;
+        let len = match rest.first() {
+            Some(b'v') => {
+                let Some((p, len)) = super::quick::vertex(rest) else { return Ok(None) };
+                s.colors.push(s.welder.raw_len(), None, line_no);
+                s.welder.push(p);
+                len
+            }
+            Some(b'f') => {
+                let defined = s.welder.raw_len() as u64;
+                s.corners.clear();
+                let corners = &mut s.corners;
+                let Some((count, len)) = super::quick::face(rest, |i| {
+                    corners.push(i as usize - 1);
+                    i <= defined
+                }) else {
+                    return Ok(None);
+                };
+                s.uvs.begin_face();
+                s.normals.begin_face();
+                s.add_face(line_no, count, (0, 0), &mut self.skipped);
+                len
+            }
+            _ => return Ok(None),
+        };
+        Ok(Some(len))
+    }
+
+    fn line(&mut self, line_no: usize, byte_pos: usize, raw: &str) -> Result<()> {
+        self.report(byte_pos)?;
         let Some((keyword, rest)) = directive(raw) else { return Ok(()) };
+        let (s, skipped) = (&mut self.s, &mut self.skipped);
         match keyword {
             "v" => {
                 let (p, color) = parse_vertex(rest, line_no)?;
@@ -477,7 +549,7 @@ pub(crate) fn one_pass(text: &str, libraries: &MaterialLibraries, progress: &mut
                 if let Some(e) = bad {
                     return Err(e);
                 }
-                s.add_face(line_no, count, (missing_vt, missing_vn), &mut skipped);
+                s.add_face(line_no, count, (missing_vt, missing_vn), skipped);
             }
             "o" | "g" => {
                 let name = rest.trim();
@@ -488,15 +560,13 @@ pub(crate) fn one_pass(text: &str, libraries: &MaterialLibraries, progress: &mut
                     s.set_material(name);
                 }
             }
-            "mtllib" => skipped.mtllib(rest, line_no, libraries, &mut found_libraries),
+            "mtllib" => skipped.mtllib(rest, line_no, self.libraries, &mut self.found_libraries),
             other => {
                 skipped.other(other, line_no);
             }
         }
         Ok(())
-    })?;
-    progress.report(ProgressStage::Parsing, 1.0)?;
-    finish(s, skipped, found_libraries)
+    }
 }
 
 pub(crate) fn too_many_corners(line_no: usize, count: usize) -> Error {
