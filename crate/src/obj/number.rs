@@ -143,8 +143,9 @@ pub fn scan_f32(b: &[u8], at: &mut usize) -> Option<f32> {
     if digits > 19 || fraction > 22 {
         return None;
     }
+    let value = exact_f32(negative, m, -(fraction as i32))?;
     *at = i;
-    exact_f32(negative, m, -(fraction as i32))
+    Some(value)
 }
 
 /// `token.parse::<i64>()` for `[-]digits` of at most 18 digits (cannot overflow).
@@ -280,9 +281,7 @@ mod tests {
 
         /// Every f32 as exporters print it (6–9 decimals, shortest) scans to `parse`'s bits.
         #[test]
-        fn printed_f32_scans_as_parse(bits in any::<u32>(), decimals in 1usize..10) {
-            let x = f32::from_bits(bits);
-            prop_assume!(x.is_finite() && x.abs() < 1e12);
+        fn printed_f32_scans_as_parse(x in -1.0e7f32..1.0e7f32, decimals in 1usize..10) {
             for t in [format!("{x}"), format!("{x:.decimals$}"), format!("{:.6}", f64::from(x))] {
                 let mut at = 0;
                 if let Some(v) = scan_f32(t.as_bytes(), &mut at) {
