@@ -216,21 +216,24 @@ test('the URL hash restores transforms, selection and the tab after a reload', a
 test('a big upload shows progress, the page keeps taking input, cancel leaves nothing', async ({ page }) => {
   await open(page, '?scene=empty');
   await page.evaluate(() => document.body.append(Object.assign(document.createElement('input'), { id: 'probe', type: 'text' })));
-  // Two million triangles: long enough on two cores to type and cancel while the worker parses
-  // (the threaded parse reports each batch of pieces it joins, about 8 MiB of text, so a million
-  // triangles' parse gave four progress steps and could end before typing did).
+  // Four million triangles: long enough on two cores to type and cancel while the worker parses
+  // (the threaded parse reports each batch of pieces it joins, about 8 MiB of text; a million
+  // triangles' parse could end before typing did, and since the quick line reader two million
+  // could too: the watcher below then waited for a progress that never came).
   const big = test.info().outputPath('big.obj');
-  writeFileSync(big, torusObj(2000, 500));
+  writeFileSync(big, torusObj(4000, 500));
   await page.locator('#file-input').setInputFiles(big);
   const pending = page.locator('.card.pending[data-pending-for="big.obj"]');
   await expect(pending).toBeVisible();
-  await expect.poll(() => pending.locator('progress').evaluate((p: HTMLProgressElement) => p.value), { timeout: 10_000 }).toBeGreaterThan(0);
+  await expect.poll(() => pending.locator('progress').evaluate((p: HTMLProgressElement) => p.value), { timeout: 10_000, intervals: [50] }).toBeGreaterThan(0);
+  // Cancelled from inside the page at its next progress: it is still parsing when clicked. The
+  // watcher starts before the typing, so the typing's length cannot outlast the parse.
+  const card = '.card.pending[data-pending-for="big.obj"]';
+  const cancelled = cancelWhileRunning(page, `${card} progress`, `${card} button.cancel`);
   // The main thread is free while the worker parses: typing lands at once.
   await page.locator('#probe').pressSequentially('typing works');
   await expect(page.locator('#probe')).toHaveValue('typing works');
-  // Cancelled from inside the page at its next progress: it is still parsing when clicked.
-  const card = '.card.pending[data-pending-for="big.obj"]';
-  expect(await cancelWhileRunning(page, `${card} progress`, `${card} button.cancel`)).toBeGreaterThan(0);
+  expect(await cancelled).toBeGreaterThan(0);
   await expect(pending).toHaveCount(0);
   await expect(cards(page)).toHaveCount(0);
   await expect(page.locator('.card.error')).toHaveCount(0);
