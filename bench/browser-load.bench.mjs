@@ -5,15 +5,16 @@
 // page served without COOP/COEP (plain core, one thread); the best of BENCH_ROUNDS (default 3)
 // fresh browsers per step. `npm run bench:browser` (after `npm run build`). Numbers only.
 //
-// No driver is attached to the browser by default: a DevTools protocol client (Playwright)
-// changes what V8 runs, so this serves dist/ itself, adds bench/browser-load.page.js to the
-// page (it picks the file and posts its marks back here) and starts Chromium with a URL and
-// no debugging port. `BENCH_DRIVER=playwright` runs the same page under Playwright instead, to
-// compare. Other knobs: BENCH_LOADS (loads of the torus in one page, default 1; the table
-// shows each load's own row), BENCH_COLLIDE=1 (three collide queries after the loads; needs
-// BENCH_LOADS ≥ 2), BENCH_JS_FLAGS (V8 flags, e.g. `--no-liftoff`), BENCH_DIST (another
-// build's dist to serve, e.g. main's copied aside), BENCH_CORES (default `threads,plain`), BENCH_STDERR (a file for
-// Chromium's output, e.g. with V8's trace flags; not with Playwright).
+// No driver is attached to the browser by default, so the run is what a user's browser runs:
+// this serves dist/ itself, adds bench/browser-load.page.js to the page (it picks the file and
+// posts its marks back here) and starts Chromium with a URL and no debugging port.
+// `BENCH_DRIVER=playwright` runs the same page under Playwright instead, to compare (it does
+// not change V8's tiers: README, "Tiers"). Other knobs: BENCH_LOADS (loads of the torus in one
+// page, default 1; a row per load), BENCH_COLLIDE=1 (three collide queries after the loads;
+// needs BENCH_LOADS ≥ 2), BENCH_JS_FLAGS (V8 flags, e.g. `--liftoff-only`), BENCH_DIST
+// (another build's dist to serve, e.g. main's copied aside), BENCH_CORES (default
+// `threads,plain`), BENCH_STDERR (a file for Chromium's log, e.g. with
+// `--trace-wasm-compilation-times`; not with Playwright), BENCH_RAW=1 (CPU ms of every thread).
 
 import { chromium } from '@playwright/test';
 import { spawn } from 'node:child_process';
@@ -215,7 +216,7 @@ function playwrightPid() {
   return 0;
 }
 
-/** The browser under test (its pid for the CPU times; -1 for Playwright's: any chromium). */
+/** The browser under test: its pid for the CPU times, or -1 for Playwright's (found as our child). */
 let running = 0;
 const STEPS = ['read', 'in', 'parse', 'mesh', 'stats', 'out', 'page', 'sum', 'drawn', 'cpuWorker', 'cpuV8', 'cpuAll'];
 const open = DRIVER === 'playwright' ? playwrightBrowser : plainBrowser;
