@@ -5,13 +5,20 @@ import { defineConfig } from '@playwright/test';
 // MESHSCOPE_PW_PORT lets two runs on one machine (two developers' sessions) keep their servers apart.
 const port = Number(process.env.MESHSCOPE_PW_PORT ?? 4173);
 
+// Two projects. Most specs wait on the page, SwiftShader and timers, so two workers share the
+// machine's two cores (CI: 19 min with one worker). What measures time, memory or threads, or
+// cancels a job mid-run (a second worker would stretch or shrink the window it aims for), runs
+// after them on one worker: the files below whole, and elsewhere the tests tagged @serial.
+// The grep string is "project file describe… title tags", so one pattern splits both ways.
+const alone = /(^| )(memory|limits|threads|user-bugs)\.spec\.ts |@serial/;
+
 export default defineConfig({
   testDir: 'tests',
   testMatch: '*.spec.ts',
   timeout: 60_000,
   expect: { timeout: 20_000 },
   fullyParallel: false,
-  workers: 1,
+  workers: 2,
   retries: 0,
   reporter: 'list',
   use: {
@@ -30,6 +37,12 @@ export default defineConfig({
       ],
     },
   },
+  projects: [
+    { name: 'parallel', grepInvert: alone },
+    // scripts/test.mjs runs it on its own (`--project serial --no-deps`) so that a failure in
+    // the parallel project still lets these run.
+    { name: 'serial', grep: alone, workers: 1, dependencies: ['parallel'] },
+  ],
   webServer: {
     command: `npx vite preview --port ${port} --strictPort${process.env.MESHSCOPE_PW_PORT ? ' --bypass-lock' : ''}`,
     url: `http://localhost:${port}/`,

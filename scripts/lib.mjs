@@ -1,7 +1,8 @@
 // Shared by the setup, build and test scripts: the repo root, a PATH that sees cargo's bin
 // directory (rustup installs there, and a fresh shell may not have it), and command runners.
-import { spawnSync } from 'node:child_process';
-import { homedir } from 'node:os';
+import { spawn, spawnSync } from 'node:child_process';
+import { closeSync, mkdtempSync, openSync, readFileSync } from 'node:fs';
+import { homedir, tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -25,19 +26,71 @@ export function probe(cmd, args) {
   return r.status === 0 ? r.stdout.trim() : null;
 }
 
+/** CPU seconds of the commands this process has waited for (Linux: cutime + cstime of
+ * /proc/self/stat, in USER_HZ = 100 ticks), or null elsewhere. Wall time on a shared machine
+ * says how busy the others were; this says what the step cost. A background command's time
+ * counts toward the step during which it ended. */
+function childCpu() {
+  try {
+    const fields = readFileSync('/proc/self/stat', 'utf8').split(') ')[1].split(' ');
+    return (Number(fields[13]) + Number(fields[14])) / 100;
+  } catch {
+    return null;
+  }
+}
+
 /** Times `fn` and prints one line; the label comes first so logs line up. */
 export function step(label, fn) {
   const t0 = performance.now();
+  const cpu0 = childCpu();
   const note = fn();
   const s = ((performance.now() - t0) / 1000).toFixed(1);
-  console.log(`[meshscope] ${label}: ${note ?? 'done'} (${s} s)`);
+  const cpu = cpu0 === null ? '' : `, ${(childCpu() - cpu0).toFixed(0)} CPU s`;
+  console.log(`[meshscope] ${label}: ${note ?? 'done'} (${s} s${cpu})`);
 }
 
-/** Exits with one readable line instead of a stack trace. */
-export function main(fn) {
+const background = new Set();
+
+/** Starts a command beside the steps that follow (a build that is only needed later): its
+ * output goes to a log, shown whole when it fails, else only its `[meshscope]` lines (the
+ * event loop runs at the `await`, later than the exit: the command's own step line has the
+ * time). The process is killed if the script fails first. */
+export function start(cmd, args) {
+  const log = join(mkdtempSync(join(tmpdir(), 'meshscope-')), 'log');
+  const fd = openSync(log, 'w');
+  // Its own process group, so a failure elsewhere stops the whole build (cargo, rustc), not
+  // just the command started.
+  const child = spawn(cmd, args, { stdio: ['ignore', fd, fd], cwd: root, detached: true });
+  closeSync(fd);
+  background.add(child);
+  return new Promise((resolve, reject) => {
+    child.on('error', (e) => reject(new Error(`${cmd}: ${e.message}`)));
+    child.on('exit', (code, signal) => {
+      background.delete(child);
+      const text = readFileSync(log, 'utf8');
+      if (code === 0) {
+        for (const line of text.split('\n').filter((l) => l.startsWith('[meshscope]'))) console.log(`${line} (in the background)`);
+        resolve();
+      } else {
+        process.stdout.write(text);
+        reject(new Error(`${[cmd, ...args].join(' ')} exited with ${code ?? signal} (in the background)`));
+      }
+    });
+  });
+}
+
+/** Exits with one readable line instead of a stack trace; `fn` may be async. */
+export async function main(fn) {
   try {
-    fn();
+    await fn();
   } catch (e) {
+    for (const child of background) {
+      try {
+        process.kill(-child.pid);
+      } catch {
+        // ended already; its exit event was still queued
+      }
+    }
     console.error(`[meshscope] ${e instanceof Error ? e.message : e}`);
     process.exit(1);
   }

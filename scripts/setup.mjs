@@ -79,10 +79,14 @@ function chromium() {
   return 'chromium installed';
 }
 
+// `--wasm-bindgen` alone, or everything else with `--no-wasm-bindgen`: scripts/test.mjs builds
+// the CLI (minutes on a fresh machine) while cargo tests, which do not need it.
+const flag = (name) => process.argv.includes(name);
 main(() => {
+  if (flag('--wasm-bindgen')) return step('wasm-bindgen', wasmBindgen);
   step('npm dependencies', npmDeps);
   step('rust target', rustTarget);
-  step('wasm-bindgen', wasmBindgen);
+  if (!flag('--no-wasm-bindgen')) step('wasm-bindgen', wasmBindgen);
   step('nightly (threads)', nightly);
-  if (process.argv.includes('--browser')) step('browser', chromium);
+  if (flag('--browser')) step('browser', chromium);
 });

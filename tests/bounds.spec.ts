@@ -163,7 +163,7 @@ test('an open mesh says its parity volume is meaningless', async ({ page }) => {
   await expect(p.locator('[data-stat="coverage-basis"]')).toHaveAttribute('data-basis', 'sampled');
 });
 
-test('cancelling a level-12 build on a big mesh leaves the panel usable', async ({ page }) => {
+test('cancelling a level-12 build on a big mesh leaves the panel usable', { tag: '@serial' }, async ({ page }) => {
   test.setTimeout(180_000);
   await page.goto('/?scene=empty');
   await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 60_000 });

@@ -108,7 +108,7 @@ test.describe('collision in the app', () => {
     await expect(status(page)).toHaveAttribute('data-pairs', '1220');
   });
 
-  test('dragging the gizmo updates the count during the drag, without freezing the page; one undo step', async ({ page }) => {
+  test('dragging the gizmo updates the count during the drag, without freezing the page; one undo step', { tag: '@serial' }, async ({ page }) => {
     test.setTimeout(150_000);
     await open(page);
     await placeScene1(page);
@@ -241,7 +241,7 @@ test.describe('collision in the app', () => {
     expect(ticks.every((t) => Number.isInteger(t))).toBe(true);
   });
 
-  test('a slow live classic query shows its progress and Cancel stops it: nothing is left in the worker, the next query answers', async ({ page }) => {
+  test('a slow live classic query shows its progress and Cancel stops it: nothing is left in the worker, the next query answers', { tag: '@serial' }, async ({ page }) => {
     test.setTimeout(180_000);
     await open(page);
     await placeScene1(page);

@@ -16,7 +16,7 @@ test('the page is cross-origin isolated, so long calls can be cancelled', async 
   expect(await page.evaluate(() => window.meshscope!.app.core.canCancel)).toBe(true);
 });
 
-test('a running core call stops when cancelled, and the core takes new work', async ({ page }) => {
+test('a running core call stops when cancelled, and the core takes new work', { tag: '@serial' }, async ({ page }) => {
   await open(page, '?scene=empty');
   const outcome = await page.evaluate(async () => {
     const core = window.meshscope!.app.core;
@@ -55,7 +55,7 @@ test('latest wins: a burst on one channel runs the first and the last, drops the
   expect(results.filter((r) => r === 'dropped')).toHaveLength(18);
 });
 
-test('cancelling a big upload leaves no model and no error; the page keeps taking input', async ({ page }) => {
+test('cancelling a big upload leaves no model and no error; the page keeps taking input', { tag: '@serial' }, async ({ page }) => {
   await open(page, '?scene=empty');
   const card = '.card.pending[data-pending-for="torus.obj"]';
   const cancelled = cancelWhileRunning(page, `${card} progress`, `${card} button.cancel`);

@@ -213,7 +213,7 @@ test('the URL hash restores transforms, selection and the tab after a reload', a
   expect(car.tab).toBe('collide');
 });
 
-test('a big upload shows progress, the page keeps taking input, cancel leaves nothing', async ({ page }) => {
+test('a big upload shows progress, the page keeps taking input, cancel leaves nothing', { tag: '@serial' }, async ({ page }) => {
   await open(page, '?scene=empty');
   await page.evaluate(() => document.body.append(Object.assign(document.createElement('input'), { id: 'probe', type: 'text' })));
   // Four million triangles: long enough on two cores to type and cancel while the worker parses

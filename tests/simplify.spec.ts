@@ -158,7 +158,7 @@ test('before/after flips what is drawn between the level and the original (the s
   await expect.poll(async () => (await scene(page)).models.map((m) => m.visible)).toEqual([false, true]);
 });
 
-test('Cancel stops a running simplification and leaves the scene as it was', async ({ page }) => {
+test('Cancel stops a running simplification and leaves the scene as it was', { tag: '@serial' }, async ({ page }) => {
   // Two 480k-triangle runs (the cancelled one and the full one after it): at load 20 on 2 cores the
   // pair took over 120 s in a fresh-clone CI, with every check passing up to the timeout.
   test.setTimeout(240_000);
@@ -203,7 +203,7 @@ test('Cancel stops a running simplification and leaves the scene as it was', asy
   await expect(rows(page)).toHaveCount(1);
 });
 
-test('armadillo-100k.obj: the page answers while the worker simplifies', async ({ page }) => {
+test('armadillo-100k.obj: the page answers while the worker simplifies', { tag: '@serial' }, async ({ page }) => {
   test.skip(...skipWithoutModels());
   test.setTimeout(120_000);
   await open(page, '?scene=empty');
