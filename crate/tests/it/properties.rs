@@ -14,10 +14,10 @@
 //! Cases per property: the defaults below keep `cargo test` quick; `PROPTEST_CASES=N` runs N
 //! of each for a long run.
 
-#[path = "../fuzz/src/checks.rs"]
+#[path = "../../fuzz/src/checks.rs"]
 #[allow(dead_code)]
 mod checks;
-#[path = "../fuzz/src/oracle.rs"]
+#[path = "../../fuzz/src/oracle.rs"]
 mod oracle;
 
 use glam::{DMat3, DMat4, DVec3, Vec3};
