@@ -8,7 +8,8 @@ const port = Number(process.env.MESHSCOPE_PW_PORT ?? 4173);
 // Two projects. Most specs wait on the page, SwiftShader and timers, so two workers share the
 // machine's two cores (CI: 19 min with one worker). What measures time, memory or threads, or
 // cancels a job mid-run (a second worker would stretch or shrink the window it aims for), runs
-// after them on one worker: the files below whole, and elsewhere the tests tagged @serial.
+// after them on one worker: the files below whole, and elsewhere the tests tagged @serial
+// (cancels, responsiveness, the collide levels experiment, which times its queries).
 // The grep string is "project file describe… title tags", so one pattern splits both ways.
 const alone = /(^| )(memory|limits|threads|user-bugs)\.spec\.ts |@serial/;
 

@@ -188,7 +188,7 @@ test.describe('collision in the app', () => {
     expect(s.o[2]).toBeCloseTo(s.t, 9);
   });
 
-  test('more than two models: the list of colliding model pairs; the levels experiment charts classic and bvtt', async ({ page }) => {
+  test('more than two models: the list of colliding model pairs; the levels experiment charts classic and bvtt', { tag: '@serial' }, async ({ page }) => {
     test.setTimeout(240_000);
     await open(page);
     await placeScene1(page);
