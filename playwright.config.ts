@@ -19,7 +19,8 @@ export default defineConfig({
   timeout: 60_000,
   expect: { timeout: 20_000 },
   fullyParallel: false,
-  workers: 2,
+  // MESHSCOPE_PW_WORKERS=1 runs the first project on one worker too (a busier machine than CI's).
+  workers: Number(process.env.MESHSCOPE_PW_WORKERS ?? 2),
   retries: 0,
   reporter: 'list',
   use: {
