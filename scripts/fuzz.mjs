@@ -6,7 +6,7 @@
 // crate/fuzz/target; --update-corpus merges them into the kept corpus and minimises it
 // (`cargo fuzz cmin`). libFuzzer runs in fork mode with -ignore_crashes, so one known bug does
 // not end the search: every crash leaves its input in crate/fuzz/artifacts/TARGET/, and the
-// run fails after all targets have run. Turn each into a test in crate/tests/repro/.
+// run fails after all targets have run. Turn each into a test in crate/tests/it/repro/ (and a `mod` line in tests/it/repro.rs).
 //
 // No sanitizer (`-s none`): the core has no `unsafe`, so AddressSanitizer would find nothing
 // Rust's own checks do not, at half the executions; debug assertions and overflow checks stay

@@ -32,7 +32,7 @@ fuzz_target!(|data: &[u8]| {
     let r = simplify(m, &qem, &mut Progress::none()).unwrap_or_else(|e| panic!("qem {qem:?}: {e}"));
     check_simplified(m, &r, true);
     // Known bug, skipped so the search goes past it: classic midpoints overflow f32 near its
-    // limit (tests/repro/simplify_huge_coordinates.rs, ignored until simplify/ is rewritten).
+    // limit (tests/it/repro/simplify_huge_coordinates.rs).
     if meshscope_fuzz::magnitude(m.positions()) > f32::MAX as f64 / 4.0 {
         return;
     }

@@ -1,4 +1,4 @@
-//! The checks the fuzz targets and the property tests (`tests/properties.rs` includes this file)
+//! The checks the fuzz targets and the property tests (`tests/it/properties.rs` includes this file)
 //! share, written against the definitions rather than the code under test: topology is
 //! recounted with a hash map, boxes against triangles by separating axes. Depends on nothing
 //! but `glam` and `meshscope`.

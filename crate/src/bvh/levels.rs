@@ -314,7 +314,7 @@ fn split_entries(
             // side of the part box's centre), with that part's box clamped to the half. Not by
             // the triangle's centroid, with its whole bbox: that can lie in the other half, far
             // from any point the node holds, and every descendant would list a triangle its box
-            // does not meet (`tests/repro/level_tree_far_triangle.rs`).
+            // does not meet (`tests/it/repro/level_tree_far_triangle.rs`).
             let side = if (part.min[axis] as f64 + part.max[axis] as f64) * 0.5 <= cut as f64 { 0 } else { 1 };
             let kept = part.intersection(&halves[side]);
             sides[side].push((t, if kept.is_empty() { *part } else { kept }));

@@ -18,7 +18,7 @@
 //! `collide(A, pose_a, B, pose_b)` equals the exact test on the copies `A' = world(A)`,
 //! `B' = world(B)` with identity poses (for an identity pose the copy is the mesh itself, bit
 //! for bit). Rounding to f32 is what reproduces the reference counts (1,220 and 2,548, see
-//! `tests/collide.rs`); the f64 products give the same counts on those scenes.
+//! `tests/it/collide.rs`); the f64 products give the same counts on those scenes.
 //!
 //! Pairs are `(triangle of A, triangle of B)` in file-order triangle ids, sorted, without
 //! duplicates; every method returns the same set.
