@@ -68,6 +68,17 @@ pub(super) fn classify(
     }
 }
 
+/// Per neighbour of the vertex at hand (valid where `mark` is that vertex): triangles
+/// shared, the first and the second of them as indices into the vertex's ring; one record
+/// each, so a neighbour costs one cache line (four arrays were four misses).
+#[derive(Clone, Copy)]
+struct Seen {
+    mark: u32,
+    tally: u32,
+    first: u32,
+    second: u32,
+}
+
 #[inline(always)]
 fn classify_with<const REGIONS: bool>(
     pos: &[Vec3],
@@ -79,22 +90,28 @@ fn classify_with<const REGIONS: bool>(
 ) -> Vec<u8> {
     let nv = pos.len();
     let mut kind = vec![MANIFOLD; nv];
-    // Per neighbour of the vertex at hand (valid where `mark` is that vertex): triangles
-    // shared, the first and the second of them as indices into the vertex's ring; one record
-    // each, so a neighbour costs one cache line (four arrays were four misses).
-    #[derive(Clone, Copy)]
-    struct Seen {
-        mark: u32,
-        tally: u32,
-        first: u32,
-        second: u32,
-    }
     let mut seen = vec![Seen { mark: u32::MAX, tally: 0, first: 0, second: 0 }; nv];
     let mut ring: Vec<u32> = Vec::with_capacity(32);
     for a in 0..nv as u32 {
-        ring.clear();
         let slots = adj.slots(a);
         let region_of = |k: u32| if REGIONS { region[slots[k as usize] as usize] } else { 0 };
+        match closed_fan::<REGIONS>(a, adj.ring(a), &mut seen, region_of) {
+            Some(multi) => {
+                if multi {
+                    kind[a as usize] = LOCKED;
+                }
+                continue;
+            }
+            // Whatever the walk marked, unmarked, for the full count.
+            None => {
+                for pair in adj.ring(a) {
+                    for &v in pair {
+                        seen[v as usize].mark = u32::MAX;
+                    }
+                }
+            }
+        }
+        ring.clear();
         let mut reg = u32::MAX;
         let mut multi = false;
         for (k, &pair) in adj.ring(a).iter().enumerate() {
@@ -149,6 +166,47 @@ fn classify_with<const REGIONS: bool>(
         };
     }
     kind
+}
+
+/// `Some(multi)` if every edge at `a` has two triangles of one region, i.e. no border and
+/// nothing complex (the full count of `classify_with` would find the same; `multi`: the ring
+/// holds more than one region), `None` if that is not shown, and then `seen` holds marks of
+/// `a`. Shown when the triangles' first corners (the edges `a → x`) are distinct, their last
+/// ones (`y → a`) too, and every last one is a first one: then the two sets are equal and each
+/// neighbour is on exactly two triangles. Most vertices pass with one mark per triangle and
+/// one look, where the full count takes two marks and a second walk (a third of the
+/// classification's instructions).
+#[inline(always)]
+fn closed_fan<const REGIONS: bool>(
+    a: u32,
+    ring: &[[u32; 2]],
+    seen: &mut [Seen],
+    region_of: impl Fn(u32) -> u32,
+) -> Option<bool> {
+    for (k, &[x, _]) in ring.iter().enumerate() {
+        let s = &mut seen[x as usize];
+        if s.mark == a {
+            return None;
+        }
+        *s = Seen { mark: a, tally: 0, first: k as u32, second: 0 };
+    }
+    let mut multi = false;
+    let reg0 = if REGIONS && !ring.is_empty() { region_of(0) } else { 0 };
+    for (k, &[_, y]) in ring.iter().enumerate() {
+        let s = &mut seen[y as usize];
+        if s.mark != a || s.tally != 0 {
+            return None;
+        }
+        s.tally = 1;
+        if REGIONS {
+            let r = region_of(k as u32);
+            if region_of(s.first) != r {
+                return None;
+            }
+            multi |= r != reg0;
+        }
+    }
+    Some(multi)
 }
 
 fn border_plane(pos: &[Vec3], tris: &[[u32; 3]], quad: &mut [Quadric], a: u32, b: u32, t: u32) {
@@ -213,5 +271,38 @@ mod tests {
         let k = classify(&pos, &tris, Some(&halves), &adj, &mut quad, false);
         assert_eq!((k[1], k[4], k[7]), (LOCKED, BORDER, LOCKED));
         assert_eq!((k[3], k[5]), (BORDER, BORDER));
+    }
+
+    #[test]
+    fn a_flipped_triangle_or_a_third_one_on_an_edge_takes_the_full_count_and_agrees_with_it() {
+        // An octahedron: every vertex a closed fan of four.
+        let pos = vec![Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
+        let mut tris = vec![[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
+        let kinds = |tris: &[[u32; 3]]| {
+            let mut adj = Adjacency::default();
+            adj.rebuild(pos.len(), tris, true);
+            let mut quad = face_quadrics(&pos, tris);
+            classify(&pos, tris, None, &adj, &mut quad, false)
+        };
+        assert_eq!(kinds(&tris), vec![MANIFOLD; 6]);
+        // One triangle the other way round: its corners' fans are no longer closed by
+        // orientation, but every edge still has two triangles.
+        tris[0] = [0, 4, 2];
+        assert_eq!(kinds(&tris), vec![MANIFOLD; 6]);
+        // A third triangle on the edge 0–2: its ends complex, the new corner on two boundary
+        // edges.
+        let mut more = tris.clone();
+        more.push([0, 2, 3]);
+        let k = kinds(&more);
+        assert_eq!((k[0], k[2]), (LOCKED, LOCKED));
+        // Regions: a fan of one region is manifold, a seam through it makes a border.
+        let mut adj = Adjacency::default();
+        adj.rebuild(pos.len(), &tris, true);
+        let mut quad = face_quadrics(&pos, &tris);
+        let one = vec![7; tris.len()];
+        assert_eq!(classify(&pos, &tris, Some(&one), &adj, &mut quad, false), vec![MANIFOLD; 6]);
+        let upper: Vec<u32> = (0..tris.len() as u32).map(|t| t / 4).collect();
+        let k = classify(&pos, &tris, Some(&upper), &adj, &mut quad, false);
+        assert_eq!(k, vec![BORDER, BORDER, BORDER, BORDER, MANIFOLD, MANIFOLD]);
     }
 }
