@@ -102,7 +102,9 @@ pub(super) fn passes(
     // Every live edge's plan, cheapest first (ties in the order they were made).
     let mut sorted: Vec<Candidate> = Vec::new();
     let mut merged: Vec<Candidate> = Vec::new();
-    let mut fresh: Vec<Candidate> = Vec::new();
+    // The first pass plans every edge: a closed mesh's count, so the largest fill is made once
+    // rather than doubled up to it (WASM memory never shrinks: issue 16).
+    let mut fresh: Vec<Candidate> = Vec::with_capacity(st.live * 3 / 2 + 8);
     let mut changed: Vec<u32> = (0..nv as u32).collect();
     let mut keys: Vec<u64> = Vec::new();
     let mut scratch: Vec<u64> = Vec::new();
@@ -208,7 +210,11 @@ fn merge(
     out: &mut Vec<Candidate>,
 ) {
     out.clear();
-    out.reserve(a.len() + b.size_hint().0);
+    // Exactly the merged length, counted first: `reserve` doubles a buffer one plan short
+    // (41,472 → 82,944 bytes on memory.spec's torus, the threaded core's last growth of its first
+    // cycle, issue 16), while the plans only shrink in number from pass to pass.
+    let kept = a.iter().filter(|c| !drop(c)).count();
+    out.reserve_exact(kept + b.size_hint().0);
     let mut i = 0;
     for c in b {
         let key = c.key();
@@ -240,6 +246,22 @@ mod tests {
         assert_eq!((0..130).filter(|&v| b.has(v)).collect::<Vec<_>>(), vec![0, 63, 64, 129]);
         b.clear();
         assert!((0..130).all(|v| !b.has(v)));
+    }
+
+    #[test]
+    fn merge_grows_its_buffer_to_the_merged_plans_exactly() {
+        let a: Vec<Candidate> = (0..100).map(|i| cand(i as f32, i)).collect();
+        let b: Vec<Candidate> = (0..30).map(|i| cand(i as f32 + 0.5, 1000 + i)).collect();
+        let mut out = Vec::new();
+        merge(&a, |c| c.keep % 2 == 0, b.iter().copied(), &mut out);
+        assert_eq!((out.len(), out.capacity()), (80, 80));
+        // One short: grown to the length (`reserve` would double it to 160).
+        merge(&a, |_| false, b.iter().copied(), &mut out);
+        assert_eq!((out.len(), out.capacity()), (130, 130));
+        // Stale plans are not counted: 50 kept and 40 new fit (`reserve(100 + 40)` would regrow).
+        let b: Vec<Candidate> = (0..40).map(|i| cand(i as f32 + 0.5, 1000 + i)).collect();
+        merge(&a, |c| c.keep % 2 == 0, b.iter().copied(), &mut out);
+        assert_eq!((out.len(), out.capacity()), (90, 130));
     }
 
     #[test]
