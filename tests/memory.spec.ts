@@ -1,9 +1,9 @@
 // Hours of use in one tab: 100 cycles of load → simplify → bounds → collide → remove through the
 // page's own editor (so the views, cards, saved bytes and the core's caches are all exercised).
-// After the first cycle neither the WASM memory (which never shrinks: the test is that it stops
-// growing) nor the page's JS objects (after a forced GC, from a heap snapshot) grow by more than
-// 10%, and the core's caches hold after each cycle exactly what they held before it (the kept
-// model's trees).
+// After the first cycle the WASM memory (which never shrinks: the test is that it stops growing)
+// does not grow at all, on the threaded core too; the page's JS objects (after a forced GC, from
+// a heap snapshot) grow by no more than 10%; and the core's caches hold after each cycle exactly
+// what they held before it (the kept model's trees).
 //
 // The JS heap is the snapshot's objects, strings, arrays and closures. V8's total heap
 // (`Runtime.getHeapUsage`) also holds its compiled code: a snapshot diff by kind (1 → 34 → 67 →
@@ -134,6 +134,11 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   // Removing a model frees what it held: the caches after every cycle as after the first.
   expect(new Set(rest.map((r) => r.cache))).toEqual(new Set([first[0]!.cache]));
   expect(wasmN).toBeLessThanOrEqual(wasm1 * 1.1);
+  // Tighter than the 10%, on the threaded core (the isolated page runs it): after cycle 1 no
+  // cycle grows WASM memory at all. Its last +2 pages came from a doubled merge buffer in the
+  // simplify passes, now reserved exactly (issue 16).
+  expect(await page.evaluate(() => globalThis.crossOriginIsolated), 'the isolated page (threaded core)').toBe(true);
+  expect(grew, 'WASM memory grew after cycle 1').toEqual([]);
   expect(heapN).toBeLessThanOrEqual(heap1 * 1.1);
   expect(restN).toBeLessThanOrEqual(rest1 * 1.1);
   if (totals.length > 2) expect(totalN - totals.at(-2)!).toBeLessThanOrEqual(total1 * 0.03);
