@@ -5,11 +5,13 @@ import { defineConfig } from '@playwright/test';
 // MESHSCOPE_PW_PORT lets two runs on one machine (two developers' sessions) keep their servers apart.
 const port = Number(process.env.MESHSCOPE_PW_PORT ?? 4173);
 
-// Two projects. Most specs wait on the page, SwiftShader and timers, so two workers share the
-// machine's two cores (CI: 19 min with one worker). What measures time, memory or threads, or
-// cancels a job mid-run (a second worker would stretch or shrink the window it aims for), runs
-// after them on one worker: the files below whole, and elsewhere the tests tagged @serial
-// (cancels, responsiveness, the collide levels experiment, which times its queries).
+// Two projects: what measures time, memory or threads, or cancels a job mid-run (a second worker
+// would stretch or shrink the window it aims for) runs last, on one worker: the files below
+// whole, and elsewhere the tests tagged @serial (cancels, responsiveness, the collide levels
+// experiment, which times its queries). The first project runs on one worker too: on an idle
+// 2-core machine two workers took 14.2 min for its 192 tests against about 12.8 on one (the
+// page, SwiftShader and the core share the same two cores), and one test's route handler
+// raced the page's teardown there. MESHSCOPE_PW_WORKERS=2 tries two.
 // The grep string is "project file describe… title tags", so one pattern splits both ways.
 const alone = /(^| )(memory|limits|threads|user-bugs)\.spec\.ts |@serial/;
 
@@ -19,8 +21,7 @@ export default defineConfig({
   timeout: 60_000,
   expect: { timeout: 20_000 },
   fullyParallel: false,
-  // MESHSCOPE_PW_WORKERS=1 runs the first project on one worker too (a busier machine than CI's).
-  workers: Number(process.env.MESHSCOPE_PW_WORKERS ?? 2),
+  workers: Number(process.env.MESHSCOPE_PW_WORKERS ?? 1),
   retries: 0,
   reporter: 'list',
   use: {

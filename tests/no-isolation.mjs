@@ -6,10 +6,17 @@
 /** Serves every response `page` gets without the isolation headers. Call before `goto`. */
 export async function withoutIsolation(page) {
   await page.route('**/*', async (route) => {
-    const response = await route.fetch();
-    const headers = { ...response.headers() };
-    delete headers['cross-origin-opener-policy'];
-    delete headers['cross-origin-embedder-policy'];
-    await route.fulfill({ response, headers });
+    try {
+      const response = await route.fetch();
+      const headers = { ...response.headers() };
+      delete headers['cross-origin-opener-policy'];
+      delete headers['cross-origin-embedder-policy'];
+      await route.fulfill({ response, headers });
+    } catch (e) {
+      // A request still in flight when the test closes its page: its fetched response is
+      // disposed with the context (seen once in CI). Nothing is waiting for it any more.
+      if (page.isClosed() || /disposed|closed/i.test(String(e))) return;
+      throw e;
+    }
   });
 }
