@@ -26,10 +26,11 @@ main(async () => {
   step('tsc --noEmit', () => run(bin('tsc'), ['--noEmit', '-p', '.']));
   step('tsc (benches, CLI, scripts)', () => run(bin('tsc'), ['--noEmit', '-p', 'tsconfig.scripts.json']));
   step('vite build', () => run(bin('vite'), ['build', '--logLevel', 'warn']));
-  // playwright.config.ts: most specs on two workers, then the timing- and memory-sensitive
-  // ones on one. Run apart, so a failure in the first half still lets the second run.
+  // playwright.config.ts: most specs, then the timing- and memory-sensitive ones (one worker
+  // each; MESHSCOPE_PW_WORKERS=2 gives the first two). Run apart, so a failure in the first
+  // half still lets the second run.
   const failed = [];
-  for (const [label, project] of [['playwright (2 workers)', ['--project', 'parallel']], ['playwright (1 worker)', ['--project', 'serial', '--no-deps']]]) {
+  for (const [label, project] of [['playwright (most specs)', ['--project', 'parallel']], ['playwright (timing, memory, cancel)', ['--project', 'serial', '--no-deps']]]) {
     try {
       step(label, () => run(bin('playwright'), ['test', ...project]));
     } catch (e) {
