@@ -40,7 +40,9 @@ export default defineConfig({
     emptyOutDir: true,
     target: 'es2022',
     chunkSizeWarningLimit: 800,
-    rollupOptions: { output: { manualChunks: (id) => /node_modules\/(three|uplot)\//.exec(id)?.[1] } },
+    // The core's first worker starts from a chunk of its own (web/src/worker/early.ts), which
+    // the entry imports first: it runs before three.js's chunk is evaluated.
+    rollupOptions: { output: { manualChunks: (id) => /node_modules\/(three|uplot)\//.exec(id)?.[1] ?? (/web\/src\/worker\/(early|client)\.ts$/.test(id) ? 'early' : undefined) } },
   },
   worker: { format: 'es' },
   // Cross-origin isolation gives the worker a SharedArrayBuffer: the page sets a cancel flag in

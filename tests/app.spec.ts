@@ -43,6 +43,10 @@ test('default scene: the armadillo and the car, side by side at comparable size,
   test.skip(...skipWithoutModels());
   await open(page, '?scene=empty');
   const empty = await shoot(page);
+  // The empty halves now, from the same page: the canvas stands where it will with the models.
+  const box = await page.locator('#canvas').boundingBox();
+  const half = (x: number) => page.screenshot({ clip: { x: box!.x + x, y: box!.y, width: box!.width / 2, height: box!.height } });
+  const [emptyLeft, emptyRight] = [await half(0), await half(box!.width / 2)];
   await open(page);
   await expect(cards(page)).toHaveCount(2);
   await expectTriangles(page, 'armadillo.obj', triangles('armadillo.obj'));
@@ -66,13 +70,7 @@ test('default scene: the armadillo and the car, side by side at comparable size,
 
   // Both halves of the view show something the empty scene does not.
   const full = await shoot(page);
-  const box = await page.locator('#canvas').boundingBox();
-  const half = (x: number) => page.screenshot({ clip: { x: box!.x + x, y: box!.y, width: box!.width / 2, height: box!.height } });
-  await open(page, '?scene=empty');
-  const [emptyLeft, emptyRight] = [await half(0), await half(box!.width / 2)];
-  await open(page);
-  await expect(cards(page)).toHaveCount(2);
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  expect(await page.locator('#canvas').boundingBox()).toEqual(box);
   expect(difference(emptyLeft, await half(0))).toBeGreaterThan(0.03);
   expect(difference(emptyRight, await half(box!.width / 2))).toBeGreaterThan(0.03);
   expect(difference(empty, full)).toBeGreaterThan(0.05);

@@ -4,9 +4,9 @@
 // Ray example (skipped, saying so, where `ray` is not installed).
 
 import { expect, test } from '@playwright/test';
-import { spawnSync } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readdirSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { availableParallelism, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { torusObj } from './generate';
 import { repoRoot } from './shared';
@@ -22,6 +22,34 @@ interface Line {
   status: 'ok' | 'failed' | 'skipped';
   figures: Record<string, unknown> | null;
   error: string | null;
+}
+
+/** The same, without blocking: independent runs go side by side, one per core (each is mostly
+ * Node's start and the WASM compile; more at once only queue on a loaded machine). */
+const slots = Math.max(1, availableParallelism());
+let running = 0;
+const waiting: (() => void)[] = [];
+async function cliAsync(...args: string[]): Promise<{ code: number | null; stdout: string; stderr: string }> {
+  while (running >= slots) await new Promise<void>((r) => waiting.push(r));
+  running++;
+  try {
+    return await spawned(args);
+  } finally {
+    running--;
+    waiting.shift()?.();
+  }
+}
+
+function spawned(args: string[]): Promise<{ code: number | null; stdout: string; stderr: string }> {
+  return new Promise((resolve, reject) => {
+    const p = spawn(process.execPath, [join(repoRoot, 'cli', 'meshscope.mjs'), ...args]);
+    let stdout = '';
+    let stderr = '';
+    p.stdout.on('data', (d: Buffer) => (stdout += d.toString()));
+    p.stderr.on('data', (d: Buffer) => (stderr += d.toString()));
+    p.on('error', reject);
+    p.on('close', (code) => resolve({ code, stdout, stderr }));
+  });
 }
 
 const lines = (stdout: string): Line[] => stdout.trim().split('\n').filter(Boolean).map((l) => JSON.parse(l) as Line);
@@ -110,19 +138,29 @@ test('batch check writes a defect report per file', async () => {
 });
 
 test('convert: every format read, every format written, read back with the same counts', async () => {
+  // 40 CLI processes: about 0.5 s each on an idle machine, 2 s at load 15 (two at a time).
+  test.setTimeout(120_000);
   const dir = tmp();
   const inputs = [formatFile('suzanne-meshlab.stl'), formatFile('spider-meshlab.ply'), formatFile('spot-trimesh.glb'), formatFile('car-trimesh.3mf')];
-  for (const input of inputs) {
-    const s = JSON.parse(cli('stats', input, '--json').stdout) as { triangles: number; vertices: number };
-    for (const ext of ['obj', 'stl', 'ply', 'glb']) {
-      const out = join(dir, `${input.split('/').pop()}.${ext}`);
-      const r = cli('convert', input, '-o', out, '--json');
-      expect(r.code, r.stderr).toBe(0);
-      const back = JSON.parse(cli('stats', out, '--json').stdout) as { triangles: number; vertices: number };
-      expect(back.triangles, `${input} → ${ext}`).toBe(s.triangles);
-      expect(back.vertices, `${input} → ${ext}`).toBe(s.vertices);
-    }
-  }
+  type Counts = { triangles: number; vertices: number };
+  const stats = async (file: string) => JSON.parse((await cliAsync('stats', file, '--json')).stdout) as Counts;
+  // Every input's chain at once (the conversions of one input too), as many processes at a
+  // time as there are cores: 36 of them one after another took most of this test's time.
+  await Promise.all(
+    inputs.map(async (input) => {
+      const s = await stats(input);
+      await Promise.all(
+        ['obj', 'stl', 'ply', 'glb'].map(async (ext) => {
+          const out = join(dir, `${input.split('/').pop()}.${ext}`);
+          const r = await cliAsync('convert', input, '-o', out, '--json');
+          expect(r.code, r.stderr).toBe(0);
+          const back = await stats(out);
+          expect(back.triangles, `${input} → ${ext}`).toBe(s.triangles);
+          expect(back.vertices, `${input} → ${ext}`).toBe(s.vertices);
+        }),
+      );
+    }),
+  );
   const placed = join(dir, 'placed.stl');
   expect(cli('convert', formatFile('suzanne-meshlab.stl'), '-o', placed, '--placed', '--translate', '10,0,0').code).toBe(0);
   const b = JSON.parse(cli('stats', placed, '--json').stdout) as { bbox: { min: number[] } };

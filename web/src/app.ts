@@ -22,10 +22,7 @@ const EXPORT_MIME: Record<string, string> = { obj: 'model/obj', mtl: 'model/mtl'
 
 export class App {
   readonly scene = new SceneState();
-  readonly core = new CoreClient();
   readonly history = new History();
-  /** The scene saved in this browser: what a reload, or a worker that died, rebuilds from. */
-  readonly store = new SceneStore();
   readonly views: SceneView;
   readonly editor: SceneEditor;
   readonly gizmo: Gizmo;
@@ -33,6 +30,11 @@ export class App {
   constructor(
     readonly viewer: Viewer,
     private readonly panel: ModelsPanel,
+    /** Made before the viewer by main.ts: the worker fetches and compiles the WASM while the
+     * page creates its WebGL context. */
+    readonly core = new CoreClient(),
+    /** The scene saved in this browser: what a reload, or a worker that died, rebuilds from. */
+    readonly store = new SceneStore(),
   ) {
     this.views = new SceneView(viewer, this.scene);
     this.editor = new SceneEditor(this.core, this.scene, this.views, (err) => this.fail('core', err));

@@ -3,8 +3,14 @@
 // for an empty one (`?scene=empty`) or carries a shared scene in its hash. A saved scene wins
 // over the hash it wrote itself (a reload), not over another one (a shared link).
 
+// Marks (`meshscope:…`, read with performance.getEntriesByType('mark')): where the start-up goes.
+performance.mark('meshscope:main');
+// First: it starts the core's worker (see early.ts).
+import { firstWorker } from './worker/early';
 import './style.css';
 import { App } from './app';
+import { CoreClient, moduleWorker } from './worker/client';
+import { SceneStore } from './state/persist';
 import { copy, remove, removeAll } from './commands/lifecycle';
 import { rename, setColor, toggleVisible } from './commands/update';
 import { download, fileName } from './panels/download';
@@ -32,12 +38,44 @@ function byId<T extends HTMLElement>(id: string): T {
   return el as T;
 }
 
-/** The built-in models (public/models/) a shared URL may name. */
+/** The built-in models (public/models/) a shared URL may name, with the files each one names. */
 const BUILT_IN: Record<string, string[]> = { 'armadillo.obj': [], 'car.obj': ['car.mtl'] };
+const DEFAULT_SCENE = ['armadillo.obj', 'car.obj'];
 
+// The client before the viewer: the worker (started by early.ts) fetches and compiles the WASM,
+// and starts its pool, on its own thread while this one creates the WebGL context, which takes
+// seconds on a software renderer.
+const core = new CoreClient({ worker: firstWorker(), spawn: moduleWorker });
+// A worker needs this thread to start, and the WebGL context and the first frame hold it for
+// seconds on a software renderer: let the worker start first (not for long if it cannot).
+await Promise.race([core.started, new Promise((r) => setTimeout(r, 2000))]);
+performance.mark('meshscope:worker');
+// What the boot will load is known before the core is up (the saved scene, the URL): its
+// requests go out now rather than after the core's first answer.
+const query = new URLSearchParams(location.search).get('scene');
+const store = new SceneStore();
+const savedScene = query === 'empty' ? Promise.resolve(null) : store.read();
+const shared = readHash();
+const prefetched = new Map<string, Promise<Blob>>();
+void savedScene.then((saved) => {
+  if (saved && (!shared || saved.hash === location.hash)) return;
+  const names = shared ? shared.models.map((m) => m.file) : query === 'empty' ? [] : DEFAULT_SCENE;
+  for (const file of names.filter((f) => BUILT_IN[f])) {
+    for (const path of [file, ...BUILT_IN[file]!]) {
+      const blob = fetch(new URL(`models/${path}`, document.baseURI)).then((res) => {
+        if (!res.ok) throw new Error(`models/${path}: HTTP ${res.status}`);
+        return res.blob();
+      });
+      // Read (and its failure reported) by loadBuiltIn; unread, it is no page error.
+      blob.catch(() => undefined);
+      prefetched.set(path, blob);
+    }
+  }
+});
 const viewer = new Viewer(byId<HTMLCanvasElement>('canvas'));
+performance.mark('meshscope:viewer');
 const panel = new ModelsPanel(byId('models'), byId('messages'));
-const app = new App(viewer, panel);
+const app = new App(viewer, panel, core, store);
 const files = new Map<number, string>();
 const ed = app.editor;
 const nameOf = (id: number) => app.scene.get(id)?.name;
@@ -77,8 +115,8 @@ const defaults = await app.core.defaults().catch((err: unknown) => {
   app.fail('core', err);
   throw err;
 });
-// Read first: panels registering a persisted setting get its shared value at once.
-const shared = readHash();
+performance.mark('meshscope:core');
+// The hash was read before: panels registering a persisted setting get its shared value at once.
 const note = byId('selection-note');
 setupTransformPanel(byId('panel-transform'), app);
 // The tool tabs, in this order: a new tool is its panel file and one entry here.
@@ -197,17 +235,21 @@ declare global {
 }
 window.meshscope = { app, store: app.store, gizmo: app.gizmo, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
 
-async function fetchBytes(path: string): Promise<ArrayBuffer> {
-  const res = await fetch(new URL(path, document.baseURI));
-  if (!res.ok) throw new Error(`${path}: HTTP ${res.status}`);
+/** A built-in file's bytes: a fresh copy each call (a load hands its copy to the worker). */
+async function fetchBytes(name: string): Promise<ArrayBuffer> {
+  const early = prefetched.get(name);
+  if (early) return (await early).arrayBuffer();
+  const res = await fetch(new URL(`models/${name}`, document.baseURI));
+  if (!res.ok) throw new Error(`models/${name}: HTTP ${res.status}`);
   return res.arrayBuffer();
 }
 
 async function loadBuiltIn(file: string, state?: ModelState): Promise<number | null> {
   const libs = await Promise.all(
-    (BUILT_IN[file] ?? []).map(async (name) => ({ name, bytes: await fetchBytes(`models/${name}`).catch(() => new ArrayBuffer(0)) })),
+    (BUILT_IN[file] ?? []).map(async (name) => ({ name, bytes: await fetchBytes(name).catch(() => new ArrayBuffer(0)) })),
   );
-  const id = await app.load(file, () => fetchBytes(`models/${file}`), libs.filter((l) => l.bytes.byteLength > 0), state?.placement);
+  performance.mark(`meshscope:load ${file}`);
+  const id = await app.load(file, () => fetchBytes(file), libs.filter((l) => l.bytes.byteLength > 0), state?.placement);
   if (id === null) return null;
   files.set(id, file);
   // Restoring is not an edit: straight to the editor, past the history.
@@ -249,15 +291,13 @@ byId('default-scene').addEventListener('click', () =>
   void app
     .run(() => removeAll(ed, app.scene.models.map((m) => m.id)))
     .then(async () => {
-      await loadBuiltIn('armadillo.obj');
-      await loadBuiltIn('car.obj');
+      for (const file of DEFAULT_SCENE) await loadBuiltIn(file);
       viewer.frameAll();
     }),
 );
 
 async function boot(): Promise<void> {
-  const query = new URLSearchParams(location.search).get('scene');
-  const saved = query === 'empty' ? null : await app.store.read();
+  const saved = await savedScene;
   if (saved && (!shared || saved.hash === location.hash)) {
     for (const [id, file] of Object.entries(saved.builtIn)) files.set(Number(id), file);
     await app.restore(saved);
@@ -272,14 +312,16 @@ async function boot(): Promise<void> {
     for (const m of shared.models) ids.push(BUILT_IN[m.file] ? await loadBuiltIn(m.file, m) : null);
     if (shared.selected !== null) app.scene.select(ids[shared.selected] ?? null);
   } else if (query !== 'empty') {
-    await loadBuiltIn('armadillo.obj');
-    await loadBuiltIn('car.obj');
+    for (const file of DEFAULT_SCENE) await loadBuiltIn(file);
   }
+  performance.mark('meshscope:scene');
   viewer.frameAll();
   booted = true;
   showEmptyHint();
   scheduleHash();
   document.body.dataset.ready = 'true';
+  performance.mark('meshscope:ready');
+  prefetched.clear();
 }
 
 void boot();

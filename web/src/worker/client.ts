@@ -108,7 +108,8 @@ interface Waiting {
   reject: (e: unknown) => void;
 }
 
-const moduleWorker = () => new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' }) as unknown as WorkerPort;
+/** A fresh core worker (the module next to this file). */
+export const moduleWorker = () => new Worker(new URL('./worker.ts', import.meta.url), { type: 'module' }) as unknown as WorkerPort;
 
 export class CoreClient {
   private worker: WorkerPort;
@@ -136,6 +137,9 @@ export class CoreClient {
   /** Where the current worker's pool posts a panic (threaded cores only). */
   private panics: BroadcastChannel | null = null;
   timeoutMs: number;
+  private startedNow: () => void = () => {};
+  /** Resolves once the first worker's script runs (see Reply `started`). */
+  readonly started = new Promise<void>((resolve) => (this.startedNow = resolve));
 
   constructor(options: ClientOptions = {}) {
     this.spawn = options.spawn ?? (options.worker ? null : moduleWorker);
@@ -349,6 +353,10 @@ export class CoreClient {
   }
 
   private receive(reply: Reply): void {
+    if (reply.type === 'started') {
+      this.startedNow();
+      return;
+    }
     if (reply.type !== 'progress') {
       this.answered = true;
       if (reply.recipe) {

@@ -35,6 +35,7 @@ let memory: WebAssembly.Memory | null = null;
 /** The glue in use (plain or threaded, see start.ts) and its pool's size (1: single thread). */
 let core: Glue;
 let threads = 1;
+post({ type: 'started' });
 const ready = startCore().then((started) => {
   ({ glue: core, memory, threads } = started);
   ws = new core.Workspace();

@@ -106,6 +106,9 @@ export interface Init {
  * after which the core's scene recipe is not the one last sent carries it (`recipe`): the page
  * keeps it to rebuild the scene if the worker dies, and saves it for a reload. */
 export type Reply =
+  /** Posted once the worker's script runs (before the WASM is compiled): the page may then
+   * busy its own thread (a worker needs the page's thread to start). */
+  | { type: 'started' }
   | { type: 'result'; seq: number; result: Methods[Method]['result']; recipe?: SceneRecipe }
   | {
       type: 'error';
