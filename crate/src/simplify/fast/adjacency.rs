@@ -10,6 +10,7 @@
 //! one region never needs it after classification: 7% of a pass's time was filling it).
 
 use super::candidates::sized;
+use crate::simplify::state::prefix_sums;
 
 /// `ring[offsets[v]..offsets[v + 1]]`: `v`'s triangles as `[a, b]` (the triangle `[v, a, b]`),
 /// `slot[..]` the same range's slots in the pass's index buffer.
@@ -25,42 +26,39 @@ impl Adjacency {
     /// keep their capacity across passes.
     #[inline(never)]
     pub(super) fn rebuild(&mut self, nv: usize, indices: &[[u32; 3]], with_slots: bool) {
+        // Counted one entry up and summed, `offsets[v + 1]` is where `v`'s list starts; the
+        // fill moves it to where the list ends, which is where `v + 1`'s starts: the starts
+        // end one entry down with no copy (the last entry is left over).
         self.offsets.clear();
-        self.offsets.resize(nv + 1, 0);
+        self.offsets.resize(nv + 2, 0);
         for tri in indices {
             for &v in tri {
-                self.offsets[v as usize + 1] += 1;
+                self.offsets[v as usize + 2] += 1;
             }
         }
-        for v in 0..nv {
-            self.offsets[v + 1] += self.offsets[v];
-        }
+        prefix_sums(&mut self.offsets);
         // Every entry is written below.
         sized(&mut self.ring, indices.len() * 3, [0; 2]);
-        // Fill from the back so `offsets[v]` ends where it started (no copy of the offsets).
         if with_slots {
             sized(&mut self.slot, indices.len() * 3, 0);
-            for (t, &[x, y, z]) in indices.iter().enumerate().rev() {
-                for (v, pair) in [(z, [x, y]), (y, [z, x]), (x, [y, z])] {
+            for (t, &[x, y, z]) in indices.iter().enumerate() {
+                for (v, pair) in [(x, [y, z]), (y, [z, x]), (z, [x, y])] {
                     let o = &mut self.offsets[v as usize + 1];
-                    *o -= 1;
                     self.ring[*o as usize] = pair;
                     self.slot[*o as usize] = t as u32;
+                    *o += 1;
                 }
             }
         } else {
             self.slot.clear();
-            for &[x, y, z] in indices.iter().rev() {
-                for (v, pair) in [(z, [x, y]), (y, [z, x]), (x, [y, z])] {
+            for &[x, y, z] in indices {
+                for (v, pair) in [(x, [y, z]), (y, [z, x]), (z, [x, y])] {
                     let o = &mut self.offsets[v as usize + 1];
-                    *o -= 1;
                     self.ring[*o as usize] = pair;
+                    *o += 1;
                 }
             }
         }
-        // Now `offsets[v + 1]` is the start of `v`'s list: shift down by one.
-        self.offsets.copy_within(1.., 0);
-        self.offsets[nv] = self.ring.len() as u32;
     }
 
     #[inline]

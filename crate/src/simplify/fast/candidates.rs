@@ -252,10 +252,14 @@ pub(super) fn sort(sorted: &mut Vec<Candidate>, cands: &[Candidate], hist: &mut 
 }
 
 /// `v` at length `n`, growing with `fill`, else truncated: for arrays a pass overwrites whole
-/// (clearing and refilling them was a memset per pass).
+/// (clearing and refilling them was a memset per pass). Past its capacity a new array: of a
+/// zero `fill`, fresh zeroed pages where a resize wrote every entry (the first adjacency's
+/// 3.6 MB on armadillo-100k).
 #[inline]
 pub(super) fn sized<T: Copy>(v: &mut Vec<T>, n: usize, fill: T) {
-    if v.len() < n {
+    if v.capacity() < n {
+        *v = vec![fill; n];
+    } else if v.len() < n {
         v.resize(n, fill);
     } else {
         v.truncate(n);

@@ -39,20 +39,28 @@ use work::Work;
 /// targets to the best engine).
 pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &mut Progress) -> Result<Simplified> {
     let n_in = mesh.triangles().len();
-    let live_in = mesh.triangles().iter().filter(|t| !has_repeat(t)).count();
     let finish = |out: Mesh, stop: StopReason, collapses: usize, max_err: f64, curve| {
         Simplified::qem(out, n_in, stop, collapses, max_err, curve)
     };
-    if count >= live_in {
+    let as_is = || {
         let alive: Vec<bool> = mesh.triangles().iter().map(|t| !has_repeat(t)).collect();
         let out = compact(mesh, mesh.positions(), mesh.triangles(), &alive);
-        return Ok(finish(out, stop::AT_OR_ABOVE_INPUT, 0, 0.0, Vec::new()));
+        Ok(finish(out, stop::AT_OR_ABOVE_INPUT, 0, 0.0, Vec::new()))
+    };
+    if count >= n_in {
+        return as_is();
     }
     progress.report(ProgressStage::Quadrics, 0.0)?;
     let regions = attributes::regions(mesh, options.permissive);
     let region = regions.as_deref().unwrap_or(mesh.triangle_parts());
     let locked = options.locked_vertices.as_deref().unwrap_or(&[]);
     let mut w = Work::new(mesh, region, options.lock_border, locked, options.max_normal_change_deg);
+    // The live input triangles, as the work's index buffer holds them (a count of its own was
+    // a pass over the input).
+    let live_in = w.live();
+    if count >= live_in {
+        return as_is();
+    }
     let pos = &w.pos;
     w.attr = AttributeCost::build(mesh, &options.attribute_weights, pos.len(), &w.tris, &w.tri_id, &w.region, |v| {
         pos[v as usize].as_dvec3()
@@ -61,7 +69,9 @@ pub(crate) fn simplify(mesh: &Mesh, count: usize, options: &Options, progress: &
     let diag_in = w.diag_in;
     let nv = mesh.positions().len();
     let mut curve = ErrorCurve::new(live_in);
-    let mut cands: Vec<Candidate> = Vec::new();
+    // The first pass's candidates, about one per edge (1.5 a triangle on a closed mesh), so
+    // the array is not grown by copies (17 of them on armadillo-100k: 1.3M instructions).
+    let mut cands: Vec<Candidate> = Vec::with_capacity(live_in + live_in / 2 + live_in / 8);
     let mut sorted: Vec<Candidate> = Vec::new();
     let mut hist = Box::new([0u32; candidates::BINS]);
     let (mut max_err, mut collapses) = (0f32, 0usize);

@@ -10,7 +10,7 @@ use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
 use crate::simplify::attribute_cost::AttributeCost;
 use crate::simplify::collapse::{compact, has_repeat};
-use crate::simplify::state::Renumbering;
+use crate::simplify::state::{lowest, morton_order, prefix_sums};
 use glam::{DVec3, Vec3};
 
 /// Model units ↔ the engine's: `(p − centre) · scale`.
@@ -48,6 +48,8 @@ pub(super) struct Work {
     pub(super) out: Vec<Vec3>,
     /// The mesh's id of each vertex (the engine keeps them in Morton order).
     old: Vec<u32>,
+    /// The engine's id of each of the mesh's vertices.
+    new: Vec<u32>,
     pub(super) quad: Vec<Quadric>,
     /// Each vertex's `candidates::own`, kept as collapses change it.
     pub(super) own: Vec<[f32; 2]>,
@@ -86,22 +88,13 @@ impl Work {
         let bbox = used_bbox(mesh);
         let frame = Frame::of(&bbox);
         let nv = mesh.positions().len();
-        // The best engine's order: vertices along a Morton curve, triangles by their lowest
-        // vertex (scans come in no useful order; in this one a pass's walks stay in cache).
-        let order = Renumbering::spatial(mesh, &bbox);
-        let (old, new) = (order.vertex_old, order.vertex_new);
+        // The best engine's order (`Renumbering`): vertices along a Morton curve, triangles by
+        // their lowest vertex (scans come in no useful order; in this one a pass's walks stay
+        // in cache).
+        let (old, new) = morton_order(mesh.positions(), &bbox);
         let out: Vec<Vec3> = old.iter().map(|&v| mesh.positions()[v as usize]).collect();
         let pos: Vec<Vec3> = out.iter().map(|&p| frame.inward(p)).collect();
-        let nt = order.tri_orig.len();
-        let (mut tris, mut tri_id, mut reg) = (Vec::with_capacity(nt), Vec::with_capacity(nt), Vec::with_capacity(nt));
-        for &t in &order.tri_orig {
-            let tri = mesh.triangles()[t as usize];
-            if !has_repeat(&tri) {
-                tris.push(tri.map(|v| new[v as usize]));
-                tri_id.push(t);
-                reg.push(region[t as usize]);
-            }
-        }
+        let (tris, tri_id, reg) = live_by_lowest(mesh, &new, region);
         let regions = reg.windows(2).any(|w| w[0] != w[1]);
         let mut adj = Adjacency::default();
         // With slots: a border edge's plane is its triangle's, as the index buffer has it.
@@ -117,6 +110,7 @@ impl Work {
             pos,
             out,
             old,
+            new,
             quad,
             own: Vec::new(),
             kind,
@@ -169,18 +163,45 @@ impl Work {
     /// The simplified mesh: live triangles in the input's order, compacted.
     #[inline(never)]
     pub(super) fn to_mesh(&self, mesh: &Mesh) -> Mesh {
-        let mut tris = mesh.triangles().to_vec();
+        // `compact` reads only the live triangles: the rest stay zero (fresh pages, where a
+        // copy of the input's wrote them all).
+        let mut tris = vec![[0u32; 3]; mesh.triangles().len()];
         let mut alive = vec![false; tris.len()];
         for (slot, &t) in self.tri_id.iter().enumerate() {
             tris[t as usize] = self.tris[slot].map(|v| self.old[v as usize]);
             alive[t as usize] = true;
         }
-        let mut out = mesh.positions().to_vec();
-        for (v, &o) in self.old.iter().enumerate() {
-            out[o as usize] = self.out[v];
-        }
+        let out: Vec<Vec3> = self.new.iter().map(|&v| self.out[v as usize]).collect();
         compact(mesh, &out, &tris, &alive)
     }
+}
+
+/// The live triangles in the new numbering (`new`: the mesh's vertex id → the engine's), in
+/// `Renumbering`'s order less the repeats, with their ids and regions: each corner mapped
+/// once, where that order's sort and the filter after it mapped every corner twice.
+fn live_by_lowest(mesh: &Mesh, new: &[u32], region: &[u32]) -> (Vec<[u32; 3]>, Vec<u32>, Vec<u32>) {
+    let mut first = vec![0u32; new.len() + 1];
+    let mut mapped: Vec<([u32; 3], u32)> = Vec::with_capacity(mesh.triangles().len());
+    for (t, tri) in mesh.triangles().iter().enumerate() {
+        if !has_repeat(tri) {
+            let m = tri.map(|v| new[v as usize]);
+            first[lowest(m) as usize + 1] += 1;
+            mapped.push((m, t as u32));
+        }
+    }
+    prefix_sums(&mut first);
+    // Zeroed (fresh pages, no fill): every entry is written below.
+    let n = mapped.len();
+    let (mut tris, mut tri_id, mut reg) = (vec![[0u32; 3]; n], vec![0u32; n], vec![0u32; n]);
+    for &(m, t) in &mapped {
+        let at = &mut first[lowest(m) as usize];
+        let i = *at as usize;
+        *at += 1;
+        tris[i] = m;
+        tri_id[i] = t;
+        reg[i] = region[t as usize];
+    }
+    (tris, tri_id, reg)
 }
 
 /// `mesh.bbox()` (the vertices its triangles use) by comparisons: `f32::min` is a libm call

@@ -55,37 +55,15 @@ pub(in crate::simplify) struct Renumbering {
 impl Renumbering {
     #[inline(never)]
     pub(in crate::simplify) fn spatial(mesh: &Mesh, bbox: &Aabb) -> Renumbering {
-        let p = mesh.positions();
-        let nv = p.len();
-        let (lo, size) = (bbox.min.as_dvec3(), (bbox.max - bbox.min).as_dvec3());
-        let scale = DVec3::select(size.cmpgt(DVec3::ZERO), 1023.0 / size, DVec3::ZERO);
-        let mut keys: Vec<u64> = p
-            .iter()
-            .enumerate()
-            .map(|(v, q)| {
-                // Unreferenced vertices may lie outside the bbox (or make NaN of an empty one):
-                // clamped, or 0.
-                let c = ((q.as_dvec3() - lo) * scale).clamp(DVec3::ZERO, DVec3::splat(1023.0));
-                let m = spread(c.x as u32) | spread(c.y as u32) << 1 | spread(c.z as u32) << 2;
-                u64::from(m) << 32 | v as u64
-            })
-            .collect();
-        radix_sort_high(&mut keys, &mut Vec::new(), 32);
-        let vertex_old: Vec<u32> = keys.iter().map(|&k| k as u32).collect();
-        let mut vertex_new = vec![0u32; nv];
-        for (new, &old) in vertex_old.iter().enumerate() {
-            vertex_new[old as usize] = new as u32;
-        }
+        let (vertex_old, vertex_new) = morton_order(mesh.positions(), bbox);
+        let nv = vertex_new.len();
         // Triangles by their lowest new vertex (a counting sort, stable: file order within).
-        let low: Vec<u32> =
-            mesh.triangles().iter().map(|t| t.map(|v| vertex_new[v as usize]).into_iter().min().unwrap_or(0)).collect();
+        let low: Vec<u32> = mesh.triangles().iter().map(|t| lowest(t.map(|v| vertex_new[v as usize]))).collect();
         let mut first = vec![0u32; nv + 1];
         for &l in &low {
             first[l as usize + 1] += 1;
         }
-        for v in 0..nv {
-            first[v + 1] += first[v];
-        }
+        prefix_sums(&mut first);
         let mut tri_orig = vec![0u32; low.len()];
         for (t, &l) in low.iter().enumerate() {
             tri_orig[first[l as usize] as usize] = t as u32;
@@ -95,8 +73,64 @@ impl Renumbering {
     }
 }
 
+/// [`Renumbering`]'s vertex order: by Morton code of the position in `bbox` (10 bits an
+/// axis), ties by id. Internal id → the mesh's, and the mesh's → internal.
+pub(in crate::simplify) fn morton_order(p: &[Vec3], bbox: &Aabb) -> (Vec<u32>, Vec<u32>) {
+    let nv = p.len();
+    let (lo, size) = (bbox.min.as_dvec3(), (bbox.max - bbox.min).as_dvec3());
+    let scale = DVec3::select(size.cmpgt(DVec3::ZERO), 1023.0 / size, DVec3::ZERO);
+    let mut keys: Vec<u64> = p
+        .iter()
+        .enumerate()
+        .map(|(v, q)| {
+            // Unreferenced vertices may lie outside the bbox (or make NaN of an empty one):
+            // clamped, or 0.
+            let c = ((q.as_dvec3() - lo) * scale).clamp(DVec3::ZERO, DVec3::splat(1023.0));
+            let axis = |x: f64| SPREAD[(x as u32 & 0x3ff) as usize];
+            let m = axis(c.x) | axis(c.y) << 1 | axis(c.z) << 2;
+            u64::from(m) << 32 | v as u64
+        })
+        .collect();
+    radix_sort_high(&mut keys, &mut Vec::new(), 32);
+    let vertex_old: Vec<u32> = keys.iter().map(|&k| k as u32).collect();
+    let mut vertex_new = vec![0u32; nv];
+    for (new, &old) in vertex_old.iter().enumerate() {
+        vertex_new[old as usize] = new as u32;
+    }
+    (vertex_old, vertex_new)
+}
+
+/// A triangle's lowest vertex: the key [`Renumbering`] orders triangles by.
+#[inline]
+pub(in crate::simplify) fn lowest(t: [u32; 3]) -> u32 {
+    t[0].min(t[1]).min(t[2])
+}
+
+/// Counts → starts, in place: each entry becomes the sum of those before it and itself
+/// (with a leading 0, as the counting sorts keep it, the starts).
+#[inline]
+pub(in crate::simplify) fn prefix_sums(counts: &mut [u32]) {
+    let mut acc = 0;
+    for c in counts {
+        acc += *c;
+        *c = acc;
+    }
+}
+
+/// [`spread`] of every 10-bit value: a code is three loads (the shifts and masks were half
+/// of the keys' instructions).
+static SPREAD: [u32; 1024] = {
+    let mut t = [0u32; 1024];
+    let mut i = 0;
+    while i < 1024 {
+        t[i] = spread(i as u32);
+        i += 1;
+    }
+    t
+};
+
 /// The low 10 bits of `x` spread to every third bit (a Morton code's one axis).
-fn spread(x: u32) -> u32 {
+const fn spread(x: u32) -> u32 {
     let mut x = x & 0x3ff;
     x = (x | x << 16) & 0x0300_00ff;
     x = (x | x << 8) & 0x0300_f00f;
@@ -116,6 +150,7 @@ mod tests {
         assert_eq!(spread(2), 8);
         assert_eq!(spread(1023), 0x0924_9249);
         assert_eq!(spread(1024), 0, "only 10 bits");
+        assert!((0..1024).all(|x| SPREAD[x as usize] == spread(x)));
     }
 
     #[test]
