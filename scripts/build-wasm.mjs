@@ -10,7 +10,10 @@
 //   cannot be reset, so a panic there restarts the whole worker (client.ts); no reset flag.
 //   Without nightly (setup.mjs could not install it) a stub that re-exports the plain glue
 //   takes its place, and the worker sees `threadsBuilt === false`.
-// `--plain-only` skips the threaded build (MESHSCOPE_THREADS=0 does too).
+// `--plain-only` skips the threaded build (MESHSCOPE_THREADS=0 does too), `--threads-only` the
+// plain one, and `--no-bindgen` the glue: scripts/test.mjs compiles both at once (two toolchains,
+// two target dirs, so no shared lock; each is mostly one core: `lto`, one codegen unit) while
+// wasm-bindgen-cli is still being installed, then runs this again for the glue (cargo: no-ops).
 import { existsSync, mkdirSync, readdirSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { main, probe, root, run, step } from './lib.mjs';
@@ -60,25 +63,32 @@ function writeStub(why) {
 }
 
 function nightlyReady() {
-  if (process.env.MESHSCOPE_THREADS === '0' || process.argv.includes('--plain-only')) return 'turned off (MESHSCOPE_THREADS=0 / --plain-only)';
+  if (process.env.MESHSCOPE_THREADS === '0' || flag('--plain-only')) return 'turned off (MESHSCOPE_THREADS=0 / --plain-only)';
   if (!probe('rustc', ['+nightly', '--version'])) return 'no nightly toolchain (node scripts/setup.mjs installs it)';
   const sysroot = probe('rustc', ['+nightly', '--print', 'sysroot']);
   if (!sysroot || !existsSync(join(sysroot, 'lib', 'rustlib', 'src', 'rust', 'library'))) return 'nightly lacks rust-src (node scripts/setup.mjs adds it)';
   return null;
 }
 
+const flag = (name) => process.argv.includes(name);
+const withGlue = !flag('--no-bindgen');
+
 main(() => {
-  step('cargo build (wasm32, release)', () => {
-    run('cargo', ['build', '--manifest-path', 'crate/Cargo.toml', '--lib', '--release', '--target', TARGET]);
-  });
-  step('wasm-bindgen', () => bindgen(plainWasm, plainOut, ['--experimental-reset-state-function']));
+  if (!flag('--threads-only')) {
+    step('cargo build (wasm32, release)', () => {
+      run('cargo', ['build', '--manifest-path', 'crate/Cargo.toml', '--lib', '--release', '--target', TARGET]);
+    });
+    if (withGlue) step('wasm-bindgen', () => bindgen(plainWasm, plainOut, ['--experimental-reset-state-function']));
+  }
 
   const missing = nightlyReady();
   if (missing) {
-    step('threaded build', () => {
-      writeStub(missing);
-      return `skipped: ${missing}; the app runs single-threaded`;
-    });
+    if (withGlue) {
+      step('threaded build', () => {
+        writeStub(missing);
+        return `skipped: ${missing}; the app runs single-threaded`;
+      });
+    }
     return;
   }
   step('cargo build (wasm32, threads, nightly)', () => {
@@ -86,6 +96,7 @@ main(() => {
     // RUSTFLAGS replaces .cargo/config.toml's target rustflags (simd128 is in ours).
     run('cargo', args, { env: { ...process.env, RUSTFLAGS: THREADS_RUSTFLAGS } });
   });
+  if (!withGlue) return;
   step('wasm-bindgen (threads)', () => {
     const stub = existsSync(join(threadsOut, 'built.js')) && !existsSync(join(threadsOut, 'snippets'));
     if (stub) rmSync(threadsOut, { recursive: true, force: true });

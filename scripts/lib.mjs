@@ -39,6 +39,9 @@ function childCpu() {
   }
 }
 
+/** CPU seconds of every command this process has waited for so far (null off Linux). */
+export const cpuSpent = childCpu;
+
 /** Times `fn` and prints one line; the label comes first so logs line up. */
 export function step(label, fn) {
   const t0 = performance.now();
@@ -52,10 +55,11 @@ export function step(label, fn) {
 const background = new Set();
 
 /** Starts a command beside the steps that follow (a build that is only needed later): its
- * output goes to a log, shown whole when it fails, else only its `[meshscope]` lines (the
+ * output goes to a log, shown whole when it fails, else only its `[meshscope]` lines and those
+ * matching `show` (the
  * event loop runs at the `await`, later than the exit: the command's own step line has the
  * time). The process is killed if the script fails first. */
-export function start(cmd, args) {
+export function start(cmd, args, show = /^\[meshscope\]/) {
   const log = join(mkdtempSync(join(tmpdir(), 'meshscope-')), 'log');
   const fd = openSync(log, 'w');
   // Its own process group, so a failure elsewhere stops the whole build (cargo, rustc), not
@@ -69,7 +73,7 @@ export function start(cmd, args) {
       background.delete(child);
       const text = readFileSync(log, 'utf8');
       if (code === 0) {
-        for (const line of text.split('\n').filter((l) => l.startsWith('[meshscope]'))) console.log(`${line} (in the background)`);
+        for (const line of text.split('\n').filter((l) => l.startsWith('[meshscope]') || show.test(l))) console.log(`${line} (in the background)`);
         resolve();
       } else {
         process.stdout.write(text);

@@ -64,8 +64,10 @@ function wasmBindgen() {
   const have = probe('wasm-bindgen', ['--version']);
   if (have === `wasm-bindgen ${version}`) return `${have} present`;
   console.log(`[meshscope] installing wasm-bindgen-cli ${version} (found: ${have ?? 'none'}); this takes a few minutes once`);
-  // --locked fails on this registry (a yanked webpki-roots), so resolve fresh.
-  run('cargo', ['install', 'wasm-bindgen-cli', '--version', version, '--force']);
+  // --locked fails on this registry (a yanked webpki-roots), so resolve fresh. A debug build:
+  // measured 386 CPU s to build against 761 for release, and each of our two bindgen runs takes
+  // 3.6 s instead of 0.4 (a fresh machine builds it once and runs it twice).
+  run('cargo', ['install', 'wasm-bindgen-cli', '--version', version, '--force', '--debug']);
   return `wasm-bindgen ${version} installed`;
 }
 
