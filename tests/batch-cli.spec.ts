@@ -4,17 +4,12 @@
 // Ray example (skipped, saying so, where `ray` is not installed).
 
 import { expect, test } from '@playwright/test';
-import { spawn, spawnSync } from 'node:child_process';
+import { spawnSync } from 'node:child_process';
 import { copyFileSync, existsSync, mkdirSync, mkdtempSync, readdirSync, writeFileSync } from 'node:fs';
-import { availableParallelism, tmpdir } from 'node:os';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { torusObj } from './generate';
-import { repoRoot } from './shared';
-
-function cli(...args: string[]) {
-  const r = spawnSync(process.execPath, [join(repoRoot, 'cli', 'meshscope.mjs'), ...args], { encoding: 'utf8' });
-  return { code: r.status, stdout: r.stdout, stderr: r.stderr };
-}
+import { cli, cliAsync, repoRoot } from './shared';
 
 interface Line {
   input: string;
@@ -22,34 +17,6 @@ interface Line {
   status: 'ok' | 'failed' | 'skipped';
   figures: Record<string, unknown> | null;
   error: string | null;
-}
-
-/** The same, without blocking: independent runs go side by side, one per core (each is mostly
- * Node's start and the WASM compile; more at once only queue on a loaded machine). */
-const slots = Math.max(1, availableParallelism());
-let running = 0;
-const waiting: (() => void)[] = [];
-async function cliAsync(...args: string[]): Promise<{ code: number | null; stdout: string; stderr: string }> {
-  while (running >= slots) await new Promise<void>((r) => waiting.push(r));
-  running++;
-  try {
-    return await spawned(args);
-  } finally {
-    running--;
-    waiting.shift()?.();
-  }
-}
-
-function spawned(args: string[]): Promise<{ code: number | null; stdout: string; stderr: string }> {
-  return new Promise((resolve, reject) => {
-    const p = spawn(process.execPath, [join(repoRoot, 'cli', 'meshscope.mjs'), ...args]);
-    let stdout = '';
-    let stderr = '';
-    p.stdout.on('data', (d: Buffer) => (stdout += d.toString()));
-    p.stderr.on('data', (d: Buffer) => (stderr += d.toString()));
-    p.on('error', reject);
-    p.on('close', (code) => resolve({ code, stdout, stderr }));
-  });
 }
 
 const lines = (stdout: string): Line[] => stdout.trim().split('\n').filter(Boolean).map((l) => JSON.parse(l) as Line);

@@ -2,22 +2,8 @@
 // checked against closed forms (a cube) and PROVENANCE.md's independent volumes.
 
 import { expect, test } from '@playwright/test';
-import { spawnSync } from 'node:child_process';
-import { mkdtempSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { modelPath, repoRoot, skipWithoutModels } from './shared';
-
-function cli(...args: string[]) {
-  const r = spawnSync(process.execPath, [join(repoRoot, 'cli', 'meshscope.mjs'), ...args], { encoding: 'utf8' });
-  return { code: r.status, stdout: r.stdout, stderr: r.stderr };
-}
-
-function tempFile(name: string, content: string): string {
-  const path = join(mkdtempSync(join(tmpdir(), 'meshscope-bounds-')), name);
-  writeFileSync(path, content);
-  return path;
-}
+import { cli, tempFile, modelPath, skipWithoutModels } from './shared';
 
 interface Level {
   level: number;

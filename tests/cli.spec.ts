@@ -1,22 +1,10 @@
 // The Node CLI over the same WASM build as the browser.
 
 import { expect, test } from '@playwright/test';
-import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readdirSync, writeFileSync } from 'node:fs';
+import { readdirSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { skipWithoutModels, modelPath, modelsDir, provenance, repoRoot } from './shared';
-
-function cli(...args: string[]) {
-  const r = spawnSync(process.execPath, [join(repoRoot, 'cli', 'meshscope.mjs'), ...args], { encoding: 'utf8' });
-  return { code: r.status, stdout: r.stdout, stderr: r.stderr };
-}
-
-function tempFile(name: string, content: string | Buffer): string {
-  const path = join(mkdtempSync(join(tmpdir(), 'meshscope-')), name);
-  writeFileSync(path, content);
-  return path;
-}
+import { cli, tempFile, skipWithoutModels, modelPath, modelsDir, provenance } from './shared';
 
 const KEYS = ['file', 'vertices', 'triangles', 'parts', 'bbox', 'area', 'volume', 'closed', 'boundaryEdges', 'nonManifoldEdges', 'degenerateTriangles'];
 

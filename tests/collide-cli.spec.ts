@@ -2,22 +2,8 @@
 // one-line errors with exit code 1.
 
 import { expect, test } from '@playwright/test';
-import { spawnSync } from 'node:child_process';
-import { mkdtempSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { modelPath, repoRoot, skipWithoutModels } from './shared';
-
-function cli(...args: string[]) {
-  const r = spawnSync(process.execPath, [join(repoRoot, 'cli', 'meshscope.mjs'), ...args], { encoding: 'utf8' });
-  return { code: r.status, stdout: r.stdout, stderr: r.stderr };
-}
-
-function tempFile(name: string, content: string): string {
-  const path = join(mkdtempSync(join(tmpdir(), 'meshscope-')), name);
-  writeFileSync(path, content);
-  return path;
-}
+import { cli, tempFile, modelPath, skipWithoutModels } from './shared';
 
 /** A closed octahedron of radius 1 about the origin. */
 const OCTA = 'v 1 0 0\nv -1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\n' +

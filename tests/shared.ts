@@ -2,8 +2,9 @@
 // script): tests compare what the app and CLI show against these, never against our own output.
 
 import { expect } from '@playwright/test';
-import { spawnSync } from 'node:child_process';
-import { existsSync, readFileSync } from 'node:fs';
+import { spawn, spawnSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { availableParallelism, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -44,10 +45,48 @@ export function triangles(file: string): number {
   return row.triangles;
 }
 
+type CliRun = { code: number | null; stdout: string; stderr: string };
+
 /** Runs the CLI: exit code, stdout, stderr. */
-export function cli(...args: string[]): { code: number | null; stdout: string; stderr: string } {
+export function cli(...args: string[]): CliRun {
   const r = spawnSync(process.execPath, [join(repoRoot, 'cli', 'meshscope.mjs'), ...args], { encoding: 'utf8' });
   return { code: r.status, stdout: r.stdout, stderr: r.stderr };
+}
+
+/** `cli` without blocking: independent runs go side by side, one per core (each is mostly
+ * Node's start and the WASM compile; more at once only queue on a loaded machine). */
+export async function cliAsync(...args: string[]): Promise<CliRun> {
+  while (running >= slots) await new Promise<void>((r) => waiting.push(r));
+  running++;
+  try {
+    return await spawned(args);
+  } finally {
+    running--;
+    waiting.shift()?.();
+  }
+}
+
+const slots = Math.max(1, availableParallelism());
+let running = 0;
+const waiting: (() => void)[] = [];
+
+function spawned(args: string[]): Promise<CliRun> {
+  return new Promise((resolve, reject) => {
+    const p = spawn(process.execPath, [join(repoRoot, 'cli', 'meshscope.mjs'), ...args]);
+    let stdout = '';
+    let stderr = '';
+    p.stdout.on('data', (d: Buffer) => (stdout += d.toString()));
+    p.stderr.on('data', (d: Buffer) => (stderr += d.toString()));
+    p.on('error', reject);
+    p.on('close', (code) => resolve({ code, stdout, stderr }));
+  });
+}
+
+/** `content` in a file of that name, in a fresh temporary directory. */
+export function tempFile(name: string, content: string | Buffer): string {
+  const path = join(mkdtempSync(join(tmpdir(), 'meshscope-')), name);
+  writeFileSync(path, content);
+  return path;
 }
 
 /** One `--json` object from the CLI, which must succeed without an error line. */

@@ -2,17 +2,11 @@
 // table, and bad arguments as one-line errors with exit code 1.
 
 import { expect, test } from '@playwright/test';
-import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { torusObj } from './generate';
-import { modelPath, repoRoot, skipWithoutModels, triangles } from './shared';
-
-function cli(...args: string[]) {
-  const r = spawnSync(process.execPath, [join(repoRoot, 'cli', 'meshscope.mjs'), ...args], { encoding: 'utf8' });
-  return { code: r.status, stdout: r.stdout, stderr: r.stderr };
-}
+import { cli, modelPath, skipWithoutModels, triangles } from './shared';
 
 const dir = () => mkdtempSync(join(tmpdir(), 'meshscope-simplify-'));
 
