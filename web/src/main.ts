@@ -54,13 +54,17 @@ performance.mark('meshscope:worker');
 // requests go out now rather than after the core's first answer.
 const query = new URLSearchParams(location.search).get('scene');
 const store = new SceneStore();
-const savedScene = query === 'empty' ? Promise.resolve(null) : store.read();
 const shared = readHash();
+// The saved scene the boot restores, if any (the hash is written only after the boot, so this
+// is decided once, here); else it loads `bootModels`.
+const restoring = (query === 'empty' ? Promise.resolve(null) : store.read()).then((saved) =>
+  saved && (!shared || saved.hash === location.hash) ? saved : null,
+);
+const bootModels = shared ? shared.models.map((m) => m.file) : query === 'empty' ? [] : DEFAULT_SCENE;
 const prefetched = new Map<string, Promise<Blob>>();
-void savedScene.then((saved) => {
-  if (saved && (!shared || saved.hash === location.hash)) return;
-  const names = shared ? shared.models.map((m) => m.file) : query === 'empty' ? [] : DEFAULT_SCENE;
-  for (const file of names.filter((f) => BUILT_IN[f])) {
+void restoring.then((saved) => {
+  if (saved) return;
+  for (const file of bootModels.filter((f) => BUILT_IN[f])) {
     for (const path of [file, ...BUILT_IN[file]!]) {
       const blob = fetch(new URL(`models/${path}`, document.baseURI)).then((res) => {
         if (!res.ok) throw new Error(`models/${path}: HTTP ${res.status}`);
@@ -297,8 +301,8 @@ byId('default-scene').addEventListener('click', () =>
 );
 
 async function boot(): Promise<void> {
-  const saved = await savedScene;
-  if (saved && (!shared || saved.hash === location.hash)) {
+  const saved = await restoring;
+  if (saved) {
     for (const [id, file] of Object.entries(saved.builtIn)) files.set(Number(id), file);
     await app.restore(saved);
     const n = app.scene.models.length;
@@ -311,8 +315,8 @@ async function boot(): Promise<void> {
     const ids: (number | null)[] = [];
     for (const m of shared.models) ids.push(BUILT_IN[m.file] ? await loadBuiltIn(m.file, m) : null);
     if (shared.selected !== null) app.scene.select(ids[shared.selected] ?? null);
-  } else if (query !== 'empty') {
-    for (const file of DEFAULT_SCENE) await loadBuiltIn(file);
+  } else {
+    for (const file of bootModels) await loadBuiltIn(file);
   }
   performance.mark('meshscope:scene');
   viewer.frameAll();
