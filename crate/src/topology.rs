@@ -173,7 +173,7 @@ fn walk_edges<T: Copy + Ord + Default + TryFrom<u64> + Into<u64>>(mesh: &Mesh, s
     // each, so a fresh WASM instance runs all but the first in optimised code (V8 tiers a
     // function up only between calls).
     let mut counts = vec![0u32; n + 1];
-    let collapsed: usize = tris.chunks(CHUNK).map(|c| count_rows(c, &mut counts)).sum();
+    let collapsed = count_rows_in_chunks(tris, &mut counts);
     for i in 1..counts.len() {
         counts[i] += counts[i - 1];
     }
@@ -181,14 +181,98 @@ fn walk_edges<T: Copy + Ord + Default + TryFrom<u64> + Into<u64>>(mesh: &Mesh, s
     let mut fill = counts.clone();
     let mut items = vec![T::default(); total];
     for c in tris.chunks(CHUNK) {
-        fill_rows(c, &mut fill, &mut items);
+        fill_rows(c, &mut fill, |slot, item| items[slot] = T::try_from(item).unwrap_or_default());
     }
     drop(fill);
     sink.reserve(total / 2 + 1);
-    for r0 in (0..n).step_by(CHUNK) {
-        merge_rows(&mut items, &counts, r0..(r0 + CHUNK).min(n), sink);
-    }
+    merge_rows_in_chunks(&mut items, &counts, sink);
     collapsed
+}
+
+fn count_rows_in_chunks(tris: &[[u32; 3]], counts: &mut [u32]) -> usize {
+    tris.chunks(CHUNK).map(|c| count_rows(c, counts)).sum()
+}
+
+/// Merges every row of `bounds` (row `i` is `items[bounds[i] - bounds[0]..bounds[i + 1] - bounds[0]]`)
+/// into `sink`, `CHUNK` rows a call.
+fn merge_rows_in_chunks<T: Copy + Ord + Into<u64>>(items: &mut [T], bounds: &[u32], sink: &mut impl EdgeSink) {
+    let rows = bounds.len().saturating_sub(1);
+    let base = bounds.first().copied().unwrap_or(0);
+    for r0 in (0..rows).step_by(CHUNK) {
+        let b = &bounds[r0..=(r0 + CHUNK).min(rows)];
+        let (start, end) = ((b[0] - base) as usize, (b[b.len() - 1] - base) as usize);
+        merge_rows(&mut items[start..end], b, sink);
+    }
+}
+
+/// Most pieces [`counts_on_pool`] cuts a mesh into: each keeps a row count per vertex (4 bytes
+/// a vertex, about 2 a triangle), so more would cost memory for cores this machine kind lacks.
+const MAX_PARTS: usize = 4;
+
+/// [`walk_edges`]'s counts with the work cut into `parts`: the triangles in `parts` ranges,
+/// each counted and filled into its own rows' slots (part `k`'s items of a row follow part
+/// `k − 1`'s), then the rows merged in `parts` ranges. A row's items are sorted before they
+/// are merged, so whatever part wrote which slot, every row — and so every count — is the one
+/// pass's; the counts are sums, the same in any order. Part 0 runs on the calling thread.
+fn counts_on_pool(tris: &[[u32; 3]], n: usize, parts: usize) -> Topology {
+    use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
+    let parts = parts.max(1);
+    let pieces = crate::par::ranges(tris.len(), tris.len().div_ceil(parts).max(1));
+    let counted: Vec<(Vec<u32>, usize)> = on_parts(pieces.clone(), |r| {
+        let mut counts = vec![0u32; n + 1];
+        let collapsed = count_rows_in_chunks(&tris[r], &mut counts);
+        (counts, collapsed)
+    });
+    let collapsed = counted.iter().map(|c| c.1).sum();
+    let mut fills: Vec<Vec<u32>> = counted.into_iter().map(|c| c.0).collect();
+    // Row starts, and each part's first slot in every row (where its count was).
+    let mut bounds = vec![0u32; n + 1];
+    for r in 0..n {
+        let mut at = bounds[r];
+        for fill in &mut fills {
+            let count = fill[r + 1];
+            fill[r] = at;
+            at += count;
+        }
+        bounds[r + 1] = at;
+    }
+    let items: Vec<AtomicU32> = (0..bounds[n]).map(|_| AtomicU32::new(0)).collect();
+    on_parts(pieces.into_iter().zip(fills).collect(), |(r, mut fill)| {
+        for c in tris[r].chunks(CHUNK) {
+            fill_rows(c, &mut fill, |slot, item| items[slot].store(item as u32, Relaxed));
+        }
+    });
+    let mut items: Vec<u32> = items.into_iter().map(AtomicU32::into_inner).collect();
+    // The rows in `parts` ranges, each with its slice of the items.
+    let mut rest: &mut [u32] = &mut items;
+    let mut slices = Vec::with_capacity(parts);
+    for rows in crate::par::ranges(n, n.div_ceil(parts).max(1)) {
+        let b = &bounds[rows.start..=rows.end];
+        let (here, after) = rest.split_at_mut((b[b.len() - 1] - b[0]) as usize);
+        rest = after;
+        slices.push((here, b));
+    }
+    let merged = on_parts(slices, |(items, b)| {
+        let mut topo = Topology::default();
+        merge_rows_in_chunks(items, b, &mut topo);
+        topo
+    });
+    let mut topo = merged.iter().fold(Topology::default(), |sum, t| sum.plus(t));
+    topo.collapsed_triangles = collapsed;
+    topo
+}
+
+/// `f` over `items`, the first on the calling thread (a thread that only waited for the pool
+/// would leave a core idle) and the rest on the pool, the results in order.
+fn on_parts<T: Send, R: Send>(mut items: Vec<T>, f: impl Fn(T) -> R + Sync + Send) -> Vec<R> {
+    if items.is_empty() {
+        return Vec::new();
+    }
+    let rest = items.split_off(1);
+    let first = items.pop().expect("one item");
+    let (a, mut b) = crate::par::join(|| f(first), || crate::par::map(rest, &f));
+    b.insert(0, a);
+    b
 }
 
 /// Adds each edge of `tris` to its lower vertex's row count (`counts[lo + 1]`); returns the
@@ -208,10 +292,10 @@ fn count_rows(tris: &[[u32; 3]], counts: &mut [u32]) -> usize {
     collapsed
 }
 
-/// Writes each edge of `tris` into its row's next free slot: the higher vertex shifted left
-/// once, the low bit saying "walked lo → hi".
+/// Puts each edge of `tris` into its row's next free slot (`put(slot, item)`): the higher
+/// vertex shifted left once, the low bit saying "walked lo → hi".
 #[inline(never)]
-fn fill_rows<T: Copy + TryFrom<u64> + Default>(tris: &[[u32; 3]], fill: &mut [u32], items: &mut [T]) {
+fn fill_rows(tris: &[[u32; 3]], fill: &mut [u32], mut put: impl FnMut(usize, u64)) {
     for &[a, b, c] in tris {
         if a == b || b == c || c == a {
             continue;
@@ -219,17 +303,19 @@ fn fill_rows<T: Copy + TryFrom<u64> + Default>(tris: &[[u32; 3]], fill: &mut [u3
         for (x, y) in [(a, b), (b, c), (c, a)] {
             let (lo, hi, forward) = if x < y { (x, y, 1) } else { (y, x, 0) };
             let slot = &mut fill[lo as usize];
-            items[*slot as usize] = T::try_from(u64::from(hi) << 1 | forward).unwrap_or_default();
+            put(*slot as usize, u64::from(hi) << 1 | forward);
             *slot += 1;
         }
     }
 }
 
-/// Sorts rows `rows` and merges each into its edges with their use counts.
+/// Sorts the rows `bounds` delimits (row `i`: `items[bounds[i] - bounds[0]..bounds[i + 1] - bounds[0]]`)
+/// and merges each into its edges with their use counts.
 #[inline(never)]
-fn merge_rows<T: Copy + Ord + Into<u64>>(items: &mut [T], counts: &[u32], rows: std::ops::Range<usize>, sink: &mut impl EdgeSink) {
-    for r in rows {
-        let row = &mut items[counts[r] as usize..counts[r + 1] as usize];
+fn merge_rows<T: Copy + Ord + Into<u64>>(items: &mut [T], bounds: &[u32], sink: &mut impl EdgeSink) {
+    let base = bounds[0];
+    for w in bounds.windows(2) {
+        let row = &mut items[(w[0] - base) as usize..(w[1] - base) as usize];
         row.sort_unstable();
         let item = |i: usize| -> u64 { row[i].into() };
         let mut i = 0;
@@ -270,6 +356,11 @@ impl Topology {
     /// The counts as the edge table's rows are merged, without keeping the table (its edges
     /// are 18 bytes a triangle the stats would build only to count).
     pub fn of(mesh: &Mesh) -> Topology {
+        let (n, tris) = (mesh.positions().len(), mesh.triangles());
+        let threads = crate::par::threads();
+        if threads > 1 && tris.len() >= 2 * CHUNK && n < 1 << 31 {
+            return counts_on_pool(tris, n, threads.min(MAX_PARTS));
+        }
         let mut topo = Topology::default();
         let collapsed = if mesh.positions().len() < 1 << 31 {
             walk_edges::<u32>(mesh, &mut topo)
@@ -277,6 +368,16 @@ impl Topology {
             walk_edges::<u64>(mesh, &mut topo)
         };
         Topology { collapsed_triangles: collapsed, ..topo }
+    }
+
+    fn plus(self, o: &Topology) -> Topology {
+        Topology {
+            edges: self.edges + o.edges,
+            boundary_edges: self.boundary_edges + o.boundary_edges,
+            non_manifold_edges: self.non_manifold_edges + o.non_manifold_edges,
+            inconsistent_edges: self.inconsistent_edges + o.inconsistent_edges,
+            collapsed_triangles: self.collapsed_triangles + o.collapsed_triangles,
+        }
     }
 
     pub fn from_edges(table: &EdgeTable) -> Topology {
@@ -411,7 +512,12 @@ mod tests {
         meshes.push(mesh((0..3 * CHUNK as u32).map(|i| [i % 97, (i * 7 + 1) % 97, (i * 13 + 5) % 97]).collect()));
         meshes.push(mesh(vec![]));
         for m in &meshes {
-            assert_eq!(Topology::of(m), Topology::from_edges(&EdgeTable::of(m)));
+            let want = Topology::from_edges(&EdgeTable::of(m));
+            assert_eq!(Topology::of(m), want);
+            // The pool's cut, at every part count (here one after the other).
+            for parts in 1..=5 {
+                assert_eq!(counts_on_pool(m.triangles(), m.positions().len(), parts), want, "{parts} parts");
+            }
         }
     }
 
