@@ -7,6 +7,7 @@ fn main() {
     use meshscope::par::with_threads;
     use meshscope::topology::Topology;
     use meshscope::{MeshStats, Progress};
+    use std::hint::black_box;
     use std::time::Instant;
     let n: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(1_000_000);
     let reps: usize = std::env::args().nth(2).and_then(|a| a.parse().ok()).unwrap_or(5);
@@ -33,9 +34,11 @@ fn main() {
                     }
                 }
             }
-            let load_ms = best(&|| drop(load(text.as_bytes(), &libs, &mut Progress::none()).unwrap()));
-            let topo = best(&|| drop(Topology::of(&mesh)));
-            let stats = best(&|| drop(MeshStats::of(&mesh)));
+            let load_ms = best(&|| drop(black_box(load(text.as_bytes(), &libs, &mut Progress::none()).unwrap())));
+            let topo = best(&|| {
+                black_box(Topology::of(black_box(&mesh)));
+            });
+            let stats = best(&|| drop(black_box(MeshStats::of(black_box(&mesh)))));
             let p: Vec<String> = phases.iter().map(|(k, v)| format!("{k} {v:.1}")).collect();
             println!("threads {threads}: load {load_ms:.1} ms [{}], topology {topo:.1}, stats {stats:.1}", p.join(", "));
         });

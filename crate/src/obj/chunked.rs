@@ -372,7 +372,9 @@ pub fn phases(text: &str, libraries: &MaterialLibraries) -> Vec<(&'static str, f
     let t1 = std::time::Instant::now();
     let mut joined = Joined::new(text);
     assert!(read.into_iter().all(|p| joined.add(p)));
-    // The peer in the same run: the lazy weld of the one pass over the same corners.
+    let t2 = std::time::Instant::now();
+    // The peer in the same run, outside the phases (it once sat inside "join" and made the
+    // join look four times its size): the lazy weld of the one pass over the same corners.
     let (raw, corners) = joined.s.deferred_corners();
     let t = std::time::Instant::now();
     let mut w = crate::weld::Welder::with_capacity(raw.len());
@@ -380,14 +382,16 @@ pub fn phases(text: &str, libraries: &MaterialLibraries) -> Vec<(&'static str, f
     let lazy: u32 = corners.iter().map(|&c| w.id(c as usize)).fold(0, u32::wrapping_add);
     let lazy_ms = t.elapsed().as_secs_f64() * 1e3;
     assert!(lazy != 1);
-    let t2 = std::time::Instant::now();
-    assert!(joined.s.weld_deferred());
+    drop(w);
     let t3 = std::time::Instant::now();
-    let parsed = finish(joined.s, joined.skipped, joined.libraries).unwrap();
+    assert!(joined.s.weld_deferred());
     let t4 = std::time::Instant::now();
+    let parsed = finish(joined.s, joined.skipped, joined.libraries).unwrap();
+    let t5 = std::time::Instant::now();
     assert!(!parsed.triangles.is_empty());
     let ms = |a: std::time::Instant, b: std::time::Instant| (b - a).as_secs_f64() * 1e3;
-    vec![("read", ms(t0, t1)), ("join", ms(t1, t2)), ("weld", ms(t2, t3)), ("lazy weld (peer)", lazy_ms), ("finish", ms(t3, t4)), ("total", ms(t0, t4))]
+    let total = ms(t0, t2) + ms(t3, t5);
+    vec![("read", ms(t0, t1)), ("join", ms(t1, t2)), ("weld", ms(t3, t4)), ("lazy weld (peer)", lazy_ms), ("finish", ms(t4, t5)), ("total", total)]
 }
 
 #[cfg(test)]
