@@ -164,31 +164,116 @@ pub fn weld(points: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
 /// depend on the thread count.
 const SPAN: usize = 1 << 16;
 
-/// Set in a first-use slot once it holds the welded id rather than the corner.
-const ASSIGNED: u32 = 1 << 31;
+/// Corners and raw positions stay below it: a first corner of `u32::MAX` means none.
+const LIMIT: usize = 1 << 31;
 
 /// The weld of a whole index list at once, on the pool: `indices` (raw positions, below
 /// `raw.len()`) become welded ids numbered in order of first use, exactly as [`Welder::id`]
 /// called on each in order would number them, and the welded positions are returned; with
 /// `remap`, also each raw position's id ([`NONE`]: unused), as [`Welder::remap`].
 ///
-/// Each step is one parallel sweep, which works because the order of first use is a minimum:
-/// the raw positions go into one shared table (compare-and-swap on its slots), whose winner
-/// per value names its class, whichever thread won; each class keeps the least corner that
-/// uses it (an atomic minimum); a corner is its class's first use when it is that minimum,
-/// so counting them per span in order gives every new id; the spans then rewrite their corners.
-/// `None` when the corners or raw positions do not fit the 31 bits the marks leave.
+/// It works in parallel sweeps because the order of first use is a minimum: the raw positions
+/// go into one shared table (compare-and-swap on its slots), whose winner per value names its
+/// class, whichever thread won; one sweep over the corners turns each into its class and keeps
+/// per class its least corner with that corner's raw position (an atomic minimum of both packed
+/// in 64 bits); the first corners, marked in a bitmap, number the classes (a class's id is how
+/// many first corners come before its own); a last sweep writes the ids. Two sweeps over the
+/// corners with one random read each (there were three with two each): the corners are six per
+/// raw position, their sweeps the cost. `None` when the corners or raw positions are 2³¹ or more.
 pub fn weld_indices(raw: &[Vec3], indices: &mut [u32], remap: bool) -> Option<(Vec<Vec3>, Option<Vec<u32>>)> {
-    use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
-    if indices.len() >= ASSIGNED as usize || raw.len() >= ASSIGNED as usize {
+    use std::sync::atomic::{AtomicU64, Ordering::Relaxed};
+    if indices.len() >= LIMIT || raw.len() >= LIMIT {
         return None;
     }
-    // The class of each raw position: the raw index that claimed its value's slot.
+    let class = classes(raw);
+    const UNUSED: u64 = u64::MAX;
+    let first: Vec<AtomicU64> = (0..raw.len()).map(|_| AtomicU64::new(UNUSED)).collect();
+    // Raw positions a corner names (only the remap needs them: an unused copy of a used value
+    // gets no id, as in the lazy weld).
+    let used: Vec<AtomicU64> = (0..if remap { raw.len().div_ceil(64) } else { 0 }).map(|_| AtomicU64::new(0)).collect();
+    let spans: Vec<(u64, &mut [u32])> = indices.chunks_mut(SPAN).zip((0..).step_by(SPAN)).map(|(c, at)| (at, c)).collect();
+    crate::par::map(spans, |(at, span)| {
+        for (j, c) in (at..).zip(span) {
+            let k = class[*c as usize];
+            let mine = j << 32 | u64::from(*c);
+            if remap {
+                used[*c as usize / 64].fetch_or(1 << (*c % 64), Relaxed);
+            }
+            *c = k;
+            let slot = &first[k as usize];
+            if slot.load(Relaxed) > mine {
+                slot.fetch_min(mine, Relaxed);
+            }
+        }
+    });
+    let marks: Vec<AtomicU64> = (0..indices.len().div_ceil(64)).map(|_| AtomicU64::new(0)).collect();
+    crate::par::map(crate::par::ranges(raw.len(), SPAN), |r| {
+        for f in &first[r] {
+            let j = f.load(Relaxed) >> 32;
+            if j != UNUSED >> 32 {
+                marks[(j / 64) as usize].fetch_or(1 << (j % 64), Relaxed);
+            }
+        }
+    });
+    let marks: Vec<u64> = marks.into_iter().map(AtomicU64::into_inner).collect();
+    let mut before = Vec::with_capacity(marks.len());
+    let mut n = 0u32;
+    for m in &marks {
+        before.push(n);
+        n += m.count_ones();
+    }
+    // The welded positions in id order: each first corner's raw position.
+    let classes_of: &[u32] = indices;
+    let positions: Vec<Vec3> = crate::par::map(crate::par::ranges(marks.len(), SPAN / 64), |words| {
+        let mut out = Vec::with_capacity((before.get(words.end).copied().unwrap_or(n) - before[words.start]) as usize);
+        for w in words {
+            let mut bits = marks[w];
+            while bits != 0 {
+                let j = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                out.push(raw[(first[classes_of[j] as usize].load(Relaxed) & 0xffff_ffff) as usize]);
+            }
+        }
+        out
+    })
+    .concat();
+    // Each used class's first corner becomes its id.
+    crate::par::map(crate::par::ranges(raw.len(), SPAN), |r| {
+        for f in &first[r] {
+            let j = f.load(Relaxed) >> 32;
+            if j != UNUSED >> 32 {
+                let (w, bit) = ((j / 64) as usize, j % 64);
+                f.store(u64::from(before[w] + (marks[w] & ((1 << bit) - 1)).count_ones()), Relaxed);
+            }
+        }
+    });
+    crate::par::map(indices.chunks_mut(SPAN).collect(), |span: &mut [u32]| {
+        for c in span {
+            *c = first[*c as usize].load(Relaxed) as u32;
+        }
+    });
+    let remap = remap.then(|| {
+        crate::par::map(crate::par::ranges(raw.len(), SPAN), |r| {
+            r.map(|i| match used[i / 64].load(Relaxed) >> (i % 64) & 1 {
+                1 => first[class[i] as usize].load(Relaxed) as u32,
+                _ => NONE,
+            })
+            .collect::<Vec<u32>>()
+        })
+        .concat()
+    });
+    Some((positions, remap))
+}
+
+/// The class of each raw position: the raw index that claimed its value's slot in one shared
+/// table (any of the equal values may win; only the partition matters).
+fn classes(raw: &[Vec3]) -> Vec<u32> {
+    use std::sync::atomic::{AtomicU32, Ordering::Relaxed};
     let len = (2 * raw.len()).next_power_of_two().max(16);
     let shift = 64 - len.trailing_zeros();
     let mask = len - 1;
     let table: Vec<AtomicU32> = (0..len).map(|_| AtomicU32::new(NONE)).collect();
-    let class: Vec<u32> = crate::par::map(crate::par::ranges(raw.len(), SPAN), |r| {
+    crate::par::map(crate::par::ranges(raw.len(), SPAN), |r| {
         r.map(|i| {
             let k = key(raw[i]);
             let mut slot = (hash(k) >> shift) as usize;
@@ -205,57 +290,7 @@ pub fn weld_indices(raw: &[Vec3], indices: &mut [u32], remap: bool) -> Option<(V
         })
         .collect::<Vec<u32>>()
     })
-    .concat();
-    drop(table);
-    // Per class, its first corner, then (marked) its id.
-    let first: Vec<AtomicU32> = (0..raw.len()).map(|_| AtomicU32::new(NONE)).collect();
-    let spans = crate::par::ranges(indices.len(), SPAN);
-    let corners: &[u32] = indices;
-    crate::par::map(spans.clone(), |r| {
-        for j in r {
-            let slot = &first[class[corners[j] as usize] as usize];
-            if slot.load(Relaxed) > j as u32 {
-                slot.fetch_min(j as u32, Relaxed);
-            }
-        }
-    });
-    let news: Vec<Vec<u32>> = crate::par::map(spans, |r| {
-        let start = r.start;
-        corners[r]
-            .iter()
-            .enumerate()
-            .filter(|&(k, &c)| first[class[c as usize] as usize].load(Relaxed) == (start + k) as u32)
-            .map(|(_, &c)| c)
-            .collect()
-    });
-    let mut base = 0u32;
-    let offsets: Vec<(u32, &[u32])> = news
-        .iter()
-        .map(|n| {
-            let at = base;
-            base += n.len() as u32;
-            (at, n.as_slice())
-        })
-        .collect();
-    let positions: Vec<Vec3> = crate::par::map(offsets, |(at, n)| {
-        for (k, &c) in n.iter().enumerate() {
-            first[class[c as usize] as usize].store(ASSIGNED | (at + k as u32), Relaxed);
-        }
-        n.iter().map(|&c| raw[c as usize]).collect::<Vec<Vec3>>()
-    })
-    .concat();
-    drop(news);
-    let remap = remap.then(|| (0..raw.len()).map(|_| AtomicU32::new(NONE)).collect::<Vec<_>>());
-    crate::par::map(indices.chunks_mut(SPAN).collect(), |span: &mut [u32]| {
-        for c in span {
-            let id = first[class[*c as usize] as usize].load(Relaxed) & !ASSIGNED;
-            if let Some(remap) = &remap {
-                remap[*c as usize].store(id, Relaxed);
-            }
-            *c = id;
-        }
-    });
-    Some((positions, remap.map(|r| r.into_iter().map(AtomicU32::into_inner).collect())))
+    .concat()
 }
 
 #[cfg(test)]
