@@ -133,18 +133,62 @@ fn plane_signs(t: &[DVec3; 3], p: &[DVec3; 3]) -> [i8; 3] {
     let (pz, qz) = (e1.x * e2.y, e1.y * e2.x);
     let n = DVec3::new(px - qx, py - qy, pz - qz);
     let na = DVec3::new(px.abs() + qx.abs(), py.abs() + qy.abs(), pz.abs() + qz.abs());
-    // Written out (no `array::map`, which is not inlined here): the hot path of every query.
-    let one = |q: DVec3| {
-        let v = q - t[0];
-        let d = v.x * n.x + v.y * n.y + v.z * n.z;
-        let perm = v.x.abs() * na.x + v.y.abs() * na.y + v.z.abs() * na.z;
-        if o3d_certain(d, perm) {
-            -sgn(d)
-        } else {
-            orient3d_sign(t[0], t[1], t[2], q)
-        }
-    };
-    [one(p[0]), one(p[1]), one(p[2])]
+    // A function, not a closure: LLVM kept the closure out of line (1.1M calls per 22 queries
+    // in callgrind, its arguments through memory).
+    [plane_sign(t, n, na, p[0]), plane_sign(t, n, na, p[1]), plane_sign(t, n, na, p[2])]
+}
+
+#[inline(always)]
+fn plane_sign(t: &[DVec3; 3], n: DVec3, na: DVec3, q: DVec3) -> i8 {
+    let v = q - t[0];
+    let d = v.x * n.x + v.y * n.y + v.z * n.z;
+    let perm = v.x.abs() * na.x + v.y.abs() * na.y + v.z.abs() * na.z;
+    if o3d_certain(d, perm) {
+        -sgn(d)
+    } else {
+        orient3d_sign(t[0], t[1], t[2], q)
+    }
+}
+
+/// The index of the corner whose sign differs from the other two (signs all non-zero, not all
+/// equal).
+#[inline(always)]
+fn lone(s: &[i8; 3]) -> usize {
+    if s[1] == s[2] {
+        0
+    } else if s[0] == s[2] {
+        1
+    } else {
+        2
+    }
+}
+
+/// Two triangles that each cross the other's plane strictly (every plane sign non-zero, one
+/// corner of each alone on its side): Guigue and Devillers' interval test on the planes' line
+/// (JGT 8(1), 2003) in two exact orient3d, instead of up to nine for the edges. `sa`: a's
+/// corners against b's plane, `sb`: b's against a's (`orient3d_sign(t0, t1, t2, ·)`).
+///
+/// Each triangle meets the other's plane in a segment of the line where the planes meet; the
+/// closed triangles meet iff those segments overlap. With a's lone corner first and on the
+/// positive side of b (b's orientation flipped if not: that only negates a's signs), and b's
+/// likewise for a (a's last two corners swapped if not), the segments overlap iff neither
+/// orient3d below is negative; zero is an end touching, reported (closed triangles).
+#[inline(always)]
+fn strictly_crossing_meet(a: &[DVec3; 3], b: &[DVec3; 3], sa: &[i8; 3], sb: &[i8; 3]) -> bool {
+    // Guigue–Devillers' signs are the opposite of orient3d's: positive above the plane.
+    let i = lone(sa);
+    let (p1, mut q1, mut r1) = (a[i], a[(i + 1) % 3], a[(i + 2) % 3]);
+    let (mut b, mut sb) = (*b, *sb);
+    if sa[i] > 0 {
+        b.swap(1, 2);
+        sb.swap(1, 2);
+    }
+    let j = lone(&sb);
+    let (p2, q2, r2) = (b[j], b[(j + 1) % 3], b[(j + 2) % 3]);
+    if sb[j] > 0 {
+        std::mem::swap(&mut q1, &mut r1);
+    }
+    orient3d_sign(q1, p2, p1, q2) >= 0 && orient3d_sign(p1, p2, r1, r2) >= 0
 }
 
 #[inline]
@@ -170,7 +214,10 @@ pub fn triangles_intersect(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
         return (0..3).any(|i| seg_tri_signed(a[i], a[(i + 1) % 3], sa[i], sa[(i + 1) % 3], b, deg_b))
             || (0..3).any(|i| seg_tri_signed(b[i], b[(i + 1) % 3], sb[i], sb[(i + 1) % 3], a, deg_a));
     }
-    // Two proper planes. The line tests of the edges share their signs: the sign for edge i of
+    if sa[0] * sa[1] * sa[2] != 0 && sb[0] * sb[1] * sb[2] != 0 {
+        return strictly_crossing_meet(a, b, &sa, &sb);
+    }
+    // Two proper planes, a corner on the other's plane. The line tests of the edges share their signs: the sign for edge i of
     // a against edge j of b is orient3d(a_i, a_i+1, b_j, b_j+1) = orient3d(b_j, b_j+1, a_i, a_i+1)
     // (an even permutation), so the six segment–triangle tests need at most nine orient3d.
     let mut cache = [2i8; 9];
@@ -495,6 +542,42 @@ mod tests {
             hits += want as usize;
         }
         assert!(hits > 10_000 && hits < 190_000, "{hits}");
+    }
+
+    /// The strict crossing case (both triangles cut by the other's plane, no corner on it),
+    /// where `strictly_crossing_meet` answers alone: equal to the plain construction on
+    /// small-integer corners (segments whose ends touch: orient3d zero) and on random ones
+    /// (crossing and passing by), in every corner order.
+    #[test]
+    fn strict_crossings_equal_reference() {
+        let mut x: u64 = 0x853c_49e6_748f_ea9b;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let (mut strict, mut hits) = (0, 0);
+        for k in 0..400_000 {
+            let mut r = || if k % 2 == 0 { (next() % 7) as f64 } else { (next() % 1_000_003) as f64 * 1e-6 * 3.0 };
+            let mut p = || DVec3::new(r(), r(), r());
+            let a = [p(), p(), p()];
+            let b = [p(), p(), p()];
+            let (sa, sb) = (plane_signs(&b, &a), plane_signs(&a, &b));
+            let crossing = |s: &[i8; 3]| s[0] * s[1] * s[2] != 0 && !one_side(s);
+            if !(crossing(&sa) && crossing(&sb)) {
+                continue;
+            }
+            strict += 1;
+            let want = triangles_intersect_reference(&a, &b);
+            hits += want as usize;
+            assert_eq!(strictly_crossing_meet(&a, &b, &sa, &sb), want, "{a:?} {b:?}");
+            for (a, b) in [(a, b), (b, a), ([a[1], a[2], a[0]], [b[0], b[2], b[1]]), ([a[0], a[2], a[1]], [b[2], b[1], b[0]])] {
+                assert_eq!(triangles_intersect(&a, &b), want, "{a:?} {b:?}");
+            }
+        }
+        // Both outcomes, many times each.
+        assert!(strict > 20_000 && hits > 5_000 && strict - hits > 5_000, "{strict} {hits}");
     }
 
     /// The float filter of `plane_signs` never certifies a wrong sign: corners in the
