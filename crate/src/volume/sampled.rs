@@ -151,7 +151,7 @@ fn sample(
         return Err(Error::InvalidArgument(format!("sampling step {h}: expected a positive number")));
     }
     let bbox = mesh.bbox();
-    let parity_valid = topo.is_closed() || (topo.edges > 0 && topo.boundary_edges == 0);
+    let parity_valid = topo.is_closed();
     let warning = if parity_valid {
         None
     } else if mesh.triangles().is_empty() {
@@ -514,6 +514,30 @@ mod tests {
         assert!(v.per_part);
         assert_eq!((v.points_inside, v.union_points_inside), (1024, 768));
         assert_eq!((v.volume, v.union_volume), (128.0, 96.0));
+    }
+
+    #[test]
+    fn closed_parts_apart_have_a_union_equal_to_their_sum() {
+        // Unit cubes at x 0 and x 3, step 0.5: each row meets [0, 1] and [3, 4], two points
+        // each; the gap is outside both, so the spans are not merged across it.
+        let m = two_parts(&cube(1.0), &crate::testing::cube(1.0, Vec3::new(3.0, 0.0, 0.0)));
+        let v = sampled_volume(&m, &Bvh::build(&m), 0.5, &mut Progress::none()).unwrap();
+        assert!(v.per_part);
+        assert_eq!((v.grid, v.rows, v.points), ([8, 2, 2], 4, 32));
+        assert_eq!((v.points_inside, v.union_points_inside), (16, 16));
+        assert_eq!((v.volume, v.union_volume), (2.0, 2.0));
+    }
+
+    #[test]
+    fn a_billion_cells_along_an_axis_is_the_last_size_sampled() {
+        // The cell bound is per axis: a 1e9 × 1 × 1 box at step 1 is one row of 1e9 points,
+        // counted arithmetically; the next f32 length (1e9 + 64) is refused.
+        let m = boxed(Vec3::new(1e9, 1.0, 1.0));
+        let v = sampled_volume(&m, &Bvh::build(&m), 1.0, &mut Progress::none()).unwrap();
+        assert_eq!((v.grid, v.rows, v.points, v.points_inside), ([1_000_000_000, 1, 1], 1, 1_000_000_000, 1_000_000_000));
+        let m = boxed(Vec3::new(1e9 + 64.0, 1.0, 1.0));
+        let e = error_text(sampled_volume(&m, &Bvh::build(&m), 1.0, &mut Progress::none()));
+        assert!(e.contains("too fine for a model of size 1.000e9"), "{e}");
     }
 
     #[test]
