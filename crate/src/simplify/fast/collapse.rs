@@ -133,15 +133,18 @@ impl Work {
     }
 
     /// Every guard (see the module comment), in one walk of each end's live ring: `t`'s marks
-    /// its neighbours with `s`, finds the edge's triangles and, if `t` moves, flip-checks the
-    /// others; `f`'s counts the neighbours both have and flip-checks the triangles that move.
-    /// Any refusal is a refusal, so the guards may refuse in any order: the first one met ends
-    /// the walk (the rings were gathered into lists and walked again per guard: a tenth of
-    /// the collapses' instructions on armadillo-100k).
+    /// its neighbours with `s`, finds the edge's triangles and, if `t` moves, gathers the
+    /// others for the flip check; `f`'s counts the neighbours both have and gathers the
+    /// triangles that move. Any refusal is a refusal, so the guards may refuse in any order:
+    /// a walk's refusal ends it, and the flip check (`flips.rs`, four triangles at a time)
+    /// runs once the rest has passed (the rings were gathered into lists and walked again per
+    /// guard: a tenth of the collapses' instructions on armadillo-100k).
     fn allowed(&mut self, f: u32, t: u32, p: Vec3, moves: bool, s: u32) -> Option<usize> {
         let (pos, cos) = (&self.pos[..], self.cos_limit);
         let remap = &self.remap[..];
         let mark = &mut self.mark;
+        let flips = &mut self.flips;
+        flips.clear();
         let (mut shared, mut live_t) = (0, 0);
         let mut opp = [u32::MAX; 2];
         let mut nopp = 0;
@@ -163,8 +166,8 @@ impl Work {
                     }
                     nopp += 1;
                 }
-            } else if moves && !move_ok(pos[a as usize], pos[b as usize], ot, p, cos) {
-                return None;
+            } else if moves {
+                flips.push(ot, pos[a as usize], pos[b as usize]);
             }
         }
         if shared == 0 {
@@ -174,7 +177,13 @@ impl Work {
         // vertices (`f` is not its own neighbour, so `t`'s mark on it is never counted).
         // [f, o1, o2] and [t, o1, o2] would become the same triangle: looked for in `f`'s ring
         // on this walk, in `t`'s after it only when found (rare).
-        let pair = |a: u32, b: u32| nopp == 2 && ((a == opp[0] && b == opp[1]) || (a == opp[1] && b == opp[0]));
+        // Without two opposite vertices there is no such pair: none matches (no id is
+        // u32::MAX), and the test is two compares without a branch on `nopp`.
+        if nopp != 2 {
+            opp = [u32::MAX; 2];
+        }
+        let [o0, o1] = opp;
+        let pair = |a: u32, b: u32| (a ^ o0 | b ^ o1) == 0 || (a ^ o1 | b ^ o0) == 0;
         let (mut common, mut live_f, mut in_f) = (0, 0, false);
         let of = pos[f as usize];
         for &[a, b] in self.adj.ring(f) {
@@ -190,57 +199,16 @@ impl Work {
                 }
             }
             if a != t && b != t {
-                if !move_ok(pos[a as usize], pos[b as usize], of, p, cos) {
-                    return None;
-                }
+                flips.push(of, pos[a as usize], pos[b as usize]);
                 in_f |= pair(a, b);
             }
         }
-        if common != nopp || live_f + live_t == 2 * shared {
+        if common != nopp || live_f + live_t == 2 * shared || !flips.all_ok(p, cos) {
             return None;
         }
         if in_f && self.live_ring(t).any(|[a, b]| pair(a, b)) {
             return None;
         }
         Some(shared)
-    }
-}
-
-/// May triangle `[o, a, b]` have its corner at `o` moved to `p`, `cos_limit` the cos of the
-/// largest turn its normal may take? (Inlined into the ring walks, the moving corner loaded
-/// once per walk: as a method it was a call of 117 instructions, 311k of them on
-/// armadillo-100k → 10%.)
-#[inline(always)]
-fn move_ok(a: Vec3, b: Vec3, o: Vec3, p: Vec3, cos_limit: f32) -> bool {
-    let (pa, pb) = (a - p, b - p);
-    let n_new = pa.cross(pb);
-    let n_old = (a - o).cross(b - o);
-    let nn = n_new.length_squared();
-    let (la, lb) = (pa.length_squared(), pb.length_squared());
-    // (Near) zero area: sin of the widest angle under 1e-5 (f32 noise is ~1e-7). |b − a|²
-    // ≤ 2(la + lb), so above that bound (padded past rounding) the longest edge is not
-    // needed: almost every triangle is decided without it.
-    let bound = 2.001 * (la + lb);
-    // Negated on purpose: a NaN (either side) must take the slow path, which refuses it.
-    #[allow(clippy::neg_cmp_op_on_partial_ord)]
-    let undecided = !(nn > 1e-10 * bound * bound);
-    if undecided {
-        let lab = (b - a).length_squared();
-        let l = if la > lb { la } else { lb };
-        let longest = if l > lab { l } else { lab };
-        if nn.is_nan() || nn <= 1e-10 * longest * longest {
-            return false;
-        }
-    }
-    let no = n_old.length_squared();
-    if no == 0.0 {
-        return true;
-    }
-    let d = n_old.dot(n_new);
-    let c2 = cos_limit * cos_limit * no * nn;
-    if cos_limit >= 0.0 {
-        d >= 0.0 && d * d >= c2
-    } else {
-        d >= 0.0 || d * d <= c2
     }
 }

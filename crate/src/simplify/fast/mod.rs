@@ -6,7 +6,7 @@
 //! allocated once the first has sized them: the vertex → triangle CSR rebuilt from the index
 //! buffer (`adjacency.rs`), every collapsible edge picked into one array, ranked by its merged
 //! quadric and counting-sorted by error (`candidates.rs`), then collapsed greedily, one per
-//! vertex per pass, behind exact guards (`collapse.rs`); a remap folds the
+//! vertex per pass, behind exact guards (`collapse.rs`, the flip check `flips.rs`); a remap folds the
 //! pass into the index buffer (`work.rs`). Compaction, attributes and materials at the end as
 //! in the best engine (`collapse::compact`, `attributes.rs`).
 //!
@@ -20,6 +20,7 @@
 mod adjacency;
 mod candidates;
 mod collapse;
+mod flips;
 mod kinds;
 mod quadric;
 mod work;
