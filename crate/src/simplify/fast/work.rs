@@ -11,6 +11,7 @@ use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
 use crate::simplify::attribute_cost::AttributeCost;
 use crate::simplify::collapse::{compact, has_repeat};
+use crate::simplify::state::{lowest, morton_order, prefix_sums};
 use glam::{DVec3, Vec3};
 
 /// Model units ↔ the engine's: `(p − centre) · scale`.
@@ -44,8 +45,12 @@ pub(super) struct Work {
     /// The input's bbox diagonal, in the engine's units.
     pub(super) diag_in: f64,
     pub(super) pos: Vec<Vec3>,
-    /// Positions in model units, as the output will have them (vertices keep the mesh's ids).
+    /// Positions in model units, as the output will have them.
     pub(super) out: Vec<Vec3>,
+    /// The mesh's id of each vertex (the engine keeps them in Morton order).
+    old: Vec<u32>,
+    /// The engine's id of each of the mesh's vertices.
+    new: Vec<u32>,
     pub(super) quad: Vec<Quadric>,
     /// Each vertex's `candidates::own`, kept as collapses change it.
     pub(super) own: Vec<[f32; 2]>,
@@ -83,16 +88,16 @@ impl Work {
         locked: &[u32],
         max_normal_change_deg: f64,
     ) -> Work {
-        let nv = mesh.positions().len();
-        // The file's order, vertices and triangles (the best engine's Morton `Renumbering` was
-        // 12.9M of armadillo-100k's 261M instructions, and its cache gain did not show at
-        // these sizes: native CPU time alike within noise, session 8).
-        let mut used = vec![false; nv];
-        let (tris, tri_id, reg) = live_triangles(mesh, region, &mut used);
-        let bbox = used_bbox(mesh.positions(), &used);
+        let bbox = used_bbox(mesh);
         let frame = Frame::of(&bbox);
-        let out = mesh.positions().to_vec();
+        let nv = mesh.positions().len();
+        // The best engine's order (`Renumbering`): vertices along a Morton curve, triangles by
+        // their lowest vertex (scans come in no useful order; in this one a pass's walks stay
+        // in cache).
+        let (old, new) = morton_order(mesh.positions(), &bbox);
+        let out: Vec<Vec3> = old.iter().map(|&v| mesh.positions()[v as usize]).collect();
         let pos: Vec<Vec3> = out.iter().map(|&p| frame.inward(p)).collect();
+        let (tris, tri_id, reg) = live_by_lowest(mesh, &new, region);
         let regions = reg.windows(2).any(|w| w[0] != w[1]);
         let mut adj = Adjacency::default();
         // With slots: a border edge's plane is its triangle's, as the index buffer has it.
@@ -100,13 +105,15 @@ impl Work {
         let mut quad = face_quadrics(&pos, &tris);
         let mut kind = classify(&pos, &tris, regions.then_some(&reg[..]), &adj, &mut quad, lock_border);
         for &v in locked {
-            kind[v as usize] = super::kinds::LOCKED;
+            kind[new[v as usize] as usize] = super::kinds::LOCKED;
         }
         Work {
             diag_in: bbox.diagonal() * frame.scale,
             frame,
             pos,
             out,
+            old,
+            new,
             quad,
             own: Vec::new(),
             kind,
@@ -165,38 +172,53 @@ impl Work {
         let mut tris = vec![[0u32; 3]; mesh.triangles().len()];
         let mut alive = vec![false; tris.len()];
         for (slot, &t) in self.tri_id.iter().enumerate() {
-            tris[t as usize] = self.tris[slot];
+            tris[t as usize] = self.tris[slot].map(|v| self.old[v as usize]);
             alive[t as usize] = true;
         }
-        compact(mesh, &self.out, &tris, &alive)
+        let out: Vec<Vec3> = self.new.iter().map(|&v| self.out[v as usize]).collect();
+        compact(mesh, &out, &tris, &alive)
     }
 }
 
-/// The mesh's triangles less the repeats, in its order, with their ids and regions; `used`
-/// marks every triangle's corners, the repeats' too (as `mesh.bbox()` counts them), in the
-/// same walk.
-fn live_triangles(mesh: &Mesh, region: &[u32], used: &mut [bool]) -> (Vec<[u32; 3]>, Vec<u32>, Vec<u32>) {
-    let n = mesh.triangles().len();
-    let (mut tris, mut tri_id, mut reg) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+/// The live triangles in the new numbering (`new`: the mesh's vertex id → the engine's), in
+/// `Renumbering`'s order less the repeats, with their ids and regions: each corner mapped
+/// once, where that order's sort and the filter after it mapped every corner twice.
+fn live_by_lowest(mesh: &Mesh, new: &[u32], region: &[u32]) -> (Vec<[u32; 3]>, Vec<u32>, Vec<u32>) {
+    let mut first = vec![0u32; new.len() + 1];
+    let mut mapped: Vec<([u32; 3], u32)> = Vec::with_capacity(mesh.triangles().len());
     for (t, tri) in mesh.triangles().iter().enumerate() {
-        for &v in tri {
-            used[v as usize] = true;
-        }
         if !has_repeat(tri) {
-            tris.push(*tri);
-            tri_id.push(t as u32);
-            reg.push(region[t]);
+            let m = tri.map(|v| new[v as usize]);
+            first[lowest(m) as usize + 1] += 1;
+            mapped.push((m, t as u32));
         }
+    }
+    prefix_sums(&mut first);
+    // Zeroed (fresh pages, no fill): every entry is written below.
+    let n = mapped.len();
+    let (mut tris, mut tri_id, mut reg) = (vec![[0u32; 3]; n], vec![0u32; n], vec![0u32; n]);
+    for &(m, t) in &mapped {
+        let at = &mut first[lowest(m) as usize];
+        let i = *at as usize;
+        *at += 1;
+        tris[i] = m;
+        tri_id[i] = t;
+        reg[i] = region[t as usize];
     }
     (tris, tri_id, reg)
 }
 
-/// The bbox of the `used` positions (`mesh.bbox()` with `live_triangles`'s marks) by
-/// comparisons: `f32::min` is a libm call in WASM, and the corner-by-corner scan was 3% of a
-/// fandisk run there.
-fn used_bbox(positions: &[Vec3], used: &[bool]) -> Aabb {
+/// `mesh.bbox()` (the vertices its triangles use) by comparisons: `f32::min` is a libm call
+/// in WASM, and the corner-by-corner scan was 3% of a fandisk run there.
+fn used_bbox(mesh: &Mesh) -> Aabb {
+    let mut used = vec![false; mesh.positions().len()];
+    for t in mesh.triangles() {
+        for &v in t {
+            used[v as usize] = true;
+        }
+    }
     let (mut lo, mut hi) = (Aabb::EMPTY.min.to_array(), Aabb::EMPTY.max.to_array());
-    for (p, _) in positions.iter().zip(used).filter(|(_, &u)| u) {
+    for (p, _) in mesh.positions().iter().zip(&used).filter(|(_, &u)| u) {
         for (k, x) in p.to_array().into_iter().enumerate() {
             if x < lo[k] {
                 lo[k] = x;
@@ -215,19 +237,14 @@ mod tests {
 
     #[test]
     fn the_bbox_is_the_meshs() {
-        let bbox_of = |m: &Mesh| {
-            let mut used = vec![false; m.positions().len()];
-            live_triangles(m, m.triangle_parts(), &mut used);
-            used_bbox(m.positions(), &used)
-        };
         let m = crate::simplify::collapse::tests::grid(4, 3);
-        let b = bbox_of(&m);
+        let b = used_bbox(&m);
         assert_eq!((b.min, b.max), (m.bbox().min, m.bbox().max));
         let part = crate::mesh::Part { name: None, color: None };
         let lone =
             Mesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::splat(9.0)], vec![[0, 1, 2]], vec![0], vec![part])
                 .unwrap();
-        assert_eq!(bbox_of(&lone).max, Vec3::new(1.0, 1.0, 0.0), "an unused vertex is not in it");
+        assert_eq!(used_bbox(&lone).max, Vec3::new(1.0, 1.0, 0.0), "an unused vertex is not in it");
     }
 
     #[test]

@@ -47,7 +47,7 @@ use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
 use adjacency::vertex_lists;
 use glam::{DVec3, Vec3};
-pub(super) use order::{prefix_sums, Frame, Renumbering};
+pub(super) use order::{lowest, morton_order, prefix_sums, Frame, Renumbering};
 use plan::face_quadrics;
 pub(super) use plan::Plan;
 pub(super) use step::Logged;

@@ -75,7 +75,7 @@ impl Renumbering {
 
 /// [`Renumbering`]'s vertex order: by Morton code of the position in `bbox` (10 bits an
 /// axis), ties by id. Internal id → the mesh's, and the mesh's → internal.
-fn morton_order(p: &[Vec3], bbox: &Aabb) -> (Vec<u32>, Vec<u32>) {
+pub(in crate::simplify) fn morton_order(p: &[Vec3], bbox: &Aabb) -> (Vec<u32>, Vec<u32>) {
     let nv = p.len();
     let (lo, size) = (bbox.min.as_dvec3(), (bbox.max - bbox.min).as_dvec3());
     let scale = DVec3::select(size.cmpgt(DVec3::ZERO), 1023.0 / size, DVec3::ZERO);
@@ -102,7 +102,7 @@ fn morton_order(p: &[Vec3], bbox: &Aabb) -> (Vec<u32>, Vec<u32>) {
 
 /// A triangle's lowest vertex: the key [`Renumbering`] orders triangles by.
 #[inline]
-fn lowest(t: [u32; 3]) -> u32 {
+pub(in crate::simplify) fn lowest(t: [u32; 3]) -> u32 {
     t[0].min(t[1]).min(t[2])
 }
 
