@@ -5,6 +5,7 @@
 //! `compact` folds each pass's remap into the buffer.
 
 use super::adjacency::Adjacency;
+use super::flips::Flips;
 use super::kinds::{classify, face_quadrics};
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
@@ -67,6 +68,8 @@ pub(super) struct Work {
     pub(super) locked: Vec<bool>,
     pub(super) mark: Vec<u32>,
     pub(super) stamp: u32,
+    /// The triangles a collapse moves, for its flip check.
+    pub(super) flips: Flips,
     /// cos of the largest turn a triangle's normal may take in one collapse.
     pub(super) cos_limit: f32,
     /// Attribute error added to each side's rank (`attribute_cost.rs`); `None`: positions only.
@@ -123,6 +126,7 @@ impl Work {
             locked: vec![false; nv],
             mark: vec![0; nv],
             stamp: 0,
+            flips: Flips::default(),
             cos_limit: max_normal_change_deg.to_radians().cos().min(1.0 - 1e-6) as f32,
             attr: None,
             geo_max: 0.0,
