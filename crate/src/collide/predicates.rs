@@ -346,6 +346,7 @@ pub fn triangle_box_overlap(t: &[DVec3; 3], b: &Aabb) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bvh::testutil::Rng;
     use glam::Vec3;
 
     fn t(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [DVec3; 3] {
@@ -520,13 +521,8 @@ mod tests {
     /// path must agree with the plain construction, be symmetric, and be order-independent.
     #[test]
     fn fast_path_equals_reference_on_degenerate_soup() {
-        let mut x: u64 = 0x2545f4914f6cdd1d;
-        let mut r = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x % 4) as f64
-        };
+        let mut rng = Rng(0x2545f4914f6cdd1d);
+        let mut r = || (rng.next() % 4) as f64;
         let mut hits = 0;
         for _ in 0..200_000 {
             let mut p = || DVec3::new(r(), r(), r());
@@ -550,13 +546,8 @@ mod tests {
     /// (crossing and passing by), in every corner order.
     #[test]
     fn strict_crossings_equal_reference() {
-        let mut x: u64 = 0x853c_49e6_748f_ea9b;
-        let mut next = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            x
-        };
+        let mut rng = Rng(0x853c_49e6_748f_ea9b);
+        let mut next = move || rng.next();
         let (mut strict, mut hits) = (0, 0);
         for k in 0..400_000 {
             let mut r = || if k % 2 == 0 { (next() % 7) as f64 } else { (next() % 1_000_003) as f64 * 1e-6 * 3.0 };
@@ -585,13 +576,8 @@ mod tests {
     /// where the float determinant is mostly noise. The oracle is `robust` itself.
     #[test]
     fn plane_signs_equal_exact_signs_near_the_plane() {
-        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
-        let mut u = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut u = move || (rng.next() >> 11) as f64 / (1u64 << 53) as f64;
         let c = |p: DVec3| robust::Coord3D { x: p.x, y: p.y, z: p.z };
         let mut uncertain = 0;
         for i in 0..60_000 {
