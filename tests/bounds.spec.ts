@@ -149,6 +149,41 @@ test.describe('with the shared models', () => {
   });
 });
 
+test('over another tab the overlay asks for the levels but not the hidden convergence chart, which opening the tab brings', async ({ page }) => {
+  await openBounds(page, 'armadillo.obj');
+  await settled(page);
+  const p = panel(page);
+  await expect(p.locator('[data-stat="convergence"]')).toHaveText(/from the exact one/, { timeout: 60_000 });
+  // Every method the page sends to the worker from here on.
+  await page.evaluate(() => {
+    const core = window.meshscope!.app.core as unknown as { send: (method: string, ...rest: unknown[]) => unknown };
+    const sent: string[] = [];
+    (window as unknown as { sent: string[] }).sent = sent;
+    const send = core.send.bind(core);
+    core.send = (method, ...rest) => {
+      sent.push(method);
+      return send(method, ...rest);
+    };
+  });
+  const sent = () => page.evaluate(() => (window as unknown as { sent: string[] }).sent.slice());
+  await page.locator('[role="tab"][data-tab="simplify"]').click();
+  await expect(p).toBeHidden();
+  await expect(page.locator('#bounds-overlay')).toHaveAttribute('aria-pressed', 'true');
+  await page.evaluate(() => {
+    const app = window.meshscope!.app;
+    app.scene.select(app.scene.models.find((x) => x.name === 'car.obj')!.id);
+  });
+  // The overlay draws the car's boxes: its levels are built; the chart is not asked for (it
+  // would have been sent before the panel stopped being busy).
+  await expect.poll(sent).toContain('bounds');
+  await expect(p).toHaveAttribute('data-busy', 'false');
+  await expect(p.locator('[data-stat="status"]')).toHaveAttribute('data-state', 'done');
+  expect(await sent()).not.toContain('boundsConvergence');
+  await page.locator('[role="tab"][data-tab="bounds"]').click();
+  await expect(p.locator('[data-stat="convergence"]')).toHaveText(/from the exact one|parity sampling|No exact volume/, { timeout: 60_000 });
+  expect(await sent()).toContain('boundsConvergence');
+});
+
 test('an open mesh says its parity volume is meaningless', async ({ page }) => {
   await page.goto('/?scene=empty');
   await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 60_000 });

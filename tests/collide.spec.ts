@@ -356,3 +356,45 @@ test('the colliding pairs download as CSV and JSON that parse, with the counted 
     expect(b).toBeLessThan(armadillo);
   }
 });
+
+test('live collision queries the scene a step leaves, never the halfway one: a simplify, its undo and redo never query a level beside its visible source', async ({ page }) => {
+  await open(page);
+  await expect(status(page)).toHaveAttribute('data-state', 'done');
+  const ids = await page.evaluate(() => Object.fromEntries(window.meshscope!.app.scene.models.map((m) => [m.name, m.id])));
+  const source = ids['armadillo.obj']!;
+  // The model sets of the live queries the page sends from here on.
+  await page.evaluate(() => {
+    const core = window.meshscope!.app.core as unknown as { send: (method: string, args: { ids?: number[] }, ...rest: unknown[]) => unknown };
+    const queried: number[][] = [];
+    (window as unknown as { queried: number[][] }).queried = queried;
+    const send = core.send.bind(core);
+    core.send = (method, args, ...rest) => {
+      if (method === 'collideScene') queried.push([...(args.ids ?? [])]);
+      return send(method, args, ...rest);
+    };
+  });
+  const queried = () => page.evaluate(() => (window as unknown as { queried: number[][] }).queried.slice());
+  const settled = async () => {
+    await expect.poll(() => page.evaluate(() => window.meshscopeCollide!.idle())).toBe(true);
+    await expect(status(page)).toHaveAttribute('data-state', 'done');
+  };
+  await card(page, 'armadillo.obj').locator('dl').click();
+  await page.getByRole('tab', { name: 'Simplify', exact: true }).click();
+  await page.locator('#panel-simplify [data-field="ratio"]').fill('25');
+  await page.locator('#panel-simplify').getByRole('button', { name: 'Apply' }).click();
+  await expect(page.locator('#panel-simplify [data-simplify="status"]')).toHaveAttribute('data-state', 'done', { timeout: 60_000 });
+  await expect(page.locator('#models .card.model')).toHaveCount(3);
+  await settled();
+  const level = await page.evaluate((known) => window.meshscope!.app.scene.models.find((m) => !known.includes(m.id))!.id, Object.values(ids));
+  await press(page, 'Control+z');
+  await expect(page.locator('#models .card.model')).toHaveCount(2);
+  await settled();
+  await press(page, 'Control+Shift+z');
+  await expect(page.locator('#models .card.model')).toHaveCount(3);
+  await settled();
+  const sent = await queried();
+  // Made, undone, redone: each step ends in one scene to query.
+  expect(sent.length).toBeGreaterThanOrEqual(3);
+  for (const q of sent) expect(q.includes(source) && q.includes(level), `a query of [${q.join(', ')}]`).toBe(false);
+  expect(sent.at(-1)!.sort()).toEqual([ids['car.obj']!, level].sort());
+});

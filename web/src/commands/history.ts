@@ -84,7 +84,43 @@ export class History {
     return run;
   }
 
+  /** Resolves once no step is queued or running. */
+  async idle(): Promise<void> {
+    for (let q = this.queue; ; q = this.queue) {
+      await q;
+      if (q === this.queue) return;
+    }
+  }
+
   subscribe(f: (step: Step) => void): void {
     this.listeners.push(f);
   }
+}
+
+/** A trigger for a view derived from the scene (live collision, the bounds overlay): however
+ * often it is pulled, `f` runs once, after the steps queued by then. A step passes through
+ * halfway scenes (a redone level is back before its source hides): a query of one would compute
+ * what nobody sees, and the worker runs calls in order, so the step's own calls would wait
+ * behind it. */
+export class AfterSteps {
+  private waiting = false;
+
+  constructor(
+    private readonly history: History,
+    private readonly f: () => void,
+  ) {}
+
+  /** Pulled, and `f` not run yet. */
+  get pending(): boolean {
+    return this.waiting;
+  }
+
+  readonly pull = (): void => {
+    if (this.waiting) return;
+    this.waiting = true;
+    void this.history.idle().then(() => {
+      this.waiting = false;
+      this.f();
+    });
+  };
 }

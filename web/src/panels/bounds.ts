@@ -12,6 +12,7 @@
 import type { App } from '../app';
 import type { Tool } from './tools';
 import { CoreError } from '../worker/client';
+import { AfterSteps } from '../commands/history';
 import type { BoundsRequest, BoundsReport, ConvergenceReport, Defaults, Fit, LevelData, SphereFit, Split } from '../worker/protocol';
 import { BoundsView } from '../viewer/bounds-view';
 import { given } from '../state/defaults';
@@ -182,7 +183,7 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
   /** The toolbar toggle: whether the overlay is drawn. */
   let overlayOn = false;
   let running: AbortController | null = null;
-  let convergenceRun: AbortController | null = null;
+  let convergenceRun: { abort: AbortController; id: number } | null = null;
   let shown: { id: number; report: BoundsReport } | null = null;
   const convergence = new Map<number, ConvergenceReport>();
   /** Steps the user typed, per model, sent exactly as typed. */
@@ -262,6 +263,11 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
     const m = app.scene.selected;
     empty.hidden = !!m;
     body.hidden = !m;
+    // Another model's chart is no longer wanted: free the worker for what the user does next.
+    if (convergenceRun && convergenceRun.id !== m?.id) {
+      convergenceRun.abort.abort();
+      convergenceRun = null;
+    }
     if (!m) {
       running?.abort();
       view.clear();
@@ -316,8 +322,11 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
       showReport(report);
       status.textContent = '';
       status.dataset.state = 'done';
-      if (!convergence.has(id)) void computeConvergence(id);
-      else showConvergence(convergence.get(id)!, report);
+      // The convergence chart costs more than the levels (five sampled volumes) and only the
+      // tab shows it: with the overlay on over another tab it would hold the worker's queue, and
+      // every scene step behind it, for a chart nobody sees. Opening the tab asks for it.
+      if (convergence.has(id)) showConvergence(convergence.get(id)!, report);
+      else if (!root.hidden) void computeConvergence(id);
     } catch (err) {
       if (running !== abort) return;
       if (err instanceof CoreError && err.cancelled) {
@@ -336,20 +345,21 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
   };
 
   const computeConvergence = async (id: number) => {
-    convergenceRun?.abort();
-    const abort = new AbortController();
-    convergenceRun = abort;
+    if (convergenceRun?.id === id) return;
+    convergenceRun?.abort.abort();
+    const run = { abort: new AbortController(), id };
+    convergenceRun = run;
     convergenceNote.textContent = 'sampling at five steps…';
     try {
-      const r = await app.core.latest('bounds-convergence', 'boundsConvergence', { id, steps: null }, { signal: abort.signal });
-      if (r.dropped || convergenceRun !== abort) return;
+      const r = await app.core.latest('bounds-convergence', 'boundsConvergence', { id, steps: null }, { signal: run.abort.signal });
+      if (r.dropped || convergenceRun !== run) return;
       convergence.set(id, r.result);
       if (shown?.id === id) showConvergence(r.result, shown.report);
     } catch (err) {
-      if (convergenceRun !== abort) return;
+      if (convergenceRun !== run) return;
       convergenceNote.textContent = err instanceof CoreError && err.cancelled ? 'convergence cancelled' : `convergence failed: ${err instanceof Error ? err.message : String(err)}`;
     } finally {
-      if (convergenceRun === abort) convergenceRun = null;
+      if (convergenceRun === run) convergenceRun = null;
     }
   };
 
@@ -472,7 +482,7 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
   });
   cancel.addEventListener('click', () => {
     running?.abort();
-    convergenceRun?.abort();
+    convergenceRun?.abort.abort();
   });
   downloadButton.addEventListener('click', () => void saveJson());
 
@@ -497,8 +507,9 @@ function setupBoundsPanel(root: HTMLElement, app: App, defaults: Defaults): void
     }
   }).observe(root, { attributes: true, attributeFilter: ['hidden'] });
 
+  const refreshAfterSteps = new AfterSteps(app.history, refresh).pull;
   app.scene.subscribe((e) => {
-    if (e.kind === 'selected' || e.kind === 'removed') refresh();
+    if (e.kind === 'selected' || e.kind === 'removed') refreshAfterSteps();
     if (e.kind === 'changed' && e.id === app.scene.selected?.id) showDrawn();
   });
 

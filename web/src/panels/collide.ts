@@ -19,6 +19,7 @@
 import type { App } from '../app';
 import type { Tool } from './tools';
 import { CoreError } from '../worker/client';
+import { AfterSteps } from '../commands/history';
 import type { CollideMethod, Defaults, LevelsReport, SceneCollision } from '../worker/protocol';
 import { Highlights, HIGHLIGHT_FOCUS, HIGHLIGHT_OTHER, side } from '../viewer/highlight';
 import { CONTACT_COLOR, ContactLines } from '../viewer/contacts';
@@ -345,16 +346,9 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
   };
   liveCancel.addEventListener('click', () => liveAbort?.abort());
 
-  let pending = false;
-  const schedule = () => {
-    // One request per task, however many scene events a step makes.
-    if (pending) return;
-    pending = true;
-    queueMicrotask(() => {
-      pending = false;
-      void request();
-    });
-  };
+  // One request per scene step, however many events it makes (a drag's moves are no steps).
+  const trigger = new AfterSteps(app.history, () => void request());
+  const schedule = trigger.pull;
 
   app.scene.subscribe(() => schedule());
   method.addEventListener('change', () => {
@@ -491,6 +485,6 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
     }
   };
 
-  window.meshscopeCollide = { highlights, lines: contacts, last: () => last, requests: () => requests, shown: () => shownCount, idle: () => inFlight === 0 && !pending, spans };
+  window.meshscopeCollide = { highlights, lines: contacts, last: () => last, requests: () => requests, shown: () => shownCount, idle: () => inFlight === 0 && !trigger.pending, spans };
   schedule();
 }
