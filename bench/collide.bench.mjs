@@ -2,15 +2,21 @@
 // three-mesh-bvh 0.9.18 (`bvhcast` collecting every intersecting triangle pair, plain and with a
 // per-triangle box cull), same Node process, same position and index arrays (copied out of our
 // core), and MeshLib (native, TBB) as quoted in issue 14 for this machine kind. Per scene: both
-// trees' build, the first query and the warm one, for each. The first query is what a user
-// meets: a fresh process (its own WASM instance) loads both models, builds both trees and
-// queries once; FIRST_RUNS (default 5) such processes, min and median (three-mesh-bvh's first
-// likewise, in its own fresh processes: min). Then classic at levels
+// trees' build, the first query and the warm one, for each. Ours are all measured in
+// FIRST_RUNS (default 5) fresh processes (its own WASM instance each): one loads both models,
+// builds both trees and queries once (the first query, what a user meets), then builds
+// BENCH_RUNS more times in fresh workspaces and queries BENCH_RUNS more times on the cached
+// trees; the table gives the min and median over the processes of each process's first query,
+// build median and warm median. Like for like: a Node process settles at one of two query
+// speeds for its whole life (README, "Collision, current"), so one process's warm median is
+// one draw, and a min over processes is comparable only with a min over processes.
+// three-mesh-bvh's first likewise, in its own fresh processes: min. Then classic at levels
 // 0–12 beside bvtt. No thresholds: numbers only. BENCH_RUNS (default 7) sets the repeats.
 //
 // `node bench/collide.bench.mjs --first N` is the child: scene N, one fresh instance, prints
-// JSON {buildMs, firstMs, pairs, trianglesA, trianglesB, memory: {start, loaded, trees}};
-// `--peer-first N` (with `--cull`) the same for three-mesh-bvh.
+// JSON {buildMs, firstMs, builds, warm, warmCall, pairs, trianglesA, trianglesB, memory:
+// {start, loaded, trees}} (`builds`, `warm`, `warmCall`: that process's medians);
+// `--peer-first N` (with `--cull`) the same for three-mesh-bvh (first build and query only).
 
 import { execFileSync } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
@@ -112,7 +118,27 @@ if (firstArg > 0) {
   const r = ws.collide(a, b, { kind: 'bvtt' });
   const trianglesA = ws.indices(a).length / 3;
   const trianglesB = ws.indices(b).length / 3;
-  console.log(JSON.stringify({ buildMs: r.buildMs, firstMs: r.ms, pairs: r.count, trianglesA, trianglesB, memory: { start, loaded, trees: memoryBytes() } }));
+  const trees = memoryBytes();
+  const bytesA = readFileSync(join(models, s.a));
+  const bytesB = readFileSync(join(models, s.b));
+  const builds = [];
+  for (let i = 0; i < RUNS; i++) {
+    const w = new Workspace();
+    const x = w.loadObj(s.a, bytesA).id;
+    const y = w.loadObj(s.b, bytesB).id;
+    w.update(y, { placement: { position: s.move, rotation: [0, 0, 0], scale: s.scale } });
+    builds.push(w.collide(x, y, { kind: 'bvtt' }).buildMs);
+    w.free();
+  }
+  const core = [];
+  const calls = [];
+  for (let i = 0; i < RUNS; i++) {
+    const t0 = performance.now();
+    core.push(ws.collide(a, b, { kind: 'bvtt' }).ms);
+    calls.push(performance.now() - t0);
+  }
+  const med = (x) => stats(x).median;
+  console.log(JSON.stringify({ buildMs: r.buildMs, firstMs: r.ms, builds: med(builds), warm: med(core), warmCall: med(calls), pairs: r.count, trianglesA, trianglesB, memory: { start, loaded, trees } }));
   process.exit(0);
 }
 
@@ -143,10 +169,11 @@ function firstRuns(i, ...mode) {
     const out = execFileSync(process.execPath, args, { encoding: 'utf8' });
     runs.push(JSON.parse(out.trim().split('\n').pop()));
   }
-  return { build: stats(runs.map((r) => r.buildMs)), first: stats(runs.map((r) => r.firstMs)), last: runs[runs.length - 1] };
+  const of = (key) => (runs[0][key] === undefined ? null : stats(runs.map((r) => r[key])));
+  return { build: of('buildMs'), first: of('firstMs'), builds: of('builds'), warm: of('warm'), warmCall: of('warmCall'), last: runs[runs.length - 1] };
 }
 
-console.log(`\nCollision (ms). Query = all intersecting triangle pairs; build = both trees. Warm: median of ${RUNS} runs in one process (min beside it); first: ${FIRST_RUNS} fresh processes, each loading, building and querying once (min / median).`);
+console.log(`\nCollision (ms). Query = all intersecting triangle pairs; build = both trees. Ours: ${FIRST_RUNS} fresh processes, each loading, building and querying once (first), then ${RUNS} builds in fresh workspaces and ${RUNS} warm queries; the columns are the min over the processes of the first query, of each process's build median and of its warm median (medians over the processes beside). three-mesh-bvh: build and warm in this process (median of ${RUNS}), first the min of ${FIRST_RUNS} fresh processes.`);
 for (const [index, s] of SCENES.entries()) {
   const pa = join(models, s.a);
   const pb = join(models, s.b);
@@ -165,20 +192,9 @@ for (const [index, s] of SCENES.entries()) {
     return { ws, a, b };
   };
 
-  // Ours: build (fresh workspace each run, the core's own build clock), then queries on cached trees.
-  const builds = [];
-  for (let i = 0; i <= RUNS; i++) {
-    const { ws, a, b } = load();
-    const r = ws.collide(a, b, { kind: 'bvtt' });
-    if (i > 0) builds.push(r.buildMs);
-    ws.free();
-  }
+  // Ours: the pairs and arrays here; every timing from fresh processes (below).
   const { ws, a, b } = load();
   const first = ws.collide(a, b, { kind: 'bvtt' });
-  const coreMs = [];
-  const ours = timeRuns(() => coreMs.push(ws.collide(a, b, { kind: 'bvtt' }).ms));
-  const ourBuild = stats(builds);
-  const ourCore = stats(coreMs.slice(1));
 
   // three-mesh-bvh on the same arrays.
   const positionsA = ws.positions(a);
@@ -218,13 +234,14 @@ for (const [index, s] of SCENES.entries()) {
   const row = (name, build, firstQ, warm, note = '') =>
     console.log('  ' + name.padEnd(34) + fmt(build).padStart(9) + fmt(firstQ).padStart(9) + fmt(warm).padStart(9) + (note ? '   ' + note : ''));
   console.log('  '.padEnd(36) + 'build'.padStart(9) + 'first'.padStart(9) + 'warm'.padStart(9));
-  row('meshscope bvtt (WASM, core clock)', ourBuild.median, fresh1.first.min, ourCore.median,
-    `build min ${fmt(ourBuild.min)} (${((nA + nB) / ourBuild.min / 1e3).toFixed(1)} M triangles/s); first min / median of ${FIRST_RUNS}: build ${fmt(fresh1.build.min)} / ${fmt(fresh1.build.median)}, query ${fmt(fresh1.first.min)} / ${fmt(fresh1.first.median)}; warm min ${fmt(ourCore.min)}`);
-  row('meshscope bvtt (WASM, JS call)', null, null, ours.median);
+  const f = fresh1;
+  row('meshscope bvtt (WASM, core clock)', f.builds.min, f.first.min, f.warm.min,
+    `build ${((nA + nB) / f.builds.min / 1e3).toFixed(1)} M triangles/s; medians over ${FIRST_RUNS} processes: build ${fmt(f.builds.median)}, first ${fmt(f.first.median)}, warm ${fmt(f.warm.median)}; a process's first build min / median ${fmt(f.build.min)} / ${fmt(f.build.median)}`);
+  row('meshscope bvtt (WASM, JS call)', null, null, f.warmCall.min, `median over processes ${fmt(f.warmCall.median)}`);
   row('three-mesh-bvh bvhcast', peerBuild.median, peerPlainFirst, peerPlain.median);
   row('three-mesh-bvh bvhcast + box cull', peerBuild.median, peerCulledFirst, peerCulled.median);
   row('MeshLib (native, quoted)', m.build, m.first, m.warm);
-  console.log(`  ours / MeshLib: build ${ratio(ourBuild.median, m.build)}, first ${ratio(fresh1.first.min, m.first)}, warm ${ratio(ourCore.median, m.warm)}; ours / three-mesh-bvh best: build ${ratio(ourBuild.median, peerBuild.median)}, warm ${ratio(ours.median, best)}`);
+  console.log(`  ours / MeshLib (mins): build ${ratio(f.builds.min, m.build)}, first ${ratio(f.first.min, m.first)}, warm ${ratio(f.warm.min, m.warm)}; ours / three-mesh-bvh best (our medians over processes, theirs in this process): build ${ratio(f.builds.median, peerBuild.median)}, warm ${ratio(f.warmCall.median, best)}`);
   console.log(`  WASM memory in the fresh process: ${perTri(mem.loaded - mem.start)} bytes per triangle after loading both, ${perTri(mem.trees - mem.start)} with both trees (${perTri(mem.trees)} with the instance's start)`);
 
   // The 2012 table: classic at levels 0–12 beside bvtt; a level whose exact-test estimate

@@ -98,6 +98,16 @@ impl BoxA {
         s.x * s.y + s.y * s.z + s.z * s.x
     }
 
+    /// The box of some primitives.
+    #[inline]
+    fn hull(prims: &[Prim]) -> BoxA {
+        let mut bb = BoxA::EMPTY;
+        for p in prims {
+            bb.grow(p.min, p.max);
+        }
+        bb
+    }
+
     /// The box and the centroid box of some primitives.
     #[inline]
     fn of(prims: &[Prim]) -> (BoxA, BoxA) {
@@ -305,19 +315,29 @@ fn build_piece(
         }
         let (s, e) = (task.start as usize - offset, task.end as usize - offset);
         run.clear();
-        make_prims(pos, tris, &ids[s..e], &mut run);
-        let (bb, cb) = BoxA::of(&run);
+        // A sweep moves nothing: the corners go into leaf order now and the boxes are made
+        // from them (one gather from the mesh, not two). The binned build reorders its ids,
+        // so its corners follow it.
+        let swept = morton && e - s <= MORTON_ABOVE;
+        let (bb, cb) = if swept {
+            gather_corners(mesh, &ids[s..e], &mut corners[s..e]);
+            run.extend(corners[s..e].iter().map(prim_of));
+            (BoxA::hull(&run), BoxA::EMPTY)
+        } else {
+            make_prims(pos, tris, &ids[s..e], &mut run);
+            BoxA::of(&run)
+        };
         // The task's root is the piece's next node; the top node gets it at the merge.
         let (top, root) = (task.node, piece.nodes.len());
         piece.nodes.push(node(bb, 0, 0));
         let task = Task { node: root as u32, bb, cb, ..*task };
-        if morton && e - s <= MORTON_ABOVE {
+        if swept {
             sweep_subtree(task, &run, &mut piece.nodes, &mut sweep);
         } else {
             subtree(task, &mut run, &mut ids[s..e], &mut piece.nodes, &mut stack);
+            gather_corners(mesh, &ids[s..e], &mut corners[s..e]);
         }
         piece.roots.push((top, root..piece.nodes.len()));
-        gather_corners(mesh, &ids[s..e], &mut corners[s..e]);
     }
     piece
 }
@@ -329,9 +349,12 @@ fn node(b: BoxA, index: u32, count: u32) -> Node {
 
 #[inline(always)]
 fn prim(pos: &[Vec3], t: &[u32; 3]) -> Prim {
-    let p0 = Vec3A::from(pos[t[0] as usize]);
-    let p1 = Vec3A::from(pos[t[1] as usize]);
-    let p2 = Vec3A::from(pos[t[2] as usize]);
+    prim_of(&[pos[t[0] as usize], pos[t[1] as usize], pos[t[2] as usize]])
+}
+
+#[inline(always)]
+fn prim_of(c: &[Vec3; 3]) -> Prim {
+    let [p0, p1, p2] = c.map(Vec3A::from);
     Prim { min: p0.min(p1).min(p2), max: p0.max(p1).max(p2) }
 }
 
@@ -388,11 +411,12 @@ fn spread(v: u32) -> u32 {
 #[inline(never)]
 fn morton_keys(pos: &[Vec3], tris: &[[u32; 3]], first: u32, lo: Vec3A, scale: Vec3A, out: &mut Vec<u64>) {
     let top = Vec3A::splat(1023.0);
-    for (i, t) in tris.iter().enumerate() {
+    // `extend` over a slice's exact length: one capacity check per chunk, not one per key.
+    out.extend(tris.iter().enumerate().map(|(i, t)| {
         let q = ((prim(pos, t).cent() - lo) * scale).clamp(Vec3A::ZERO, top);
         let code = (spread(q.x as u32) << 2) | (spread(q.y as u32) << 1) | spread(q.z as u32);
-        out.push(((code as u64) << 32) | (first as u64 + i as u64));
-    }
+        ((code as u64) << 32) | (first as u64 + i as u64)
+    }));
 }
 
 /// One LSD radix pass over 10 bits of the code (`hist` holds the pass's exclusive prefix sums).
@@ -477,20 +501,73 @@ fn top(codes: &[u32], nodes: &mut Vec<Node>, tasks: &mut Vec<Task>) {
     }
 }
 
-/// Scratch of [`sweep_subtree`]: its stack and the suffix boxes and costs of one node.
+/// Scratch of [`sweep_subtree`], indexed by position in the run: `pre[i]` is the box from the
+/// current node's start through `i`, `suf[i]` the box from `i` to its end, each with its half
+/// area. A left child starts where its parent starts and a right child ends where its parent
+/// ends, so each child inherits one side from its parent's sweep and sweeps only the other:
+/// one pass per node instead of two, the same boxes and costs to the bit (min and max are
+/// exact, and every cost is the same two products summed in the same order).
 struct Sweep {
     stack: Vec<Task>,
-    right: [BoxA; MORTON_ABOVE],
-    right_cost: [f32; MORTON_ABOVE],
+    pre: [BoxA; MORTON_ABOVE],
+    pre_area: [f32; MORTON_ABOVE],
+    suf: [BoxA; MORTON_ABOVE],
+    suf_area: [f32; MORTON_ABOVE],
 }
 
 impl Sweep {
     fn new() -> Sweep {
         Sweep {
             stack: Vec::with_capacity(2 * MORTON_ABOVE),
-            right: [BoxA::EMPTY; MORTON_ABOVE],
-            right_cost: [0.0; MORTON_ABOVE],
+            pre: [BoxA::EMPTY; MORTON_ABOVE],
+            pre_area: [0.0; MORTON_ABOVE],
+            suf: [BoxA::EMPTY; MORTON_ABOVE],
+            suf_area: [0.0; MORTON_ABOVE],
         }
+    }
+
+    /// Fills `suf` over `s + 1..e` (the suffixes of `[s, e)` a cut can leave) and, when the
+    /// prefixes of `[s, e)` are already in `pre`, returns the cheapest cut as it goes.
+    #[inline(always)]
+    fn suffixes(&mut self, run: &[Prim], s: usize, e: usize, eval: bool) -> Option<(f32, usize)> {
+        let mut acc = BoxA::EMPTY;
+        // Downwards with `<=`: the lowest cut among equal costs, as the forward sweep picks.
+        let mut best = (f32::INFINITY, 0);
+        for (i, p) in run[s + 1..e].iter().enumerate().rev() {
+            let i = s + 1 + i;
+            acc.grow(p.min, p.max);
+            let area = acc.half_area();
+            (self.suf[i], self.suf_area[i]) = (acc, area);
+            if eval {
+                let k = i - s;
+                let cost = self.pre_area[i - 1] * k as f32 + area * (e - i) as f32;
+                if cost <= best.0 {
+                    best = (cost, k);
+                }
+            }
+        }
+        (best.0 < f32::INFINITY).then_some(best)
+    }
+
+    /// Fills `pre` over `s..e - 1` (the prefixes of `[s, e)` a cut can leave) and returns the
+    /// cheapest cut against the suffixes already in `suf`: (unnormalised cost, left count).
+    /// None when every cost overflows.
+    #[inline(always)]
+    fn prefixes(&mut self, run: &[Prim], s: usize, e: usize) -> Option<(f32, usize)> {
+        let mut acc = BoxA::EMPTY;
+        let mut best = (f32::INFINITY, 0);
+        for (i, p) in run[s..e - 1].iter().enumerate() {
+            let i = s + i;
+            acc.grow(p.min, p.max);
+            let area = acc.half_area();
+            (self.pre[i], self.pre_area[i]) = (acc, area);
+            let k = i - s + 1;
+            let cost = area * k as f32 + self.suf_area[i + 1] * (e - i - 1) as f32;
+            if cost < best.0 {
+                best = (cost, k);
+            }
+        }
+        (best.1 > 0).then_some(best)
     }
 }
 
@@ -506,21 +583,35 @@ fn sweep_subtree(root: Task, prims: &[Prim], nodes: &mut Vec<Node>, sc: &mut Swe
         let Some((s, e)) = open_node(nodes, &t, base) else { continue };
         let count = e - s;
         let (depth, bb) = (t.depth, t.bb);
-        let cut = if (depth as usize) < SAH_DEPTH { sweep_cut(&prims[s..e], sc) } else { None };
+        // A node below SAH_DEPTH has a parent that swept (or is the root), so its inherited
+        // side is in `sc`. Children come in pairs after the root (`split_node`), the left one
+        // at an odd offset from it.
+        let cut = if (depth as usize) < SAH_DEPTH {
+            match t.node - root.node {
+                0 => {
+                    sc.suffixes(prims, s, e, false);
+                    sc.prefixes(prims, s, e)
+                }
+                d if d % 2 == 1 => sc.suffixes(prims, s, e, true),
+                _ => sc.prefixes(prims, s, e),
+            }
+        } else {
+            None
+        };
         let (mid, lb, rb) = match cut {
-            Some((cost, m, lb)) => {
+            Some((cost, m)) => {
                 let parent = bb.half_area();
                 let cost = if parent > 0.0 { C_TRAV + cost / parent } else { f32::INFINITY };
                 if count <= MAX_LEAF && count as f32 <= cost {
                     continue;
                 }
-                (s + m, lb, sc.right[m])
+                (s + m, sc.pre[s + m - 1], sc.suf[s + m])
             }
             // Too deep, or areas overflowing f32: the middle of the order.
             None if count <= MAX_LEAF => continue,
             None => {
                 let m = s + count / 2;
-                (m, BoxA::of(&prims[s..m]).0, BoxA::of(&prims[m..e]).0)
+                (m, BoxA::hull(&prims[s..m]), BoxA::hull(&prims[m..e]))
             }
         };
         split_node(nodes, &mut sc.stack, &t, mid - s, (lb, BoxA::EMPTY), (rb, BoxA::EMPTY));
@@ -546,30 +637,6 @@ fn split_node(nodes: &mut Vec<Node>, stack: &mut Vec<Task>, t: &Task, mid: usize
     let (mid, depth) = (t.start + mid as u32, t.depth + 1);
     stack.push(Task { node: left + 1, start: mid, end: t.end, depth, bb: r.0, cb: r.1 });
     stack.push(Task { node: left, start: t.start, end: mid, depth, bb: l.0, cb: l.1 });
-}
-
-/// The cheapest SAH cut of a run of primitives at a position of their order: (unnormalised
-/// cost, left count, left box), with the suffix boxes left in `sc.right` (indexed from the
-/// run's start). None when every cost overflows.
-#[inline(always)]
-fn sweep_cut(run: &[Prim], sc: &mut Sweep) -> Option<(f32, usize, BoxA)> {
-    let c = run.len();
-    let mut acc = BoxA::EMPTY;
-    for (i, p) in run.iter().enumerate().skip(1).rev() {
-        acc.grow(p.min, p.max);
-        sc.right[i] = acc;
-        sc.right_cost[i] = acc.half_area() * (c - i) as f32;
-    }
-    let mut acc = BoxA::EMPTY;
-    let mut best = (f32::INFINITY, 0, BoxA::EMPTY);
-    for (i, p) in run[..c - 1].iter().enumerate() {
-        acc.grow(p.min, p.max);
-        let cost = acc.half_area() * (i + 1) as f32 + sc.right_cost[i + 1];
-        if cost < best.0 {
-            best = (cost, i + 1, acc);
-        }
-    }
-    (best.1 > 0).then_some(best)
 }
 
 /// Builds one subtree over `prims` (the task's range; `ids` move with them) into `nodes`.
@@ -828,6 +895,83 @@ mod tests {
             }
             assert!(bvh.depth() <= MAX_DEPTH);
         }
+    }
+
+    /// The cut of `run` by two full passes (suffix boxes, then prefixes against them), as each
+    /// node was cut before it inherited one side from its parent: (cost, left count, boxes).
+    fn two_pass_cut(run: &[Prim]) -> Option<(f32, usize, BoxA, BoxA)> {
+        let c = run.len();
+        let (mut right, mut right_cost) = (vec![BoxA::EMPTY; c], vec![0f32; c]);
+        let mut acc = BoxA::EMPTY;
+        for i in (1..c).rev() {
+            acc.grow(run[i].min, run[i].max);
+            (right[i], right_cost[i]) = (acc, acc.half_area() * (c - i) as f32);
+        }
+        let mut acc = BoxA::EMPTY;
+        let mut best = None::<(f32, usize, BoxA, BoxA)>;
+        for i in 0..c - 1 {
+            acc.grow(run[i].min, run[i].max);
+            let cost = acc.half_area() * (i + 1) as f32 + right_cost[i + 1];
+            if cost < best.map_or(f32::INFINITY, |b| b.0) {
+                best = Some((cost, i + 1, acc, right[i + 1]));
+            }
+        }
+        best
+    }
+
+    /// Every node of a sweep (depth first, left child first, as `sweep_subtree` pops them)
+    /// gets the cut and boxes the two full passes give, to the bit; ties and overflowing
+    /// areas included.
+    #[test]
+    fn one_pass_sweep_cuts_as_two_passes() {
+        let mut rng = Rng(0x51ee9);
+        let mut sc = Sweep::new();
+        let mut nodes_checked = 0;
+        for trial in 0..300 {
+            let n = 2 + trial % (MORTON_ABOVE - 1);
+            let m = random_soup(&mut rng, n, 1.0);
+            let scale = [1.0, 1e19, 3.3e38][trial % 3];
+            let mut run: Vec<Prim> = m.triangles().iter().map(|t| prim(m.positions(), t)).collect();
+            if trial % 5 == 0 {
+                run.iter_mut().for_each(|p| *p = run_first(p)); // many equal boxes: ties
+            }
+            run.iter_mut().for_each(|p| (p.min, p.max) = (p.min * scale, p.max * scale));
+            // (start, end, side): 0 the root, 1 a left child, 2 a right one.
+            let mut stack = vec![(0usize, n, 0u8)];
+            while let Some((s, e, side)) = stack.pop() {
+                let want = two_pass_cut(&run[s..e]);
+                let got = match side {
+                    0 => {
+                        sc.suffixes(&run, s, e, false);
+                        sc.prefixes(&run, s, e)
+                    }
+                    1 => sc.suffixes(&run, s, e, true),
+                    _ => sc.prefixes(&run, s, e),
+                };
+                let got = got.map(|(cost, k)| (cost, k, sc.pre[s + k - 1], sc.suf[s + k]));
+                let bits = |x: Option<(f32, usize, BoxA, BoxA)>| {
+                    x.map(|(c, k, l, r)| (c.to_bits(), k, [l.min, l.max, r.min, r.max].map(|v| v.to_array().map(f32::to_bits))))
+                };
+                assert_eq!(bits(got), bits(want), "trial {trial}, node {s}..{e}");
+                nodes_checked += 1;
+                // Where the two passes cut, or the middle when they cannot.
+                let k = want.map_or((e - s) / 2, |w| w.1);
+                if e - s > 2 {
+                    if e - (s + k) > 1 {
+                        stack.push((s + k, e, 2));
+                    }
+                    if k > 1 {
+                        stack.push((s, s + k, 1));
+                    }
+                }
+            }
+        }
+        assert!(nodes_checked > 3000, "{nodes_checked}");
+    }
+
+    /// A box that many primitives share (equal costs at many cuts).
+    fn run_first(p: &Prim) -> Prim {
+        Prim { min: p.min.floor(), max: p.min.floor() + Vec3A::ONE }
     }
 
     #[test]
