@@ -26,7 +26,10 @@ use std::collections::HashMap;
 /// corners stay). `None` when `permissive` or when the mesh has nothing beyond its parts.
 pub(super) fn regions(mesh: &Mesh, permissive: bool) -> Option<Vec<u32>> {
     let tris = mesh.triangles();
-    let materials_differ = mesh.triangle_materials() != mesh.triangle_parts();
+    // Folded word by word, not `!=`: slices of u32 compare with memcmp, a byte loop in WASM
+    // (0.5% of the fast engine's time on fandisk and the bunny).
+    let (m, p) = (mesh.triangle_materials(), mesh.triangle_parts());
+    let materials_differ = m.len() != p.len() || m.iter().zip(p).fold(0, |d, (a, b)| d | (a ^ b)) != 0;
     if permissive || (mesh.uvs().is_none() && mesh.file_normals().is_none() && !materials_differ) {
         return None;
     }

@@ -73,6 +73,18 @@ impl Adjacency {
         &self.ring[self.range(v)]
     }
 
+    /// Where `v`'s list starts (`ahead.rs` reads it early).
+    #[inline]
+    pub(super) fn start(&self, v: u32) -> u32 {
+        self.offsets[v as usize]
+    }
+
+    /// The first corner of `v`'s first triangle, or 0 without one (`ahead.rs`).
+    #[inline]
+    pub(super) fn first(&self, v: u32) -> u32 {
+        self.ring.get(self.offsets[v as usize] as usize).map_or(0, |p| p[0])
+    }
+
     /// `v`'s triangles as slots, in the order of [`Adjacency::ring`] (empty if built without).
     #[inline]
     pub(super) fn slots(&self, v: u32) -> &[u32] {
@@ -100,6 +112,9 @@ mod tests {
         assert_eq!(a.ring(2), &[[0, 1], [1, 3], [3, 4]]);
         assert_eq!(a.ring(1), &[[2, 0], [3, 2]]);
         assert!(a.slots(5).is_empty() && a.ring(5).is_empty(), "an unused vertex has no triangles");
+        assert_eq!((a.start(0), a.start(1), a.start(2), a.start(3)), (0, 1, 3, 6));
+        // Vertex 3's ring is [[2, 1], [4, 2]]: its first corner is 2.
+        assert_eq!((a.first(1), a.first(3), a.first(5)), (2, 2, 0), "0 where there is no triangle");
         a.rebuild(3, &tris[..1], true);
         assert_eq!((a.slots(0), a.slots(2)), (&[0u32][..], &[0u32][..]));
         assert_eq!(a.ring(2), &[[0, 1]]);

@@ -13,6 +13,7 @@
 //! collapse the goal would need if none were locked (meshoptimizer's pass error bound: many
 //! cheap collapses are locked by their neighbours, later passes take them in order).
 
+use super::ahead::{Lines, FAR, NEAR};
 use super::candidates::{placement, Candidate};
 use super::work::Work;
 use crate::simplify::curve::ErrorCurve;
@@ -50,7 +51,11 @@ impl Work {
         let live0 = self.live();
         let goal_err = |edge_goal: usize| sorted.get(edge_goal).map_or(f32::MAX, |c| 1.5 * c.err);
         let mut error_goal = goal_err(edge_goal);
-        for c in sorted {
+        let mut early = 0u32;
+        for (i, c) in sorted.iter().enumerate() {
+            let lines = Lines { locked: &self.locked, quad: &self.quad, pos: &self.pos, adj: &self.adj };
+            early ^= sorted.get(i + FAR).map_or(0, |n| lines.far(n));
+            early ^= sorted.get(i + NEAR).map_or(0, |n| lines.near(n));
             if removed >= goal {
                 break;
             }
@@ -61,11 +66,14 @@ impl Work {
                 continue;
             }
             let (mut p, moves) = placement(c, &self.pos, &self.quad);
-            let mut out = self.out[c.to as usize];
+            // An end that stays keeps its output position: only a move writes one (reading
+            // `out` for every candidate tried was one more miss each).
+            let mut out = None;
             if moves {
                 // Snapped to the output's grid first, so the guards judge what is written.
-                out = self.frame.outward(p);
-                p = self.frame.inward(out);
+                let o = self.frame.outward(p);
+                p = self.frame.inward(o);
+                out = Some(o);
             }
             // With attributes weighed, `c.err` orders; the estimate is the positions' part.
             let geometric = self.attr.as_ref().map(|_| {
@@ -74,7 +82,9 @@ impl Work {
             });
             match self.try_collapse(c.from, c.to, p, moves) {
                 Some(died) => {
-                    self.out[c.to as usize] = out;
+                    if let Some(o) = out {
+                        self.out[c.to as usize] = o;
+                    }
                     removed += died;
                     collapses += 1;
                     if c.err > *max_err {
@@ -96,6 +106,7 @@ impl Work {
                 }
             }
         }
+        std::hint::black_box(early);
         PassDone { collapses, removed }
     }
 

@@ -152,4 +152,47 @@ mod tests {
         assert!(!f.all_ok(Vec3::new(0.5, 0.5, 0.0), 0.5));
         assert!(!f.all_ok(Vec3::new(f32::NAN, 0.0, 0.0), -1.0), "NaN is refused");
     }
+
+    /// The area limit is a ratio, nn > 1e-10 · longest² (the sine of the widest angle under
+    /// 1e-5), so it holds at every scale, and the padded bound passes only what the longest
+    /// side would. Slivers in closed form, p at the widest angle, sides s·(1, 0, 0) and
+    /// s·(±1, e, 0): nn = s⁴e², the longest side squared s²(1 + e²) (b beside a: the angle at p
+    /// is e) or s²(4 + e²) (p between them: π − e); ratios 4e-10 and 1.6e-9 passed, 6e-12 and
+    /// 5.6e-11 refused. Against the bound, (2.001 · 2s²)², the first is 4e-10 / 16: passed by
+    /// the longest side alone.
+    #[test]
+    fn slivers_are_judged_by_their_widest_angle_at_every_scale() {
+        let mut f = Flips::default();
+        for s in [1e-3f32, 1.0, 1e3, 1e6] {
+            let p = Vec3::new(3.0, -2.0, 5.0) * s;
+            for (side, e, want) in [(1.0, 2e-5, true), (1.0, 2.5e-6, false), (-1.0, 1.6e-4, true), (-1.0, 3e-5, false)] {
+                let (a, b) = (p + Vec3::new(1.0, 0.0, 0.0) * s, p + Vec3::new(side, e, 0.0) * s);
+                // Anywhere off the line: the turn is no test here, only the area.
+                let o = p + Vec3::new(-1.0, -1.0, 0.0) * s;
+                for cos in [0.5, -0.3] {
+                    assert_eq!(move_ok(a, b, o, p, cos), want, "the scalar check, scale {s}, e {e}");
+                    f.clear();
+                    f.push(o, a, b);
+                    assert_eq!(f.all_ok(p, cos), want, "scale {s}, side {side}, e {e}, cos {cos}");
+                }
+            }
+        }
+    }
+
+    /// A triangle of no area before the move (a corner on the others' line, or on another
+    /// corner) has no normal to turn: any move that gives it area passes, whatever the limit.
+    #[test]
+    fn a_triangle_of_no_area_before_the_move_passes_whatever_the_limit() {
+        let mut f = Flips::default();
+        let (a, b) = (Vec3::new(2.0, 1.0, 0.0), Vec3::new(4.0, 1.0, 0.0));
+        for o in [a, b, Vec3::new(3.0, 1.0, 0.0)] {
+            for p in [Vec3::new(3.0, 2.0, 0.0), Vec3::new(3.0, 1.0, -0.5)] {
+                for cos in [0.99, 0.5, 0.0, -0.3, -1.0] {
+                    f.clear();
+                    f.push(o, a, b);
+                    assert!(f.all_ok(p, cos), "o {o}, p {p}, cos {cos}");
+                }
+            }
+        }
+    }
 }

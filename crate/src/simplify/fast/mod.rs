@@ -6,9 +6,10 @@
 //! allocated once the first has sized them: the vertex → triangle CSR rebuilt from the index
 //! buffer (`adjacency.rs`), every collapsible edge picked into one array, ranked by its merged
 //! quadric and counting-sorted by error (`candidates.rs`), then collapsed greedily, one per
-//! vertex per pass, behind exact guards (`collapse.rs`, the flip check `flips.rs`); a remap folds the
-//! pass into the index buffer (`work.rs`). Compaction, attributes and materials at the end as
-//! in the best engine (`collapse::compact`, `attributes.rs`).
+//! vertex per pass, behind exact guards (`collapse.rs`, the flip check `flips.rs`; a later
+//! candidate's memory read early, `ahead.rs`); a remap folds the pass into the index buffer
+//! (`work.rs`). Compaction, attributes and materials at the end as in the best engine
+//! (`collapse::compact`, `attributes.rs`).
 //!
 //! What differs from meshoptimizer: the rank adds the kept end's own error to the removed end's
 //! there (each over its own weight: over the merged weight, a big neighbour hid a small
@@ -18,6 +19,7 @@
 //! caller's. A max-error target is not held here: `simplify` runs the best engine for it.
 
 mod adjacency;
+mod ahead;
 mod candidates;
 mod collapse;
 mod flips;

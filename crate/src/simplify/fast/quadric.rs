@@ -53,6 +53,12 @@ impl Quadric {
         s
     }
 
+    /// The first coefficient's bits (`ahead.rs` loads the quadric's first line with it).
+    #[inline]
+    pub(super) fn first_bits(&self) -> u32 {
+        self.q[0].to_bits()
+    }
+
     /// Q(p), never negative (the expanded form's rounding can dip below 0 on a plane).
     #[inline]
     pub(super) fn eval(&self, p: Vec3) -> f32 {
