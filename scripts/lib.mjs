@@ -1,8 +1,8 @@
 // Shared by the setup, build and test scripts: the repo root, a PATH that sees cargo's bin
 // directory (rustup installs there, and a fresh shell may not have it), and command runners.
 import { spawn, spawnSync } from 'node:child_process';
-import { closeSync, mkdtempSync, openSync, readFileSync } from 'node:fs';
-import { homedir, tmpdir } from 'node:os';
+import { closeSync, mkdtempSync, openSync, readFileSync, writeFileSync } from 'node:fs';
+import { homedir, setPriority, tmpdir } from 'node:os';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -50,6 +50,32 @@ export function step(label, fn) {
   const s = ((performance.now() - t0) / 1000).toFixed(1);
   const cpu = cpu0 === null ? '' : `, ${(childCpu() - cpu0).toFixed(0)} CPU s`;
   console.log(`[meshscope] ${label}: ${note ?? 'done'} (${s} s${cpu})`);
+}
+
+/** Puts this process, and all it starts, at the lowest CPU priority. Where the kernel groups
+ * tasks by session (autogroup: /proc/sys/kernel/sched_autogroup_enabled, on here and on many
+ * distributions' kernels), nice only ranks the tasks inside one group and the groups share the
+ * CPU evenly, so a `nice -n 19` compile in a session of its own (`start()` makes one) took as
+ * much as the browser tests beside it. The group's own nice is raised too, but only when this
+ * process leads its session, so a terminal's group is never touched. */
+export function lowestPriority() {
+  setPriority(19);
+  try {
+    const session = Number(readFileSync('/proc/self/stat', 'utf8').split(') ')[1].split(' ')[3]);
+    if (session !== process.pid) return;
+  } catch {
+    return;
+  }
+  // The kernel takes one autogroup change per 100 ms from all unprivileged callers (EAGAIN).
+  for (let tries = 0; tries < 50; tries++) {
+    try {
+      writeFileSync('/proc/self/autogroup', '19');
+      return;
+    } catch (e) {
+      if (e?.code !== 'EAGAIN') return;
+      Atomics.wait(new Int32Array(new SharedArrayBuffer(4)), 0, 0, 20);
+    }
+  }
 }
 
 const background = new Set();
