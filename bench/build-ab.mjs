@@ -1,0 +1,75 @@
+// A/B of the BVH build between two WASM builds of the core, for a loaded machine: both glue
+// directories (wasm-bindgen output: meshscope.js + meshscope_bg.wasm, e.g. a copy of
+// web/src/wasm made on main and this branch's) load into this one Node process, and their
+// builds alternate (order flipped every round), each in a fresh workspace after a warm-up.
+// Per build: the core's wall `buildMs`, and this thread's CPU time for the first collide call
+// minus the second (the trees, without the query), from /proc/thread-self/schedstat. That
+// clock moves in scheduler ticks (4 ms here), so only its mean over many builds means anything;
+// the wall min and 10th percentile are the unpreempted runs. Pair sets and box-test counts are
+// printed for both, so a change that should keep the tree can be seen to.
+//
+// node bench/build-ab.mjs DIR_A DIR_B [ROUNDS=40] [SCENE=0]   (0: armadillo × car,
+// 1: armadillo-100k × bunny). No thresholds: numbers only.
+
+import { readFileSync } from 'node:fs';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
+const [dirA, dirB] = process.argv.slice(2, 4).map((d) => resolve(d ?? ''));
+const ROUNDS = Number(process.argv[4] ?? 40);
+const SCENES = [
+  { a: 'armadillo.obj', b: 'car.obj', scale: 0.02, move: [0, -0.3, 0] },
+  { a: 'armadillo-100k.obj', b: 'stanford-bunny.obj', scale: 400, move: [0, 20, 0] },
+];
+const s = SCENES[Number(process.argv[5] ?? 0)];
+if (!process.argv[3] || !s) {
+  console.log('usage: node bench/build-ab.mjs DIR_A DIR_B [ROUNDS] [SCENE 0|1]');
+  process.exit(1);
+}
+const bytesA = readFileSync(join(models, s.a));
+const bytesB = readFileSync(join(models, s.b));
+
+async function load(dir) {
+  const core = await import(pathToFileURL(join(dir, 'meshscope.js')).href);
+  core.initSync({ module: readFileSync(join(dir, 'meshscope_bg.wasm')) });
+  core.setPanicLogging(false);
+  return core;
+}
+
+const threadMs = () => Number(readFileSync('/proc/thread-self/schedstat', 'utf8').split(' ')[0]) / 1e6;
+
+function build(core) {
+  const ws = new core.Workspace();
+  const a = ws.loadObj(s.a, bytesA).id;
+  const b = ws.loadObj(s.b, bytesB).id;
+  ws.update(b, { placement: { position: s.move, rotation: [0, 0, 0], scale: s.scale } });
+  const t0 = threadMs();
+  const r = ws.collide(a, b, { kind: 'bvtt' });
+  const t1 = threadMs();
+  ws.collide(a, b, { kind: 'bvtt' });
+  const t2 = threadMs();
+  ws.free();
+  let hash = 2166136261;
+  for (const v of r.pairs) hash = Math.imul(hash ^ v, 16777619) >>> 0;
+  return { cpu: t1 - t0 - (t2 - t1), wall: r.buildMs, pairs: r.count, boxTests: r.stats.boxTests, hash };
+}
+
+const cores = [await load(dirA), await load(dirB)];
+for (let i = 0; i < 5; i++) cores.forEach(build);
+const runs = [[], []];
+for (let i = 0; i < ROUNDS; i++) for (const k of i % 2 ? [1, 0] : [0, 1]) runs[k].push(build(cores[k]));
+
+const summary = (v) => {
+  const x = [...v].sort((p, q) => p - q);
+  return { min: x[0], p10: x[Math.floor(x.length / 10)], median: x[x.length >> 1], mean: v.reduce((p, q) => p + q, 0) / v.length };
+};
+const [a, b] = runs.map((r) => ({ wall: summary(r.map((x) => x.wall)), cpu: summary(r.map((x) => x.cpu)), first: r[0] }));
+const f = (x) => `min ${x.min.toFixed(2)}, p10 ${x.p10.toFixed(2)}, median ${x.median.toFixed(2)}`;
+console.log(`${s.a} × ${s.b}, ${ROUNDS} rounds; A ${dirA}, B ${dirB}`);
+for (const [name, r] of [['A', a], ['B', b]]) {
+  console.log(`  ${name}: pairs ${r.first.pairs} (hash ${r.first.hash}), box tests ${r.first.boxTests}; wall ${f(r.wall)}; thread CPU mean ${r.cpu.mean.toFixed(2)} ms`);
+}
+const q = (x, y) => (y / x).toFixed(3);
+console.log(`  B / A: wall min ${q(a.wall.min, b.wall.min)}, p10 ${q(a.wall.p10, b.wall.p10)}, median ${q(a.wall.median, b.wall.median)}; thread CPU mean ${q(a.cpu.mean, b.cpu.mean)}`);
