@@ -68,7 +68,7 @@ const summary = (v) => {
 const [a, b] = runs.map((r) => ({ wall: summary(r.map((x) => x.wall)), cpu: summary(r.map((x) => x.cpu)), first: r[0] }));
 const f = (x) => `min ${x.min.toFixed(2)}, p10 ${x.p10.toFixed(2)}, median ${x.median.toFixed(2)}`;
 console.log(`${s.a} × ${s.b}, ${ROUNDS} rounds; A ${dirA}, B ${dirB}`);
-for (const [name, r] of [['A', a], ['B', b]]) {
+for (const [name, r] of Object.entries({ A: a, B: b })) {
   console.log(`  ${name}: pairs ${r.first.pairs} (hash ${r.first.hash}), box tests ${r.first.boxTests}; wall ${f(r.wall)}; thread CPU mean ${r.cpu.mean.toFixed(2)} ms`);
 }
 const q = (x, y) => (y / x).toFixed(3);
