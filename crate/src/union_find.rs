@@ -50,6 +50,17 @@ impl UnionFind {
         self.parent[hi as usize] = lo;
         lo
     }
+
+    /// Joins the sets of `a`, `b` and `c` (a triangle's corners); the joined set's root. Three
+    /// finds, where two unions were four.
+    pub fn union3(&mut self, a: u32, b: u32, c: u32) -> u32 {
+        let (ra, rb, rc) = (self.find(a), self.find(b), self.find(c));
+        let lo = ra.min(rb).min(rc);
+        for r in [ra, rb, rc] {
+            self.parent[r as usize] = lo;
+        }
+        lo
+    }
 }
 
 #[cfg(test)]
@@ -89,6 +100,20 @@ mod tests {
         // Halving: the walk left every other node on it pointing two up.
         assert_eq!(u.parent[n as usize - 1], n - 3);
         assert!((0..n).all(|x| u.find(x) == 0));
+    }
+
+    #[test]
+    fn three_sets_join_under_the_lowest_root() {
+        let mut u = UnionFind::new(9);
+        u.union(8, 5);
+        u.union(6, 2);
+        // Roots 4, 5 and 2: all under 2, whichever corner it came from.
+        assert_eq!(u.union3(4, 8, 6), 2);
+        assert_eq!([2, 4, 5, 6, 8].map(|x| u.find(x)), [2; 5]);
+        assert_eq!(u.union3(7, 7, 3), 3, "a repeated id is one set");
+        assert_eq!(u.find(7), 3);
+        assert_eq!(u.union3(1, 8, 7), 1);
+        assert_eq!((0..9).map(|x| u.find(x)).collect::<Vec<_>>(), [0, 1, 1, 1, 1, 1, 1, 1, 1]);
     }
 
     #[test]

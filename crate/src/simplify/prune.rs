@@ -48,18 +48,17 @@ pub(super) struct Pieces {
 /// sizes, the bbox and a square root per vertex are then skipped.
 pub(super) fn pieces(mesh: &Mesh) -> Option<Pieces> {
     let nv = mesh.positions().len();
+    // One walk of the triangles: their corners joined and marked used.
     let mut sets = UnionFind::new(nv);
-    for t in mesh.triangles() {
-        for k in 1..3 {
-            sets.union(t[0], t[k]);
+    let mut used = vec![false; nv];
+    for &[a, b, c] in mesh.triangles() {
+        sets.union3(a, b, c);
+        for v in [a, b, c] {
+            used[v as usize] = true;
         }
     }
     // Dense piece ids, over used vertices only.
     const NONE: u32 = u32::MAX;
-    let mut used = vec![false; nv];
-    for t in mesh.triangles() {
-        t.iter().for_each(|&v| used[v as usize] = true);
-    }
     let mut id = vec![NONE; nv];
     let mut n = 0u32;
     let mut piece_of = vec![NONE; nv];

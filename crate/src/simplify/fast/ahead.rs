@@ -15,6 +15,11 @@ use glam::Vec3;
 pub(super) const FAR: usize = 8;
 pub(super) const NEAR: usize = 4;
 
+/// Vertices from which the read-ahead runs: below, the arrays a pass reads (about 140 bytes a
+/// vertex) fit a 1 MiB L2 and the early loads are only more instructions (+2.7% on fandisk's
+/// 6.5k vertices, where they are noise or a loss in WASM; armadillo's 12.5k gain by them).
+pub(super) const MIN_VERTICES: usize = 8_000;
+
 /// The per-vertex arrays a collapse reads first.
 pub(super) struct Lines<'a> {
     pub(super) locked: &'a [bool],

@@ -13,7 +13,7 @@
 //! collapse the goal would need if none were locked (meshoptimizer's pass error bound: many
 //! cheap collapses are locked by their neighbours, later passes take them in order).
 
-use super::ahead::{Lines, FAR, NEAR};
+use super::ahead::{Lines, FAR, MIN_VERTICES, NEAR};
 use super::candidates::{placement, Candidate};
 use super::work::Work;
 use crate::simplify::curve::ErrorCurve;
@@ -52,10 +52,13 @@ impl Work {
         let goal_err = |edge_goal: usize| sorted.get(edge_goal).map_or(f32::MAX, |c| 1.5 * c.err);
         let mut error_goal = goal_err(edge_goal);
         let mut early = 0u32;
+        let ahead = self.pos.len() >= MIN_VERTICES;
         for (i, c) in sorted.iter().enumerate() {
-            let lines = Lines { locked: &self.locked, quad: &self.quad, pos: &self.pos, adj: &self.adj };
-            early ^= sorted.get(i + FAR).map_or(0, |n| lines.far(n));
-            early ^= sorted.get(i + NEAR).map_or(0, |n| lines.near(n));
+            if ahead {
+                let lines = Lines { locked: &self.locked, quad: &self.quad, pos: &self.pos, adj: &self.adj };
+                early ^= sorted.get(i + FAR).map_or(0, |n| lines.far(n));
+                early ^= sorted.get(i + NEAR).map_or(0, |n| lines.near(n));
+            }
             if removed >= goal {
                 break;
             }
@@ -150,6 +153,10 @@ impl Work {
     /// a walk's refusal ends it, and the flip check (`flips.rs`, four triangles at a time)
     /// runs once the rest has passed (the rings were gathered into lists and walked again per
     /// guard: a tenth of the collapses' instructions on armadillo-100k).
+    // Out of line: inlined into `perform`'s loop, its walks left TurboFan too few registers and
+    // the loop's state was reloaded from the stack among the hot loads (+0.5% instructions
+    // natively for the call; in WASM a gain of a few % on the bunny, noise elsewhere).
+    #[inline(never)]
     fn allowed(&mut self, f: u32, t: u32, p: Vec3, moves: bool, s: u32) -> Option<usize> {
         let (pos, cos) = (&self.pos[..], self.cos_limit);
         let remap = &self.remap[..];
