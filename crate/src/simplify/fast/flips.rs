@@ -68,11 +68,8 @@ fn lanes_ok(s: &[f32; 36], p: Vec3, cos_limit: f32) -> u32 {
     let (la, lb) = (dot(pa, pa), dot(pb, pb));
     let ab = (bx - ax, by - ay, bz - az);
     let longest = la.max(lb).max(dot(ab, ab));
-    // |b − a|² ≤ 2(la + lb): the bound (padded past rounding) decides almost every triangle
-    // without the longest edge; both are false for a NaN, which is refused.
-    let tiny = Vec4::splat(1e-10);
-    let bound = Vec4::splat(2.001) * (la + lb);
-    let area: BVec4A = nn.cmpgt(tiny * bound * bound) | nn.cmpgt(tiny * longest * longest);
+    // The widest angle's sine against the longest side; false for a NaN, which is refused.
+    let area: BVec4A = nn.cmpgt(Vec4::splat(1e-10) * longest * longest);
     let no = dot(n_old, n_old);
     let d = dot(n_old, n_new);
     let c2 = Vec4::splat(cos_limit * cos_limit) * no * nn;
@@ -154,12 +151,10 @@ mod tests {
     }
 
     /// The area limit is a ratio, nn > 1e-10 · longest² (the sine of the widest angle under
-    /// 1e-5), so it holds at every scale, and the padded bound passes only what the longest
-    /// side would. Slivers in closed form, p at the widest angle, sides s·(1, 0, 0) and
-    /// s·(±1, e, 0): nn = s⁴e², the longest side squared s²(1 + e²) (b beside a: the angle at p
-    /// is e) or s²(4 + e²) (p between them: π − e); ratios 4e-10 and 1.6e-9 passed, 6e-12 and
-    /// 5.6e-11 refused. Against the bound, (2.001 · 2s²)², the first is 4e-10 / 16: passed by
-    /// the longest side alone.
+    /// 1e-5), so it holds at every scale. Slivers in closed form, p at the widest angle, sides
+    /// s·(1, 0, 0) and s·(±1, e, 0): nn = s⁴e², the longest side squared s²(1 + e²) (b beside
+    /// a: the angle at p is e) or s²(4 + e²) (p between them: π − e); ratios 4e-10 and 1.6e-9
+    /// passed, 6e-12 and 5.6e-11 refused.
     #[test]
     fn slivers_are_judged_by_their_widest_angle_at_every_scale() {
         let mut f = Flips::default();
