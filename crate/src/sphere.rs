@@ -636,17 +636,25 @@ mod tests {
         assert!((u3.volume / (2.0 * s.volume()) - 1.0).abs() < 0.01, "{}", u3.volume / (2.0 * s.volume()));
     }
 
+    /// At unit size and 50 times larger (a bucket then spans several units of y and z).
     #[test]
     fn union_matches_brute_force_counting() {
         let mut state = 3u64;
         let mut f = || (splitmix(&mut state) >> 11) as f64 / (1u64 << 53) as f64;
-        let spheres: Vec<Sphere> =
+        let unit: Vec<Sphere> =
             (0..60).map(|_| Sphere::new(DVec3::new(f() * 4.0, f() * 3.0, f() * 2.0), 0.1 + f() * 0.6)).collect();
-        let u = union_volume(&spheres, 40).unwrap();
+        for scale in [1.0, 50.0] {
+            let spheres: Vec<Sphere> = unit.iter().map(|s| Sphere::new(s.center * scale, s.radius * scale)).collect();
+            union_equals_counting_every_point(&spheres);
+        }
+    }
+
+    fn union_equals_counting_every_point(spheres: &[Sphere]) {
+        let u = union_volume(spheres, 40).unwrap();
         // Same grid, points × spheres.
         let mut lo = DVec3::INFINITY;
         let mut hi = DVec3::NEG_INFINITY;
-        for s in &spheres {
+        for s in spheres {
             lo = lo.min(s.center - s.radius);
             hi = hi.max(s.center + s.radius);
         }
@@ -723,6 +731,12 @@ mod tests {
             assert!(seen.iter().all(|&k| k == 1), "level {level}: every triangle exactly once");
         }
         assert!(split_both_ways >= 10, "the grid is cut, not passed whole to one side ({split_both_ways})");
+        // A centroid exactly on the centre is not left of it: the isosceles triangle's centroid
+        // and circumcentre share x = 0.5 (both exact in f64).
+        let tri = crate::testing::single_part(vec![Vec3::ZERO, Vec3::X, Vec3::new(0.5, 1.0, 0.0)], vec![[0, 1, 2]]);
+        let t = SphereTree::build(&tri, 1, SphereFit::Exact).unwrap();
+        assert_eq!(t.node_sphere(0).unwrap().center.x, 0.5);
+        assert_eq!((t.node_triangles(1), t.node_triangles(2)), (&[][..], &[0][..]));
     }
 
     /// The union grid's counts: one sphere of radius 1 at resolution r is an r × r × r grid of
@@ -748,5 +762,176 @@ mod tests {
             }
             assert_eq!(u.inside, inside, "resolution {r}");
         }
+    }
+
+    /// Within `tolerance` of the surface counts as inside, and no farther.
+    #[test]
+    fn contains_is_the_closed_ball_grown_by_the_tolerance() {
+        let s = Sphere::new(DVec3::new(1.0, 2.0, 3.0), 2.0);
+        let at = |d: f64| s.center + DVec3::new(0.0, d, 0.0);
+        assert!(s.contains(s.center, 0.0) && s.contains(at(2.0), 0.0));
+        assert!(!s.contains(at(2.0 + 1e-9), 0.0));
+        assert!(s.contains(at(2.0005), 1e-3));
+        assert!(!s.contains(at(2.002), 1e-3));
+    }
+
+    /// The f32 box holds the f64 ball (rounded outward) and is no more than a few f32 steps wider.
+    #[test]
+    fn bbox_holds_the_ball_and_is_a_few_f32_steps_wider() {
+        let s = Sphere::new(DVec3::new(1.1, -2.3, 3.7), 0.7);
+        let b = s.bbox();
+        for k in 0..3 {
+            let (lo, hi) = (s.center[k] - s.radius, s.center[k] + s.radius);
+            let (bl, bh) = (b.min[k] as f64, b.max[k] as f64);
+            assert!(bl <= lo && bh >= hi, "axis {k}: [{bl}, {bh}] against [{lo}, {hi}]");
+            let step = |v: f64| (v as f32).abs().next_up() as f64 - (v as f32).abs() as f64;
+            assert!(lo - bl <= 2.0 * step(lo) && bh - hi <= 2.0 * step(hi), "axis {k}");
+        }
+    }
+
+    /// Scaling by a power of two is exact in floating point, and both spheres are defined by
+    /// the points alone (the exact one's tolerance is relative to their extent), so the sphere
+    /// of scaled points is the scaled sphere bit for bit; the far-point searches of Ritter's
+    /// first diameter must not depend on the spread either (a seed distance of +1 instead of −1
+    /// skips them below unit spread).
+    #[test]
+    fn both_spheres_are_exactly_scale_free_under_powers_of_two() {
+        let mut state = 11u64;
+        let mut f = || ((splitmix(&mut state) >> 40) as f32 / (1u64 << 24) as f32) * 0.9;
+        let mut p: Vec<Vec3> = (0..300).map(|_| Vec3::new(f(), f(), f())).collect();
+        // And a cospherical ring, where the tolerance decides which points count as outside.
+        p.extend((0..64).map(|k| {
+            let a = k as f32 * std::f32::consts::TAU / 64.0;
+            Vec3::new(0.45 + 0.5 * a.cos(), 0.45 + 0.5 * a.sin(), 0.45)
+        }));
+        // And a tetrahedron round its circumcentre: a support of four.
+        let tetra = [[0.1, 0.0, 1.0], [0.94, 0.05, -0.34], [-0.5, 0.8, -0.3], [-0.45, -0.8, -0.36]];
+        let tetra: Vec<Vec3> = tetra.iter().map(|&c| Vec3::from_array(c)).collect();
+        assert_eq!(minimal_with_support(&tetra).unwrap().1.len(), 4);
+        for p in [p, tetra] {
+            let (r, e) = (ritter(&p).unwrap(), minimal_with_support(&p).unwrap());
+            for k in [-30, -20, -6, 4, 20, 30] {
+                let scale = 2f32.powi(k);
+                let q: Vec<Vec3> = p.iter().map(|&v| v * scale).collect();
+                let s = scale as f64;
+                let rq = ritter(&q).unwrap();
+                assert_eq!((rq.center, rq.radius), (r.center * s, r.radius * s), "Ritter 2^{k}");
+                let (eq, support) = minimal_with_support(&q).unwrap();
+                assert_eq!((eq.center, eq.radius, &support), (e.0.center * s, e.0.radius * s, &e.1), "exact 2^{k}");
+            }
+        }
+    }
+
+    /// Ritter's growth step: a point outside moves the sphere just enough to reach it, so the
+    /// grown sphere is tangent inside to the one before and passes through the point. Three
+    /// points: the first diameter is the farthest pair from the first point, the third grows it.
+    #[test]
+    fn ritters_growth_step_reaches_the_point_and_keeps_the_old_sphere_inside() {
+        let (a, b, p) = (Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.2, 3.0, 0.5));
+        // From a, p is farthest (d² 10.69 against 4); from p, a (10.69 against 9.89).
+        let (a64, p64) = (a.as_dvec3(), p.as_dvec3());
+        let old = Sphere::new((a64 + p64) * 0.5, a64.distance(p64) * 0.5);
+        let s = ritter(&[a, b, p]).unwrap();
+        assert!(b.as_dvec3().distance(old.center) > old.radius, "b is outside the first sphere");
+        assert!((s.center.distance(b.as_dvec3()) - s.radius).abs() < 1e-12, "{s:?}");
+        assert!((s.center.distance(old.center) + old.radius - s.radius).abs() < 1e-12, "{s:?}");
+        // Equally far points: the first in input order, so a mirror-symmetric input gives the
+        // same sphere every time (p is as far from a as from b; a comes first).
+        let p = Vec3::new(0.0, 3.0, 0.0);
+        assert!(ritter(&[a, b, p]).unwrap().center.x < 0.0);
+        assert!(ritter(&[b, a, p]).unwrap().center.x > 0.0);
+    }
+
+    /// All points at the origin make the tolerance 0: a point on the ball must still count as
+    /// inside, or every duplicate recurses to the full support (quartic in the point count).
+    #[test]
+    fn points_all_at_the_origin_are_a_ball_of_radius_zero() {
+        let (s, support) = minimal_with_support(&vec![Vec3::ZERO; 20_000]).unwrap();
+        assert_eq!((s.center, s.radius, support.len()), (DVec3::ZERO, 0.0, 1));
+    }
+
+    /// A degenerate support set (collinear or coplanar by rounding) falls back to the smallest
+    /// ball of a proper subset that holds every point. Called directly: exact inputs never get
+    /// there (a collinear set never needs three support points, nor a coplanar one four).
+    #[test]
+    fn degenerate_support_sets_fall_back_to_the_smallest_subset_ball() {
+        let tol = 1e-12;
+        // Collinear, the middle point off centre: the outer pair's diametral ball.
+        let line = [DVec3::ZERO, DVec3::new(0.3, 0.6, 0.0), DVec3::new(1.0, 2.0, 0.0)];
+        let b = ball_on(&line, &[0, 1, 2], tol);
+        assert!(b.center.distance(DVec3::new(0.5, 1.0, 0.0)) < 1e-15, "{b:?}");
+        assert!((b.radius - 5f64.sqrt() / 2.0).abs() < 1e-15, "{b:?}");
+        // Four in a plane: the circumcircle of the equilateral 1, 2, 3 (radius 1) holds point 0,
+        // and so does the larger circle through 0, 1, 2, the first subset tried.
+        let h = 3f64.sqrt() / 2.0;
+        let (c, p1) = (DVec3::new(-0.1, -0.2 * h, 0.0), DVec3::X);
+        let p0 = c + DVec3::new(0.5, h, 0.0) * p1.distance(c);
+        let quad = [p0, p1, DVec3::new(-0.5, h, 0.0), DVec3::new(-0.5, -h, 0.0)];
+        let first = ball_on(&quad, &[0, 1, 2], tol);
+        assert!(first.radius > 1.1 && quad.iter().all(|&q| !first.outside(q, tol)), "{first:?}");
+        let b = ball_on(&quad, &[0, 1, 2, 3], tol);
+        assert!(b.center.length() < 1e-12 && (b.radius - 1.0).abs() < 1e-12, "{b:?}");
+        // A point beyond the pair by 1 tolerance is inside it (subsets hold the points within 4):
+        // the pair's ball, not the larger one through that point.
+        let past = [DVec3::ZERO, DVec3::new(1.001, 0.0, 0.0), DVec3::X];
+        let b = ball_on(&past, &[0, 1, 2], 1e-3);
+        assert_eq!((b.center, b.radius), (DVec3::new(0.5, 0.0, 0.0), 0.5), "{b:?}");
+        // One point three times: a ball of radius 0 on it.
+        let b = ball_on(&[DVec3::ONE; 3], &[0, 1, 2], tol);
+        assert_eq!((b.center, b.radius), (DVec3::ONE, 0.0));
+    }
+
+    /// The spheres are of the vertices the triangles use (an unused vertex far away changes
+    /// nothing), and the excess is Ritter's radius over the exact one, in per cent; a mesh of
+    /// one point has an exact radius of 0 and no excess rather than a division by zero.
+    #[test]
+    fn bounding_spheres_of_the_used_vertices_and_ritters_excess() {
+        let m = offset_grid(6, Vec3::new(2.0, 1.0, -3.0));
+        let mut p = m.positions().to_vec();
+        p.push(Vec3::splat(500.0));
+        let with_unused = crate::testing::single_part(p, m.triangles().to_vec());
+        assert_eq!(used_points(&with_unused), m.positions().to_vec());
+        let b = bounding_spheres(&with_unused).unwrap();
+        assert_eq!(b.exact, minimal(m.positions()).unwrap());
+        assert_eq!(b.ritter, ritter(m.positions()).unwrap());
+        assert!(b.ritter.radius > b.exact.radius * 1.001, "{b:?}");
+        assert_eq!(b.ritter_excess_percent, (b.ritter.radius / b.exact.radius - 1.0) * 100.0);
+        let point = crate::testing::single_part(vec![Vec3::ONE; 3], vec![[0, 1, 2]]);
+        let b = bounding_spheres(&point).unwrap();
+        assert_eq!((b.exact.radius, b.ritter.radius, b.ritter_excess_percent), (0.0, 0.0, 0.0));
+    }
+
+    /// What the tree says of itself: its depth and fit, its bytes (the node spheres and ranges
+    /// of 2^(L+1) − 1 nodes, one index per triangle), each level's spheres as `[cx, cy, cz, r]`
+    /// in f32, nothing past its depth, and progress 0, 1/L, …, 1 by level.
+    #[test]
+    fn sphere_tree_reports_its_shape_bytes_and_progress() {
+        let m = offset_grid(5, Vec3::new(-4.0, 9.0, 1.0));
+        let levels = 4;
+        let mut seen = Vec::new();
+        let mut cb = |stage: ProgressStage, f: f64| {
+            assert_eq!(stage, ProgressStage::SphereLevels);
+            seen.push(f);
+            true
+        };
+        let t = SphereTree::build_with_progress(&m, levels, SphereFit::Exact, &mut Progress::new(&mut cb)).unwrap();
+        assert_eq!(seen, [0.0, 0.25, 0.5, 0.75, 1.0]);
+        assert_eq!((t.levels(), t.fit()), (levels, SphereFit::Exact));
+        let nodes = 31;
+        let want = nodes * (std::mem::size_of::<Option<Sphere>>() + 8) + m.triangles().len() * 4;
+        assert_eq!(t.heap_bytes(), want);
+        for level in 0..=levels {
+            let spheres: Vec<Sphere> = t.level_spheres(level).map(|(_, s)| s).collect();
+            assert!(!spheres.is_empty());
+            let want: Vec<f32> = spheres
+                .iter()
+                .flat_map(|s| [s.center.x as f32, s.center.y as f32, s.center.z as f32, s.radius as f32])
+                .collect();
+            assert_eq!(t.level_sphere_array(level), want, "level {level}");
+        }
+        assert_eq!(t.level_spheres(levels + 1).count(), 0);
+        assert!(t.level_sphere_array(levels + 1).is_empty());
+        let r = SphereTree::build(&m, 2, SphereFit::Ritter).unwrap();
+        assert_eq!((r.levels(), r.fit()), (2, SphereFit::Ritter));
     }
 }
