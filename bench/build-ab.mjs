@@ -13,7 +13,8 @@
 
 import { readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { fileURLToPath } from 'node:url';
+import { loadGlue } from './glue.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
@@ -30,13 +31,6 @@ if (!process.argv[3] || !s) {
 }
 const bytesA = readFileSync(join(models, s.a));
 const bytesB = readFileSync(join(models, s.b));
-
-async function load(dir) {
-  const core = await import(pathToFileURL(join(dir, 'meshscope.js')).href);
-  core.initSync({ module: readFileSync(join(dir, 'meshscope_bg.wasm')) });
-  core.setPanicLogging(false);
-  return core;
-}
 
 const threadMs = () => Number(readFileSync('/proc/thread-self/schedstat', 'utf8').split(' ')[0]) / 1e6;
 
@@ -56,7 +50,7 @@ function build(core) {
   return { cpu: t1 - t0 - (t2 - t1), wall: r.buildMs, pairs: r.count, boxTests: r.stats.boxTests, hash };
 }
 
-const cores = [await load(dirA), await load(dirB)];
+const cores = [await loadGlue(dirA), await loadGlue(dirB)];
 for (let i = 0; i < 5; i++) cores.forEach(build);
 const runs = [[], []];
 for (let i = 0; i < ROUNDS; i++) for (const k of i % 2 ? [1, 0] : [0, 1]) runs[k].push(build(cores[k]));

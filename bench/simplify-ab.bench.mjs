@@ -9,8 +9,8 @@
 
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { pathToFileURL } from 'node:url';
 import { MeshoptSimplifier } from 'meshoptimizer';
+import { loadGlue } from './glue.mjs';
 
 const dirs = [process.env.AB_A, process.env.AB_B];
 if (!dirs[0] || !dirs[1]) {
@@ -22,13 +22,7 @@ const FILES = (process.env.AB_FILES ?? 'armadillo.obj,armadillo-100k.obj,stanfor
 const RATIOS = (process.env.AB_RATIOS ?? '0.1,0.01').split(',').map(Number);
 const RUNS = Number(process.env.AB_RUNS ?? 11);
 
-const builds = [];
-for (const dir of dirs) {
-  const glue = await import(pathToFileURL(join(dir, 'meshscope.js')).href);
-  glue.initSync({ module: readFileSync(join(dir, 'meshscope_bg.wasm')) });
-  glue.setPanicLogging(false);
-  builds.push(glue);
-}
+const builds = [await loadGlue(dirs[0]), await loadGlue(dirs[1])];
 await MeshoptSimplifier.ready;
 
 const cpuMs = (f) => {

@@ -10,15 +10,15 @@
 
 import { existsSync, readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
+import { fileURLToPath } from 'node:url';
 import { MeshoptSimplifier } from 'meshoptimizer';
+import { loadGlue } from './glue.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 // BENCH_WASM=DIR runs another build's glue and module (e.g. a copy of main's web/src/wasm), so
 // two builds can be alternated in fresh processes from one checkout.
 const wasmDir = process.env.BENCH_WASM ?? join(root, 'web', 'src', 'wasm');
-/** @type {typeof import('../web/src/wasm/meshscope.js')} */
-const { initSync, setPanicLogging, Workspace } = await import(pathToFileURL(join(wasmDir, 'meshscope.js')).href);
+const { Workspace } = await loadGlue(wasmDir);
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
 const FILES = ['armadillo.obj', 'armadillo-100k.obj', 'stanford-bunny.obj', 'fandisk.obj'];
 const RATIOS = [0.1, 0.01];
@@ -26,8 +26,6 @@ const RUNS = Number(process.env.BENCH_RUNS ?? 7);
 // BENCH_ENGINES=fast skips the best engine (its columns print '-') for a quicker fast-vs-theirs run.
 const ENGINES = /** @type {import('../web/src/wasm/meshscope.js').SimplifyQuality[]} */ ((process.env.BENCH_ENGINES ?? 'best,fast').split(','));
 
-initSync({ module: readFileSync(join(wasmDir, 'meshscope_bg.wasm')) });
-setPanicLogging(false);
 await MeshoptSimplifier.ready;
 
 if (!existsSync(models)) {
