@@ -1,16 +1,10 @@
 // What a user sees: the app in Debian's Chromium on SwiftShader, against the production build.
 
 import { type Page } from '@playwright/test';
-import { card, cards, expect, openApp as open, test } from './fixtures';
+import { canvasShot, card, cards, expect, openApp as open, test } from './fixtures';
 import { readFileSync } from 'node:fs';
 import { difference, summarize } from './image';
 import { skipWithoutModels, modelPath, triangles } from './shared';
-
-/** Waits until the next frames are on screen, then shoots the canvas. */
-async function shoot(page: Page): Promise<Buffer> {
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  return page.locator('#canvas').screenshot();
-}
 
 async function dropFile(page: Page, name: string, content: string): Promise<void> {
   const dataTransfer = await page.evaluateHandle(
@@ -42,7 +36,7 @@ test('WebGL is a real SwiftShader context', async ({ page }) => {
 test('default scene: the armadillo and the car, side by side at comparable size, in view', async ({ page }) => {
   test.skip(...skipWithoutModels());
   await open(page, '?scene=empty');
-  const empty = await shoot(page);
+  const empty = await canvasShot(page);
   // The empty halves now, from the same page: the canvas stands where it will with the models.
   const box = await page.locator('#canvas').boundingBox();
   const half = (x: number) => page.screenshot({ clip: { x: box!.x + x, y: box!.y, width: box!.width / 2, height: box!.height } });
@@ -69,7 +63,7 @@ test('default scene: the armadillo and the car, side by side at comparable size,
   for (const [id, visible] of inView) expect(visible, `model ${id} inside the camera's view`).toBe(true);
 
   // Both halves of the view show something the empty scene does not.
-  const full = await shoot(page);
+  const full = await canvasShot(page);
   expect(await page.locator('#canvas').boundingBox()).toEqual(box);
   expect(difference(emptyLeft, await half(0))).toBeGreaterThan(0.03);
   expect(difference(emptyRight, await half(box!.width / 2))).toBeGreaterThan(0.03);
@@ -79,7 +73,7 @@ test('default scene: the armadillo and the car, side by side at comparable size,
 test('open by picker and by drop: counts as PROVENANCE.md, pixels on the canvas', async ({ page }) => {
   test.skip(...skipWithoutModels());
   await open(page, '?scene=empty');
-  const before = await shoot(page);
+  const before = await canvasShot(page);
   await page.locator('#file-input').setInputFiles(modelPath('spot.obj'));
   await expectTriangles(page, 'spot.obj', triangles('spot.obj'));
   await expect(card(page, 'spot.obj').locator('[data-stat="vertices"]')).toHaveText('2,930');
@@ -89,7 +83,7 @@ test('open by picker and by drop: counts as PROVENANCE.md, pixels on the canvas'
   await expectTriangles(page, 'car.obj', triangles('car.obj'));
   await expect(cards(page)).toHaveCount(2);
 
-  const after = await shoot(page);
+  const after = await canvasShot(page);
   const s = summarize(after);
   expect(s.colours).toBeGreaterThan(200);
   expect(s.nonBackground).toBeGreaterThan(0.05);
@@ -111,7 +105,7 @@ test('a bad file shows its error with the line, and every other model stays', as
   const good = 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n';
   await page.locator('#file-input').setInputFiles({ name: 'tetra.obj', mimeType: 'model/obj', buffer: Buffer.from(good) });
   await expectTriangles(page, 'tetra.obj', 4);
-  const before = await shoot(page);
+  const before = await canvasShot(page);
 
   await page.locator('#file-input').setInputFiles({ name: 'bad.obj', mimeType: 'model/obj', buffer: Buffer.from('v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n') });
   const error = page.locator('.card.error[data-error-for="bad.obj"]');
@@ -123,7 +117,7 @@ test('a bad file shows its error with the line, and every other model stays', as
 
   await expect(cards(page)).toHaveCount(1);
   await expectTriangles(page, 'tetra.obj', 4);
-  expect(difference(before, await shoot(page))).toBeLessThan(0.01);
+  expect(difference(before, await canvasShot(page))).toBeLessThan(0.01);
 
   await error.getByRole('button', { name: /dismiss/i }).click();
   await expect(error).toHaveCount(0);
@@ -152,26 +146,26 @@ test('a panic in the core is reported, and the worker carries on with every mode
 test('shading: smooth, flat and wireframe draw differently, by button and by key', async ({ page }) => {
   await open(page);
   await expect(cards(page)).toHaveCount(2);
-  const smooth = await shoot(page);
+  const smooth = await canvasShot(page);
   await page.getByRole('radio', { name: 'Wireframe' }).check();
-  const wire = await shoot(page);
+  const wire = await canvasShot(page);
   expect(difference(smooth, wire)).toBeGreaterThan(0.02);
   await page.locator('body').press('2');
   await expect(page.getByLabel('Flat')).toBeChecked();
-  const flat = await shoot(page);
+  const flat = await canvasShot(page);
   expect(difference(smooth, flat)).toBeGreaterThan(0.005);
   expect(difference(wire, flat)).toBeGreaterThan(0.02);
   await page.locator('body').press('1');
   await expect(page.getByLabel('Smooth')).toBeChecked();
-  expect(difference(smooth, await shoot(page))).toBeLessThan(0.002);
+  expect(difference(smooth, await canvasShot(page))).toBeLessThan(0.002);
 });
 
 test('removing a model takes it off the list and the screen', async ({ page }) => {
   await open(page);
   await expect(cards(page)).toHaveCount(2);
-  const both = await shoot(page);
+  const both = await canvasShot(page);
   await card(page, 'car.obj').getByRole('button', { name: /remove/i }).click();
   await expect(cards(page)).toHaveCount(1);
   await expect(card(page, 'armadillo.obj')).toHaveCount(1);
-  expect(difference(both, await shoot(page))).toBeGreaterThan(0.02);
+  expect(difference(both, await canvasShot(page))).toBeGreaterThan(0.02);
 });

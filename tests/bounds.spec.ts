@@ -3,7 +3,7 @@
 
 import type { Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
-import { test, expect } from './fixtures';
+import { canvasShot, expect, test } from './fixtures';
 import { difference, summarize } from './image';
 import { torusObj } from './generate';
 import { skipWithoutModels } from './shared';
@@ -32,12 +32,6 @@ async function settled(page: Page, state = 'done'): Promise<void> {
 async function setLevel(page: Page, level: number): Promise<void> {
   await panel(page).locator('[data-control="level"]').fill(String(level));
   await expect(panel(page).locator('[data-stat="level"]')).toHaveText(String(level));
-}
-
-async function canvasShot(page: Page): Promise<Buffer> {
-  // Renders are on demand: give the frame the toggle asked for time to land.
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  return page.locator('#canvas').screenshot();
 }
 
 test.describe('with the shared models', () => {

@@ -6,7 +6,7 @@ import type { Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { PNG } from 'pngjs';
-import { expect, openApp, test, card } from './fixtures';
+import { canvasShot, card, expect, openApp, test } from './fixtures';
 import { openLevel } from './inspect';
 import { modelPath, modelsDir, skipWithoutModels } from './shared';
 
@@ -35,8 +35,7 @@ async function openChecked(page: Page, file: string): Promise<void> {
 
 /** Canvas pixels within 30 of `rgb` on every channel. */
 async function pixels(page: Page, rgb: [number, number, number]): Promise<number> {
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  const img = PNG.sync.read(await page.locator('#canvas').screenshot());
+  const img = PNG.sync.read(await canvasShot(page));
   let n = 0;
   for (let i = 0; i < img.data.length; i += 4) {
     if ([0, 1, 2].every((k) => Math.abs(img.data[i + k]! - rgb[k]!) <= 30)) n++;

@@ -6,7 +6,7 @@
 import { type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { PNG } from 'pngjs';
-import { card, expect, openApp as open, test } from './fixtures';
+import { canvasShot, card, expect, openApp as open, test } from './fixtures';
 import { skipWithoutModels } from './shared';
 
 const status = (page: Page) => page.locator('#panel-collide [data-collide="status"]');
@@ -40,8 +40,7 @@ async function place(page: Page, name: string, position: [number, number, number
 
 /** Pixels of the canvas close to a highlight colour: [selected side, other side]. */
 async function highlightPixels(page: Page): Promise<[number, number]> {
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  const img = PNG.sync.read(await page.locator('#canvas').screenshot());
+  const img = PNG.sync.read(await canvasShot(page));
   let focus = 0;
   let other = 0;
   const d = img.data;

@@ -4,7 +4,7 @@
 
 import type { Page } from '@playwright/test';
 import { PNG } from 'pngjs';
-import { expect, test } from './fixtures';
+import { canvasShot, expect, test } from './fixtures';
 import { openLevel } from './inspect';
 import { skipWithoutModels } from './shared';
 
@@ -12,8 +12,7 @@ const panel = (page: Page) => page.locator('#panel-compare');
 
 /** Canvas pixels of the ramp's two ends: [blue-ish, red-ish]. */
 async function rampPixels(page: Page): Promise<[number, number]> {
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  const img = PNG.sync.read(await page.locator('#canvas').screenshot());
+  const img = PNG.sync.read(await canvasShot(page));
   let blue = 0;
   let red = 0;
   for (let i = 0; i < img.data.length; i += 4) {
@@ -26,8 +25,7 @@ async function rampPixels(page: Page): Promise<[number, number]> {
 
 /** Per canvas half: pixels of the ramp's cyan-to-green middle, and of the plain model colour. */
 async function halves(page: Page): Promise<[{ ramp: number; model: number }, { ramp: number; model: number }]> {
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  const img = PNG.sync.read(await page.locator('#canvas').screenshot());
+  const img = PNG.sync.read(await canvasShot(page));
   const out: [{ ramp: number; model: number }, { ramp: number; model: number }] = [{ ramp: 0, model: 0 }, { ramp: 0, model: 0 }];
   for (let y = 0; y < img.height; y++) {
     for (let x = 0; x < img.width; x++) {

@@ -5,7 +5,7 @@
 
 import type { Page } from '@playwright/test';
 import { PNG } from 'pngjs';
-import { card, expect, openApp, test } from './fixtures';
+import { canvasShot, card, expect, openApp, test } from './fixtures';
 
 /** A closed box [-0.5, 0.5]³ with every face an n × n grid of quads (fine triangles, as a scan
  * has them), as OBJ text. */
@@ -40,8 +40,7 @@ function gridBox(n: number): string {
 
 /** Pixels of the canvas in the contact-line colour (#ffd000) and in the two highlight colours. */
 async function pixels(page: Page): Promise<{ lines: number; focus: number; other: number }> {
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  const img = PNG.sync.read(await page.locator('#canvas').screenshot());
+  const img = PNG.sync.read(await canvasShot(page));
   const d = img.data;
   const out = { lines: 0, focus: 0, other: 0 };
   for (let i = 0; i < d.length; i += 4) {
@@ -72,6 +71,7 @@ test('a shallow overlap: the intersection lines are on screen in smooth shading,
     await app.preview(b!.id, { position: [0.07, 0.5 + 0.25 - 0.012, 0.05], rotation: [0, 0.3, 0], scale: 0.5 });
   });
   await expect(status(page)).toHaveAttribute('data-pairs', /^[1-9]\d*$/);
+  await expect.poll(() => page.evaluate(() => window.meshscopeCollide!.idle())).toBe(true);
   const state = await page.evaluate(() => {
     const { app } = window.meshscope!;
     const c = window.meshscopeCollide!;
@@ -91,8 +91,10 @@ test('a shallow overlap: the intersection lines are on screen in smooth shading,
   await page.keyboard.press('f');
   const on = await pixels(page);
   test.info().annotations.push({ type: 'pixels', description: `lines ${on.lines}, highlights ${on.focus} + ${on.other}` });
-  // The curve around the small box's foot is on screen in the line colour.
-  expect(on.lines).toBeGreaterThan(100);
+  // The curve around the small box's foot is on screen in the line colour. (The message says
+  // what the page held if not: the one CI failure of this check read 0 line pixels.)
+  const seen = () => page.evaluate(() => ({ lines: window.meshscopeCollide!.lines.count(), idle: window.meshscopeCollide!.idle(), selected: window.meshscope!.app.scene.selected?.name ?? null }));
+  expect(on.lines, `pixels ${JSON.stringify(on)}, page ${JSON.stringify(await seen())}`).toBeGreaterThan(100);
 
   // Off: the colour was the lines' own.
   await page.getByRole('tab', { name: 'Collide' }).click();

@@ -36,3 +36,23 @@ export async function openApp(page: Page, query = ''): Promise<void> {
 
 export const cards = (page: Page) => page.locator('#models .card.model');
 export const card = (page: Page, name: string) => cards(page).filter({ has: page.locator('h3', { hasText: name }) });
+
+/** Waits until the canvas shows the scene as it is now: the queued scene steps done, then a
+ * frame drawn by the viewer (a frame held for a running collide query waits for it, and a
+ * resize clears the canvas until the next draw), then one browser frame to present it. Two
+ * animation frames alone proved too little on a loaded machine: a collide check's canvas was
+ * read with no line on it once in CI. */
+export async function drawn(page: Page): Promise<void> {
+  await page.evaluate(async () => {
+    const m = window.meshscope!;
+    await m.app.history.idle();
+    await m.nextFrame();
+    await new Promise((r) => requestAnimationFrame(r));
+  });
+}
+
+/** The canvas as a PNG, once `drawn`. */
+export async function canvasShot(page: Page): Promise<Buffer> {
+  await drawn(page);
+  return page.locator('#canvas').screenshot();
+}

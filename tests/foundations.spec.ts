@@ -2,7 +2,7 @@
 // cancel, latest-wins, double removal, recovery with copies and transforms, names, errors.
 
 import { type Page } from '@playwright/test';
-import { cards, expect, openApp as open, test } from './fixtures';
+import { canvasShot, cards, expect, openApp as open, test } from './fixtures';
 import { PNG } from 'pngjs';
 import { cancelWhileRunning } from './cancel';
 import { torusObj } from './generate';
@@ -204,8 +204,7 @@ test('the core answers `defaults` with one table, which sets the calls\' timeout
 
 test('an empty scene shows the grid in perspective, not as flat lines', async ({ page }) => {
   await open(page, '?scene=empty');
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  const shot = PNG.sync.read(await page.locator('#canvas').screenshot());
+  const shot = PNG.sync.read(await canvasShot(page));
   // Lines that recede into the view cross every row below the horizon; a level camera
   // shows only horizontal lines, which no row crosses.
   const crossings = (y: number) => {

@@ -4,7 +4,7 @@
 // points drawn.
 
 import type { Page } from '@playwright/test';
-import { expect, openApp, test, card } from './fixtures';
+import { card, drawn, expect, openApp, test } from './fixtures';
 
 const panel = (page: Page) => page.locator('#panel-measure');
 const result = (page: Page) => panel(page).locator('[data-measure="result"]');
@@ -42,7 +42,7 @@ test('distance between two clicked points and the angle between two faces of a b
   await page.locator('[role="tab"][data-tab="measure"]').click();
   // No gizmo under the clicks: nothing selected.
   await page.evaluate(() => window.meshscope!.app.scene.select(null));
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  await drawn(page);
   // Two points on the front face (z = 2 in the file).
   const a = await clickAt(page, [0.4, 0.6, 2]);
   await expect(result(page)).toHaveAttribute('data-state', 'picking');

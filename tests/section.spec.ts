@@ -5,7 +5,7 @@
 
 import type { Page } from '@playwright/test';
 import { PNG } from 'pngjs';
-import { expect, openApp, test, card } from './fixtures';
+import { canvasShot, card, expect, openApp, test } from './fixtures';
 import { skipWithoutModels } from './shared';
 
 const panel = (page: Page) => page.locator('#panel-section');
@@ -21,8 +21,7 @@ async function openSection(page: Page): Promise<void> {
 }
 
 async function capPixels(page: Page): Promise<number> {
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  const img = PNG.sync.read(await page.locator('#canvas').screenshot());
+  const img = PNG.sync.read(await canvasShot(page));
   let n = 0;
   for (let i = 0; i < img.data.length; i += 4) {
     // #d9534f, unlit

@@ -6,7 +6,7 @@ import { type Download, type Page } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { PNG } from 'pngjs';
-import { card, cards, expect, openApp as open, test } from './fixtures';
+import { canvasShot, card, cards, expect, openApp as open, test } from './fixtures';
 import { torusObj } from './generate';
 import { difference } from './image';
 import { cliJson, repoRoot } from './shared';
@@ -161,32 +161,27 @@ async function boundsSettled(page: Page): Promise<void> {
   await expect(bounds(page)).toHaveAttribute('data-busy', 'false');
 }
 
-async function frameShot(page: Page): Promise<Buffer> {
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  return page.locator('#canvas').screenshot();
-}
-
 test('the toolbar Bounds toggle owns the overlay: on with the tab, kept on other tabs only while on', async ({ page }) => {
   await open(page);
   await card(page, 'armadillo.obj').locator('dl').click();
   const toggle = page.locator('#bounds-overlay');
   await expect(toggle).toHaveAttribute('aria-pressed', 'false');
-  const none = await frameShot(page);
+  const none = await canvasShot(page);
   await page.getByRole('tab', { name: 'Bounds' }).click();
   await boundsSettled(page);
   await expect(toggle).toHaveAttribute('aria-pressed', 'true');
   const drawn = bounds(page).locator('[data-stat="drawn"]');
   await expect(drawn).not.toHaveAttribute('data-segments', '0');
-  const on = await frameShot(page);
+  const on = await canvasShot(page);
   expect(difference(none, on)).toBeGreaterThan(0.002);
   // Another tab: still drawn, because the toggle is on (and says so).
   await page.getByRole('tab', { name: 'Simplify' }).click();
-  expect(difference(on, await frameShot(page))).toBeLessThan(0.001);
+  expect(difference(on, await canvasShot(page))).toBeLessThan(0.001);
   // Off: gone from the picture, on this tab too.
   await toggle.click();
   await expect(toggle).toHaveAttribute('aria-pressed', 'false');
   await expect(drawn).toHaveAttribute('data-segments', '0');
-  expect(difference(none, await frameShot(page))).toBeLessThan(0.001);
+  expect(difference(none, await canvasShot(page))).toBeLessThan(0.001);
   // A new selection on another tab with the toggle off computes and draws nothing.
   await card(page, 'car.obj').locator('dl').click();
   await expect(drawn).toHaveAttribute('data-segments', '0');

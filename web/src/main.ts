@@ -234,10 +234,10 @@ function scheduleHash(): void {
 declare global {
   interface Window {
     /** Test hooks: not an API. */
-    meshscope?: { app: App; store: App['store']; gizmo: App['gizmo']; tabs: ReturnType<typeof setupTools>; rendererInfo: () => string; inView: () => [number, boolean][] };
+    meshscope?: { app: App; store: App['store']; gizmo: App['gizmo']; tabs: ReturnType<typeof setupTools>; rendererInfo: () => string; inView: () => [number, boolean][]; nextFrame: () => Promise<void> };
   }
 }
-window.meshscope = { app, store: app.store, gizmo: app.gizmo, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()] };
+window.meshscope = { app, store: app.store, gizmo: app.gizmo, tabs, rendererInfo: () => viewer.rendererInfo(), inView: () => [...viewer.inView()], nextFrame: () => viewer.nextFrame() };
 
 /** A built-in file's bytes: a fresh copy each call (a load hands its copy to the worker). */
 async function fetchBytes(name: string): Promise<ArrayBuffer> {

@@ -34,6 +34,8 @@ export class Viewer {
   /** Frames wait while this is set (see `hold`). */
   private held: Promise<void> | null = null;
   private heldUntil = 0;
+  /** Waiting for the next frame drawn (see `nextFrame`). */
+  private frameWaiters: (() => void)[] = [];
   private readonly selection = new THREE.BoxHelper(new THREE.Object3D(), 0x7fb0d8);
   /** Overlays that help editing (gizmo, selection box, axis indicator): left out of a PNG. */
   private readonly chrome = new Set<THREE.Object3D>();
@@ -357,6 +359,17 @@ export class Viewer {
       for (const f of this.beforeRender) f();
       if (this.selection.visible) this.updateSelectionBoxQuiet();
       this.draw(true);
+      for (const f of this.frameWaiters.splice(0)) f();
+    });
+  }
+
+  /** Resolves once a frame is drawn after this call. A held frame waits for its release, and a
+   * resize clears the canvas until the next draw: two frames of the browser's clock are not
+   * enough to know the canvas shows the scene as it is now (tests that read pixels). */
+  nextFrame(): Promise<void> {
+    return new Promise((resolve) => {
+      this.frameWaiters.push(resolve);
+      this.requestRender();
     });
   }
 
