@@ -57,6 +57,8 @@ const status = (page: Page) => page.locator('#panel-collide [data-collide="statu
 test('a shallow overlap: the intersection lines are on screen in smooth shading, both boxes highlighted; see through shows more', async ({ page }) => {
   test.setTimeout(120_000);
   await openApp(page, '?scene=empty');
+  const viewSize = () => page.locator('#canvas').evaluate((c) => `${c.clientWidth}x${c.clientHeight}`);
+  const emptySize = await viewSize();
   const box = Buffer.from(gridBox(24));
   await page.locator('#file-input').setInputFiles({ name: 'box.obj', mimeType: 'model/obj', buffer: box });
   await expect(card(page, 'box.obj')).toHaveCount(1);
@@ -85,6 +87,9 @@ test('a shallow overlap: the intersection lines are on screen in smooth shading,
   expect(state.small).toBeGreaterThan(0);
   expect(state.segments).toBe(state.pairs);
   expect(state.lines).toBe(state.segments);
+  // The footer's long collision status stays on one line: the view keeps its size (it lost 17
+  // pixels of height here when the status wrapped, and a resize clears the canvas).
+  expect(await viewSize()).toBe(emptySize);
 
   await page.evaluate(() => (document.activeElement as HTMLElement | null)?.blur());
   await page.keyboard.press('1'); // smooth shading
