@@ -252,3 +252,24 @@ test('the volume line, its chart and the CLI give one number at the default step
   expect(Number(await p.locator('[data-stat="sampled-volume"]').getAttribute('data-value'))).toBe(sampled);
   for (const t of [text, (await p.locator('[data-stat="convergence"]').textContent()) ?? '']) expect(t).not.toContain('-0.00%');
 });
+
+test('a window resized while frames are held (a collide query running) shows the scene, never an empty view', async ({ page }) => {
+  await open(page);
+  await page.setViewportSize({ width: 1200, height: 760 });
+  await expect(cards(page)).toHaveCount(2);
+  const before = await canvasShot(page);
+  // Frames held until released, as for a live query that has not answered.
+  await page.evaluate(() => {
+    const w = window as unknown as { release?: () => void };
+    window.meshscope!.app.viewer.hold(new Promise<void>((r) => (w.release = r)), 60_000);
+  });
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const held = await page.locator('#canvas').screenshot();
+  await page.evaluate(() => (window as unknown as { release: () => void }).release());
+  const after = await canvasShot(page);
+  // The held frame is the scene at the new size (a cleared canvas differs from it almost
+  // everywhere: background, grid and models gone).
+  expect(difference(held, after)).toBeLessThan(0.01);
+  expect(PNG.sync.read(before).width).not.toBe(PNG.sync.read(after).width);
+});

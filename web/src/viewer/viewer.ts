@@ -355,12 +355,15 @@ export class Viewer {
     this.frameRequested = true;
     requestAnimationFrame(() => {
       this.frameRequested = false;
-      if (this.held) return;
-      for (const f of this.beforeRender) f();
-      if (this.selection.visible) this.updateSelectionBoxQuiet();
-      this.draw(true);
-      for (const f of this.frameWaiters.splice(0)) f();
+      if (!this.held) this.drawNow();
     });
+  }
+
+  private drawNow(): void {
+    for (const f of this.beforeRender) f();
+    if (this.selection.visible) this.updateSelectionBoxQuiet();
+    this.draw(true);
+    for (const f of this.frameWaiters.splice(0)) f();
   }
 
   /** Resolves once a frame is drawn after this call. A held frame waits for its release, and a
@@ -393,7 +396,9 @@ export class Viewer {
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
-    this.requestRender();
+    // A new size clears the canvas: drawn at once (the observer runs before the paint), even
+    // while frames are held, or the page shows an empty view until the next frame or the hold's end.
+    this.drawNow();
   }
 }
 
