@@ -1,8 +1,9 @@
 // Collision: our WASM core (bvtt over SAH trees, and the 2012 classic leaf-box walk) against
 // three-mesh-bvh 0.9.18 (`bvhcast` collecting every intersecting triangle pair, plain and with a
 // per-triangle box cull), same Node process, same position and index arrays (copied out of our
-// core), and MeshLib (native, TBB) as quoted in issue 14 for this machine kind. Per scene: both
-// trees' build, the first query and the warm one, for each. Ours are all measured in
+// core), and MeshLib (native, TBB; bench/meshlib_collide.py in the venv scripts/bench-peers.mjs
+// makes, else as quoted in issue 14 for this machine kind). Per scene: both trees' build, the
+// first query and the warm one, for each. Ours are all measured in
 // FIRST_RUNS (default 5) fresh processes (its own WASM instance each): one loads both models,
 // builds both trees and queries once (the first query, what a user meets), then builds
 // BENCH_RUNS more times in fresh workspaces and queries BENCH_RUNS more times on the cached
@@ -10,8 +11,12 @@
 // build median and warm median. Like for like: a Node process settles at one of two query
 // speeds for its whole life (README, "Collision, current"), so one process's warm median is
 // one draw, and a min over processes is comparable only with a min over processes.
-// three-mesh-bvh's first likewise, in its own fresh processes: min. Then classic at levels
-// 0–12 beside bvtt. No thresholds: numbers only. BENCH_RUNS (default 7) sets the repeats.
+// three-mesh-bvh's first likewise, in its own fresh processes: min. MeshLib's fresh Python
+// processes run interleaved with ours (one of each variant after each of ours) and are
+// summarised the same way: on every core and on one, with B's pose given to the query as ours is
+// (rigidB2A) and with B's points placed first (its faster path); the ratios take the faster
+// MeshLib variant of each column unless a row says otherwise. Then classic at levels 0–12 beside
+// bvtt. No thresholds: numbers only. BENCH_RUNS (default 7) sets the repeats.
 //
 // `node bench/collide.bench.mjs --first N` is the child: scene N, one fresh instance, prints
 // JSON {buildMs, firstMs, builds, warm, warmCall, pairs, trianglesA, trianglesB, memory:
@@ -24,6 +29,7 @@ import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import * as THREE from 'three';
 import { MeshBVH } from 'three-mesh-bvh';
+import { meshlibPython } from '../scripts/bench-peers.mjs';
 import { initSync, setPanicLogging, Workspace } from '../web/src/wasm/meshscope.js';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
@@ -36,7 +42,8 @@ setPanicLogging(false);
 const memoryBytes = () => wasm.memory.buffer.byteLength;
 
 /** B scaled about its origin, then moved (the issue's scenes); MeshLib quoted from issue 14
- * (native, TBB, this machine kind): both trees, first query, warm query, ms.
+ * (native, TBB, this machine kind, another day; printed only when it cannot be timed here):
+ * both trees, first query, warm query, ms.
  * @type {{ a: string, b: string, scale: number, move: [number, number, number], want: number, meshlib: { build: number, first: number, warm: number } }[]} */
 const SCENES = [
   { a: 'armadillo.obj', b: 'car.obj', scale: 0.02, move: [0, -0.3, 0], want: 1220, meshlib: { build: 8.8, first: 2.2, warm: 1.7 } },
@@ -160,20 +167,60 @@ if (peerArg > 0) {
   process.exit(0);
 }
 
-/** FIRST_RUNS fresh processes of scene `i` (`mode`: ours, or the peer plain or culled): min and
- * median of the first build and query. */
-function firstRuns(i, ...mode) {
-  const runs = [];
-  for (let k = 0; k < FIRST_RUNS; k++) {
-    const args = [fileURLToPath(import.meta.url), ...(mode.length ? mode : ['--first']), String(i)];
-    const out = execFileSync(process.execPath, args, { encoding: 'utf8' });
-    runs.push(JSON.parse(out.trim().split('\n').pop()));
-  }
-  const of = (key) => (runs[0][key] === undefined ? null : stats(runs.map((r) => r[key])));
-  return { build: of('buildMs'), first: of('firstMs'), builds: of('builds'), warm: of('warm'), warmCall: of('warmCall'), last: runs[runs.length - 1] };
+/** Fresh processes' JSON lines summarised: min and median of each figure over the processes
+ * (`cpu`: MeshLib's process CPU time of each, every thread's). */
+function summary(runs) {
+  const over = (get) => (get(runs[0]) === undefined ? null : stats(runs.map(get)));
+  const cpu = runs[0].cpu ? { builds: over((r) => r.cpu.builds), first: over((r) => r.cpu.first), warm: over((r) => r.cpu.warm) } : null;
+  return { build: over((r) => r.buildMs), first: over((r) => r.firstMs), builds: over((r) => r.builds), warm: over((r) => r.warm), warmCall: over((r) => r.warmCall), cpu, count: runs.length, last: runs[runs.length - 1] };
 }
 
-console.log(`\nCollision (ms). Query = all intersecting triangle pairs; build = both trees. Ours: ${FIRST_RUNS} fresh processes, each loading, building and querying once (first), then ${RUNS} builds in fresh workspaces and ${RUNS} warm queries; the columns are the min over the processes of the first query, of each process's build median and of its warm median (medians over the processes beside). three-mesh-bvh: build and warm in this process (median of ${RUNS}), first the min of ${FIRST_RUNS} fresh processes.`);
+/** One fresh process of this script (`args`: the child's mode and scene); its JSON line. */
+const child = (args) => JSON.parse(execFileSync(process.execPath, [fileURLToPath(import.meta.url), ...args], { encoding: 'utf8' }).trim().split('\n').pop());
+
+/** FIRST_RUNS rounds, each running every runner once in turn, so that the machine's drift
+ * over the rounds (the load here moves by minutes) falls on each alike. A runner returns its
+ * process's JSON, or null to be left out; the summary of each (null if none ran). */
+function interleaved(runners) {
+  const runs = runners.map(() => []);
+  for (let k = 0; k < FIRST_RUNS; k++) {
+    runners.forEach((run, r) => {
+      const out = run();
+      if (out) runs[r].push(out);
+    });
+  }
+  return runs.map((r) => (r.length ? summary(r) : null));
+}
+
+/** FIRST_RUNS fresh processes of scene `i` (`mode`: the peer plain or culled). */
+const firstRuns = (i, ...mode) => interleaved([() => child([...mode, String(i)])])[0];
+
+/** MeshLib in fresh Python processes (bench/meshlib_collide.py): as shipped (TBB) and pinned
+ * to one core; B's pose given to the query (rigidB2A, as our core takes it) or applied to its
+ * points first. */
+const MESHLIB_VARIANTS = [
+  { label: 'TBB, rigidB2A', placed: false, threads: 0 },
+  { label: 'TBB, B placed', placed: true, threads: 0 },
+  { label: '1 thread, rigidB2A', placed: false, threads: 1 },
+  { label: '1 thread, B placed', placed: true, threads: 1 },
+];
+const meshlib = meshlibPython();
+/** @type {string | null} */ let meshlibFailed = null;
+
+/** One fresh MeshLib process of scene `s`; null once it has failed (the bench then quotes). */
+function meshlibRun(s, variant) {
+  if (!meshlib.python || meshlibFailed) return null;
+  const scene = { a: s.a, b: s.b, scale: s.scale, move: s.move, runs: RUNS, placed: variant.placed, threads: variant.threads };
+  try {
+    const out = execFileSync(meshlib.python, [join(root, 'bench', 'meshlib_collide.py'), models, JSON.stringify(scene)], { encoding: 'utf8', stdio: ['ignore', 'pipe', 'pipe'] });
+    return JSON.parse(out.trim().split('\n').pop());
+  } catch (e) {
+    meshlibFailed = `MeshLib (${variant.label}) failed: ${String(e?.stderr || e?.message || e).trim().split('\n').pop()}`;
+    return null;
+  }
+}
+
+console.log(`\nCollision (ms). Query = all intersecting triangle pairs; build = both trees. Ours: ${FIRST_RUNS} fresh processes, each loading, building and querying once (first), then ${RUNS} builds in fresh workspaces and ${RUNS} warm queries; the columns are the min over the processes of the first query, of each process's build median and of its warm median (medians over the processes beside). three-mesh-bvh: build and warm in this process (median of ${RUNS}), first the min of ${FIRST_RUNS} fresh processes. MeshLib: ${meshlib.python ? `like ours, over ${FIRST_RUNS} fresh Python processes of each variant run in turn with ours (${meshlib.python})` : `issue 14's quoted figures (${meshlib.why})`}.`);
 for (const [index, s] of SCENES.entries()) {
   const pa = join(models, s.a);
   const pb = join(models, s.b);
@@ -221,7 +268,7 @@ for (const [index, s] of SCENES.entries()) {
   const same = oursSet.size === peerSet.size && [...oursSet].every((k) => peerSet.has(k));
   const best = Math.min(peerPlain.median, peerCulled.median);
 
-  const fresh1 = firstRuns(index);
+  const [fresh1, ...meshlibRuns] = interleaved([() => child(['--first', String(index)]), ...MESHLIB_VARIANTS.map((v) => () => meshlibRun(s, v))]);
   const peerPlainFirst = firstRuns(index, '--peer-first').first.min;
   const peerCulledFirst = firstRuns(index, '--cull', '--peer-first').first.min;
   const m = s.meshlib;
@@ -230,7 +277,16 @@ for (const [index, s] of SCENES.entries()) {
   const perTri = (bytes) => (bytes / (nA + nB)).toFixed(0);
   const mem = fresh1.last.memory;
 
-  console.log(`\n${s.a} (${nA} triangles) × ${s.b} (${nB}) (B ×${s.scale}, moved ${s.move.join(', ')}): ours ${first.count} pairs (reference ${s.want}${first.count === s.want ? ', ok' : ', MISMATCH'}); three-mesh-bvh ${plain.length / 2} / ${culled.length / 2}${same ? ' — the same set' : ' — sets differ'}`);
+  // MeshLib's face ids are file order, as ours are.
+  const measured = MESHLIB_VARIANTS.map((v, k) => ({ ...v, m: meshlibRuns[k] })).filter((v) => v.m);
+  const meshlibSets = measured.map(({ label, m }) => {
+    const list = m.last.pairList;
+    return { label, count: list.length, same: list.length === oursSet.size && list.every(([x, y]) => oursSet.has(`${x},${y}`)) };
+  });
+  const meshlibNote = !measured.length ? ''
+    : meshlibSets.every((v) => v.same) ? `; MeshLib ${meshlibSets[0].count} in every variant, the same set as ours`
+    : `; MeshLib ${meshlibSets.map((v) => `${v.label} ${v.count}${v.same ? '' : ' (SET DIFFERS)'}`).join(', ')}`;
+  console.log(`\n${s.a} (${nA} triangles) × ${s.b} (${nB}) (B ×${s.scale}, moved ${s.move.join(', ')}): ours ${first.count} pairs (reference ${s.want}${first.count === s.want ? ', ok' : ', MISMATCH'}); three-mesh-bvh ${plain.length / 2} / ${culled.length / 2}${same ? ' — the same set' : ' — sets differ'}${meshlibNote}`);
   const row = (name, build, firstQ, warm, note = '') =>
     console.log('  ' + name.padEnd(34) + fmt(build).padStart(9) + fmt(firstQ).padStart(9) + fmt(warm).padStart(9) + (note ? '   ' + note : ''));
   console.log('  '.padEnd(36) + 'build'.padStart(9) + 'first'.padStart(9) + 'warm'.padStart(9));
@@ -240,8 +296,27 @@ for (const [index, s] of SCENES.entries()) {
   row('meshscope bvtt (WASM, JS call)', null, null, f.warmCall.min, `median over processes ${fmt(f.warmCall.median)}`);
   row('three-mesh-bvh bvhcast', peerBuild.median, peerPlainFirst, peerPlain.median);
   row('three-mesh-bvh bvhcast + box cull', peerBuild.median, peerCulledFirst, peerCulled.median);
-  row('MeshLib (native, quoted)', m.build, m.first, m.warm);
-  console.log(`  ours / MeshLib (mins): build ${ratio(f.builds.min, m.build)}, first ${ratio(f.first.min, m.first)}, warm ${ratio(f.warm.min, m.warm)}; ours / three-mesh-bvh best (our medians over processes, theirs in this process): build ${ratio(f.builds.median, peerBuild.median)}, warm ${ratio(f.warmCall.median, best)}`);
+  const peerRatios = `ours / three-mesh-bvh best (our medians over processes, theirs in this process): build ${ratio(f.builds.median, peerBuild.median)}, warm ${ratio(f.warmCall.median, best)}`;
+  if (measured.length) {
+    for (const { label, m: g } of measured) {
+      row(`MeshLib (${label})`, g.builds.min, g.first.min, g.warm.min,
+        `medians over ${g.count} processes: build ${fmt(g.builds.median)}, first ${fmt(g.first.median)}, warm ${fmt(g.warm.median)}; CPU (every thread) min ${fmt(g.cpu.builds.min)} / ${fmt(g.cpu.first.min)} / ${fmt(g.cpu.warm.min)}; ${g.last.threads} thread${g.last.threads > 1 ? 's' : ''}; a process's first build min ${fmt(g.build.min)}`);
+    }
+    // Both placements build the same trees, so a build's ratio takes the faster of the two.
+    const tbb = measured.filter((v) => v.threads === 0);
+    const one = measured.filter((v) => v.threads === 1);
+    const against = (key, ours, list, name) => {
+      if (!list.length) return `— ${name}`;
+      const v = list.reduce((x, y) => (y.m[key].min < x.m[key].min ? y : x));
+      return `${ratio(ours, v.m[key].min)} ${name ?? `(${v.label})`}`;
+    };
+    const each = (key, ours) => tbb.map((v) => `${ratio(ours, v.m[key].min)} ${v.placed ? 'placed' : 'rigidB2A'}`).join(', ');
+    console.log(`  ours / MeshLib measured in this run (mins; queries against its faster TBB variant): build ${against('builds', f.builds.min, tbb, 'TBB')}, ${against('builds', f.builds.min, one, 'one thread')}; first ${against('first', f.first.min, tbb)} [${each('first', f.first.min)}]; warm ${against('warm', f.warm.min, tbb)} [${each('warm', f.warm.min)}]; ${peerRatios}`);
+    if (meshlibFailed) console.log(`  (${meshlibFailed}: the rows above count only the processes before it)`);
+  } else {
+    row('MeshLib (native, quoted)', m.build, m.first, m.warm, `issue 14's figures from another day, not this run: ${meshlibFailed ?? meshlib.why}`);
+    console.log(`  ours / MeshLib (mins): build ${ratio(f.builds.min, m.build)}, first ${ratio(f.first.min, m.first)}, warm ${ratio(f.warm.min, m.warm)}; ${peerRatios}`);
+  }
   console.log(`  WASM memory in the fresh process: ${perTri(mem.loaded - mem.start)} bytes per triangle after loading both, ${perTri(mem.trees - mem.start)} with both trees (${perTri(mem.trees)} with the instance's start)`);
 
   // The 2012 table: classic at levels 0–12 beside bvtt; a level whose exact-test estimate
