@@ -81,6 +81,7 @@ test.describe('collision in the app', () => {
     await expect(footer(page)).toBeVisible();
     await expect(footer(page)).toHaveAttribute('data-pairs', '1220');
     await expect(footer(page)).toContainText('1,220 triangle pairs');
+    await expect(footer(page)).toHaveAttribute('title', /^Collide: 1,220 triangle pairs · query /);
 
     // Both sides are highlighted, each in its colour (the car is selected: the magenta side).
     const hl = await page.evaluate(() => {

@@ -224,6 +224,8 @@ function setupCollidePanel(root: HTMLElement, app: App, defaults: Defaults): voi
     status.textContent = text;
     status.dataset.state = state;
     footer.textContent = `Collide: ${text}`;
+    // The footer is one line and cuts a long status short: the whole of it on hover.
+    footer.title = `Collide: ${text} (the selected model against the others; the Collide tab has the list)`;
     for (const el of [status, footer]) {
       if (pairs === null) delete el.dataset.pairs;
       else el.dataset.pairs = String(pairs);
