@@ -600,10 +600,14 @@ fn sweep_subtree(root: Task, prims: &[Prim], nodes: &mut Vec<Node>, sc: &mut Swe
         };
         let (mid, lb, rb) = match cut {
             Some((cost, m)) => {
-                let parent = bb.half_area();
-                let cost = if parent > 0.0 { C_TRAV + cost / parent } else { f32::INFINITY };
-                if count <= MAX_LEAF && count as f32 <= cost {
-                    continue;
+                // Only a node of at most MAX_LEAF can stay a leaf: the division (the longest
+                // latency on a node's path) is for those alone.
+                if count <= MAX_LEAF {
+                    let parent = bb.half_area();
+                    let cost = if parent > 0.0 { C_TRAV + cost / parent } else { f32::INFINITY };
+                    if count as f32 <= cost {
+                        continue;
+                    }
                 }
                 (s + m, sc.pre[s + m - 1], sc.suf[s + m])
             }
@@ -614,7 +618,7 @@ fn sweep_subtree(root: Task, prims: &[Prim], nodes: &mut Vec<Node>, sc: &mut Swe
                 (m, BoxA::hull(&prims[s..m]), BoxA::hull(&prims[m..e]))
             }
         };
-        split_node(nodes, &mut sc.stack, &t, mid - s, (lb, BoxA::EMPTY), (rb, BoxA::EMPTY));
+        split_node(nodes, &mut sc.stack, base, &t, mid - s, (lb, BoxA::EMPTY), (rb, BoxA::EMPTY));
     }
 }
 
@@ -626,17 +630,30 @@ fn open_node(nodes: &mut [Node], t: &Task, base: u32) -> Option<(usize, usize)> 
     (t.end - t.start > 1).then_some((t.start as usize, t.end as usize))
 }
 
+/// A node of at most this many primitives is a leaf in the swept and the binned subtrees
+/// alike: its one cut costs `C_TRAV` plus a term that is never negative, so at least its count
+/// (the binned build then stops before its partition moves anything), and without a cut a
+/// node of at most `MAX_LEAF` stays a leaf.
+const ALWAYS_LEAF: u32 = 2;
+const _: () = assert!(C_TRAV >= ALWAYS_LEAF as f32 && MAX_LEAF >= ALWAYS_LEAF as usize);
+
 /// Makes task `t`'s node an inner node over two new children, the first `mid` primitives of
-/// its range and the rest, with their boxes and centroid boxes, and queues them (left on top).
+/// its range and the rest, with their boxes and centroid boxes. Each child is written as the
+/// leaf `open_node` would make of it, and queued (left on top) only if it might split: a
+/// quarter of the swept nodes are pairs, whose pass and pop would change nothing.
 #[inline(always)]
-fn split_node(nodes: &mut Vec<Node>, stack: &mut Vec<Task>, t: &Task, mid: usize, l: (BoxA, BoxA), r: (BoxA, BoxA)) {
+fn split_node(nodes: &mut Vec<Node>, stack: &mut Vec<Task>, base: u32, t: &Task, mid: usize, l: (BoxA, BoxA), r: (BoxA, BoxA)) {
     let left = nodes.len() as u32;
-    nodes.push(node(l.0, 0, 0));
-    nodes.push(node(r.0, 0, 0));
-    nodes[t.node as usize] = node(t.bb, left, 0);
     let (mid, depth) = (t.start + mid as u32, t.depth + 1);
-    stack.push(Task { node: left + 1, start: mid, end: t.end, depth, bb: r.0, cb: r.1 });
-    stack.push(Task { node: left, start: t.start, end: mid, depth, bb: l.0, cb: l.1 });
+    nodes.push(node(l.0, base + t.start, mid - t.start));
+    nodes.push(node(r.0, base + mid, t.end - mid));
+    nodes[t.node as usize] = node(t.bb, left, 0);
+    if t.end - mid > ALWAYS_LEAF {
+        stack.push(Task { node: left + 1, start: mid, end: t.end, depth, bb: r.0, cb: r.1 });
+    }
+    if mid - t.start > ALWAYS_LEAF {
+        stack.push(Task { node: left, start: t.start, end: mid, depth, bb: l.0, cb: l.1 });
+    }
 }
 
 /// Builds one subtree over `prims` (the task's range; `ids` move with them) into `nodes`.
@@ -667,7 +684,7 @@ fn subtree(root: Task, prims: &mut [Prim], ids: &mut [u32], nodes: &mut Vec<Node
             None if count <= MAX_LEAF => continue,
             None => median_split(slice, &mut ids[s..e], &cb),
         };
-        split_node(nodes, stack, &t, mid, (lb, lc), (rb, rc));
+        split_node(nodes, stack, base, &t, mid, (lb, lc), (rb, rc));
     }
 }
 
@@ -928,13 +945,9 @@ mod tests {
         let mut sc = Sweep::new();
         let mut nodes_checked = 0;
         for trial in 0..300 {
-            let n = 2 + trial % (MORTON_ABOVE - 1);
-            let m = random_soup(&mut rng, n, 1.0);
+            let mut run = trial_run(&mut rng, trial, 1.0, 5);
+            let n = run.len();
             let scale = [1.0, 1e19, 3.3e38][trial % 3];
-            let mut run: Vec<Prim> = m.triangles().iter().map(|t| prim(m.positions(), t)).collect();
-            if trial % 5 == 0 {
-                run.iter_mut().for_each(|p| *p = run_first(p)); // many equal boxes: ties
-            }
             run.iter_mut().for_each(|p| (p.min, p.max) = (p.min * scale, p.max * scale));
             // (start, end, side): 0 the root, 1 a left child, 2 a right one.
             let mut stack = vec![(0usize, n, 0u8)];
@@ -967,6 +980,74 @@ mod tests {
             }
         }
         assert!(nodes_checked > 3000, "{nodes_checked}");
+    }
+
+    /// A sweep's nodes as a plain recursion would make them: every node cut by the two full
+    /// passes, leaves by the cost rule, children appended in pairs, left subtree first.
+    fn reference_sweep(run: &[Prim], at: usize, (s, e): (usize, usize), depth: usize, bb: BoxA, nodes: &mut Vec<Node>) {
+        let count = e - s;
+        nodes[at] = node(bb, s as u32, count as u32);
+        if count == 1 {
+            return;
+        }
+        let cut = if depth < SAH_DEPTH { two_pass_cut(&run[s..e]) } else { None };
+        let (k, lb, rb) = match cut {
+            Some((cost, k, lb, rb)) => {
+                let parent = bb.half_area();
+                let cost = if parent > 0.0 { C_TRAV + cost / parent } else { f32::INFINITY };
+                if count <= MAX_LEAF && count as f32 <= cost {
+                    return;
+                }
+                (k, lb, rb)
+            }
+            None if count <= MAX_LEAF => return,
+            None => (count / 2, BoxA::hull(&run[s..s + count / 2]), BoxA::hull(&run[s + count / 2..e])),
+        };
+        let left = nodes.len();
+        nodes.extend([node(lb, 0, 0), node(rb, 0, 0)]);
+        nodes[at] = node(bb, left as u32, 0);
+        reference_sweep(run, left, (s, s + k), depth + 1, lb, nodes);
+        reference_sweep(run, left + 1, (s + k, e), depth + 1, rb, nodes);
+    }
+
+    /// A whole swept subtree is the reference's to the bit, so no node the sweep leaves
+    /// unqueued (pairs, `ALWAYS_LEAF`) would have split.
+    #[test]
+    fn sweep_subtree_is_the_reference_tree() {
+        let mut rng = Rng(0x5eed);
+        let mut sc = Sweep::new();
+        let mut splits_of_small = 0;
+        for trial in 0..400 {
+            let mut run = trial_run(&mut rng, trial, [1.0, 0.05, 20.0][trial % 3], 7);
+            let n = run.len();
+            if trial % 2 == 1 {
+                run.sort_by(|a, b| a.cent().x.total_cmp(&b.cent().x)); // neighbours in order, as Morton's
+            }
+            let bb = BoxA::hull(&run);
+            let mut want = vec![node(bb, 0, 0)];
+            reference_sweep(&run, 0, (0, n), 0, bb, &mut want);
+            let mut got = vec![node(bb, 0, 0)];
+            sweep_subtree(Task { node: 0, start: 0, end: n as u32, depth: 0, bb, cb: BoxA::EMPTY }, &run, &mut got, &mut sc);
+            let bits = |v: &[Node]| v.iter().map(|x| (x.min.to_array().map(f32::to_bits), x.max.to_array().map(f32::to_bits), x.index, x.count)).collect::<Vec<_>>();
+            assert_eq!(bits(&got), bits(&want), "trial {trial}");
+            // Inner nodes over 3 or 4 primitives: the rule above ALWAYS_LEAF is exercised.
+            splits_of_small += want.iter().filter(|x| x.count == 0 && {
+                let (l, r) = (&want[x.index as usize], &want[x.index as usize + 1]);
+                l.count > 0 && r.count > 0 && l.count + r.count <= 4
+            }).count();
+        }
+        assert!(splits_of_small > 50, "{splits_of_small}");
+    }
+
+    /// The boxes of a random soup of 2 to `MORTON_ABOVE` triangles (by trial), every `ties`-th
+    /// trial's on a grid of shared boxes (equal costs at many cuts).
+    fn trial_run(rng: &mut Rng, trial: usize, size: f32, ties: usize) -> Vec<Prim> {
+        let m = random_soup(rng, 2 + trial % (MORTON_ABOVE - 1), size);
+        let mut run: Vec<Prim> = m.triangles().iter().map(|t| prim(m.positions(), t)).collect();
+        if trial.is_multiple_of(ties) {
+            run.iter_mut().for_each(|p| *p = run_first(p));
+        }
+        run
     }
 
     /// A box that many primitives share (equal costs at many cuts).
