@@ -14,7 +14,7 @@
 import { readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { loadGlue } from './glue.mjs';
+import { loadGlue } from '../cli/core.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');

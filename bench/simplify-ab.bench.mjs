@@ -10,7 +10,7 @@
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { MeshoptSimplifier } from 'meshoptimizer';
-import { loadGlue } from './glue.mjs';
+import { loadGlue } from '../cli/core.mjs';
 
 const dirs = [process.env.AB_A, process.env.AB_B];
 if (!dirs[0] || !dirs[1]) {

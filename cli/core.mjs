@@ -23,17 +23,27 @@ export function readInput(path) {
   }
 }
 
+/** Loads a wasm-bindgen `--target web` glue directory (meshscope.js + meshscope_bg.wasm) into
+ * this process with initSync, panic logging off: the checkout's build for the CLI, or a copy of
+ * another build's, so the benches can time two builds in one process (bench/build-ab.mjs,
+ * simplify-ab.bench.mjs, simplify.bench.mjs's BENCH_WASM).
+ * @param {string} dir @returns {Promise<typeof import('../web/src/wasm/meshscope.js')>} */
+export async function loadGlue(dir) {
+  const core = await import(pathToFileURL(join(dir, 'meshscope.js')).href);
+  core.initSync({ module: readFileSync(join(dir, 'meshscope_bg.wasm')) });
+  core.setPanicLogging(false);
+  return core;
+}
+
 let glue = null;
 
 export async function loadCore() {
   if (glue) return glue;
   try {
-    glue = await import(pathToFileURL(join(wasmDir, 'meshscope.js')).href);
-    glue.initSync({ module: readFileSync(join(wasmDir, 'meshscope_bg.wasm')) });
+    glue = await loadGlue(wasmDir);
   } catch {
     throw new UsageError('the WASM core is not built: run `npm run build` first');
   }
-  glue.setPanicLogging(false);
   return glue;
 }
 
