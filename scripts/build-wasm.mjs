@@ -14,7 +14,7 @@
 // plain one, and `--no-bindgen` the glue: scripts/test.mjs compiles both at once (two toolchains,
 // two target dirs, so no shared lock; each is mostly one core: `lto`, one codegen unit) while
 // wasm-bindgen-cli is still being installed, then runs this again for the glue (cargo: no-ops).
-import { existsSync, mkdirSync, readdirSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdirSync, readdirSync, renameSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { main, probe, root, run, step } from './lib.mjs';
 
@@ -34,12 +34,33 @@ const THREADS_LINK = ['--shared-memory', '--import-memory', `--max-memory=${MAX_
 
 const fresh = (out, wasm) => existsSync(out) && existsSync(wasm) && statSync(out).mtimeMs >= statSync(wasm).mtimeMs;
 
-function bindgen(wasm, outDir, extra) {
+function bindgen(wasm, outDir, extra, optimise = false) {
   const glue = join(outDir, 'meshscope_bg.wasm');
   if (fresh(glue, wasm) && existsSync(join(outDir, 'meshscope.js'))) return 'up to date';
   rmSync(outDir, { recursive: true, force: true });
   run('wasm-bindgen', ['--target', 'web', ...extra, '--out-dir', outDir, '--out-name', 'meshscope', wasm]);
-  return `${outDir.slice(root.length + 1)} (${(statSync(glue).size / 1024).toFixed(0)} KiB)`;
+  const opt = optimise ? wasmOpt(glue) : '';
+  return `${outDir.slice(root.length + 1)} (${(statSync(glue).size / 1024).toFixed(0)} KiB${opt})`;
+}
+
+/** binaryen's wasm-opt (npm `binaryen`) over the plain glue's module, in place: what
+ * emscripten runs over meshoptimizer's. Floating point is left as it is (no fast-math), so
+ * every output stays bit for bit. Measured (fast simplify, same Node process, alternating,
+ * min of 151, load 3-14): fandisk 1-8% less CPU (median 4%), the larger meshes within noise
+ * (README, Simplify, session 15). About a minute of one core. The module loses its function
+ * names (a profile shows wasm-function[N]): MESHSCOPE_WASM_OPT=0 skips it. Written beside and
+ * renamed, so a failed run leaves no half-written module that `fresh` would take as built.
+ * Rust's wasm32 output uses these features. */
+const WASM_OPT_FEATURES = ['simd', 'bulk-memory', 'nontrapping-float-to-int', 'sign-ext', 'mutable-globals', 'multivalue', 'reference-types'].map((f) => `--enable-${f}`);
+
+function wasmOpt(module) {
+  if (process.env.MESHSCOPE_WASM_OPT === '0') return '; wasm-opt skipped (MESHSCOPE_WASM_OPT=0)';
+  const bin = join(root, 'node_modules', '.bin', 'wasm-opt');
+  if (!existsSync(bin)) return '; wasm-opt skipped: not installed (node scripts/setup.mjs)';
+  const out = `${module}.opt`;
+  run(bin, ['-O3', ...WASM_OPT_FEATURES, module, '-o', out]);
+  renameSync(out, module);
+  return ', wasm-opt -O3';
 }
 
 /** wasm-bindgen-rayon's worker helper imports the glue as `../../..` (the out dir): a
@@ -78,7 +99,7 @@ main(() => {
     step('cargo build (wasm32, release)', () => {
       run('cargo', ['build', '--manifest-path', 'crate/Cargo.toml', '--lib', '--release', '--target', TARGET]);
     });
-    if (withGlue) step('wasm-bindgen', () => bindgen(plainWasm, plainOut, ['--experimental-reset-state-function']));
+    if (withGlue) step('wasm-bindgen', () => bindgen(plainWasm, plainOut, ['--experimental-reset-state-function'], true));
   }
 
   const missing = nightlyReady();
