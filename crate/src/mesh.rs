@@ -430,14 +430,27 @@ impl Mesh {
     /// infinity and the sum of two opposite infinities is NaN.
     pub fn vertex_normals(&self) -> Vec<Vec3> {
         let mut acc = vec![DVec3::ZERO; self.positions.len()];
-        for t in &self.triangles {
-            let [a, b, c] = t.map(|v| self.positions[v as usize].as_dvec3());
-            let n = (b - a).cross(c - a);
-            for &v in t {
-                acc[v as usize] += n;
-            }
+        // In pieces, one call each: V8 tiers a WASM function up only between calls, so one
+        // loop over a fresh instance's first big mesh would run in baseline code.
+        for tris in self.triangles.chunks(NORMAL_PIECE) {
+            add_normals(tris, &self.positions, &mut acc);
         }
         acc.into_iter().map(|n| n.try_normalize().map_or(Vec3::Z, |n| n.as_vec3())).collect()
+    }
+}
+
+/// Triangles per call of [`add_normals`].
+const NORMAL_PIECE: usize = 1 << 15;
+
+/// Adds each triangle's cross product to its corners, in triangle order.
+#[inline(never)]
+fn add_normals(tris: &[[u32; 3]], positions: &[Vec3], acc: &mut [DVec3]) {
+    for t in tris {
+        let [a, b, c] = t.map(|v| positions[v as usize].as_dvec3());
+        let n = (b - a).cross(c - a);
+        for &v in t {
+            acc[v as usize] += n;
+        }
     }
 }
 

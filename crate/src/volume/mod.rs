@@ -68,17 +68,25 @@ pub fn enclosed_volume_with(mesh: &Mesh, topology: &Topology, signed: impl FnOnc
 /// 3e116, far inside f64. Collapsed triangles (a repeated index) add exactly nothing and are
 /// skipped, so rounding cannot make them add noise.
 pub fn signed_volume(mesh: &Mesh, origin: DVec3) -> f64 {
-    let o = origin;
-    let p = mesh.positions();
-    let mut sum = 0.0f64;
-    for &[i, j, k] in mesh.triangles() {
+    // In pieces, one call each (V8 tiers a WASM function up only between calls), added in
+    // triangle order: the one loop's sum.
+    let sum = mesh.triangles().chunks(VOLUME_PIECE).fold(0.0f64, |sum, tris| add_volumes(tris, mesh.positions(), origin, sum));
+    sum / 6.0
+}
+
+/// Triangles per call of [`add_volumes`].
+const VOLUME_PIECE: usize = 1 << 15;
+
+#[inline(never)]
+fn add_volumes(tris: &[[u32; 3]], p: &[glam::Vec3], o: DVec3, mut sum: f64) -> f64 {
+    for &[i, j, k] in tris {
         if i == j || j == k || k == i {
             continue;
         }
         let [a, b, c] = [i, j, k].map(|v| p[v as usize].as_dvec3() - o);
         sum += a.dot(b.cross(c));
     }
-    sum / 6.0
+    sum
 }
 
 #[cfg(test)]
