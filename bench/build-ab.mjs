@@ -11,43 +11,22 @@
 // node bench/build-ab.mjs DIR_A DIR_B [ROUNDS=40] [SCENE=0]   (0: armadillo × car,
 // 1: armadillo-100k × bunny). No thresholds: numbers only.
 
-import { readFileSync } from 'node:fs';
-import { dirname, join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { loadGlue } from '../cli/core.mjs';
+import { abArgs, openScene, pairHash, summary, threadMs } from './ab.mjs';
 
-const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
-const [dirA, dirB] = process.argv.slice(2, 4).map((d) => resolve(d ?? ''));
-const ROUNDS = Number(process.argv[4] ?? 40);
-const SCENES = [
-  { a: 'armadillo.obj', b: 'car.obj', scale: 0.02, move: [0, -0.3, 0] },
-  { a: 'armadillo-100k.obj', b: 'stanford-bunny.obj', scale: 400, move: [0, 20, 0] },
-];
-const s = SCENES[Number(process.argv[5] ?? 0)];
-if (!process.argv[3] || !s) {
-  console.log('usage: node bench/build-ab.mjs DIR_A DIR_B [ROUNDS] [SCENE 0|1]');
-  process.exit(1);
-}
-const bytesA = readFileSync(join(models, s.a));
-const bytesB = readFileSync(join(models, s.b));
-
-const threadMs = () => Number(readFileSync('/proc/thread-self/schedstat', 'utf8').split(' ')[0]) / 1e6;
+const args = abArgs('build-ab.mjs', 40);
+const { dirA, dirB, scene: s } = args;
+const ROUNDS = args.rounds;
 
 function build(core) {
-  const ws = new core.Workspace();
-  const a = ws.loadObj(s.a, bytesA).id;
-  const b = ws.loadObj(s.b, bytesB).id;
-  ws.update(b, { placement: { position: s.move, rotation: [0, 0, 0], scale: s.scale } });
+  const { ws, a, b } = openScene(core, args);
   const t0 = threadMs();
   const r = ws.collide(a, b, { kind: 'bvtt' });
   const t1 = threadMs();
   ws.collide(a, b, { kind: 'bvtt' });
   const t2 = threadMs();
   ws.free();
-  let hash = 2166136261;
-  for (const v of r.pairs) hash = Math.imul(hash ^ v, 16777619) >>> 0;
-  return { cpu: t1 - t0 - (t2 - t1), wall: r.buildMs, pairs: r.count, boxTests: r.stats.boxTests, hash };
+  return { cpu: t1 - t0 - (t2 - t1), wall: r.buildMs, pairs: r.count, boxTests: r.stats.boxTests, hash: pairHash(r.pairs) };
 }
 
 const cores = [await loadGlue(dirA), await loadGlue(dirB)];
@@ -55,10 +34,6 @@ for (let i = 0; i < 5; i++) cores.forEach(build);
 const runs = [[], []];
 for (let i = 0; i < ROUNDS; i++) for (const k of i % 2 ? [1, 0] : [0, 1]) runs[k].push(build(cores[k]));
 
-const summary = (v) => {
-  const x = [...v].sort((p, q) => p - q);
-  return { min: x[0], p10: x[Math.floor(x.length / 10)], median: x[x.length >> 1], mean: v.reduce((p, q) => p + q, 0) / v.length };
-};
 const [a, b] = runs.map((r) => ({ wall: summary(r.map((x) => x.wall)), cpu: summary(r.map((x) => x.cpu)), first: r[0] }));
 const f = (x) => `min ${x.min.toFixed(2)}, p10 ${x.p10.toFixed(2)}, median ${x.median.toFixed(2)}`;
 console.log(`${s.a} × ${s.b}, ${ROUNDS} rounds; A ${dirA}, B ${dirB}`);
