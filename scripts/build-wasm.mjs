@@ -34,33 +34,40 @@ const THREADS_LINK = ['--shared-memory', '--import-memory', `--max-memory=${MAX_
 
 const fresh = (out, wasm) => existsSync(out) && existsSync(wasm) && statSync(out).mtimeMs >= statSync(wasm).mtimeMs;
 
-function bindgen(wasm, outDir, extra, optimise = false) {
+function bindgen(wasm, outDir, extra, optFeatures = []) {
   const glue = join(outDir, 'meshscope_bg.wasm');
   if (fresh(glue, wasm) && existsSync(join(outDir, 'meshscope.js'))) return 'up to date';
   rmSync(outDir, { recursive: true, force: true });
   run('wasm-bindgen', ['--target', 'web', ...extra, '--out-dir', outDir, '--out-name', 'meshscope', wasm]);
-  const opt = optimise ? wasmOpt(glue) : '';
+  const opt = wasmOpt(glue, optFeatures);
   return `${outDir.slice(root.length + 1)} (${(statSync(glue).size / 1024).toFixed(0)} KiB${opt})`;
 }
 
-/** binaryen's wasm-opt (npm `binaryen`) over the plain glue's module, in place: what
- * emscripten runs over meshoptimizer's. Floating point is left as it is (no fast-math), so
- * every output stays bit for bit. Measured (fast simplify, same Node process, alternating,
- * min of 151, load 3-14): fandisk 1-8% less CPU (median 4%), the larger meshes within noise
- * (README, Simplify, session 15). About a minute of one core. The module loses its function
- * names (a profile shows wasm-function[N]): MESHSCOPE_WASM_OPT=0 skips it. Written beside and
- * renamed, so a failed run leaves no half-written module that `fresh` would take as built.
- * Rust's wasm32 output uses these features. */
-const WASM_OPT_FEATURES = ['simd', 'bulk-memory', 'nontrapping-float-to-int', 'sign-ext', 'mutable-globals', 'multivalue', 'reference-types'].map((f) => `--enable-${f}`);
+/** binaryen's wasm-opt (npm `binaryen`) over a glue's module, in place: what emscripten runs
+ * over meshoptimizer's. Floating point is left as it is (no fast-math), so every output stays
+ * bit for bit. Measured in Node (same process, alternating, README session 15): fast simplify
+ * fandisk and bunny about 3% less CPU, the warm collision query 5-7% less.
+ * `-ocimfs 50`: binaryen by default inlines every function that has one caller, however large,
+ * and V8 compiles and tiers up per function, so the whole -O3 made the browser's first 1M load
+ * slower (plain pick → card 907 / 1,423 ms against 705 / 880, TurboFan's CPU 400-600 ms against
+ * 130-160): only small single-caller functions are inlined, and the first load is as without
+ * wasm-opt; the per-line parse calls and the 32k-triangle pieces stay calls of their own.
+ * Half a minute of one core per build. The module loses its function names (a profile shows
+ * wasm-function[N]): MESHSCOPE_WASM_OPT=0 skips it. Written beside and renamed, so a failed run
+ * leaves no half-written module that `fresh` would take as built. Rust's wasm32 output uses
+ * these features; the threaded build adds `threads`. */
+const WASM_OPT_FEATURES = ['simd', 'bulk-memory', 'nontrapping-float-to-int', 'sign-ext', 'mutable-globals', 'multivalue', 'reference-types'];
+const WASM_OPT_ARGS = ['-O3', '--one-caller-inline-max-function-size', '50'];
 
-function wasmOpt(module) {
+function wasmOpt(module, extraFeatures) {
   if (process.env.MESHSCOPE_WASM_OPT === '0') return '; wasm-opt skipped (MESHSCOPE_WASM_OPT=0)';
   const bin = join(root, 'node_modules', '.bin', 'wasm-opt');
   if (!existsSync(bin)) return '; wasm-opt skipped: not installed (node scripts/setup.mjs)';
   const out = `${module}.opt`;
-  run(bin, ['-O3', ...WASM_OPT_FEATURES, module, '-o', out]);
+  const features = [...WASM_OPT_FEATURES, ...extraFeatures].map((f) => `--enable-${f}`);
+  run(bin, [...WASM_OPT_ARGS, ...features, module, '-o', out]);
   renameSync(out, module);
-  return ', wasm-opt -O3';
+  return `, wasm-opt ${WASM_OPT_ARGS.join(' ')}`;
 }
 
 /** wasm-bindgen-rayon's worker helper imports the glue as `../../..` (the out dir): a
@@ -99,7 +106,7 @@ main(() => {
     step('cargo build (wasm32, release)', () => {
       run('cargo', ['build', '--manifest-path', 'crate/Cargo.toml', '--lib', '--release', '--target', TARGET]);
     });
-    if (withGlue) step('wasm-bindgen', () => bindgen(plainWasm, plainOut, ['--experimental-reset-state-function'], true));
+    if (withGlue) step('wasm-bindgen', () => bindgen(plainWasm, plainOut, ['--experimental-reset-state-function']));
   }
 
   const missing = nightlyReady();
@@ -121,7 +128,7 @@ main(() => {
   step('wasm-bindgen (threads)', () => {
     const stub = existsSync(join(threadsOut, 'built.js')) && !existsSync(join(threadsOut, 'snippets'));
     if (stub) rmSync(threadsOut, { recursive: true, force: true });
-    const note = bindgen(threadsWasm, threadsOut, []);
+    const note = bindgen(threadsWasm, threadsOut, [], ['threads']);
     if (!readdirSync(threadsOut).includes('snippets')) throw new Error('the threaded glue has no wasm-bindgen-rayon snippet');
     markThreaded();
     return note;
