@@ -5,12 +5,14 @@
 // the process's CPU time (`process.cpuUsage`, user + system), not wall time: the machine is
 // shared. Ours is timed up to its "measuring error" report, which cancels the call (the distance
 // measurement is not the simplifier's). Prints the minimum of each, B / A, and meshoptimizer / each
-// (above 1: ours is faster). No thresholds: numbers only.
+// (above 1: ours is faster), and whether the two builds' whole (uncancelled) outputs hash the
+// same (positions' bits and indices; `DIFF` when not). No thresholds: numbers only.
 
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { MeshoptSimplifier } from 'meshoptimizer';
 import { loadGlue } from '../cli/core.mjs';
+import { pairHash } from './ab.mjs';
 
 const dirs = [process.env.AB_A, process.env.AB_B];
 if (!dirs[0] || !dirs[1]) {
@@ -32,6 +34,15 @@ const cpuMs = (f) => {
   return (c.user + c.system) / 1000;
 };
 
+/** FNV-1a of a whole fast simplify's output: its positions' bits, then its indices. */
+function outputHash(ws, id, ratio) {
+  const r = ws.simplify(id, { method: 'qem', quality: 'fast', target: { ratio } });
+  const pos = ws.positions(r.id);
+  const hash = pairHash([...new Uint32Array(pos.buffer, pos.byteOffset, pos.length), ...ws.indices(r.id)]);
+  ws.delete(r.id);
+  return hash;
+}
+
 /** Fast simplify of entry `id` to `ratio`, cancelled at its error measurement (so it throws). */
 function fast(ws, id, ratio) {
   try {
@@ -42,7 +53,7 @@ function fast(ws, id, ratio) {
 }
 
 console.log(`fast simplify, A = ${dirs[0]}, B = ${dirs[1]}; min of ${RUNS} CPU ms each, load ${(await import('node:os')).loadavg().map((l) => l.toFixed(1)).join(' ')}`);
-console.log(['file'.padEnd(20), 'target', 'A ms'.padStart(7), 'B ms'.padStart(7), 'mo ms'.padStart(7), 'B/A'.padStart(6), 'mo/A'.padStart(6), 'mo/B'.padStart(6)].join(' '));
+console.log(['file'.padEnd(20), 'target', 'A ms'.padStart(7), 'B ms'.padStart(7), 'mo ms'.padStart(7), 'B/A'.padStart(6), 'mo/A'.padStart(6), 'mo/B'.padStart(6), 'output'].join(' '));
 for (const file of FILES) {
   const path = join(models, file);
   if (!existsSync(path)) {
@@ -67,8 +78,10 @@ for (const file of FILES) {
       if (i > 0) ms[2].push(t);
     }
     const [a, b, mo] = ms.map((m) => Math.min(...m));
+    const hashes = ws.map((w, k) => outputHash(w, ids[k], ratio));
+    const same = hashes[0] === hashes[1] ? `same ${hashes[0]}` : `DIFF ${hashes.join(' ')}`;
     console.log(
-      [file.padEnd(20), `${ratio * 100}%`.padStart(6), ...[a, b, mo].map((x) => x.toFixed(1).padStart(7)), ...[b / a, mo / a, mo / b].map((x) => x.toFixed(3).padStart(6))].join(' '),
+      [file.padEnd(20), `${ratio * 100}%`.padStart(6), ...[a, b, mo].map((x) => x.toFixed(1).padStart(7)), ...[b / a, mo / a, mo / b].map((x) => x.toFixed(3).padStart(6)), same].join(' '),
     );
   }
   ws.forEach((w) => w.free());
