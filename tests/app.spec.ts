@@ -90,6 +90,30 @@ test('open by picker and by drop: counts as PROVENANCE.md, pixels on the canvas'
   expect(difference(before, after)).toBeGreaterThan(0.05);
 });
 
+test('a picked file readies the core for its size before its bytes are sent', async ({ page }) => {
+  await open(page, '?scene=empty');
+  // Every worker call of the pick, in order, with what it answered.
+  await page.evaluate(() => {
+    const { core } = window.meshscope!.app;
+    const call = core.call.bind(core);
+    const seen: [string, unknown][] = [];
+    (window as unknown as { seen: typeof seen }).seen = seen;
+    core.call = ((method: string, args: unknown, options?: unknown) => {
+      const reply = call(method as never, args as never, options as never);
+      void reply.then((r: unknown) => seen.push([method, method === 'prepareLoad' ? r : null]));
+      return reply;
+    }) as typeof core.call;
+  });
+  const text = 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n';
+  await page.locator('#file-input').setInputFiles({ name: 'one.obj', mimeType: 'model/obj', buffer: Buffer.from(text) });
+  await expectTriangles(page, 'one.obj', 1);
+  const seen = await page.evaluate(() => (window as unknown as { seen: [string, unknown][] }).seen);
+  expect(seen.slice(0, 2)).toEqual([
+    ['prepareLoad', { ready: true }],
+    ['load', null],
+  ]);
+});
+
 test('several files at once, .mtl with its .obj; an open mesh says why it has no volume', async ({ page }) => {
   test.skip(...skipWithoutModels());
   await open(page, '?scene=empty');

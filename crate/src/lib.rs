@@ -22,6 +22,7 @@ pub mod measure;
 pub mod mesh;
 pub mod obj;
 pub mod par;
+pub mod prefault;
 pub mod progress;
 pub mod schema;
 pub mod section;

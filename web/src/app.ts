@@ -97,17 +97,23 @@ export class App {
       this.panel.showError(materials.map((m) => m.name).join(', '), 'a material library, buffer or image alone shows nothing: open it together with its model');
     }
     for (const [i, f] of models.entries()) {
-      await this.load(f.name, () => f.arrayBuffer(), i === 0 ? materials : []);
+      await this.load(f.name, () => f.arrayBuffer(), i === 0 ? materials : [], undefined, f.size);
     }
   }
 
   /** Loads one OBJ; a failure leaves an error card and every other model as it was; a
-   * cancelled load leaves nothing at all. Loading is not an undo step. */
-  async load(fileName: string, read: () => Promise<ArrayBuffer>, materials: NamedBytes[] = [], placement?: Placement): Promise<number | null> {
+   * cancelled load leaves nothing at all. Loading is not an undo step. `size`: the file's
+   * bytes when known before the read (a picked or dropped file). */
+  async load(fileName: string, read: () => Promise<ArrayBuffer>, materials: NamedBytes[] = [], placement?: Placement, size?: number): Promise<number | null> {
+    // While the page reads the file the worker is idle: it readies the memory the bytes will
+    // be copied into. A hint: the load itself reports whatever goes wrong.
+    if (size !== undefined) this.core.call('prepareLoad', { bytes: size }).catch(() => undefined);
+    // The read starts before the pending card is built, so the two overlap.
+    const reading = read();
     const abort = new AbortController();
     const card = this.panel.addPending(fileName, this.core.canCancel ? () => abort.abort() : null);
     try {
-      const bytes = await read();
+      const bytes = await reading;
       this.store.stageLibraries(materials);
       const id = await this.editor.load(fileName, bytes, materials, { onProgress: (s, f) => card.progress(s, f), signal: abort.signal }, placement);
       card.element.remove();

@@ -78,6 +78,13 @@ impl Workspace {
         Ok(out.into())
     }
 
+    /// Readies WASM memory for a file of `bytes` bytes about to be loaded (sent while the page
+    /// reads it); `false` when nothing was done (a size the load would refuse, or not a size).
+    #[wasm_bindgen(js_name = prepareLoad)]
+    pub fn prepare_load(&self, bytes: f64) -> bool {
+        bytes >= 0.0 && bytes <= usize::MAX as f64 && crate::prefault::prefault(bytes as usize)
+    }
+
     /// A new entry over the same (immutable) mesh: beside its source, in its colour, unless
     /// `options` say otherwise.
     pub fn copy(&mut self, id: u32, options: Option<Arg<CopyOptions>>) -> JsResult<ModelInfo> {

@@ -83,6 +83,9 @@ const sceneHandlers: Handlers<keyof SceneMethods> = {
     const buffers = buffersOf(ws, info.id, draw);
     return [{ info, buffers }, transferOf(buffers)];
   },
+  prepareLoad({ bytes }) {
+    return [{ ready: ws.prepareLoad(bytes) }, []];
+  },
   copy({ id, placement, color }) {
     return [{ info: ws.copy(id, { placement: placement ?? null, color: color ?? null }) }, []];
   },

@@ -14,6 +14,10 @@ export interface SceneMethods {
     args: { name: string; bytes: ArrayBuffer; materials: NamedBytes[]; placement?: Placement; color?: number };
     result: { info: ModelInfo; buffers: MeshBuffers };
   };
+  /** Readies the core's memory for a file of `bytes` bytes that is still being read (sent
+   * before the read, so the first copy into WASM memory meets mapped pages); `ready: false`
+   * when nothing was done (a size the load would refuse). */
+  prepareLoad: { args: { bytes: number }; result: { ready: boolean } };
   /** A second entry over the same mesh (nothing mutable is shared): named by the core, beside
    * its source and in its colour unless given. */
   copy: { args: { id: number; placement?: Placement; color?: number }; result: { info: ModelInfo } };
