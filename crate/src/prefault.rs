@@ -21,8 +21,11 @@ pub fn prefault(bytes: usize) -> bool {
     if block.try_reserve_exact(bytes).is_err() {
         return false;
     }
-    // Every byte, not one per page: a fill is a memset, and the pages are the cost, not it.
-    block.resize(bytes, 0);
+    // One byte per (4 KiB) page: the kernel maps and zeroes the page, a fill would only add
+    // memory traffic beside the page's read of the same file.
+    for b in block.spare_capacity_mut().iter_mut().step_by(4096) {
+        b.write(0);
+    }
     // The block is freed below: without this the fill is a dead store and may be dropped.
     std::hint::black_box(&mut block);
     true
