@@ -134,3 +134,27 @@ test('the URL hash alone (another browser, nothing saved) restores visibility, c
   expect(await fresh.evaluate(() => window.meshscope!.tabs.current())).toBe('bounds');
   await other.close();
 });
+
+// The core's first reply carries its recipe, empty before the replay. When the saved record
+// was read first (here the WASM arrives late, as on a slow network or a loaded machine), that
+// empty recipe once counted as "every saved model removed": the store forgot the files and
+// deleted their bytes, and the reload came back empty. Twice, since the second boot is the
+// one that found the bytes gone.
+test('a reload whose core starts after the saved record is read still restores everything, twice', async ({ page }) => {
+  await open(page, '?scene=empty');
+  await page.locator('#file-input').setInputFiles({ name: 'slow.obj', mimeType: 'model/obj', buffer: Buffer.from(torusObj(16, 8)) });
+  await expect(cards(page)).toHaveCount(1);
+  const before = await scene(page);
+  await page.context().route('**/*.wasm', async (route) => {
+    await new Promise((r) => setTimeout(r, 1500));
+    await route.continue();
+  });
+  for (let round = 0; round < 2; round++) {
+    await page.evaluate(() => window.meshscope!.store.idle());
+    await page.goto('/');
+    await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 30_000 });
+    expect(await scene(page)).toEqual(before);
+    await expect(page.locator('#saved-note')).toContainText('Restored the scene saved in this browser (1 model)');
+    await expect(page.locator('#messages')).not.toContainText('could not be rebuilt');
+  }
+});

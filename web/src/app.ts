@@ -151,10 +151,13 @@ export class App {
 
   /** Rebuilds the scene saved in this browser (on boot, before anything else is loaded). */
   async restore(saved: SavedScene): Promise<void> {
+    this.store.adopt(saved);
     try {
       const lost = await this.editor.replay(saved.recipe, await this.store.bytes(saved.recipe));
+      this.store.restored(true);
       if (lost.length > 0) this.panel.showError('saved scene', `${lost.length} saved model(s) could not be rebuilt (their files are missing from this browser's storage)`);
     } catch (err) {
+      this.store.restored(false);
       this.fail('saved scene', err);
     }
     this.viewer.frameAll();

@@ -83,6 +83,10 @@ export class SceneStore {
   private paused = false;
   /** This page has had a model (or restored a saved scene): from then on every change is saved. */
   private held = false;
+  /** Between `adopt` and `restored`, the core's recipes predate the replay: the core's first
+   * reply of a boot carries its empty scene, and taken as the user's, it would drop every saved
+   * file (and delete its bytes). The latest such recipe waits here for `restored`. */
+  private restoring: { recipe: SceneRecipe | null } | null = null;
 
   /** Keeps the material libraries sent with a file before they go to the worker (which
    * registers them even when the load then fails). */
@@ -113,6 +117,10 @@ export class SceneStore {
 
   /** The core's latest recipe: what the record saves, and what says which bytes are still needed. */
   recipeChanged(recipe: SceneRecipe): void {
+    if (this.restoring) {
+      this.restoring.recipe = recipe;
+      return;
+    }
     this.recipe = recipe;
     // A library registered by a call that trapped is not in the recipe (the core dropped it).
     this.libraries.length = Math.min(this.libraries.length, recipe.libraries.length);
@@ -131,8 +139,8 @@ export class SceneStore {
     this.schedule();
   }
 
-  /** The saved scene, if there is one (and its bytes' keys are taken over, so later saves
-   * name them too), after deleting the bytes it does not name. */
+  /** The saved scene, if there is one, after deleting the bytes it does not name. Nothing of
+   * it is taken over until `adopt`: a boot that opens a shared link instead saves its own. */
   async read(): Promise<SavedScene | null> {
     const db = await this.db;
     if (!db) return null;
@@ -141,17 +149,30 @@ export class SceneStore {
       const keep = new Set(saved ? [...Object.values(saved.files), ...saved.libraries.map((l) => l.key)] : []);
       const all = (await request(db.transaction(BYTES).objectStore(BYTES).getAllKeys())) as string[];
       this.remove(all.filter((k) => !keep.has(k)));
-      if (!saved || saved.version !== 1) return null;
-      this.files = new Map(Object.entries(saved.files).map(([id, key]) => [Number(id), key]));
-      this.libraries = saved.libraries.slice();
-      this.recipe = saved.recipe;
-      this.hash = saved.hash;
-      this.builtIn = saved.builtIn;
-      this.held = true;
-      return saved;
+      return saved && saved.version === 1 ? saved : null;
     } catch {
       return null;
     }
+  }
+
+  /** The boot restores `saved`: its bytes' keys are taken over (later saves name them too),
+   * and the core's recipes wait until `restored`. */
+  adopt(saved: SavedScene): void {
+    this.files = new Map(Object.entries(saved.files).map(([id, key]) => [Number(id), key]));
+    this.libraries = saved.libraries.slice();
+    this.recipe = saved.recipe;
+    this.hash = saved.hash;
+    this.builtIn = saved.builtIn;
+    this.held = true;
+    this.restoring = { recipe: null };
+  }
+
+  /** The replay is done (`ok`) or failed: from here the core's recipe is the scene again. After a
+   * failed replay the saved record stays as it was until the user changes something. */
+  restored(ok: boolean): void {
+    const latest = this.restoring?.recipe;
+    this.restoring = null;
+    if (ok && latest) this.recipeChanged(latest);
   }
 
   /** What a replay of `recipe` reads: the bytes of its loaded entries and libraries (a file
