@@ -1,17 +1,13 @@
 // What the two-build A/B benches (build-ab, query-ab) share: their command line (two glue
-// directories, rounds, scene), the two shared scenes with B's placement, this thread's CPU
-// clock, and the summary of a sample.
+// directories, rounds, one of scenes.mjs), this thread's CPU clock, and the summary of a sample.
 
 import { readFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { SCENES } from './scenes.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
-const SCENES = [
-  { a: 'armadillo.obj', b: 'car.obj', scale: 0.02, move: [0, -0.3, 0] },
-  { a: 'armadillo-100k.obj', b: 'stanford-bunny.obj', scale: 400, move: [0, 20, 0] },
-];
 
 /** `node bench/NAME DIR_A DIR_B [ROUNDS] [SCENE] …`: both glue directories, the rounds and the
  * scene with its files' bytes; prints the usage and exits when a directory or the scene is missing. */

@@ -30,6 +30,7 @@ import { fileURLToPath } from 'node:url';
 import * as THREE from 'three';
 import { MeshBVH } from 'three-mesh-bvh';
 import { meshlibPython } from '../scripts/bench-peers.mjs';
+import { SCENES } from './scenes.mjs';
 import { initSync, setPanicLogging, Workspace } from '../web/src/wasm/meshscope.js';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
@@ -40,15 +41,6 @@ const FIRST_RUNS = Number(process.env.FIRST_RUNS ?? 5);
 const wasm = initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
 setPanicLogging(false);
 const memoryBytes = () => wasm.memory.buffer.byteLength;
-
-/** B scaled about its origin, then moved (the issue's scenes); MeshLib quoted from issue 14
- * (native, TBB, this machine kind, another day; printed only when it cannot be timed here):
- * both trees, first query, warm query, ms.
- * @type {{ a: string, b: string, scale: number, move: [number, number, number], want: number, meshlib: { build: number, first: number, warm: number } }[]} */
-const SCENES = [
-  { a: 'armadillo.obj', b: 'car.obj', scale: 0.02, move: [0, -0.3, 0], want: 1220, meshlib: { build: 8.8, first: 2.2, warm: 1.7 } },
-  { a: 'armadillo-100k.obj', b: 'stanford-bunny.obj', scale: 400, move: [0, 20, 0], want: 2548, meshlib: { build: 42, first: 6.7, warm: 5.2 } },
-];
 
 function stats(times) {
   const s = [...times].sort((x, y) => x - y);

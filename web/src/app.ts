@@ -108,8 +108,10 @@ export class App {
     // While the page reads the file the worker is idle: it readies the memory the bytes will
     // be copied into. A hint: the load itself reports whatever goes wrong.
     if (size !== undefined) this.core.call('prepareLoad', { bytes: size }).catch(() => undefined);
-    // The read starts before the pending card is built, so the two overlap.
+    // The read starts before the pending card is built, so the two overlap (its failure is
+    // awaited below; until then it must not count as unhandled).
     const reading = read();
+    reading.catch(() => undefined);
     const abort = new AbortController();
     const card = this.panel.addPending(fileName, this.core.canCancel ? () => abort.abort() : null);
     try {
