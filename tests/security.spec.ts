@@ -1,10 +1,11 @@
 // What a file from the internet cannot do to the page. The built app (vite preview, as the
 // suite serves it) carries a Content-Security-Policy in its index.html and as a header (the one
-// public/_headers gives a static host); using every tool raises no violation, while an inline
+// public/_headers gives a static host); using every tool raises no violation, in the page or
+// in its workers (whose violations only their own global hears), while an inline
 // script is refused (so the listener and the policy are both live). Names and comments from a
 // file are text, never HTML.
 
-import { type Page } from '@playwright/test';
+import { type Page, type Worker } from '@playwright/test';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { card, cards, expect, openApp as open, test } from './fixtures';
@@ -25,6 +26,23 @@ async function watchViolations(page: Page): Promise<string[]> {
     if (/Content Security Policy/i.test(m.text())) seen.push(m.text());
   });
   return seen;
+}
+
+/** Records the CSP violations of the page's workers: a worker's violation is an event on the
+ * worker's own global, which neither the document's listener nor the page's console sees. Each
+ * worker gets its listener as soon as it starts; the record is read from each live one. */
+function watchWorkerViolations(page: Page): { workers: Worker[]; seen: () => Promise<string[]> } {
+  const workers: Worker[] = [];
+  page.on('worker', (w) => {
+    workers.push(w);
+    w.evaluate(() => {
+      const g = self as unknown as { __csp: string[] };
+      g.__csp = [];
+      self.addEventListener('securitypolicyviolation', (e) => g.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
+    }).catch(() => null);
+  });
+  const seen = async () => (await Promise.all(workers.map((w) => w.evaluate(() => (self as unknown as { __csp?: string[] }).__csp ?? []).catch(() => [])))).flat();
+  return { workers, seen };
 }
 
 const directives = (policy: string) => new Map(policy.split(';').map((d) => d.trim().split(/\s+/)).filter((d) => d[0]).map((d) => [d[0]!, d.slice(1).join(' ')]));
@@ -50,8 +68,9 @@ test('the built index.html and the served headers carry the policy, the same as 
   expect(res!.headers()['content-security-policy']).toBe(header);
 });
 
-test('every tool on the built app raises no CSP violation; an inline script is refused', async ({ page }) => {
+test('every tool on the built app raises no CSP violation, in the page or its workers; an inline script is refused', async ({ page }) => {
   const seen = await watchViolations(page);
+  const inWorkers = watchWorkerViolations(page);
   await open(page);
   await expect(cards(page)).toHaveCount(2);
   // Every tool tab, whatever main.ts lists.
@@ -69,6 +88,8 @@ test('every tool on the built app raises no CSP violation; an inline script is r
   await page.keyboard.press('Shift+?');
   await page.keyboard.press('Escape');
   expect(seen, 'violations while using the app').toEqual([]);
+  expect(inWorkers.workers.length, 'the core\'s worker is watched').toBeGreaterThan(0);
+  expect(await inWorkers.seen(), 'violations in the workers while using the app').toEqual([]);
 
   // The policy is live: an injected inline script does not run and is reported.
   const ran = await page.evaluate(() => {
@@ -84,6 +105,10 @@ test('every tool on the built app raises no CSP violation; an inline script is r
   const fetched = await page.evaluate(() => fetch('http://127.0.0.2:9/csp-probe', { mode: 'no-cors' }).then(() => 'sent', () => 'refused'));
   expect(fetched).toBe('refused');
   await expect.poll(() => seen.join('\n')).toMatch(/connect-src/);
+  // The same holds in the core's worker, and its listener is live too.
+  const fromWorker = await inWorkers.workers[0]!.evaluate(() => fetch('http://127.0.0.2:9/csp-worker-probe', { mode: 'no-cors' }).then(() => 'sent', () => 'refused'));
+  expect(fromWorker).toBe('refused');
+  await expect.poll(() => inWorkers.seen().then((v) => v.join('\n'))).toMatch(/connect-src http:\/\/127\.0\.0\.2:9/);
 });
 
 test('file, part, group and material names and OBJ comments show as text, never as HTML', async ({ page }) => {
