@@ -3,7 +3,7 @@
 
 import { expect, test } from '@playwright/test';
 import { CoreClient, CoreError, type WorkerPort } from '../web/src/worker/client';
-import type { Call, Init, Reply } from '../web/src/worker/protocol';
+import type { Call, Defaults, Init, Reply } from '../web/src/worker/protocol';
 
 class FakeWorker implements WorkerPort {
   onmessage: ((event: MessageEvent<Reply>) => void) | null = null;
@@ -75,4 +75,42 @@ test('a failed call rejects with the code and line the worker sent', async () =>
   worker.answer({ type: 'error', seq: worker.calls[1]!.seq, code: 'crashed', message: 'restarted', lost: [4] });
   const c = (await crash.catch((x: CoreError) => x)) as CoreError;
   expect([c.code, c.lost]).toEqual(['crashed', [4]]);
+});
+
+/** Replaces the timers the client arms with ones the test fires by hand, so what is checked is
+ * which wait is armed and for how long, never how long the machine took. */
+function handTimers() {
+  const live = new Map<number, { fire: () => void; ms: number }>();
+  let next = 1;
+  const saved = { set: globalThis.setTimeout, clear: globalThis.clearTimeout };
+  globalThis.setTimeout = ((fire: () => void, ms: number) => {
+    live.set(next, { fire, ms });
+    return next++;
+  }) as unknown as typeof setTimeout;
+  globalThis.clearTimeout = ((id: number) => void live.delete(id)) as unknown as typeof clearTimeout;
+  return { live, restore: () => Object.assign(globalThis, { setTimeout: saved.set, clearTimeout: saved.clear }) };
+}
+
+test('a call fails after the core\'s callTimeoutMs of silence, not of running: each progress starts the wait again', async () => {
+  const timers = handTimers();
+  try {
+    const { worker, core } = client();
+    // The core's defaults set the wait of every later call.
+    const read = core.defaults();
+    worker.answer({ type: 'result', seq: worker.calls[0]!.seq, result: { callTimeoutMs: 5_000 } as Defaults });
+    expect((await read).callTimeoutMs).toBe(5_000);
+    const busy = core.call('debugBusy', { ms: 60_000 }).catch((e: CoreError) => e);
+    const seq = worker.calls[1]!.seq;
+    expect([...timers.live.values()].map((t) => t.ms)).toEqual([5_000]);
+    const [first] = [...timers.live.keys()];
+    for (let i = 0; i < 3; i++) worker.answer({ type: 'progress', seq, stage: 'busy', fraction: i / 3 } as Reply);
+    // The wait armed before the progress is gone; one wait of the full length is armed after it.
+    expect(timers.live.has(first!)).toBe(false);
+    expect([...timers.live.values()].map((t) => t.ms)).toEqual([5_000]);
+    [...timers.live.values()][0]!.fire();
+    const e = (await busy) as CoreError;
+    expect([e.code, e.message]).toEqual(['timeout', 'the core did not answer for 5 s']);
+  } finally {
+    timers.restore();
+  }
 });

@@ -60,6 +60,14 @@ fn round_trip<T: Serialize + DeserializeOwned + PartialEq + std::fmt::Debug>(val
     assert_eq!(&back, value, "{} round trip", short_name::<T>());
 }
 
+/// A worker call fails after two minutes without a reply or a progress: the page reads the wait
+/// from `defaults` under this key (tests/client.spec.ts, foundations.spec.ts).
+#[test]
+fn calls_wait_120_s_of_silence() {
+    let encoded = serde_json::to_value(&DEFAULTS).unwrap();
+    assert_eq!(encoded["callTimeoutMs"], Value::from(120_000.0));
+}
+
 #[test]
 fn options_from_an_empty_object_are_the_defaults() {
     assert_eq!(from_empty::<SimplifyOptions>(), DEFAULTS.simplify);
@@ -100,7 +108,7 @@ fn the_defaults_encode_as_declared_and_come_back_whole() {
     encodes_as_declared(&DEFAULTS.limits);
     assert_eq!(DEFAULTS.limits, LIMITS);
     assert_eq!(DEFAULTS.limits.max_levels, 12);
-    let json = serde_json::to_value(DEFAULTS).unwrap();
+    let json = serde_json::to_value(&DEFAULTS).unwrap();
     assert_eq!(json["collide"]["classicLevels"], 8, "camelCase keys, as TypeScript reads them");
     assert_eq!(json["simplify"]["target"]["ratio"], 0.1);
 }
