@@ -149,3 +149,29 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   expect(snaps.at(-1)!.closures - snaps[0]!.closures, 'closures kept over the cycles').toBeLessThan(CYCLES - 1);
   expect(await page.evaluate(() => window.meshscope!.app.scene.models.length)).toBe(1);
 });
+
+test('the footer\'s memory line shows the core\'s WASM memory and caches; a purged model\'s trees leave it', async ({ page }) => {
+  await open(page, '?scene=empty');
+  const line = page.locator('#memory');
+  const memory = () => page.evaluate(() => window.meshscope!.app.core.call('memory', {}));
+  const id = await page.evaluate(async (text) => {
+    const { app } = window.meshscope!;
+    const id = (await app.load('trees.obj', async () => new TextEncoder().encode(text).buffer))!;
+    await app.core.call('bounds', { id, options: { ...(await app.core.defaults()).bounds, levels: 6 }, all: false });
+    return id;
+  }, torusObj(48, 24));
+  const held = await memory();
+  expect(held.cache.bytes, 'the bounds built trees').toBeGreaterThan(0);
+  const mb = (b: number) => `${(b / 2 ** 20).toFixed(b < 10 * 2 ** 20 ? 1 : 0)} MB`;
+  await expect(line).toHaveAttribute('data-cache-bytes', String(held.cache.bytes));
+  await expect(line).toHaveAttribute('data-wasm-bytes', String(held.wasmBytes));
+  await expect(line).toContainText(`memory: WASM ${mb(held.wasmBytes)} · caches ${mb(held.cache.bytes)} / ${mb(held.cache.budget)}`);
+  await page.evaluate(async (i) => {
+    const { app } = window.meshscope!;
+    await app.editor.delete(i);
+    await app.editor.purge(i);
+  }, id);
+  expect((await memory()).cache.bytes, 'purged: its trees are gone').toBe(0);
+  await expect(line).toHaveAttribute('data-cache-bytes', '0');
+  await expect(line).toContainText(`caches ${mb(0)} / `);
+});
