@@ -31,11 +31,6 @@ fuzz_target!(|data: &[u8]| {
     let qem = Options { method: Method::Qem, target, lock_border, passes: None, max_normal_change_deg, ..Options::default() };
     let r = simplify(m, &qem, &mut Progress::none()).unwrap_or_else(|e| panic!("qem {qem:?}: {e}"));
     check_simplified(m, &r, true);
-    // Known bug, skipped so the search goes past it: classic midpoints overflow f32 near its
-    // limit (tests/it/repro/simplify_huge_coordinates.rs).
-    if meshscope_fuzz::magnitude(m.positions()) > f32::MAX as f64 / 4.0 {
-        return;
-    }
     // Classic: a ratio (passes until it is reached) or a number of passes.
     let passes = if b & 32 != 0 { Some(1 + (b >> 6) as u32) } else { None };
     let target = Target { ratio: Some(ratio), triangles: None, max_error: None, ..Target::default() };
