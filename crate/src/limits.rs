@@ -224,6 +224,19 @@ mod tests {
         assert_eq!(triangles_at_least(Format::StlBinary, &stl), 0);
     }
 
+    /// The byte limit is the largest file taken: one byte more answers `limit` and says both
+    /// counts; at the limit the check passes (blanks only: no triangle to count).
+    #[test]
+    fn a_file_at_the_byte_limit_passes_and_one_byte_more_is_refused() {
+        let mut bytes = vec![b' '; LIMITS.max_file_bytes];
+        assert_eq!(check_before_parse("big.obj", &bytes), Ok(()));
+        bytes.push(b' ');
+        let e = check_before_parse("big.obj", &bytes).unwrap_err();
+        assert_eq!(e.code(), ErrorCode::Limit, "{e}");
+        let counts = format!("{} bytes; the limit is {} bytes", LIMITS.max_file_bytes + 1, LIMITS.max_file_bytes);
+        assert!(e.to_string().contains(&counts), "{e}");
+    }
+
     /// Faces past the limit that point at no vertex: a parse would fail at line 1 with
     /// `bad-input`, so `limit` proves the check ran first.
     #[test]
