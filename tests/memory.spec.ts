@@ -104,7 +104,16 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   const started = Date.now();
   const first = await cycle(1);
   const wasm1 = first[0]!.wasm;
+  // A snapshot can catch closures that work still in flight holds for a moment (about 50 at
+  // once, seen on a loaded machine: 7,723 → 7,782 → 7,728 → 7,828 in one CI run, and on the
+  // code before it too); a closure kept per cycle is in every snapshot. So the closures counted
+  // at each end are the fewer of two snapshots a second apart.
+  const settledClosures = async (seen: number) => {
+    await page.waitForTimeout(1000);
+    return Math.min(seen, (await heap()).closures);
+  };
   const snaps = [await heap()];
+  const closures1 = await settledClosures(snaps[0]!.closures);
   const totals = [await total()];
   const rest: Awaited<ReturnType<typeof cycle>> = [];
   for (let done = 1; done < CYCLES; done += 33) {
@@ -113,13 +122,14 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
     totals.push(await total());
   }
   const wasmN = rest.at(-1)!.wasm;
+  const closuresN = await settledClosures(snaps.at(-1)!.closures);
   const [heap1, heapN] = [snaps[0]!.bytes, snaps.at(-1)!.bytes];
   const [total1, totalN] = [totals[0]!, totals.at(-1)!];
   const [rest1, restN] = [total1 - snaps[0]!.code, totalN - snaps.at(-1)!.code];
   const pct = (a: number, b: number) => `${((b / a - 1) * 100).toFixed(1)}%`;
   console.log(
     `JS objects after cycles 1, 34, 67, 100: ${snaps.map((x) => x.bytes).join(', ')} bytes; compiled code ${snaps.map((x) => x.code).join(', ')}; ` +
-      `closures ${snaps.map((x) => x.closures).join(', ')}; scripts ${snaps.map((x) => x.scripts).join(', ')}; ` +
+      `closures ${snaps.map((x) => x.closures).join(', ')} (settled ${closures1} → ${closuresN}); scripts ${snaps.map((x) => x.scripts).join(', ')}; ` +
       `V8 heap in all ${totals.join(', ')} (${pct(total1, totalN)}); less its code ${rest1} → ${restN} (${pct(rest1, restN)})`,
   );
   const seconds = (Date.now() - started) / 1000;
@@ -146,7 +156,7 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   // and fewer closures kept than one a cycle.
   expect(snaps.at(-1)!.scripts, 'scripts').toBe(snaps[0]!.scripts);
   expect(snaps[0]!.scripts, 'scripts found at all').toBeGreaterThan(0);
-  expect(snaps.at(-1)!.closures - snaps[0]!.closures, 'closures kept over the cycles').toBeLessThan(CYCLES - 1);
+  expect(closuresN - closures1, 'closures kept over the cycles').toBeLessThan(CYCLES - 1);
   expect(await page.evaluate(() => window.meshscope!.app.scene.models.length)).toBe(1);
 });
 

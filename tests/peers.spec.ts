@@ -10,15 +10,11 @@ import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import * as THREE from 'three';
 import { MeshBVH } from 'three-mesh-bvh';
+import { SCENES } from '../bench/scenes.mjs';
 import { modelPath, repoRoot, skipWithoutModels } from './shared';
 
 type Glue = typeof import('../web/src/wasm/meshscope.js');
 
-/** The bench's scenes (bench/collide.bench.mjs): B scaled about its origin, then moved. */
-const SCENES = [
-  { a: 'armadillo.obj', b: 'car.obj', scale: 0.02, move: [0, -0.3, 0] as [number, number, number], pairs: 1220 },
-  { a: 'armadillo-100k.obj', b: 'stanford-bunny.obj', scale: 400, move: [0, 20, 0] as [number, number, number], pairs: 2548 },
-];
 
 async function core(): Promise<Glue> {
   const dir = join(repoRoot, 'web', 'src', 'wasm');
@@ -65,7 +61,7 @@ for (const s of SCENES) {
     ws.update(b, { placement: { position: s.move, rotation: [0, 0, 0], scale: s.scale } });
     const hit = ws.collide(a, b, { kind: 'bvtt' }, () => true);
     const ours = new Set(Array.from({ length: hit.pairs.length / 2 }, (_, k) => `${hit.pairs[2 * k]},${hit.pairs[2 * k + 1]}`));
-    expect(ours.size).toBe(s.pairs);
+    expect(ours.size).toBe(s.want);
     const bToA = new THREE.Matrix4().compose(new THREE.Vector3(...s.move), new THREE.Quaternion(), new THREE.Vector3(s.scale, s.scale, s.scale));
     const peer = peerPairs(ws.positions(a), ws.indices(a), ws.positions(b), ws.indices(b), bToA);
     expect([...ours].filter((p) => !peer.has(p)), 'ours, not three-mesh-bvh\'s').toEqual([]);
