@@ -146,13 +146,16 @@ impl Work {
         died
     }
 
-    /// Every guard (see the module comment), in one walk of each end's live ring: `t`'s marks
-    /// its neighbours with `s`, finds the edge's triangles and, if `t` moves, gathers the
-    /// others for the flip check; `f`'s counts the neighbours both have and gathers the
-    /// triangles that move. Any refusal is a refusal, so the guards may refuse in any order:
-    /// a walk's refusal ends it, and the flip check (`flips.rs`, four triangles at a time)
-    /// runs once the rest has passed (the rings were gathered into lists and walked again per
-    /// guard: a tenth of the collapses' instructions on armadillo-100k).
+    /// Every guard (see the module comment), in one walk of each end's live ring: `f`'s marks
+    /// its neighbours with `s`, finds the edge's triangles and judges the others, which move,
+    /// four at a time as they are gathered (`flips.rs`); `t`'s, which runs only if they all
+    /// pass, counts the neighbours both have and, if `t` moves, judges its own. Any refusal is
+    /// a refusal, so the guards may refuse in any order: a walk's refusal ends it. The flip
+    /// check refuses nearly every refused try (fandisk 10%: all 2,415 of 2,415, 387 of them
+    /// with the link condition too; the bunny 581 of 584), and `f`'s triangles are the ones
+    /// that move (fandisk's kept end seldom does): judged first, a refusal skips `t`'s walk.
+    /// (Judged once after `f`'s walk instead, `allowed` took 4–7% more instructions on fandisk,
+    /// the bunny and armadillo; with the last block's check inlined, 2–3% more.)
     // Out of line: inlined into `perform`'s loop, its walks left TurboFan too few registers and
     // the loop's state was reloaded from the stack among the hot loads (+0.5% instructions
     // natively for the call; in WASM a gain of a few % on the bunny, noise elsewhere).
@@ -163,46 +166,9 @@ impl Work {
         let mark = &mut self.mark;
         let flips = &mut self.flips;
         flips.clear();
-        let (mut shared, mut live_t) = (0, 0);
+        let (mut shared, mut live_f) = (0, 0);
         let mut opp = [u32::MAX; 2];
         let mut nopp = 0;
-        let ot = pos[t as usize];
-        for &[a, b] in self.adj.ring(t) {
-            let (a, b) = (remap[a as usize], remap[b as usize]);
-            if a == b || a == t || b == t {
-                continue;
-            }
-            live_t += 1;
-            mark[a as usize] = s;
-            mark[b as usize] = s;
-            if a == f || b == f {
-                shared += 1;
-                let o = a ^ b ^ f;
-                if !opp[..nopp.min(2)].contains(&o) {
-                    if nopp < 2 {
-                        opp[nopp] = o;
-                    }
-                    nopp += 1;
-                }
-            } else if moves {
-                flips.push(ot, pos[a as usize], pos[b as usize]);
-            }
-        }
-        if shared == 0 {
-            return None;
-        }
-        // The link condition: the ends' common neighbours are exactly the edge's opposite
-        // vertices (`f` is not its own neighbour, so `t`'s mark on it is never counted).
-        // [f, o1, o2] and [t, o1, o2] would become the same triangle: looked for in `f`'s ring
-        // on this walk, in `t`'s after it only when found (rare).
-        // Without two opposite vertices there is no such pair: none matches (no id is
-        // u32::MAX), and the test is two compares without a branch on `nopp`.
-        if nopp != 2 {
-            opp = [u32::MAX; 2];
-        }
-        let [o0, o1] = opp;
-        let pair = |a: u32, b: u32| (a ^ o0 | b ^ o1) == 0 || (a ^ o1 | b ^ o0) == 0;
-        let (mut common, mut live_f, mut in_f) = (0, 0, false);
         let of = pos[f as usize];
         for &[a, b] in self.adj.ring(f) {
             let (a, b) = (remap[a as usize], remap[b as usize]);
@@ -210,21 +176,60 @@ impl Work {
                 continue;
             }
             live_f += 1;
+            mark[a as usize] = s;
+            mark[b as usize] = s;
+            if a == t || b == t {
+                shared += 1;
+                let o = a ^ b ^ t;
+                if !opp[..nopp.min(2)].contains(&o) {
+                    if nopp < 2 {
+                        opp[nopp] = o;
+                    }
+                    nopp += 1;
+                }
+            } else if !flips.push_ok(of, pos[a as usize], pos[b as usize], p, cos) {
+                return None;
+            }
+        }
+        if shared == 0 || (!moves && !flips.rest_ok(p, cos)) {
+            return None;
+        }
+        // The link condition: the ends' common neighbours are exactly the edge's opposite
+        // vertices (`t` is not its own neighbour, so `f`'s mark on it is never counted).
+        // [f, o1, o2] and [t, o1, o2] would become the same triangle: looked for in `t`'s ring
+        // on this walk, in `f`'s after it only when found (rare).
+        // Without two opposite vertices there is no such pair: none matches (no id is
+        // u32::MAX), and the test is two compares without a branch on `nopp`.
+        if nopp != 2 {
+            opp = [u32::MAX; 2];
+        }
+        let [o0, o1] = opp;
+        let pair = |a: u32, b: u32| (a ^ o0 | b ^ o1) == 0 || (a ^ o1 | b ^ o0) == 0;
+        let (mut common, mut live_t, mut in_t) = (0, 0, false);
+        let ot = pos[t as usize];
+        for &[a, b] in self.adj.ring(t) {
+            let (a, b) = (remap[a as usize], remap[b as usize]);
+            if a == b || a == t || b == t {
+                continue;
+            }
+            live_t += 1;
             for v in [a, b] {
                 if mark[v as usize] == s {
                     mark[v as usize] = s + 1;
                     common += 1;
                 }
             }
-            if a != t && b != t {
-                flips.push(of, pos[a as usize], pos[b as usize]);
-                in_f |= pair(a, b);
+            if a != f && b != f {
+                in_t |= pair(a, b);
+                if moves && !flips.push_ok(ot, pos[a as usize], pos[b as usize], p, cos) {
+                    return None;
+                }
             }
         }
-        if common != nopp || live_f + live_t == 2 * shared || !flips.all_ok(p, cos) {
+        if common != nopp || live_f + live_t == 2 * shared || (moves && !flips.rest_ok(p, cos)) {
             return None;
         }
-        if in_f && self.live_ring(t).any(|[a, b]| pair(a, b)) {
+        if in_t && self.live_ring(f).any(|[a, b]| pair(a, b)) {
             return None;
         }
         Some(shared)

@@ -1,6 +1,7 @@
 //! The collapse's flip check (meshoptimizer's, with the best engine's normal limit), four
 //! triangles at a time: the guards' ring walks gather the triangles that move, lane by lane,
-//! and one check of `Vec4`s (SSE2 natively, simd128 in WASM) judges four. One at a time it
+//! and one check of `Vec4`s (SSE2 natively, simd128 in WASM) judges four as soon as they are
+//! gathered. One at a time it
 //! was about 80 instructions a triangle, 312k triangles on armadillo-100k 10%: a third of the
 //! collapses' instructions. Each lane does the scalar check's operations in its order (no
 //! fused multiply-add), so the verdicts are the scalar check's, bit for bit.
@@ -33,17 +34,22 @@ impl Flips {
         self.n += 1;
     }
 
-    /// May every triangle have its `o` moved to `p`, `cos_limit` the cos of the largest turn
-    /// a normal may take? (See [`lanes_ok`].)
-    pub(super) fn all_ok(&self, p: Vec3, cos_limit: f32) -> bool {
-        let full = self.n / 4;
-        if !self.blocks[..full].iter().all(|s| lanes_ok(s, p, cos_limit) == 0xf) {
-            return false;
-        }
+    /// [`Flips::push`], then judges the block it filled, if it filled one: `false` if a
+    /// triangle of it may not have its `o` moved to `p` (see [`lanes_ok`]). A walk that stops
+    /// at the first `false` skips the rest of its ring.
+    #[inline(always)]
+    pub(super) fn push_ok(&mut self, o: Vec3, a: Vec3, b: Vec3, p: Vec3, cos_limit: f32) -> bool {
+        self.push(o, a, b);
+        !self.n.is_multiple_of(4) || lanes_ok(&self.blocks[self.n / 4 - 1], p, cos_limit) == 0xf
+    }
+
+    /// The triangles of the block [`Flips::push_ok`] has not judged yet (fewer than four): may
+    /// each have its `o` moved to `p`?
+    pub(super) fn rest_ok(&self, p: Vec3, cos_limit: f32) -> bool {
         let rest = self.n % 4;
-        // The last block's unused lanes hold stale or zero triangles: not read.
+        // The block's unused lanes hold stale or zero triangles: not read.
         let want = (1 << rest) - 1;
-        rest == 0 || lanes_ok(&self.blocks[full], p, cos_limit) & want == want
+        rest == 0 || lanes_ok(&self.blocks[self.n / 4], p, cos_limit) & want == want
     }
 }
 
@@ -82,6 +88,16 @@ fn lanes_ok(s: &[f32; 36], p: Vec3, cos_limit: f32) -> u32 {
 mod tests {
     use super::*;
 
+    /// `tris` (`[o, a, b]`) judged as a ring walk judges them: block by block, then the rest.
+    fn all_ok(f: &mut Flips, tris: &[[Vec3; 3]], p: Vec3, cos: f32) -> bool {
+        f.clear();
+        let mut ok = true;
+        for &[o, a, b] in tris {
+            ok &= f.push_ok(o, a, b, p, cos);
+        }
+        ok && f.rest_ok(p, cos)
+    }
+
     /// The check one triangle at a time, as the collapses had it.
     fn move_ok(a: Vec3, b: Vec3, o: Vec3, p: Vec3, cos_limit: f32) -> bool {
         let (pa, pb) = (a - p, b - p);
@@ -119,7 +135,7 @@ mod tests {
             let n = round % 11;
             let p = Vec3::new(r(), r(), r());
             let cos = [0.5, 0.0, -0.3][round % 3];
-            f.clear();
+            let mut tris = Vec::new();
             let mut want = true;
             for k in 0..n {
                 let o = Vec3::new(r(), r(), r());
@@ -132,9 +148,9 @@ mod tests {
                     a = o;
                 }
                 want &= move_ok(a, b, o, p, cos);
-                f.push(o, a, b);
+                tris.push([o, a, b]);
             }
-            assert_eq!(f.all_ok(p, cos), want, "round {round}");
+            assert_eq!(all_ok(&mut f, &tris, p, cos), want, "round {round}");
             if want {
                 passed += 1;
             } else {
@@ -143,11 +159,10 @@ mod tests {
         }
         assert!(refused > 50 && passed > 50, "{refused} refused, {passed} passed");
         // A move onto an edge's line: zero area, refused.
-        f.clear();
-        f.push(Vec3::ZERO, Vec3::X, Vec3::Y);
-        assert!(f.all_ok(Vec3::new(0.1, 0.1, 0.0), 0.5));
-        assert!(!f.all_ok(Vec3::new(0.5, 0.5, 0.0), 0.5));
-        assert!(!f.all_ok(Vec3::new(f32::NAN, 0.0, 0.0), -1.0), "NaN is refused");
+        let one = [[Vec3::ZERO, Vec3::X, Vec3::Y]];
+        assert!(all_ok(&mut f, &one, Vec3::new(0.1, 0.1, 0.0), 0.5));
+        assert!(!all_ok(&mut f, &one, Vec3::new(0.5, 0.5, 0.0), 0.5));
+        assert!(!all_ok(&mut f, &one, Vec3::new(f32::NAN, 0.0, 0.0), -1.0), "NaN is refused");
     }
 
     /// The area limit is a ratio, nn > 1e-10 · longest² (the sine of the widest angle under
@@ -166,9 +181,7 @@ mod tests {
                 let o = p + Vec3::new(-1.0, -1.0, 0.0) * s;
                 for cos in [0.5, -0.3] {
                     assert_eq!(move_ok(a, b, o, p, cos), want, "the scalar check, scale {s}, e {e}");
-                    f.clear();
-                    f.push(o, a, b);
-                    assert_eq!(f.all_ok(p, cos), want, "scale {s}, side {side}, e {e}, cos {cos}");
+                    assert_eq!(all_ok(&mut f, &[[o, a, b]], p, cos), want, "scale {s}, side {side}, e {e}, cos {cos}");
                 }
             }
         }
@@ -183,9 +196,7 @@ mod tests {
         for o in [a, b, Vec3::new(3.0, 1.0, 0.0)] {
             for p in [Vec3::new(3.0, 2.0, 0.0), Vec3::new(3.0, 1.0, -0.5)] {
                 for cos in [0.99, 0.5, 0.0, -0.3, -1.0] {
-                    f.clear();
-                    f.push(o, a, b);
-                    assert!(f.all_ok(p, cos), "o {o}, p {p}, cos {cos}");
+                    assert!(all_ok(&mut f, &[[o, a, b]], p, cos), "o {o}, p {p}, cos {cos}");
                 }
             }
         }
