@@ -30,8 +30,11 @@ async function watchViolations(page: Page): Promise<string[]> {
 
 /** Records the CSP violations of the page's workers: a worker's violation is an event on the
  * worker's own global, which neither the document's listener nor the page's console sees. Each
- * worker gets its listener as soon as it starts; the record is read from each live one. */
-function watchWorkerViolations(page: Page): { workers: Worker[]; seen: () => Promise<string[]> } {
+ * worker gets its listener as soon as it starts; the record is read from each worker that
+ * answers. A thread of the core's pool waits for work in `Atomics.wait` and runs no task of
+ * its event loop, neither an evaluate nor a violation event, so it has nothing to report and
+ * never answers: each read waits a moment, and `answered` says how many did. */
+function watchWorkerViolations(page: Page): { workers: Worker[]; seen: () => Promise<{ violations: string[]; answered: number }> } {
   const workers: Worker[] = [];
   page.on('worker', (w) => {
     workers.push(w);
@@ -41,7 +44,15 @@ function watchWorkerViolations(page: Page): { workers: Worker[]; seen: () => Pro
       self.addEventListener('securitypolicyviolation', (e) => g.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
     }).catch(() => null);
   });
-  const seen = async () => (await Promise.all(workers.map((w) => w.evaluate(() => (self as unknown as { __csp?: string[] }).__csp ?? []).catch(() => [])))).flat();
+  const read = (w: Worker) =>
+    Promise.race([
+      w.evaluate(() => (self as unknown as { __csp?: string[] }).__csp ?? null).catch(() => null),
+      new Promise<null>((resolve) => setTimeout(() => resolve(null), 2000)),
+    ]);
+  const seen = async () => {
+    const records = await Promise.all(workers.map(read));
+    return { violations: records.flatMap((r) => r ?? []), answered: records.filter((r) => r !== null).length };
+  };
   return { workers, seen };
 }
 
@@ -89,7 +100,9 @@ test('every tool on the built app raises no CSP violation, in the page or its wo
   await page.keyboard.press('Escape');
   expect(seen, 'violations while using the app').toEqual([]);
   expect(inWorkers.workers.length, 'the core\'s worker is watched').toBeGreaterThan(0);
-  expect(await inWorkers.seen(), 'violations in the workers while using the app').toEqual([]);
+  const watched = await inWorkers.seen();
+  expect(watched.answered, "the core's worker answers, its listener in place").toBeGreaterThan(0);
+  expect(watched.violations, 'violations in the workers while using the app').toEqual([]);
 
   // The policy is live: an injected inline script does not run and is reported.
   const ran = await page.evaluate(() => {
@@ -108,7 +121,7 @@ test('every tool on the built app raises no CSP violation, in the page or its wo
   // The same holds in the core's worker, and its listener is live too.
   const fromWorker = await inWorkers.workers[0]!.evaluate(() => fetch('http://127.0.0.2:9/csp-worker-probe', { mode: 'no-cors' }).then(() => 'sent', () => 'refused'));
   expect(fromWorker).toBe('refused');
-  await expect.poll(() => inWorkers.seen().then((v) => v.join('\n'))).toMatch(/connect-src http:\/\/127\.0\.0\.2:9/);
+  await expect.poll(() => inWorkers.seen().then((v) => v.violations.join('\n'))).toMatch(/connect-src http:\/\/127\.0\.0\.2:9/);
 });
 
 test('file, part, group and material names and OBJ comments show as text, never as HTML', async ({ page }) => {
