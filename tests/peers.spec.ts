@@ -15,7 +15,6 @@ import { modelPath, repoRoot, skipWithoutModels } from './shared';
 
 type Glue = typeof import('../web/src/wasm/meshscope.js');
 
-
 async function core(): Promise<Glue> {
   const dir = join(repoRoot, 'web', 'src', 'wasm');
   const glue = (await import(pathToFileURL(join(dir, 'meshscope.js')).href)) as Glue;
