@@ -11,7 +11,7 @@
 // node bench/build-ab.mjs DIR_A DIR_B [ROUNDS=40] [SCENE=0]   (0: armadillo × car,
 // 1: armadillo-100k × bunny). No thresholds: numbers only.
 
-import { loadGlue } from '../cli/core.mjs';
+import { loadGlue } from '../cli/glue.mjs';
 import { abArgs, openScene, pairHash, summary, threadMs } from './ab.mjs';
 
 const args = abArgs('build-ab.mjs', 40);

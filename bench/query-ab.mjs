@@ -10,7 +10,7 @@
 // node bench/query-ab.mjs DIR_A DIR_B [ROUNDS=60] [SCENE=0] [BLOCK=10]   (0: armadillo × car,
 // 1: armadillo-100k × bunny). No thresholds: numbers only.
 
-import { loadGlue } from '../cli/core.mjs';
+import { loadGlue } from '../cli/glue.mjs';
 import { abArgs, openScene, pairHash, summary, threadMs } from './ab.mjs';
 
 const args = abArgs('query-ab.mjs', 60, ' [BLOCK]');

@@ -11,7 +11,7 @@
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { MeshoptSimplifier } from 'meshoptimizer';
-import { loadGlue } from '../cli/core.mjs';
+import { loadGlue } from '../cli/glue.mjs';
 import { pairHash } from './ab.mjs';
 
 const dirs = [process.env.AB_A, process.env.AB_B];

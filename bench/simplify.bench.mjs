@@ -12,7 +12,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { MeshoptSimplifier } from 'meshoptimizer';
-import { loadGlue } from '../cli/core.mjs';
+import { loadGlue } from '../cli/glue.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 // BENCH_WASM=DIR runs another build's glue and module (e.g. a copy of main's web/src/wasm), so

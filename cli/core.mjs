@@ -7,9 +7,7 @@
 
 import { readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { basename, dirname, extname, join } from 'node:path';
-import { fileURLToPath, pathToFileURL } from 'node:url';
-
-const wasmDir = join(dirname(fileURLToPath(import.meta.url)), '..', 'web', 'src', 'wasm');
+import { loadGlue, wasmDir } from './glue.mjs';
 
 /** A mistake of the user's (bad option, missing file, bad model): one line, exit 1. */
 export class UsageError extends Error {}
@@ -21,18 +19,6 @@ export function readInput(path) {
     const why = { ENOENT: 'no such file', EISDIR: 'is a directory', EACCES: 'permission denied' }[e.code] ?? e.message;
     throw new UsageError(`cannot read '${path}': ${why}`);
   }
-}
-
-/** Loads a wasm-bindgen `--target web` glue directory (meshscope.js + meshscope_bg.wasm) into
- * this process with initSync, panic logging off: the checkout's build for the CLI, or a copy of
- * another build's, so the benches can time two builds in one process (bench/build-ab.mjs,
- * simplify-ab.bench.mjs, simplify.bench.mjs's BENCH_WASM).
- * @param {string} dir @returns {Promise<typeof import('../web/src/wasm/meshscope.js')>} */
-export async function loadGlue(dir) {
-  const core = await import(pathToFileURL(join(dir, 'meshscope.js')).href);
-  core.initSync({ module: readFileSync(join(dir, 'meshscope_bg.wasm')) });
-  core.setPanicLogging(false);
-  return core;
 }
 
 let glue = null;

@@ -38,9 +38,12 @@ test('a running core call stops when cancelled, and the core takes new work', { 
     await core.call('debugBusy', { ms: 10 });
     return { code: err?.code, message: err?.message, ms, progressed };
   });
+  // `cancelled` comes only from the core's own progress check inside the spin (the client
+  // rejects on the worker's answer, not on the abort): a spin that missed the flag runs to its
+  // end and resolves. So no clock is asserted; how long it took is only reported.
   expect(outcome.code).toBe('cancelled');
   expect(outcome.progressed).toBeGreaterThan(0);
-  expect(outcome.ms).toBeLessThan(10_000);
+  test.info().annotations.push({ type: 'cancel', description: `cancelled after ${Math.round(outcome.ms)} ms of a 30 s spin` });
 });
 
 test('latest wins: a burst on one channel runs the first and the last, drops the rest unsent', async ({ page }) => {

@@ -4,25 +4,12 @@
 // answer is an error with code `limit`, and the workspace stays usable.
 
 import { expect, test } from '@playwright/test';
-import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
-import { pathToFileURL } from 'node:url';
+import { initGlue, wasmDir } from '../cli/glue.mjs';
 import { torusObj } from './generate';
-import { repoRoot } from './shared';
-
-type Glue = typeof import('../web/src/wasm/meshscope.js');
-
-async function core(): Promise<{ glue: Glue; memory: WebAssembly.Memory }> {
-  const dir = join(repoRoot, 'web', 'src', 'wasm');
-  const glue = (await import(pathToFileURL(join(dir, 'meshscope.js')).href)) as Glue;
-  const exports = glue.initSync({ module: readFileSync(join(dir, 'meshscope_bg.wasm')) });
-  glue.setPanicLogging(false);
-  return { glue, memory: exports.memory };
-}
 
 test('a generated 2M-triangle mesh loads, simplifies and collides within the limits', async () => {
   test.setTimeout(900_000);
-  const { glue, memory } = await core();
+  const { glue, exports: { memory } } = await initGlue(wasmDir);
   const limits = glue.defaults().limits;
   const text = torusObj(1000, 1000);
   const bytes = new TextEncoder().encode(text);
@@ -62,7 +49,7 @@ test('a generated 2M-triangle mesh loads, simplifies and collides within the lim
 });
 
 test('past a limit: code limit (or invalid-argument), never a trap, and the workspace goes on', async () => {
-  const { glue } = await core();
+  const { glue } = await initGlue(wasmDir);
   const limits = glue.defaults().limits;
   const ws = new glue.Workspace();
   const tri = new TextEncoder().encode('v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n');
@@ -85,7 +72,7 @@ test('past a limit: code limit (or invalid-argument), never a trap, and the work
 });
 
 test('an OBJ over the triangle limit is refused before the parse: code limit, and WASM memory grows by the file copy only', async () => {
-  const { glue, memory } = await core();
+  const { glue, exports: { memory } } = await initGlue(wasmDir);
   const limits = glue.defaults().limits;
   // maxTriangles + 1 faces of one real triangle: 64 MB, well inside the byte limit. Parsed, the
   // faces alone would take 12 bytes each (a doubling Vec up to 192 MB), plus parts and weld.

@@ -6,22 +6,12 @@
 
 import { expect, test } from '@playwright/test';
 import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
-import { pathToFileURL } from 'node:url';
 import * as THREE from 'three';
 import { MeshBVH } from 'three-mesh-bvh';
 import { SCENES } from '../bench/scenes.mjs';
-import { modelPath, repoRoot, skipWithoutModels } from './shared';
+import { loadGlue, wasmDir } from '../cli/glue.mjs';
+import { modelPath, skipWithoutModels } from './shared';
 
-type Glue = typeof import('../web/src/wasm/meshscope.js');
-
-async function core(): Promise<Glue> {
-  const dir = join(repoRoot, 'web', 'src', 'wasm');
-  const glue = (await import(pathToFileURL(join(dir, 'meshscope.js')).href)) as Glue;
-  glue.initSync({ module: readFileSync(join(dir, 'meshscope_bg.wasm')) });
-  glue.setPanicLogging(false);
-  return glue;
-}
 
 /** Every pair three-mesh-bvh reports, as "a,b" in file-order triangle ids. */
 function peerPairs(posA: Float32Array, ixA: Uint32Array, posB: Float32Array, ixB: Uint32Array, bToA: THREE.Matrix4): Set<string> {
@@ -53,7 +43,7 @@ for (const s of SCENES) {
   test(`${s.a} × ${s.b}: bvtt finds exactly three-mesh-bvh's pair set`, async () => {
     test.skip(...skipWithoutModels());
     test.setTimeout(120_000);
-    const glue = await core();
+    const glue = await loadGlue(wasmDir);
     const ws = new glue.Workspace();
     const a = ws.loadObj(s.a, readFileSync(modelPath(s.a))).id;
     const b = ws.loadObj(s.b, readFileSync(modelPath(s.b))).id;
