@@ -39,7 +39,7 @@
 
 #[cfg(test)]
 use crate::bounds::Aabb;
-use crate::geom::predicates::{o3d_certain, orient2d_sign as o2, orient3d_sign, proj, sgn};
+use crate::geom::predicates::{o3d_certain, orient2d_sign as o2, orient3d_sign, proj};
 use glam::DVec3;
 
 /// 2D point (one coordinate projection).
@@ -120,12 +120,15 @@ pub fn segment_triangle(p: DVec3, q: DVec3, t: &[DVec3; 3]) -> bool {
     seg_tri_signed(p, q, sp, sq, t, collinear(t[0], t[1], t[2]))
 }
 
-/// `orient3d_sign(t0, t1, t2, p)` for the three points `p`, sharing the triangle's cross
-/// product: orient3d(t0, t1, t2, p) = −(p − t0)·((t1 − t0) × (t2 − t0)), the same expression
-/// shape as Shewchuk's orient3d, so his static bound certifies the float sign; uncertain signs
-/// go to the exact predicate.
+/// The signs of `orient3d_sign(t0, t1, t2, p)` for the three points `p` as two bit masks
+/// (bit k of the first: corner k positive, of the second: negative; neither: on the plane),
+/// sharing the triangle's cross product: orient3d(t0, t1, t2, p) = −(p − t0)·((t1 − t0) ×
+/// (t2 − t0)), the same expression shape as Shewchuk's orient3d, so his static bound certifies
+/// the float sign. One branch for the three: the exact predicate runs only when a sign is
+/// uncertain (never on the shared models' queries), and the masks come from comparisons, so
+/// the hot path has no branch per corner for WASM to mispredict.
 #[inline(always)]
-fn plane_signs(t: &[DVec3; 3], p: &[DVec3; 3]) -> [i8; 3] {
+fn plane_masks(t: &[DVec3; 3], p: &[DVec3; 3]) -> (u32, u32) {
     let e1 = t[1] - t[0];
     let e2 = t[2] - t[0];
     let (px, qx) = (e1.y * e2.z, e1.z * e2.y);
@@ -133,89 +136,136 @@ fn plane_signs(t: &[DVec3; 3], p: &[DVec3; 3]) -> [i8; 3] {
     let (pz, qz) = (e1.x * e2.y, e1.y * e2.x);
     let n = DVec3::new(px - qx, py - qy, pz - qz);
     let na = DVec3::new(px.abs() + qx.abs(), py.abs() + qy.abs(), pz.abs() + qz.abs());
-    // A function, not a closure: LLVM kept the closure out of line (1.1M calls per 22 queries
-    // in callgrind, its arguments through memory).
-    [plane_sign(t, n, na, p[0]), plane_sign(t, n, na, p[1]), plane_sign(t, n, na, p[2])]
+    let (d0, c0) = plane_det(t[0], n, na, p[0]);
+    let (d1, c1) = plane_det(t[0], n, na, p[1]);
+    let (d2, c2) = plane_det(t[0], n, na, p[2]);
+    if !(c0 & c1 & c2) {
+        return exact_plane_masks(t, p);
+    }
+    // orient3d is −d: positive below.
+    let pos = (d0 < 0.0) as u32 | ((d1 < 0.0) as u32) << 1 | ((d2 < 0.0) as u32) << 2;
+    let neg = (d0 > 0.0) as u32 | ((d1 > 0.0) as u32) << 1 | ((d2 > 0.0) as u32) << 2;
+    (pos, neg)
 }
 
+/// The float determinant of q against the plane through t0 with normal n (absolute terms na),
+/// and whether its sign is certain.
 #[inline(always)]
-fn plane_sign(t: &[DVec3; 3], n: DVec3, na: DVec3, q: DVec3) -> i8 {
-    let v = q - t[0];
+fn plane_det(t0: DVec3, n: DVec3, na: DVec3, q: DVec3) -> (f64, bool) {
+    let v = q - t0;
     let d = v.x * n.x + v.y * n.y + v.z * n.z;
     let perm = v.x.abs() * na.x + v.y.abs() * na.y + v.z.abs() * na.z;
-    if o3d_certain(d, perm) {
-        -sgn(d)
-    } else {
-        orient3d_sign(t[0], t[1], t[2], q)
-    }
+    (d, o3d_certain(d, perm))
 }
 
-/// The index of the corner whose sign differs from the other two (signs all non-zero, not all
-/// equal).
-#[inline(always)]
-fn lone(s: &[i8; 3]) -> usize {
-    if s[1] == s[2] {
-        0
-    } else if s[0] == s[2] {
-        1
-    } else {
-        2
-    }
+#[cold]
+#[inline(never)]
+fn exact_plane_masks(t: &[DVec3; 3], p: &[DVec3; 3]) -> (u32, u32) {
+    let s = p.map(|q| orient3d_sign(t[0], t[1], t[2], q));
+    (0..3).fold((0, 0), |(pos, neg), k| (pos | ((s[k] > 0) as u32) << k, neg | ((s[k] < 0) as u32) << k))
 }
+
+/// Sign arrays from [`plane_masks`]'s masks.
+#[inline]
+fn mask_signs(pos: u32, neg: u32) -> [i8; 3] {
+    std::array::from_fn(|k| ((pos >> k) & 1) as i8 - ((neg >> k) & 1) as i8)
+}
+
+#[cfg(test)]
+fn plane_signs(t: &[DVec3; 3], p: &[DVec3; 3]) -> [i8; 3] {
+    let (pos, neg) = plane_masks(t, p);
+    mask_signs(pos, neg)
+}
+
+/// Cyclic successor of a corner index.
+const NEXT: [usize; 4] = [1, 2, 0, 1];
 
 /// Two triangles that each cross the other's plane strictly (every plane sign non-zero, one
 /// corner of each alone on its side): Guigue and Devillers' interval test on the planes' line
-/// (JGT 8(1), 2003) in two exact orient3d, instead of up to nine for the edges. `sa`: a's
-/// corners against b's plane, `sb`: b's against a's (`orient3d_sign(t0, t1, t2, ·)`).
+/// (JGT 8(1), 2003) in two exact orient3d, instead of up to nine for the edges. `pa`: the mask
+/// of a's corners positive against b's plane, `pb`: of b's against a's (`orient3d_sign(t0, t1,
+/// t2, ·)`; no corner on a plane, so the negative masks are the complements).
 ///
 /// Each triangle meets the other's plane in a segment of the line where the planes meet; the
-/// closed triangles meet iff those segments overlap. With a's lone corner first and on the
-/// positive side of b (b's orientation flipped if not: that only negates a's signs), and b's
-/// likewise for a (a's last two corners swapped if not), the segments overlap iff neither
-/// orient3d below is negative; zero is an end touching, reported (closed triangles).
+/// closed triangles meet iff those segments overlap. With a's lone corner p1 first and on the
+/// positive side of b (b's orientation reversed if not: that only negates a's signs), and b's
+/// lone corner p2 likewise for a (a's reversed if not), the segments overlap iff neither
+/// orient3d(q1, p2, p1, q2) nor orient3d(p1, p2, r1, r2) is negative; zero is an end touching,
+/// reported (closed triangles). Both are written on coordinates translated to p1, sharing
+/// u = p2 − p1: orient3d(q1, p2, p1, q2) = det[u, q1 − p1, q2 − p1] and orient3d(p1, p2, r1,
+/// r2) = −det[u, r1 − p1, r2 − p1] (even and odd permutations of the four points).
 #[inline(always)]
-fn strictly_crossing_meet(a: &[DVec3; 3], b: &[DVec3; 3], sa: &[i8; 3], sb: &[i8; 3]) -> bool {
-    // Guigue–Devillers' signs are the opposite of orient3d's: positive above the plane.
-    let i = lone(sa);
-    let (p1, mut q1, mut r1) = (a[i], a[(i + 1) % 3], a[(i + 2) % 3]);
-    let (mut b, mut sb) = (*b, *sb);
-    if sa[i] > 0 {
-        b.swap(1, 2);
-        sb.swap(1, 2);
+fn strictly_crossing_meet(a: &[DVec3; 3], b: &[DVec3; 3], pa: u32, pb: u32) -> bool {
+    // Guigue–Devillers' signs are the opposite of orient3d's: positive above the plane. A lone
+    // positive corner is a mask with one bit; else the lone corner is the negative one.
+    let a_up = pa & (pa - 1) == 0;
+    let b_up = pb & (pb - 1) == 0;
+    let i = (if a_up { pa } else { 7 ^ pa }).trailing_zeros() as usize;
+    let j = (if b_up { pb } else { 7 ^ pb }).trailing_zeros() as usize;
+    let (i1, i2) = (NEXT[i], NEXT[i + 1]);
+    let (j1, j2) = (NEXT[j], NEXT[j + 1]);
+    let (qi, ri) = if b_up { (i2, i1) } else { (i1, i2) };
+    let (qj, rj) = if a_up { (j2, j1) } else { (j1, j2) };
+    let (p1, q1, r1) = (a[i], a[qi], a[ri]);
+    let (p2, q2, r2) = (b[j], b[qj], b[rj]);
+    let u = p2 - p1;
+    let ua = u.abs();
+    let (d1, m1) = det_perm(u, ua, q1 - p1, q2 - p1);
+    let (d2, m2) = det_perm(u, ua, r1 - p1, r2 - p1);
+    if !(o3d_certain(d1, m1) & o3d_certain(d2, m2)) {
+        return exact_crossing_meet(p1, q1, r1, p2, q2, r2);
     }
-    let j = lone(&sb);
-    let (p2, q2, r2) = (b[j], b[(j + 1) % 3], b[(j + 2) % 3]);
-    if sb[j] > 0 {
-        std::mem::swap(&mut q1, &mut r1);
-    }
-    orient3d_sign(q1, p2, p1, q2) >= 0 && orient3d_sign(p1, p2, r1, r2) >= 0
+    (d1 > 0.0) & (d2 < 0.0)
 }
 
-#[inline]
-fn one_side(s: &[i8; 3]) -> bool {
-    (s[0] > 0 && s[1] > 0 && s[2] > 0) || (s[0] < 0 && s[1] < 0 && s[2] < 0)
+/// det[u, v, w] in Shewchuk's orient3d shape (u's components times the 2×2 minors of v, w),
+/// and its permanent; `ua` is |u|.
+#[inline(always)]
+fn det_perm(u: DVec3, ua: DVec3, v: DVec3, w: DVec3) -> (f64, f64) {
+    let (vxwy, wxvy) = (v.x * w.y, w.x * v.y);
+    let (wxuy, uxwy) = (w.x * u.y, u.x * w.y);
+    let (uxvy, vxuy) = (u.x * v.y, v.x * u.y);
+    let det = u.z * (vxwy - wxvy) + v.z * (wxuy - uxwy) + w.z * (uxvy - vxuy);
+    let perm = (vxwy.abs() + wxvy.abs()) * ua.z
+        + (wxuy.abs() + uxwy.abs()) * v.z.abs()
+        + (uxvy.abs() + vxuy.abs()) * w.z.abs();
+    (det, perm)
+}
+
+#[cold]
+#[inline(never)]
+fn exact_crossing_meet(p1: DVec3, q1: DVec3, r1: DVec3, p2: DVec3, q2: DVec3, r2: DVec3) -> bool {
+    orient3d_sign(q1, p2, p1, q2) >= 0 && orient3d_sign(p1, p2, r1, r2) >= 0
 }
 
 /// The closed triangles share at least one point (the module's rule), exactly.
 pub fn triangles_intersect(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
-    // Signs of b's corners against a's plane, then a's against b's.
-    let sb = plane_signs(a, b);
-    if one_side(&sb) {
+    // Signs of b's corners against a's plane, then a's against b's; all of one triangle
+    // strictly on one side is the common rejection.
+    let (pb, nb) = plane_masks(a, b);
+    if (pb == 7) | (nb == 7) {
         return false;
     }
-    let sa = plane_signs(b, a);
-    if one_side(&sa) {
+    let (pa, na) = plane_masks(b, a);
+    if (pa == 7) | (na == 7) {
         return false;
     }
+    if (pa | na) & (pb | nb) == 7 {
+        return strictly_crossing_meet(a, b, pa, pb);
+    }
+    touching(a, b, &mask_signs(pa, na), &mask_signs(pb, nb))
+}
+
+/// [`triangles_intersect`] once a corner lies on the other's plane (or a triangle has none):
+/// kept out of line, so the common path stays small where it is inlined.
+#[inline(never)]
+fn touching(a: &[DVec3; 3], b: &[DVec3; 3], sa: &[i8; 3], sb: &[i8; 3]) -> bool {
     // All of b on a's plane: coplanar, or a is degenerate (it has no plane); likewise for a.
-    if sb == [0, 0, 0] || sa == [0, 0, 0] {
-        let deg_a = sb == [0, 0, 0] && collinear(a[0], a[1], a[2]);
-        let deg_b = sa == [0, 0, 0] && collinear(b[0], b[1], b[2]);
+    if *sb == [0, 0, 0] || *sa == [0, 0, 0] {
+        let deg_a = *sb == [0, 0, 0] && collinear(a[0], a[1], a[2]);
+        let deg_b = *sa == [0, 0, 0] && collinear(b[0], b[1], b[2]);
         return (0..3).any(|i| seg_tri_signed(a[i], a[(i + 1) % 3], sa[i], sa[(i + 1) % 3], b, deg_b))
             || (0..3).any(|i| seg_tri_signed(b[i], b[(i + 1) % 3], sb[i], sb[(i + 1) % 3], a, deg_a));
-    }
-    if sa[0] * sa[1] * sa[2] != 0 && sb[0] * sb[1] * sb[2] != 0 {
-        return strictly_crossing_meet(a, b, &sa, &sb);
     }
     // Two proper planes, a corner on the other's plane. The line tests of the edges share their signs: the sign for edge i of
     // a against edge j of b is orient3d(a_i, a_i+1, b_j, b_j+1) = orient3d(b_j, b_j+1, a_i, a_i+1)
@@ -347,6 +397,7 @@ pub fn triangle_box_overlap(t: &[DVec3; 3], b: &Aabb) -> bool {
 mod tests {
     use super::*;
     use crate::bvh::testutil::Rng;
+    use crate::geom::predicates::sgn;
     use glam::Vec3;
 
     fn t(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [DVec3; 3] {
@@ -555,14 +606,15 @@ mod tests {
             let a = [p(), p(), p()];
             let b = [p(), p(), p()];
             let (sa, sb) = (plane_signs(&b, &a), plane_signs(&a, &b));
-            let crossing = |s: &[i8; 3]| s[0] * s[1] * s[2] != 0 && !one_side(s);
+            let crossing = |s: &[i8; 3]| s[0] * s[1] * s[2] != 0 && s[0] + s[1] + s[2] != 3 * s[0];
             if !(crossing(&sa) && crossing(&sb)) {
                 continue;
             }
             strict += 1;
             let want = triangles_intersect_reference(&a, &b);
             hits += want as usize;
-            assert_eq!(strictly_crossing_meet(&a, &b, &sa, &sb), want, "{a:?} {b:?}");
+            let pos = |s: [i8; 3]| (0..3).fold(0, |m, k| m | ((s[k] > 0) as u32) << k);
+            assert_eq!(strictly_crossing_meet(&a, &b, pos(sa), pos(sb)), want, "{a:?} {b:?}");
             for (a, b) in [(a, b), (b, a), ([a[1], a[2], a[0]], [b[0], b[2], b[1]]), ([a[0], a[2], a[1]], [b[2], b[1], b[0]])] {
                 assert_eq!(triangles_intersect(&a, &b), want, "{a:?} {b:?}");
             }

@@ -26,7 +26,8 @@ pub const O3D_BOUND: f64 = (7.0 + 56.0 * f64::EPSILON / 2.0) * (f64::EPSILON / 2
 #[inline(always)]
 pub fn o3d_certain(det: f64, perm: f64) -> bool {
     let bound = O3D_BOUND * perm;
-    (det > bound || -det > bound) && perm > 1e-250 && perm < 1e300
+    // `&`, not `&&`: three comparisons and no branch, where the callers test several at once.
+    (det.abs() > bound) & (perm > 1e-250) & (perm < 1e300)
 }
 
 /// Sign of orient3d(a, b, c, d) = det[a − d, b − d, c − d], exactly (the float determinant when
