@@ -239,6 +239,10 @@ fn exact_crossing_meet(p1: DVec3, q1: DVec3, r1: DVec3, p2: DVec3, q2: DVec3, r2
 }
 
 /// The closed triangles share at least one point (the module's rule), exactly.
+///
+/// Inlined into its callers (bvtt's leaf loop above all): LLVM kept it a call, and in WASM the
+/// inlined test ran the armadillo × car query 1–5% faster (9 KB more code).
+#[inline(always)]
 pub fn triangles_intersect(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
     // Signs of b's corners against a's plane, then a's against b's; all of one triangle
     // strictly on one side is the common rejection.
