@@ -11,7 +11,7 @@
 //! descent allocates nothing but its output; the query cuts the tree into independent tasks
 //! first (see [`collide`]).
 
-use super::predicates::triangles_intersect;
+use super::predicates::triangles_intersect_f32;
 use super::{widen, CollideStats, Collision, Frames};
 use crate::bvh::{Bvh, Node, MAX_DEPTH, MAX_LEAF};
 use crate::mesh::Mesh;
@@ -184,7 +184,7 @@ impl Query<'_> {
                     None => *wb.insert(l.world_b(&self.frames, sb, tb)),
                 };
                 let wa = self.frames.world_a(&self.ca[sa]);
-                if triangles_intersect(&widen(&wa), &widen(&wb)) {
+                if triangles_intersect_f32(&widen(&wa), &widen(&wb)) {
                     l.pairs.push([self.ida[sa], self.idb[sb]]);
                 }
             }

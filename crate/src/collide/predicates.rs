@@ -39,7 +39,7 @@
 
 #[cfg(test)]
 use crate::bounds::Aabb;
-use crate::geom::predicates::{o3d_certain, orient2d_sign as o2, orient3d_sign, proj};
+use crate::geom::predicates::{o3d_certain, orient2d_sign as o2, orient3d_sign, proj, O3D_BOUND};
 use glam::DVec3;
 
 /// 2D point (one coordinate projection).
@@ -128,7 +128,7 @@ pub fn segment_triangle(p: DVec3, q: DVec3, t: &[DVec3; 3]) -> bool {
 /// uncertain (never on the shared models' queries), and the masks come from comparisons, so
 /// the hot path has no branch per corner for WASM to mispredict.
 #[inline(always)]
-fn plane_masks(t: &[DVec3; 3], p: &[DVec3; 3]) -> (u32, u32) {
+fn plane_masks<const F32: bool>(t: &[DVec3; 3], p: &[DVec3; 3]) -> (u32, u32) {
     let e1 = t[1] - t[0];
     let e2 = t[2] - t[0];
     let (px, qx) = (e1.y * e2.z, e1.z * e2.y);
@@ -136,9 +136,9 @@ fn plane_masks(t: &[DVec3; 3], p: &[DVec3; 3]) -> (u32, u32) {
     let (pz, qz) = (e1.x * e2.y, e1.y * e2.x);
     let n = DVec3::new(px - qx, py - qy, pz - qz);
     let na = DVec3::new(px.abs() + qx.abs(), py.abs() + qy.abs(), pz.abs() + qz.abs());
-    let (d0, c0) = plane_det(t[0], n, na, p[0]);
-    let (d1, c1) = plane_det(t[0], n, na, p[1]);
-    let (d2, c2) = plane_det(t[0], n, na, p[2]);
+    let (d0, c0) = plane_det::<F32>(t[0], n, na, p[0]);
+    let (d1, c1) = plane_det::<F32>(t[0], n, na, p[1]);
+    let (d2, c2) = plane_det::<F32>(t[0], n, na, p[2]);
     if !(c0 & c1 & c2) {
         return exact_plane_masks(t, p);
     }
@@ -151,11 +151,11 @@ fn plane_masks(t: &[DVec3; 3], p: &[DVec3; 3]) -> (u32, u32) {
 /// The float determinant of q against the plane through t0 with normal n (absolute terms na),
 /// and whether its sign is certain.
 #[inline(always)]
-fn plane_det(t0: DVec3, n: DVec3, na: DVec3, q: DVec3) -> (f64, bool) {
+fn plane_det<const F32: bool>(t0: DVec3, n: DVec3, na: DVec3, q: DVec3) -> (f64, bool) {
     let v = q - t0;
     let d = v.x * n.x + v.y * n.y + v.z * n.z;
     let perm = v.x.abs() * na.x + v.y.abs() * na.y + v.z.abs() * na.z;
-    (d, o3d_certain(d, perm))
+    (d, certain::<F32>(d, perm))
 }
 
 #[cold]
@@ -173,7 +173,7 @@ fn mask_signs(pos: u32, neg: u32) -> [i8; 3] {
 
 #[cfg(test)]
 fn plane_signs(t: &[DVec3; 3], p: &[DVec3; 3]) -> [i8; 3] {
-    let (pos, neg) = plane_masks(t, p);
+    let (pos, neg) = plane_masks::<false>(t, p);
     mask_signs(pos, neg)
 }
 
@@ -195,7 +195,7 @@ const NEXT: [usize; 4] = [1, 2, 0, 1];
 /// u = p2 − p1: orient3d(q1, p2, p1, q2) = det[u, q1 − p1, q2 − p1] and orient3d(p1, p2, r1,
 /// r2) = −det[u, r1 − p1, r2 − p1] (even and odd permutations of the four points).
 #[inline(always)]
-fn strictly_crossing_meet(a: &[DVec3; 3], b: &[DVec3; 3], pa: u32, pb: u32) -> bool {
+fn strictly_crossing_meet<const F32: bool>(a: &[DVec3; 3], b: &[DVec3; 3], pa: u32, pb: u32) -> bool {
     // Guigue–Devillers' signs are the opposite of orient3d's: positive above the plane. A lone
     // positive corner is a mask with one bit; else the lone corner is the negative one.
     let a_up = pa & (pa - 1) == 0;
@@ -212,7 +212,7 @@ fn strictly_crossing_meet(a: &[DVec3; 3], b: &[DVec3; 3], pa: u32, pb: u32) -> b
     let ua = u.abs();
     let (d1, m1) = det_perm(u, ua, q1 - p1, q2 - p1);
     let (d2, m2) = det_perm(u, ua, r1 - p1, r2 - p1);
-    if !(o3d_certain(d1, m1) & o3d_certain(d2, m2)) {
+    if !(certain::<F32>(d1, m1) & certain::<F32>(d2, m2)) {
         return exact_crossing_meet(p1, q1, r1, p2, q2, r2);
     }
     (d1 > 0.0) & (d2 < 0.0)
@@ -239,23 +239,51 @@ fn exact_crossing_meet(p1: DVec3, q1: DVec3, r1: DVec3, p2: DVec3, q2: DVec3, r2
 }
 
 /// The closed triangles share at least one point (the module's rule), exactly.
+#[inline(always)]
+pub fn triangles_intersect(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
+    triangles_intersect_in::<false>(a, b)
+}
+
+/// [`triangles_intersect`] for corners that are f32 values (widened, exactly): bvtt's.
 ///
+/// Then no float determinant of the test can leave the range where Shewchuk's bound holds:
+/// every non-zero difference of two f32 coordinates is at least 2⁻¹⁴⁹ in magnitude and at most
+/// 2¹²⁹, so each non-zero term of a permanent lies between 2⁻⁴⁴⁷ and 2³⁸⁸, far from underflow
+/// and overflow, and the range check of [`o3d_certain`] can be left out (a zero permanent
+/// still certifies nothing; infinities and NaN still fall through).
+#[inline(always)]
+pub(crate) fn triangles_intersect_f32(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
+    debug_assert!(a.iter().chain(b).all(|p| p.as_vec3().as_dvec3() == *p || p.is_nan()));
+    triangles_intersect_in::<true>(a, b)
+}
+
+/// [`o3d_certain`], without its range check when every coordinate is an f32 value
+/// ([`triangles_intersect_f32`]).
+#[inline(always)]
+fn certain<const F32: bool>(det: f64, perm: f64) -> bool {
+    if F32 {
+        det.abs() > O3D_BOUND * perm
+    } else {
+        o3d_certain(det, perm)
+    }
+}
+
 /// Inlined into its callers (bvtt's leaf loop above all): LLVM kept it a call, and in WASM the
 /// inlined test ran the armadillo × car query 1–5% faster (9 KB more code).
 #[inline(always)]
-pub fn triangles_intersect(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
+fn triangles_intersect_in<const F32: bool>(a: &[DVec3; 3], b: &[DVec3; 3]) -> bool {
     // Signs of b's corners against a's plane, then a's against b's; all of one triangle
     // strictly on one side is the common rejection.
-    let (pb, nb) = plane_masks(a, b);
+    let (pb, nb) = plane_masks::<F32>(a, b);
     if (pb == 7) | (nb == 7) {
         return false;
     }
-    let (pa, na) = plane_masks(b, a);
+    let (pa, na) = plane_masks::<F32>(b, a);
     if (pa == 7) | (na == 7) {
         return false;
     }
     if (pa | na) & (pb | nb) == 7 {
-        return strictly_crossing_meet(a, b, pa, pb);
+        return strictly_crossing_meet::<F32>(a, b, pa, pb);
     }
     touching(a, b, &mask_signs(pa, na), &mask_signs(pb, nb))
 }
@@ -618,7 +646,7 @@ mod tests {
             let want = triangles_intersect_reference(&a, &b);
             hits += want as usize;
             let pos = |s: [i8; 3]| (0..3).fold(0, |m, k| m | ((s[k] > 0) as u32) << k);
-            assert_eq!(strictly_crossing_meet(&a, &b, pos(sa), pos(sb)), want, "{a:?} {b:?}");
+            assert_eq!(strictly_crossing_meet::<false>(&a, &b, pos(sa), pos(sb)), want, "{a:?} {b:?}");
             for (a, b) in [(a, b), (b, a), ([a[1], a[2], a[0]], [b[0], b[2], b[1]]), ([a[0], a[2], a[1]], [b[2], b[1], b[0]])] {
                 assert_eq!(triangles_intersect(&a, &b), want, "{a:?} {b:?}");
             }
