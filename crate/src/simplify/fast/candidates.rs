@@ -64,13 +64,14 @@ fn pick(tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency, sink: &
     for tri in tris {
         let k = tri.map(|v| kind[v as usize]);
         if k == [MANIFOLD; 3] {
-            // Most triangles: three interior edges, each taken from its lower end.
-            for e in 0..3 {
-                let (a, b) = (tri[e], tri[(e + 1) % 3]);
-                if a < b {
-                    sink.take(Candidate { from: a, to: b, err: 0.0, way: Way::Placed });
-                }
-            }
+            // Most triangles: three interior edges, each taken from its lower end. Written out,
+            // not a loop over `e`: LLVM kept that loop for wasm32, so the corners went to the
+            // shadow stack and were read back by index, and V8 checked for an interrupt on
+            // every edge.
+            let [x, y, z] = *tri;
+            interior(x, y, sink);
+            interior(y, z, sink);
+            interior(z, x, sink);
             continue;
         }
         for e in 0..3 {
@@ -105,6 +106,15 @@ fn pick(tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency, sink: &
             };
             sink.take(c);
         }
+    }
+}
+
+/// The interior edge `a`–`b` of a triangle of manifold corners, if `a` is its lower end (the
+/// other triangle of the edge has it the other way round).
+#[inline(always)]
+fn interior(a: u32, b: u32, sink: &mut impl Sink) {
+    if a < b {
+        sink.take(Candidate { from: a, to: b, err: 0.0, way: Way::Placed });
     }
 }
 
@@ -143,6 +153,10 @@ pub(super) fn pick_ranked(
 ) {
     out.clear();
     hist.fill(0);
+    // The per-vertex arrays at one length (they have it): then a corner's `kind` check
+    // bounds its `pos`, `own` and `quad` reads too, and the compiler drops their checks.
+    let n = kind.len().min(pos.len()).min(own.len()).min(quad.len());
+    let (kind, pos, own, quad) = (&kind[..n], &pos[..n], &own[..n], &quad[..n]);
     let cx = (tris, region, kind, adj, pos, own);
     // A vertex's quadric at a point, with its attribute error there when weighed; one
     // monomorphic loop each (one closure with the match inside was not inlined: +35% time).

@@ -161,9 +161,12 @@ impl Work {
     // natively for the call; in WASM a gain of a few % on the bunny, noise elsewhere).
     #[inline(never)]
     fn allowed(&mut self, f: u32, t: u32, p: Vec3, moves: bool, s: u32) -> Option<usize> {
-        let (pos, cos) = (&self.pos[..], self.cos_limit);
-        let remap = &self.remap[..];
-        let mark = &mut self.mark;
+        // The per-vertex arrays at one length (they have it), so one check of a remapped
+        // corner bounds both its mark and its position.
+        let n = self.pos.len().min(self.remap.len()).min(self.mark.len());
+        let (pos, cos) = (&self.pos[..n], self.cos_limit);
+        let remap = &self.remap[..n];
+        let mark = &mut self.mark[..n];
         let flips = &mut self.flips;
         flips.clear();
         let (mut shared, mut live_f) = (0, 0);
