@@ -74,38 +74,46 @@ fn pick(tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency, sink: &
             interior(z, x, sink);
             continue;
         }
-        for e in 0..3 {
-            let (a, b) = (tri[e], tri[(e + 1) % 3]);
-            let (ka, kb) = (k[e], k[(e + 1) % 3]);
-            if ka == LOCKED && kb == LOCKED {
+        mixed(*tri, k, region, adj, sink);
+    }
+}
+
+/// The edges of a triangle with a corner that is not manifold (borders, locked vertices).
+/// Out of line: indexed by edge, its corners live in memory, and inlined that kept the
+/// manifold triangles' corners there too (a store and a reload a triangle).
+#[inline(never)]
+fn mixed(tri: [u32; 3], k: [u8; 3], region: &[u32], adj: &Adjacency, sink: &mut impl Sink) {
+    for e in 0..3 {
+        let (a, b) = (tri[e], tri[(e + 1) % 3]);
+        let (ka, kb) = (k[e], k[(e + 1) % 3]);
+        if ka == LOCKED && kb == LOCKED {
+            continue;
+        }
+        if ka == MANIFOLD || kb == MANIFOLD {
+            // A manifold vertex's edges all have two triangles: each seen twice.
+            if a > b {
                 continue;
-            }
-            if ka == MANIFOLD || kb == MANIFOLD {
-                // A manifold vertex's edges all have two triangles: each seen twice.
-                if a > b {
-                    continue;
-                }
-                let c = match (ka, kb) {
-                    (MANIFOLD, MANIFOLD) => Candidate { from: a, to: b, err: 0.0, way: Way::Placed },
-                    (MANIFOLD, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
-                    _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
-                };
-                sink.take(c);
-                continue;
-            }
-            // Border or locked ends: only along a border edge.
-            match border_edge(adj, region, a, b) {
-                Some(2) if a > b => continue,
-                Some(_) => {}
-                None => continue,
             }
             let c = match (ka, kb) {
-                (BORDER, BORDER) => Candidate { from: a, to: b, err: 0.0, way: Way::Either },
-                (BORDER, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
+                (MANIFOLD, MANIFOLD) => Candidate { from: a, to: b, err: 0.0, way: Way::Placed },
+                (MANIFOLD, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
                 _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
             };
             sink.take(c);
+            continue;
         }
+        // Border or locked ends: only along a border edge.
+        match border_edge(adj, region, a, b) {
+            Some(2) if a > b => continue,
+            Some(_) => {}
+            None => continue,
+        }
+        let c = match (ka, kb) {
+            (BORDER, BORDER) => Candidate { from: a, to: b, err: 0.0, way: Way::Either },
+            (BORDER, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
+            _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
+        };
+        sink.take(c);
     }
 }
 
