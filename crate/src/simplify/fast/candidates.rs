@@ -65,9 +65,9 @@ fn pick(tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency, sink: &
         let k = tri.map(|v| kind[v as usize]);
         if k == [MANIFOLD; 3] {
             // Most triangles: three interior edges, each taken from its lower end. Written out,
-            // not a loop over `e`: LLVM kept that loop for wasm32, so the corners went to the
-            // shadow stack and were read back by index, and V8 checked for an interrupt on
-            // every edge.
+            // not a loop over `e`: LLVM kept that loop (wasm32 and x86-64 alike), so the
+            // corners went to the stack and were read back by index, and in WASM V8 checked for
+            // an interrupt on every edge.
             let [x, y, z] = *tri;
             interior(x, y, sink);
             interior(y, z, sink);
