@@ -64,47 +64,65 @@ fn pick(tris: &[[u32; 3]], region: &[u32], kind: &[u8], adj: &Adjacency, sink: &
     for tri in tris {
         let k = tri.map(|v| kind[v as usize]);
         if k == [MANIFOLD; 3] {
-            // Most triangles: three interior edges, each taken from its lower end.
-            for e in 0..3 {
-                let (a, b) = (tri[e], tri[(e + 1) % 3]);
-                if a < b {
-                    sink.take(Candidate { from: a, to: b, err: 0.0, way: Way::Placed });
-                }
-            }
+            // Most triangles: three interior edges, each taken from its lower end. Written out,
+            // not a loop over `e`: LLVM kept that loop (wasm32 and x86-64 alike), so the
+            // corners went to the stack and were read back by index, and in WASM V8 checked for
+            // an interrupt on every edge.
+            let [x, y, z] = *tri;
+            interior(x, y, sink);
+            interior(y, z, sink);
+            interior(z, x, sink);
             continue;
         }
-        for e in 0..3 {
-            let (a, b) = (tri[e], tri[(e + 1) % 3]);
-            let (ka, kb) = (k[e], k[(e + 1) % 3]);
-            if ka == LOCKED && kb == LOCKED {
+        mixed(*tri, k, region, adj, sink);
+    }
+}
+
+/// The edges of a triangle with a corner that is not manifold (borders, locked vertices).
+/// Out of line: indexed by edge, its corners live in memory, and inlined that kept the
+/// manifold triangles' corners there too (a store and a reload a triangle).
+#[inline(never)]
+fn mixed(tri: [u32; 3], k: [u8; 3], region: &[u32], adj: &Adjacency, sink: &mut impl Sink) {
+    for e in 0..3 {
+        let (a, b) = (tri[e], tri[(e + 1) % 3]);
+        let (ka, kb) = (k[e], k[(e + 1) % 3]);
+        if ka == LOCKED && kb == LOCKED {
+            continue;
+        }
+        if ka == MANIFOLD || kb == MANIFOLD {
+            // A manifold vertex's edges all have two triangles: each seen twice.
+            if a > b {
                 continue;
-            }
-            if ka == MANIFOLD || kb == MANIFOLD {
-                // A manifold vertex's edges all have two triangles: each seen twice.
-                if a > b {
-                    continue;
-                }
-                let c = match (ka, kb) {
-                    (MANIFOLD, MANIFOLD) => Candidate { from: a, to: b, err: 0.0, way: Way::Placed },
-                    (MANIFOLD, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
-                    _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
-                };
-                sink.take(c);
-                continue;
-            }
-            // Border or locked ends: only along a border edge.
-            match border_edge(adj, region, a, b) {
-                Some(2) if a > b => continue,
-                Some(_) => {}
-                None => continue,
             }
             let c = match (ka, kb) {
-                (BORDER, BORDER) => Candidate { from: a, to: b, err: 0.0, way: Way::Either },
-                (BORDER, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
+                (MANIFOLD, MANIFOLD) => Candidate { from: a, to: b, err: 0.0, way: Way::Placed },
+                (MANIFOLD, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
                 _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
             };
             sink.take(c);
+            continue;
         }
+        // Border or locked ends: only along a border edge.
+        match border_edge(adj, region, a, b) {
+            Some(2) if a > b => continue,
+            Some(_) => {}
+            None => continue,
+        }
+        let c = match (ka, kb) {
+            (BORDER, BORDER) => Candidate { from: a, to: b, err: 0.0, way: Way::Either },
+            (BORDER, _) => Candidate { from: a, to: b, err: 0.0, way: Way::Onto },
+            _ => Candidate { from: b, to: a, err: 0.0, way: Way::Onto },
+        };
+        sink.take(c);
+    }
+}
+
+/// The interior edge `a`–`b` of a triangle of manifold corners, if `a` is its lower end (the
+/// other triangle of the edge has it the other way round).
+#[inline(always)]
+fn interior(a: u32, b: u32, sink: &mut impl Sink) {
+    if a < b {
+        sink.take(Candidate { from: a, to: b, err: 0.0, way: Way::Placed });
     }
 }
 
@@ -143,6 +161,10 @@ pub(super) fn pick_ranked(
 ) {
     out.clear();
     hist.fill(0);
+    // The per-vertex arrays at one length (they have it): then a corner's `kind` check
+    // bounds its `pos`, `own` and `quad` reads too, and the compiler drops their checks.
+    let n = kind.len().min(pos.len()).min(own.len()).min(quad.len());
+    let (kind, pos, own, quad) = (&kind[..n], &pos[..n], &own[..n], &quad[..n]);
     let cx = (tris, region, kind, adj, pos, own);
     // A vertex's quadric at a point, with its attribute error there when weighed; one
     // monomorphic loop each (one closure with the match inside was not inlined: +35% time).
