@@ -19,11 +19,19 @@ fn main() {
         best = best.min(t.elapsed().as_secs_f64() * 1e3);
     }
     let d = DrawArrays::of(&mesh);
-    // FNV-1a over every array's bits, in a fixed order.
-    let mut h = 0xcbf2_9ce4_8422_2325u64;
-    let mut eat = |x: u64| h = (h ^ x).wrapping_mul(0x0100_0000_01b3);
-    d.positions.iter().chain(&d.normals).chain(d.uvs.iter().flatten()).chain(d.colors.iter().flatten()).for_each(|v| eat(u64::from(v.to_bits())));
-    d.indices.iter().chain(d.vertex_map.iter().flatten()).chain(&d.groups).for_each(|&v| eat(u64::from(v)));
-    d.bounds.to_array().iter().for_each(|v| eat(v.to_bits()));
-    println!("{} triangles, {} threads: draw arrays {best:.1} ms (min of {reps}), hash {h:016x}", mesh.triangles().len(), meshscope::par::threads());
+    // Every array's bits, in a fixed order.
+    let floats = d
+        .positions
+        .iter()
+        .chain(&d.normals)
+        .chain(d.uvs.iter().flatten())
+        .chain(d.colors.iter().flatten())
+        .map(|v| u64::from(v.to_bits()));
+    let ints = d.indices.iter().chain(d.vertex_map.iter().flatten()).chain(&d.groups).map(|&v| u64::from(v));
+    let h = meshscope::testing::fnv1a(floats.chain(ints).chain(d.bounds.to_array().map(f64::to_bits)));
+    println!(
+        "{} triangles, {} threads: draw arrays {best:.1} ms (min of {reps}), hash {h:016x}",
+        mesh.triangles().len(),
+        meshscope::par::threads()
+    );
 }

@@ -81,11 +81,14 @@ fn main() {
         r.triangles_in as f64 / best_cpu / 1e3
     );
     // The output's fingerprint: a change meant to keep the result bit for bit must keep it.
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let words = r.mesh.triangles().iter().flatten().copied().chain(r.mesh.positions().iter().flat_map(|p| p.to_array().map(f32::to_bits)));
-    for w in words {
-        h = (h ^ u64::from(w)).wrapping_mul(0x0100_0000_01b3);
-    }
+    let words = r
+        .mesh
+        .triangles()
+        .iter()
+        .flatten()
+        .copied()
+        .chain(r.mesh.positions().iter().flat_map(|p| p.to_array().map(f32::to_bits)));
+    let h = meshscope::testing::fnv1a(words.map(u64::from));
     println!("  output hash {h:016x}, pruned {} pieces ({} triangles)", r.pruned.parts, r.pruned.triangles);
     if let Some(d) = r.measured_error {
         println!(

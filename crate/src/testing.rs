@@ -6,6 +6,41 @@ use glam::Vec3;
 use std::fmt::Write;
 use std::path::PathBuf;
 
+/// FNV-1a over 64-bit words: the examples' output fingerprints (a change meant to keep an
+/// output bit for bit must keep its hash).
+pub fn fnv1a(words: impl IntoIterator<Item = u64>) -> u64 {
+    words.into_iter().fold(0xcbf2_9ce4_8422_2325, |h, w| (h ^ w).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// Marsaglia's xorshift64: the tests' reproducible stream (seeded per test, no dependency).
+pub struct Rng(pub u64);
+
+impl Rng {
+    // Not `Iterator::next`: the stream never ends, and every caller wants the bits themselves.
+    #[allow(clippy::should_implement_trait)]
+    pub fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+    /// Uniform in [0, 1) with 24 random bits.
+    pub fn f(&mut self) -> f32 {
+        (self.next() >> 40) as f32 / (1u64 << 24) as f32
+    }
+    pub fn v(&mut self) -> Vec3 {
+        Vec3::new(self.f(), self.f(), self.f())
+    }
+    /// Uniform in [0, 1) with 53 random bits.
+    pub fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// 0, 1 or 2: coordinates that make ties and coplanar cases common.
+    pub fn small(&mut self) -> f64 {
+        (self.next() % 3) as f64
+    }
+}
+
 /// `../shared/models` (or `MESHSCOPE_MODELS`). Absent on a developer's machine it is a skip
 /// that says so; under `CI=true` it is a failure, so CI can never pass by skipping.
 pub fn models_dir() -> Option<PathBuf> {

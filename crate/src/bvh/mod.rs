@@ -136,21 +136,7 @@ pub(crate) mod testutil {
         Mesh::new(positions, triangles, vec![0; n], vec![Part { name: None, color: None }]).unwrap()
     }
 
-    pub struct Rng(pub u64);
-    impl Rng {
-        pub fn next(&mut self) -> u64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            self.0
-        }
-        pub fn f(&mut self) -> f32 {
-            (self.next() >> 40) as f32 / (1u64 << 24) as f32
-        }
-        pub fn v(&mut self) -> Vec3 {
-            Vec3::new(self.f(), self.f(), self.f())
-        }
-    }
+    pub use crate::testing::Rng;
 
     pub fn random_soup(rng: &mut Rng, n: usize, size: f32) -> Mesh {
         let mut pos = Vec::new();

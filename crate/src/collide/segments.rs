@@ -269,18 +269,7 @@ mod tests {
         assert!(close(p, [0., 0.5, 0.]) && close(q, [0.25, 0.5, 0.]), "{p} {q}");
     }
 
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            self.0
-        }
-        fn unit(&mut self) -> f64 {
-            (self.next() >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::testing::Rng;
 
     /// Distance of p from the closed triangle t (brute force over its plane and edges).
     fn distance_to_triangle(p: DVec3, t: &[DVec3; 3]) -> f64 {

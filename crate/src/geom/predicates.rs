@@ -155,21 +155,7 @@ fn edge_sign_perturbed(p: DVec3, q: DVec3, u: DVec3, v: DVec3) -> i8 {
 mod tests {
     use super::*;
 
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> u64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            self.0
-        }
-        fn small(&mut self) -> f64 {
-            (self.next() % 3) as f64
-        }
-        fn unit(&mut self) -> f64 {
-            (self.next() >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::testing::Rng;
 
     /// `robust`'s adaptive orient3d alone: the reference the filter must agree with.
     fn exact_orient3d(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> i8 {
