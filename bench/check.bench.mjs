@@ -13,7 +13,7 @@ import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import * as THREE from 'three';
 import { MeshBVH } from 'three-mesh-bvh';
-import { initSync, setPanicLogging, Workspace } from '../web/src/wasm/meshscope.js';
+import { loadGlue, wasmDir } from '../cli/glue.mjs';
 
 const here = fileURLToPath(import.meta.url);
 const root = join(dirname(here), '..');
@@ -22,8 +22,7 @@ const RUNS = Number(process.env.BENCH_RUNS ?? 15);
 const BLOCK = 5;
 const WARMUP_MS = Number(process.env.BENCH_WARMUP_MS ?? 1000);
 
-initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
-setPanicLogging(false);
+const { Workspace } = await loadGlue(wasmDir);
 
 const MODELS = ['armadillo.obj', 'armadillo-100k.obj', 'stanford-bunny.obj', 'fandisk.obj', 'spot.obj', 'car-infiniti-q50.obj'];
 

@@ -31,15 +31,14 @@ import * as THREE from 'three';
 import { MeshBVH } from 'three-mesh-bvh';
 import { meshlibPython } from '../scripts/bench-peers.mjs';
 import { SCENES } from './scenes.mjs';
-import { initSync, setPanicLogging, Workspace } from '../web/src/wasm/meshscope.js';
+import { initGlue, wasmDir } from '../cli/glue.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
 const RUNS = Number(process.env.BENCH_RUNS ?? 7);
 const FIRST_RUNS = Number(process.env.FIRST_RUNS ?? 5);
 
-const wasm = initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
-setPanicLogging(false);
+const { glue: { Workspace }, exports: wasm } = await initGlue(wasmDir);
 const memoryBytes = () => wasm.memory.buffer.byteLength;
 
 function stats(times) {

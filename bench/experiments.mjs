@@ -8,12 +8,11 @@
 import { readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { initSync, setPanicLogging, Workspace } from '../web/src/wasm/meshscope.js';
+import { loadGlue, wasmDir } from '../cli/glue.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
-initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
-setPanicLogging(false);
+const { Workspace } = await loadGlue(wasmDir);
 
 const ws = new Workspace();
 const arm = ws.loadObj('armadillo.obj', readFileSync(join(models, 'armadillo.obj'))).id;

@@ -6,15 +6,14 @@ import { existsSync, readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { OBJLoader } from 'three/examples/jsm/loaders/OBJLoader.js';
-import { initSync, setPanicLogging, Workspace } from '../web/src/wasm/meshscope.js';
+import { loadGlue, wasmDir } from '../cli/glue.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const models = process.env.MESHSCOPE_MODELS ?? join(root, '..', 'shared', 'models');
 const FILES = ['armadillo-100k.obj', 'stanford-bunny.obj', 'armadillo.obj', 'car.obj'];
 const RUNS = Number(process.env.BENCH_RUNS ?? 7);
 
-initSync({ module: readFileSync(join(root, 'web', 'src', 'wasm', 'meshscope_bg.wasm')) });
-setPanicLogging(false);
+const { Workspace } = await loadGlue(wasmDir);
 
 function median(fn) {
   fn(); // warm-up: JIT, WASM tier-up, allocator growth
