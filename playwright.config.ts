@@ -46,8 +46,14 @@ export default defineConfig({
     // the parallel project still lets these run.
     { name: 'serial', grep: alone, workers: 1, dependencies: ['parallel'] },
   ],
+  // `--bypass-lock`: vite's command lock refuses a second preview of this project while the
+  // lock's PID lives. Playwright ends its server with SIGKILL to the group (the lock stays), and
+  // on session 17's CI the first project's vite was still counted alive (a process not yet
+  // reaped) when the second project's started: "Found another Vite preview process", the whole
+  // serial project lost. `--strictPort` and Playwright's own "already used" check still refuse
+  // a port that is really taken.
   webServer: {
-    command: `npx vite preview --port ${port} --strictPort${process.env.MESHSCOPE_PW_PORT ? ' --bypass-lock' : ''}`,
+    command: `npx vite preview --port ${port} --strictPort --bypass-lock`,
     url: `http://localhost:${port}/`,
     reuseExistingServer: !process.env.CI,
     timeout: 30_000,

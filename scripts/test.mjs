@@ -13,10 +13,22 @@
 //   4. whatever is left of the cargo chain.
 // `node scripts/test.mjs --step LABEL -- CMD ARGS…` runs one command as a timed step (how a
 // background command gets its own step line); `--native` runs the cargo chain.
+import { connect } from 'node:net';
 import { cpuSpent, lowestPriority, main, root, run, start, step } from './lib.mjs';
 
 const node = process.execPath;
 const bin = (name) => `${root}/node_modules/.bin/${name}`;
+
+/** Resolves once nothing accepts connections on the port (at most 15 s; the run then finds out). */
+async function portFree(port) {
+  const taken = () =>
+    new Promise((resolve) => {
+      const socket = connect({ port, host: 'localhost' });
+      socket.once('connect', () => (socket.destroy(), resolve(true)));
+      socket.once('error', () => resolve(false));
+    });
+  for (let i = 0; i < 150 && (await taken()); i++) await new Promise((r) => setTimeout(r, 100));
+}
 
 const message = (e) => (e instanceof Error ? e.message : String(e));
 
@@ -88,6 +100,9 @@ async function checks() {
     // playwright.config.ts: most specs, then the timing- and memory-sensitive ones (`--no-deps`:
     // they run even when the first project failed).
     await attempt(() => step('playwright (most specs)', () => run(bin('playwright'), ['test', '--project', 'parallel'])));
+    // Playwright SIGKILLs its server's group and waits for the shell only: the first project's
+    // vite may hold the port a moment longer, and the second project's start would fail on it.
+    await portFree(Number(process.env.MESHSCOPE_PW_PORT ?? 4173));
     await attempt(() => step('playwright (timing, memory, cancel)', () => run(bin('playwright'), ['test', '--project', 'serial', '--no-deps'])));
     await types;
   } else {

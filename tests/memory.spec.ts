@@ -10,8 +10,13 @@
 // 100 cycles) put the total's growth in machine code and feedback as the JIT tiers up the hot
 // paths (+620, +210, +83 KB per 33 cycles, falling: warm-up, not retention), while everything
 // else grew by ~0.5 KB a cycle. So the total less the snapshot's code stays within 10% of cycle
-// 1, and the total itself stops growing (the last 33 cycles add under 3% of cycle 1's). The
-// total with its code is printed: ~+20% at cycle 100, above the 10% goal.
+// 1 and stops growing (the last 33 cycles add under 3% of cycle 1's), and the code's growth
+// decays: the last 33 cycles add under a third of what the first 33 added. The total with its
+// code is printed: ~+20% at cycle 100, above the 10% goal. (Until session 18 the flattening was
+// judged on the total with its code; over 15 CI runs its last 33 cycles added 2.2–3.1% of cycle
+// 1's, 80–121 KB of it code whose amount depends on when TurboFan's jobs land, and it failed one
+// run at 3.06%. Apart, the two read: less its code 25–40 KB of an 86 KB bound; the code's last
+// stretch 0.13–0.22 of its first.)
 //
 // Whose code: new code objects between snapshots, each walked up its retainers to its function
 // (1 → 34 → 67 → 100: 714, 247, 86 KB), are machine code, deopt data and feedback
@@ -130,7 +135,7 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   console.log(
     `JS objects after cycles 1, 34, 67, 100: ${snaps.map((x) => x.bytes).join(', ')} bytes; compiled code ${snaps.map((x) => x.code).join(', ')}; ` +
       `closures ${snaps.map((x) => x.closures).join(', ')} (settled ${closures1} → ${closuresN}); scripts ${snaps.map((x) => x.scripts).join(', ')}; ` +
-      `V8 heap in all ${totals.join(', ')} (${pct(total1, totalN)}); less its code ${rest1} → ${restN} (${pct(rest1, restN)})`,
+      `V8 heap in all ${totals.join(', ')} (${pct(total1, totalN)}); less its code ${totals.map((t, i) => t - snaps[i]!.code).join(', ')} (${pct(rest1, restN)})`,
   );
   const seconds = (Date.now() - started) / 1000;
   console.log(
@@ -151,7 +156,12 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   expect(grew, 'WASM memory grew after cycle 1').toEqual([]);
   expect(heapN).toBeLessThanOrEqual(heap1 * 1.1);
   expect(restN).toBeLessThanOrEqual(rest1 * 1.1);
-  if (totals.length > 2) expect(totalN - totals.at(-2)!).toBeLessThanOrEqual(total1 * 0.03);
+  if (totals.length > 2) {
+    const rests = totals.map((t, i) => t - snaps[i]!.code);
+    expect(restN - rests.at(-2)!, 'heap less code: the last 33 cycles').toBeLessThanOrEqual(rest1 * 0.03);
+    const codeGrowth = snaps.slice(1).map((s, i) => s.code - snaps[i]!.code);
+    expect(codeGrowth.at(-1)!, 'compiled code: the last 33 cycles against the first 33').toBeLessThan(codeGrowth[0]! / 3);
+  }
   // The code that grows is V8's for the same functions: no script made (new Function, eval),
   // and fewer closures kept than one a cycle.
   expect(snaps.at(-1)!.scripts, 'scripts').toBe(snaps[0]!.scripts);
