@@ -61,6 +61,9 @@ test.describe('with the shared models', () => {
     expect(r.colored).toBe(r.vertices);
     expect(r.last.max).toBeGreaterThan(0);
     expect(Number(await status.getAttribute('data-max'))).toBe(r.last.max);
+    // One-sided, per vertex: the line says so, beside the level's two-sided area mean.
+    await expect(status).toContainText(`'s ${r.vertices} vertices to spot.obj's surface: max `);
+    await expect(status).toContainText('mean over the vertices');
     expect(Number(await status.getAttribute('data-max-percent'))).toBeCloseTo((100 * r.last.max) / r.last.diagonal, 9);
     // The level's error (two-sided, every vertex among the samples, % of the original's
     // diagonal) bounds the largest vertex distance.

@@ -105,7 +105,9 @@ function setupComparePanel(root: HTMLElement, app: App): void {
       const pct = (x: number) => (r.diagonal > 0 ? `${num((100 * x) / r.diagonal)}%` : '—');
       ticks.replaceChildren(...[0, 0.5, 1].map((f) => h('span', { 'data-tick': f }, `${precise(f * r.max)} (${pct(f * r.max)})`)));
       legend.hidden = false;
-      status.textContent = `${app.scene.get(a)?.name} to ${app.scene.get(b)?.name}: max ${precise(r.max)} units (${pct(r.max)} of the diagonal), mean ${precise(r.mean)} (${pct(r.mean)}) · ${num(r.ms)} ms`;
+      // One-sided and per vertex (what the colours show), so its mean is not the simplify
+      // report's two-sided area mean: say which, or the two means read as a contradiction.
+      status.textContent = `${app.scene.get(a)?.name}'s ${d.distances.length} vertices to ${app.scene.get(b)?.name}'s surface: max ${precise(r.max)} units (${pct(r.max)} of the diagonal), mean over the vertices ${precise(r.mean)} (${pct(r.mean)}) · ${num(r.ms)} ms`;
       status.dataset.state = 'done';
       status.dataset.max = String(r.max);
       status.dataset.maxPercent = String(r.diagonal > 0 ? (100 * r.max) / r.diagonal : 0);
