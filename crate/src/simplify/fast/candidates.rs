@@ -207,7 +207,7 @@ fn pick_ranked_with(
 /// `v`'s own error at its position over its weight, and the inverse of its weight (0 without
 /// weight), side by side, so a way costs one evaluation and a product (a division per way was
 /// a tenth of the rank).
-#[inline]
+#[inline(always)]
 pub(super) fn own(v: usize, pos: &[Vec3], quad: &[Quadric], attr: Option<&AttributeCost<f32>>) -> [f32; 2] {
     let q = &quad[v];
     let inv = if q.w > 0.0 { 1.0 / q.w } else { 0.0 };

@@ -10,7 +10,8 @@ use super::kinds::{classify, face_quadrics};
 use super::quadric::Quadric;
 use crate::mesh::{Aabb, Mesh};
 use crate::simplify::attribute_cost::AttributeCost;
-use crate::simplify::collapse::{compact, has_repeat};
+use crate::simplify::attributes::carry_all;
+use crate::simplify::collapse::has_repeat;
 use crate::simplify::state::{lowest, morton_order, prefix_sums};
 use glam::{DVec3, Vec3};
 
@@ -164,19 +165,39 @@ impl Work {
         }
     }
 
-    /// The simplified mesh: live triangles in the input's order, compacted.
+    /// The simplified mesh: live triangles in the input's order, over the vertices they use in
+    /// the input's order, as `collapse::compact` makes it, from the live slots alone: compact
+    /// walks every input triangle twice, and the input-sized arrays that fed it were zeroed
+    /// each call (three quarters of this on fandisk), where at 10% the slots are a tenth.
     #[inline(never)]
     pub(super) fn to_mesh(&self, mesh: &Mesh) -> Mesh {
-        // `compact` reads only the live triangles: the rest stay zero (fresh pages, where a
-        // copy of the input's wrote them all).
-        let mut tris = vec![[0u32; 3]; mesh.triangles().len()];
-        let mut alive = vec![false; tris.len()];
-        for (slot, &t) in self.tri_id.iter().enumerate() {
-            tris[t as usize] = self.tris[slot].map(|v| self.old[v as usize]);
-            alive[t as usize] = true;
+        const NONE: u32 = u32::MAX;
+        // Original id above, slot below: sorted, the slots in the input's triangle order.
+        let mut order: Vec<u64> =
+            self.tri_id.iter().enumerate().map(|(slot, &t)| u64::from(t) << 32 | slot as u64).collect();
+        order.sort_unstable();
+        let slot = |k: u64| (k & u64::from(NONE)) as usize;
+        let id = |k: u64| (k >> 32) as usize;
+        // Positions in the input's numbering (`carry_all` reads them so).
+        let positions: Vec<Vec3> = self.new.iter().map(|&v| self.out[v as usize]).collect();
+        let mut number = vec![NONE; positions.len()];
+        for &k in &order {
+            for v in self.tris[slot(k)] {
+                number[self.old[v as usize] as usize] = 0;
+            }
         }
-        let out: Vec<Vec3> = self.new.iter().map(|&v| self.out[v as usize]).collect();
-        compact(mesh, &out, &tris, &alive)
+        let (mut out_pos, mut used) = (Vec::new(), Vec::new());
+        for (v, n) in number.iter_mut().enumerate().filter(|(_, n)| **n != NONE) {
+            *n = used.len() as u32;
+            used.push(v as u32);
+            out_pos.push(positions[v]);
+        }
+        let tris = order.iter().map(|&k| self.tris[slot(k)].map(|v| number[self.old[v as usize] as usize])).collect();
+        let parts = order.iter().map(|&k| mesh.triangle_parts()[id(k)]).collect();
+        let kept: Vec<u32> = order.iter().map(|&k| id(k) as u32).collect();
+        let out = Mesh::new(out_pos, tris, parts, mesh.parts().to_vec())
+            .expect("the live slots keep indices, part ids and finite positions valid");
+        carry_all(mesh, out, &kept, &used, &positions)
     }
 }
 
@@ -234,6 +255,7 @@ fn used_bbox(mesh: &Mesh) -> Aabb {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simplify::collapse::compact;
 
     #[test]
     fn the_bbox_is_the_meshs() {
@@ -245,6 +267,39 @@ mod tests {
             Mesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y, Vec3::splat(9.0)], vec![[0, 1, 2]], vec![0], vec![part])
                 .unwrap();
         assert_eq!(used_bbox(&lone).max, Vec3::new(1.0, 1.0, 0.0), "an unused vertex is not in it");
+    }
+
+    #[test]
+    fn the_output_from_the_slots_is_what_compact_makes_of_the_input_order() {
+        // Two parts, a vertex moved, and slots dropped (a whole fan among them, so a vertex
+        // goes): the slots are in the engine's order, the output in the input's.
+        let g = crate::simplify::collapse::tests::grid(6, 5);
+        let part = |n: &str| crate::mesh::Part { name: Some(n.into()), color: None };
+        let parts: Vec<u32> = (0..g.triangles().len() as u32).map(|t| t % 3 / 2).collect();
+        let m = Mesh::new(g.positions().to_vec(), g.triangles().to_vec(), parts, vec![part("a"), part("b")]).unwrap();
+        let mut w = Work::new(&m, m.triangle_parts(), false, &[], 60.0);
+        let gone = w.new[8];
+        let keep: Vec<bool> = (0..w.live()).map(|s| s % 3 != 1 && !w.tris[s].contains(&gone)).collect();
+        let mut k = keep.iter();
+        w.tri_id.retain(|_| *k.next().unwrap());
+        let mut k = keep.iter();
+        w.tris.retain(|_| *k.next().unwrap());
+        let moved = w.tris[0][1];
+        w.out[moved as usize] += Vec3::splat(0.25);
+        let got = w.to_mesh(&m);
+        let mut tris = vec![[0u32; 3]; m.triangles().len()];
+        let mut alive = vec![false; tris.len()];
+        for (slot, &t) in w.tri_id.iter().enumerate() {
+            tris[t as usize] = w.tris[slot].map(|v| w.old[v as usize]);
+            alive[t as usize] = true;
+        }
+        let out: Vec<Vec3> = w.new.iter().map(|&v| w.out[v as usize]).collect();
+        let want = compact(&m, &out, &tris, &alive);
+        assert!(got.triangles().len() < m.triangles().len() * 2 / 3 && got.positions().len() < m.positions().len());
+        assert_eq!(got.positions(), want.positions());
+        assert_eq!(got.triangles(), want.triangles());
+        assert_eq!(got.triangle_parts(), want.triangle_parts());
+        assert_eq!(got.parts(), want.parts());
     }
 
     #[test]
