@@ -49,6 +49,8 @@ function nativeChain() {
       failed.push(message(e));
     }
   };
+  // The crate's rustfmt.toml is the layout: a change that skips `cargo fmt` fails here.
+  cargo('cargo fmt --check', ['fmt', '--manifest-path', 'crate/Cargo.toml', '--check']);
   cargo('cargo test', ['test', ...manifest]);
   // The threads feature natively (rayon): one thread and four give the same results.
   cargo('cargo test (threads)', ['test', ...manifest, '--features', 'threads', '--test', 'threads']);

@@ -70,8 +70,12 @@ fn clock_ms() -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let reps: usize =
-        args.iter().position(|a| a == "--reps").and_then(|i| args.get(i + 1)).and_then(|s| s.parse().ok()).unwrap_or(30);
+    let reps: usize = args
+        .iter()
+        .position(|a| a == "--reps")
+        .and_then(|i| args.get(i + 1))
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(30);
     let brute = args.iter().any(|a| a == "--brute");
     let reps = if args.iter().any(|a| a == "--all") { reps.min(2) } else { reps };
     let dir = args
@@ -118,7 +122,12 @@ fn main() {
         if brute && mesh.triangles().len() < 30_000 {
             let t = clock_ms();
             let b = brute_force_self(&mesh);
-            println!("  brute force: {} pairs in {:.0} ms, equal: {}", b.pairs.len(), (clock_ms() - t), b.pairs == first.pairs);
+            println!(
+                "  brute force: {} pairs in {:.0} ms, equal: {}",
+                b.pairs.len(),
+                (clock_ms() - t),
+                b.pairs == first.pairs
+            );
         }
     }
 }

@@ -117,8 +117,12 @@ fn main() {
         // material ids), the SAH tree, a 12-level 2012 tree.
         for (name, m, t) in [(fa, &a, &ta), (fb, &b, &tb)] {
             let n = m.triangles().len() as f64;
-            let mesh = (m.positions().len() * 12 + m.triangles().len() * 12 + m.triangle_parts().len() * 4 + m.triangle_materials().len() * 4) as f64;
-            let levels = LevelTree::build(m, 12, Split::Varying, Fit::Shrunk).expect("at most 12 levels").heap_bytes() as f64;
+            let mesh = (m.positions().len() * 12
+                + m.triangles().len() * 12
+                + m.triangle_parts().len() * 4
+                + m.triangle_materials().len() * 4) as f64;
+            let levels =
+                LevelTree::build(m, 12, Split::Varying, Fit::Shrunk).expect("at most 12 levels").heap_bytes() as f64;
             println!(
                 "  {name}: bytes per triangle: mesh {:.1} (positions {:.1}), SAH tree {:.1} (nodes {:.1}, ids 4, corners 36), 12-level tree {:.1}",
                 mesh / n,
@@ -190,7 +194,19 @@ fn main() {
                     let mut c = None;
                     for _ in 0..n {
                         let t = Timer::now();
-                        c = Some(classic::collide_with_progress(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b, levels, &mut Progress::none()).unwrap());
+                        c = Some(
+                            classic::collide_with_progress(
+                                &a,
+                                &la,
+                                DMat4::IDENTITY,
+                                &b,
+                                &lb,
+                                pose_b,
+                                levels,
+                                &mut Progress::none(),
+                            )
+                            .unwrap(),
+                        );
                         qt.push(ms(t));
                     }
                     let c = c.unwrap();

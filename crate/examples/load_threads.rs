@@ -40,7 +40,10 @@ fn main() {
             });
             let stats = best(&|| drop(black_box(MeshStats::of(black_box(&mesh)))));
             let p: Vec<String> = phases.iter().map(|(k, v)| format!("{k} {v:.1}")).collect();
-            println!("threads {threads}: load {load_ms:.1} ms [{}], topology {topo:.1}, stats {stats:.1}", p.join(", "));
+            println!(
+                "threads {threads}: load {load_ms:.1} ms [{}], topology {topo:.1}, stats {stats:.1}",
+                p.join(", ")
+            );
         });
     }
 }

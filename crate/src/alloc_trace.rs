@@ -13,7 +13,9 @@ use std::sync::atomic::{AtomicU32, Ordering};
 
 use wasm_bindgen::prelude::*;
 
-#[wasm_bindgen(inline_js = "export function trace_line(s, stack) { console.log(stack ? s + '\\n' + new Error().stack : s); }")]
+#[wasm_bindgen(
+    inline_js = "export function trace_line(s, stack) { console.log(stack ? s + '\\n' + new Error().stack : s); }"
+)]
 extern "C" {
     fn trace_line(s: &str, stack: bool);
 }
@@ -52,7 +54,10 @@ fn note(what: &str, size: usize, old: usize, before: usize, ptr: *mut u8) {
     let small = POOL_TRACED.fetch_add(1, Ordering::Relaxed) < 300;
     let mut b = Buf([0; 200], 0);
     let _ = write!(b, "[alloc] t{tid} {what} {size} (from {old}) at {} pages {before}->{after}", ptr as usize);
-    trace_line(std::str::from_utf8(&b.0[..b.1]).unwrap_or("?"), after != before || size >= 262144 || (tid >= 3 && small));
+    trace_line(
+        std::str::from_utf8(&b.0[..b.1]).unwrap_or("?"),
+        after != before || size >= 262144 || (tid >= 3 && small),
+    );
     BUSY.with(|b| b.set(false));
 }
 

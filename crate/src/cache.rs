@@ -79,7 +79,12 @@ pub struct CacheUsage {
 }
 
 pub fn usage() -> CacheUsage {
-    LEDGER.with_borrow(|l| CacheUsage { bytes: l.bytes, trees: l.items.len(), budget: l.budget, evictions: l.evictions })
+    LEDGER.with_borrow(|l| CacheUsage {
+        bytes: l.bytes,
+        trees: l.items.len(),
+        budget: l.budget,
+        evictions: l.evictions,
+    })
 }
 
 /// Sets this thread's budget (tests; the worker keeps the limit) and evicts down to it.
@@ -195,7 +200,8 @@ impl Cache {
     /// The SAH BVH (closest point, rays, collision), built on first use (and again after an
     /// eviction).
     pub fn bvh(&self, mesh: &Mesh) -> Rc<Bvh> {
-        self.bvh_with_progress(mesh, &mut Progress::none()).expect("a build without a progress callback cannot be cancelled")
+        self.bvh_with_progress(mesh, &mut Progress::none())
+            .expect("a build without a progress callback cannot be cancelled")
     }
 
     /// [`Cache::bvh`], reporting progress and honouring cancellation (a cancelled build

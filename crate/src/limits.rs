@@ -97,7 +97,10 @@ fn blanks(bytes: &[u8]) -> usize {
     let mut n = 0usize;
     for w in words.by_ref() {
         let v = u64::from_le_bytes(w.try_into().unwrap_or_default());
-        let other = nonzero(v ^ (LOW * 0x20)) & nonzero(v ^ (LOW * 0x09)) & nonzero(v ^ (LOW * 0x0c)) & nonzero(v ^ (LOW * 0x5c));
+        let other = nonzero(v ^ (LOW * 0x20))
+            & nonzero(v ^ (LOW * 0x09))
+            & nonzero(v ^ (LOW * 0x0c))
+            & nonzero(v ^ (LOW * 0x5c));
         n += (!other & HIGH).count_ones() as usize;
     }
     n + words.remainder().iter().filter(|&&b| matches!(b, b' ' | b'\t' | 0x0c | b'\\')).count()
@@ -170,7 +173,8 @@ mod tests {
             b"f 1/1 2/2 3/3 4/4 5/5 6/6 7/7 8/8 9/9",
         ];
         for text in cases {
-            let parsed = crate::obj::load(text, &Default::default(), &mut Progress::none()).map_or(0, |o| o.mesh.triangles().len());
+            let parsed = crate::obj::load(text, &Default::default(), &mut Progress::none())
+                .map_or(0, |o| o.mesh.triangles().len());
             assert!(obj_triangles_at_most(text) >= parsed.max(obj_faces(text)), "{}", String::from_utf8_lossy(text));
         }
         for pad in 0..17 {

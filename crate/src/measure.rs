@@ -304,7 +304,8 @@ pub fn flipped_faces(a: &Mesh, pose_a: DMat4, b: &Mesh, bvh_b: &Bvh, pose_b: DMa
         .filter(|&t| {
             let (n, c) = normal_and_centroid(a, t, to_b);
             let c = c.as_vec3();
-            n != DVec3::ZERO && bvh_b.closest_point(b, c).is_some_and(|(u, _, _)| flipped(n, b, &fans, u as usize, c.as_dvec3()))
+            n != DVec3::ZERO
+                && bvh_b.closest_point(b, c).is_some_and(|(u, _, _)| flipped(n, b, &fans, u as usize, c.as_dvec3()))
         })
         .count()
 }
@@ -487,7 +488,12 @@ mod tests {
             let w = n.normalize().cross(u);
             [at + u, at + w - u * 0.5, at - w - u * 0.5]
         };
-        let normals = [Vec3::new(1.0, -0.2, 0.0), Vec3::new(-0.2, 1.0, 0.0), Vec3::new(0.3, -1.0, 0.0), Vec3::new(-1.0, 0.3, 0.0)];
+        let normals = [
+            Vec3::new(1.0, -0.2, 0.0),
+            Vec3::new(-0.2, 1.0, 0.0),
+            Vec3::new(0.3, -1.0, 0.0),
+            Vec3::new(-1.0, 0.3, 0.0),
+        ];
         let mut p = Vec::new();
         let mut t = Vec::new();
         for n in normals {
@@ -496,7 +502,8 @@ mod tests {
             t.push([k, k + 1, k + 2]);
         }
         let a = crate::testing::single_part(p, t);
-        let reversed = crate::testing::single_part(c.positions().to_vec(), c.triangles().iter().rev().copied().collect());
+        let reversed =
+            crate::testing::single_part(c.positions().to_vec(), c.triangles().iter().rev().copied().collect());
         for b in [&c, &reversed] {
             let bvh = Bvh::build(b);
             // The last two point away from the edge's outward pseudo-normal.

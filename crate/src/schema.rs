@@ -8,12 +8,12 @@
 pub use crate::bvh::levels::{Fit, Split};
 pub use crate::check::{Defect, DefectCounts, DefectGroup, DefectKind, Defects, VolumeCheck};
 pub use crate::collide::self_intersect::SelfStats;
-pub use crate::measure::Clearance;
-pub use crate::section::{Plane, Polyline, Section};
 pub use crate::collide::CollideStats;
 pub use crate::distance::Distance;
 pub use crate::error::ErrorCode;
+pub use crate::measure::Clearance;
 pub use crate::progress::ProgressStage;
+pub use crate::section::{Plane, Polyline, Section};
 pub use crate::simplify::CurvePoint;
 pub use crate::simplify::{AttributeWeights, SimplifyMethod, SimplifyOptions, SimplifyQuality, StopReason, Target};
 pub use crate::sphere::{BoundingSpheres, Sphere, SphereFit};

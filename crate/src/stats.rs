@@ -260,9 +260,7 @@ fn piece_box(mesh: &Mesh, range: std::ops::Range<usize>) -> Aabb {
 }
 
 fn degenerate_triangles(mesh: &Mesh) -> usize {
-    let counts = crate::par::map(crate::par::ranges(mesh.triangles().len(), PIECE), |r| {
-        degenerate_in(mesh, r)
-    });
+    let counts = crate::par::map(crate::par::ranges(mesh.triangles().len(), PIECE), |r| degenerate_in(mesh, r));
     counts.into_iter().sum()
 }
 

@@ -504,10 +504,11 @@ mod tests {
     /// meshes with collapsed, flipped and non-manifold triangles.
     #[test]
     fn counts_without_the_table_are_the_table_counts() {
-        let mut meshes: Vec<Mesh> = ["spider.obj", "car-infiniti-q50.obj", "wallhole.obj", "regr01.obj", "armadillo.obj"]
-            .iter()
-            .filter_map(|f| crate::testing::load_model(f))
-            .collect();
+        let mut meshes: Vec<Mesh> =
+            ["spider.obj", "car-infiniti-q50.obj", "wallhole.obj", "regr01.obj", "armadillo.obj"]
+                .iter()
+                .filter_map(|f| crate::testing::load_model(f))
+                .collect();
         meshes.push(mesh(vec![[0, 1, 2], [1, 0, 3], [0, 1, 4], [0, 0, 1], [2, 1, 0], [4, 4, 4]]));
         meshes.push(mesh((0..3 * CHUNK as u32).map(|i| [i % 97, (i * 7 + 1) % 97, (i * 13 + 5) % 97]).collect()));
         meshes.push(mesh(vec![]));
@@ -536,7 +537,8 @@ mod tests {
         let mut obj = String::new();
         for i in 0..nu {
             for j in 0..nv {
-                let (u, v) = (i as f32 / nu as f32 * std::f32::consts::TAU, j as f32 / nv as f32 * std::f32::consts::TAU);
+                let (u, v) =
+                    (i as f32 / nu as f32 * std::f32::consts::TAU, j as f32 / nv as f32 * std::f32::consts::TAU);
                 let r = 2.0 + 0.6 * v.cos();
                 let _ = writeln!(obj, "v {:.6} {:.6} {:.6}", r * u.cos(), r * u.sin(), 0.6 * v.sin());
             }
@@ -544,7 +546,16 @@ mod tests {
         let id = |i: usize, j: usize| (i % nu) * nv + (j % nv) + 1;
         for i in 0..nu {
             for j in 0..nv {
-                let _ = writeln!(obj, "f {} {} {}\nf {} {} {}", id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1));
+                let _ = writeln!(
+                    obj,
+                    "f {} {} {}\nf {} {} {}",
+                    id(i, j),
+                    id(i + 1, j),
+                    id(i + 1, j + 1),
+                    id(i, j),
+                    id(i + 1, j + 1),
+                    id(i, j + 1)
+                );
             }
         }
         let mesh = crate::obj::load(obj.as_bytes(), &Default::default(), &mut crate::Progress::none()).unwrap().mesh;

@@ -47,7 +47,12 @@ impl Welder {
     /// Room for `raw` positions up front: growing by doubling copies each array and touches
     /// twice its memory, which a fresh WASM instance pays for in page faults.
     pub fn with_capacity(raw: usize) -> Self {
-        Welder { raw: Vec::with_capacity(raw), remap: Vec::with_capacity(raw), positions: Vec::with_capacity(raw), ..Self::default() }
+        Welder {
+            raw: Vec::with_capacity(raw),
+            remap: Vec::with_capacity(raw),
+            positions: Vec::with_capacity(raw),
+            ..Self::default()
+        }
     }
 
     /// Adds the next raw position (raw index = number of earlier pushes).
@@ -191,7 +196,8 @@ pub fn weld_indices(raw: &[Vec3], indices: &mut [u32], remap: bool) -> Option<(V
     // Raw positions a corner names (only the remap needs them: an unused copy of a used value
     // gets no id, as in the lazy weld).
     let used: Vec<AtomicU64> = (0..if remap { raw.len().div_ceil(64) } else { 0 }).map(|_| AtomicU64::new(0)).collect();
-    let spans: Vec<(u64, &mut [u32])> = indices.chunks_mut(SPAN).zip((0..).step_by(SPAN)).map(|(c, at)| (at, c)).collect();
+    let spans: Vec<(u64, &mut [u32])> =
+        indices.chunks_mut(SPAN).zip((0..).step_by(SPAN)).map(|(c, at)| (at, c)).collect();
     crate::par::map(spans, |(at, span)| {
         for (j, c) in (at..).zip(span) {
             let k = class[*c as usize];
@@ -355,7 +361,10 @@ mod tests {
         let mut got = corners.clone();
         let (positions, remap) = weld_indices(&raw, &mut got, true).unwrap();
         assert_eq!(got, want);
-        assert_eq!(positions.iter().map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>(), w.positions().iter().map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>());
+        assert_eq!(
+            positions.iter().map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>(),
+            w.positions().iter().map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>()
+        );
         assert_eq!(remap.unwrap(), w.remap());
         assert!(w.remap()[n - 1] == NONE && w.positions().len() <= 1013 * 5);
     }

@@ -8,9 +8,9 @@ use meshscope::bvh::Bvh;
 use meshscope::collide;
 use meshscope::par::with_threads;
 use meshscope::progress::{Progress, ProgressStage};
+use meshscope::schema::{BoundsOptions, CollideMethod};
 use meshscope::testing::{load_model, models_dir};
 use meshscope::volume::sampled;
-use meshscope::schema::{BoundsOptions, CollideMethod};
 use meshscope::workspace::Placement;
 use meshscope::Workspace;
 
@@ -19,7 +19,18 @@ fn tree(b: &Bvh) -> (Vec<[u32; 8]>, Vec<u32>, Vec<[u32; 9]>) {
     let nodes = b
         .nodes()
         .iter()
-        .map(|n| [n.min.x.to_bits(), n.min.y.to_bits(), n.min.z.to_bits(), n.index, n.max.x.to_bits(), n.max.y.to_bits(), n.max.z.to_bits(), n.count])
+        .map(|n| {
+            [
+                n.min.x.to_bits(),
+                n.min.y.to_bits(),
+                n.min.z.to_bits(),
+                n.index,
+                n.max.x.to_bits(),
+                n.max.y.to_bits(),
+                n.max.z.to_bits(),
+                n.count,
+            ]
+        })
         .collect();
     let corners = b.leaf_corners().iter().map(|c| std::array::from_fn(|i| c[i / 3][i % 3].to_bits())).collect();
     (nodes, b.tri_ids().to_vec(), corners)
@@ -67,7 +78,15 @@ fn scene(fa: &str, fb: &str, scale: f64, shift: DVec3) -> Answers {
     let levels = report
         .levels
         .iter()
-        .flat_map(|l| [l.box_volume.to_bits(), l.sphere_volume.to_bits(), l.boxes as u64, l.spheres as u64, l.duplication.to_bits()])
+        .flat_map(|l| {
+            [
+                l.box_volume.to_bits(),
+                l.sphere_volume.to_bits(),
+                l.boxes as u64,
+                l.spheres as u64,
+                l.duplication.to_bits(),
+            ]
+        })
         .collect();
     Answers { pairs: r.pairs, counters: stats, built: r.built, volume, levels }
 }
@@ -111,7 +130,11 @@ fn loaded_in_pieces(bytes: &[u8], piece: usize) -> String {
 /// Every shared OBJ, in name order (`None` without the shared models).
 fn shared_objs() -> Option<Vec<std::path::PathBuf>> {
     let dir = models_dir()?;
-    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "obj")).collect();
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "obj"))
+        .collect();
     files.sort();
     assert!(files.len() >= 10, "the shared models");
     Some(files)
@@ -127,7 +150,8 @@ fn loads_are_the_same_on_one_thread_and_on_four() {
         let bytes = std::fs::read(&path).unwrap();
         let one = with_threads(1, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
         for n in [2, 4] {
-            let many = with_threads(n, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
+            let many =
+                with_threads(n, || (meshscope::limits::check_before_parse("m.obj", &bytes).is_ok(), loaded(&bytes)));
             assert!(one == many, "{}: the load differs on {n} threads", path.display());
         }
         // Pieces of 64 KiB: every shared model is cut, most many times.
@@ -155,7 +179,8 @@ fn parses_in_pieces_are_the_one_pass_on_generated_files() {
             let _ = writeln!(big, "g part{}", i % 4);
         }
         if i > 0 {
-            let _ = write!(big, "f -1/-1/-1 -2/-2/-2 -3/-1 -4//-2\nf {} {} {}\nt crease\n", 2 * i, 2 * i + 1, 2 * i - 1);
+            let _ =
+                write!(big, "f -1/-1/-1 -2/-2/-2 -3/-1 -4//-2\nf {} {} {}\nt crease\n", 2 * i, 2 * i + 1, 2 * i - 1);
         }
         if i == 200 {
             big.push_str("v 1 2 3 0.5 0.5 0.5\nf 1 2 -1\nf 1 2\n");
@@ -234,7 +259,9 @@ fn a_cancel_stops_both_trees_building_at_once() {
     let Some(dir) = models_dir() else { return };
     let read = |f: &str| std::fs::read(dir.join(f)).unwrap();
     let none = || Progress::none();
-    for (fa, fb, after_a) in [("armadillo-100k.obj", "stanford-bunny.obj", false), ("suzanne.obj", "armadillo-100k.obj", true)] {
+    for (fa, fb, after_a) in
+        [("armadillo-100k.obj", "stanford-bunny.obj", false), ("suzanne.obj", "armadillo-100k.obj", true)]
+    {
         with_threads(2, || {
             let mut ws = Workspace::new();
             let a = ws.load_obj(fa, &read(fa), &mut none()).unwrap();
@@ -285,7 +312,18 @@ fn the_viewers_load_is_the_plain_load_on_one_thread_and_on_four() {
     use meshscope::workspace::LoadOptions;
     let Some(files) = shared_objs() else { return };
     let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    let drawn = |d: &DrawArrays| (bits(&d.positions), bits(&d.normals), d.indices.clone(), d.vertex_map.clone(), d.uvs.as_deref().map(bits), d.colors.as_deref().map(bits), d.groups.clone(), d.bounds.to_array().map(f64::to_bits));
+    let drawn = |d: &DrawArrays| {
+        (
+            bits(&d.positions),
+            bits(&d.normals),
+            d.indices.clone(),
+            d.vertex_map.clone(),
+            d.uvs.as_deref().map(bits),
+            d.colors.as_deref().map(bits),
+            d.groups.clone(),
+            d.bounds.to_array().map(f64::to_bits),
+        )
+    };
     for path in files {
         let bytes = std::fs::read(&path).unwrap();
         let plain = with_threads(1, || {
@@ -297,7 +335,8 @@ fn the_viewers_load_is_the_plain_load_on_one_thread_and_on_four() {
         for n in [1, 4] {
             let viewer = with_threads(n, || {
                 let mut ws = Workspace::new();
-                let (id, d) = ws.load_drawn("m.obj", bytes.clone(), &LoadOptions::default(), &mut Progress::none()).unwrap();
+                let (id, d) =
+                    ws.load_drawn("m.obj", bytes.clone(), &LoadOptions::default(), &mut Progress::none()).unwrap();
                 (format!("{:?}", ws.get(id).unwrap().stats()), drawn(&d))
             });
             assert!(plain == viewer, "{}: the viewer's load differs on {n} threads", path.display());

@@ -39,7 +39,9 @@ export interface DrawArrays {
 "#;
 
 pub(super) fn set(target: &Object, key: &str, value: &JsValue) -> crate::Result<()> {
-    Reflect::set(target, &key.into(), value).map(|_| ()).map_err(|_| crate::Error::Internal(format!("could not set '{key}'")))
+    Reflect::set(target, &key.into(), value)
+        .map(|_| ())
+        .map_err(|_| crate::Error::Internal(format!("could not set '{key}'")))
 }
 
 #[wasm_bindgen(js_class = Workspace)]

@@ -642,7 +642,15 @@ const _: () = assert!(C_TRAV >= ALWAYS_LEAF as f32 && MAX_LEAF >= ALWAYS_LEAF as
 /// leaf `open_node` would make of it, and queued (left on top) only if it might split: a
 /// quarter of the swept nodes are pairs, whose pass and pop would change nothing.
 #[inline(always)]
-fn split_node(nodes: &mut Vec<Node>, stack: &mut Vec<Task>, base: u32, t: &Task, mid: usize, l: (BoxA, BoxA), r: (BoxA, BoxA)) {
+fn split_node(
+    nodes: &mut Vec<Node>,
+    stack: &mut Vec<Task>,
+    base: u32,
+    t: &Task,
+    mid: usize,
+    l: (BoxA, BoxA),
+    r: (BoxA, BoxA),
+) {
     let left = nodes.len() as u32;
     let (mid, depth) = (t.start + mid as u32, t.depth + 1);
     nodes.push(node(l.0, base + t.start, mid - t.start));
@@ -963,7 +971,9 @@ mod tests {
                 };
                 let got = got.map(|(cost, k)| (cost, k, sc.pre[s + k - 1], sc.suf[s + k]));
                 let bits = |x: Option<(f32, usize, BoxA, BoxA)>| {
-                    x.map(|(c, k, l, r)| (c.to_bits(), k, [l.min, l.max, r.min, r.max].map(|v| v.to_array().map(f32::to_bits))))
+                    x.map(|(c, k, l, r)| {
+                        (c.to_bits(), k, [l.min, l.max, r.min, r.max].map(|v| v.to_array().map(f32::to_bits)))
+                    })
                 };
                 assert_eq!(bits(got), bits(want), "trial {trial}, node {s}..{e}");
                 nodes_checked += 1;
@@ -1027,14 +1037,28 @@ mod tests {
             let mut want = vec![node(bb, 0, 0)];
             reference_sweep(&run, 0, (0, n), 0, bb, &mut want);
             let mut got = vec![node(bb, 0, 0)];
-            sweep_subtree(Task { node: 0, start: 0, end: n as u32, depth: 0, bb, cb: BoxA::EMPTY }, &run, &mut got, &mut sc);
-            let bits = |v: &[Node]| v.iter().map(|x| (x.min.to_array().map(f32::to_bits), x.max.to_array().map(f32::to_bits), x.index, x.count)).collect::<Vec<_>>();
+            sweep_subtree(
+                Task { node: 0, start: 0, end: n as u32, depth: 0, bb, cb: BoxA::EMPTY },
+                &run,
+                &mut got,
+                &mut sc,
+            );
+            let bits = |v: &[Node]| {
+                v.iter()
+                    .map(|x| (x.min.to_array().map(f32::to_bits), x.max.to_array().map(f32::to_bits), x.index, x.count))
+                    .collect::<Vec<_>>()
+            };
             assert_eq!(bits(&got), bits(&want), "trial {trial}");
             // Inner nodes over 3 or 4 primitives: the rule above ALWAYS_LEAF is exercised.
-            splits_of_small += want.iter().filter(|x| x.count == 0 && {
-                let (l, r) = (&want[x.index as usize], &want[x.index as usize + 1]);
-                l.count > 0 && r.count > 0 && l.count + r.count <= 4
-            }).count();
+            splits_of_small += want
+                .iter()
+                .filter(|x| {
+                    x.count == 0 && {
+                        let (l, r) = (&want[x.index as usize], &want[x.index as usize + 1]);
+                        l.count > 0 && r.count > 0 && l.count + r.count <= 4
+                    }
+                })
+                .count();
         }
         assert!(splits_of_small > 50, "{splits_of_small}");
     }

@@ -504,7 +504,8 @@ mod tests {
         }
         // The lists and nothing more: no level's array is larger than its entries.
         let n = t.node_count();
-        let fixed = n * std::mem::size_of::<Aabb>() + (n - t.leaves().len()) * 8 + 6 * std::mem::size_of::<Box<[u32]>>();
+        let fixed =
+            n * std::mem::size_of::<Aabb>() + (n - t.leaves().len()) * 8 + 6 * std::mem::size_of::<Box<[u32]>>();
         assert_eq!(t.heap_bytes(), fixed + (n + 1 + listed) * 4);
     }
 

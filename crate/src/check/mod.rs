@@ -138,10 +138,8 @@ pub fn defects(mesh: &Mesh, self_pairs: &[[u32; 2]]) -> Defects {
         closed,
         detail,
     };
-    let loops = loops::boundary_chains(mesh, &edges)
-        .into_iter()
-        .map(|c| boxed(c.triangles, c.vertices, c.closed, 0))
-        .collect();
+    let loops =
+        loops::boundary_chains(mesh, &edges).into_iter().map(|c| boxed(c.triangles, c.vertices, c.closed, 0)).collect();
     // Edges with three or more uses, and edges walked unequally, with their triangles.
     let fans = mesh.vertex_triangles();
     let tris = mesh.triangles();

@@ -83,7 +83,6 @@ pub fn pinched_vertices(mesh: &Mesh) -> Vec<Pinch> {
     out
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -28,8 +28,8 @@ pub mod classic;
 // Only what the traversals use is shipped; the reference constructions are for tests.
 pub(crate) mod predicates;
 pub mod segments;
-pub mod self_intersect;
 mod self_fans;
+pub mod self_intersect;
 mod self_pair;
 pub mod warmup;
 

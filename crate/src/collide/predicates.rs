@@ -647,7 +647,9 @@ mod tests {
             hits += want as usize;
             let pos = |s: [i8; 3]| (0..3).fold(0, |m, k| m | ((s[k] > 0) as u32) << k);
             assert_eq!(strictly_crossing_meet::<false>(&a, &b, pos(sa), pos(sb)), want, "{a:?} {b:?}");
-            for (a, b) in [(a, b), (b, a), ([a[1], a[2], a[0]], [b[0], b[2], b[1]]), ([a[0], a[2], a[1]], [b[2], b[1], b[0]])] {
+            for (a, b) in
+                [(a, b), (b, a), ([a[1], a[2], a[0]], [b[0], b[2], b[1]]), ([a[0], a[2], a[1]], [b[2], b[1], b[0]])]
+            {
                 assert_eq!(triangles_intersect(&a, &b), want, "{a:?} {b:?}");
             }
         }

@@ -233,7 +233,14 @@ struct Near {
 
 impl Default for Near {
     fn default() -> Near {
-        Near { slot: [0; LEAF_MAX], idx: [[0; 3]; LEAF_MAX + 3], rows: [[0.0; LEAF_MAX + 3]; 6], n: 0, min: Vec3::ZERO, max: Vec3::ZERO }
+        Near {
+            slot: [0; LEAF_MAX],
+            idx: [[0; 3]; LEAF_MAX + 3],
+            rows: [[0.0; LEAF_MAX + 3]; 6],
+            n: 0,
+            min: Vec3::ZERO,
+            max: Vec3::ZERO,
+        }
     }
 }
 
@@ -337,7 +344,8 @@ impl SelfPrep {
         let embedded = embedded_fans(mesh);
         // Padded by three entries for the four-wide loads (their boxes are never hit).
         let idx: Vec<[u32; 3]> = bvh.tri_ids().iter().map(|&t| tris[t as usize]).chain([[0; 3]; 3]).collect();
-        let cert = idx[..tris.len()].iter().map(|t| t.map(|v| if embedded[v as usize] { v } else { u32::MAX })).collect();
+        let cert =
+            idx[..tris.len()].iter().map(|t| t.map(|v| if embedded[v as usize] { v } else { u32::MAX })).collect();
         let boxes: Vec<[Vec3; 2]> =
             bvh.leaf_corners().iter().map(|&[a, b, c]| [a.min(b).min(c), a.max(b).max(c)]).collect();
         let rows = Slots::rows_of(&boxes);
@@ -475,7 +483,8 @@ fn walk_nodes(nodes: &[Node], leaf_max: u32) -> Vec<WalkNode> {
 pub fn brute_force_self(mesh: &Mesh) -> SelfIntersections {
     let n = mesh.triangles().len();
     let corners: Vec<[Vec3; 3]> = (0..n).map(|t| mesh.corners(t)).collect();
-    let boxes: Vec<(Vec3, Vec3)> = corners.iter().map(|c| (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))).collect();
+    let boxes: Vec<(Vec3, Vec3)> =
+        corners.iter().map(|c| (c[0].min(c[1]).min(c[2]), c[0].max(c[1]).max(c[2]))).collect();
     let tris = mesh.triangles();
     let mut stats = SelfStats::default();
     let mut pairs = Vec::new();
@@ -493,4 +502,3 @@ pub fn brute_force_self(mesh: &Mesh) -> SelfIntersections {
     }
     SelfIntersections { pairs, stats }
 }
-

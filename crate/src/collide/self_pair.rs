@@ -15,7 +15,14 @@ pub(super) fn d3(t: &[Vec3; 3]) -> [DVec3; 3] {
 
 /// Whether triangles `s` and `t` of `mesh` are a self-intersecting pair (the module's rule).
 pub fn pair_intersects(mesh: &Mesh, s: usize, t: usize) -> bool {
-    s != t && decide(&mesh.triangles()[s], &mesh.corners(s), &mesh.triangles()[t], &mesh.corners(t), &mut SelfStats::default())
+    s != t
+        && decide(
+            &mesh.triangles()[s],
+            &mesh.corners(s),
+            &mesh.triangles()[t],
+            &mesh.corners(t),
+            &mut SelfStats::default(),
+        )
 }
 
 /// The fast path: classifies the pair by shared indices and decides it, falling back to the
@@ -99,7 +106,6 @@ pub(super) fn decide(ti: &[u32; 3], tc: &[Vec3; 3], ui: &[u32; 3], uc: &[Vec3; 3
         _ => true,
     }
 }
-
 
 /// A coordinate projection in which triangle abc keeps a non-zero area, and its orientation
 /// sign there; `None` for collinear corners.
@@ -186,8 +192,10 @@ fn edge_meets_beyond(p: DVec3, q: DVec3, c: Hull, other: &[DVec3; 3]) -> bool {
                 let k = (0..3).find(|&k| c0[k] != c1[k]).expect("a segment");
                 let (cl, ch) = if c0[k] < c1[k] { (c0, c1) } else { (c1, c0) };
                 let (el, eh) = if p[k] <= q[k] { (p, q) } else { (q, p) };
-                let below = el[k] < cl[k] && if eh[k] < cl[k] { segment_triangle(el, eh, other) } else { in_cone(other, cl, el) };
-                let above = eh[k] > ch[k] && if el[k] > ch[k] { segment_triangle(el, eh, other) } else { in_cone(other, ch, eh) };
+                let below = el[k] < cl[k]
+                    && if eh[k] < cl[k] { segment_triangle(el, eh, other) } else { in_cone(other, cl, el) };
+                let above = eh[k] > ch[k]
+                    && if el[k] > ch[k] { segment_triangle(el, eh, other) } else { in_cone(other, ch, eh) };
                 below || above
             } else if on_segment(c0, p, q) {
                 // Not along C: the edge meets C at most at one of its corners (both lie in one
@@ -273,12 +281,12 @@ mod tests {
             v(0., 1., 0.),
             v(-1., 0., 0.5),
             v(0., -1., 0.5),
-            v(0.5, 0.25, 0.),  // 5: on T's face
-            v(0.3, 0.3, -1.),  // 6
-            v(0.3, 0.3, 1.),   // 7
-            v(-1., -1., 0.),   // 8: coplanar, on the other side
-            v(1., 1., 0.),     // 9
-            v(0.25, 0.5, 0.),  // 10: on T's face
+            v(0.5, 0.25, 0.), // 5: on T's face
+            v(0.3, 0.3, -1.), // 6
+            v(0.3, 0.3, 1.),  // 7
+            v(-1., -1., 0.),  // 8: coplanar, on the other side
+            v(1., 1., 0.),    // 9
+            v(0.25, 0.5, 0.), // 10: on T's face
         ];
         // Meeting only at the shared vertex: skipped.
         assert!(!pair(p.clone(), [0, 1, 2], [0, 3, 4]));
@@ -310,10 +318,10 @@ mod tests {
             v(0., 0., 0.),
             v(2., 0., 0.),
             v(0., 2., 0.),
-            v(1., 0., 0.),  // 3: middle of edge 0-1
-            v(3., 0., 0.),  // 4: beyond 1 on the line
+            v(1., 0., 0.),   // 3: middle of edge 0-1
+            v(3., 0., 0.),   // 4: beyond 1 on the line
             v(0.5, 0.5, 0.), // 5: in T
-            v(2., 0., -1.), // 6
+            v(2., 0., -1.),  // 6
         ];
         // A sliver along the shared edge (T-junction filler): skipped.
         assert!(!pair(p.clone(), [0, 1, 2], [0, 3, 1]));

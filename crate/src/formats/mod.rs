@@ -154,7 +154,11 @@ pub fn textures(mesh: &Mesh, embedded: &[Image], companions: &MaterialLibraries)
             if let Some(i) = embedded.iter().find(|i| i.name == file) {
                 found.push(i.clone());
             } else if let Some(bytes) = companions.get(file) {
-                found.push(Image { name: file.to_string(), mime: Some(mime_of_name(file).into()), bytes: bytes.to_vec() });
+                found.push(Image {
+                    name: file.to_string(),
+                    mime: Some(mime_of_name(file).into()),
+                    bytes: bytes.to_vec(),
+                });
             } else {
                 missing.push(file.to_string());
             }

@@ -89,7 +89,10 @@ impl Split {
 
 /// Two value indices of an attribute hold the same value (bitwise, with -0.0 equal to 0.0).
 fn same<const N: usize>(a: Option<&CornerAttribute<N>>, i: u32, j: u32) -> bool {
-    i == j || a.is_some_and(|a| a.values[i as usize].map(|c| (c + 0.0).to_bits()) == a.values[j as usize].map(|c| (c + 0.0).to_bits()))
+    i == j
+        || a.is_some_and(|a| {
+            a.values[i as usize].map(|c| (c + 0.0).to_bits()) == a.values[j as usize].map(|c| (c + 0.0).to_bits())
+        })
 }
 
 /// The arrays a mesh is drawn from, over its split vertices.
@@ -126,11 +129,23 @@ impl DrawArrays {
                 flat(split.vertex.iter().map(|&v| computed[v as usize].to_array()), split.vertex.len())
             }
         };
-        let uvs = mesh.uvs().zip(split.uv.as_ref()).map(|(a, index)| index.iter().flat_map(|&i| a.values[i as usize]).collect());
+        let uvs = mesh
+            .uvs()
+            .zip(split.uv.as_ref())
+            .map(|(a, index)| index.iter().flat_map(|&i| a.values[i as usize]).collect());
         let colors = mesh.vertex_colors().map(|c| split.vertex.iter().flat_map(|&v| c[v as usize]).collect());
         let vertex_map = (!split.is_identity()).then_some(split.vertex);
         let bounds = ViewBounds::of(&positions);
-        DrawArrays { positions, normals, uvs, colors, indices: split.corners, vertex_map, groups: groups(mesh.triangle_materials()), bounds }
+        DrawArrays {
+            positions,
+            normals,
+            uvs,
+            colors,
+            indices: split.corners,
+            vertex_map,
+            groups: groups(mesh.triangle_materials()),
+            bounds,
+        }
     }
 }
 
@@ -176,7 +191,10 @@ mod tests {
         let index = (0..12u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
         let normals = (0..6).map(|f| [f as f32, 0.0, 1.0]).collect();
         let n_index = (0..12u32).map(|t| [t / 2; 3]).collect();
-        m.with_uvs(CornerAttribute::new(uvs, index)).unwrap().with_normals(CornerAttribute::new(normals, n_index)).unwrap()
+        m.with_uvs(CornerAttribute::new(uvs, index))
+            .unwrap()
+            .with_normals(CornerAttribute::new(normals, n_index))
+            .unwrap()
     }
 
     #[test]
@@ -198,7 +216,10 @@ mod tests {
             for (k, &v) in tri.iter().enumerate() {
                 let d = s.corners[3 * t + k] as usize;
                 assert_eq!(s.vertex[d], v, "drawn triangle {t} is core triangle {t}");
-                assert_eq!(m.uvs().unwrap().values[s.uv.as_ref().unwrap()[d] as usize], m.uvs().unwrap().triangle(t)[k]);
+                assert_eq!(
+                    m.uvs().unwrap().values[s.uv.as_ref().unwrap()[d] as usize],
+                    m.uvs().unwrap().triangle(t)[k]
+                );
             }
         }
         let d = DrawArrays::of(&m);
@@ -221,7 +242,11 @@ mod tests {
         let d = DrawArrays::of(&m);
         let computed = m.vertex_normals();
         for (i, &v) in s.vertex.iter().enumerate() {
-            assert_eq!(d.normals[3 * i..3 * i + 3], computed[v as usize].to_array(), "computed normals where the file has none");
+            assert_eq!(
+                d.normals[3 * i..3 * i + 3],
+                computed[v as usize].to_array(),
+                "computed normals where the file has none"
+            );
         }
     }
 

@@ -59,7 +59,15 @@ pub fn carry(source: &Mesh, level: &Mesh) -> Option<Mesh> {
     }
     if let Some(normals) = source.file_normals() {
         let unit = |n: [f32; 3]| Vec3::from_array(n).try_normalize().unwrap_or(Vec3::Z).to_array();
-        out = match out.with_normals(corner_values(normals, &corner_tri, &vertex_tri, triangles, positions, &weights, unit)) {
+        out = match out.with_normals(corner_values(
+            normals,
+            &corner_tri,
+            &vertex_tri,
+            triangles,
+            positions,
+            &weights,
+            unit,
+        )) {
             Ok(m) => m,
             Err(_) => return None,
         };
@@ -198,7 +206,9 @@ mod tests {
         let source = textured_grid(8);
         // A coarser grid over the same square: what a simplifier might leave.
         let coarse = textured_grid(2);
-        let level = Mesh::new(coarse.positions().to_vec(), coarse.triangles().to_vec(), vec![0; 8], coarse.parts().to_vec()).unwrap();
+        let level =
+            Mesh::new(coarse.positions().to_vec(), coarse.triangles().to_vec(), vec![0; 8], coarse.parts().to_vec())
+                .unwrap();
         let out = carry(&source, &level).expect("attributes to carry");
         let uvs = out.uvs().expect("UVs carried");
         for (t, tri) in out.triangles().iter().enumerate() {

@@ -97,7 +97,8 @@ impl Piece {
                 continue;
             }
             let (v, vt, vn) = split_corner(corner);
-            let index = fast_index(v).or_else(|| v.parse().ok()).filter(|&i| i != 0).and_then(|i| i32::try_from(i).ok());
+            let index =
+                fast_index(v).or_else(|| v.parse().ok()).filter(|&i| i != 0).and_then(|i| i32::try_from(i).ok());
             let Some(index) = index else {
                 bad = true;
                 continue;
@@ -391,7 +392,14 @@ pub fn phases(text: &str, libraries: &MaterialLibraries) -> Vec<(&'static str, f
     assert!(!parsed.triangles.is_empty());
     let ms = |a: std::time::Instant, b: std::time::Instant| (b - a).as_secs_f64() * 1e3;
     let total = ms(t0, t2) + ms(t3, t5);
-    vec![("read", ms(t0, t1)), ("join", ms(t1, t2)), ("weld", ms(t3, t4)), ("lazy weld (peer)", lazy_ms), ("finish", ms(t4, t5)), ("total", total)]
+    vec![
+        ("read", ms(t0, t1)),
+        ("join", ms(t1, t2)),
+        ("weld", ms(t3, t4)),
+        ("lazy weld (peer)", lazy_ms),
+        ("finish", ms(t4, t5)),
+        ("total", total),
+    ]
 }
 
 #[cfg(test)]

@@ -65,7 +65,8 @@ fn clean_ascii(bytes: &[u8]) -> bool {
 fn utf8(bytes: &[u8], skipped: usize) -> Result<Cow<'_, str>> {
     // In pieces: one call over a whole file would run in baseline code (see [`CHUNK`]), and
     // the threaded core checks the pieces at once.
-    let clean = crate::par::map(crate::par::ranges(bytes.len(), CHUNK), |r| clean_ascii(&bytes[r])).into_iter().all(|c| c);
+    let clean =
+        crate::par::map(crate::par::ranges(bytes.len(), CHUNK), |r| clean_ascii(&bytes[r])).into_iter().all(|c| c);
     if clean {
         // SAFETY: every byte was checked to be below 0x80, and ASCII is valid UTF-8.
         return Ok(Cow::Borrowed(unsafe { std::str::from_utf8_unchecked(bytes) }));

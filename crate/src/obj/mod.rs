@@ -22,10 +22,10 @@ use crate::mesh::Mesh;
 use ahash::AHashMap as HashMap;
 
 pub use crate::progress::{Progress, ProgressStage};
-pub use mtl::MaterialLibraries;
 #[cfg(not(target_arch = "wasm32"))]
 #[doc(hidden)]
 pub use chunked::phases as chunked_phases;
+pub use mtl::MaterialLibraries;
 
 /// A closed torus of about `triangles` triangles, `nu × nv` quads each split into two
 /// triangles, as an exporter writes it: the native load profiles' file.
@@ -70,7 +70,12 @@ pub fn load(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress
 
 /// [`load`] with the threaded core's pieces of `piece` bytes (tests put borders everywhere).
 #[doc(hidden)]
-pub fn load_in_pieces(bytes: &[u8], libraries: &MaterialLibraries, progress: &mut Progress, piece: usize) -> Result<LoadedObj> {
+pub fn load_in_pieces(
+    bytes: &[u8],
+    libraries: &MaterialLibraries,
+    progress: &mut Progress,
+    piece: usize,
+) -> Result<LoadedObj> {
     let text = lines::decode(bytes)?;
     let parsed = prepass::parse(&text, libraries, progress, piece)?;
     drop(text);

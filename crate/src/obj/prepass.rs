@@ -147,11 +147,18 @@ impl Skipped {
 
     /// An `mtllib` line: each library named is found among the supplied ones (its key kept
     /// once, in order) or recorded as missing.
-    pub(crate) fn mtllib(&mut self, rest: &str, line_no: usize, libraries: &MaterialLibraries, found: &mut Vec<String>) {
+    pub(crate) fn mtllib(
+        &mut self,
+        rest: &str,
+        line_no: usize,
+        libraries: &MaterialLibraries,
+        found: &mut Vec<String>,
+    ) {
         let rest = rest.trim();
         // A name may hold spaces, and several names may share a line: try the whole
         // rest first, then its words.
-        let names: Vec<&str> = if libraries.get(rest).is_some() { vec![rest] } else { rest.split_whitespace().collect() };
+        let names: Vec<&str> =
+            if libraries.get(rest).is_some() { vec![rest] } else { rest.split_whitespace().collect() };
         for name in names {
             if libraries.get(name).is_some() {
                 let key = file_key(name);
@@ -409,7 +416,12 @@ impl State {
     }
 }
 
-pub(crate) fn parse(text: &str, libraries: &MaterialLibraries, progress: &mut Progress, piece: usize) -> Result<Parsed> {
+pub(crate) fn parse(
+    text: &str,
+    libraries: &MaterialLibraries,
+    progress: &mut Progress,
+    piece: usize,
+) -> Result<Parsed> {
     // On the pool the text is read in pieces of `piece` bytes (same result, bit for bit).
     if crate::par::threads() > 1 {
         if let Some(parsed) = super::chunked::parse(text, libraries, progress, piece)? {
@@ -426,7 +438,12 @@ pub(crate) fn one_pass(text: &str, libraries: &MaterialLibraries, progress: &mut
 
 /// [`one_pass`], with plain `v`/`f` lines read from their bytes ([`super::quick`]) or, with
 /// `quick` false, every line through the general path (what the tests compare it to).
-pub(crate) fn one_pass_with(text: &str, libraries: &MaterialLibraries, progress: &mut Progress, quick: bool) -> Result<Parsed> {
+pub(crate) fn one_pass_with(
+    text: &str,
+    libraries: &MaterialLibraries,
+    progress: &mut Progress,
+    quick: bool,
+) -> Result<Parsed> {
     // Rough sizes from the text length (a triangle's `f` line and half a `v` line take about
     // 30 bytes in typical files), so the big arrays rarely reallocate; about half as many `v`
     // lines as triangles, ~30 bytes each: text/64 covers the usual file, and one with more `v`
@@ -795,7 +812,9 @@ pub(crate) fn parse_vertex(rest: &str, line: usize) -> Result<(Vec3, Option<[f32
 fn position_index(slot: &str, corner: &str, defined: usize, line: usize) -> Result<usize> {
     let index: i64 = match fast_index(slot) {
         Some(i) => i,
-        None => slot.parse().map_err(|_| Error::at(line, format!("face corner '{}' has no valid vertex index", shorten(corner))))?,
+        None => slot
+            .parse()
+            .map_err(|_| Error::at(line, format!("face corner '{}' has no valid vertex index", shorten(corner))))?,
     };
     if index == 0 {
         return Err(Error::at(line, "face refers to vertex 0; OBJ indices start at 1"));

@@ -117,8 +117,20 @@ mod tests {
         assert_eq!(vertex(b"v 1 2 3"), Some((Vec3::new(1.0, 2.0, 3.0), 7)));
         assert_eq!(vertex(b"v -0.0 0 0\n").unwrap().0.x.to_bits(), (-0.0f32).to_bits());
         for declined in [
-            "v 1 2\n", "v 1 2 3 4\n", "v 1 2 3 1 0 0\n", "v 1 2 3 # c\n", "v 1 2 3\\\n", "v 1e3 2 3\n", "vt 1 2 3\n",
-            " v 1 2 3\n", "v 1 2 3\x0b\n", "v 1,2 2 3\n", "v +1 2 3\n", "v .5 2 3\n", "v1 2 3 4\n", "v 1 2 3x\n",
+            "v 1 2\n",
+            "v 1 2 3 4\n",
+            "v 1 2 3 1 0 0\n",
+            "v 1 2 3 # c\n",
+            "v 1 2 3\\\n",
+            "v 1e3 2 3\n",
+            "vt 1 2 3\n",
+            " v 1 2 3\n",
+            "v 1 2 3\x0b\n",
+            "v 1,2 2 3\n",
+            "v +1 2 3\n",
+            "v .5 2 3\n",
+            "v1 2 3 4\n",
+            "v 1 2 3x\n",
         ] {
             assert_eq!(vertex(declined.as_bytes()), None, "{declined:?}");
         }
@@ -131,8 +143,19 @@ mod tests {
         assert_eq!(corners("f 1 2 3"), Some((vec![1, 2, 3], 7)));
         assert_eq!(corners("f 007 8 9\n"), Some((vec![7, 8, 9], 10)));
         for declined in [
-            "f 1 2\n", "f 1\n", "f\n", "f 1 2 3 # c\n", "f 1 2 3 \\\n", "f 1/1 2/2 3/3\n", "f -1 -2 -3\n", "f 0 1 2\n",
-            "f 1 2 3x\n", "fo 1 2 3\n", "f 1 2 +3\n", "f 1 2 12345678901\n", "f 1 2 3\x0c\n",
+            "f 1 2\n",
+            "f 1\n",
+            "f\n",
+            "f 1 2 3 # c\n",
+            "f 1 2 3 \\\n",
+            "f 1/1 2/2 3/3\n",
+            "f -1 -2 -3\n",
+            "f 0 1 2\n",
+            "f 1 2 3x\n",
+            "fo 1 2 3\n",
+            "f 1 2 +3\n",
+            "f 1 2 12345678901\n",
+            "f 1 2 3\x0c\n",
         ] {
             assert_eq!(corners(declined), None, "{declined:?}");
         }

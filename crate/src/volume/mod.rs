@@ -70,7 +70,10 @@ pub fn enclosed_volume_with(mesh: &Mesh, topology: &Topology, signed: impl FnOnc
 pub fn signed_volume(mesh: &Mesh, origin: DVec3) -> f64 {
     // In pieces, one call each (V8 tiers a WASM function up only between calls), added in
     // triangle order: the one loop's sum.
-    let sum = mesh.triangles().chunks(VOLUME_PIECE).fold(0.0f64, |sum, tris| add_volumes(tris, mesh.positions(), origin, sum));
+    let sum = mesh
+        .triangles()
+        .chunks(VOLUME_PIECE)
+        .fold(0.0f64, |sum, tris| add_volumes(tris, mesh.positions(), origin, sum));
     sum / 6.0
 }
 

@@ -443,7 +443,9 @@ mod tests {
     #[test]
     fn rows_run_along_the_longest_side_whichever_axis_it_is() {
         // Boxes with x, y, z longest: the rows run along it, one per cell of the other two.
-        for (size, axis) in [(Vec3::new(8.0, 2.0, 4.0), 0), (Vec3::new(2.0, 8.0, 4.0), 1), (Vec3::new(2.0, 4.0, 8.0), 2)] {
+        for (size, axis) in
+            [(Vec3::new(8.0, 2.0, 4.0), 0), (Vec3::new(2.0, 8.0, 4.0), 1), (Vec3::new(2.0, 4.0, 8.0), 2)]
+        {
             let m = boxed(size);
             let bvh = Bvh::build(&m);
             let counter = Counting(&bvh, AtomicU64::new(0));
@@ -534,7 +536,10 @@ mod tests {
         // counted arithmetically; the next f32 length (1e9 + 64) is refused.
         let m = boxed(Vec3::new(1e9, 1.0, 1.0));
         let v = sampled_volume(&m, &Bvh::build(&m), 1.0, &mut Progress::none()).unwrap();
-        assert_eq!((v.grid, v.rows, v.points, v.points_inside), ([1_000_000_000, 1, 1], 1, 1_000_000_000, 1_000_000_000));
+        assert_eq!(
+            (v.grid, v.rows, v.points, v.points_inside),
+            ([1_000_000_000, 1, 1], 1, 1_000_000_000, 1_000_000_000)
+        );
         let m = boxed(Vec3::new(1e9 + 64.0, 1.0, 1.0));
         let e = error_text(sampled_volume(&m, &Bvh::build(&m), 1.0, &mut Progress::none()));
         assert!(e.contains("too fine for a model of size 1.000e9"), "{e}");

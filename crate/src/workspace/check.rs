@@ -179,7 +179,13 @@ impl Workspace {
         cut.length *= s;
         cut.area *= s * s;
         cut.signed_area *= s * s;
-        Ok(SectionReport { id, plane: Plane { normal: n.to_array(), offset: plane.offset }, section: cut, ms, build_ms })
+        Ok(SectionReport {
+            id,
+            plane: Plane { normal: n.to_array(), offset: plane.offset },
+            section: cut,
+            ms,
+            build_ms,
+        })
     }
 
     /// The minimum distance between entries `a` and `b` as placed, and where it is.

@@ -87,8 +87,12 @@ impl Workspace {
                 }
                 out
             }
-            ExportFormat::Stl => vec![ExportedFile { name: main, bytes: formats::stl::write(mesh, &e.name, transform) }],
-            ExportFormat::Ply => vec![ExportedFile { name: main, bytes: formats::ply::write(mesh, &e.name, transform) }],
+            ExportFormat::Stl => {
+                vec![ExportedFile { name: main, bytes: formats::stl::write(mesh, &e.name, transform) }]
+            }
+            ExportFormat::Ply => {
+                vec![ExportedFile { name: main, bytes: formats::ply::write(mesh, &e.name, transform) }]
+            }
             ExportFormat::Glb => {
                 let images = self.textures(id)?;
                 vec![ExportedFile { name: main, bytes: formats::gltf::write_glb(mesh, &e.name, transform, &images) }]
@@ -157,7 +161,10 @@ mod tests {
         let files = ws.export(id, &ExportOptions::default()).unwrap();
         let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
         assert_eq!(names, ["quad.obj", "quad.mtl", "skin.png"]);
-        assert!(String::from_utf8_lossy(&files[1].bytes).contains("map_Kd skin.png"), "the image beside it, by its name");
+        assert!(
+            String::from_utf8_lossy(&files[1].bytes).contains("map_Kd skin.png"),
+            "the image beside it, by its name"
+        );
         assert_eq!(files[2].bytes, PNG);
         let glb = ws.export(id, &ExportOptions { format: ExportFormat::Glb, placed: false }).unwrap();
         let mut fresh = Workspace::new();

@@ -61,16 +61,14 @@ fn grid_triangles() -> Vec<[u32; 3]> {
 /// A grid surface z = f(x, y) with random heights (a height field: every fan embedded in the
 /// z projection unless a fold is added), plus random extra triangles over the same vertices.
 fn folded_grid() -> impl Strategy<Value = Mesh> {
-    (
-        prop::collection::vec(-3i8..4, 25),
-        prop::collection::vec(prop::array::uniform3(0usize..25), 0..6),
-    )
-        .prop_map(|(h, extra)| {
+    (prop::collection::vec(-3i8..4, 25), prop::collection::vec(prop::array::uniform3(0usize..25), 0..6)).prop_map(
+        |(h, extra)| {
             let positions = (0..25).map(|i| Vec3::new((i % 5) as f32, (i / 5) as f32, h[i] as f32 * 0.5)).collect();
             let mut tris = grid_triangles();
             tris.extend(extra.iter().map(|t| t.map(|i| i as u32)));
             single_part(positions, tris)
-        })
+        },
+    )
 }
 
 proptest! {
@@ -283,7 +281,8 @@ fn pinched_vertices_match_provenance() {
         match f.first() {
             Some(&"v") => p.push(Vec3::new(f[1].parse().unwrap(), f[2].parse().unwrap(), f[3].parse().unwrap())),
             Some(&"f") => {
-                let i: Vec<u32> = f[1..].iter().map(|s| s.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect();
+                let i: Vec<u32> =
+                    f[1..].iter().map(|s| s.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect();
                 for k in 1..i.len() - 1 {
                     t.push([i[0], i[k], i[k + 1]]);
                 }
@@ -299,17 +298,43 @@ fn pinched_vertices_match_provenance() {
 fn icosphere(levels: u32) -> Mesh {
     let t = (1.0 + 5f32.sqrt()) / 2.0;
     let mut p: Vec<Vec3> = [
-        [-1., t, 0.], [1., t, 0.], [-1., -t, 0.], [1., -t, 0.],
-        [0., -1., t], [0., 1., t], [0., -1., -t], [0., 1., -t],
-        [t, 0., -1.], [t, 0., 1.], [-t, 0., -1.], [-t, 0., 1.],
+        [-1., t, 0.],
+        [1., t, 0.],
+        [-1., -t, 0.],
+        [1., -t, 0.],
+        [0., -1., t],
+        [0., 1., t],
+        [0., -1., -t],
+        [0., 1., -t],
+        [t, 0., -1.],
+        [t, 0., 1.],
+        [-t, 0., -1.],
+        [-t, 0., 1.],
     ]
     .iter()
     .map(|&a| Vec3::from(a).normalize())
     .collect();
     let mut f: Vec<[u32; 3]> = vec![
-        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2],
-        [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5],
-        [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
     ];
     for _ in 0..levels {
         let mut mid = std::collections::HashMap::new();

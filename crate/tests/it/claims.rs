@@ -10,8 +10,8 @@ use meshscope::collide::transformed_copy;
 use meshscope::distance::surface_distance;
 use meshscope::simplify::{simplify, Method, Options, Target};
 use meshscope::sphere::{bounding_spheres, union_volume, SphereFit, SphereTree};
-use meshscope::volume::coverage;
 use meshscope::testing::{load_model, single_part};
+use meshscope::volume::coverage;
 use meshscope::{Mesh, Progress};
 
 /// Within half a unit of the last digit the README prints.

@@ -49,7 +49,17 @@ fn check_scene(fa: &str, fb: &str, scale: f64, shift: DVec3, want: usize, classi
         for split in [Split::Fixed, Split::Varying] {
             let la = LevelTree::build(&a, levels, split, Fit::Shrunk).unwrap();
             let lb = LevelTree::build(&b, levels, split, Fit::Shrunk).unwrap();
-            let c = classic::collide_with_progress(&a, &la, DMat4::IDENTITY, &b, &lb, pose_b, levels, &mut Progress::none()).unwrap();
+            let c = classic::collide_with_progress(
+                &a,
+                &la,
+                DMat4::IDENTITY,
+                &b,
+                &lb,
+                pose_b,
+                levels,
+                &mut Progress::none(),
+            )
+            .unwrap();
             assert_eq!(c.pairs, r.pairs, "classic {split:?} L{levels}");
         }
     }
@@ -92,7 +102,10 @@ fn posed_queries_equal_transformed_copies_on_models() {
     assert_eq!(r.pairs, want.pairs);
     let la = LevelTree::build(&a, 7, Split::Varying, Fit::Shrunk).unwrap();
     let lb = LevelTree::build(&b, 7, Split::Varying, Fit::Shrunk).unwrap();
-    assert_eq!(classic::collide_with_progress(&a, &la, pose_a, &b, &lb, pose_b, 7, &mut Progress::none()).unwrap().pairs, want.pairs);
+    assert_eq!(
+        classic::collide_with_progress(&a, &la, pose_a, &b, &lb, pose_b, 7, &mut Progress::none()).unwrap().pairs,
+        want.pairs
+    );
 }
 
 fn coord() -> impl Strategy<Value = f32> {
@@ -164,6 +177,20 @@ fn touching_meshes_are_reported_by_every_method() {
     for levels in 0..4 {
         let la = LevelTree::build(&a, levels, Split::Varying, Fit::Shrunk).unwrap();
         let lb = LevelTree::build(&b, levels, Split::Varying, Fit::Shrunk).unwrap();
-        assert_eq!(classic::collide_with_progress(&a, &la, DMat4::IDENTITY, &b, &lb, DMat4::IDENTITY, levels, &mut Progress::none()).unwrap().pairs, want);
+        assert_eq!(
+            classic::collide_with_progress(
+                &a,
+                &la,
+                DMat4::IDENTITY,
+                &b,
+                &lb,
+                DMat4::IDENTITY,
+                levels,
+                &mut Progress::none()
+            )
+            .unwrap()
+            .pairs,
+            want
+        );
     }
 }

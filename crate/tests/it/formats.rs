@@ -201,7 +201,8 @@ fn round_trips_of_every_writer() {
                 let tol = if name.ends_with(".glb") { f32::EPSILON } else { 0.0 };
                 for t in 0..m.triangles().len() {
                     let (got, want) = (back.mesh.uvs().unwrap().triangle(t), m.uvs().unwrap().triangle(t));
-                    let close = got.iter().zip(&want).all(|(g, w)| (g[0] - w[0]).abs() <= tol && (g[1] - w[1]).abs() <= tol);
+                    let close =
+                        got.iter().zip(&want).all(|(g, w)| (g[0] - w[0]).abs() <= tol && (g[1] - w[1]).abs() <= tol);
                     assert!(close, "{source} → {name}: UVs of {t}: {got:?} vs {want:?}");
                 }
             }

@@ -38,10 +38,16 @@ fn every_file_is_a_module() {
     let main = include_str!("main.rs");
     for name in sources(".").iter().filter(|n| *n != "main.rs") {
         let module = name.trim_end_matches(".rs");
-        assert!(main.contains(&format!("\nmod {module};\n")), "tests/it/{name} has no `mod {module};` in tests/it/main.rs");
+        assert!(
+            main.contains(&format!("\nmod {module};\n")),
+            "tests/it/{name} has no `mod {module};` in tests/it/main.rs"
+        );
     }
     let repro = include_str!("repro.rs");
     for name in sources("repro") {
-        assert!(repro.contains(&format!("#[path = \"repro/{name}\"]")), "tests/it/repro/{name} has no `#[path]` line in tests/it/repro.rs");
+        assert!(
+            repro.contains(&format!("#[path = \"repro/{name}\"]")),
+            "tests/it/repro/{name} has no `#[path]` line in tests/it/repro.rs"
+        );
     }
 }

@@ -9,13 +9,13 @@ mod comment_backslash;
 mod common;
 #[path = "repro/huge_coordinates.rs"]
 mod huge_coordinates;
+#[path = "repro/level_tree_far_triangle.rs"]
+mod level_tree_far_triangle;
 #[path = "repro/materials_per_run.rs"]
 mod materials_per_run;
+#[path = "repro/simplify_huge_coordinates.rs"]
+mod simplify_huge_coordinates;
 #[path = "repro/utf16.rs"]
 mod utf16;
 #[path = "repro/watertight_non_manifold.rs"]
 mod watertight_non_manifold;
-#[path = "repro/simplify_huge_coordinates.rs"]
-mod simplify_huge_coordinates;
-#[path = "repro/level_tree_far_triangle.rs"]
-mod level_tree_far_triangle;

@@ -175,7 +175,8 @@ mod tests {
         let mut f = Flips::default();
         for s in [1e-3f32, 1.0, 1e3, 1e6] {
             let p = Vec3::new(3.0, -2.0, 5.0) * s;
-            for (side, e, want) in [(1.0, 2e-5, true), (1.0, 2.5e-6, false), (-1.0, 1.6e-4, true), (-1.0, 3e-5, false)] {
+            for (side, e, want) in [(1.0, 2e-5, true), (1.0, 2.5e-6, false), (-1.0, 1.6e-4, true), (-1.0, 3e-5, false)]
+            {
                 let (a, b) = (p + Vec3::new(1.0, 0.0, 0.0) * s, p + Vec3::new(side, e, 0.0) * s);
                 // Anywhere off the line: the turn is no test here, only the area.
                 let o = p + Vec3::new(-1.0, -1.0, 0.0) * s;

@@ -38,7 +38,6 @@ impl Plan {
     }
 }
 
-
 impl State {
     /// The collapse of edge `a`–`b` the classes allow, with its placement and cost, and whether
     /// keep moves (is placed) in it; `None` if they allow none.
@@ -70,10 +69,9 @@ impl State {
     /// Weighs `mesh`'s UVs and normals into every later plan's cost (before any collapse).
     pub(in crate::simplify) fn weigh_attributes(&mut self, mesh: &Mesh, weights: &AttributeWeights) {
         let pos = &self.pos;
-        self.attr =
-            AttributeCost::build(mesh, weights, pos.len(), &self.tris, &self.order.tri_orig, &self.part, |v| {
-                pos[v as usize]
-            });
+        self.attr = AttributeCost::build(mesh, weights, pos.len(), &self.tris, &self.order.tri_orig, &self.part, |v| {
+            pos[v as usize]
+        });
     }
 
     /// [`State::plan`] when a border or fixed vertex is involved.
