@@ -51,17 +51,42 @@ impl UnionFind {
         lo
     }
 
-    /// Joins the sets of `a`, `b` and `c` (a triangle's corners); the joined set's root. Three
-    /// finds, where two unions were four.
-    pub fn union3(&mut self, a: u32, b: u32, c: u32) -> u32 {
+    /// `n` ids no union has reached yet: each becomes a singleton at the first
+    /// [`UnionFind::union3_reached`] that names it, so the sets are those of the ids some union
+    /// named (prune's pieces: the vertices a triangle uses) with no array of marks beside.
+    pub fn unreached(n: usize) -> UnionFind {
+        UnionFind { parent: vec![UNREACHED; n] }
+    }
+
+    /// Whether a union has named `x` (always, after [`UnionFind::new`]).
+    pub fn reached(&self, x: u32) -> bool {
+        self.parent[x as usize] != UNREACHED
+    }
+
+    /// Joins the sets of `a`, `b` and `c` (a triangle's corners), reaching those not reached
+    /// yet; the change in the number of sets: +1 an id reached, −1 a set joined to another.
+    /// Summed over the unions, the number of sets, so a caller learns "one set" without a
+    /// walk over the ids. Three finds, where two unions were four.
+    pub fn union3_reached(&mut self, a: u32, b: u32, c: u32) -> i32 {
+        let mut change = 0;
+        for x in [a, b, c] {
+            if self.parent[x as usize] == UNREACHED {
+                self.parent[x as usize] = x;
+                change += 1;
+            }
+        }
         let (ra, rb, rc) = (self.find(a), self.find(b), self.find(c));
         let lo = ra.min(rb).min(rc);
         for r in [ra, rb, rc] {
             self.parent[r as usize] = lo;
         }
-        lo
+        // Distinct roots less one: the sets joined away.
+        change - i32::from(rb != ra) - i32::from(rc != ra && rc != rb)
     }
 }
+
+/// [`UnionFind::unreached`]'s mark: no id reaches `u32::MAX` (ids are below `len()`).
+const UNREACHED: u32 = u32::MAX;
 
 #[cfg(test)]
 mod tests {
@@ -103,17 +128,27 @@ mod tests {
     }
 
     #[test]
-    fn three_sets_join_under_the_lowest_root() {
-        let mut u = UnionFind::new(9);
-        u.union(8, 5);
-        u.union(6, 2);
-        // Roots 4, 5 and 2: all under 2, whichever corner it came from.
-        assert_eq!(u.union3(4, 8, 6), 2);
+    fn three_sets_join_under_the_lowest_root_and_count_the_sets() {
+        let mut u = UnionFind::unreached(10);
+        assert!(!u.reached(0));
+        // Reached: 5, 8, 2, 6 (two sets).
+        assert_eq!(u.union3_reached(8, 5, 5), 1);
+        assert_eq!(u.union3_reached(6, 2, 6), 1);
+        assert!(u.reached(5) && !u.reached(4));
+        // Roots 4 (new), 5 and 2: all under 2, whichever corner it came from: 1 in, 2 joined.
+        assert_eq!(u.union3_reached(4, 8, 6), -1);
         assert_eq!([2, 4, 5, 6, 8].map(|x| u.find(x)), [2; 5]);
-        assert_eq!(u.union3(7, 7, 3), 3, "a repeated id is one set");
+        assert_eq!(u.union3_reached(7, 7, 3), 1, "a repeated id is one set");
         assert_eq!(u.find(7), 3);
-        assert_eq!(u.union3(1, 8, 7), 1);
-        assert_eq!((0..9).map(|x| u.find(x)).collect::<Vec<_>>(), [0, 1, 1, 1, 1, 1, 1, 1, 1]);
+        assert_eq!(u.union3_reached(1, 8, 7), -1);
+        assert_eq!(u.union3_reached(3, 4, 8), 0, "within a set: no change");
+        assert!(!u.reached(0) && !u.reached(9));
+        assert_eq!((1..9).map(|x| u.find(x)).collect::<Vec<_>>(), [1; 8]);
+        // Two triangles apart (+1, +1), one of a repeated corner (0), one joining them (−1).
+        let mut v = UnionFind::unreached(6);
+        let sum: i32 =
+            [[0, 1, 2], [3, 4, 5], [2, 2, 2], [5, 1, 4]].iter().map(|&[a, b, c]| v.union3_reached(a, b, c)).sum();
+        assert_eq!(sum, 1);
     }
 
     #[test]

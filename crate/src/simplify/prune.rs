@@ -12,7 +12,7 @@
 //!   size at best. The largest piece is never small, so a mesh is never pruned to nothing.
 //!   When something is small, it is removed and the rest is simplified again to the same
 //!   count, so the triangles the pieces held go to the surface that stays (a second run, only
-//!   then; a mesh of one piece costs one union–find pass).
+//!   then; a mesh of one piece costs one union–find walk of its triangles, nothing after).
 //! - With a max-error target nothing is pruned: removing a piece moves its surface to the
 //!   rest, an error as large as its distance to the rest, which the bound would have to count
 //!   and a far-away speck would break.
@@ -45,37 +45,35 @@ pub(super) struct Pieces {
 
 /// Union–find over the vertices of each triangle; then per piece the centroid of its vertices
 /// and the farthest vertex from it. `None` for fewer than two pieces (nothing to prune): the
-/// sizes, the bbox and a square root per vertex are then skipped.
+/// unions count the pieces as they go, so a mesh of one piece costs the walk of its triangles
+/// and nothing after it (no numbering, sizes, bbox or square root per vertex).
 pub(super) fn pieces(mesh: &Mesh) -> Option<Pieces> {
     let nv = mesh.positions().len();
-    // One walk of the triangles: their corners joined and marked used.
-    let mut sets = UnionFind::new(nv);
-    let mut used = vec![false; nv];
+    // Unused vertices stay unreached: they belong to no piece.
+    let mut sets = UnionFind::unreached(nv);
+    let mut sets_counted = 0;
     for &[a, b, c] in mesh.triangles() {
-        sets.union3(a, b, c);
-        for v in [a, b, c] {
-            used[v as usize] = true;
-        }
+        sets_counted += sets.union3_reached(a, b, c);
     }
-    // Dense piece ids, over used vertices only.
+    if sets_counted < 2 {
+        return None;
+    }
+    // Dense piece ids, over used vertices only, in the order of their roots (lowest ids).
     const NONE: u32 = u32::MAX;
-    let mut id = vec![NONE; nv];
-    let mut n = 0u32;
     let mut piece_of = vec![NONE; nv];
+    let mut n = 0u32;
     for v in 0..nv as u32 {
-        if used[v as usize] {
+        if sets.reached(v) {
             let r = sets.find(v) as usize;
-            if id[r] == NONE {
-                id[r] = n;
+            // A root comes before the rest of its piece (lowest id), so it is numbered first.
+            if r == v as usize {
+                piece_of[r] = n;
                 n += 1;
             }
-            piece_of[v as usize] = id[r];
+            piece_of[v as usize] = piece_of[r];
         }
     }
     let n = n as usize;
-    if n < 2 {
-        return None;
-    }
     let (mut sum, mut count) = (vec![DVec3::ZERO; n], vec![0usize; n]);
     for (v, &c) in piece_of.iter().enumerate().filter(|(_, &c)| c != NONE) {
         sum[c as usize] += mesh.positions()[v].as_dvec3();

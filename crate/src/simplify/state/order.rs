@@ -1,7 +1,6 @@
 //! Where the state's coordinates and numbering come from: the [`Frame`] (model units ↔ a
 //! cube about the origin) and the [`Renumbering`] (a Morton order of the vertices).
 
-use super::super::collapse::radix_sort_high;
 use crate::mesh::{Aabb, Mesh};
 use glam::{DVec3, Vec3};
 
@@ -91,13 +90,51 @@ pub(in crate::simplify) fn morton_order(p: &[Vec3], bbox: &Aabb) -> (Vec<u32>, V
             u64::from(m) << 32 | v as u64
         })
         .collect();
-    radix_sort_high(&mut keys, &mut Vec::new(), 32);
+    sort_by_code(&mut keys);
     let vertex_old: Vec<u32> = keys.iter().map(|&k| k as u32).collect();
     let mut vertex_new = vec![0u32; nv];
     for (new, &old) in vertex_old.iter().enumerate() {
         vertex_new[old as usize] = new as u32;
     }
     (vertex_old, vertex_new)
+}
+
+/// `keys` (a 30-bit code over a 32-bit id) in order: an LSD radix sort of the code in three
+/// 10-bit digits, stable, so ties stay in id order as a sort of the whole key would put them.
+/// The three histograms come from one walk of the keys (the general 11-bit sort walked them
+/// once a digit, and over two more bits than a code has).
+fn sort_by_code(keys: &mut Vec<u64>) {
+    const BITS: u32 = 10;
+    const BINS: usize = 1 << BITS;
+    let mut starts = vec![[0u32; BINS]; 3];
+    for &k in keys.iter() {
+        for (d, h) in starts.iter_mut().enumerate() {
+            h[digit(k, d)] += 1;
+        }
+    }
+    let mut scratch = vec![0u64; keys.len()];
+    for (d, h) in starts.iter_mut().enumerate() {
+        // Every key in one bin: the pass would copy them in order.
+        if h.iter().any(|&c| c as usize == keys.len()) {
+            continue;
+        }
+        let mut acc = 0;
+        for c in h.iter_mut() {
+            (*c, acc) = (acc, acc + *c);
+        }
+        for &k in keys.iter() {
+            let b = &mut h[digit(k, d)];
+            scratch[*b as usize] = k;
+            *b += 1;
+        }
+        std::mem::swap(keys, &mut scratch);
+    }
+}
+
+/// The `d`-th 10-bit digit of a Morton key's code (above the 32 bits of the id).
+#[inline]
+fn digit(k: u64, d: usize) -> usize {
+    ((k >> (32 + 10 * d)) & 0x3ff) as usize
 }
 
 /// A triangle's lowest vertex: the key [`Renumbering`] orders triangles by.
@@ -170,6 +207,21 @@ mod tests {
         assert!(o.tri_orig.windows(2).all(|w| low(w[0]) <= low(w[1])));
         // Morton order: the corner vertex (0, 0) comes first.
         assert_eq!(o.vertex_old[0], 0);
+    }
+
+    #[test]
+    fn codes_sort_as_whole_keys_do() {
+        // Codes over every digit, repeats (ties by id), and one digit the same in every key.
+        let mut keys: Vec<u64> =
+            (0..5000u64).map(|v| ((v * 7919 % 1021) | ((v % 3) << 20) | (5 << 10)) << 32 | v).collect();
+        keys.extend((5000..5100u64).map(|v| (0x3ff | (5 << 10) | (0x3ff << 20)) << 32 | v));
+        let mut whole = keys.clone();
+        whole.sort_unstable();
+        sort_by_code(&mut keys);
+        assert_eq!(keys, whole);
+        let mut one = vec![9 << 32 | 1, 9 << 32, 3 << 32 | 2];
+        sort_by_code(&mut one);
+        assert_eq!(one, [3 << 32 | 2, 9 << 32 | 1, 9 << 32], "stable: equal codes keep their order");
     }
 
     #[test]
