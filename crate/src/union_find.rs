@@ -68,6 +68,13 @@ impl UnionFind {
     /// Summed over the unions, the number of sets, so a caller learns "one set" without a
     /// walk over the ids. Three finds, where two unions were four.
     pub fn union3_reached(&mut self, a: u32, b: u32, c: u32) -> i32 {
+        // Most triangles of a surface land inside one set already: corners of one parent are
+        // of one set, no find needed.
+        let p = &self.parent;
+        let r = p[a as usize];
+        if r != UNREACHED && p[b as usize] == r && p[c as usize] == r {
+            return 0;
+        }
         let mut change = 0;
         for x in [a, b, c] {
             if self.parent[x as usize] == UNREACHED {
@@ -143,6 +150,7 @@ mod tests {
         assert_eq!(u.union3_reached(1, 8, 7), -1);
         assert_eq!(u.union3_reached(3, 4, 8), 0, "within a set: no change");
         assert!(!u.reached(0) && !u.reached(9));
+        assert_eq!(u.union3_reached(9, 9, 9), 1, "a new id alone is a new set");
         assert_eq!((1..9).map(|x| u.find(x)).collect::<Vec<_>>(), [1; 8]);
         // Two triangles apart (+1, +1), one of a repeated corner (0), one joining them (−1).
         let mut v = UnionFind::unreached(6);
