@@ -130,12 +130,14 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   const closuresN = await settledClosures(snaps.at(-1)!.closures);
   const [heap1, heapN] = [snaps[0]!.bytes, snaps.at(-1)!.bytes];
   const [total1, totalN] = [totals[0]!, totals.at(-1)!];
-  const [rest1, restN] = [total1 - snaps[0]!.code, totalN - snaps.at(-1)!.code];
+  // V8's heap less the snapshot's compiled code, at each snapshot.
+  const rests = totals.map((t, i) => t - snaps[i]!.code);
+  const [rest1, restN] = [rests[0]!, rests.at(-1)!];
   const pct = (a: number, b: number) => `${((b / a - 1) * 100).toFixed(1)}%`;
   console.log(
     `JS objects after cycles 1, 34, 67, 100: ${snaps.map((x) => x.bytes).join(', ')} bytes; compiled code ${snaps.map((x) => x.code).join(', ')}; ` +
       `closures ${snaps.map((x) => x.closures).join(', ')} (settled ${closures1} → ${closuresN}); scripts ${snaps.map((x) => x.scripts).join(', ')}; ` +
-      `V8 heap in all ${totals.join(', ')} (${pct(total1, totalN)}); less its code ${totals.map((t, i) => t - snaps[i]!.code).join(', ')} (${pct(rest1, restN)})`,
+      `V8 heap in all ${totals.join(', ')} (${pct(total1, totalN)}); less its code ${rests.join(', ')} (${pct(rest1, restN)})`,
   );
   const seconds = (Date.now() - started) / 1000;
   console.log(
@@ -157,7 +159,6 @@ test('100 cycles of load, simplify, bounds, collide, remove: WASM memory and JS 
   expect(heapN).toBeLessThanOrEqual(heap1 * 1.1);
   expect(restN).toBeLessThanOrEqual(rest1 * 1.1);
   if (totals.length > 2) {
-    const rests = totals.map((t, i) => t - snaps[i]!.code);
     expect(restN - rests.at(-2)!, 'heap less code: the last 33 cycles').toBeLessThanOrEqual(rest1 * 0.03);
     const codeGrowth = snaps.slice(1).map((s, i) => s.code - snaps[i]!.code);
     expect(codeGrowth.at(-1)!, 'compiled code: the last 33 cycles against the first 33').toBeLessThan(codeGrowth[0]! / 3);
